@@ -1,0 +1,28 @@
+# Every dependency is a Debian 12 package (scripts/install-deps.sh installs them).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(nanoflann REQUIRED)
+find_package(spectra REQUIRED)
+find_package(assimp REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(Threads REQUIRED)
+
+# SuiteSparse 5.x on Debian ships no CMake package: find CHOLMOD by hand.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+add_library(tec_cholmod INTERFACE)
+target_include_directories(tec_cholmod SYSTEM INTERFACE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(tec_cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
+
+add_library(tec_hdf5 INTERFACE)
+target_include_directories(tec_hdf5 SYSTEM INTERFACE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+target_link_libraries(tec_hdf5 INTERFACE ${HDF5_C_LIBRARIES})
+target_compile_definitions(tec_hdf5 INTERFACE ${HDF5_DEFINITIONS})
+
+if(TEC_WITH_PCL)
+  # Only io: PCL pulls in VTK and Boost, so it stays confined to one source file.
+  find_package(PCL 1.12 REQUIRED COMPONENTS common io)
+endif()

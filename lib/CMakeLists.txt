@@ -1,0 +1,40 @@
+configure_file(tec/core/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/tec/core/version.hpp @ONLY)
+
+# tec_core: the parts without third-party dependencies beyond Eigen (also what the fuzzers link).
+add_library(tec_core STATIC
+  tec/core/error.cpp
+  tec/core/strings.cpp
+  tec/io/ply.cpp
+  tec/io/bytes.cpp
+  tec/io/cloud.cpp
+)
+target_include_directories(tec_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(tec_core PUBLIC Eigen3::Eigen PRIVATE tec_warnings)
+
+add_library(tec STATIC
+  tec/io/text.cpp
+  tec/io/mesh.cpp
+  tec/io/h5.cpp
+  tec/io/cloud_h5.cpp
+  tec/io/atomic.cpp
+  tec/io/format.cpp
+  tec/io/cloud_io.cpp
+  tec/geometry/kdtree.cpp
+  tec/synth/synth.cpp
+  tec/info/info.cpp
+  tec/compare/compare.cpp
+  tec/cli/tool.cpp
+  tec/cli/progress.cpp
+
+)
+if(TEC_WITH_PCL)
+  target_sources(tec PRIVATE tec/io/pcd.cpp)
+  target_compile_definitions(tec PRIVATE TEC_WITH_PCL=1)
+  target_include_directories(tec SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_link_libraries(tec PRIVATE ${PCL_IO_LIBRARIES} ${PCL_COMMON_LIBRARIES})
+endif()
+target_link_libraries(tec
+  PUBLIC tec_core nlohmann_json::nlohmann_json CLI11::CLI11 OpenMP::OpenMP_CXX Threads::Threads
+         tec_hdf5 tec_cholmod
+  PRIVATE tec_warnings assimp::assimp)
+target_include_directories(tec SYSTEM PUBLIC $<TARGET_PROPERTY:nanoflann::nanoflann,INTERFACE_INCLUDE_DIRECTORIES>)

@@ -1,0 +1,192 @@
+#include "tec/cli/tool.hpp"
+
+#include <omp.h>
+#include <unistd.h>
+
+#include <Eigen/Core>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+#include <new>
+#include <thread>
+
+#include "tec/core/error.hpp"
+#include "tec/core/strings.hpp"
+#include "tec/core/version.hpp"
+#include "tec/io/atomic.hpp"
+
+namespace tec::cli {
+namespace {
+
+int positive_env(const char* name) {
+  const char* v = std::getenv(name);
+  if (!v) return 0;
+  auto n = parse_int(trim(v));
+  return n && *n > 0 ? int(*n) : 0;
+}
+
+// Options that steer the tool rather than the computation stay out of parameters().
+bool is_plumbing(const CLI::Option* o) {
+  for (const char* n : {"help", "version", "config", "json", "summary", "threads", "quiet", "output", "print-config"})
+    if (o->check_lname(n)) return true;
+  return false;
+}
+
+nlohmann::json typed(const std::string& s) {
+  if (auto i = parse_int(s)) return *i;
+  if (auto d = parse_double(s)) return *d;
+  if (s == "true") return true;
+  if (s == "false") return false;
+  return s;
+}
+
+std::string shell_quote(const std::string& s) {
+  if (!s.empty() && s.find_first_of(" \t\n'\"\\$`*?[]{}()<>|&;#~") == std::string::npos) return s;
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c == '\n' ? ' ' : c);
+  return out + "'";
+}
+
+}  // namespace
+
+int default_threads() {
+  if (int n = positive_env("OMP_NUM_THREADS")) return n;
+  if (int n = positive_env("SLURM_CPUS_PER_TASK")) return n;
+  return std::max(1, int(std::thread::hardware_concurrency()));
+}
+
+Tool::Tool(std::string name, std::string description) : name_(std::move(name)), app_(std::move(description), name_) {
+  app_.set_version_flag("--version", name_ + " (tec) " + kVersion, "Print the version and exit");
+  app_.set_config("--config", "", "Read options from a TOML or INI file (see --print-config)");
+  app_.add_flag("--print-config", print_config_, "Print the options in effect as a config file and exit");
+  app_.add_flag("--json", json_, "Print a JSON summary of the run on stdout");
+  app_.add_option("--summary", summary_path_, "Write the JSON summary to FILE ('-' = stdout)")->type_name("FILE");
+  threads_ = default_threads();
+  app_.add_option("--threads", threads_, "Worker threads (default: OMP_NUM_THREADS, SLURM_CPUS_PER_TASK, all cores)")
+      ->check(CLI::Range(1, 4096, "a thread count from 1 to 4096"))
+      ->capture_default_str();
+  app_.add_flag("-q,--quiet", quiet_, "No progress or notes on stderr");
+  app_.get_formatter()->column_width(30);
+  app_.footer("Exit status: 0 ok, 64 usage, 65 bad input data, 66 input missing, 70 internal error,\n"
+              "73 cannot create output, 74 I/O error. See " + name_ + "(1) and tec-formats(5).");
+}
+
+CLI::Option* Tool::add_output(std::string& path, const std::string& description, bool required) {
+  outputs_.push_back(&path);
+  auto* o = app_.add_option("-o,--output", path, description)->type_name("FILE");
+  if (required) o->required();
+  return o;
+}
+
+CLI::Option* Tool::add_seed(std::uint64_t default_seed) {
+  seed_ = default_seed;
+  return app_.add_option("--seed", seed_, "Random seed; the same seed gives the same bytes")->capture_default_str();
+}
+
+bool Tool::interactive() const { return !quiet_ && ::isatty(STDERR_FILENO); }
+
+void Tool::mark(const std::string& phase) {
+  const auto now = std::chrono::steady_clock::now();
+  summary_["timings"][phase + "_s"] = std::chrono::duration<double>(now - last_mark_).count();
+  last_mark_ = now;
+}
+
+nlohmann::json Tool::parameters() const {
+  nlohmann::json p = nlohmann::json::object();
+  for (const CLI::Option* o : app_.get_options()) {
+    if (is_plumbing(o)) continue;
+    std::string key = o->get_lnames().empty() ? o->get_name(true, false) : o->get_lnames().front();
+    if (key.empty()) continue;
+    if (o->get_expected_max() == 0) {  // a flag
+      p[key] = o->count() > 0;
+      continue;
+    }
+    std::vector<std::string> vals = o->count() > 0 ? o->results() : std::vector<std::string>{};
+    if (vals.empty()) {
+      if (o->get_default_str().empty()) continue;
+      vals = {o->get_default_str()};
+    }
+    if (vals.size() == 1 && o->get_expected_max() <= 1) p[key] = typed(vals[0]);
+    else {
+      nlohmann::json arr = nlohmann::json::array();
+      for (const auto& v : vals) arr.push_back(typed(v));
+      p[key] = arr;
+    }
+  }
+  return p;
+}
+
+void Tool::stamp(Cloud& c) const {
+  c.history.push_back(history_line_);
+  c.parameters = nlohmann::json{{"tool", name_}, {"parameters", parameters()}}.dump();
+}
+
+void Tool::emit_summary(io::AtomicOutput* file) {
+  summary_["tool"] = name_;
+  summary_["version"] = kVersion;
+  summary_["parameters"] = parameters();
+  summary_["threads"] = threads_;
+  summary_["timings"]["total_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const std::string text = summary_.dump(2) + "\n";
+  if (json_) std::cout << text << std::flush;
+  if (file) {
+    file->write(text);
+    file->commit();
+  }
+}
+
+int Tool::run(int argc, char** argv, const std::function<void()>& body) {
+  start_ = last_mark_ = std::chrono::steady_clock::now();
+  history_line_ = name_ + " " + kVersion;
+  for (int i = 1; i < argc; ++i) history_line_ += " " + shell_quote(argv[i]);
+  auto error = [&](const std::string& msg, Exit code) {
+    std::cerr << name_ << ": error: " << msg << "\n";
+    return int(code);
+  };
+  try {
+    app_.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app_.help();
+    return 0;
+  } catch (const CLI::CallForAllHelp&) {
+    std::cout << app_.help("", CLI::AppFormatMode::All);
+    return 0;
+  } catch (const CLI::CallForVersion&) {
+    std::cout << app_.version() << "\n";
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    return error(std::string(e.what()) + " (try --help)", Exit::usage);
+  }
+  if (print_config_) {
+    // parameters() as TOML: JSON scalars and arrays of numbers are valid TOML values.
+    std::cout << "# " << history_line_ << "\n";
+    const nlohmann::json params = parameters();
+    for (const auto& [key, value] : params.items()) std::cout << key << "=" << value.dump() << "\n";
+    return 0;
+  }
+  for (const std::string* o : outputs_)
+    if (*o == "-" && (json_ || summary_path_ == "-"))
+      return error("a summary on stdout would mix with the data there; use --summary FILE", Exit::usage);
+  if (summary_path_ == "-" && json_) return error("--json and --summary - both print on stdout", Exit::usage);
+  omp_set_num_threads(threads_);
+  Eigen::setNbThreads(threads_);
+  try {
+    // Opened first, so an unwritable summary fails the run before any output exists.
+    std::unique_ptr<io::AtomicOutput> summary_file;
+    if (!summary_path_.empty()) summary_file = std::make_unique<io::AtomicOutput>(summary_path_);
+    body();
+    if (json_ || summary_file) emit_summary(summary_file.get());
+  } catch (const Error& e) {
+    return error(e.message(), e.code());
+  } catch (const CLI::Error& e) {
+    return error(std::string(e.what()), Exit::usage);
+  } catch (const std::bad_alloc&) {
+    return error("out of memory", Exit::internal);
+  } catch (const std::exception& e) {
+    return error(std::string("internal error: ") + e.what(), Exit::internal);
+  }
+  return 0;
+}
+
+}  // namespace tec::cli

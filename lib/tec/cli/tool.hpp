@@ -1,0 +1,74 @@
+#pragma once
+// Everything the tec-* programs share on the command line: CLI11 setup, the common options,
+// the one error trap (message format and sysexits codes), the JSON summary, provenance.
+// A tool's main() builds a Tool, adds its own options, and passes its body to run().
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "tec/io/cloud.hpp"
+
+namespace tec::io {
+class AtomicOutput;
+}
+
+namespace tec::cli {
+
+class Tool {
+ public:
+  Tool(std::string name, std::string description);
+
+  CLI::App& app() { return app_; }
+  const std::string& name() const { return name_; }
+
+  // -o/--output. "-" is stdout; then --json is refused (use --summary FILE).
+  CLI::Option* add_output(std::string& path, const std::string& description, bool required = true);
+  // --seed N for tools where randomness enters.
+  CLI::Option* add_seed(std::uint64_t default_seed = 1);
+
+  std::uint64_t seed() const { return seed_; }
+  int threads() const { return threads_; }
+  bool quiet() const { return quiet_; }
+  bool json() const { return json_; }
+  // Progress bars and chatter: stderr is a terminal and --quiet was not given.
+  bool interactive() const;
+
+  // The summary object printed by --json / written by --summary. Tools add their figures.
+  nlohmann::json& summary() { return summary_; }
+  // Adds seconds since the previous mark under summary.timings.<phase>_s.
+  void mark(const std::string& phase);
+
+  // "<tool> <version> <args…>", the provenance line appended to a file's history.
+  std::string history_line() const { return history_line_; }
+  // Options actually used (defaults included), without output paths and plumbing options.
+  nlohmann::json parameters() const;
+  // Appends history_line() and sets parameters() on a cloud that is about to be written.
+  void stamp(Cloud& c) const;
+
+  // Parses argv, runs body, maps every failure to a message and an exit code.
+  int run(int argc, char** argv, const std::function<void()>& body);
+
+ private:
+  void emit_summary(io::AtomicOutput* file);
+
+  std::string name_;
+  CLI::App app_;
+  std::vector<std::string*> outputs_;
+  std::uint64_t seed_ = 1;
+  int threads_ = 0;
+  bool quiet_ = false, json_ = false, print_config_ = false;
+  std::string summary_path_;
+  nlohmann::json summary_ = nlohmann::json::object();
+  std::string history_line_;
+  std::chrono::steady_clock::time_point start_, last_mark_;
+};
+
+// Default thread count: OMP_NUM_THREADS, else SLURM_CPUS_PER_TASK, else all cores.
+int default_threads();
+
+}  // namespace tec::cli

@@ -1,0 +1,188 @@
+#include "tec/info/info.hpp"
+
+#include <sstream>
+
+#include "tec/core/error.hpp"
+#include "tec/core/strings.hpp"
+#include "tec/geometry/kdtree.hpp"
+#include "tec/io/bytes.hpp"
+#include "tec/io/cloud_io.hpp"
+
+namespace tec::info {
+namespace {
+
+using nlohmann::json;
+
+json parsed_parameters(const std::string& text) {
+  if (text.empty()) return nullptr;
+  json j = json::parse(text, nullptr, false);
+  return j.is_discarded() ? json(text) : j;
+}
+
+json range_of(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  if (v.size() == 0) return {{"min", nullptr}, {"max", nullptr}, {"mean", nullptr}};
+  return {{"min", v.minCoeff()}, {"max", v.maxCoeff()}, {"mean", v.mean()}};
+}
+
+json cloud_report(const Cloud& c, const Options& opt) {
+  json r;
+  r["points"] = c.size();
+  r["faces"] = c.faces.rows();
+  const Eigen::Vector3d lo = c.points.colwise().minCoeff(), hi = c.points.colwise().maxCoeff();
+  r["bbox"] = {{"min", {lo.x(), lo.y(), lo.z()}}, {"max", {hi.x(), hi.y(), hi.z()}}};
+  r["mean_spacing"] = opt.spacing ? json(mean_spacing(c.points)) : json(nullptr);
+  r["normals"] = c.has_normals();
+  r["colors"] = c.has_colors();
+  if (c.has_normals()) r["normal_length"] = range_of(c.normals.rowwise().norm());
+  if (c.has_colors()) {
+    json ch;
+    const char* names[3] = {"red", "green", "blue"};
+    for (int k = 0; k < 3; ++k) ch[names[k]] = range_of(c.colors.col(k).cast<double>());
+    // The paper's marker rule: points whose red channel is full.
+    ch["full_red"] = (c.colors.col(0).array() == 255).count();
+    r["color_channels"] = ch;
+  }
+  json fields = json::object();
+  for (const Field& f : c.fields) fields[f.name] = range_of(f.values);
+  r["fields"] = fields;
+  return r;
+}
+
+void walk_h5(const h5::File& f, const std::string& group, json& objects, const Options& opt) {
+  for (const std::string& child : f.children(group)) {
+    const std::string path = (group == "/" ? "" : group) + "/" + child;
+    json o;
+    o["path"] = path;
+    const h5::Kind k = f.kind(path);
+    json attrs = json::object();
+    for (const std::string& a : f.attr_names(path)) attrs[a] = f.attr(path, a);
+    if (k == h5::Kind::dataset) {
+      const auto di = f.info(path);
+      o["kind"] = "dataset";
+      o["shape"] = di.shape;
+      o["dtype"] = di.dtype;
+      std::uint64_t total = 1;
+      for (auto d : di.shape) total *= d;
+      if (di.dtype != "str" && di.dtype != "?" && total > 0 && total <= opt.range_limit) {
+        const h5::RowMatrixXd m = f.read_matrix(path);
+        o["min"] = m.minCoeff();
+        o["max"] = m.maxCoeff();
+      }
+    } else {
+      o["kind"] = k == h5::Kind::group ? "group" : "other";
+    }
+    if (!attrs.empty()) o["attrs"] = attrs;
+    objects.push_back(o);
+    if (k == h5::Kind::group) walk_h5(f, path, objects, opt);
+  }
+}
+
+}  // namespace
+
+json inspect(const std::string& path, const Options& opt) {
+  const std::string name = display_input(path);
+  const std::string bytes = io::read_all(path);
+  const io::Format fmt = opt.format != io::Format::unknown ? opt.format : io::detect_input_format(path, bytes.substr(0, 4096));
+  json r;
+  r["file"] = name;
+  r["bytes"] = bytes.size();
+  r["format"] = io::format_name(fmt);
+  if (fmt == io::Format::hdf5) {
+    const h5::File f = h5::File::from_image(bytes, name, false);
+    json objects = json::array();
+    walk_h5(f, "/", objects, opt);
+    r["hdf5"]["objects"] = objects;
+    json root = json::object();
+    for (const std::string& a : f.attr_names("/"))
+      if (a != "history" && a != "parameters") root[a] = f.attr("/", a);
+    r["hdf5"]["attrs"] = root;
+    r["history"] = io::read_history(f);
+    r["parameters"] = parsed_parameters(f.attr_string("/", "parameters").value_or(""));
+    if (f.kind("/points") == h5::Kind::dataset) r.update(cloud_report(io::read_cloud_h5(f), opt));
+    return r;
+  }
+  if (fmt == io::Format::unknown) {
+    if (bytes.empty()) fail(Exit::data, name, "empty file");
+    fail(Exit::data, name, "unknown format (expected PLY, HDF5, PCD, XYZ/CSV, OBJ, STL, OFF or glTF)");
+  }
+  Cloud c;
+  if (fmt == io::Format::ply) {
+    const ply::File doc = ply::parse(bytes, name);
+    json elems = json::array();
+    for (const ply::Element& e : doc.elements) {
+      json props = json::array();
+      for (const ply::Property& p : e.properties)
+        props.push_back({{"name", p.name},
+                         {"type", p.is_list ? std::string("list ") + ply::type_name(p.count_type) + " " + ply::type_name(p.type)
+                                            : std::string(ply::type_name(p.type))}});
+      elems.push_back({{"name", e.name}, {"count", e.count}, {"properties", props}});
+    }
+    r["ply"] = {{"encoding", ply::format_name(doc.format)}, {"elements", elems}};
+    c = cloud_from_ply(doc, name);
+    r["comments"] = c.comments;
+  } else {
+    c = io::parse_cloud(bytes, path, fmt);
+  }
+  r["history"] = c.history;
+  r["parameters"] = parsed_parameters(c.parameters);
+  r.update(cloud_report(c, opt));
+  return r;
+}
+
+namespace {
+
+std::string num(const json& v) {
+  if (v.is_null()) return "-";
+  if (v.is_number_integer() || v.is_number_unsigned()) return v.dump();
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v.get<double>());
+  return buf;
+}
+
+}  // namespace
+
+std::string to_text(const json& r) {
+  std::ostringstream s;
+  s << r["file"].get<std::string>() << ": " << r["format"].get<std::string>() << ", " << r["bytes"].dump() << " bytes\n";
+  if (r.contains("ply")) {
+    s << "  encoding     " << r["ply"]["encoding"].get<std::string>() << "\n";
+    for (const auto& e : r["ply"]["elements"]) {
+      s << "  element      " << e["name"].get<std::string>() << " " << e["count"].dump() << ":";
+      for (const auto& p : e["properties"]) s << " " << p["name"].get<std::string>();
+      s << "\n";
+    }
+  }
+  if (r.contains("points")) {
+    s << "  points       " << r["points"].dump() << "\n";
+    if (r["faces"].get<long long>() > 0) s << "  faces        " << r["faces"].dump() << "\n";
+    const auto& b = r["bbox"];
+    s << "  bbox         [" << num(b["min"][0]) << ", " << num(b["min"][1]) << ", " << num(b["min"][2]) << "] .. ["
+      << num(b["max"][0]) << ", " << num(b["max"][1]) << ", " << num(b["max"][2]) << "]\n";
+    s << "  spacing      " << num(r["mean_spacing"]) << " (mean nearest-neighbour distance)\n";
+    s << "  normals      " << (r["normals"].get<bool>() ? "yes" : "no") << "\n";
+    s << "  colors       " << (r["colors"].get<bool>() ? "yes" : "no");
+    if (r.contains("color_channels")) s << " (" << r["color_channels"]["full_red"].dump() << " with full red)";
+    s << "\n";
+    for (const auto& [k, v] : r["fields"].items())
+      s << "  field        " << k << " [" << num(v["min"]) << " .. " << num(v["max"]) << "], mean " << num(v["mean"]) << "\n";
+  }
+  if (r.contains("hdf5")) {
+    for (const auto& o : r["hdf5"]["objects"]) {
+      s << "  " << (o["kind"] == "group" ? "group   " : "dataset ") << " " << o["path"].get<std::string>();
+      if (o["kind"] == "dataset") {
+        s << " " << o["dtype"].get<std::string>() << " (";
+        for (std::size_t i = 0; i < o["shape"].size(); ++i) s << (i ? "," : "") << o["shape"][i].dump();
+        s << ")";
+        if (o.contains("min")) s << " [" << num(o["min"]) << " .. " << num(o["max"]) << "]";
+      }
+      s << "\n";
+    }
+    for (const auto& [k, v] : r["hdf5"]["attrs"].items())
+      s << "  attr         " << k << " = " << (v.is_string() ? v.get<std::string>() : v.dump()) << "\n";
+  }
+  for (const auto& h : r["history"]) s << "  history      " << h.get<std::string>() << "\n";
+  if (r.contains("parameters") && !r["parameters"].is_null()) s << "  parameters   " << r["parameters"].dump() << "\n";
+  return s.str();
+}
+
+}  // namespace tec::info

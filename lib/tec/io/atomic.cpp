@@ -1,0 +1,148 @@
+#include "tec/io/atomic.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+
+#include "tec/core/error.hpp"
+
+namespace tec::io {
+namespace {
+
+// Pending temporaries, readable from a signal handler: fixed storage, no allocation.
+constexpr int kSlots = 32;
+constexpr std::size_t kPathMax = 4096;
+char g_paths[kSlots][kPathMax];
+volatile std::sig_atomic_t g_used[kSlots];
+
+int claim_slot(const std::string& p) {
+  if (p.size() >= kPathMax) return -1;
+  for (int i = 0; i < kSlots; ++i)
+    if (!g_used[i]) {
+      std::memcpy(g_paths[i], p.c_str(), p.size() + 1);
+      std::atomic_signal_fence(std::memory_order_seq_cst);
+      g_used[i] = 1;
+      return i;
+    }
+  return -1;
+}
+
+void release_slot(int i) {
+  if (i >= 0) g_used[i] = 0;
+}
+
+extern "C" void on_fatal_signal(int sig) {
+  for (int i = 0; i < kSlots; ++i)
+    if (g_used[i]) ::unlink(g_paths[i]);
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+std::string folder_of(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  if (slash == std::string::npos) return ".";
+  if (slash == 0) return "/";
+  return path.substr(0, slash);
+}
+
+}  // namespace
+
+void install_signal_cleanup() {
+  static bool installed = false;
+  if (installed) return;
+  installed = true;
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    struct sigaction sa {};
+    sa.sa_handler = on_fatal_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(sig, &sa, nullptr);
+  }
+}
+
+AtomicOutput::AtomicOutput(std::string path) : path_(std::move(path)) {
+  if (path_.empty()) fail(Exit::usage, "", "empty output file name");
+  if (is_stdout()) return;
+  install_signal_cleanup();
+  struct stat st {};
+  if (::stat(path_.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+    fail(Exit::cant_create, path_, "cannot create output: is a directory");
+  const std::string dir = folder_of(path_);
+  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+    fail(Exit::cant_create, path_, "cannot create output: folder '" + dir + "' does not exist");
+  temp_ = path_ + ".tmp." + std::to_string(::getpid());
+  slot_ = claim_slot(temp_);
+  const int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    const int err = errno;
+    release_slot(slot_);
+    fail(Exit::cant_create, path_, std::string("cannot create output: ") + std::strerror(err));
+  }
+  file_ = ::fdopen(fd, "wb");
+}
+
+AtomicOutput::~AtomicOutput() {
+  if (!done_) discard();
+}
+
+void AtomicOutput::write(std::string_view bytes) {
+  if (is_stdout()) {
+    buffer_.append(bytes);
+    return;
+  }
+  if (!file_) return;
+  if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size())
+    fail(Exit::io, path_, std::string("write error: ") + std::strerror(errno));
+}
+
+void AtomicOutput::commit() {
+  if (done_) return;
+  if (is_stdout()) {
+    if (std::fwrite(buffer_.data(), 1, buffer_.size(), stdout) != buffer_.size() || std::fflush(stdout) != 0)
+      fail(Exit::io, "<stdout>", std::string("write error: ") + std::strerror(errno));
+    buffer_.clear();
+    done_ = true;
+    return;
+  }
+  if (file_) {
+    std::FILE* f = file_;
+    file_ = nullptr;
+    if (std::fclose(f) != 0) {
+      const int err = errno;
+      discard();
+      fail(Exit::io, path_, std::string("write error: ") + std::strerror(err));
+    }
+  }
+  if (std::rename(temp_.c_str(), path_.c_str()) != 0) {
+    const int err = errno;
+    discard();
+    fail(Exit::cant_create, path_, std::string("cannot create output: ") + std::strerror(err));
+  }
+  release_slot(slot_);
+  slot_ = -1;
+  done_ = true;
+}
+
+void AtomicOutput::discard() {
+  done_ = true;
+  buffer_.clear();
+  if (file_) {
+    std::fclose(file_);
+    file_ = nullptr;
+  }
+  if (!temp_.empty()) ::unlink(temp_.c_str());
+  release_slot(slot_);
+  slot_ = -1;
+}
+
+void write_file_atomic(const std::string& path, std::string_view bytes) {
+  AtomicOutput out(path);
+  out.write(bytes);
+  out.commit();
+}
+
+}  // namespace tec::io

@@ -1,0 +1,41 @@
+#pragma once
+// Outputs appear whole or not at all: bytes go to "<path>.tmp.<pid>" in the target folder and
+// are renamed over <path> on commit(). Destruction without commit, an exception, SIGINT or
+// SIGTERM remove the temporary, and an existing <path> stays untouched. "-" is stdout: bytes
+// are held in memory and written only on commit, so a failed run prints no partial data.
+#include <cstdio>
+#include <string>
+#include <string_view>
+
+namespace tec::io {
+
+class AtomicOutput {
+ public:
+  explicit AtomicOutput(std::string path);
+  AtomicOutput(const AtomicOutput&) = delete;
+  AtomicOutput& operator=(const AtomicOutput&) = delete;
+  ~AtomicOutput();
+
+  bool is_stdout() const { return path_ == "-"; }
+  const std::string& path() const { return path_; }
+  // The temporary file, for libraries that write by name (HDF5). Empty for stdout.
+  const std::string& temp_path() const { return temp_; }
+  void write(std::string_view bytes);
+  void commit();
+  void discard();
+
+ private:
+  std::string path_, temp_, buffer_;
+  std::FILE* file_ = nullptr;
+  int slot_ = -1;
+  bool done_ = false;
+};
+
+// The common case: all bytes at once.
+void write_file_atomic(const std::string& path, std::string_view bytes);
+
+// Installs the SIGINT/SIGTERM/SIGHUP handler that removes pending temporaries, then dies by
+// the same signal (so the shell sees 128+N). Idempotent; AtomicOutput calls it.
+void install_signal_cleanup();
+
+}  // namespace tec::io

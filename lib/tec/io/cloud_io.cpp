@@ -1,0 +1,102 @@
+#include "tec/io/cloud_io.hpp"
+
+#include <unistd.h>
+
+#include <cstdlib>
+
+#include "tec/core/error.hpp"
+#include "tec/io/atomic.hpp"
+#include "tec/io/bytes.hpp"
+
+namespace tec::io {
+
+std::string temp_folder() {
+  const char* dir = std::getenv("TMPDIR");
+  return dir && *dir ? dir : "/tmp";
+}
+
+Format detect_input_format(const std::string& path, const std::string& head) {
+  const Format by_ext = path == "-" ? Format::unknown : format_from_extension(path);
+  const Format by_bytes = sniff_format(head);
+  // Content wins over a misleading extension for the self-identifying formats.
+  if (by_bytes == Format::hdf5 || by_bytes == Format::ply) return by_bytes;
+  if (by_ext != Format::unknown) return by_ext;
+  return by_bytes;
+}
+
+Cloud read_cloud(const std::string& path, const ReadOptions& opt) { return parse_cloud(read_all(path), path, opt.format); }
+
+Cloud parse_cloud(const std::string& bytes, const std::string& path, Format f) {
+  const std::string name = display_input(path);
+  if (f == Format::unknown) f = detect_input_format(path, bytes.substr(0, 4096));
+  switch (f) {
+    case Format::ply: return cloud_from_ply(ply::parse(bytes, name), name);
+    case Format::hdf5: {
+      if (bytes.empty()) fail(Exit::data, name, "empty file");
+      return read_cloud_h5(h5::File::from_image(bytes, name, false));
+    }
+    case Format::pcd: return read_pcd(path, bytes);
+    case Format::xyz:
+    case Format::csv: return parse_text_cloud(bytes, name, f);
+    case Format::obj:
+    case Format::stl:
+    case Format::off:
+    case Format::gltf:
+    case Format::glb: return read_mesh(bytes, path, f);
+    case Format::unknown: break;
+  }
+  if (bytes.empty()) fail(Exit::data, name, "empty file");
+  fail(Exit::data, name, "unknown format (expected PLY, HDF5, PCD, XYZ/CSV, OBJ, STL, OFF or glTF)");
+}
+
+Format output_format(const std::string& path, const WriteOptions& opt) {
+  if (opt.format != Format::unknown) return opt.format;
+  const Format f = path == "-" ? Format::ply : format_from_extension(path);
+  if (f == Format::unknown) fail(Exit::usage, path, "cannot tell the output format from the name; use .ply, .h5, .pcd, .xyz or .csv");
+  return f;
+}
+
+void write_cloud(const std::string& path, const Cloud& c, const WriteOptions& opt) {
+  const Format f = output_format(path, opt);
+  AtomicOutput out(path);
+  switch (f) {
+    case Format::ply: {
+      PlyWriteOptions po;
+      po.format = opt.ascii ? ply::Format::ascii : ply::Format::binary_little_endian;
+      po.field_type = opt.double_fields ? ply::Type::float64 : ply::Type::float32;
+      out.write(ply::serialize(cloud_to_ply(c, po)));
+      break;
+    }
+    case Format::hdf5: {
+      if (out.is_stdout()) {
+        h5::File h = h5::File::in_memory();
+        write_cloud_h5(h, c);
+        out.write(h.image());
+      } else {
+        h5::File h = h5::File::create(out.temp_path());
+        write_cloud_h5(h, c);
+        h.close();
+      }
+      break;
+    }
+    case Format::pcd: {
+      if (out.is_stdout()) {
+        // PCL writes only to named files: write beside stdout's buffer via a private temporary.
+        const std::string tmp = temp_folder() + "/tec-pcd-out." + std::to_string(::getpid());
+        AtomicOutput scratch(tmp);
+        write_pcd(scratch.temp_path(), c, opt.ascii, opt.double_fields);
+        out.write(read_all(scratch.temp_path()));
+      } else {
+        write_pcd(out.temp_path(), c, opt.ascii, opt.double_fields);
+      }
+      break;
+    }
+    case Format::xyz:
+    case Format::csv: out.write(format_text_cloud(c, f)); break;
+    default:
+      fail(Exit::usage, display_output(path), std::string("writing ") + format_name(f) + " is not supported; write .ply (faces are kept)");
+  }
+  out.commit();
+}
+
+}  // namespace tec::io

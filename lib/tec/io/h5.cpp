@@ -1,0 +1,601 @@
+#include "tec/io/h5.hpp"
+
+#include <hdf5.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstring>
+#include <nlohmann/json.hpp>
+
+#include "tec/core/error.hpp"
+#include "tec/core/strings.hpp"
+#include "tec/io/bytes.hpp"
+
+namespace tec::h5 {
+namespace {
+
+// Silences HDF5's own stack printing once per process; errors become tec::Error instead.
+struct QuietErrors {
+  QuietErrors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+};
+void quiet() { static QuietErrors q; }
+
+// The innermost description on the HDF5 error stack: usually the most specific.
+std::string hdf5_reason() {
+  std::string msg;
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_DOWNWARD,
+      [](unsigned, const H5E_error2_t* e, void* out) -> herr_t {
+        if (e->desc && *e->desc) *static_cast<std::string*>(out) = e->desc;
+        return 0;
+      },
+      &msg);
+  H5Eclear2(H5E_DEFAULT);
+  return msg.empty() ? "HDF5 call failed" : msg;
+}
+
+[[noreturn]] void h5fail(const std::string& file, const std::string& what, Exit code = Exit::io) {
+  fail(code, file, what + " (" + hdf5_reason() + ")");
+}
+
+// Any HDF5 identifier, released by reference count whatever its kind.
+class Handle {
+ public:
+  explicit Handle(hid_t id = -1) : id_(id) {}
+  Handle(Handle&& o) noexcept : id_(o.id_) { o.id_ = -1; }
+  Handle& operator=(Handle&& o) noexcept {
+    std::swap(id_, o.id_);
+    return *this;
+  }
+  Handle(const Handle&) = delete;
+  ~Handle() {
+    if (id_ >= 0) H5Idec_ref(id_);
+  }
+  hid_t get() const { return id_; }
+  bool ok() const { return id_ >= 0; }
+
+ private:
+  hid_t id_;
+};
+
+Handle no_timestamps_dcpl() {
+  Handle p(H5Pcreate(H5P_DATASET_CREATE));
+  H5Pset_obj_track_times(p.get(), 0);
+  return p;
+}
+
+std::vector<std::string> components(const std::string& path) {
+  std::vector<std::string> out;
+  for (auto t : split_tokens(path, "/")) out.emplace_back(t);
+  return out;
+}
+
+std::string parent_of(const std::string& path) {
+  auto c = components(path);
+  std::string p;
+  for (std::size_t i = 0; i + 1 < c.size(); ++i) p += "/" + c[i];
+  return p.empty() ? "/" : p;
+}
+
+std::string unique_memory_name() {
+  static std::atomic<unsigned> n{0};
+  return "tec-memory-" + std::to_string(n++);
+}
+
+Handle memory_fapl() {
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
+  H5Pset_fapl_core(fapl.get(), 1 << 20, 0);
+  return fapl;
+}
+
+Handle string_type() {
+  Handle t(H5Tcopy(H5T_C_S1));
+  H5Tset_size(t.get(), H5T_VARIABLE);
+  H5Tset_cset(t.get(), H5T_CSET_UTF8);
+  return t;
+}
+
+std::string dtype_of(hid_t type) {
+  const H5T_class_t cls = H5Tget_class(type);
+  const std::size_t size = H5Tget_size(type);
+  if (cls == H5T_FLOAT) return "f" + std::to_string(size);
+  if (cls == H5T_INTEGER) return (H5Tget_sign(type) == H5T_SGN_NONE ? "u" : "i") + std::to_string(size);
+  if (cls == H5T_STRING) return "str";
+  return "?";
+}
+
+bool is_numeric(hid_t type) {
+  const H5T_class_t cls = H5Tget_class(type);
+  return cls == H5T_FLOAT || cls == H5T_INTEGER;
+}
+
+}  // namespace
+
+bool is_hdf5(const std::string& b) { return b.size() >= 8 && std::memcmp(b.data(), "\x89HDF\r\n\x1a\n", 8) == 0; }
+
+File File::open(const std::string& path, bool writable) {
+  quiet();
+  if (path == "-") return from_image(io::read_all("-"), "<stdin>", writable);
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) fail(Exit::no_input, path, std::string("cannot open: ") + std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) fail(Exit::no_input, path, "is a directory, not a file");
+  if (H5Fis_hdf5(path.c_str()) <= 0) {
+    H5Eclear2(H5E_DEFAULT);
+    fail(Exit::data, path, st.st_size == 0 ? "empty file" : "not an HDF5 file");
+  }
+  hid_t id = H5Fopen(path.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (id < 0) h5fail(path, "cannot open HDF5 file", writable ? Exit::cant_create : Exit::data);
+  return File(id, path);
+}
+
+File File::create(const std::string& path) {
+  quiet();
+  hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (id < 0) h5fail(path, "cannot create HDF5 file", Exit::cant_create);
+  return File(id, path);
+}
+
+File File::in_memory(const std::string& name) {
+  quiet();
+  Handle fapl = memory_fapl();
+  hid_t id = H5Fcreate(unique_memory_name().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
+  if (id < 0) h5fail(name, "cannot create in-memory HDF5 file", Exit::internal);
+  return File(id, name);
+}
+
+File File::from_image(const std::string& bytes, const std::string& name, bool writable) {
+  quiet();
+  if (bytes.empty()) fail(Exit::data, name, "empty input");
+  if (!is_hdf5(bytes)) fail(Exit::data, name, "not an HDF5 file");
+  Handle fapl = memory_fapl();
+  if (H5Pset_file_image(fapl.get(), const_cast<char*>(bytes.data()), bytes.size()) < 0)
+    h5fail(name, "cannot load HDF5 image", Exit::internal);
+  hid_t id = H5Fopen(unique_memory_name().c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, fapl.get());
+  if (id < 0) h5fail(name, "corrupt HDF5 file", Exit::data);
+  return File(id, name);
+}
+
+File::File(File&& o) noexcept : id_(o.id_), name_(std::move(o.name_)) { o.id_ = -1; }
+File& File::operator=(File&& o) noexcept {
+  std::swap(id_, o.id_);
+  std::swap(name_, o.name_);
+  return *this;
+}
+File::~File() {
+  if (id_ >= 0) H5Fclose(id_);
+}
+
+void File::flush() {
+  if (H5Fflush(id_, H5F_SCOPE_LOCAL) < 0) h5fail(name_, "cannot flush HDF5 file");
+}
+
+void File::close() {
+  if (id_ < 0) return;
+  const hid_t id = id_;
+  id_ = -1;
+  if (H5Fclose(id) < 0) h5fail(name_, "cannot close HDF5 file");
+}
+
+std::string File::image() {
+  flush();
+  const ssize_t n = H5Fget_file_image(id_, nullptr, 0);
+  if (n < 0) h5fail(name_, "cannot take HDF5 file image", Exit::internal);
+  std::string out(static_cast<std::size_t>(n), '\0');
+  if (H5Fget_file_image(id_, out.data(), out.size()) < 0) h5fail(name_, "cannot take HDF5 file image", Exit::internal);
+  return out;
+}
+
+Kind File::kind(const std::string& path) const {
+  std::string p;
+  for (const auto& c : components(path)) {
+    p += "/" + c;
+    const htri_t e = H5Lexists(id_, p.c_str(), H5P_DEFAULT);
+    if (e <= 0) {
+      H5Eclear2(H5E_DEFAULT);
+      return Kind::none;
+    }
+  }
+  if (p.empty()) return Kind::group;  // the root
+  Handle o(H5Oopen(id_, p.c_str(), H5P_DEFAULT));
+  if (!o.ok()) {
+    H5Eclear2(H5E_DEFAULT);
+    return Kind::none;
+  }
+  switch (H5Iget_type(o.get())) {
+    case H5I_GROUP: return Kind::group;
+    case H5I_DATASET: return Kind::dataset;
+    default: return Kind::other;
+  }
+}
+
+std::vector<std::string> File::children(const std::string& group) const {
+  std::vector<std::string> names;
+  Handle g(H5Gopen2(id_, group.c_str(), H5P_DEFAULT));
+  if (!g.ok()) h5fail(name_, "no group '" + group + "'", Exit::data);
+  H5Literate(
+      g.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr,
+      [](hid_t, const char* n, const H5L_info_t*, void* out) -> herr_t {
+        static_cast<std::vector<std::string>*>(out)->emplace_back(n);
+        return 0;
+      },
+      &names);
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+DatasetInfo File::info(const std::string& dataset) const {
+  Handle d(open_dataset(dataset, ""));
+  Handle space(H5Dget_space(d.get()));
+  Handle type(H5Dget_type(d.get()));
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  std::vector<hsize_t> dims(std::max(rank, 0));
+  if (rank > 0) H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+  DatasetInfo out;
+  out.shape.assign(dims.begin(), dims.end());
+  out.dtype = dtype_of(type.get());
+  return out;
+}
+
+void File::ensure_group(const std::string& path) {
+  std::string p;
+  for (const auto& c : components(path)) {
+    p += "/" + c;
+    const htri_t e = H5Lexists(id_, p.c_str(), H5P_DEFAULT);
+    if (e > 0) continue;
+    H5Eclear2(H5E_DEFAULT);
+    Handle gcpl(H5Pcreate(H5P_GROUP_CREATE));
+    H5Pset_obj_track_times(gcpl.get(), 0);
+    Handle g(H5Gcreate2(id_, p.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT));
+    if (!g.ok()) h5fail(name_, "cannot create group '" + p + "'");
+  }
+}
+
+void File::remove(const std::string& path) {
+  if (!has(path)) return;
+  if (H5Ldelete(id_, path.c_str(), H5P_DEFAULT) < 0) h5fail(name_, "cannot remove '" + path + "'");
+}
+
+void File::write_raw(const std::string& path, Hid file_type, Hid mem_type, const void* data,
+                     const std::vector<std::uint64_t>& dims) {
+  remove(path);
+  ensure_group(parent_of(path));
+  std::vector<hsize_t> d(dims.begin(), dims.end());
+  Handle space(H5Screate_simple(int(d.size()), d.data(), nullptr));
+  Handle dcpl = no_timestamps_dcpl();
+  Handle ds(H5Dcreate2(id_, path.c_str(), file_type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT));
+  if (!ds.ok()) h5fail(name_, "cannot create dataset '" + path + "'");
+  std::uint64_t total = 1;
+  for (auto x : dims) total *= x;
+  if (total > 0 && H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+    h5fail(name_, "cannot write dataset '" + path + "'");
+}
+
+void File::write_matrix(const std::string& path, const Eigen::Ref<const RowMatrixXd>& m, Store s) {
+  // Eigen::Ref may be strided; a packed row-major copy is what HDF5 needs.
+  const RowMatrixXd packed = m;
+  write_raw(path, s == Store::f8 ? H5T_IEEE_F64LE : H5T_IEEE_F32LE, H5T_NATIVE_DOUBLE, packed.data(),
+            {std::uint64_t(m.rows()), std::uint64_t(m.cols())});
+}
+
+void File::write_vector(const std::string& path, const Eigen::Ref<const Eigen::VectorXd>& v, Store s) {
+  const Eigen::VectorXd packed = v;
+  write_raw(path, s == Store::f8 ? H5T_IEEE_F64LE : H5T_IEEE_F32LE, H5T_NATIVE_DOUBLE, packed.data(),
+            {std::uint64_t(v.size())});
+}
+
+void File::write_u8(const std::string& path, const std::uint8_t* data, std::uint64_t rows, std::uint64_t cols) {
+  write_raw(path, H5T_STD_U8LE, H5T_NATIVE_UINT8, data, {rows, cols});
+}
+
+void File::write_i32(const std::string& path, const std::int32_t* data, std::uint64_t rows, std::uint64_t cols) {
+  write_raw(path, H5T_STD_I32LE, H5T_NATIVE_INT32, data, {rows, cols});
+}
+
+void File::write_i64(const std::string& path, const std::vector<std::int64_t>& v) {
+  write_raw(path, H5T_STD_I64LE, H5T_NATIVE_INT64, v.data(), {std::uint64_t(v.size())});
+}
+
+Hid File::open_dataset(const std::string& path, const std::string& hint) const {
+  if (kind(path) != Kind::dataset)
+    fail(Exit::data, name_, "no dataset '" + path + "'" + (hint.empty() ? "" : " (" + hint + ")"));
+  hid_t d = H5Dopen2(id_, path.c_str(), H5P_DEFAULT);
+  if (d < 0) h5fail(name_, "cannot open dataset '" + path + "'", Exit::data);
+  return d;
+}
+
+namespace {
+
+template <typename T>
+std::vector<T> read_all_values(hid_t ds, hid_t mem_type, const std::string& file, const std::string& path,
+                               std::vector<hsize_t>& dims) {
+  Handle space(H5Dget_space(ds));
+  Handle type(H5Dget_type(ds));
+  if (!is_numeric(type.get())) fail(Exit::data, file, "dataset '" + path + "' is not numeric");
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  dims.assign(std::max(rank, 0), 0);
+  if (rank > 0) H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+  hsize_t total = 1;
+  for (auto d : dims) total *= d;
+  std::vector<T> out(total);
+  if (total > 0 && H5Dread(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+    h5fail(file, "cannot read dataset '" + path + "'", Exit::data);
+  return out;
+}
+
+}  // namespace
+
+RowMatrixXd File::read_matrix(const std::string& path, const std::string& hint) const {
+  Handle d(open_dataset(path, hint));
+  std::vector<hsize_t> dims;
+  auto v = read_all_values<double>(d.get(), H5T_NATIVE_DOUBLE, name_, path, dims);
+  if (dims.size() > 2) fail(Exit::data, name_, "dataset '" + path + "' has rank " + std::to_string(dims.size()) + ", expected 1 or 2");
+  const Eigen::Index rows = dims.empty() ? 1 : Eigen::Index(dims[0]);
+  const Eigen::Index cols = dims.size() == 2 ? Eigen::Index(dims[1]) : 1;
+  return Eigen::Map<RowMatrixXd>(v.data(), rows, cols);
+}
+
+Eigen::VectorXd File::read_vector(const std::string& path, const std::string& hint) const {
+  Handle d(open_dataset(path, hint));
+  std::vector<hsize_t> dims;
+  auto v = read_all_values<double>(d.get(), H5T_NATIVE_DOUBLE, name_, path, dims);
+  if (dims.size() != 1 && !(dims.size() == 2 && dims[1] == 1))
+    fail(Exit::data, name_, "dataset '" + path + "' is not a vector");
+  return Eigen::Map<Eigen::VectorXd>(v.data(), Eigen::Index(v.size()));
+}
+
+std::vector<std::int64_t> File::read_i64(const std::string& path, const std::string& hint) const {
+  Handle d(open_dataset(path, hint));
+  std::vector<hsize_t> dims;
+  return read_all_values<std::int64_t>(d.get(), H5T_NATIVE_INT64, name_, path, dims);
+}
+
+std::vector<std::string> File::read_strings(const std::string& path) const {
+  Handle d(open_dataset(path, ""));
+  Handle type(H5Dget_type(d.get()));
+  Handle space(H5Dget_space(d.get()));
+  if (H5Tget_class(type.get()) != H5T_STRING) fail(Exit::data, name_, "dataset '" + path + "' is not a string dataset");
+  const auto n = std::size_t(std::max<hssize_t>(H5Sget_simple_extent_npoints(space.get()), 0));
+  std::vector<std::string> out;
+  if (H5Tis_variable_str(type.get()) > 0) {
+    Handle mem = string_type();
+    std::vector<char*> p(n, nullptr);
+    if (n && H5Dread(d.get(), mem.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()) < 0)
+      h5fail(name_, "cannot read dataset '" + path + "'", Exit::data);
+    for (char* s : p) out.emplace_back(s ? s : "");
+    if (n) H5Dvlen_reclaim(mem.get(), space.get(), H5P_DEFAULT, p.data());
+    return out;
+  }
+  const std::size_t size = H5Tget_size(type.get());
+  std::string buf(n * size, '\0');
+  Handle mem(H5Tcopy(H5T_C_S1));
+  H5Tset_size(mem.get(), size);
+  if (n && H5Dread(d.get(), mem.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0)
+    h5fail(name_, "cannot read dataset '" + path + "'", Exit::data);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::string s = buf.substr(i * size, size);
+    out.push_back(s.substr(0, s.find('\0')));
+  }
+  return out;
+}
+
+std::vector<double> File::read_flat(const std::string& path, std::vector<std::uint64_t>& shape) const {
+  Handle d(open_dataset(path, ""));
+  std::vector<hsize_t> dims;
+  auto v = read_all_values<double>(d.get(), H5T_NATIVE_DOUBLE, name_, path, dims);
+  shape.assign(dims.begin(), dims.end());
+  return v;
+}
+
+std::vector<std::uint8_t> File::read_u8(const std::string& path, const std::string& hint) const {
+  Handle d(open_dataset(path, hint));
+  std::vector<hsize_t> dims;
+  return read_all_values<std::uint8_t>(d.get(), H5T_NATIVE_UINT8, name_, path, dims);
+}
+
+void File::write_csc(const std::string& group, const Eigen::SparseMatrix<double>& m_in) {
+  Eigen::SparseMatrix<double> m = m_in;
+  m.makeCompressed();
+  const auto nnz = std::uint64_t(m.nonZeros());
+  remove(group);
+  ensure_group(group);
+  write_raw(group + "/data", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, m.valuePtr(), {nnz});
+  static_assert(sizeof(*m.innerIndexPtr()) == 4, "Eigen StorageIndex is int");
+  write_raw(group + "/indices", H5T_STD_I32LE, H5T_NATIVE_INT32, m.innerIndexPtr(), {nnz});
+  write_raw(group + "/indptr", H5T_STD_I32LE, H5T_NATIVE_INT32, m.outerIndexPtr(), {std::uint64_t(m.cols()) + 1});
+  set_attr(group, "encoding-type", std::string("csc_matrix"));
+  set_attr(group, "encoding-version", std::string("0.1.0"));
+  set_attr(group, "shape", std::vector<std::int64_t>{m.rows(), m.cols()});
+}
+
+Eigen::SparseMatrix<double> File::read_csc(const std::string& group, const std::string& hint) const {
+  if (kind(group) != Kind::group)
+    fail(Exit::data, name_, "no sparse matrix group '" + group + "'" + (hint.empty() ? "" : " (" + hint + ")"));
+  const auto enc = attr_string(group, "encoding-type");
+  if (enc && *enc != "csc_matrix")
+    fail(Exit::data, name_, "'" + group + "' is encoded as " + *enc + ", expected csc_matrix");
+  const nlohmann::json shape = attr(group, "shape");
+  if (!shape.is_array() || shape.size() != 2) fail(Exit::data, name_, "'" + group + "' has no shape attribute [rows, cols]");
+  const std::int64_t rows = shape[0].get<std::int64_t>(), cols = shape[1].get<std::int64_t>();
+  const Eigen::VectorXd data = read_vector(group + "/data");
+  const auto indices = read_i64(group + "/indices");
+  const auto indptr = read_i64(group + "/indptr");
+  const std::string where = "'" + group + "': ";
+  if (rows < 0 || cols < 0 || rows > INT32_MAX || cols > INT32_MAX) fail(Exit::data, name_, where + "bad shape");
+  if (std::int64_t(indptr.size()) != cols + 1) fail(Exit::data, name_, where + "indptr length is not cols+1");
+  if (indices.size() != std::size_t(data.size())) fail(Exit::data, name_, where + "indices and data lengths differ");
+  if (indptr.front() != 0 || indptr.back() != std::int64_t(indices.size()))
+    fail(Exit::data, name_, where + "indptr does not span the data");
+  if (indices.size() > std::size_t(INT32_MAX)) fail(Exit::data, name_, where + "more than 2^31 non-zeros");
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(indices.size());
+  for (std::int64_t c = 0; c < cols; ++c) {
+    if (indptr[c + 1] < indptr[c]) fail(Exit::data, name_, where + "indptr decreases");
+    for (std::int64_t k = indptr[c]; k < indptr[c + 1]; ++k) {
+      if (indices[k] < 0 || indices[k] >= rows) fail(Exit::data, name_, where + "row index out of range");
+      trip.emplace_back(int(indices[k]), int(c), data[k]);
+    }
+  }
+  // setFromTriplets sorts and sums duplicates, as scipy does for unsorted CSC input.
+  Eigen::SparseMatrix<double> m(rows, cols);
+  m.setFromTriplets(trip.begin(), trip.end());
+  return m;
+}
+
+namespace {
+
+void write_attr(hid_t file, const std::string& file_name, const std::string& obj, const std::string& attr,
+                hid_t file_type, hid_t mem_type, const void* data, const std::vector<hsize_t>& dims) {
+  if (H5Aexists_by_name(file, obj.c_str(), attr.c_str(), H5P_DEFAULT) > 0)
+    H5Adelete_by_name(file, obj.c_str(), attr.c_str(), H5P_DEFAULT);
+  H5Eclear2(H5E_DEFAULT);
+  Handle space(dims.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple(int(dims.size()), dims.data(), nullptr));
+  Handle a(H5Acreate_by_name(file, obj.c_str(), attr.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT,
+                             H5P_DEFAULT));
+  if (!a.ok() || H5Awrite(a.get(), mem_type, data) < 0)
+    h5fail(file_name, "cannot write attribute '" + attr + "' of '" + obj + "'");
+}
+
+}  // namespace
+
+void File::set_attr(const std::string& obj, const std::string& attr, const std::string& value) {
+  Handle t = string_type();
+  const char* p = value.c_str();
+  write_attr(id_, name_, obj, attr, t.get(), t.get(), &p, {});
+}
+void File::set_attr(const std::string& obj, const std::string& attr, double value) {
+  write_attr(id_, name_, obj, attr, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value, {});
+}
+void File::set_attr(const std::string& obj, const std::string& attr, std::int64_t value) {
+  write_attr(id_, name_, obj, attr, H5T_STD_I64LE, H5T_NATIVE_INT64, &value, {});
+}
+void File::set_attr(const std::string& obj, const std::string& attr, const std::vector<std::int64_t>& value) {
+  write_attr(id_, name_, obj, attr, H5T_STD_I64LE, H5T_NATIVE_INT64, value.data(), {hsize_t(value.size())});
+}
+void File::set_attr(const std::string& obj, const std::string& attr, const std::vector<double>& value) {
+  write_attr(id_, name_, obj, attr, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, value.data(), {hsize_t(value.size())});
+}
+
+bool File::has_attr(const std::string& obj, const std::string& attr) const {
+  if (!has(obj)) return false;
+  const htri_t e = H5Aexists_by_name(id_, obj.c_str(), attr.c_str(), H5P_DEFAULT);
+  H5Eclear2(H5E_DEFAULT);
+  return e > 0;
+}
+
+std::vector<std::string> File::attr_names(const std::string& obj) const {
+  std::vector<std::string> names;
+  Handle o(H5Oopen(id_, obj.c_str(), H5P_DEFAULT));
+  if (!o.ok()) h5fail(name_, "no object '" + obj + "'", Exit::data);
+  H5Aiterate2(
+      o.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr,
+      [](hid_t, const char* n, const H5A_info_t*, void* out) -> herr_t {
+        static_cast<std::vector<std::string>*>(out)->emplace_back(n);
+        return 0;
+      },
+      &names);
+  return names;
+}
+
+nlohmann::json File::attr(const std::string& obj, const std::string& attr) const {
+  if (!has_attr(obj, attr)) return nullptr;
+  Handle a(H5Aopen_by_name(id_, obj.c_str(), attr.c_str(), H5P_DEFAULT, H5P_DEFAULT));
+  Handle type(H5Aget_type(a.get()));
+  Handle space(H5Aget_space(a.get()));
+  const hssize_t n = H5Sget_simple_extent_npoints(space.get());
+  const bool scalar = H5Sget_simple_extent_type(space.get()) == H5S_SCALAR;
+  const H5T_class_t cls = H5Tget_class(type.get());
+  if (cls == H5T_STRING) {
+    if (n != 1) return nullptr;
+    if (H5Tis_variable_str(type.get()) > 0) {
+      Handle mem = string_type();
+      char* p = nullptr;
+      if (H5Aread(a.get(), mem.get(), &p) < 0) return nullptr;
+      std::string s = p ? p : "";
+      H5free_memory(p);
+      return s;
+    }
+    const std::size_t size = H5Tget_size(type.get());
+    std::string s(size, '\0');
+    Handle mem(H5Tcopy(H5T_C_S1));
+    H5Tset_size(mem.get(), size);
+    if (H5Aread(a.get(), mem.get(), s.data()) < 0) return nullptr;
+    s.resize(std::strlen(s.c_str()));
+    return s;
+  }
+  if (cls == H5T_INTEGER) {
+    std::vector<std::int64_t> v(std::size_t(std::max<hssize_t>(n, 0)));
+    if (!v.empty() && H5Aread(a.get(), H5T_NATIVE_INT64, v.data()) < 0) return nullptr;
+    if (scalar && v.size() == 1) return v[0];
+    return v;
+  }
+  if (cls == H5T_FLOAT) {
+    std::vector<double> v(std::size_t(std::max<hssize_t>(n, 0)));
+    if (!v.empty() && H5Aread(a.get(), H5T_NATIVE_DOUBLE, v.data()) < 0) return nullptr;
+    if (scalar && v.size() == 1) return v[0];
+    return v;
+  }
+  return nullptr;
+}
+
+std::optional<std::string> File::attr_string(const std::string& obj, const std::string& a) const {
+  auto j = attr(obj, a);
+  if (!j.is_string()) return std::nullopt;
+  return j.get<std::string>();
+}
+
+std::optional<double> File::attr_double(const std::string& obj, const std::string& a) const {
+  auto j = attr(obj, a);
+  if (!j.is_number()) return std::nullopt;
+  return j.get<double>();
+}
+
+// Series ----------------------------------------------------------------------------------------
+
+Series::Series(File& f, const std::string& path, std::vector<std::uint64_t> row_shape, Store s,
+               std::uint64_t chunk_rows)
+    : file_(&f), path_(path), row_shape_(std::move(row_shape)) {
+  for (auto d : row_shape_) row_size_ *= d;
+  f.remove(path);
+  f.ensure_group(parent_of(path));
+  std::vector<hsize_t> dims{0}, maxdims{H5S_UNLIMITED}, chunk{std::max<hsize_t>(chunk_rows, 1)};
+  for (auto d : row_shape_) {
+    dims.push_back(d);
+    maxdims.push_back(d);
+    chunk.push_back(std::max<hsize_t>(d, 1));
+  }
+  Handle space(H5Screate_simple(int(dims.size()), dims.data(), maxdims.data()));
+  Handle dcpl = no_timestamps_dcpl();
+  H5Pset_chunk(dcpl.get(), int(chunk.size()), chunk.data());
+  ds_ = H5Dcreate2(f.id(), path.c_str(), s == Store::f8 ? H5T_IEEE_F64LE : H5T_IEEE_F32LE, space.get(), H5P_DEFAULT,
+                   dcpl.get(), H5P_DEFAULT);
+  if (ds_ < 0) h5fail(f.name(), "cannot create dataset '" + path + "'");
+}
+
+Series::Series(Series&& o) noexcept
+    : file_(o.file_), path_(std::move(o.path_)), row_shape_(std::move(o.row_shape_)), row_size_(o.row_size_),
+      rows_(o.rows_), ds_(o.ds_) {
+  o.ds_ = -1;
+}
+
+Series::~Series() {
+  if (ds_ >= 0) H5Dclose(ds_);
+}
+
+void Series::append(const double* row) {
+  std::vector<hsize_t> dims{rows_ + 1}, start{rows_}, count{1};
+  for (auto d : row_shape_) {
+    dims.push_back(d);
+    start.push_back(0);
+    count.push_back(d);
+  }
+  if (H5Dset_extent(ds_, dims.data()) < 0) h5fail(file_->name(), "cannot extend dataset '" + path_ + "'");
+  Handle fspace(H5Dget_space(ds_));
+  H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+  Handle mspace(H5Screate_simple(int(count.size()), count.data(), nullptr));
+  if (H5Dwrite(ds_, H5T_NATIVE_DOUBLE, mspace.get(), fspace.get(), H5P_DEFAULT, row) < 0)
+    h5fail(file_->name(), "cannot write dataset '" + path_ + "'");
+  ++rows_;
+}
+
+}  // namespace tec::h5

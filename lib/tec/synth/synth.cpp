@@ -1,0 +1,425 @@
+#include "tec/synth/synth.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "tec/core/error.hpp"
+#include "tec/core/random.hpp"
+
+namespace tec::synth {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+const double kGoldenAngle = kPi * (3.0 - std::sqrt(5.0));
+
+struct Sample {
+  Eigen::Vector3d p, n;
+};
+
+double wrap(double a) {  // to (-π, π]
+  a = std::fmod(a + kPi, 2 * kPi);
+  if (a < 0) a += 2 * kPi;
+  return a - kPi;
+}
+
+double scale_of(const Options& o) {
+  switch (o.shape) {
+    case Shape::square: return o.size / 2;
+    case Shape::torus: return 2 * o.tube_radius;
+    default: return o.radius;
+  }
+}
+
+double x_extent(const Options& o) {
+  switch (o.shape) {
+    case Shape::square: return o.size / 2;
+    case Shape::torus: return o.radius + o.tube_radius;
+    default: return o.radius;
+  }
+}
+
+Sample sphere_at(double R, const Eigen::Vector3d& u, bool bowl) {
+  return {R * u, bowl ? Eigen::Vector3d(-u) : u};  // the bowl is seen from inside
+}
+Sample cylinder_at(const Options& o, double phi, double z) {
+  const Eigen::Vector3d n(std::cos(phi), std::sin(phi), 0);
+  return {Eigen::Vector3d(o.radius * n.x(), o.radius * n.y(), z), n};
+}
+Sample torus_at(const Options& o, double phi, double theta) {
+  const double R = o.radius, r = o.tube_radius, w = R + r * std::cos(theta);
+  return {Eigen::Vector3d(w * std::cos(phi), w * std::sin(phi), r * std::sin(theta)),
+          Eigen::Vector3d(std::cos(theta) * std::cos(phi), std::cos(theta) * std::sin(phi), std::sin(theta))};
+}
+const Eigen::Vector3d kUp(0, 0, 1);
+
+Sample random_sample(const Options& o, Rng& rng) {
+  switch (o.shape) {
+    case Shape::sphere:
+    case Shape::hemisphere: {
+      const double z = o.shape == Shape::sphere ? rng.uniform(-1, 1) : rng.uniform(-1, 0);
+      const double phi = rng.uniform(0, 2 * kPi), s = std::sqrt(std::max(0.0, 1 - z * z));
+      return sphere_at(o.radius, Eigen::Vector3d(s * std::cos(phi), s * std::sin(phi), z), o.shape == Shape::hemisphere);
+    }
+    case Shape::cylinder: {
+      const double phi = rng.uniform(0, 2 * kPi);
+      return cylinder_at(o, phi, rng.uniform(0, o.height));
+    }
+    case Shape::square:
+      return {Eigen::Vector3d(rng.uniform(-o.size / 2, o.size / 2), rng.uniform(-o.size / 2, o.size / 2), 0), kUp};
+    case Shape::disk: {
+      const double r = o.radius * std::sqrt(rng.uniform()), phi = rng.uniform(0, 2 * kPi);
+      return {Eigen::Vector3d(r * std::cos(phi), r * std::sin(phi), 0), kUp};
+    }
+    case Shape::torus: {
+      const double phi = rng.uniform(0, 2 * kPi);
+      // Area element ∝ R + r cos θ: rejection keeps the density uniform.
+      for (;;) {
+        const double theta = rng.uniform(0, 2 * kPi);
+        if (rng.uniform() * (o.radius + o.tube_radius) <= o.radius + o.tube_radius * std::cos(theta))
+          return torus_at(o, phi, theta);
+      }
+    }
+  }
+  return {};
+}
+
+std::vector<Sample> regular_samples(const Options& o) {
+  std::vector<Sample> out;
+  const std::size_t n = o.n;
+  switch (o.shape) {
+    case Shape::sphere:
+    case Shape::hemisphere:
+      for (std::size_t i = 0; i < n; ++i) {  // Fibonacci lattice: equal-area rows in z
+        const double t = (double(i) + 0.5) / double(n);
+        const double z = o.shape == Shape::sphere ? 1 - 2 * t : -t, s = std::sqrt(std::max(0.0, 1 - z * z));
+        const double phi = double(i) * kGoldenAngle;
+        out.push_back(sphere_at(o.radius, Eigen::Vector3d(s * std::cos(phi), s * std::sin(phi), z), o.shape == Shape::hemisphere));
+      }
+      break;
+    case Shape::cylinder:
+      for (std::size_t i = 0; i < n; ++i)
+        out.push_back(cylinder_at(o, double(i) * kGoldenAngle, (double(i) + 0.5) / double(n) * o.height));
+      break;
+    case Shape::square: {
+      const auto m = std::size_t(std::max(2.0, std::round(std::sqrt(double(n)))));
+      for (std::size_t i = 0; i < m; ++i)
+        for (std::size_t j = 0; j < m; ++j)
+          out.push_back({Eigen::Vector3d(o.size * ((double(j) + 0.5) / double(m) - 0.5),
+                                         o.size * ((double(i) + 0.5) / double(m) - 0.5), 0),
+                         kUp});
+      break;
+    }
+    case Shape::disk:
+      for (std::size_t i = 0; i < n; ++i) {  // Vogel's sunflower spiral
+        const double r = o.radius * std::sqrt((double(i) + 0.5) / double(n)), phi = double(i) * kGoldenAngle;
+        out.push_back({Eigen::Vector3d(r * std::cos(phi), r * std::sin(phi), 0), kUp});
+      }
+      break;
+    case Shape::torus: {
+      const auto nphi = std::size_t(std::max(3.0, std::round(std::sqrt(double(n) * o.radius / o.tube_radius))));
+      const auto ntheta = std::size_t(std::max(3.0, std::round(double(n) / double(nphi))));
+      for (std::size_t i = 0; i < nphi; ++i)
+        for (std::size_t j = 0; j < ntheta; ++j)
+          out.push_back(torus_at(o, 2 * kPi * double(i) / double(nphi), 2 * kPi * double(j) / double(ntheta)));
+      break;
+    }
+  }
+  return out;
+}
+
+// Where the target is centred, as the shape's own coordinates.
+struct Centre {
+  Eigen::Vector3d dir;  // sphere/hemisphere: unit direction
+  double a = 0, b = 0;  // cylinder: φ, z; square/disk: x, y; torus: φ, θ
+};
+
+Centre centre_of(const Options& o) {
+  Centre c;
+  const double R = o.radius;
+  Eigen::Vector3d q;
+  if (o.target_at) {
+    q = *o.target_at;
+  } else if (o.view) {
+    // The point facing the camera most squarely.
+    const Eigen::Vector3d v = o.view->normalized();
+    switch (o.shape) {
+      case Shape::sphere: q = -v; break;
+      case Shape::hemisphere: q = v; break;
+      case Shape::cylinder: q = Eigen::Vector3d(-v.x(), -v.y(), o.height / 2); break;
+      case Shape::torus: {
+        const double phi = std::atan2(-v.y(), -v.x()), th = std::atan2(-v.z(), std::hypot(v.x(), v.y()));
+        q = torus_at(o, phi, th).p;
+        break;
+      }
+      default: q = Eigen::Vector3d::Zero();
+    }
+  } else {
+    switch (o.shape) {
+      case Shape::sphere: q = Eigen::Vector3d(0, 0, R); break;
+      case Shape::hemisphere: q = Eigen::Vector3d(0, 0, -R); break;
+      case Shape::cylinder: q = Eigen::Vector3d(R, 0, o.height / 2); break;
+      case Shape::torus: q = Eigen::Vector3d(R + o.tube_radius, 0, 0); break;
+      default: q = Eigen::Vector3d::Zero();
+    }
+  }
+  switch (o.shape) {
+    case Shape::sphere:
+    case Shape::hemisphere: {
+      if (o.shape == Shape::hemisphere) q.z() = std::min(q.z(), 0.0);
+      if (q.norm() == 0) q = Eigen::Vector3d(0, 0, o.shape == Shape::sphere ? 1 : -1);
+      c.dir = q.normalized();
+      break;
+    }
+    case Shape::cylinder:
+      c.a = std::atan2(q.y(), q.x());
+      c.b = std::clamp(q.z(), 0.0, o.height);
+      break;
+    case Shape::square:
+    case Shape::disk:
+      c.a = q.x();
+      c.b = q.y();
+      break;
+    case Shape::torus:
+      c.a = std::atan2(q.y(), q.x());
+      c.b = std::atan2(q.z(), std::hypot(q.x(), q.y()) - R);
+      break;
+  }
+  return c;
+}
+
+// Surface coordinates (u, v) in metres around the centre: geodesic polar (azimuthal
+// equidistant) on the sphere, the unrolled plane on the cylinder, arc lengths on the torus.
+Eigen::Vector2d chart(const Options& o, const Centre& c, const Eigen::Vector3d& p) {
+  switch (o.shape) {
+    case Shape::sphere:
+    case Shape::hemisphere: {
+      const Eigen::Vector3d u = p.normalized();
+      const Eigen::Vector3d t = std::abs(c.dir.z()) < 0.9 ? kUp : Eigen::Vector3d(1, 0, 0);
+      const Eigen::Vector3d e1 = t.cross(c.dir).normalized(), e2 = c.dir.cross(e1);
+      const double rho = o.radius * std::acos(std::clamp(u.dot(c.dir), -1.0, 1.0));
+      const Eigen::Vector2d d(u.dot(e1), u.dot(e2));
+      return d.norm() > 0 ? Eigen::Vector2d(rho * d.normalized()) : Eigen::Vector2d(rho, 0);
+    }
+    case Shape::cylinder: return {o.radius * wrap(std::atan2(p.y(), p.x()) - c.a), p.z() - c.b};
+    case Shape::square:
+    case Shape::disk: return {p.x() - c.a, p.y() - c.b};
+    case Shape::torus: {
+      const double phi = std::atan2(p.y(), p.x()), th = std::atan2(p.z(), std::hypot(p.x(), p.y()) - o.radius);
+      return {(o.radius + o.tube_radius * std::cos(c.b)) * wrap(phi - c.a), o.tube_radius * wrap(th - c.b)};
+    }
+  }
+  return {0, 0};
+}
+
+bool painted(Target t, const Eigen::Vector2d& uv, double L) {
+  const double u = uv.x(), v = uv.y();
+  switch (t) {
+    case Target::none: return false;
+    case Target::x: {
+      const double w = L / 4;  // stroke width
+      if (std::max(std::abs(u), std::abs(v)) > L) return false;
+      return std::abs(u - v) / std::sqrt(2.0) < w / 2 || std::abs(u + v) / std::sqrt(2.0) < w / 2;
+    }
+    case Target::disk: return uv.norm() <= L;
+    case Target::stripes: {
+      if (std::abs(u) > L || std::abs(v) > L) return false;
+      const double period = L / 2.5;
+      return std::fmod(u + L, period) < period / 2;
+    }
+  }
+  return false;
+}
+
+void check_options(const Options& o) {
+  auto bad = [](const std::string& what) { fail(Exit::usage, "", what); };
+  if (o.n < 1) bad("--points must be at least 1");
+  if (o.shape != Shape::square && !(o.radius > 0)) bad("--radius must be positive");
+  if (o.shape == Shape::cylinder && !(o.height > 0)) bad("--height must be positive");
+  if (o.shape == Shape::square && !(o.size > 0)) bad("--size must be positive");
+  if (o.shape == Shape::torus && !(o.tube_radius > 0)) bad("--tube-radius must be positive");
+  if (o.shape == Shape::torus && !(o.tube_radius < o.radius)) bad("torus: --tube-radius must be smaller than --radius");
+  if (!(o.noise >= 0)) bad("--noise must be non-negative");
+  if (!(o.outliers >= 0 && o.outliers <= 10)) bad("--outliers must be a fraction between 0 and 10");
+  if (!(o.uneven_ratio >= 1)) bad("--uneven-ratio must be at least 1");
+  if (o.view && !(o.view->norm() > 0)) bad("--view must be a non-zero direction");
+  if (!(o.target_size >= 0)) bad("--target-size must be non-negative");
+}
+
+}  // namespace
+
+std::optional<Shape> parse_shape(const std::string& s) {
+  if (s == "sphere") return Shape::sphere;
+  if (s == "hemisphere" || s == "bowl") return Shape::hemisphere;
+  if (s == "cylinder" || s == "cup") return Shape::cylinder;
+  if (s == "square" || s == "plate") return Shape::square;
+  if (s == "disk") return Shape::disk;
+  if (s == "torus") return Shape::torus;
+  return std::nullopt;
+}
+std::optional<Sampling> parse_sampling(const std::string& s) {
+  if (s == "uniform") return Sampling::uniform;
+  if (s == "uneven") return Sampling::uneven;
+  if (s == "regular") return Sampling::regular;
+  return std::nullopt;
+}
+std::optional<Target> parse_target(const std::string& s) {
+  if (s == "none") return Target::none;
+  if (s == "x" || s == "X") return Target::x;
+  if (s == "disk") return Target::disk;
+  if (s == "stripes") return Target::stripes;
+  return std::nullopt;
+}
+const char* shape_name(Shape s) {
+  switch (s) {
+    case Shape::sphere: return "sphere";
+    case Shape::hemisphere: return "hemisphere";
+    case Shape::cylinder: return "cylinder";
+    case Shape::square: return "square";
+    case Shape::disk: return "disk";
+    case Shape::torus: return "torus";
+  }
+  return "?";
+}
+
+Cloud generate(const Options& o) {
+  check_options(o);
+  Rng rng(o.seed);
+  const double ext = x_extent(o);
+  auto visible = [&](const Sample& s) { return !o.view || s.n.dot(*o.view) < 0; };
+  std::vector<Sample> surface;
+  if (o.sampling == Sampling::regular) {
+    for (const Sample& s : regular_samples(o))
+      if (visible(s)) surface.push_back(s);
+  } else {
+    surface.reserve(o.n);
+    std::size_t tries = 0;
+    while (surface.size() < o.n) {
+      if (++tries > 10000 + 1000 * o.n) fail(Exit::usage, "", "--view leaves (almost) no visible surface");
+      Sample s = random_sample(o, rng);
+      if (o.sampling == Sampling::uneven) {
+        // Density grows linearly along x, from 1/ratio at -extent to 1 at +extent.
+        const double t = (s.p.x() + ext) / (2 * ext), keep = 1.0 / o.uneven_ratio + (1 - 1.0 / o.uneven_ratio) * t;
+        if (rng.uniform() >= keep) continue;
+      }
+      if (visible(s)) surface.push_back(s);
+    }
+  }
+  if (surface.empty()) fail(Exit::usage, "", "no surface point is visible from --view");
+  const Centre centre = centre_of(o);
+  const double L = o.target_size > 0 ? o.target_size : 0.5 * scale_of(o);
+  const auto ns = Eigen::Index(surface.size());
+  const auto no = Eigen::Index(std::llround(o.outliers * double(ns)));
+  Cloud c;
+  c.points.resize(ns + no, 3);
+  c.normals.resize(ns + no, 3);
+  c.colors.resize(ns + no, 3);
+  Eigen::VectorXd target = Eigen::VectorXd::Zero(ns + no), outlier = Eigen::VectorXd::Zero(ns + no);
+  for (Eigen::Index i = 0; i < ns; ++i) {
+    const Sample& s = surface[std::size_t(i)];
+    const bool red = painted(o.target, chart(o, centre, s.p), L);
+    const double off = o.noise > 0 ? o.noise * rng.normal() : 0.0;
+    c.points.row(i) = (s.p + off * s.n).transpose();
+    c.normals.row(i) = s.n.transpose();
+    c.colors.row(i) << (red ? 255 : 160), (red ? 0 : 160), (red ? 0 : 160);
+    target[i] = red;
+  }
+  if (no > 0) {
+    const Eigen::Vector3d lo = c.points.topRows(ns).colwise().minCoeff(), hi = c.points.topRows(ns).colwise().maxCoeff();
+    const Eigen::Vector3d pad = 0.1 * (hi - lo).cwiseMax(1e-3 * scale_of(o));
+    for (Eigen::Index i = ns; i < ns + no; ++i) {
+      for (int k = 0; k < 3; ++k) c.points(i, k) = rng.uniform(lo[k] - pad[k], hi[k] + pad[k]);
+      c.normals.row(i).setZero();
+      c.colors.row(i) << 0, 0, 0;
+      outlier[i] = 1;
+    }
+  }
+  c.set_field("target", std::move(target));
+  if (no > 0) c.set_field("outlier", std::move(outlier));
+  return c;
+}
+
+double area(const Options& o) {
+  switch (o.shape) {
+    case Shape::sphere: return 4 * kPi * o.radius * o.radius;
+    case Shape::hemisphere: return 2 * kPi * o.radius * o.radius;
+    case Shape::cylinder: return 2 * kPi * o.radius * o.height;
+    case Shape::square: return o.size * o.size;
+    case Shape::disk: return kPi * o.radius * o.radius;
+    case Shape::torus: return 4 * kPi * kPi * o.radius * o.tube_radius;
+  }
+  return 0;
+}
+
+namespace {
+
+// k-th positive zero of J_m' (Neumann modes of the disk), by bracketing and bisection.
+std::vector<double> bessel_derivative_zeros(int m, int count) {
+  auto dj = [m](double x) {
+    return m == 0 ? -std::cyl_bessel_j(1.0, x) : 0.5 * (std::cyl_bessel_j(m - 1.0, x) - std::cyl_bessel_j(m + 1.0, x));
+  };
+  std::vector<double> z;
+  double a = m == 0 ? 1e-6 : double(m) * 0.5 + 1e-6, fa = dj(a);
+  for (double b = a + 0.05; int(z.size()) < count; b += 0.05) {
+    const double fb = dj(b);
+    if ((fa < 0) != (fb < 0)) {
+      double lo = a, hi = b;
+      for (int it = 0; it < 100; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        ((dj(lo) < 0) != (dj(mid) < 0) ? hi : lo) = mid;
+      }
+      z.push_back(0.5 * (lo + hi));
+    }
+    a = b;
+    fa = fb;
+  }
+  return z;
+}
+
+}  // namespace
+
+std::vector<double> analytic_eigenvalues(const Options& o, int k) {
+  if (o.view || o.shape == Shape::torus || k <= 0) return {};
+  std::vector<double> ev;
+  const double R = o.radius;
+  auto push = [&](double v, int mult) {
+    for (int i = 0; i < mult; ++i) ev.push_back(v);
+  };
+  const int range = 2 * k + 4;  // enough indices that the first k are all generated
+  switch (o.shape) {
+    case Shape::sphere:
+      for (int l = 0; l < range; ++l) push(l * (l + 1) / (R * R), 2 * l + 1);
+      break;
+    case Shape::hemisphere:  // Neumann at the rim keeps Y_lm with l − m even: l + 1 of them
+      for (int l = 0; l < range; ++l) push(l * (l + 1) / (R * R), l + 1);
+      break;
+    case Shape::cylinder:
+      for (int a = 0; a < range; ++a)
+        for (int m = 0; m < range; ++m) push(std::pow(a * kPi / o.height, 2) + std::pow(m / R, 2), m == 0 ? 1 : 2);
+      break;
+    case Shape::square:
+      for (int a = 0; a < range; ++a)
+        for (int b = 0; b < range; ++b) push(kPi * kPi * (a * a + b * b) / (o.size * o.size), 1);
+      break;
+    case Shape::disk:
+      push(0.0, 1);
+      for (int m = 0; m < range / 2 + 2; ++m)
+        for (double j : bessel_derivative_zeros(m, range / 2 + 2)) push(j * j / (R * R), m == 0 ? 1 : 2);
+      break;
+    case Shape::torus: break;
+  }
+  std::sort(ev.begin(), ev.end());
+  ev.resize(std::min<std::size_t>(ev.size(), std::size_t(k)));
+  return ev;
+}
+
+nlohmann::json analytic(const Options& o, int k) {
+  nlohmann::json j;
+  j["shape"] = shape_name(o.shape);
+  j["area"] = o.view ? nlohmann::json(nullptr) : nlohmann::json(area(o));
+  const auto ev = analytic_eigenvalues(o, k);
+  j["eigenvalues"] = ev.empty() ? nlohmann::json(nullptr) : nlohmann::json(ev);
+  return j;
+}
+
+}  // namespace tec::synth

@@ -1,0 +1,49 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(TEC_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "The paper's clouds (tests skip when absent)")
+set(TEC_TESTDATA "${PROJECT_SOURCE_DIR}/testdata")
+
+add_executable(tec_unit_tests
+  unit/test_ply.cpp
+  unit/test_h5.cpp
+  unit/test_cloud_io.cpp
+  unit/test_atomic.cpp
+  unit/test_synth.cpp
+  unit/test_kdtree.cpp
+  unit/test_compare.cpp
+  unit/test_strings.cpp
+)
+target_link_libraries(tec_unit_tests PRIVATE tec tec_warnings GTest::gtest_main)
+target_compile_definitions(tec_unit_tests PRIVATE
+  TEC_SHARED_DATA="${TEC_SHARED_DATA}" TEC_TESTDATA="${TEC_TESTDATA}")
+gtest_discover_tests(tec_unit_tests DISCOVERY_TIMEOUT 60)
+
+# CLI behaviour: runs the installed-to-be binaries as a user would.
+add_executable(tec_cli_tests cli/test_cli.cpp cli/run.cpp)
+target_link_libraries(tec_cli_tests PRIVATE tec tec_warnings GTest::gtest_main)
+add_dependencies(tec_cli_tests ${TEC_TOOLS})
+target_compile_definitions(tec_cli_tests PRIVATE
+  TEC_BIN_DIR="$<TARGET_FILE_DIR:tec-info>" TEC_SHARED_DATA="${TEC_SHARED_DATA}" TEC_TESTDATA="${TEC_TESTDATA}")
+gtest_discover_tests(tec_cli_tests DISCOVERY_TIMEOUT 60)
+
+# Golden files: each case's output compared with testdata/golden by tec-diff.
+# Regenerate with: scripts/regen-goldens.sh
+file(STRINGS golden/cases.txt TEC_GOLDEN_LINES REGEX "^[a-z]")
+foreach(line ${TEC_GOLDEN_LINES})
+  string(REGEX MATCH "^[^ ]+" case "${line}")
+  add_test(NAME golden.${case}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden/run.sh check ${case} $<TARGET_FILE_DIR:tec-info>
+                   ${CMAKE_CURRENT_BINARY_DIR}/golden-out)
+endforeach()
+
+# Python users read our HDF5 with h5py + scipy (Debian's python3-h5py, python3-scipy).
+add_executable(tec_h5_interop python/h5_interop.cpp)
+target_link_libraries(tec_h5_interop PRIVATE tec tec_warnings)
+find_program(TEC_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(TEC_SYSTEM_PYTHON)
+  add_test(NAME python.h5_interop
+           COMMAND ${TEC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_h5_interop.py
+                   $<TARGET_FILE:tec_h5_interop> $<TARGET_FILE_DIR:tec-info> ${CMAKE_CURRENT_BINARY_DIR}/python-out)
+  set_tests_properties(python.h5_interop PROPERTIES SKIP_RETURN_CODE 77)
+endif()

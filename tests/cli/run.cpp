@@ -1,0 +1,75 @@
+#include "run.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstring>
+#include <stdexcept>
+
+std::string tool_path(const std::string& tool) { return tool[0] == '/' ? tool : std::string(TEC_BIN_DIR) + "/" + tool; }
+
+RunResult run_tool(const std::string& tool, const std::vector<std::string>& args, const std::string& stdin_data,
+                   const std::string& cwd, const std::vector<std::string>& env) {
+  std::signal(SIGPIPE, SIG_IGN);  // a tool may exit before reading all of its stdin
+  int in[2], out[2], err[2];
+  if (pipe(in) || pipe(out) || pipe(err)) throw std::runtime_error("pipe failed");
+  const std::string path = tool_path(tool);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    dup2(in[0], 0);
+    dup2(out[1], 1);
+    dup2(err[1], 2);
+    for (int fd : {in[0], in[1], out[0], out[1], err[0], err[1]}) close(fd);
+    if (!cwd.empty() && chdir(cwd.c_str()) != 0) _exit(127);
+    for (const auto& e : env) putenv(const_cast<char*>(e.c_str()));
+    std::vector<char*> argv{const_cast<char*>(path.c_str())};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(path.c_str(), argv.data());
+    _exit(127);
+  }
+  close(in[0]);
+  close(out[1]);
+  close(err[1]);
+  RunResult r;
+  std::size_t written = 0;
+  if (stdin_data.empty()) close(in[1]);
+  fcntl(in[1], F_SETFL, O_NONBLOCK);
+  bool in_open = !stdin_data.empty(), out_open = true, err_open = true;
+  char buf[65536];
+  while (out_open || err_open) {
+    pollfd fds[3];
+    int n = 0;
+    if (out_open) fds[n++] = {out[0], POLLIN, 0};
+    if (err_open) fds[n++] = {err[0], POLLIN, 0};
+    if (in_open) fds[n++] = {in[1], POLLOUT, 0};
+    if (poll(fds, nfds_t(n), -1) < 0) break;
+    for (int i = 0; i < n; ++i) {
+      if (!fds[i].revents) continue;
+      if (fds[i].fd == in[1]) {
+        const ssize_t w = write(in[1], stdin_data.data() + written, stdin_data.size() - written);
+        if (w > 0) written += std::size_t(w);
+        if (w < 0 || written == stdin_data.size()) {
+          close(in[1]);
+          in_open = false;
+        }
+        continue;
+      }
+      const ssize_t k = read(fds[i].fd, buf, sizeof buf);
+      if (k <= 0) {
+        close(fds[i].fd);
+        (fds[i].fd == out[0] ? out_open : err_open) = false;
+      } else {
+        (fds[i].fd == out[0] ? r.out : r.err).append(buf, std::size_t(k));
+      }
+    }
+  }
+  if (in_open) close(in[1]);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  return r;
+}

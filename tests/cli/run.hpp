@@ -1,0 +1,14 @@
+#pragma once
+// Runs a tec tool as a child process, as a shell user would, and captures what it did.
+#include <string>
+#include <vector>
+
+struct RunResult {
+  int status = -1;  // exit code, or 128 + signal when killed
+  std::string out, err;
+};
+
+// `tool` is a name like "tec-info" (found in TEC_BIN_DIR) or an absolute path.
+RunResult run_tool(const std::string& tool, const std::vector<std::string>& args, const std::string& stdin_data = "",
+                   const std::string& cwd = "", const std::vector<std::string>& env = {});
+std::string tool_path(const std::string& tool);

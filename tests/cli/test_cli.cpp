@@ -1,0 +1,329 @@
+// The tools as a user meets them: exit codes, messages, files left behind, pipes.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "../unit/test_util.hpp"
+#include "run.hpp"
+#include "tec/io/atomic.hpp"
+#include "tec/io/bytes.hpp"
+#include "tec/io/h5.hpp"
+
+using nlohmann::json;
+
+namespace {
+
+const std::vector<std::string> kTools = {"tec-info", "tec-synth", "tec-diff", "tec-convert"};
+
+std::string slurp(const std::string& p) { return tec::io::read_all(p); }
+
+json info_json(const std::string& file) {
+  const RunResult r = run_tool("tec-info", {"--json", file});
+  EXPECT_EQ(r.status, 0) << r.err;
+  return json::parse(r.out);
+}
+
+}  // namespace
+
+TEST(Cli, HelpAndVersionOnStdoutExitZero) {
+  for (const auto& t : kTools) {
+    const RunResult h = run_tool(t, {"--help"});
+    EXPECT_EQ(h.status, 0) << t;
+    EXPECT_NE(h.out.find("Usage: " + t), std::string::npos) << t;
+    EXPECT_NE(h.out.find("Exit status: 0 ok, 64 usage"), std::string::npos) << t;
+    EXPECT_EQ(h.err, "") << t;
+    const RunResult v = run_tool(t, {"--version"});
+    EXPECT_EQ(v.status, 0);
+    EXPECT_EQ(v.out, t + " (tec) 0.1.0\n");
+  }
+}
+
+TEST(Cli, UsageErrorsExit64WithOneLine) {
+  const RunResult r = run_tool("tec-info", {"--bogus", "x.ply"});
+  EXPECT_EQ(r.status, 64);
+  EXPECT_EQ(r.err.rfind("tec-info: error: ", 0), 0u) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(run_tool("tec-synth", {}).status, 64);  // -o is required
+  const RunResult s = run_tool("tec-synth", {"-o", "x.ply", "--shape", "banana"});
+  EXPECT_EQ(s.status, 64);
+  EXPECT_EQ(s.err, "tec-synth: error: unknown --shape 'banana'\n");
+}
+
+TEST(Cli, InfoReportsTheRightCountsInEveryFormat) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "-n", "777", "--shape", "torus", "--target", "stripes"}).status, 0);
+  for (const char* ext : {"h5", "pcd", "xyz", "csv"}) {
+    const RunResult r = run_tool("tec-convert", {d / "s.ply", "-o", d / (std::string("s.") + ext)});
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  ASSERT_EQ(run_tool("tec-convert", {d / "s.ply", "-o", d / "a.ply", "--ascii"}).status, 0);
+  for (const char* f : {"s.ply", "a.ply", "s.h5", "s.pcd", "s.xyz", "s.csv"}) {
+    const json j = info_json(d / f);
+    EXPECT_EQ(j["points"], 777) << f;
+    EXPECT_EQ(j["fields"]["target"]["max"], 1.0) << f;
+    EXPECT_EQ(j["normals"], true) << f;
+    EXPECT_EQ(j["colors"], true) << f;
+    EXPECT_GT(j["mean_spacing"].get<double>(), 0) << f;
+  }
+  EXPECT_EQ(info_json(d / "s.ply")["ply"]["encoding"], "binary_little_endian");
+  EXPECT_EQ(info_json(d / "a.ply")["ply"]["encoding"], "ascii");
+  const json h = info_json(d / "s.h5");
+  EXPECT_EQ(h["format"], "hdf5");
+  EXPECT_EQ(h["hdf5"]["attrs"]["conventions"], "tec-1");
+  EXPECT_EQ(h["history"].size(), 2u);  // tec-synth, then tec-convert
+  for (const char* m : {"pyramid.obj", "pyramid.off", "pyramid.stl", "pyramid_binary.stl", "pyramid.gltf", "pyramid.glb"}) {
+    const json j = info_json(std::string(TEC_TESTDATA) + "/meshes/" + m);
+    EXPECT_EQ(j["points"], 5) << m;
+    EXPECT_EQ(j["faces"], 4) << m;
+  }
+}
+
+TEST(Cli, InfoOnSharedDataMatchesItsReadme) {
+  const std::string cup = std::string(TEC_SHARED_DATA) + "/cup_X.ply";
+  if (!std::ifstream(cup)) GTEST_SKIP() << "shared data absent";
+  EXPECT_EQ(info_json(cup)["points"], 1734);
+  EXPECT_EQ(info_json(std::string(TEC_SHARED_DATA) + "/plate_shapes.ply")["points"], 7876);
+  EXPECT_EQ(info_json(std::string(TEC_SHARED_DATA) + "/cup_X.starts.csv")["points"], 10);
+}
+
+struct BadCase {
+  const char* label;
+  std::string content;  // written to the input file; "<missing>" = no file
+  const char* name;
+  int status;
+  const char* message;  // expected after "tec-convert: error: <file>: "
+};
+inline void PrintTo(const BadCase& c, std::ostream* os) { *os << c.label; }
+
+
+class CliBadInput : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(CliBadInput, CleanFailureAndNoOutput) {
+  const BadCase& b = GetParam();
+  TempDir d;
+  const std::string in = d / b.name;
+  if (b.content != "<missing>") tec::io::write_file_atomic(in, b.content);
+  const RunResult r = run_tool("tec-convert", {in, "-o", d / "out.h5"});
+  EXPECT_EQ(r.status, b.status) << r.err;
+  const std::string expect = "tec-convert: error: " + in + ": " + b.message;
+  EXPECT_EQ(r.err.substr(0, expect.size()), expect) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(r.out, "");
+  std::vector<std::string> left = d.files();
+  left.erase(std::remove(left.begin(), left.end(), std::string(b.name)), left.end());
+  EXPECT_TRUE(left.empty()) << "left behind: " << left.front();
+  // tec-info refuses the same input the same way.
+  EXPECT_EQ(run_tool("tec-info", {in}).status, b.status);
+}
+
+const std::string kPlyHead = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty double x\nproperty double y\nproperty double z\nend_header\n";
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, CliBadInput,
+    ::testing::Values(
+        BadCase{"missing", "<missing>", "nope.ply", 66, "cannot open: No such file or directory"},
+        BadCase{"empty", "", "empty.ply", 65, "empty file"},
+        BadCase{"truncated", kPlyHead + std::string(40, '\0'), "t.ply", 65, "truncated or corrupt: header declares 3 'vertex' elements, more than the 40 data bytes can hold"},
+        BadCase{"counts_exceed_file", "ply\nformat ascii 1.0\nelement vertex 4000000000\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n", "lie.ply", 65, "truncated or corrupt: header declares 4000000000 'vertex' elements"},
+        BadCase{"unknown_property_type", "ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n0\n", "u.ply", 65, "PLY header line 4: unknown property type 'quad'"},
+        BadCase{"nan", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\nnan 0 0\n", "nan.ply", 65, "point 0 has a non-finite coordinate (NaN or Inf)"},
+        BadCase{"inf_xyz", "0 0 0\n1 inf 2\n", "inf.xyz", 65, "point 1 has a non-finite coordinate"},
+        BadCase{"zero_points", "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float z\nend_header\n", "zero.ply", 65, "no points"},
+        BadCase{"unknown_format", "\x7f\x45garbage", "what.bin", 65, "unknown format"},
+        BadCase{"hdf5_not_really", "\x89HDF\r\n\x1a\n and then nothing", "fake.h5", 65, "corrupt HDF5 file"}),
+    [](const auto& i) { return std::string(i.param.label); });
+
+TEST(Cli, HdfWithoutExpectedGroups) {
+  TempDir d;
+  {
+    tec::h5::File f = tec::h5::File::create(d / "other.h5");
+    f.write_vector("/target/p", Eigen::Vector2d(0.5, 0.5));
+  }
+  const RunResult r = run_tool("tec-convert", {d / "other.h5", "-o", d / "out.ply"});
+  EXPECT_EQ(r.status, 65);
+  EXPECT_EQ(r.err, "tec-convert: error: " + (d / "other.h5") + ": no dataset '/points' (a tec file holds the cloud in /points)\n");
+  EXPECT_EQ(d.files(), std::vector<std::string>{"other.h5"});
+}
+
+TEST(Cli, UnwritableOutputFolder) {
+  TempDir d;
+  const std::string out = unwritable_folder(d) + "/out.ply";
+  const RunResult r = run_tool("tec-synth", {"-o", out, "-n", "10"});
+  EXPECT_EQ(r.status, 73);
+  EXPECT_EQ(r.err, "tec-synth: error: " + out + ": cannot create output: Permission denied\n");
+  const RunResult m = run_tool("tec-synth", {"-o", d / "no/such/folder/out.ply", "-n", "10"});
+  EXPECT_EQ(m.status, 73);
+  EXPECT_NE(m.err.find("folder '" + (d / "no/such/folder") + "' does not exist"), std::string::npos) << m.err;
+}
+
+TEST(Cli, KilledMidWriteLeavesNothingAndKeepsTheOldFile) {
+  TempDir d;
+  const std::string out = d / "big.ply";
+  tec::io::write_file_atomic(out, "old contents");
+  // Large enough that the write takes a while; SIGTERM once the temporary exists.
+  for (std::size_t n : {2000000u, 8000000u}) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      const std::string tool = tool_path("tec-synth"), count = std::to_string(n);
+      execl(tool.c_str(), tool.c_str(), "-o", out.c_str(), "-n", count.c_str(), "--ascii", "-q", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    bool seen = false;
+    for (int i = 0; i < 20000 && !seen; ++i) {
+      for (const auto& f : d.files()) seen = seen || f.find(".tmp.") != std::string::npos;
+      if (!seen) std::this_thread::sleep_for(std::chrono::microseconds(500));
+    }
+    if (seen) kill(pid, SIGTERM);
+    int st = 0;
+    waitpid(pid, &st, 0);
+    if (!seen) continue;  // finished before we saw it: try a bigger run
+    ASSERT_TRUE(WIFSIGNALED(st)) << "expected death by SIGTERM";
+    EXPECT_EQ(WTERMSIG(st), SIGTERM);
+    EXPECT_EQ(d.files(), std::vector<std::string>{"big.ply"});
+    EXPECT_EQ(slurp(out), "old contents");
+    return;
+  }
+  FAIL() << "never saw the temporary file";
+}
+
+TEST(Cli, PipesThroughStdinAndStdout) {
+  const RunResult s = run_tool("tec-synth", {"-o", "-", "-n", "300", "--shape", "hemisphere"});
+  ASSERT_EQ(s.status, 0) << s.err;
+  EXPECT_EQ(s.out.rfind("ply\n", 0), 0u);
+  const RunResult h = run_tool("tec-convert", {"-", "-o", "-", "--format", "h5"}, s.out);
+  ASSERT_EQ(h.status, 0) << h.err;
+  EXPECT_TRUE(tec::h5::is_hdf5(h.out));
+  const RunResult i = run_tool("tec-info", {"--json", "-"}, h.out);
+  ASSERT_EQ(i.status, 0) << i.err;
+  EXPECT_EQ(json::parse(i.out)["points"], 300);
+  EXPECT_EQ(json::parse(i.out)["file"], "<stdin>");
+  const RunResult p = run_tool("tec-convert", {"-", "-o", "-", "--format", "pcd"}, s.out);
+  ASSERT_EQ(p.status, 0) << p.err;
+  EXPECT_EQ(json::parse(run_tool("tec-info", {"--json", "-"}, p.out).out)["points"], 300);
+  const RunResult bad = run_tool("tec-info", {"-"}, "not a cloud at all");
+  EXPECT_EQ(bad.status, 65);
+  EXPECT_EQ(bad.err, "tec-info: error: <stdin>: unknown format (expected PLY, HDF5, PCD, XYZ/CSV, OBJ, STL, OFF or glTF)\n");
+}
+
+TEST(Cli, JsonRefusedWhenStdoutCarriesData) {
+  const RunResult r = run_tool("tec-synth", {"-o", "-", "--json"});
+  EXPECT_EQ(r.status, 64);
+  EXPECT_EQ(r.out, "");
+  EXPECT_NE(r.err.find("use --summary FILE"), std::string::npos);
+  TempDir d;
+  const RunResult s = run_tool("tec-synth", {"-o", "-", "-n", "50", "--summary", d / "sum.json"});
+  EXPECT_EQ(s.status, 0);
+  EXPECT_EQ(json::parse(slurp(d / "sum.json"))["points"], 50);
+}
+
+TEST(Cli, SummaryProblemsFailBeforeAnyOutput) {
+  const RunResult r = run_tool("tec-synth", {"-o", "-", "--summary", "-"});
+  EXPECT_EQ(r.status, 64);
+  EXPECT_EQ(r.out, "");
+  TempDir d;
+  const RunResult m = run_tool("tec-synth", {"-o", d / "s.ply", "--summary", d / "missing/sum.json"});
+  EXPECT_EQ(m.status, 73);
+  EXPECT_TRUE(d.files().empty()) << d.files().front();
+}
+
+TEST(Cli, InfoFromStdinWithExplicitFormat) {
+  const RunResult r = run_tool("tec-info", {"--json", "--from", "xyz", "-"}, "0 0 0\n1 0 0\n0 2 0\n");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out)["points"], 3);
+}
+
+TEST(Cli, ConvertSaysWhenFacesCannotBeKept) {
+  TempDir d;
+  const RunResult r = run_tool("tec-convert", {std::string(TEC_TESTDATA) + "/meshes/pyramid.obj", "-o", d / "p.xyz"});
+  EXPECT_EQ(r.status, 0);
+  EXPECT_EQ(r.err, "tec-convert: note: " + (d / "p.xyz") + ": 4 faces dropped: the format holds points only\n");
+}
+
+TEST(Cli, MeshWithExternalBufferFromAnotherFolder) {
+  TempDir d;
+  const RunResult r = run_tool("tec-info", {"--json", std::string(TEC_TESTDATA) + "/meshes/pyramid_external.gltf"}, "",
+                               d.path().string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out)["faces"], 4);
+}
+
+TEST(Cli, DiffToleranceDefaultsToTheGlobalAtol) {
+  TempDir d;
+  tec::io::write_file_atomic(d / "a.json", R"({"x": 0.0})");
+  tec::io::write_file_atomic(d / "b.json", R"({"x": 1e-6})");
+  EXPECT_EQ(run_tool("tec-diff", {d / "a.json", d / "b.json", "--atol", "1e-5"}).status, 0);
+  EXPECT_EQ(run_tool("tec-diff", {d / "a.json", d / "b.json", "--atol", "1e-5", "--tolerance", "/x=0"}).status, 0);
+  EXPECT_EQ(run_tool("tec-diff", {d / "a.json", d / "b.json", "--atol", "1e-5", "--tolerance", "/x=0,0"}).status, 1);
+  const RunResult q = run_tool("tec-diff", {d / "a.json", d / "b.json", "-q"});
+  EXPECT_EQ(q.status, 1);
+  EXPECT_EQ(q.err, "");
+}
+
+TEST(Cli, SameArgumentsSameBytes) {
+  TempDir d;
+  for (const char* ext : {"ply", "h5", "pcd"}) {
+    const std::string name = std::string("r.") + ext;
+    const std::vector<std::string> args = {"-o", name, "--shape", "cylinder", "--noise", "0.001", "--outliers", "0.02",
+                                           "--target", "x", "--seed", "9"};
+    ASSERT_EQ(run_tool("tec-synth", args, "", d.path().string()).status, 0);
+    const std::string first = slurp(d / name);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // a timestamp would now differ
+    ASSERT_EQ(run_tool("tec-synth", args, "", d.path().string()).status, 0);
+    EXPECT_EQ(slurp(d / name), first) << ext;
+  }
+}
+
+TEST(Cli, ConfigFileAndPrintConfig) {
+  TempDir d;
+  const RunResult pc = run_tool("tec-synth", {"--print-config", "--shape", "disk", "-n", "123", "-o", "x.ply"});
+  ASSERT_EQ(pc.status, 0);
+  EXPECT_NE(pc.out.find("shape=\"disk\""), std::string::npos) << pc.out;
+  tec::io::write_file_atomic(d / "run.toml", pc.out);
+  const RunResult r = run_tool("tec-synth", {"--config", d / "run.toml", "-o", d / "c.ply", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["points"], 123);
+  EXPECT_EQ(j["parameters"]["shape"], "disk");
+  const RunResult bad = run_tool("tec-synth", {"--config", d / "missing.toml", "-o", d / "c.ply"});
+  EXPECT_EQ(bad.status, 64);
+}
+
+TEST(Cli, ThreadsFromEnvironment) {
+  TempDir d;
+  auto threads = [&](const std::vector<std::string>& env, const std::vector<std::string>& extra = {}) {
+    std::vector<std::string> args = {"-o", d / "t.ply", "-n", "10", "--json"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return json::parse(run_tool("tec-synth", args, "", "", env).out)["threads"].get<int>();
+  };
+  EXPECT_EQ(threads({"OMP_NUM_THREADS=3"}), 3);
+  EXPECT_EQ(threads({"OMP_NUM_THREADS=", "SLURM_CPUS_PER_TASK=5"}), 5);
+  EXPECT_EQ(threads({"OMP_NUM_THREADS=3"}, {"--threads", "1"}), 1);
+}
+
+TEST(Cli, QuietOnSuccessWhenNotATerminal) {
+  TempDir d;
+  const RunResult r = run_tool("tec-synth", {"-o", d / "q.ply", "-n", "100000"});
+  EXPECT_EQ(r.status, 0);
+  EXPECT_EQ(r.err, "");  // no progress bar into a pipe or log file
+}
+
+TEST(Cli, DiffExitsOneAndNamesTheDifference) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "a.h5", "-n", "100"}).status, 0);
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "b.h5", "-n", "100", "--seed", "2"}).status, 0);
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "c.h5", "-n", "101"}).status, 0);
+  EXPECT_EQ(run_tool("tec-diff", {d / "a.h5", d / "a.h5"}).status, 0);
+  const RunResult r = run_tool("tec-diff", {d / "b.h5", d / "a.h5"});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("tec-diff: " + (d / "b.h5") + ": /normals: 300 of 300 values differ; worst at ["), std::string::npos) << r.err;
+  const RunResult c = run_tool("tec-diff", {d / "c.h5", d / "a.h5", "--json"});
+  EXPECT_EQ(c.status, 1);
+  EXPECT_EQ(json::parse(c.out)["differences"][0]["what"], "shape [101,3], expected [100,3]");
+  EXPECT_EQ(run_tool("tec-diff", {d / "a.h5", d / "nothing.h5"}).status, 66);
+}

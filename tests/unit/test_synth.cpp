@@ -1,0 +1,178 @@
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "tec/io/ply.hpp"
+#include "tec/synth/synth.hpp"
+#include "test_util.hpp"
+
+using namespace tec;
+using synth::Shape;
+
+namespace {
+
+synth::Options opts(Shape s, std::size_t n = 4000) {
+  synth::Options o;
+  o.shape = s;
+  o.n = n;
+  return o;
+}
+
+}  // namespace
+
+TEST(Synth, PointsLieOnTheirSurfaceWithUnitNormals) {
+  for (Shape s : {Shape::sphere, Shape::hemisphere, Shape::cylinder, Shape::square, Shape::disk, Shape::torus})
+    for (auto sampling : {synth::Sampling::uniform, synth::Sampling::uneven, synth::Sampling::regular}) {
+      synth::Options o = opts(s, 1000);
+      o.sampling = sampling;
+      const Cloud c = synth::generate(o);
+      SCOPED_TRACE(std::string(synth::shape_name(s)) + " sampling " + std::to_string(int(sampling)));
+      ASSERT_GT(c.size(), 900);
+      for (Eigen::Index i = 0; i < c.size(); ++i) {
+        const Eigen::Vector3d p = c.points.row(i), n = c.normals.row(i);
+        ASSERT_NEAR(n.norm(), 1.0, 1e-12);
+        switch (s) {
+          case Shape::sphere: ASSERT_NEAR(p.norm(), o.radius, 1e-12); ASSERT_NEAR(n.dot(p.normalized()), 1, 1e-9); break;
+          case Shape::hemisphere: ASSERT_NEAR(p.norm(), o.radius, 1e-12); ASSERT_LE(p.z(), 1e-15); ASSERT_NEAR(n.dot(p.normalized()), -1, 1e-9); break;
+          case Shape::cylinder: ASSERT_NEAR(std::hypot(p.x(), p.y()), o.radius, 1e-12); ASSERT_GE(p.z(), 0); ASSERT_LE(p.z(), o.height); ASSERT_NEAR(n.z(), 0, 1e-12); break;
+          case Shape::square: ASSERT_EQ(p.z(), 0); ASSERT_LE(p.head<2>().cwiseAbs().maxCoeff(), o.size / 2); break;
+          case Shape::disk: ASSERT_EQ(p.z(), 0); ASSERT_LE(p.head<2>().norm(), o.radius + 1e-15); break;
+          case Shape::torus: ASSERT_NEAR(std::hypot(std::hypot(p.x(), p.y()) - o.radius, p.z()), o.tube_radius, 1e-12); break;
+        }
+      }
+    }
+}
+
+TEST(Synth, UniformSamplingIsAreaUniform) {
+  // The share of points in a polar cap of height h is h / 2R on a sphere (Archimedes).
+  synth::Options o = opts(Shape::sphere, 40000);
+  const Cloud c = synth::generate(o);
+  const double share = double((c.points.col(2).array() > 0.5 * o.radius).count()) / double(c.size());
+  EXPECT_NEAR(share, 0.25, 4 * std::sqrt(0.25 * 0.75 / 40000));
+  // Torus: the outer half (cos θ > 0) holds (π R + 2r)/(2π R) of the area.
+  synth::Options t = opts(Shape::torus, 40000);
+  const Cloud ct = synth::generate(t);
+  int outer = 0;
+  for (Eigen::Index i = 0; i < ct.size(); ++i) outer += std::hypot(ct.points(i, 0), ct.points(i, 1)) > t.radius;
+  const double expect = (M_PI * t.radius + 2 * t.tube_radius) / (2 * M_PI * t.radius);
+  EXPECT_NEAR(double(outer) / ct.size(), expect, 4 * std::sqrt(expect * (1 - expect) / 40000));
+}
+
+TEST(Synth, UnevenSamplingHasTheRequestedDensityRatio) {
+  synth::Options o = opts(Shape::square, 40000);
+  o.sampling = synth::Sampling::uneven;
+  o.uneven_ratio = 4;
+  const Cloud c = synth::generate(o);
+  const double edge = 0.1 * o.size / 2;  // strips of width 5% of the side at both ends
+  const auto lo = (c.points.col(0).array() < -o.size / 2 + edge).count();
+  const auto hi = (c.points.col(0).array() > o.size / 2 - edge).count();
+  // Density is linear from 1/4 to 1; strip means are 0.25 + 0.75*0.025 and 1 − 0.75*0.025.
+  EXPECT_NEAR(double(hi) / double(lo), (1 - 0.75 * 0.025) / (0.25 + 0.75 * 0.025), 0.35);
+}
+
+TEST(Synth, SameSeedSameBytesOtherSeedOtherPoints) {
+  synth::Options o = opts(Shape::cylinder, 500);
+  o.noise = 1e-3;
+  o.outliers = 0.05;
+  o.target = synth::Target::x;
+  const std::string a = ply::serialize(cloud_to_ply(synth::generate(o)));
+  const std::string b = ply::serialize(cloud_to_ply(synth::generate(o)));
+  EXPECT_EQ(a, b);
+  o.seed = 2;
+  EXPECT_NE(ply::serialize(cloud_to_ply(synth::generate(o))), a);
+}
+
+TEST(Synth, PartialViewKeepsOnlyPointsFacingTheCamera) {
+  synth::Options o = opts(Shape::sphere, 3000);
+  o.view = Eigen::Vector3d(0, 0, -1);  // camera above, looking down
+  const Cloud c = synth::generate(o);
+  EXPECT_EQ(c.size(), 3000);
+  EXPECT_GT(c.points.col(2).minCoeff(), 0.0);
+  EXPECT_EQ(synth::analytic(o, 5)["eigenvalues"], nullptr);  // no closed form for a cap
+}
+
+TEST(Synth, NoiseMovesPointsAlongTheNormalOnly) {
+  synth::Options o = opts(Shape::sphere, 20000);
+  o.noise = 1e-3;
+  const Cloud c = synth::generate(o);
+  const Eigen::ArrayXd dr = c.points.rowwise().norm().array() - o.radius;
+  EXPECT_NEAR(std::sqrt(dr.square().mean()), 1e-3, 3e-5);
+}
+
+TEST(Synth, OutliersAreFlaggedAndCounted) {
+  synth::Options o = opts(Shape::square, 1000);
+  o.outliers = 0.1;
+  const Cloud c = synth::generate(o);
+  EXPECT_EQ(c.size(), 1100);
+  ASSERT_NE(c.field("outlier"), nullptr);
+  EXPECT_EQ(c.field("outlier")->values.sum(), 100);
+  EXPECT_EQ(c.field("outlier")->values.tail(100).sum(), 100);
+}
+
+TEST(Synth, TargetsAreRedWhereTheMaskIsAndHaveTheRightArea) {
+  // A disk target of radius L on the plane covers π L² of the square's area.
+  synth::Options o = opts(Shape::square, 40000);
+  o.target = synth::Target::disk;
+  o.target_size = 0.05;
+  const Cloud c = synth::generate(o);
+  const Eigen::VectorXd& m = c.field("target")->values;
+  for (Eigen::Index i = 0; i < c.size(); ++i) ASSERT_EQ(c.colors(i, 0) == 255 && c.colors(i, 1) == 0, m[i] > 0);
+  EXPECT_NEAR(m.mean(), M_PI * 0.05 * 0.05 / (o.size * o.size), 0.01);
+  // On the sphere the disk is geodesic: cap area 2πR²(1 − cos(L/R)).
+  synth::Options s = opts(Shape::sphere, 40000);
+  s.target = synth::Target::disk;
+  s.target_size = 0.04;
+  const double share = synth::generate(s).field("target")->values.mean();
+  EXPECT_NEAR(share, (1 - std::cos(0.04 / s.radius)) / 2, 0.01);
+  // The X has two strokes: its area is about 2·(2√2·L)·w − w², w = L/4.
+  synth::Options x = opts(Shape::square, 40000);
+  x.target = synth::Target::x;
+  x.target_size = 0.05;
+  const double xs = synth::generate(x).field("target")->values.mean() * x.size * x.size;
+  const double w = 0.05 / 4, arm = 2 * std::sqrt(2.0) * 0.05;
+  EXPECT_NEAR(xs, 2 * arm * w - w * w, 0.15 * xs);
+}
+
+TEST(Synth, AnalyticSpectra) {
+  synth::Options s = opts(Shape::sphere);
+  s.radius = 1;
+  const auto ev = synth::analytic_eigenvalues(s, 16);
+  ASSERT_EQ(ev.size(), 16u);
+  EXPECT_EQ(ev[0], 0);
+  EXPECT_EQ(ev[1], 2);
+  EXPECT_EQ(ev[3], 2);
+  EXPECT_EQ(ev[4], 6);
+  EXPECT_EQ(ev[9], 12);
+  synth::Options h = opts(Shape::hemisphere);
+  h.radius = 1;
+  const auto eh = synth::analytic_eigenvalues(h, 6);  // 0; 2 ×2; 6 ×3
+  EXPECT_EQ(eh, (std::vector<double>{0, 2, 2, 6, 6, 6}));
+  synth::Options q = opts(Shape::square);
+  q.size = 1;
+  const auto eq = synth::analytic_eigenvalues(q, 4);
+  EXPECT_NEAR(eq[1], M_PI * M_PI, 1e-12);
+  EXPECT_NEAR(eq[3], 2 * M_PI * M_PI, 1e-12);
+  synth::Options d = opts(Shape::disk);
+  d.radius = 1;
+  const auto ed = synth::analytic_eigenvalues(d, 4);  // j'_{1,1} = 1.841183781, j'_{2,1} = 3.054236928
+  EXPECT_NEAR(ed[1], 1.841183781 * 1.841183781, 1e-7);
+  EXPECT_EQ(ed[1], ed[2]);
+  EXPECT_NEAR(ed[3], 3.054236928 * 3.054236928, 1e-7);
+  synth::Options c = opts(Shape::cylinder);
+  c.radius = 1;
+  c.height = M_PI;  // modes k² + m²: 0, 1, 1, 1, 2, 2, …
+  const auto ec = synth::analytic_eigenvalues(c, 5);
+  EXPECT_NEAR(ec[1], 1, 1e-12);
+  EXPECT_NEAR(ec[3], 1, 1e-12);
+  EXPECT_NEAR(ec[4], 2, 1e-12);
+  EXPECT_NEAR(synth::area(c), 2 * M_PI * M_PI, 1e-12);
+}
+
+TEST(Synth, RejectsImpossibleOptions) {
+  synth::Options o = opts(Shape::torus);
+  o.tube_radius = o.radius * 2;
+  expect_error([&] { synth::generate(o); }, Exit::usage, "tube-radius must be smaller");
+  synth::Options v = opts(Shape::square);
+  v.view = Eigen::Vector3d(0, 0, 1);  // looking at the back of the plate
+  expect_error([&] { synth::generate(v); }, Exit::usage, "no");
+}

@@ -1,0 +1,7 @@
+set(TEC_TOOLS tec-info tec-synth tec-diff tec-convert)
+foreach(t ${TEC_TOOLS})
+  add_executable(${t} ${t}.cpp)
+  target_link_libraries(${t} PRIVATE tec tec_warnings)
+  install(TARGETS ${t} RUNTIME DESTINATION bin)
+endforeach()
+set(TEC_TOOLS ${TEC_TOOLS} PARENT_SCOPE)
