@@ -1,0 +1,16 @@
+#!/bin/sh
+# The main job end to end on data the project generates: a partial, noisy RGB-D-like capture
+# of a cup with a red 'X' (tec-synth), inspected and converted along the pipeline.
+set -eu
+root=$(cd "$(dirname "$0")/.." && pwd)
+sh "$root/scripts/install-deps.sh"
+sh "$root/scripts/build.sh" --target tec-synth tec-info tec-convert tec-diff
+PATH="$root/build/tools:$PATH"
+out="$root/testdata/demo"
+mkdir -p "$out"
+set -x
+tec-synth --shape cylinder --radius 0.04 --height 0.1 -n 6000 --view -1,0,0 --noise 0.0005 \
+  --sampling uneven --target x --seed 1 -o "$out/cup.ply"
+tec-info "$out/cup.ply"
+tec-convert "$out/cup.ply" -o "$out/cup.h5"
+tec-info "$out/cup.h5"

@@ -1,0 +1,27 @@
+#!/bin/sh
+# Installs every Debian 12 package tec needs to build, test and fuzz. Uses sudo only when not root.
+set -eu
+PACKAGES="build-essential cmake pkg-config git
+  libeigen3-dev libsuitesparse-dev libpcl-dev libassimp-dev libcli11-dev nlohmann-json3-dev
+  libhdf5-dev libnanoflann-dev libspectra-dev
+  googletest libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
+  python3 python3-h5py python3-scipy python3-numpy"
+if [ "$(id -u)" -eq 0 ]; then
+  SUDO=""
+elif command -v sudo >/dev/null 2>&1; then
+  SUDO="sudo"
+else
+  echo "install-deps.sh: not root and no sudo: run as root, or install: $PACKAGES" >&2
+  exit 1
+fi
+# Skip apt entirely when everything is there already (repeat runs, CI on a prepared machine).
+missing=""
+for p in $PACKAGES; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
+done
+if [ -n "$missing" ]; then
+  echo "install-deps.sh: installing$missing" >&2
+  $SUDO env DEBIAN_FRONTEND=noninteractive apt-get update -q
+  # shellcheck disable=SC2086  # word splitting of the package list is intended
+  $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends $missing
+fi

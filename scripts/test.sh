@@ -1,0 +1,14 @@
+#!/bin/sh
+# The whole test suite: unit, CLI, golden-file and Python interoperability tests (ctest),
+# then a short libFuzzer run of the PLY reader (clang). Installs what it needs first.
+set -eu
+root=$(cd "$(dirname "$0")/.." && pwd)
+sh "$root/scripts/install-deps.sh"
+sh "$root/scripts/build.sh"
+(cd "$root/build" && ctest --output-on-failure -j "$(nproc)")
+# Fuzzing needs clang's libFuzzer: a separate build of the parser only.
+CC=clang CXX=clang++ cmake -S "$root" -B "$root/build-fuzz" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DTEC_BUILD_TESTS=OFF -DTEC_BUILD_FUZZERS=ON -DTEC_FUZZ_SECONDS="${TEC_FUZZ_SECONDS:-30}" >"$root/build-fuzz.log" 2>&1 \
+  || { cat "$root/build-fuzz.log" >&2; exit 1; }
+cmake --build "$root/build-fuzz" --target fuzz_ply -j "$(nproc)"
+(cd "$root/build-fuzz" && ctest --output-on-failure)
