@@ -24,5 +24,5 @@ target_compile_definitions(tec_hdf5 INTERFACE ${HDF5_DEFINITIONS})
 
 if(TEC_WITH_PCL)
   # Only io: PCL pulls in VTK and Boost, so it stays confined to one source file.
-  find_package(PCL 1.12 REQUIRED COMPONENTS common io)
+  find_package(PCL 1.12 REQUIRED COMPONENTS common io filters kdtree)
 endif()

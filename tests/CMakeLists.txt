@@ -21,7 +21,7 @@ gtest_discover_tests(tec_unit_tests DISCOVERY_TIMEOUT 60)
 
 # CLI behaviour: runs the installed-to-be binaries as a user would.
 add_executable(tec_cli_tests cli/test_cli.cpp cli/run.cpp)
-target_link_libraries(tec_cli_tests PRIVATE tec tec_warnings GTest::gtest_main)
+target_link_libraries(tec_cli_tests PRIVATE tec tec_warnings GTest::gtest_main util)
 add_dependencies(tec_cli_tests ${TEC_TOOLS})
 target_compile_definitions(tec_cli_tests PRIVATE
   TEC_BIN_DIR="$<TARGET_FILE_DIR:tec-info>" TEC_SHARED_DATA="${TEC_SHARED_DATA}" TEC_TESTDATA="${TEC_TESTDATA}")

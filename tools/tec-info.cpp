@@ -1,6 +1,7 @@
 // tec-info: what a file holds.
 #include <iostream>
 
+#include "tec/cli/progress.hpp"
 #include "tec/cli/tool.hpp"
 #include "tec/core/error.hpp"
 #include "tec/info/info.hpp"
@@ -21,10 +22,12 @@ int main(int argc, char** argv) {
       if (opt.format == tec::io::Format::unknown) tec::fail(tec::Exit::usage, "", "unknown --from '" + from + "'");
     }
     nlohmann::json reports = nlohmann::json::array();
+    tec::cli::Progress progress(tool.interactive() && files.size() > 1, "tec-info", files.size());
     for (const auto& f : files) {
       nlohmann::json r = tec::info::inspect(f, opt);
       if (!tool.summary().contains("files") && files.size() == 1) tool.summary().update(r);
       reports.push_back(r);
+      progress.update(reports.size());
       if (!tool.json()) std::cout << tec::info::to_text(r);
     }
     if (files.size() > 1) tool.summary()["files"] = reports;

@@ -1,6 +1,7 @@
 #include "run.hpp"
 
 #include <fcntl.h>
+#include <pty.h>
 #include <poll.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -68,6 +69,34 @@ RunResult run_tool(const std::string& tool, const std::vector<std::string>& args
     }
   }
   if (in_open) close(in[1]);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  return r;
+}
+
+RunResult run_tool_on_terminal(const std::string& tool, const std::vector<std::string>& args) {
+  const std::string path = tool_path(tool);
+  int master = -1;
+  const pid_t pid = forkpty(&master, nullptr, nullptr, nullptr);
+  if (pid < 0) throw std::runtime_error("forkpty failed");
+  if (pid == 0) {
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, 1);
+    std::vector<char*> argv{const_cast<char*>(path.c_str())};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(path.c_str(), argv.data());
+    _exit(127);
+  }
+  RunResult r;
+  char buf[4096];
+  for (;;) {
+    const ssize_t k = read(master, buf, sizeof buf);
+    if (k <= 0) break;  // EIO once the child has closed the terminal
+    r.err.append(buf, std::size_t(k));
+  }
+  close(master);
   int st = 0;
   waitpid(pid, &st, 0);
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);

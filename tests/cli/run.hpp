@@ -12,3 +12,6 @@ struct RunResult {
 RunResult run_tool(const std::string& tool, const std::vector<std::string>& args, const std::string& stdin_data = "",
                    const std::string& cwd = "", const std::vector<std::string>& env = {});
 std::string tool_path(const std::string& tool);
+// As run_tool, but with stderr on a pseudo-terminal (what a user at a shell sees); stdout
+// is discarded. Returns what the terminal received.
+RunResult run_tool_on_terminal(const std::string& tool, const std::vector<std::string>& args);

@@ -90,6 +90,12 @@ TEST(Cli, InfoOnSharedDataMatchesItsReadme) {
   EXPECT_EQ(info_json(cup)["points"], 1734);
   EXPECT_EQ(info_json(std::string(TEC_SHARED_DATA) + "/plate_shapes.ply")["points"], 7876);
   EXPECT_EQ(info_json(std::string(TEC_SHARED_DATA) + "/cup_X.starts.csv")["points"], 10);
+  EXPECT_EQ(info_json(std::string(TEC_SHARED_DATA) + "/reference/sphere2k.ply")["points"], 2000);
+  EXPECT_EQ(info_json(std::string(TEC_SHARED_DATA) + "/reference/cup_X.vox3mm.ply")["points"], 1511);
+  EXPECT_EQ(info_json(std::string(TEC_SHARED_DATA) + "/reference/plate_shapes.vox3mm.ply")["points"], 6228);
+  // The reference's own HDF5 (written by h5py) is readable too.
+  const json st = info_json(std::string(TEC_SHARED_DATA) + "/reference/sphere2k.stages.h5");
+  EXPECT_EQ(st["points"], 2000);
 }
 
 struct BadCase {
@@ -162,7 +168,10 @@ TEST(Cli, UnwritableOutputFolder) {
   EXPECT_NE(m.err.find("folder '" + (d / "no/such/folder") + "' does not exist"), std::string::npos) << m.err;
 }
 
-TEST(Cli, KilledMidWriteLeavesNothingAndKeepsTheOldFile) {
+class CliKilled : public ::testing::TestWithParam<int> {};
+
+TEST_P(CliKilled, MidWriteLeavesNothingAndKeepsTheOldFile) {
+  const int sig = GetParam();
   TempDir d;
   const std::string out = d / "big.ply";
   tec::io::write_file_atomic(out, "old contents");
@@ -179,18 +188,21 @@ TEST(Cli, KilledMidWriteLeavesNothingAndKeepsTheOldFile) {
       for (const auto& f : d.files()) seen = seen || f.find(".tmp.") != std::string::npos;
       if (!seen) std::this_thread::sleep_for(std::chrono::microseconds(500));
     }
-    if (seen) kill(pid, SIGTERM);
+    if (seen) kill(pid, sig);
     int st = 0;
     waitpid(pid, &st, 0);
     if (!seen) continue;  // finished before we saw it: try a bigger run
-    ASSERT_TRUE(WIFSIGNALED(st)) << "expected death by SIGTERM";
-    EXPECT_EQ(WTERMSIG(st), SIGTERM);
+    ASSERT_TRUE(WIFSIGNALED(st)) << "expected death by signal " << sig;
+    EXPECT_EQ(WTERMSIG(st), sig);
     EXPECT_EQ(d.files(), std::vector<std::string>{"big.ply"});
     EXPECT_EQ(slurp(out), "old contents");
     return;
   }
   FAIL() << "never saw the temporary file";
 }
+
+INSTANTIATE_TEST_SUITE_P(Signals, CliKilled, ::testing::Values(SIGTERM, SIGINT, SIGHUP),
+                         [](const auto& i) { return i.param == SIGINT ? "SIGINT" : i.param == SIGTERM ? "SIGTERM" : "SIGHUP"; });
 
 TEST(Cli, PipesThroughStdinAndStdout) {
   const RunResult s = run_tool("tec-synth", {"-o", "-", "-n", "300", "--shape", "hemisphere"});
@@ -304,6 +316,23 @@ TEST(Cli, ThreadsFromEnvironment) {
   EXPECT_EQ(threads({"OMP_NUM_THREADS=3"}), 3);
   EXPECT_EQ(threads({"OMP_NUM_THREADS=", "SLURM_CPUS_PER_TASK=5"}), 5);
   EXPECT_EQ(threads({"OMP_NUM_THREADS=3"}, {"--threads", "1"}), 1);
+}
+
+TEST(Cli, ProgressOnlyOnATerminalAndNotWhenQuiet) {
+  TempDir d;
+  std::vector<std::string> files;
+  for (int i = 0; i < 3; ++i) {
+    files.push_back(d / ("f" + std::to_string(i) + ".ply"));
+    ASSERT_EQ(run_tool("tec-synth", {"-o", files.back(), "-n", "50"}).status, 0);
+  }
+  const RunResult tty = run_tool_on_terminal("tec-info", files);
+  EXPECT_EQ(tty.status, 0);
+  EXPECT_NE(tty.err.find("tec-info ["), std::string::npos) << tty.err;
+  EXPECT_NE(tty.err.find("100% 3/3"), std::string::npos) << tty.err;
+  std::vector<std::string> quiet = files;
+  quiet.insert(quiet.begin(), "-q");
+  EXPECT_EQ(run_tool_on_terminal("tec-info", quiet).err, "");
+  EXPECT_EQ(run_tool("tec-info", files).err, "");  // a pipe gets no progress
 }
 
 TEST(Cli, QuietOnSuccessWhenNotATerminal) {

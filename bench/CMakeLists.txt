@@ -1,0 +1,9 @@
+find_package(benchmark REQUIRED)
+add_executable(bench_io bench_io.cpp)
+target_link_libraries(bench_io PRIVATE tec tec_warnings benchmark::benchmark)
+if(TEC_WITH_PCL)
+  # PCL's own PLY reader is the baseline the figures are compared with.
+  target_compile_definitions(bench_io PRIVATE TEC_BENCH_PCL=1)
+  target_include_directories(bench_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_link_libraries(bench_io PRIVATE ${PCL_IO_LIBRARIES} ${PCL_COMMON_LIBRARIES})
+endif()

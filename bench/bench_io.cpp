@@ -1,0 +1,111 @@
+// I/O and geometry figures at the scales users meet: the paper's clouds (1.5k–6k points) up to
+// a million points. Run: build/bench/bench_io --benchmark_counters_tabular=true
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+
+#include "tec/geometry/kdtree.hpp"
+#include "tec/io/bytes.hpp"
+#include "tec/io/cloud_io.hpp"
+#include "tec/synth/synth.hpp"
+
+#ifdef TEC_BENCH_PCL
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/io/ply_io.h>
+#endif
+
+namespace {
+
+const tec::Cloud& cloud(std::size_t n) {
+  static std::map<std::size_t, tec::Cloud> cache;
+  auto it = cache.find(n);
+  if (it == cache.end()) {
+    tec::synth::Options o;
+    o.n = n;
+    o.target = tec::synth::Target::x;
+    it = cache.emplace(n, tec::synth::generate(o)).first;
+  }
+  return it->second;
+}
+
+std::string scratch(const std::string& name) { return (std::filesystem::temp_directory_path() / ("tec-bench-" + name)).string(); }
+
+void points_counter(benchmark::State& s, std::size_t n) {
+  s.counters["points/s"] = benchmark::Counter(double(n), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_SynthSphere(benchmark::State& s) {
+  tec::synth::Options o;
+  o.n = std::size_t(s.range(0));
+  for (auto _ : s) benchmark::DoNotOptimize(tec::synth::generate(o));
+  points_counter(s, o.n);
+}
+
+void BM_PlyWriteBinary(benchmark::State& s) {
+  const tec::Cloud& c = cloud(std::size_t(s.range(0)));
+  const std::string path = scratch("w.ply");
+  for (auto _ : s) tec::io::write_cloud(path, c);
+  points_counter(s, std::size_t(c.size()));
+}
+
+void BM_PlyReadBinary(benchmark::State& s) {
+  const std::string path = scratch("r.ply");
+  tec::io::write_cloud(path, cloud(std::size_t(s.range(0))));
+  for (auto _ : s) benchmark::DoNotOptimize(tec::io::read_cloud(path));
+  points_counter(s, std::size_t(s.range(0)));
+}
+
+void BM_PlyReadAscii(benchmark::State& s) {
+  const std::string path = scratch("ra.ply");
+  tec::io::WriteOptions o;
+  o.ascii = true;
+  tec::io::write_cloud(path, cloud(std::size_t(s.range(0))), o);
+  for (auto _ : s) benchmark::DoNotOptimize(tec::io::read_cloud(path));
+  points_counter(s, std::size_t(s.range(0)));
+}
+
+#ifdef TEC_BENCH_PCL
+void BM_PclPlyReadBinary(benchmark::State& s) {  // baseline: PCL's generic PLY reader
+  const std::string path = scratch("rp.ply");
+  tec::io::write_cloud(path, cloud(std::size_t(s.range(0))));
+  pcl::PLYReader reader;
+  for (auto _ : s) {
+    pcl::PCLPointCloud2 pc;
+    reader.read(path, pc);
+    benchmark::DoNotOptimize(pc.data.data());
+  }
+  points_counter(s, std::size_t(s.range(0)));
+}
+BENCHMARK(BM_PclPlyReadBinary)->Arg(6000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+#endif
+
+void BM_H5Write(benchmark::State& s) {
+  const tec::Cloud& c = cloud(std::size_t(s.range(0)));
+  const std::string path = scratch("w.h5");
+  for (auto _ : s) tec::io::write_cloud(path, c);
+  points_counter(s, std::size_t(c.size()));
+}
+
+void BM_H5Read(benchmark::State& s) {
+  const std::string path = scratch("r.h5");
+  tec::io::write_cloud(path, cloud(std::size_t(s.range(0))));
+  for (auto _ : s) benchmark::DoNotOptimize(tec::io::read_cloud(path));
+  points_counter(s, std::size_t(s.range(0)));
+}
+
+void BM_MeanSpacing(benchmark::State& s) {
+  const tec::Cloud& c = cloud(std::size_t(s.range(0)));
+  for (auto _ : s) benchmark::DoNotOptimize(tec::mean_spacing(c.points));
+  points_counter(s, std::size_t(c.size()));
+}
+
+}  // namespace
+
+BENCHMARK(BM_SynthSphere)->Arg(6000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlyWriteBinary)->Arg(6000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlyReadBinary)->Arg(6000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlyReadAscii)->Arg(6000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_H5Write)->Arg(6000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_H5Read)->Arg(6000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MeanSpacing)->Arg(6000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK_MAIN();
