@@ -4,6 +4,10 @@
 #include "tec/io/bytes.hpp"
 #include "test_util.hpp"
 
+#include <sys/stat.h>
+
+#include <thread>
+
 using namespace tec;
 
 TEST(Atomic, CommitRenamesAndLeavesNoTemporary) {
@@ -30,6 +34,25 @@ TEST(Atomic, FailureLeavesExistingFileUntouched) {
   }
   EXPECT_EQ(d.files(), std::vector<std::string>{"a.txt"});
   EXPECT_EQ(io::read_all(d / "a.txt"), "old");
+}
+
+TEST(Atomic, DevicesAreWrittenInPlaceNotReplaced) {
+  // Renaming a temporary over /dev/null would replace the device node (as root).
+  struct stat before {};
+  ASSERT_EQ(::stat("/dev/null", &before), 0);
+  io::write_file_atomic("/dev/null", "discarded");
+  struct stat after {};
+  ASSERT_EQ(::stat("/dev/null", &after), 0);
+  EXPECT_TRUE(S_ISCHR(after.st_mode));
+  EXPECT_EQ(after.st_rdev, before.st_rdev);
+  TempDir d;
+  ASSERT_EQ(::mkfifo((d / "fifo").c_str(), 0600), 0);
+  std::string got;
+  std::thread reader([&] { got = io::read_all(d / "fifo"); });
+  io::write_file_atomic(d / "fifo", "through a pipe");
+  reader.join();
+  EXPECT_EQ(got, "through a pipe");
+  EXPECT_EQ(d.files(), std::vector<std::string>{"fifo"});
 }
 
 TEST(Atomic, MissingOrUnwritableFolder) {

@@ -69,8 +69,18 @@ AtomicOutput::AtomicOutput(std::string path) : path_(std::move(path)) {
   if (is_stdout()) return;
   install_signal_cleanup();
   struct stat st {};
-  if (::stat(path_.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
-    fail(Exit::cant_create, path_, "cannot create output: is a directory");
+  if (::stat(path_.c_str(), &st) == 0) {
+    if (S_ISDIR(st.st_mode)) fail(Exit::cant_create, path_, "cannot create output: is a directory");
+    if (!S_ISREG(st.st_mode)) {
+      // A device or FIFO (/dev/null, a named pipe) is written in place: renaming over it
+      // would replace the device node itself.
+      direct_ = true;
+      temp_ = path_;
+      file_ = std::fopen(path_.c_str(), "wb");
+      if (!file_) fail(Exit::cant_create, path_, std::string("cannot create output: ") + std::strerror(errno));
+      return;
+    }
+  }
   const std::string dir = folder_of(path_);
   if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
     fail(Exit::cant_create, path_, "cannot create output: folder '" + dir + "' does not exist");
@@ -117,6 +127,10 @@ void AtomicOutput::commit() {
       fail(Exit::io, path_, std::string("write error: ") + std::strerror(err));
     }
   }
+  if (direct_) {
+    done_ = true;
+    return;
+  }
   if (std::rename(temp_.c_str(), path_.c_str()) != 0) {
     const int err = errno;
     discard();
@@ -134,7 +148,7 @@ void AtomicOutput::discard() {
     std::fclose(file_);
     file_ = nullptr;
   }
-  if (!temp_.empty()) ::unlink(temp_.c_str());
+  if (!temp_.empty() && !direct_) ::unlink(temp_.c_str());
   release_slot(slot_);
   slot_ = -1;
 }

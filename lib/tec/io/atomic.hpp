@@ -18,7 +18,8 @@ class AtomicOutput {
 
   bool is_stdout() const { return path_ == "-"; }
   const std::string& path() const { return path_; }
-  // The temporary file, for libraries that write by name (HDF5). Empty for stdout.
+  // The temporary file, for libraries that write by name (HDF5). Empty for stdout; the path
+  // itself for a device or FIFO, which is written in place.
   const std::string& temp_path() const { return temp_; }
   void write(std::string_view bytes);
   void commit();
@@ -29,6 +30,7 @@ class AtomicOutput {
   std::FILE* file_ = nullptr;
   int slot_ = -1;
   bool done_ = false;
+  bool direct_ = false;  // not a regular file: written in place, nothing to rename or remove
 };
 
 // The common case: all bytes at once.
