@@ -23,6 +23,9 @@ add_library(tec STATIC
   tec/synth/synth.cpp
   tec/info/info.cpp
   tec/compare/compare.cpp
+  tec/laplace/fans.cpp
+  tec/laplace/tufted.cpp
+  tec/laplace/laplace.cpp
   tec/cli/tool.cpp
   tec/cli/progress.cpp
 

@@ -1,4 +1,6 @@
 // tec-info: what a file holds.
+#include <unistd.h>
+
 #include <iostream>
 
 #include "tec/cli/progress.hpp"
@@ -22,7 +24,9 @@ int main(int argc, char** argv) {
       if (opt.format == tec::io::Format::unknown) tec::fail(tec::Exit::usage, "", "unknown --from '" + from + "'");
     }
     nlohmann::json reports = nlohmann::json::array();
-    tec::cli::Progress progress(tool.interactive() && files.size() > 1, "tec-info", files.size());
+    // With text reports on the same terminal the reports themselves show the progress.
+    const bool bar = tool.interactive() && files.size() > 1 && (tool.json() || !::isatty(STDOUT_FILENO));
+    tec::cli::Progress progress(bar, "tec-info", files.size());
     for (const auto& f : files) {
       nlohmann::json r = tec::info::inspect(f, opt);
       if (!tool.summary().contains("files") && files.size() == 1) tool.summary().update(r);

@@ -223,6 +223,14 @@ TEST(Cli, PipesThroughStdinAndStdout) {
   EXPECT_EQ(bad.err, "tec-info: error: <stdin>: unknown format (expected PLY, HDF5, PCD, XYZ/CSV, OBJ, STL, OFF or glTF)\n");
 }
 
+TEST(Cli, BrokenPipeLeavesNoTemporary) {
+  TempDir d;
+  const std::string cmd = tool_path("tec-synth") + " -o - -n 200000 --summary " + (d / "s.json") + " | head -c 3 >/dev/null";
+  const RunResult r = run_tool("/bin/sh", {"-c", cmd});
+  EXPECT_EQ(r.status, 0);
+  EXPECT_TRUE(d.files().empty()) << d.files().front();
+}
+
 TEST(Cli, JsonRefusedWhenStdoutCarriesData) {
   const RunResult r = run_tool("tec-synth", {"-o", "-", "--json"});
   EXPECT_EQ(r.status, 64);
@@ -304,6 +312,12 @@ TEST(Cli, ConfigFileAndPrintConfig) {
   EXPECT_EQ(j["parameters"]["shape"], "disk");
   const RunResult bad = run_tool("tec-synth", {"--config", d / "missing.toml", "-o", d / "c.ply"});
   EXPECT_EQ(bad.status, 64);
+  // A flag a config file sets to false is false, in the run and in what it records.
+  tec::io::write_file_atomic(d / "off.toml", "ascii=false\n");
+  const RunResult off = run_tool("tec-synth", {"--config", d / "off.toml", "-o", d / "o.ply", "-n", "5", "--json"});
+  ASSERT_EQ(off.status, 0) << off.err;
+  EXPECT_EQ(json::parse(off.out)["parameters"]["ascii"], false);
+  EXPECT_EQ(slurp(d / "o.ply").find("format ascii"), std::string::npos);
 }
 
 TEST(Cli, ThreadsFromEnvironment) {

@@ -155,6 +155,11 @@ TEST(CloudIo, CsvEmptyCellIsAnErrorNotAShiftedColumn) {
                "e.csv: line 2: empty cell");
   const Cloud c = io::parse_text_cloud("x;y;z\n0;1.5;2\n", "semi.csv", io::Format::csv);  // ';' files
   EXPECT_EQ(c.size(), 1);
+  // Longer than any small-string buffer: the delimiter is detected on the file itself.
+  std::string longer = "x,y,z,intensity\n";
+  for (int i = 0; i < 50; ++i) longer += "0.125,0.25,0.5,1\n";
+  longer += "1,2,,4\n";
+  expect_error([&] { io::parse_text_cloud(longer, "long.csv", io::Format::csv); }, Exit::data, "line 52: empty cell");
 }
 
 TEST(CloudIo, XyzCarriesHistory) {

@@ -42,6 +42,15 @@ TEST(Compare, EqualInfinitiesAreEqual) {
   f.write_vector("/v", Eigen::Vector2d(INFINITY, -INFINITY));
   f.close();
   EXPECT_TRUE(compare::compare_files(d / "inf.h5", d / "inf.h5", {}).empty());
+  // A relative tolerance of an infinity must not accept a finite value.
+  h5::File g = h5::File::create(d / "fin.h5");
+  g.write_vector("/v", Eigen::Vector2d(5, -INFINITY));
+  g.close();
+  compare::Options loose;
+  loose.tol.rtol = 0.5;
+  const auto diffs = compare::compare_files(d / "fin.h5", d / "inf.h5", loose);
+  ASSERT_EQ(diffs.size(), 1u);
+  EXPECT_NE(diffs[0].what.find("1 of 2 values differ; worst at [0]"), std::string::npos) << diffs[0].what;
 }
 
 TEST(Compare, JsonByContentWhateverTheName) {

@@ -9,13 +9,18 @@ Progress::Progress(bool enabled, std::string label, std::uint64_t total)
 
 Progress::~Progress() {
   if (enabled_ && drawn_) {
-    draw(total_);
+    draw(done_);  // where it got to: a failed run does not jump to 100%
     std::fputs("\n", stderr);
   }
 }
 
 void Progress::update(std::uint64_t done) {
+  done_ = done;
   if (!enabled_) return;
+  if (done == total_) {  // always show completion
+    draw(done);
+    return;
+  }
   const auto now = std::chrono::steady_clock::now();
   if (drawn_ && now - last_ < std::chrono::milliseconds(100)) return;
   last_ = now;

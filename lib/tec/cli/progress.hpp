@@ -20,6 +20,7 @@ class Progress {
   std::uint64_t total_;
   std::chrono::steady_clock::time_point last_;
   bool drawn_ = false;
+  std::uint64_t done_ = 0;
 };
 
 }  // namespace tec::cli

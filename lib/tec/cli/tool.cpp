@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -51,9 +52,10 @@ std::string shell_quote(const std::string& s) {
 }  // namespace
 
 int default_threads() {
-  if (int n = positive_env("OMP_NUM_THREADS")) return n;
-  if (int n = positive_env("SLURM_CPUS_PER_TASK")) return n;
-  return std::max(1, int(std::thread::hardware_concurrency()));
+  int n = positive_env("OMP_NUM_THREADS");
+  if (!n) n = positive_env("SLURM_CPUS_PER_TASK");
+  if (!n) n = int(std::thread::hardware_concurrency());
+  return std::clamp(n, 1, 4096);
 }
 
 Tool::Tool(std::string name, std::string description) : name_(std::move(name)), app_(std::move(description), name_) {
@@ -98,8 +100,8 @@ nlohmann::json Tool::parameters() const {
     if (is_plumbing(o)) continue;
     std::string key = o->get_lnames().empty() ? o->get_name(true, false) : o->get_lnames().front();
     if (key.empty()) continue;
-    if (o->get_expected_max() == 0) {  // a flag
-      p[key] = o->count() > 0;
+    if (o->get_expected_max() == 0) {  // a flag: its value, which a config file may set to false
+      p[key] = o->count() > 0 && o->as<bool>();
       continue;
     }
     std::vector<std::string> vals = o->count() > 0 ? o->results() : std::vector<std::string>{};

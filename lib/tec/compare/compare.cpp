@@ -60,7 +60,8 @@ class Comparer {
     for (std::size_t i = 0; i < a.size(); ++i) {
       if (a[i] == b[i] || (std::isnan(a[i]) && std::isnan(b[i]))) continue;  // equal infinities too
       const double d = std::abs(a[i] - b[i]), allowed = t.atol + t.rtol * std::abs(b[i]);
-      if (d <= allowed) continue;
+      // A tolerance relative to an infinity would accept anything: non-finite values must match.
+      if (std::isfinite(a[i]) && std::isfinite(b[i]) && d <= allowed) continue;
       ++bad;
       const double excess = std::isnan(d) ? INFINITY : d - allowed;
       if (excess > worst_excess) {
@@ -140,6 +141,7 @@ class Comparer {
       if (ka != kb) { add(path, "is a group in one file and a dataset in the other"); continue; }
       if (ka == h5::Kind::group) { h5_group(a, b, path); continue; }
       const auto ia = a.info(path), ib = b.info(path);
+      h5_attrs(a, b, path);
       if (ia.shape != ib.shape) {
         add(path, "shape " + json(ia.shape).dump() + ", expected " + json(ib.shape).dump());
         continue;
@@ -153,7 +155,6 @@ class Comparer {
       std::vector<std::uint64_t> sa, sb;
       const auto va = a.read_flat(path, sa), vb = b.read_flat(path, sb);
       values(path, va, vb, sa);
-      h5_attrs(a, b, path);
     }
   }
 

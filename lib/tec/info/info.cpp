@@ -97,7 +97,7 @@ json inspect(const std::string& path, const Options& opt) {
       if (a != "history" && a != "parameters") root[a] = f.attr("/", a);
     r["hdf5"]["attrs"] = root;
     r["history"] = io::read_history(f);
-    r["parameters"] = parsed_parameters(f.attr_string("/", "parameters").value_or(""));
+    r["file_parameters"] = parsed_parameters(f.attr_string("/", "parameters").value_or(""));
     if (f.kind("/points") == h5::Kind::dataset) r.update(cloud_report(io::read_cloud_h5(f), opt));
     return r;
   }
@@ -124,7 +124,7 @@ json inspect(const std::string& path, const Options& opt) {
     c = io::parse_cloud(bytes, path, fmt);
   }
   r["history"] = c.history;
-  r["parameters"] = parsed_parameters(c.parameters);
+  r["file_parameters"] = parsed_parameters(c.parameters);
   r.update(cloud_report(c, opt));
   return r;
 }
@@ -181,7 +181,8 @@ std::string to_text(const json& r) {
       s << "  attr         " << k << " = " << (v.is_string() ? v.get<std::string>() : v.dump()) << "\n";
   }
   for (const auto& h : r["history"]) s << "  history      " << h.get<std::string>() << "\n";
-  if (r.contains("parameters") && !r["parameters"].is_null()) s << "  parameters   " << r["parameters"].dump() << "\n";
+  if (r.contains("file_parameters") && !r["file_parameters"].is_null())
+    s << "  parameters   " << r["file_parameters"].dump() << "\n";
   return s.str();
 }
 

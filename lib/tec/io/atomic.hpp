@@ -36,7 +36,7 @@ class AtomicOutput {
 // The common case: all bytes at once.
 void write_file_atomic(const std::string& path, std::string_view bytes);
 
-// Installs the SIGINT/SIGTERM/SIGHUP handler that removes pending temporaries, then dies by
+// Installs the SIGINT/SIGTERM/SIGHUP/SIGPIPE handler that removes pending temporaries, then dies by
 // the same signal (so the shell sees 128+N). Idempotent; AtomicOutput calls it.
 void install_signal_cleanup();
 

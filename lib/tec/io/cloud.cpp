@@ -25,6 +25,10 @@ void Cloud::set_field(const std::string& n, Eigen::VectorXd values) {
   fields.push_back({n, std::move(values)});
 }
 
+bool fits_float(const Eigen::VectorXd& v) {
+  return (v.array().abs() <= double(std::numeric_limits<float>::max()) || !v.array().isFinite()).all();
+}
+
 void validate(const Cloud& c, const std::string& name) {
   const Eigen::Index n = c.size();
   if (n == 0) fail(Exit::data, name, "no points");
@@ -165,9 +169,7 @@ ply::File cloud_to_ply(const Cloud& c, const PlyWriteOptions& opt) {
   }
   for (const Field& f : c.fields) {
     // A float field that would overflow to infinity is written as double instead.
-    const bool fits_float = (f.values.array().abs() <= double(std::numeric_limits<float>::max()) ||
-                             !f.values.array().isFinite()).all();
-    const ply::Type t = fits_float ? opt.field_type : ply::Type::float64;
+    const ply::Type t = fits_float(f.values) ? opt.field_type : ply::Type::float64;
     column("scalar_" + f.name, t, [&](Eigen::Index i) {
       return t == ply::Type::float32 ? double(static_cast<float>(f.values[i])) : f.values[i];
     });

@@ -41,6 +41,9 @@ struct Cloud {
   void set_field(const std::string& name, Eigen::VectorXd values);
 };
 
+// True when every finite value survives conversion to float without overflowing.
+bool fits_float(const Eigen::VectorXd& v);
+
 // Checks shapes agree and coordinates are finite; `name` is the file named in errors.
 void validate(const Cloud& c, const std::string& name);
 

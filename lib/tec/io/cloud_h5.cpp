@@ -31,8 +31,9 @@ Cloud read_cloud_h5(const h5::File& f) {
     if (info.shape.size() != 2 || info.shape[1] != 3) fail(Exit::data, f.name(), "/colors must have shape (N,3)");
     check_rows("/colors", Eigen::Index(info.shape[0]));
     const h5::RowMatrixXd m = f.read_matrix("/colors");
-    // Floats are in [0,1], as Open3D stores them; integers of any width are 0–255 values.
-    const double scale = info.dtype[0] == 'f' ? 255.0 : 1.0;
+    // Floats are in [0,1], as Open3D stores them; 16-bit integers span 0–65535 as in PLY;
+    // other integers are 0–255 values.
+    const double scale = info.dtype[0] == 'f' ? 255.0 : info.dtype == "u2" ? 255.0 / 65535.0 : 1.0;
     if (!m.allFinite()) fail(Exit::data, f.name(), "/colors holds non-finite values");
     c.colors = (m.array() * scale).round().max(0.0).min(255.0).cast<std::uint8_t>();
   }

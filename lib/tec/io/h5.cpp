@@ -359,6 +359,7 @@ std::vector<std::string> File::read_strings(const std::string& path) const {
   std::vector<std::string> out;
   if (H5Tis_variable_str(type.get()) > 0) {
     Handle mem = string_type();
+    H5Tset_cset(mem.get(), H5Tget_cset(type.get()));  // HDF5 converts no character sets
     std::vector<char*> p(n, nullptr);
     if (n && H5Dread(d.get(), mem.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()) < 0)
       h5fail(name_, "cannot read dataset '" + path + "'", Exit::data);
@@ -370,6 +371,7 @@ std::vector<std::string> File::read_strings(const std::string& path) const {
   std::string buf(n * size, '\0');
   Handle mem(H5Tcopy(H5T_C_S1));
   H5Tset_size(mem.get(), size);
+  H5Tset_cset(mem.get(), H5Tget_cset(type.get()));
   if (n && H5Dread(d.get(), mem.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0)
     h5fail(name_, "cannot read dataset '" + path + "'", Exit::data);
   for (std::size_t i = 0; i < n; ++i) {
@@ -509,6 +511,7 @@ nlohmann::json File::attr(const std::string& obj, const std::string& attr) const
     if (n != 1) return nullptr;
     if (H5Tis_variable_str(type.get()) > 0) {
       Handle mem = string_type();
+      H5Tset_cset(mem.get(), H5Tget_cset(type.get()));
       char* p = nullptr;
       if (H5Aread(a.get(), mem.get(), &p) < 0) return nullptr;
       std::string s = p ? p : "";
@@ -519,6 +522,7 @@ nlohmann::json File::attr(const std::string& obj, const std::string& attr) const
     std::string s(size, '\0');
     Handle mem(H5Tcopy(H5T_C_S1));
     H5Tset_size(mem.get(), size);
+    H5Tset_cset(mem.get(), H5Tget_cset(type.get()));
     if (H5Aread(a.get(), mem.get(), s.data()) < 0) return nullptr;
     s.resize(std::strlen(s.c_str()));
     return s;

@@ -23,8 +23,10 @@ Cloud read_mesh(const std::string& bytes, const std::string& path, Format f) {
   const unsigned flags = aiProcess_RemoveComponent | aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                          aiProcess_PreTransformVertices;
   // From a named file assimp resolves relative references (glTF buffers) beside it.
-  const aiScene* s = path == "-" ? imp.ReadFileFromMemory(bytes.data(), bytes.size(), flags, format_name(f))
-                                 : imp.ReadFile(path, flags);
+  // A format forced against the file's extension must come from memory with that hint.
+  const bool by_name = path != "-" && format_from_extension(path) == f;
+  const aiScene* s = by_name ? imp.ReadFile(path, flags)
+                             : imp.ReadFileFromMemory(bytes.data(), bytes.size(), flags, format_name(f));
   if (!s || !s->mRootNode) fail(Exit::data, name, std::string("cannot read ") + format_name(f) + " mesh: " + imp.GetErrorString());
   std::size_t nv = 0, nf = 0;
   for (unsigned m = 0; m < s->mNumMeshes; ++m) {

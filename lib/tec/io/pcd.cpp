@@ -136,7 +136,12 @@ void write_pcd(const std::string& path, const Cloud& c, bool ascii, bool double_
   if (c.has_normals())
     for (const char* n : {"normal_x", "normal_y", "normal_z"}) add(n, pcl::PCLPointField::FLOAT64);
   if (c.has_colors()) add("rgb", pcl::PCLPointField::FLOAT32);  // PCL's packed 0x00RRGGBB
-  for (const Field& f : c.fields) add(f.name, double_fields ? pcl::PCLPointField::FLOAT64 : pcl::PCLPointField::FLOAT32);
+  // As for PLY: a field that would overflow float is stored as double.
+  std::vector<bool> as_double;
+  for (const Field& f : c.fields) {
+    as_double.push_back(double_fields || !fits_float(f.values));
+    add(f.name, as_double.back() ? pcl::PCLPointField::FLOAT64 : pcl::PCLPointField::FLOAT32);
+  }
   pc.point_step = offset;
   pc.row_step = offset * pc.width;
   pc.data.resize(std::size_t(pc.row_step));
@@ -152,9 +157,9 @@ void write_pcd(const std::string& path, const Cloud& c, bool ascii, bool double_
       std::memcpy(p, &v, 4);
       p += 4;
     }
-    for (const Field& f : c.fields) {
-      if (double_fields) put_d(f.values[i]);
-      else put_f(float(f.values[i]));
+    for (std::size_t k = 0; k < c.fields.size(); ++k) {
+      if (as_double[k]) put_d(c.fields[k].values[i]);
+      else put_f(float(c.fields[k].values[i]));
     }
   }
   pcl::PCDWriter w;

@@ -65,7 +65,8 @@ std::vector<std::string_view> split_cells(std::string_view line, char csv_delim)
 }
 
 char csv_delimiter(const std::string& bytes) {
-  for (auto line : split_tokens(bytes.substr(0, 65536), "\n")) {
+  const std::string_view head = std::string_view(bytes).substr(0, 65536);
+  for (auto line : split_tokens(head, "\n")) {
     line = trim(line);
     if (is_comment(line)) continue;
     for (char c : {',', ';', '\t'})

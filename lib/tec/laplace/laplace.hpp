@@ -1,0 +1,40 @@
+#pragma once
+// The discrete Laplacian L = M⁻¹C of a captured surface: the robust point-cloud Laplacian of
+// Sharp & Crane (2020) — the operator of the robust_laplacian package — for clouds, and the
+// tufted or plain cotan Laplacian for meshes.
+#include <string>
+
+#include "tec/laplace/fans.hpp"
+#include "tec/laplace/tufted.hpp"
+
+namespace tec::laplace {
+
+struct Options {
+  int n_neighbors = 30;
+  double mollify_factor = 1e-5;
+  Compat compat = Compat::none;
+};
+
+struct Timings {
+  double knn = 0, normals = 0, fans = 0, cover = 0, flips = 0, assembly = 0;
+};
+
+struct Result {
+  Operator op;                           // C, M, unreferenced points, components
+  std::vector<std::uint8_t> boundary;    // clouds: the fan around the point does not close
+  std::size_t boundary_count = 0;
+  Points normals;                        // clouds: the PCA normals used (sign arbitrary)
+  std::vector<Triangle> soup;            // the triangles the operator was built on
+  Timings seconds;
+};
+
+Result point_cloud_laplacian(const Points& points, const Options& opt = {});
+// Tufted Laplacian on the mesh's own faces (no ⅓: the faces are not a triple soup).
+Result mesh_laplacian(const Points& points, const Faces& faces, const Options& opt = {});
+// The textbook cotan Laplacian of a mesh (no cover, no flips); wrong on nonmanifold meshes.
+Result cotan_laplacian(const Points& points, const Faces& faces);
+
+// Mean distance from each point to its 3 nearest neighbours: the spacing h of τ = α h².
+double neighbor_spacing(const Points& points, int k = 3);
+
+}  // namespace tec::laplace
