@@ -7,3 +7,7 @@ if(TEC_WITH_PCL)
   target_include_directories(bench_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
   target_link_libraries(bench_io PRIVATE ${PCL_IO_LIBRARIES} ${PCL_COMMON_LIBRARIES})
 endif()
+
+# A reduced run in ctest keeps the benchmarks building and running; the figures come from
+# full runs (docs/benchmarks.md).
+add_test(NAME bench.io_smoke COMMAND bench_io --benchmark_filter=/6000 --benchmark_min_time=0.01)

@@ -32,4 +32,17 @@ std::string read_all(const std::string& path) {
   return out;
 }
 
+std::string read_head(const std::string& path, std::size_t n) {
+  const std::string name = display_input(path);
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) fail(Exit::no_input, name, std::string("cannot open: ") + std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) fail(Exit::no_input, name, "is a directory, not a file");
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) fail(Exit::no_input, name, std::string("cannot open: ") + std::strerror(errno));
+  std::string out(n, '\0');
+  out.resize(std::fread(out.data(), 1, n, f));
+  std::fclose(f);
+  return out;
+}
+
 }  // namespace tec::io

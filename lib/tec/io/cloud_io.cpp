@@ -24,7 +24,14 @@ Format detect_input_format(const std::string& path, const std::string& head) {
   return by_bytes;
 }
 
-Cloud read_cloud(const std::string& path, const ReadOptions& opt) { return parse_cloud(read_all(path), path, opt.format); }
+Cloud read_cloud(const std::string& path, const ReadOptions& opt) {
+  // A named HDF5 file is opened in place: no copy of what may be gigabytes of eigenvectors.
+  if (path != "-") {
+    const Format f = opt.format != Format::unknown ? opt.format : detect_input_format(path, read_head(path, 4096));
+    if (f == Format::hdf5) return read_cloud_h5(h5::File::open(path));
+  }
+  return parse_cloud(read_all(path), path, opt.format);
+}
 
 Cloud parse_cloud(const std::string& bytes, const std::string& path, Format f) {
   const std::string name = display_input(path);

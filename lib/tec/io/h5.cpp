@@ -125,7 +125,7 @@ File File::open(const std::string& path, bool writable) {
     fail(Exit::data, path, st.st_size == 0 ? "empty file" : "not an HDF5 file");
   }
   hid_t id = H5Fopen(path.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (id < 0) h5fail(path, "cannot open HDF5 file", writable ? Exit::cant_create : Exit::data);
+  if (id < 0) h5fail(path, writable ? "cannot open HDF5 file for writing" : "corrupt HDF5 file", writable ? Exit::cant_create : Exit::data);
   return File(id, path);
 }
 

@@ -74,11 +74,13 @@ void store(std::string& out, T v, bool swap) {
   out.append(reinterpret_cast<const char*>(b), sizeof(T));
 }
 
-void check_fits(Type t, double v, const std::string& where) {
+// The message is built only on failure: this runs once per value written.
+void check_fits(Type t, double v, const Element& e, const Property& p, const char* what = "value") {
   if (t == Type::float32 || t == Type::float64) return;
   const TypeInfo& ti = info(t);
   if (!(v >= ti.lo && v <= ti.hi) || v != std::floor(v))
-    fail(Exit::internal, "", "PLY writer: value " + format_double(v) + " of " + where + " does not fit type " + ti.classic);
+    fail(Exit::internal, "", std::string("PLY writer: ") + what + " " + format_double(v) + " of '" + e.name + "." +
+                                 p.name + "' does not fit type " + ti.classic);
 }
 
 void store_value(std::string& out, Type t, double v, bool swap) {
@@ -384,9 +386,14 @@ std::string serialize(const File& doc) {
   out += "end_header\n";
   const bool ascii = doc.format == Format::ascii;
   const bool swap = !ascii && ((doc.format == Format::binary_little_endian) != host_little_endian());
+  std::size_t estimate = out.size();
+  for (const Element& e : doc.elements)
+    for (const Property& p : e.properties)
+      estimate += p.values.size() * (ascii ? 12 : type_size(p.type)) + (p.is_list ? e.count * 4 : 0);
+  out.reserve(estimate);
   for (const Element& e : doc.elements) {
     for (const Property& p : e.properties)
-      for (double v : p.values) check_fits(p.type, v, "'" + e.name + "." + p.name + "'");
+      for (double v : p.values) check_fits(p.type, v, e, p);
     if (e.properties.empty()) continue;
     for (std::size_t row = 0; row < e.count; ++row) {
       bool first = true;
@@ -405,7 +412,7 @@ std::string serialize(const File& doc) {
           continue;
         }
         const std::size_t n = p.list_size(row);
-        check_fits(p.count_type, double(n), "list length of '" + e.name + "." + p.name + "'");
+        check_fits(p.count_type, double(n), e, p, "list length");
         put(p.count_type, double(n));
         for (std::size_t k = p.offsets[row]; k < p.offsets[row + 1]; ++k) put(p.type, p.values[k]);
       }
