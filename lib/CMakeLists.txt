@@ -20,12 +20,15 @@ add_library(tec STATIC
   tec/io/format.cpp
   tec/io/cloud_io.cpp
   tec/geometry/kdtree.cpp
+  tec/geometry/order.cpp
   tec/synth/synth.cpp
   tec/info/info.cpp
   tec/compare/compare.cpp
   tec/laplace/fans.cpp
   tec/laplace/tufted.cpp
   tec/laplace/laplace.cpp
+  tec/spectral/cholmod.cpp
+  tec/spectral/eigs.cpp
   tec/cli/tool.cpp
   tec/cli/progress.cpp
 
@@ -38,6 +41,6 @@ if(TEC_WITH_PCL)
 endif()
 target_link_libraries(tec
   PUBLIC tec_core nlohmann_json::nlohmann_json CLI11::CLI11 OpenMP::OpenMP_CXX Threads::Threads
-         tec_hdf5 tec_cholmod
+         tec_hdf5 tec_cholmod Spectra::Spectra
   PRIVATE tec_warnings assimp::assimp)
 target_include_directories(tec SYSTEM PUBLIC $<TARGET_PROPERTY:nanoflann::nanoflann,INTERFACE_INCLUDE_DIRECTORIES>)

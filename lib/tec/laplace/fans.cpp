@@ -177,7 +177,20 @@ Points neighbor_normals(const Points& p, const std::vector<std::uint32_t>& nbr, 
       s += d * d.transpose();
     }
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(s);
-    normals.row(i) = es.eigenvectors().col(0).normalized().transpose();
+    Eigen::Vector3d nn = es.eigenvectors().col(0).normalized();
+    // A sign the geometry fixes: the two nearest non-collinear neighbours turn counter-
+    // clockwise about n. (An eigensolver's sign can flip for a moved or turned copy, and a
+    // mirrored tangent frame walks the fan the other way round.)
+    const Eigen::Vector3d d0 = p.row(row[0]).transpose() - p.row(i).transpose();
+    for (int j = 1; j < k; ++j) {
+      const Eigen::Vector3d dj = p.row(row[j]).transpose() - p.row(i).transpose();
+      const double turn = nn.dot(d0.cross(dj));
+      if (std::abs(turn) > 1e-6 * d0.norm() * dj.norm()) {
+        if (turn < 0) nn = -nn;
+        break;
+      }
+    }
+    normals.row(i) = nn.transpose();
   }
   return normals;
 }

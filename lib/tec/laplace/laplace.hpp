@@ -13,21 +13,28 @@ struct Options {
   int n_neighbors = 30;
   double mollify_factor = 1e-5;
   Compat compat = Compat::none;
+  // Work in a spatially coherent order internally (results in input order). Several times
+  // faster on large unordered clouds; off in compat mode, whose processing order is the
+  // reference's so that ties resolve the same way.
+  bool reorder = true;
 };
 
 struct Timings {
-  double knn = 0, normals = 0, fans = 0, cover = 0, flips = 0, assembly = 0;
+  double reorder = 0, knn = 0, normals = 0, fans = 0, cover = 0, flips = 0, assembly = 0;
 };
 
 struct Result {
   Operator op;                           // C, M, unreferenced points, components
   std::vector<std::uint8_t> boundary;    // clouds: the fan around the point does not close
   std::size_t boundary_count = 0;
+  std::size_t duplicates = 0;            // clouds: further copies of a coincident point, unreferenced
   Points normals;                        // clouds: the PCA normals used (sign arbitrary)
   std::vector<Triangle> soup;            // the triangles the operator was built on
   Timings seconds;
 };
 
+// Default mode treats exact duplicates as unreferenced copies of the first (compat keeps them,
+// as the reference does).
 Result point_cloud_laplacian(const Points& points, const Options& opt = {});
 // Tufted Laplacian on the mesh's own faces (no ⅓: the faces are not a triple soup).
 Result mesh_laplacian(const Points& points, const Faces& faces, const Options& opt = {});

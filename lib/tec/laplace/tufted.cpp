@@ -333,7 +333,7 @@ Operator tufted_laplacian(const Points& p, const std::vector<Triangle>& soup, co
   for (std::size_t i = 0; i < n; ++i) op.unreferenced[i] = op.M[Eigen::Index(i)] == 0.0;
   double min_mass = INFINITY;
   for (std::size_t i = 0; i < n; ++i)
-    if (!op.unreferenced[i]) min_mass = std::min(min_mass, op.M[Eigen::Index(i)]);
+    if (!op.unreferenced[i]) min_mass = std::min(min_mass, opt.scale * op.M[Eigen::Index(i)]);
   // Columns of the symmetric matrix are its rows: build CSC directly, diagonal included.
   std::vector<int> outer(n + 1, 0);
   std::vector<int> inner;
@@ -342,7 +342,9 @@ Operator tufted_laplacian(const Points& p, const std::vector<Triangle>& soup, co
   value.reserve(entries.size() / 2 + n);
   for (std::size_t i = 0; i < n; ++i) {
     auto b = entries.begin() + row_start[i], en = entries.begin() + row_start[i + 1];
-    std::sort(b, en, [](const auto& x, const auto& y) { return x.first < y.first; });
+    // Stable: equal columns keep edge order, so C_ij and C_ji sum the same weights in the same
+    // order and C is symmetric to the last bit.
+    std::stable_sort(b, en, [](const auto& x, const auto& y) { return x.first < y.first; });
     double diag = 0;
     bool diag_done = false;
     auto emit_diag = [&] {

@@ -1,0 +1,76 @@
+#include "tec/spectral/cholmod.hpp"
+
+#include <cholmod.h>
+
+#include <cstring>
+
+#include "tec/core/error.hpp"
+
+namespace tec::spectral {
+
+struct CholmodFactor::Impl {
+  cholmod_common c{};
+  cholmod_factor* L = nullptr;
+  // Workspace reused by every solve (cholmod_l_solve2), so solving allocates nothing.
+  mutable cholmod_dense* x = nullptr;
+  mutable cholmod_dense* b = nullptr;
+  mutable cholmod_dense* y = nullptr;
+  mutable cholmod_dense* e = nullptr;
+  Impl() {
+    cholmod_l_start(&c);
+    c.print = 0;
+    c.error_handler = nullptr;
+  }
+  ~Impl() {
+    for (cholmod_dense** d : {&x, &b, &y, &e})
+      if (*d) cholmod_l_free_dense(d, &c);
+    if (L) cholmod_l_free_factor(&L, &c);
+    cholmod_l_finish(&c);
+  }
+};
+
+CholmodFactor::CholmodFactor(const Eigen::SparseMatrix<double>& A) : impl_(std::make_unique<Impl>()), n_(A.rows()) {
+  if (A.rows() != A.cols()) fail(Exit::internal, "", "Cholesky of a non-square matrix");
+  cholmod_common& c = impl_->c;
+  Eigen::SparseMatrix<double> upper = A.triangularView<Eigen::Upper>();
+  upper.makeCompressed();
+  const auto n = std::size_t(A.rows()), nnz = std::size_t(upper.nonZeros());
+  cholmod_sparse* s = cholmod_l_allocate_sparse(n, n, nnz, 1, 1, 1, CHOLMOD_REAL, &c);
+  if (!s) fail(Exit::internal, "", "CHOLMOD could not allocate the matrix (out of memory?)");
+  auto* p = static_cast<SuiteSparse_long*>(s->p);
+  auto* i = static_cast<SuiteSparse_long*>(s->i);
+  auto* x = static_cast<double*>(s->x);
+  for (std::size_t k = 0; k <= n; ++k) p[k] = upper.outerIndexPtr()[k];
+  for (std::size_t k = 0; k < nnz; ++k) {
+    i[k] = upper.innerIndexPtr()[k];
+    x[k] = upper.valuePtr()[k];
+  }
+  impl_->L = cholmod_l_analyze(s, &c);
+  const bool ok = impl_->L && cholmod_l_factorize(s, impl_->L, &c);
+  const int status = c.status;
+  cholmod_l_free_sparse(&s, &c);
+  if (!ok || status == CHOLMOD_NOT_POSDEF)
+    fail(Exit::data, "", "the shifted matrix C − σM is not positive definite (is C positive semidefinite?)");
+  if (status < 0) fail(Exit::internal, "", "CHOLMOD factorization failed (status " + std::to_string(status) + ")");
+  impl_->b = cholmod_l_allocate_dense(n, 1, n, CHOLMOD_REAL, &c);
+}
+
+CholmodFactor::~CholmodFactor() = default;
+
+void CholmodFactor::solve(const double* b, double* x) const {
+  Impl& m = *impl_;
+  std::memcpy(m.b->x, b, sizeof(double) * std::size_t(n_));
+  if (!cholmod_l_solve2(CHOLMOD_A, m.L, m.b, nullptr, &m.x, nullptr, &m.y, &m.e, &m.c))
+    fail(Exit::internal, "", "CHOLMOD solve failed");
+  std::memcpy(x, m.x->x, sizeof(double) * std::size_t(n_));
+}
+
+double CholmodFactor::factor_nonzeros() const {
+  const cholmod_factor* L = impl_->L;
+  if (L->is_super) return double(static_cast<const SuiteSparse_long*>(L->px)[L->nsuper]);
+  double nz = 0;
+  for (std::size_t j = 0; j < L->n; ++j) nz += double(static_cast<const SuiteSparse_long*>(L->nz)[j]);
+  return nz;
+}
+
+}  // namespace tec::spectral

@@ -1,0 +1,28 @@
+#pragma once
+// A sparse Cholesky factorization (SuiteSparse CHOLMOD, supernodal) of a symmetric positive
+// definite matrix, solved against many right-hand sides.
+#include <memory>
+
+#include <Eigen/SparseCore>
+
+namespace tec::spectral {
+
+class CholmodFactor {
+ public:
+  // Factorizes A (symmetric; its upper triangle is read). Not positive definite: Exit::data.
+  explicit CholmodFactor(const Eigen::SparseMatrix<double>& A);
+  ~CholmodFactor();
+  CholmodFactor(const CholmodFactor&) = delete;
+  CholmodFactor& operator=(const CholmodFactor&) = delete;
+
+  Eigen::Index rows() const { return n_; }
+  void solve(const double* b, double* x) const;  // x = A⁻¹ b
+  double factor_nonzeros() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  Eigen::Index n_ = 0;
+};
+
+}  // namespace tec::spectral

@@ -1,0 +1,35 @@
+#pragma once
+// The first k generalized eigenpairs C φ = λ M φ of a weak Laplacian C and a lumped
+// (diagonal) mass M: shift-invert Lanczos (Spectra) on a CHOLMOD factorization of C − σM with
+// σ just below zero, or a dense solver for small problems.
+#include <string>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+namespace tec::spectral {
+
+struct EigsOptions {
+  int k = 200;
+  int ncv = 0;              // Lanczos basis size; 0: min(N, max(2k + 1, k + 32))
+  double tolerance = 1e-10;  // relative, on the Ritz values
+  int max_restarts = 1000;
+  // σ = −shift_fraction × (median of C_ii / M_ii): below the zero eigenvalues, whatever the units.
+  double shift_fraction = 1e-8;
+  Eigen::Index dense_below = 1500;  // N at or below this: dense solver
+};
+
+struct Eigenpairs {
+  Eigen::VectorXd values;   // ascending
+  Eigen::MatrixXd vectors;  // N × k, M-orthonormal, largest-|.| entry of each positive
+  Eigen::VectorXd residuals;  // ‖Cφ − λMφ‖ / ‖Mφ‖
+  int zero_count = 0;         // eigenvalues below 1e-8 × the median diagonal ratio: one per component
+  double sigma = 0;
+  std::string method;         // "dense" or "shift-invert Lanczos"
+  int restarts = 0, solves = 0;
+};
+
+// Fails with Exit::usage if k > N, Exit::internal with what converged if Lanczos does not.
+Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen::VectorXd& M, const EigsOptions& opt);
+
+}  // namespace tec::spectral
