@@ -11,3 +11,7 @@ endif()
 # A reduced run in ctest keeps the benchmarks building and running; the figures come from
 # full runs (docs/benchmarks.md).
 add_test(NAME bench.io_smoke COMMAND bench_io --benchmark_filter=/6000 --benchmark_min_time=0.01)
+
+add_executable(bench_laplace bench_laplace.cpp)
+target_link_libraries(bench_laplace PRIVATE tec tec_warnings benchmark::benchmark)
+add_test(NAME bench.laplace_smoke COMMAND bench_laplace --benchmark_filter=/1500 --benchmark_min_time=0.01)

@@ -21,12 +21,14 @@ add_library(tec STATIC
   tec/io/cloud_io.cpp
   tec/geometry/kdtree.cpp
   tec/geometry/order.cpp
+  tec/geometry/filters.cpp
   tec/synth/synth.cpp
   tec/info/info.cpp
   tec/compare/compare.cpp
   tec/laplace/fans.cpp
   tec/laplace/tufted.cpp
   tec/laplace/laplace.cpp
+  tec/laplace/laplace_h5.cpp
   tec/spectral/cholmod.cpp
   tec/spectral/eigs.cpp
   tec/cli/tool.cpp

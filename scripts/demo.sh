@@ -4,7 +4,7 @@
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 sh "$root/scripts/install-deps.sh"
-sh "$root/scripts/build.sh" --target tec-synth tec-info tec-convert tec-diff
+sh "$root/scripts/build.sh" --target tec-synth tec-info tec-convert tec-diff tec-laplace
 PATH="$root/build/tools:$PATH"
 out="$root/testdata/demo"
 mkdir -p "$out"
@@ -12,5 +12,7 @@ set -x
 tec-synth --shape cylinder --radius 0.04 --height 0.1 -n 6000 --view -1,0,0 --noise 0.0005 \
   --sampling uneven --target x --seed 1 -o "$out/cup.ply"
 tec-info "$out/cup.ply"
-tec-convert "$out/cup.ply" -o "$out/cup.h5"
+tec-convert "$out/cup.ply" -o "$out/cup.xyz"
+# The robust Laplacian of the capture, after the paper's 3 mm voxel filter.
+tec-laplace "$out/cup.ply" --voxel 0.003 -k 40 -o "$out/cup.h5" --ply "$out/cup_boundary.ply"
 tec-info "$out/cup.h5"

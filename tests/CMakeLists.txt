@@ -14,6 +14,7 @@ add_executable(tec_unit_tests
   unit/test_compare.cpp
   unit/test_strings.cpp
   unit/test_laplace.cpp
+  unit/test_filters.cpp
 )
 target_link_libraries(tec_unit_tests PRIVATE tec tec_warnings GTest::gtest_main)
 target_compile_definitions(tec_unit_tests PRIVATE

@@ -14,12 +14,13 @@
 #include "tec/io/atomic.hpp"
 #include "tec/io/bytes.hpp"
 #include "tec/io/h5.hpp"
+#include "tec/core/random.hpp"
 
 using nlohmann::json;
 
 namespace {
 
-const std::vector<std::string> kTools = {"tec-info", "tec-synth", "tec-diff", "tec-convert"};
+const std::vector<std::string> kTools = {"tec-info", "tec-synth", "tec-diff", "tec-convert", "tec-laplace"};
 
 std::string slurp(const std::string& p) { return tec::io::read_all(p); }
 
@@ -369,4 +370,71 @@ TEST(Cli, DiffExitsOneAndNamesTheDifference) {
   EXPECT_EQ(c.status, 1);
   EXPECT_EQ(json::parse(c.out)["differences"][0]["what"], "shape [101,3], expected [100,3]");
   EXPECT_EQ(run_tool("tec-diff", {d / "a.h5", d / "nothing.h5"}).status, 66);
+}
+
+TEST(CliLaplace, WritesTheOperatorAndTheCloudUsed) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "-n", "2000", "--shape", "hemisphere", "--target", "disk"}).status, 0);
+  const RunResult r = run_tool("tec-laplace", {d / "s.ply", "-o", d / "s.h5", "--ply", d / "b.ply", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["points"], 2000);
+  EXPECT_EQ(j["method"], "robust_point_cloud");
+  EXPECT_EQ(j["components"], 1);
+  EXPECT_GT(j["boundary_points"].get<int>(), 20);  // the bowl's rim
+  const tec::h5::File f = tec::h5::File::open(d / "s.h5");
+  EXPECT_EQ(f.read_csc("/laplacian/C").rows(), 2000);
+  EXPECT_EQ(f.info("/laplacian/boundary").shape, (std::vector<std::uint64_t>{2000}));
+  EXPECT_NEAR(*f.attr_double("/laplacian", "h"), j["h"].get<double>(), 0);
+  EXPECT_EQ(*f.attr_string("/laplacian/C", "sign"), "positive_semidefinite");
+  EXPECT_EQ(f.read_vector("/fields/target").size(), 2000);  // fields travel with the points
+  EXPECT_EQ(json::parse(run_tool("tec-info", {"--json", d / "b.ply"}).out)["fields"]["boundary"]["max"], 1.0);
+  // Piped: PLY in, HDF5 out, the same bytes as the file written by name.
+  const RunResult piped = run_tool("tec-laplace", {"-", "-o", "-"}, slurp(d / "s.ply"));
+  ASSERT_EQ(piped.status, 0) << piped.err;
+  tec::io::write_file_atomic(d / "piped.h5", piped.out);
+  EXPECT_EQ(run_tool("tec-diff", {d / "piped.h5", d / "s.h5", "--rtol", "0", "--atol", "0"}).status, 0);
+}
+
+TEST(CliLaplace, PreprocessingIsReported) {
+  TempDir d;
+  // 300 points, every one twice, plus a far outlier and a NaN.
+  std::string xyz;
+  tec::Rng rng(3);
+  for (int i = 0; i < 300; ++i) {
+    const std::string line = std::to_string(rng.uniform()) + " " + std::to_string(rng.uniform()) + " 0\n";
+    xyz += line + line;
+  }
+  xyz += "40 40 40\nnan 0 0\n";
+  tec::io::write_file_atomic(d / "c.xyz", xyz);
+  const RunResult plain = run_tool("tec-laplace", {d / "c.xyz", "-o", d / "o.h5"});
+  EXPECT_EQ(plain.status, 65);
+  EXPECT_NE(plain.err.find("non-finite"), std::string::npos);
+  const RunResult r = run_tool("tec-laplace", {d / "c.xyz", "-o", d / "o.h5", "--drop-nonfinite", "--dedupe", "--sor", "10,3", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["input_points"], 602);
+  EXPECT_EQ(j["removed_nonfinite"], 1);
+  EXPECT_EQ(j["removed_duplicates"], 300);
+  EXPECT_EQ(j["removed_outliers"], 1);
+  EXPECT_EQ(j["points"], 300);
+}
+
+TEST(CliLaplace, ClearErrors) {
+  TempDir d;
+  tec::io::write_file_atomic(d / "few.xyz", "0 0 0\n1 0 0\n0 1 0\n1 1 0\n0.5 0.5 0.1\n");
+  const RunResult few = run_tool("tec-laplace", {d / "few.xyz", "-o", d / "o.h5"});
+  EXPECT_EQ(few.status, 65);
+  EXPECT_EQ(few.err, "tec-laplace: error: " + (d / "few.xyz") +
+                         ": 5 points are too few for 30 neighbours each (need at least 31)\n");
+  EXPECT_EQ(run_tool("tec-laplace", {d / "few.xyz", "-o", d / "o.h5", "-k", "4"}).status, 0);
+  const std::string mesh = std::string(TEC_TESTDATA) + "/meshes/pyramid.off";
+  const RunResult vox = run_tool("tec-laplace", {mesh, "-o", d / "m.h5", "--voxel", "0.1"});
+  EXPECT_EQ(vox.status, 64);
+  EXPECT_NE(vox.err.find("is a mesh: --voxel, --dedupe and --sor need --as-cloud"), std::string::npos);
+  EXPECT_EQ(run_tool("tec-laplace", {d / "few.xyz", "-o", d / "o.h5", "--compat", "robust"}).status, 64);
+  const RunResult m = run_tool("tec-laplace", {mesh, "-o", d / "m.h5", "--json"});
+  ASSERT_EQ(m.status, 0) << m.err;
+  EXPECT_EQ(json::parse(m.out)["method"], "tufted_mesh");
+  EXPECT_EQ(d.files(), (std::vector<std::string>{"few.xyz", "m.h5", "o.h5"}));
 }

@@ -29,10 +29,10 @@ bool fits_float(const Eigen::VectorXd& v) {
   return (v.array().abs() <= double(std::numeric_limits<float>::max()) || !v.array().isFinite()).all();
 }
 
-void validate(const Cloud& c, const std::string& name) {
+void validate(const Cloud& c, const std::string& name, bool require_finite) {
   const Eigen::Index n = c.size();
   if (n == 0) fail(Exit::data, name, "no points");
-  for (Eigen::Index i = 0; i < n; ++i)
+  for (Eigen::Index i = 0; i < n && require_finite; ++i)
     if (!c.points.row(i).allFinite())
       fail(Exit::data, name, "point " + std::to_string(i) + " has a non-finite coordinate (NaN or Inf)");
   if (c.has_colors() && c.colors.rows() != n) fail(Exit::data, name, "colour count differs from point count");
@@ -66,7 +66,7 @@ bool is_colour_name(const std::string& n) {
 
 }  // namespace
 
-Cloud cloud_from_ply(const ply::File& doc, const std::string& name) {
+Cloud cloud_from_ply(const ply::File& doc, const std::string& name, bool require_finite) {
   const ply::Element* v = doc.find("vertex");
   if (!v) fail(Exit::data, name, "no 'vertex' element");
   const ply::Property* px = v->find("x");
@@ -136,7 +136,7 @@ Cloud cloud_from_ply(const ply::File& doc, const std::string& name) {
       c.faces = Eigen::Map<const Faces>(tri.data(), Eigen::Index(tri.size() / 3), 3);
     }
   }
-  validate(c, name);
+  validate(c, name, require_finite);
   return c;
 }
 

@@ -45,7 +45,7 @@ struct Cloud {
 bool fits_float(const Eigen::VectorXd& v);
 
 // Checks shapes agree and coordinates are finite; `name` is the file named in errors.
-void validate(const Cloud& c, const std::string& name);
+void validate(const Cloud& c, const std::string& name, bool require_finite = true);
 
 struct PlyWriteOptions {
   ply::Format format = ply::Format::binary_little_endian;
@@ -56,7 +56,7 @@ struct PlyWriteOptions {
 // Vertex x y z required; nx ny nz, red green blue (uchar or float in [0,1]), faces
 // (vertex_indices / vertex_index lists, polygons split into fans) recognised; every other
 // scalar vertex property becomes a field ("scalar_" prefix dropped).
-Cloud cloud_from_ply(const ply::File& doc, const std::string& name);
+Cloud cloud_from_ply(const ply::File& doc, const std::string& name, bool require_finite = true);
 ply::File cloud_to_ply(const Cloud& c, const PlyWriteOptions& opt = {});
 
 }  // namespace tec

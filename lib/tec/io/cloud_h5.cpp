@@ -12,7 +12,7 @@ std::vector<std::string> read_history(const h5::File& f) {
   return out;
 }
 
-Cloud read_cloud_h5(const h5::File& f) {
+Cloud read_cloud_h5(const h5::File& f, bool require_finite) {
   Cloud c;
   const h5::RowMatrixXd p = f.read_matrix("/points", "a tec file holds the cloud in /points");
   if (p.cols() != 3) fail(Exit::data, f.name(), "/points must have shape (N,3)");
@@ -58,7 +58,7 @@ Cloud read_cloud_h5(const h5::File& f) {
   if (auto comments = f.attr_string("/", "comments"))
     for (auto line : split_tokens(*comments, "\n")) c.comments.emplace_back(line);
   if (auto params = f.attr_string("/", "parameters")) c.parameters = *params;
-  validate(c, f.name());
+  validate(c, f.name(), require_finite);
   return c;
 }
 

@@ -28,28 +28,28 @@ Cloud read_cloud(const std::string& path, const ReadOptions& opt) {
   // A named HDF5 file is opened in place: no copy of what may be gigabytes of eigenvectors.
   if (path != "-") {
     const Format f = opt.format != Format::unknown ? opt.format : detect_input_format(path, read_head(path, 4096));
-    if (f == Format::hdf5) return read_cloud_h5(h5::File::open(path));
+    if (f == Format::hdf5) return read_cloud_h5(h5::File::open(path), !opt.allow_nonfinite);
   }
-  return parse_cloud(read_all(path), path, opt.format);
+  return parse_cloud(read_all(path), path, opt.format, !opt.allow_nonfinite);
 }
 
-Cloud parse_cloud(const std::string& bytes, const std::string& path, Format f) {
+Cloud parse_cloud(const std::string& bytes, const std::string& path, Format f, bool require_finite) {
   const std::string name = display_input(path);
   if (f == Format::unknown) f = detect_input_format(path, bytes.substr(0, 4096));
   switch (f) {
-    case Format::ply: return cloud_from_ply(ply::parse(bytes, name), name);
+    case Format::ply: return cloud_from_ply(ply::parse(bytes, name), name, require_finite);
     case Format::hdf5: {
       if (bytes.empty()) fail(Exit::data, name, "empty file");
-      return read_cloud_h5(h5::File::from_image(bytes, name, false));
+      return read_cloud_h5(h5::File::from_image(bytes, name, false), require_finite);
     }
-    case Format::pcd: return read_pcd(path, bytes);
+    case Format::pcd: return read_pcd(path, bytes, require_finite);
     case Format::xyz:
-    case Format::csv: return parse_text_cloud(bytes, name, f);
+    case Format::csv: return parse_text_cloud(bytes, name, f, require_finite);
     case Format::obj:
     case Format::stl:
     case Format::off:
     case Format::gltf:
-    case Format::glb: return read_mesh(bytes, path, f);
+    case Format::glb: return read_mesh(bytes, path, f, require_finite);
     case Format::unknown: break;
   }
   if (bytes.empty()) fail(Exit::data, name, "empty file");

@@ -11,6 +11,7 @@ namespace tec::io {
 
 struct ReadOptions {
   Format format = Format::unknown;  // unknown: detect
+  bool allow_nonfinite = false;     // keep NaN/Inf points (for a clean-up step to drop)
 };
 
 struct WriteOptions {
@@ -21,7 +22,8 @@ struct WriteOptions {
 
 Cloud read_cloud(const std::string& path, const ReadOptions& opt = {});
 // The same on bytes already read from `path` (format unknown: detect).
-Cloud parse_cloud(const std::string& bytes, const std::string& path, Format f = Format::unknown);
+Cloud parse_cloud(const std::string& bytes, const std::string& path, Format f = Format::unknown,
+                  bool require_finite = true);
 // The format read_cloud would use for this input (reads the head of the file when needed).
 Format detect_input_format(const std::string& path, const std::string& head);
 void write_cloud(const std::string& path, const Cloud& c, const WriteOptions& opt = {});
@@ -32,16 +34,16 @@ std::string temp_folder();
 inline bool keeps_faces(Format f) { return f == Format::ply || f == Format::hdf5; }
 
 // Per-format entry points (bytes already in memory; `name` for errors).
-Cloud parse_text_cloud(const std::string& bytes, const std::string& name, Format f);
+Cloud parse_text_cloud(const std::string& bytes, const std::string& name, Format f, bool require_finite = true);
 std::string format_text_cloud(const Cloud& c, Format f);
-Cloud read_pcd(const std::string& path, const std::string& bytes);
+Cloud read_pcd(const std::string& path, const std::string& bytes, bool require_finite = true);
 void write_pcd(const std::string& path, const Cloud& c, bool ascii, bool double_fields);
 // `path` lets formats with external parts (glTF buffers, OBJ materials) find them; "-" = stdin.
-Cloud read_mesh(const std::string& bytes, const std::string& path, Format f);
+Cloud read_mesh(const std::string& bytes, const std::string& path, Format f, bool require_finite = true);
 
 // HDF5: /points, /colors, /normals, /faces, /fields/<name>; root attributes conventions,
 // tec_version, history, parameters.
-Cloud read_cloud_h5(const h5::File& f);
+Cloud read_cloud_h5(const h5::File& f, bool require_finite = true);
 void write_cloud_h5(h5::File& f, const Cloud& c);
 void write_root_attrs(h5::File& f, const std::vector<std::string>& history, const std::string& parameters);
 std::vector<std::string> read_history(const h5::File& f);

@@ -285,7 +285,7 @@ void File::write_vector(const std::string& path, const Eigen::Ref<const Eigen::V
 }
 
 void File::write_u8(const std::string& path, const std::uint8_t* data, std::uint64_t rows, std::uint64_t cols) {
-  write_raw(path, H5T_STD_U8LE, H5T_NATIVE_UINT8, data, {rows, cols});
+  write_raw(path, H5T_STD_U8LE, H5T_NATIVE_UINT8, data, cols ? std::vector<std::uint64_t>{rows, cols} : std::vector<std::uint64_t>{rows});
 }
 
 void File::write_i32(const std::string& path, const std::int32_t* data, std::uint64_t rows, std::uint64_t cols) {

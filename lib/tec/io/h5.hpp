@@ -54,6 +54,7 @@ class File {
   // Writes replace an existing dataset of that name.
   void write_matrix(const std::string& path, const Eigen::Ref<const RowMatrixXd>& m, Store s = Store::f8);
   void write_vector(const std::string& path, const Eigen::Ref<const Eigen::VectorXd>& v, Store s = Store::f8);
+  // cols = 0: a vector of `rows` values.
   void write_u8(const std::string& path, const std::uint8_t* data, std::uint64_t rows, std::uint64_t cols);
   void write_i32(const std::string& path, const std::int32_t* data, std::uint64_t rows, std::uint64_t cols);
   void write_i64(const std::string& path, const std::vector<std::int64_t>& v);

@@ -9,7 +9,7 @@
 
 namespace tec::io {
 
-Cloud read_mesh(const std::string& bytes, const std::string& path, Format f) {
+Cloud read_mesh(const std::string& bytes, const std::string& path, Format f, bool require_finite) {
   const std::string name = display_input(path);
   if (bytes.empty()) fail(Exit::data, name, "empty file");
   Assimp::Importer imp;
@@ -52,7 +52,7 @@ Cloud read_mesh(const std::string& bytes, const std::string& path, Format f) {
     }
     v0 += mesh->mNumVertices;
   }
-  validate(c, name);
+  validate(c, name, require_finite);
   return c;
 }
 

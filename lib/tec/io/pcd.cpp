@@ -50,7 +50,7 @@ class TempCopy {
 
 }  // namespace
 
-Cloud read_pcd(const std::string& path, const std::string& bytes) {
+Cloud read_pcd(const std::string& path, const std::string& bytes, bool require_finite) {
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   const std::string name = display_input(path);
   if (bytes.empty()) fail(Exit::data, name, "empty file");
@@ -113,7 +113,7 @@ Cloud read_pcd(const std::string& path, const std::string& bytes) {
       c = std::move(d);
     }
   }
-  validate(c, name);
+  validate(c, name, require_finite);
   return c;
 }
 

@@ -78,7 +78,7 @@ char csv_delimiter(const std::string& bytes) {
 
 }  // namespace
 
-Cloud parse_text_cloud(const std::string& bytes, const std::string& name, Format f) {
+Cloud parse_text_cloud(const std::string& bytes, const std::string& name, Format f, bool require_finite) {
   if (bytes.empty()) fail(Exit::data, name, "empty file");
   const char csv = f == Format::csv ? csv_delimiter(bytes) : 0;
   const std::string_view delims = " \t,;\r";
@@ -181,7 +181,7 @@ Cloud parse_text_cloud(const std::string& bytes, const std::string& name, Format
   }
   c.history = std::move(history);
   c.parameters = std::move(parameters);
-  validate(c, name);
+  validate(c, name, require_finite);
   return c;
 }
 

@@ -1,0 +1,41 @@
+#include "tec/laplace/laplace_h5.hpp"
+
+#include "tec/core/error.hpp"
+
+namespace tec::laplace {
+
+void write_laplacian(h5::File& f, const Result& r, const Description& d) {
+  f.write_csc("/laplacian/C", r.op.C);
+  f.set_attr("/laplacian/C", "sign", std::string("positive_semidefinite"));
+  f.write_vector("/laplacian/M", r.op.M);
+  const auto n = std::uint64_t(r.op.M.size());
+  std::vector<std::uint8_t> flags(r.op.unreferenced.size());
+  if (!r.boundary.empty()) {
+    f.write_u8("/laplacian/boundary", r.boundary.data(), n, 0);
+  }
+  for (std::size_t i = 0; i < flags.size(); ++i) flags[i] = r.op.unreferenced[i];
+  f.write_u8("/laplacian/unreferenced", flags.data(), n, 0);
+  f.set_attr("/laplacian", "method", d.method);
+  f.set_attr("/laplacian", "n_neighbors", std::int64_t(d.options.n_neighbors));
+  f.set_attr("/laplacian", "mollify_factor", d.options.mollify_factor);
+  f.set_attr("/laplacian", "compat",
+             std::string(d.options.compat == Compat::robust_laplacian ? "robust_laplacian" : "none"));
+  f.set_attr("/laplacian", "h", d.h);
+  f.set_attr("/laplacian", "components", std::int64_t(r.op.components));
+  f.set_attr("/laplacian", "boundary_points", std::int64_t(r.boundary_count));
+  f.set_attr("/laplacian", "unreferenced_points", std::int64_t(r.op.unreferenced_count));
+}
+
+Stored read_laplacian(const h5::File& f) {
+  const std::string hint = "make it with tec-laplace";
+  Stored s;
+  s.C = f.read_csc("/laplacian/C", hint);
+  s.M = f.read_vector("/laplacian/M", hint);
+  if (s.C.rows() != s.M.size() || s.C.cols() != s.M.size())
+    fail(Exit::data, f.name(), "/laplacian/C and /laplacian/M sizes differ");
+  s.h = f.attr_double("/laplacian", "h").value_or(0.0);
+  s.method = f.attr_string("/laplacian", "method").value_or("");
+  return s;
+}
+
+}  // namespace tec::laplace
