@@ -39,6 +39,9 @@ foreach(line ${TEC_GOLDEN_LINES})
                    ${CMAKE_CURRENT_BINARY_DIR}/golden-out)
 endforeach()
 
+add_test(NAME golden.harness_detects_differences
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden/selftest.sh $<TARGET_FILE_DIR:tec-info> ${CMAKE_CURRENT_BINARY_DIR}/golden-self)
+
 # Python users read our HDF5 with h5py + scipy (Debian's python3-h5py, python3-scipy).
 add_executable(tec_h5_interop python/h5_interop.cpp)
 target_link_libraries(tec_h5_interop PRIVATE tec tec_warnings)

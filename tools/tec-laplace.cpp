@@ -29,6 +29,8 @@ tec::Cloud preprocess(tec::Cloud c, double voxel, bool dedupe, bool drop_nonfini
     s["removed_duplicates"] = removed;
   }
   if (!sor.empty()) {
+    if (sor[0] >= double(c.size()))
+      tec::fail(tec::Exit::usage, "", "--sor: K must be smaller than the number of points (" + std::to_string(c.size()) + ")");
     c = tec::remove_statistical_outliers(c, int(sor[0]), sor[1], removed);
     s["removed_outliers"] = removed;
   }
@@ -51,13 +53,13 @@ int main(int argc, char** argv) {
   app.add_option("-k,--neighbors", o.n_neighbors, "Neighbours per point for the local triangulations")
       ->check(CLI::Range(2, 1000))->capture_default_str();
   app.add_option("--mollify", o.mollify_factor, "Intrinsic mollification, relative to the mean edge length")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(tec::cli::non_negative())->capture_default_str();
   app.add_option("--compat", compat, "none (corrected, default) | robust_laplacian (the reference, flaws included)")
       ->capture_default_str();
   app.add_option("--mesh", mesh, "For inputs with faces: tufted (robust, default) | cotan (plain)")->capture_default_str();
   app.add_flag("--as-cloud", as_cloud, "Ignore an input's faces: treat its vertices as a point cloud");
   app.add_option("--voxel", voxel, "First average the points per voxel of this edge (m), as the paper does (3 mm)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(tec::cli::non_negative());
   app.add_flag("--dedupe", dedupe, "Remove exact duplicate points (otherwise they stay, decoupled)");
   app.add_flag("--drop-nonfinite", drop_nonfinite, "Remove points with NaN/Inf coordinates instead of failing");
   app.add_option("--sor", sor, "Statistical outlier removal: K neighbours, STD ratio (e.g. 20,2)")
@@ -70,6 +72,14 @@ int main(int argc, char** argv) {
     else if (compat != "none") tec::fail(tec::Exit::usage, "", "--compat must be none or robust_laplacian, not '" + compat + "'");
     if (mesh != "tufted" && mesh != "cotan") tec::fail(tec::Exit::usage, "", "--mesh must be tufted or cotan, not '" + mesh + "'");
     if (!sor.empty() && !(sor[0] >= 1 && sor[1] > 0)) tec::fail(tec::Exit::usage, "", "--sor needs K >= 1 and STD > 0");
+    // HDF5 out, PLY out: a name that says otherwise is a mistake worth stopping for.
+    if (output != "-" && tec::io::format_from_extension(output) != tec::io::Format::unknown &&
+        tec::io::format_from_extension(output) != tec::io::Format::hdf5)
+      tec::fail(tec::Exit::usage, output, "tec-laplace writes HDF5: name the output .h5");
+    if (!ply.empty() && ply != "-" && tec::io::format_from_extension(ply) != tec::io::Format::ply)
+      tec::fail(tec::Exit::usage, ply, "--ply writes PLY: name it .ply");
+    if (ply == "-" && (output == "-" || tool.json()))
+      tec::fail(tec::Exit::usage, "", "--ply - would share stdout with other output");
     tec::cli::Progress progress(tool.interactive(), "tec-laplace", 3);
     // Outputs first: an unwritable destination fails before minutes of work.
     tec::io::AtomicOutput out(output);
@@ -80,11 +90,13 @@ int main(int argc, char** argv) {
     auto& s = tool.summary();
     tec::Cloud c = tec::io::read_cloud(input, ro);
     const bool is_mesh = c.has_faces() && !as_cloud;
-    if (is_mesh && (voxel > 0 || dedupe || !sor.empty()))
-      tec::fail(tec::Exit::usage, tec::display_input(input), "is a mesh: --voxel, --dedupe and --sor need --as-cloud");
+    if (is_mesh && (voxel > 0 || dedupe || !sor.empty() || drop_nonfinite))
+      tec::fail(tec::Exit::usage, tec::display_input(input),
+                "is a mesh: --voxel, --dedupe, --sor and --drop-nonfinite need --as-cloud");
+    tool.mark("read");
     c = preprocess(std::move(c), voxel, dedupe, drop_nonfinite, sor, s);
     if (!is_mesh) c.faces.resize(0, 3);
-    tool.mark("read");
+    tool.mark("preprocess");
     progress.update(1);
     tec::laplace::Result r;
     try {
@@ -98,8 +110,9 @@ int main(int argc, char** argv) {
     tec::laplace::Description d;
     d.method = !is_mesh ? "robust_point_cloud" : mesh == "cotan" ? "cotan_mesh" : "tufted_mesh";
     d.options = o;
-    d.h = tec::laplace::neighbor_spacing(c.points);
     tool.mark("laplacian");
+    d.h = tec::laplace::neighbor_spacing(c.points);
+    tool.mark("spacing");
     progress.update(2);
     tool.stamp(c);
     auto write = [&](tec::h5::File& f) {

@@ -431,10 +431,16 @@ TEST(CliLaplace, ClearErrors) {
   const std::string mesh = std::string(TEC_TESTDATA) + "/meshes/pyramid.off";
   const RunResult vox = run_tool("tec-laplace", {mesh, "-o", d / "m.h5", "--voxel", "0.1"});
   EXPECT_EQ(vox.status, 64);
-  EXPECT_NE(vox.err.find("is a mesh: --voxel, --dedupe and --sor need --as-cloud"), std::string::npos);
+  EXPECT_NE(vox.err.find("is a mesh: --voxel, --dedupe, --sor and --drop-nonfinite need --as-cloud"), std::string::npos);
   EXPECT_EQ(run_tool("tec-laplace", {d / "few.xyz", "-o", d / "o.h5", "--compat", "robust"}).status, 64);
   const RunResult m = run_tool("tec-laplace", {mesh, "-o", d / "m.h5", "--json"});
   ASSERT_EQ(m.status, 0) << m.err;
   EXPECT_EQ(json::parse(m.out)["method"], "tufted_mesh");
+  EXPECT_EQ(json::parse(m.out)["boundary_points"], 4);  // the pyramid has no base: its rim is boundary
   EXPECT_EQ(d.files(), (std::vector<std::string>{"few.xyz", "m.h5", "o.h5"}));
+  EXPECT_EQ(run_tool("tec-laplace", {d / "few.xyz", "-o", d / "wrong.ply", "-k", "4"}).status, 64);
+  EXPECT_EQ(run_tool("tec-laplace", {d / "few.xyz", "-o", "-", "--ply", "-", "-k", "4"}).status, 64);
+  const RunResult neg = run_tool("tec-laplace", {d / "few.xyz", "-o", d / "n.h5", "--voxel", "-1"});
+  EXPECT_EQ(neg.status, 64);
+  EXPECT_LT(neg.err.size(), 200u) << neg.err;
 }

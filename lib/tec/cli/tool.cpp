@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -50,6 +51,24 @@ std::string shell_quote(const std::string& s) {
 }
 
 }  // namespace
+
+CLI::Validator non_negative() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        const auto v = parse_double(s);
+        return v && *v >= 0 && std::isfinite(*v) ? "" : "must be a number >= 0, not '" + s + "'";
+      },
+      "NUMBER>=0");
+}
+
+CLI::Validator positive() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        const auto v = parse_double(s);
+        return v && *v > 0 && std::isfinite(*v) ? "" : "must be a number > 0, not '" + s + "'";
+      },
+      "NUMBER>0");
+}
 
 int default_threads() {
   int n = positive_env("OMP_NUM_THREADS");

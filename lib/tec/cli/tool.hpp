@@ -68,6 +68,10 @@ class Tool {
   std::chrono::steady_clock::time_point start_, last_mark_;
 };
 
+// Option checks with short messages (CLI11's ranges print the limits of double).
+CLI::Validator non_negative();
+CLI::Validator positive();
+
 // Default thread count: OMP_NUM_THREADS, else SLURM_CPUS_PER_TASK, else all cores.
 int default_threads();
 

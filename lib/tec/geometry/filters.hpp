@@ -15,7 +15,8 @@ Cloud subset(const Cloud& c, const std::vector<std::uint32_t>& keep);
 // One point per occupied voxel of edge `voxel`: the mean position, normal, colour (rounded)
 // and field values of its points. The grid is anchored as Open3D's voxel_down_sample anchors
 // it (at the bounding box minimum less half a voxel), so the paper's 3 mm clouds come out
-// the same; output ordered by voxel index (x, then y, then z).
+// as the same set of points; output ordered by voxel index (x, then y, then z), where
+// Open3D's order is that of a hash table.
 Cloud voxel_average(const Cloud& c, double voxel);
 
 // Drops every point that repeats an earlier point's exact coordinates.

@@ -295,10 +295,28 @@ Result point_cloud_laplacian(const Points& p, const Options& opt) {
   return out;
 }
 
+// Vertices on an edge that only one face uses: a mesh's boundary.
+void mesh_boundary(const std::vector<Triangle>& soup, std::size_t n, Result& r) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+  edges.reserve(soup.size() * 3);
+  for (const Triangle& t : soup)
+    for (int k = 0; k < 3; ++k) edges.push_back(std::minmax(t[std::size_t(k)], t[std::size_t((k + 1) % 3)]));
+  std::sort(edges.begin(), edges.end());
+  r.boundary.assign(n, 0);
+  for (std::size_t i = 0; i < edges.size();) {
+    std::size_t j = i + 1;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j - i == 1) r.boundary[edges[i].first] = r.boundary[edges[i].second] = 1;
+    i = j;
+  }
+  for (auto b : r.boundary) r.boundary_count += b;
+}
+
 Result mesh_laplacian(const Points& p, const Faces& f, const Options& opt) {
   check_points(p);
   Result r;
   r.soup = mesh_triangles(p, f);
+  mesh_boundary(r.soup, std::size_t(p.rows()), r);
   TuftedOptions to;
   to.mollify_factor = opt.mollify_factor;
   to.scale = 0.5;
@@ -311,6 +329,7 @@ Result cotan_laplacian(const Points& p, const Faces& f) {
   check_points(p);
   Result r;
   r.soup = mesh_triangles(p, f);
+  mesh_boundary(r.soup, std::size_t(p.rows()), r);
   // The cover of a manifold mesh without flips is two copies of it: scale ½ undoes the doubling.
   TuftedOptions to;
   to.mollify_factor = 0;

@@ -16,10 +16,13 @@ void write_laplacian(h5::File& f, const Result& r, const Description& d) {
   for (std::size_t i = 0; i < flags.size(); ++i) flags[i] = r.op.unreferenced[i];
   f.write_u8("/laplacian/unreferenced", flags.data(), n, 0);
   f.set_attr("/laplacian", "method", d.method);
-  f.set_attr("/laplacian", "n_neighbors", std::int64_t(d.options.n_neighbors));
-  f.set_attr("/laplacian", "mollify_factor", d.options.mollify_factor);
-  f.set_attr("/laplacian", "compat",
-             std::string(d.options.compat == Compat::robust_laplacian ? "robust_laplacian" : "none"));
+  // Only the settings the method used.
+  if (d.method == "robust_point_cloud") {
+    f.set_attr("/laplacian", "n_neighbors", std::int64_t(d.options.n_neighbors));
+    f.set_attr("/laplacian", "compat",
+               std::string(d.options.compat == Compat::robust_laplacian ? "robust_laplacian" : "none"));
+  }
+  if (d.method != "cotan_mesh") f.set_attr("/laplacian", "mollify_factor", d.options.mollify_factor);
   f.set_attr("/laplacian", "h", d.h);
   f.set_attr("/laplacian", "components", std::int64_t(r.op.components));
   f.set_attr("/laplacian", "boundary_points", std::int64_t(r.boundary_count));

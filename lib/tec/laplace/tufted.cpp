@@ -297,27 +297,36 @@ Operator tufted_laplacian(const Points& p, const std::vector<Triangle>& soup, co
   op.stats.seconds_flips = since(t0);
 
   t0 = Clock::now();
-  const std::size_t nce = c.half.size();
-  op.M = Eigen::VectorXd::Zero(Eigen::Index(n));
-  std::vector<double> weight(nce, 0.0);
-  for (std::size_t h = 0; h < c.tail.size(); h += 3) {
+  const std::size_t nce = c.half.size(), nh = c.tail.size();
+  // Half-cotangent of each halfedge and area of each face, in parallel (no shared writes).
+  std::vector<double> hw(nh), area(nh / 3);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t f = 0; f < std::int64_t(nh / 3); ++f) {
+    const std::size_t h = 3 * std::size_t(f);
     const double l0 = c.length[c.edge[h]], l1 = c.length[c.edge[h + 1]], l2 = c.length[c.edge[h + 2]];
-    const double area = heron(l0, l1, l2);
-    for (int k = 0; k < 3; ++k) op.M[c.tail[h + k]] += area / 3.0;
-    weight[c.edge[h]] += half_cot(l0, l1, l2);
-    weight[c.edge[h + 1]] += half_cot(l1, l2, l0);
-    weight[c.edge[h + 2]] += half_cot(l2, l0, l1);
+    area[std::size_t(f)] = heron(l0, l1, l2);
+    hw[h] = half_cot(l0, l1, l2);
+    hw[h + 1] = half_cot(l1, l2, l0);
+    hw[h + 2] = half_cot(l2, l0, l1);
   }
-  // Rows gathered by counting sort: each cover edge (u, v, w) lands in rows u and v.
+  op.M = Eigen::VectorXd::Zero(Eigen::Index(n));
+  for (std::size_t h = 0; h < nh; ++h) op.M[c.tail[h]] += area[h / 3] / 3.0;
+  std::vector<double> weight(nce);
   std::vector<std::pair<std::uint32_t, std::uint32_t>> ends(nce);
-  std::vector<std::uint32_t> row_start(n + 1, 0);
-  for (std::size_t e = 0; e < nce; ++e) {
-    const std::uint32_t h = c.half[e];
-    ends[e] = {c.tail[h], c.tail[c.twin[h]]};
-    if (ends[e].first == ends[e].second) continue;  // a self-edge adds nothing to (e_i − e_j)
-    ++row_start[ends[e].first + 1];
-    ++row_start[ends[e].second + 1];
+#pragma omp parallel for schedule(static)
+  for (std::int64_t e = 0; e < std::int64_t(nce); ++e) {
+    const std::uint32_t h = c.half[std::size_t(e)];
+    weight[std::size_t(e)] = hw[h] + hw[c.twin[h]];
+    ends[std::size_t(e)] = {c.tail[h], c.tail[c.twin[h]]};
   }
+  // Rows gathered by counting sort: each cover edge (u, v, w) lands in rows u and v, in edge
+  // order. A self-edge adds nothing to (e_i − e_j).
+  std::vector<std::uint32_t> row_start(n + 1, 0);
+  for (const auto& [u, v] : ends)
+    if (u != v) {
+      ++row_start[u + 1];
+      ++row_start[v + 1];
+    }
   for (std::size_t i = 0; i < n; ++i) row_start[i + 1] += row_start[i];
   std::vector<std::pair<std::uint32_t, double>> entries(row_start[n]);
   {
@@ -330,39 +339,55 @@ Operator tufted_laplacian(const Points& p, const std::vector<Triangle>& soup, co
     }
   }
   op.unreferenced.assign(n, 0);
-  for (std::size_t i = 0; i < n; ++i) op.unreferenced[i] = op.M[Eigen::Index(i)] == 0.0;
   double min_mass = INFINITY;
-  for (std::size_t i = 0; i < n; ++i)
-    if (!op.unreferenced[i]) min_mass = std::min(min_mass, opt.scale * op.M[Eigen::Index(i)]);
-  // Columns of the symmetric matrix are its rows: build CSC directly, diagonal included.
-  std::vector<int> outer(n + 1, 0);
-  std::vector<int> inner;
-  std::vector<double> value;
-  inner.reserve(entries.size() / 2 + n);
-  value.reserve(entries.size() / 2 + n);
   for (std::size_t i = 0; i < n; ++i) {
+    op.unreferenced[i] = op.M[Eigen::Index(i)] == 0.0;
+    if (!op.unreferenced[i]) min_mass = std::min(min_mass, opt.scale * op.M[Eigen::Index(i)]);
+  }
+  // Each row merged in place: stable by column, so C_ij and C_ji sum the same weights in the
+  // same (edge) order and C is symmetric to the last bit. Columns of a symmetric matrix are
+  // its rows: this is CSC directly, diagonal included.
+  std::vector<int> outer(n + 1, 0);
+#pragma omp parallel for schedule(dynamic, 2048)
+  for (std::int64_t ii = 0; ii < std::int64_t(n); ++ii) {
+    const std::size_t i = std::size_t(ii);
     auto b = entries.begin() + row_start[i], en = entries.begin() + row_start[i + 1];
-    // Stable: equal columns keep edge order, so C_ij and C_ji sum the same weights in the same
-    // order and C is symmetric to the last bit.
     std::stable_sort(b, en, [](const auto& x, const auto& y) { return x.first < y.first; });
-    double diag = 0;
-    bool diag_done = false;
-    auto emit_diag = [&] {
-      inner.push_back(int(i));
-      value.push_back(op.unreferenced[i] ? 1.0 : diag * opt.scale);
-      diag_done = true;
-    };
-    for (auto it = b; it != en; ++it) diag += it->second;
+    auto w = b;
     for (auto it = b; it != en;) {
       const std::uint32_t j = it->first;
-      double w = 0;
-      for (; it != en && it->first == j; ++it) w += it->second;
-      if (!diag_done && j > i) emit_diag();
-      inner.push_back(int(j));
-      value.push_back(-w * opt.scale);
+      double wj = 0;
+      for (; it != en && it->first == j; ++it) wj += it->second;
+      *w++ = {j, wj};
     }
-    if (!diag_done) emit_diag();
-    outer[i + 1] = int(inner.size());
+    outer[i + 1] = int(w - b) + 1;  // merged off-diagonals and the diagonal
+  }
+  for (std::size_t i = 0; i < n; ++i) outer[i + 1] += outer[i];
+  std::vector<int> inner(static_cast<std::size_t>(outer[n]));
+  std::vector<double> value(static_cast<std::size_t>(outer[n]));
+#pragma omp parallel for schedule(dynamic, 2048)
+  for (std::int64_t ii = 0; ii < std::int64_t(n); ++ii) {
+    const std::size_t i = std::size_t(ii);
+    const std::size_t count = std::size_t(outer[i + 1] - outer[i]) - 1;
+    auto b = entries.begin() + row_start[i];
+    double diag = 0;
+    for (std::size_t k = 0; k < count; ++k) diag += b[std::ptrdiff_t(k)].second;
+    std::size_t out = std::size_t(outer[i]);
+    bool diag_done = false;
+    for (std::size_t k = 0; k < count; ++k) {
+      const auto [j, wij] = b[std::ptrdiff_t(k)];
+      if (!diag_done && j > i) {
+        inner[out] = int(i);
+        value[out++] = op.unreferenced[i] ? 1.0 : diag * opt.scale;
+        diag_done = true;
+      }
+      inner[out] = int(j);
+      value[out++] = -wij * opt.scale;
+    }
+    if (!diag_done) {
+      inner[out] = int(i);
+      value[out] = op.unreferenced[i] ? 1.0 : diag * opt.scale;
+    }
   }
   op.C = Eigen::Map<const Eigen::SparseMatrix<double>>(Eigen::Index(n), Eigen::Index(n), Eigen::Index(inner.size()),
                                                        outer.data(), inner.data(), value.data());
@@ -374,10 +399,12 @@ Operator tufted_laplacian(const Points& p, const std::vector<Triangle>& soup, co
       op.M[Eigen::Index(i)] *= opt.scale;
     }
   }
+  // Components from the merged pattern: one union per distinct pair, not per cover edge.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> links;
-  links.reserve(nce);
-  for (const auto& uv : ends)
-    if (uv.first != uv.second) links.push_back(uv);
+  links.reserve(inner.size() / 2);
+  for (std::size_t j = 0; j < n; ++j)
+    for (int k = outer[j]; k < outer[j + 1]; ++k)
+      if (std::size_t(inner[std::size_t(k)]) < j) links.emplace_back(std::uint32_t(inner[std::size_t(k)]), std::uint32_t(j));
   op.components = count_components(n, links, op.unreferenced);
   op.stats.seconds_assembly = since(t0);
   return op;
