@@ -15,3 +15,7 @@ add_test(NAME bench.io_smoke COMMAND bench_io --benchmark_filter=/6000 --benchma
 add_executable(bench_laplace bench_laplace.cpp)
 target_link_libraries(bench_laplace PRIVATE tec tec_warnings benchmark::benchmark)
 add_test(NAME bench.laplace_smoke COMMAND bench_laplace --benchmark_filter=/1500 --benchmark_min_time=0.01)
+
+add_executable(laplace_accuracy laplace_accuracy.cpp)
+target_link_libraries(laplace_accuracy PRIVATE tec tec_warnings)
+add_test(NAME bench.laplace_accuracy_smoke COMMAND laplace_accuracy 3000)
