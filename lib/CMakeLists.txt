@@ -31,6 +31,7 @@ add_library(tec STATIC
   tec/laplace/laplace_h5.cpp
   tec/spectral/cholmod.cpp
   tec/spectral/eigs.cpp
+  tec/spectral/eigs_h5.cpp
   tec/cli/tool.cpp
   tec/cli/progress.cpp
 

@@ -15,6 +15,7 @@ add_executable(tec_unit_tests
   unit/test_strings.cpp
   unit/test_laplace.cpp
   unit/test_filters.cpp
+  unit/test_spectral.cpp
 )
 target_link_libraries(tec_unit_tests PRIVATE tec tec_warnings GTest::gtest_main)
 target_compile_definitions(tec_unit_tests PRIVATE

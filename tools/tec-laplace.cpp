@@ -67,6 +67,7 @@ int main(int argc, char** argv) {
   app.add_option("--ply", ply, "Also write the cloud used, with scalar_boundary and scalar_unreferenced, as PLY")
       ->type_name("FILE");
   app.add_flag("--ascii", ascii, "Text PLY for --ply");
+  tool.watch_output(ply);
   return tool.run(argc, argv, [&] {
     if (compat == "robust_laplacian") o.compat = tec::laplace::Compat::robust_laplacian;
     else if (compat != "none") tec::fail(tec::Exit::usage, "", "--compat must be none or robust_laplacian, not '" + compat + "'");
@@ -78,8 +79,6 @@ int main(int argc, char** argv) {
       tec::fail(tec::Exit::usage, output, "tec-laplace writes HDF5: name the output .h5");
     if (!ply.empty() && ply != "-" && tec::io::format_from_extension(ply) != tec::io::Format::ply)
       tec::fail(tec::Exit::usage, ply, "--ply writes PLY: name it .ply");
-    if (ply == "-" && (output == "-" || tool.json()))
-      tec::fail(tec::Exit::usage, "", "--ply - would share stdout with other output");
     tec::cli::Progress progress(tool.interactive(), "tec-laplace", 3);
     // Outputs first: an unwritable destination fails before minutes of work.
     tec::io::AtomicOutput out(output);

@@ -207,9 +207,8 @@ TEST(Laplace, IcosphereMeshSpectrum) {
   ASSERT_EQ(c.size(), 2562);
   const laplace::Result r = laplace::mesh_laplacian(c.points, c.faces);
   expect_valid_operator(r);
-  // 30 requested for 16 checked: a single-vector Lanczos can miss copies in a cluster when
-  // asked for exactly as many as the cluster ends with.
-  const Eigen::VectorXd ev = eigenvalues(r, 30);
+  // Exactly as many as the l ≤ 3 clusters hold: the solver's inertia check must find every copy.
+  const Eigen::VectorXd ev = eigenvalues(r, 16);
   for (int l = 1; l <= 3; ++l)
     for (int m = l * l; m < (l + 1) * (l + 1); ++m) EXPECT_NEAR(ev[m], l * (l + 1), 0.005 * l * (l + 1)) << "l=" << l;
   // On a manifold Delaunay mesh the tufted and the plain cotan Laplacian agree.

@@ -186,9 +186,11 @@ int Tool::run(int argc, char** argv, const std::function<void()>& body) {
     for (const auto& [key, value] : params.items()) std::cout << key << "=" << value.dump() << "\n";
     return 0;
   }
-  for (const std::string* o : outputs_)
-    if (*o == "-" && (json_ || summary_path_ == "-"))
-      return error("a summary on stdout would mix with the data there; use --summary FILE", Exit::usage);
+  int on_stdout = 0;
+  for (const std::string* o : outputs_) on_stdout += *o == "-";
+  if (on_stdout > 1) return error("only one output can go to stdout ('-')", Exit::usage);
+  if (on_stdout && (json_ || summary_path_ == "-"))
+    return error("a summary on stdout would mix with the data there; use --summary FILE", Exit::usage);
   if (summary_path_ == "-" && json_) return error("--json and --summary - both print on stdout", Exit::usage);
   omp_set_num_threads(threads_);
   Eigen::setNbThreads(threads_);

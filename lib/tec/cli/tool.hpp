@@ -28,6 +28,8 @@ class Tool {
 
   // -o/--output. "-" is stdout; then --json is refused (use --summary FILE).
   CLI::Option* add_output(std::string& path, const std::string& description, bool required = true);
+  // Another option naming an output file: "-" there is checked against stdout like -o.
+  void watch_output(std::string& path) { outputs_.push_back(&path); }
   // --seed N for tools where randomness enters.
   CLI::Option* add_seed(std::uint64_t default_seed = 1);
 

@@ -65,6 +65,42 @@ void CholmodFactor::solve(const double* b, double* x) const {
   std::memcpy(x, m.x->x, sizeof(double) * std::size_t(n_));
 }
 
+Eigen::Index count_negative_eigenvalues(const Eigen::SparseMatrix<double>& A) {
+  cholmod_common c{};
+  cholmod_l_start(&c);
+  c.print = 0;
+  c.error_handler = nullptr;
+  c.supernodal = CHOLMOD_SIMPLICIAL;  // LDLᵀ with D explicit
+  c.final_ll = 0;
+  Eigen::SparseMatrix<double> upper = A.triangularView<Eigen::Upper>();
+  upper.makeCompressed();
+  const auto n = std::size_t(A.rows()), nnz = std::size_t(upper.nonZeros());
+  cholmod_sparse* s = cholmod_l_allocate_sparse(n, n, nnz, 1, 1, 1, CHOLMOD_REAL, &c);
+  auto* p = static_cast<SuiteSparse_long*>(s->p);
+  auto* i = static_cast<SuiteSparse_long*>(s->i);
+  auto* x = static_cast<double*>(s->x);
+  for (std::size_t k = 0; k <= n; ++k) p[k] = upper.outerIndexPtr()[k];
+  for (std::size_t k = 0; k < nnz; ++k) {
+    i[k] = upper.innerIndexPtr()[k];
+    x[k] = upper.valuePtr()[k];
+  }
+  cholmod_factor* L = cholmod_l_analyze(s, &c);
+  const bool ok = L && cholmod_l_factorize(s, L, &c) && !L->is_super && !L->is_ll;
+  Eigen::Index negative = -1;
+  if (ok) {
+    // Simplicial LDLᵀ keeps D on the diagonal of the unit lower factor: column j starts with it.
+    negative = 0;
+    const auto* lp = static_cast<const SuiteSparse_long*>(L->p);
+    const auto* lx = static_cast<const double*>(L->x);
+    for (std::size_t j = 0; j < n; ++j) negative += lx[lp[j]] < 0;
+  }
+  cholmod_l_free_factor(&L, &c);
+  cholmod_l_free_sparse(&s, &c);
+  cholmod_l_finish(&c);
+  if (negative < 0) fail(Exit::internal, "", "the inertia check could not factorize C − μM");
+  return negative;
+}
+
 double CholmodFactor::factor_nonzeros() const {
   const cholmod_factor* L = impl_->L;
   if (L->is_super) return double(static_cast<const SuiteSparse_long*>(L->px)[L->nsuper]);

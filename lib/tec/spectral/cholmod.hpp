@@ -25,4 +25,9 @@ class CholmodFactor {
   Eigen::Index n_ = 0;
 };
 
+// The number of negative eigenvalues of a symmetric matrix (its inertia, by Sylvester's law:
+// the negative pivots of an LDLᵀ factorization). Applied to C − μM it counts the generalized
+// eigenvalues below μ, which checks that no eigenpair was missed.
+Eigen::Index count_negative_eigenvalues(const Eigen::SparseMatrix<double>& A);
+
 }  // namespace tec::spectral

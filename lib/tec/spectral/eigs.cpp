@@ -109,21 +109,47 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen
   e.sigma = -opt.shift_fraction * scale;
   ShiftSolve op(C, M, e.solves);
   MassProduct bop(M);
-  const int ncv = int(std::min<Eigen::Index>(n, opt.ncv > 0 ? opt.ncv : std::max(2 * opt.k + 1, opt.k + 32)));
-  Spectra::SymGEigsShiftSolver<ShiftSolve, MassProduct, Spectra::GEigsMode::ShiftInvert> solver(op, bop, opt.k, ncv,
-                                                                                             e.sigma);
-  solver.init();
-  const Eigen::Index converged = solver.compute(Spectra::SortRule::LargestMagn, opt.max_restarts, opt.tolerance,
-                                                Spectra::SortRule::SmallestAlge);
-  e.restarts = int(solver.num_iterations());
-  if (solver.info() != Spectra::CompInfo::Successful || converged < opt.k)
-    fail(Exit::internal, "",
-         "Lanczos converged for " + std::to_string(converged) + " of " + std::to_string(opt.k) + " eigenpairs after " +
-             std::to_string(solver.num_iterations()) + " restarts (raise --ncv or --max-restarts)");
-  e.values = solver.eigenvalues();
-  e.vectors = solver.eigenvectors();
+  // A few pairs beyond k: the (k+1)-th bounds the window the inertia check counts in, and a
+  // cluster cut at k is not left incomplete.
+  const int want = int(std::min<Eigen::Index>(n - 1, opt.k + std::max(5, opt.k / 10)));
+  int ncv = int(std::min<Eigen::Index>(n, opt.ncv > 0 ? std::max(opt.ncv, want + 1) : std::max(2 * want + 1, want + 32)));
+  for (int attempt = 0;; ++attempt) {
+    Spectra::SymGEigsShiftSolver<ShiftSolve, MassProduct, Spectra::GEigsMode::ShiftInvert> solver(op, bop, want, ncv,
+                                                                                               e.sigma);
+    solver.init();
+    const Eigen::Index converged = solver.compute(Spectra::SortRule::LargestMagn, opt.max_restarts, opt.tolerance,
+                                                  Spectra::SortRule::SmallestAlge);
+    e.restarts += int(solver.num_iterations());
+    if (solver.info() != Spectra::CompInfo::Successful || converged < want)
+      fail(Exit::internal, "",
+           "Lanczos converged for " + std::to_string(converged) + " of " + std::to_string(want) + " eigenpairs after " +
+               std::to_string(solver.num_iterations()) + " restarts (raise --ncv or --max-restarts)");
+    Eigen::VectorXd vals = solver.eigenvalues();  // descending in the shifted sense: sort below
+    std::vector<double> sorted(vals.data(), vals.data() + vals.size());
+    std::sort(sorted.begin(), sorted.end());
+    // Count the eigenvalues below μ, halfway between the k-th and (k+1)-th found: a single-
+    // vector Lanczos can miss copies of a repeated eigenvalue.
+    const double mu = 0.5 * (sorted[std::size_t(opt.k - 1)] + sorted[std::size_t(opt.k)]);
+    Eigen::SparseMatrix<double> shifted = C;
+    for (Eigen::Index i = 0; i < n; ++i) shifted.coeffRef(i, i) -= mu * M[i];
+    const Eigen::Index below = count_negative_eigenvalues(shifted);
+    e.inertia_checked = true;
+    if (below == opt.k) {
+      e.values = vals;
+      e.vectors = solver.eigenvectors();
+      break;
+    }
+    if (attempt == 3 || ncv >= n)
+      fail(Exit::internal, "",
+           std::to_string(below) + " eigenvalues lie below " + std::to_string(mu) + " but Lanczos found " +
+               std::to_string(opt.k) + " (clustered spectrum; raise --ncv)");
+    ncv = int(std::min<Eigen::Index>(n, 2 * ncv));  // a larger basis picks up the missing copies
+  }
   e.method = "shift-invert Lanczos";
   finish(C, M, e, scale);
+  e.values.conservativeResize(opt.k);
+  e.vectors.conservativeResize(Eigen::NoChange, opt.k);
+  e.residuals.conservativeResize(opt.k);
   return e;
 }
 

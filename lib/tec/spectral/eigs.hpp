@@ -27,6 +27,7 @@ struct Eigenpairs {
   double sigma = 0;
   std::string method;         // "dense" or "shift-invert Lanczos"
   int restarts = 0, solves = 0;
+  bool inertia_checked = false;  // the count of eigenvalues below the k-th was confirmed
 };
 
 // Fails with Exit::usage if k > N, Exit::internal with what converged if Lanczos does not.

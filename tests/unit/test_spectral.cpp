@@ -1,0 +1,89 @@
+#include <gtest/gtest.h>
+
+#include "tec/laplace/laplace.hpp"
+#include "tec/spectral/cholmod.hpp"
+#include "tec/spectral/eigs.hpp"
+#include "tec/synth/synth.hpp"
+#include "test_util.hpp"
+
+using namespace tec;
+
+namespace {
+
+laplace::Result bowl(std::size_t n) {
+  synth::Options o;
+  o.shape = synth::Shape::hemisphere;
+  o.n = n;
+  o.radius = 1;
+  return laplace::point_cloud_laplacian(synth::generate(o).points);
+}
+
+}  // namespace
+
+TEST(Spectral, LanczosAgreesWithTheDenseSolver) {
+  const laplace::Result r = bowl(600);
+  spectral::EigsOptions dense, lanczos;
+  dense.k = lanczos.k = 30;
+  dense.dense_below = 100000;
+  lanczos.dense_below = 0;
+  const spectral::Eigenpairs a = spectral::smallest_eigenpairs(r.op.C, r.op.M, dense);
+  const spectral::Eigenpairs b = spectral::smallest_eigenpairs(r.op.C, r.op.M, lanczos);
+  EXPECT_EQ(a.method, "dense");
+  EXPECT_EQ(b.method, "shift-invert Lanczos");
+  EXPECT_TRUE(b.inertia_checked);
+  ASSERT_EQ(b.values.size(), 30);
+  const Eigen::VectorXd& M = r.op.M;
+  for (int j = 1; j < 30; ++j) {
+    EXPECT_NEAR(b.values[j], a.values[j], 1e-9 * a.values[j]) << j;
+    // Same direction where the eigenvalue is simple (separated from its neighbours).
+    const double gap = std::min(a.values[j] - a.values[j - 1], j + 1 < 30 ? a.values[j + 1] - a.values[j] : INFINITY);
+    if (gap > 1e-3 * a.values[j]) {
+      EXPECT_NEAR(std::abs(a.vectors.col(j).dot(M.cwiseProduct(b.vectors.col(j)))), 1.0, 1e-8) << j;
+    }
+  }
+  for (const spectral::Eigenpairs* e : {&a, &b}) {
+    const Eigen::MatrixXd gram = e->vectors.transpose() * M.asDiagonal() * e->vectors;
+    EXPECT_LE((gram - Eigen::MatrixXd::Identity(30, 30)).cwiseAbs().maxCoeff(), 1e-10);
+    EXPECT_LE(e->residuals.maxCoeff(), 1e-6 * e->values.maxCoeff());
+    for (int j = 0; j < 30; ++j) {  // sign convention: the largest-magnitude entry is positive
+      Eigen::Index at = 0;
+      e->vectors.col(j).cwiseAbs().maxCoeff(&at);
+      EXPECT_GT(e->vectors(at, j), 0);
+    }
+    EXPECT_EQ(e->zero_count, 1);
+  }
+}
+
+TEST(Spectral, BowlSpectrumIsTheNeumannHemisphere) {
+  // Neumann hemisphere: l(l+1) with multiplicity l+1 (0; 2 ×2; 6 ×3).
+  const laplace::Result r = bowl(8000);
+  spectral::EigsOptions o;
+  o.k = 6;
+  const Eigen::VectorXd ev = spectral::smallest_eigenpairs(r.op.C, r.op.M, o).values;
+  const double expect[6] = {0, 2, 2, 6, 6, 6};
+  // The point-cloud Laplacian runs about 5% low here (the method's own bias, rim included).
+  for (int j = 1; j < 6; ++j) EXPECT_NEAR(ev[j], expect[j], 0.07 * expect[j]) << j;
+  EXPECT_LT(std::abs(ev[1] - ev[2]), 0.01 * ev[1]);  // the pairs stay pairs
+  EXPECT_LT(ev.segment(3, 3).maxCoeff() - ev.segment(3, 3).minCoeff(), 0.01 * ev[3]);
+}
+
+TEST(Spectral, ClearErrors) {
+  const laplace::Result r = bowl(300);
+  spectral::EigsOptions o;
+  o.k = 301;
+  expect_error([&] { spectral::smallest_eigenpairs(r.op.C, r.op.M, o); }, Exit::usage,
+               "301 eigenpairs requested, but 300 points allow at most 300");
+  o.k = 5;
+  Eigen::VectorXd bad = r.op.M;
+  bad[3] = 0;
+  expect_error([&] { spectral::smallest_eigenpairs(r.op.C, bad, o); }, Exit::data, "mass matrix must be positive");
+}
+
+TEST(Spectral, InertiaCountsEigenvaluesBelowAShift) {
+  // diag(1, 2, 3, 4) − 2.5 I has two negative eigenvalues.
+  Eigen::SparseMatrix<double> a(4, 4);
+  for (int i = 0; i < 4; ++i) a.insert(i, i) = i + 1 - 2.5;
+  a.insert(0, 1) = 0.1;
+  a.insert(1, 0) = 0.1;
+  EXPECT_EQ(spectral::count_negative_eigenvalues(a), 2);
+}

@@ -1,0 +1,75 @@
+// tec-eigs: the first k generalized eigenpairs C φ = λ M φ of a file's Laplacian.
+#include <filesystem>
+
+#include "tec/cli/progress.hpp"
+#include "tec/cli/tool.hpp"
+#include "tec/core/error.hpp"
+#include "tec/io/atomic.hpp"
+#include "tec/io/bytes.hpp"
+#include "tec/io/cloud_io.hpp"
+#include "tec/laplace/laplace_h5.hpp"
+#include "tec/spectral/eigs_h5.hpp"
+
+int main(int argc, char** argv) {
+  tec::cli::Tool tool("tec-eigs", "The first k eigenpairs of a file's Laplacian (C phi = lambda M phi)");
+  std::string input, output;
+  tec::spectral::EigsOptions o;
+  bool float32 = false;
+  auto& app = tool.app();
+  app.add_option("input", input, "HDF5 with /laplacian (from tec-laplace; '-' = stdin)")->required()->type_name("FILE");
+  tool.add_output(output, "HDF5 output: everything the input holds, plus /eigs ('-' = stdout)");
+  app.add_option("-k,--eigenpairs", o.k, "Number of eigenpairs (the paper's n_M)")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_flag("--float32", float32, "Store the eigenvectors as float32 (half the size; values stay float64)");
+  app.add_option("--ncv", o.ncv, "Lanczos basis size (0: automatic)")->capture_default_str();
+  app.add_option("--tolerance", o.tolerance, "Relative convergence tolerance")->check(tec::cli::positive())->capture_default_str();
+  app.add_option("--max-restarts", o.max_restarts, "Lanczos restarts before giving up")->capture_default_str();
+  app.add_option("--dense-below", o.dense_below, "Use the dense solver at or below this many points")->capture_default_str();
+  return tool.run(argc, argv, [&] {
+    if (output != "-" && tec::io::format_from_extension(output) != tec::io::Format::unknown &&
+        tec::io::format_from_extension(output) != tec::io::Format::hdf5)
+      tec::fail(tec::Exit::usage, output, "tec-eigs writes HDF5: name the output .h5");
+    tec::cli::Progress progress(tool.interactive(), "tec-eigs", 2);
+    tec::io::AtomicOutput out(output);
+    // The output is the input plus /eigs: start from a copy of its bytes.
+    tec::h5::File f = [&] {
+      if (input == "-" || out.is_stdout())
+        return tec::h5::File::from_image(tec::io::read_all(input), tec::display_input(input), true);
+      tec::h5::File check = tec::h5::File::open(input);  // a clear error before copying
+      check.close();
+      std::filesystem::copy_file(input, out.temp_path(), std::filesystem::copy_options::overwrite_existing);
+      return tec::h5::File::open(out.temp_path(), true);
+    }();
+    const tec::laplace::Stored lap = tec::laplace::read_laplacian(f);
+    tool.mark("read");
+    tec::spectral::Eigenpairs e;
+    try {
+      e = tec::spectral::smallest_eigenpairs(lap.C, lap.M, o);
+    } catch (const tec::Error& err) {
+      if (!err.file().empty()) throw;
+      throw tec::Error(err.code(), tec::display_input(input), err.what());
+    }
+    tool.mark("eigs");
+    progress.update(1);
+    tec::spectral::write_eigs(f, e, float32 ? tec::h5::Store::f4 : tec::h5::Store::f8);
+    std::vector<std::string> history = tec::io::read_history(f);
+    history.push_back(tool.history_line());
+    tec::io::write_root_attrs(f, history, nlohmann::json{{"tool", tool.name()}, {"parameters", tool.parameters()}}.dump());
+    if (out.is_stdout()) out.write(f.image());
+    f.close();
+    out.commit();
+    tool.mark("write");
+    progress.update(2);
+    auto& s = tool.summary();
+    s["output"] = output;
+    s["points"] = lap.M.size();
+    s["k"] = e.values.size();
+    s["method"] = e.method;
+    s["sigma"] = e.sigma;
+    s["zero_eigenvalues"] = e.zero_count;
+    s["max_residual"] = e.residuals.maxCoeff();
+    s["solves"] = e.solves;
+    s["restarts"] = e.restarts;
+    s["first_eigenvalues"] = std::vector<double>(e.values.data(), e.values.data() + std::min<Eigen::Index>(e.values.size(), 10));
+    s["largest_eigenvalue"] = e.values[e.values.size() - 1];
+  });
+}
