@@ -4,7 +4,7 @@
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 sh "$root/scripts/install-deps.sh"
-sh "$root/scripts/build.sh" --target tec-synth tec-info tec-convert tec-diff tec-laplace
+sh "$root/scripts/build.sh" --target tec-synth tec-info tec-convert tec-diff tec-laplace tec-eigs
 PATH="$root/build/tools:$PATH"
 out="$root/testdata/demo"
 mkdir -p "$out"
@@ -15,4 +15,6 @@ tec-info "$out/cup.ply"
 tec-convert "$out/cup.ply" -o "$out/cup.xyz"
 # The robust Laplacian of the capture, after the paper's 3 mm voxel filter.
 tec-laplace "$out/cup.ply" --voxel 0.003 -k 40 -o "$out/cup.h5" --ply "$out/cup_boundary.ply"
-tec-info "$out/cup.h5"
+# Its first 200 eigenpairs (the paper's n_M), added to the same file.
+tec-eigs "$out/cup.h5" -k 200 -o "$out/cup_eigs.h5"
+tec-info "$out/cup_eigs.h5"

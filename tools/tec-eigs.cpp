@@ -30,16 +30,20 @@ int main(int argc, char** argv) {
       tec::fail(tec::Exit::usage, output, "tec-eigs writes HDF5: name the output .h5");
     tec::cli::Progress progress(tool.interactive(), "tec-eigs", 2);
     tec::io::AtomicOutput out(output);
-    // The output is the input plus /eigs: start from a copy of its bytes.
-    tec::h5::File f = [&] {
-      if (input == "-" || out.is_stdout())
-        return tec::h5::File::from_image(tec::io::read_all(input), tec::display_input(input), true);
-      tec::h5::File check = tec::h5::File::open(input);  // a clear error before copying
-      check.close();
+    // The output is the input plus /eigs: a copy of its bytes, in memory for pipes.
+    const bool in_memory = input == "-" || out.is_stdout();
+    std::unique_ptr<tec::h5::File> source;
+    tec::laplace::Stored lap;
+    if (in_memory) {
+      source = std::make_unique<tec::h5::File>(
+          tec::h5::File::from_image(tec::io::read_all(input), tec::display_input(input), true));
+      lap = tec::laplace::read_laplacian(*source);
+    } else {
+      lap = tec::laplace::read_laplacian(tec::h5::File::open(input));  // errors name the input
       std::filesystem::copy_file(input, out.temp_path(), std::filesystem::copy_options::overwrite_existing);
-      return tec::h5::File::open(out.temp_path(), true);
-    }();
-    const tec::laplace::Stored lap = tec::laplace::read_laplacian(f);
+      source = std::make_unique<tec::h5::File>(tec::h5::File::open(out.temp_path(), true));
+    }
+    tec::h5::File& f = *source;
     tool.mark("read");
     tec::spectral::Eigenpairs e;
     try {
@@ -54,7 +58,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> history = tec::io::read_history(f);
     history.push_back(tool.history_line());
     tec::io::write_root_attrs(f, history, nlohmann::json{{"tool", tool.name()}, {"parameters", tool.parameters()}}.dump());
-    if (out.is_stdout()) out.write(f.image());
+    if (in_memory) out.write(f.image());
     f.close();
     out.commit();
     tool.mark("write");

@@ -6,6 +6,7 @@
 #include "tec/io/atomic.hpp"
 #include "tec/io/cloud_io.hpp"
 #include "tec/laplace/laplace_h5.hpp"
+#include "tec/spectral/eigs_h5.hpp"
 
 namespace {
 
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
   double voxel = 0;
   bool dedupe = false, drop_nonfinite = false, as_cloud = false, ascii = false;
   std::vector<double> sor;
+  int eigs = 0;
   auto& app = tool.app();
   app.add_option("input", input, "Cloud or mesh (PLY, HDF5, PCD, XYZ/CSV, OBJ, STL, OFF, glTF; '-' = stdin)")
       ->required()->type_name("FILE");
@@ -67,6 +69,8 @@ int main(int argc, char** argv) {
   app.add_option("--ply", ply, "Also write the cloud used, with scalar_boundary and scalar_unreferenced, as PLY")
       ->type_name("FILE");
   app.add_flag("--ascii", ascii, "Text PLY for --ply");
+  app.add_option("--eigs", eigs, "Also compute the first K eigenpairs into /eigs (as tec-eigs -k K)")
+      ->check(CLI::NonNegativeNumber)->type_name("K");
   tool.watch_output(ply);
   return tool.run(argc, argv, [&] {
     if (compat == "robust_laplacian") o.compat = tec::laplace::Compat::robust_laplacian;
@@ -112,11 +116,26 @@ int main(int argc, char** argv) {
     tool.mark("laplacian");
     d.h = tec::laplace::neighbor_spacing(c.points);
     tool.mark("spacing");
+    tec::spectral::Eigenpairs e;
+    if (eigs > 0) {
+      tec::spectral::EigsOptions eo;
+      eo.k = eigs;
+      try {
+        e = tec::spectral::smallest_eigenpairs(r.op.C, r.op.M, eo);
+      } catch (const tec::Error& err) {
+        if (!err.file().empty()) throw;
+        throw tec::Error(err.code(), tec::display_input(input), err.what());
+      }
+      tool.mark("eigs");
+      s["eigs"] = {{"k", e.values.size()}, {"zero_eigenvalues", e.zero_count}, {"max_residual", e.residuals.maxCoeff()},
+                   {"method", e.method}};
+    }
     progress.update(2);
     tool.stamp(c);
     auto write = [&](tec::h5::File& f) {
       tec::io::write_cloud_h5(f, c);
       tec::laplace::write_laplacian(f, r, d);
+      if (eigs > 0) tec::spectral::write_eigs(f, e);
     };
     if (out.is_stdout()) {
       tec::h5::File f = tec::h5::File::in_memory();

@@ -15,12 +15,13 @@
 #include "tec/io/bytes.hpp"
 #include "tec/io/h5.hpp"
 #include "tec/core/random.hpp"
+#include "tec/io/cloud_io.hpp"
 
 using nlohmann::json;
 
 namespace {
 
-const std::vector<std::string> kTools = {"tec-info", "tec-synth", "tec-diff", "tec-convert", "tec-laplace"};
+const std::vector<std::string> kTools = {"tec-info", "tec-synth", "tec-diff", "tec-convert", "tec-laplace", "tec-eigs"};
 
 std::string slurp(const std::string& p) { return tec::io::read_all(p); }
 
@@ -443,4 +444,56 @@ TEST(CliLaplace, ClearErrors) {
   const RunResult neg = run_tool("tec-laplace", {d / "few.xyz", "-o", d / "n.h5", "--voxel", "-1"});
   EXPECT_EQ(neg.status, 64);
   EXPECT_LT(neg.err.size(), 200u) << neg.err;
+}
+
+TEST(CliEigs, PipelineKeepsEverythingAndIsDeterministic) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "-n", "2500", "--shape", "sphere", "--radius", "1", "--target", "disk"}).status, 0);
+  const RunResult lap = run_tool("tec-laplace", {d / "s.ply", "-o", "-"});
+  ASSERT_EQ(lap.status, 0) << lap.err;
+  std::filesystem::create_directories(d / "x");
+  std::filesystem::create_directories(d / "y");
+  const RunResult a = run_tool("tec-eigs", {"-", "-o", "e.h5", "-k", "12"}, lap.out, d / "x");
+  ASSERT_EQ(a.status, 0) << a.err;
+  const RunResult b = run_tool("tec-eigs", {"-", "-o", "e.h5", "-k", "12"}, lap.out, d / "y");
+  ASSERT_EQ(b.status, 0) << b.err;
+  std::filesystem::rename(d / "x/e.h5", d / "a.h5");
+  std::filesystem::rename(d / "y/e.h5", d / "b.h5");
+  tec::io::write_file_atomic(d / "lap.h5", lap.out);
+  const RunResult c = run_tool("tec-eigs", {d / "lap.h5", "-o", d / "c.h5", "-k", "12", "--json"});
+  ASSERT_EQ(c.status, 0) << c.err;
+  // Same input and arguments: the same bytes; by pipe or by name, the same content.
+  EXPECT_TRUE(slurp(d / "a.h5") == slurp(d / "b.h5"));
+  EXPECT_EQ(run_tool("tec-diff", {d / "c.h5", d / "a.h5", "--rtol", "0", "--atol", "0"}).status, 0);
+  const tec::h5::File f = tec::h5::File::open(d / "a.h5");
+  for (const char* path : {"/points", "/colors", "/fields/target", "/laplacian/C", "/laplacian/M", "/eigs/values", "/eigs/vectors"})
+    EXPECT_TRUE(f.has(path)) << path;
+  const Eigen::VectorXd ev = f.read_vector("/eigs/values");
+  ASSERT_EQ(ev.size(), 12);
+  EXPECT_NEAR(ev[1], 2.0, 0.15);  // unit sphere: l(l+1)
+  EXPECT_EQ(f.info("/eigs/vectors").shape, (std::vector<std::uint64_t>{2500, 12}));
+  EXPECT_EQ(tec::io::read_history(f).size(), 3u);  // synth, laplace, eigs
+  const json j = json::parse(c.out);
+  EXPECT_EQ(j["zero_eigenvalues"], 1);
+  EXPECT_EQ(j["k"], 12);
+  // float32 vectors, and the one-step form through tec-laplace --eigs.
+  ASSERT_EQ(run_tool("tec-eigs", {d / "lap.h5", "-o", d / "f.h5", "-k", "12", "--float32"}).status, 0);
+  EXPECT_EQ(tec::h5::File::open(d / "f.h5").info("/eigs/vectors").dtype, "f4");
+  ASSERT_EQ(run_tool("tec-laplace", {d / "s.ply", "-o", d / "one.h5", "--eigs", "12"}).status, 0);
+  EXPECT_EQ(run_tool("tec-diff", {d / "one.h5", d / "a.h5", "--ignore", "method", "--ignore", "sigma", "--ignore", "normalization",
+                                  "--ignore", "zero_eigenvalues", "--tolerance", "/eigs=1e-9,1e-12"}).status, 0);
+}
+
+TEST(CliEigs, ClearErrors) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.h5", "-n", "100"}).status, 0);
+  const RunResult no_lap = run_tool("tec-eigs", {d / "s.h5", "-o", d / "e.h5"});
+  EXPECT_EQ(no_lap.status, 65);
+  EXPECT_EQ(no_lap.err, "tec-eigs: error: " + (d / "s.h5") + ": no sparse matrix group '/laplacian/C' (make it with tec-laplace)\n");
+  ASSERT_EQ(run_tool("tec-laplace", {d / "s.h5", "-o", d / "l.h5", "-k", "8"}).status, 0);
+  const RunResult many = run_tool("tec-eigs", {d / "l.h5", "-o", d / "e.h5", "-k", "150"});
+  EXPECT_EQ(many.status, 64);
+  EXPECT_EQ(many.err, "tec-eigs: error: " + (d / "l.h5") + ": 150 eigenpairs requested, but 100 points allow at most 100\n");
+  EXPECT_EQ(d.files(), (std::vector<std::string>{"l.h5", "s.h5"}));
+  EXPECT_EQ(run_tool("tec-eigs", {d / "l.h5", "-o", d / "e.ply"}).status, 64);
 }
