@@ -7,6 +7,27 @@
 #include "tec/core/error.hpp"
 
 namespace tec::spectral {
+namespace {
+
+// A's upper triangle as a CHOLMOD matrix marked symmetric (stype 1).
+cholmod_sparse* upper_triangle(const Eigen::SparseMatrix<double>& A, cholmod_common& c) {
+  Eigen::SparseMatrix<double> upper = A.triangularView<Eigen::Upper>();
+  upper.makeCompressed();
+  const auto n = std::size_t(A.rows()), nnz = std::size_t(upper.nonZeros());
+  cholmod_sparse* s = cholmod_l_allocate_sparse(n, n, nnz, 1, 1, 1, CHOLMOD_REAL, &c);
+  if (!s) fail(Exit::internal, "", "CHOLMOD could not allocate the matrix (out of memory?)");
+  auto* p = static_cast<SuiteSparse_long*>(s->p);
+  auto* i = static_cast<SuiteSparse_long*>(s->i);
+  auto* x = static_cast<double*>(s->x);
+  for (std::size_t k = 0; k <= n; ++k) p[k] = upper.outerIndexPtr()[k];
+  for (std::size_t k = 0; k < nnz; ++k) {
+    i[k] = upper.innerIndexPtr()[k];
+    x[k] = upper.valuePtr()[k];
+  }
+  return s;
+}
+
+}  // namespace
 
 struct CholmodFactor::Impl {
   cholmod_common c{};
@@ -32,19 +53,8 @@ struct CholmodFactor::Impl {
 CholmodFactor::CholmodFactor(const Eigen::SparseMatrix<double>& A) : impl_(std::make_unique<Impl>()), n_(A.rows()) {
   if (A.rows() != A.cols()) fail(Exit::internal, "", "Cholesky of a non-square matrix");
   cholmod_common& c = impl_->c;
-  Eigen::SparseMatrix<double> upper = A.triangularView<Eigen::Upper>();
-  upper.makeCompressed();
-  const auto n = std::size_t(A.rows()), nnz = std::size_t(upper.nonZeros());
-  cholmod_sparse* s = cholmod_l_allocate_sparse(n, n, nnz, 1, 1, 1, CHOLMOD_REAL, &c);
-  if (!s) fail(Exit::internal, "", "CHOLMOD could not allocate the matrix (out of memory?)");
-  auto* p = static_cast<SuiteSparse_long*>(s->p);
-  auto* i = static_cast<SuiteSparse_long*>(s->i);
-  auto* x = static_cast<double*>(s->x);
-  for (std::size_t k = 0; k <= n; ++k) p[k] = upper.outerIndexPtr()[k];
-  for (std::size_t k = 0; k < nnz; ++k) {
-    i[k] = upper.innerIndexPtr()[k];
-    x[k] = upper.valuePtr()[k];
-  }
+  const auto n = std::size_t(A.rows());
+  cholmod_sparse* s = upper_triangle(A, c);
   impl_->L = cholmod_l_analyze(s, &c);
   const bool ok = impl_->L && cholmod_l_factorize(s, impl_->L, &c);
   const int status = c.status;
@@ -72,18 +82,8 @@ Eigen::Index count_negative_eigenvalues(const Eigen::SparseMatrix<double>& A) {
   c.error_handler = nullptr;
   c.supernodal = CHOLMOD_SIMPLICIAL;  // LDLᵀ with D explicit
   c.final_ll = 0;
-  Eigen::SparseMatrix<double> upper = A.triangularView<Eigen::Upper>();
-  upper.makeCompressed();
-  const auto n = std::size_t(A.rows()), nnz = std::size_t(upper.nonZeros());
-  cholmod_sparse* s = cholmod_l_allocate_sparse(n, n, nnz, 1, 1, 1, CHOLMOD_REAL, &c);
-  auto* p = static_cast<SuiteSparse_long*>(s->p);
-  auto* i = static_cast<SuiteSparse_long*>(s->i);
-  auto* x = static_cast<double*>(s->x);
-  for (std::size_t k = 0; k <= n; ++k) p[k] = upper.outerIndexPtr()[k];
-  for (std::size_t k = 0; k < nnz; ++k) {
-    i[k] = upper.innerIndexPtr()[k];
-    x[k] = upper.valuePtr()[k];
-  }
+  const auto n = std::size_t(A.rows());
+  cholmod_sparse* s = upper_triangle(A, c);
   cholmod_factor* L = cholmod_l_analyze(s, &c);
   const bool ok = L && cholmod_l_factorize(s, L, &c) && !L->is_super && !L->is_ll;
   Eigen::Index negative = -1;
