@@ -19,3 +19,7 @@ add_test(NAME bench.laplace_smoke COMMAND bench_laplace --benchmark_filter=/1500
 add_executable(laplace_accuracy laplace_accuracy.cpp)
 target_link_libraries(laplace_accuracy PRIVATE tec tec_warnings)
 add_test(NAME bench.laplace_accuracy_smoke COMMAND laplace_accuracy 3000)
+
+add_executable(bench_eigs bench_eigs.cpp)
+target_link_libraries(bench_eigs PRIVATE tec tec_warnings benchmark::benchmark)
+add_test(NAME bench.eigs_smoke COMMAND bench_eigs --benchmark_filter=/3000/ --benchmark_min_time=0.01)

@@ -73,6 +73,8 @@ int main(int argc, char** argv) {
     s["max_residual"] = e.residuals.maxCoeff();
     s["solves"] = e.solves;
     s["restarts"] = e.restarts;
+    s["stages_s"] = {{"factorization", e.seconds_factor}, {"solves", e.seconds_solve}, {"inertia", e.seconds_inertia},
+                     {"lanczos_other", e.seconds_total - e.seconds_factor - e.seconds_solve - e.seconds_inertia}};
     s["first_eigenvalues"] = std::vector<double>(e.values.data(), e.values.data() + std::min<Eigen::Index>(e.values.size(), 10));
     s["largest_eigenvalue"] = e.values[e.values.size() - 1];
   });

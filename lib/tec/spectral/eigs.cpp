@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <Spectra/SymGEigsShiftSolver.h>
 #include <algorithm>
+#include <chrono>
 #include <numeric>
 
 #include "tec/core/error.hpp"
@@ -12,28 +13,38 @@ namespace tec::spectral {
 namespace {
 
 // (C − σM)⁻¹ x by the CHOLMOD factor; Spectra calls set_shift once before any solve.
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
 class ShiftSolve {
  public:
   using Scalar = double;
-  ShiftSolve(const Eigen::SparseMatrix<double>& C, const Eigen::VectorXd& M, int& solves)
-      : C_(C), M_(M), solves_(solves) {}
+  ShiftSolve(const Eigen::SparseMatrix<double>& C, const Eigen::VectorXd& M, Eigenpairs& e)
+      : C_(C), M_(M), e_(e) {}
   Eigen::Index rows() const { return C_.rows(); }
   Eigen::Index cols() const { return C_.cols(); }
   void set_shift(double sigma) {
+    if (factor_ && sigma == sigma_) return;  // a retry with a larger basis keeps the factor
+    const auto t = Clock::now();
     Eigen::SparseMatrix<double> a = C_;
     for (Eigen::Index i = 0; i < a.rows(); ++i) a.coeffRef(i, i) -= sigma * M_[i];
     factor_ = std::make_unique<CholmodFactor>(a);
+    sigma_ = sigma;
+    e_.seconds_factor += since(t);
   }
   void perform_op(const double* x, double* y) const {
-    ++solves_;
+    const auto t = Clock::now();
+    ++e_.solves;
     factor_->solve(x, y);
+    e_.seconds_solve += since(t);
   }
 
  private:
   const Eigen::SparseMatrix<double>& C_;
   const Eigen::VectorXd& M_;
   std::unique_ptr<CholmodFactor> factor_;
-  int& solves_;
+  double sigma_ = 0;
+  Eigenpairs& e_;
 };
 
 class MassProduct {
@@ -106,8 +117,9 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen
     finish(C, M, e, scale);
     return e;
   }
+  const auto start = Clock::now();
   e.sigma = -opt.shift_fraction * scale;
-  ShiftSolve op(C, M, e.solves);
+  ShiftSolve op(C, M, e);
   MassProduct bop(M);
   // A few pairs beyond k: the (k+1)-th bounds the window the inertia check counts in, and a
   // cluster cut at k is not left incomplete.
@@ -132,7 +144,9 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen
     const double mu = 0.5 * (sorted[std::size_t(opt.k - 1)] + sorted[std::size_t(opt.k)]);
     Eigen::SparseMatrix<double> shifted = C;
     for (Eigen::Index i = 0; i < n; ++i) shifted.coeffRef(i, i) -= mu * M[i];
+    const auto t_inertia = Clock::now();
     const Eigen::Index below = count_negative_eigenvalues(shifted);
+    e.seconds_inertia += since(t_inertia);
     e.inertia_checked = true;
     if (below == opt.k) {
       e.values = vals;
@@ -150,6 +164,7 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen
   e.values.conservativeResize(opt.k);
   e.vectors.conservativeResize(Eigen::NoChange, opt.k);
   e.residuals.conservativeResize(opt.k);
+  e.seconds_total = since(start);
   return e;
 }
 

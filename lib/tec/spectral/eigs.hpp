@@ -28,6 +28,9 @@ struct Eigenpairs {
   std::string method;         // "dense" or "shift-invert Lanczos"
   int restarts = 0, solves = 0;
   bool inertia_checked = false;  // the count of eigenvalues below the k-th was confirmed
+  // Where the time went: factorizing C − σM, solving with it, the inertia check, and the
+  // rest (Lanczos orthogonalization, restarts, Ritz vectors).
+  double seconds_factor = 0, seconds_solve = 0, seconds_inertia = 0, seconds_total = 0;
 };
 
 // Fails with Exit::usage if k > N, Exit::internal with what converged if Lanczos does not.
