@@ -1,6 +1,4 @@
 // tec-eigs: the first k generalized eigenpairs C φ = λ M φ of a file's Laplacian.
-#include <filesystem>
-
 #include "tec/cli/progress.hpp"
 #include "tec/cli/tool.hpp"
 #include "tec/core/error.hpp"
@@ -18,12 +16,13 @@ int main(int argc, char** argv) {
   auto& app = tool.app();
   app.add_option("input", input, "HDF5 with /laplacian (from tec-laplace; '-' = stdin)")->required()->type_name("FILE");
   tool.add_output(output, "HDF5 output: everything the input holds, plus /eigs ('-' = stdout)");
-  app.add_option("-k,--eigenpairs", o.k, "Number of eigenpairs (the paper's n_M)")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("-k,--eigenpairs", o.k, "Number of eigenpairs (the paper's n_M)")->check(tec::cli::positive())->capture_default_str();
   app.add_flag("--float32", float32, "Store the eigenvectors as float32 (half the size; values stay float64)");
-  app.add_option("--ncv", o.ncv, "Lanczos basis size (0: automatic)")->capture_default_str();
+  app.add_option("--ncv", o.ncv, "Lanczos basis size (0: automatic)")->check(tec::cli::non_negative())->capture_default_str();
   app.add_option("--tolerance", o.tolerance, "Relative convergence tolerance")->check(tec::cli::positive())->capture_default_str();
-  app.add_option("--max-restarts", o.max_restarts, "Lanczos restarts before giving up")->capture_default_str();
-  app.add_option("--dense-below", o.dense_below, "Use the dense solver at or below this many points")->capture_default_str();
+  app.add_option("--max-restarts", o.max_restarts, "Lanczos restarts before giving up")->check(tec::cli::positive())->capture_default_str();
+  app.add_option("--dense-below", o.dense_below, "Use the dense solver at or below this many points")
+      ->check(tec::cli::non_negative())->capture_default_str();
   return tool.run(argc, argv, [&] {
     if (output != "-" && tec::io::format_from_extension(output) != tec::io::Format::unknown &&
         tec::io::format_from_extension(output) != tec::io::Format::hdf5)
@@ -40,7 +39,7 @@ int main(int argc, char** argv) {
       lap = tec::laplace::read_laplacian(*source);
     } else {
       lap = tec::laplace::read_laplacian(tec::h5::File::open(input));  // errors name the input
-      std::filesystem::copy_file(input, out.temp_path(), std::filesystem::copy_options::overwrite_existing);
+      out.write_file_contents(input);
       source = std::make_unique<tec::h5::File>(tec::h5::File::open(out.temp_path(), true));
     }
     tec::h5::File& f = *source;

@@ -496,4 +496,10 @@ TEST(CliEigs, ClearErrors) {
   EXPECT_EQ(many.err, "tec-eigs: error: " + (d / "l.h5") + ": 150 eigenpairs requested, but 100 points allow at most 100\n");
   EXPECT_EQ(d.files(), (std::vector<std::string>{"l.h5", "s.h5"}));
   EXPECT_EQ(run_tool("tec-eigs", {d / "l.h5", "-o", d / "e.ply"}).status, 64);
+  EXPECT_EQ(run_tool("tec-eigs", {d / "l.h5", "-o", d / "e.h5", "-k", "0"}).status, 64);
+  // A read-only input gives an ordinary, writable output: contents are copied, not modes.
+  std::filesystem::permissions(d / "l.h5", std::filesystem::perms::owner_read);
+  ASSERT_EQ(run_tool("tec-eigs", {d / "l.h5", "-o", d / "e.h5", "-k", "5"}).status, 0);
+  const auto perms = std::filesystem::status(d / "e.h5").permissions();
+  EXPECT_NE(perms & std::filesystem::perms::owner_write, std::filesystem::perms::none);
 }

@@ -67,6 +67,28 @@ TEST(Spectral, BowlSpectrumIsTheNeumannHemisphere) {
   EXPECT_LT(ev.segment(3, 3).maxCoeff() - ev.segment(3, 3).minCoeff(), 0.01 * ev[3]);
 }
 
+TEST(Spectral, AKThatCutsARepeatedEigenvalue) {
+  // Two identical separate bowls: every eigenvalue is double. k = 1 and k = 3 cut a pair.
+  synth::Options o;
+  o.shape = synth::Shape::hemisphere;
+  o.n = 1200;
+  o.radius = 1;
+  const Points a = synth::generate(o).points;
+  Points p(2400, 3);
+  p.topRows(1200) = a;
+  p.bottomRows(1200) = a.rowwise() + Eigen::RowVector3d(5, 0, 0);
+  const laplace::Result r = laplace::point_cloud_laplacian(p);
+  for (int k : {1, 3}) {
+    spectral::EigsOptions e;
+    e.k = k;
+    e.dense_below = 0;
+    const spectral::Eigenpairs got = spectral::smallest_eigenpairs(r.op.C, r.op.M, e);
+    ASSERT_EQ(got.values.size(), k);
+    EXPECT_TRUE(got.inertia_checked);
+    EXPECT_LT(std::abs(got.values[0]), 1e-8);
+  }
+}
+
 TEST(Spectral, ClearErrors) {
   const laplace::Result r = bowl(300);
   spectral::EigsOptions o;

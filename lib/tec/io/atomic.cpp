@@ -109,6 +109,18 @@ void AtomicOutput::write(std::string_view bytes) {
     fail(Exit::io, path_, std::string("write error: ") + std::strerror(errno));
 }
 
+void AtomicOutput::write_file_contents(const std::string& source) {
+  std::FILE* in = std::fopen(source.c_str(), "rb");
+  if (!in) fail(Exit::no_input, source, std::string("cannot open: ") + std::strerror(errno));
+  std::string buf(1 << 20, '\0');
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), in)) > 0) write(std::string_view(buf.data(), n));
+  const bool bad = std::ferror(in);
+  std::fclose(in);
+  if (bad) fail(Exit::io, source, "read error");
+  if (file_ && std::fflush(file_) != 0) fail(Exit::io, path_, std::string("write error: ") + std::strerror(errno));
+}
+
 void AtomicOutput::commit() {
   if (done_) return;
   if (is_stdout()) {

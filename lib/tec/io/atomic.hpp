@@ -22,6 +22,9 @@ class AtomicOutput {
   // itself for a device or FIFO, which is written in place.
   const std::string& temp_path() const { return temp_; }
   void write(std::string_view bytes);
+  // Appends the contents of a file, streamed (not its permissions), and flushes: a library
+  // may then open temp_path() and change it in place.
+  void write_file_contents(const std::string& source);
   void commit();
   void discard();
 

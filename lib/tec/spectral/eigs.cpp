@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "tec/core/error.hpp"
+#include "tec/core/strings.hpp"
 #include "tec/spectral/cholmod.hpp"
 
 namespace tec::spectral {
@@ -123,7 +124,7 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen
   MassProduct bop(M);
   // A few pairs beyond k: the (k+1)-th bounds the window the inertia check counts in, and a
   // cluster cut at k is not left incomplete.
-  const int want = int(std::min<Eigen::Index>(n - 1, opt.k + std::max(5, opt.k / 10)));
+  int want = int(std::min<Eigen::Index>(n - 1, opt.k + std::max(5, opt.k / 10)));
   int ncv = int(std::min<Eigen::Index>(n, opt.ncv > 0 ? std::max(opt.ncv, want + 1) : std::max(2 * want + 1, want + 32)));
   for (int attempt = 0;; ++attempt) {
     Spectra::SymGEigsShiftSolver<ShiftSolve, MassProduct, Spectra::GEigsMode::ShiftInvert> solver(op, bop, want, ncv,
@@ -134,29 +135,41 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen
     e.restarts += int(solver.num_iterations());
     if (solver.info() != Spectra::CompInfo::Successful || converged < want)
       fail(Exit::internal, "",
-           "Lanczos converged for " + std::to_string(converged) + " of " + std::to_string(want) + " eigenpairs after " +
-               std::to_string(solver.num_iterations()) + " restarts (raise --ncv or --max-restarts)");
+           "Lanczos converged for " + std::to_string(converged) + " of " + std::to_string(want) + " eigenpairs in " +
+               std::to_string(solver.num_iterations()) + " iterations (raise --ncv or --max-restarts)");
     Eigen::VectorXd vals = solver.eigenvalues();  // descending in the shifted sense: sort below
     std::vector<double> sorted(vals.data(), vals.data() + vals.size());
     std::sort(sorted.begin(), sorted.end());
-    // Count the eigenvalues below μ, halfway between the k-th and (k+1)-th found: a single-
-    // vector Lanczos can miss copies of a repeated eigenvalue.
-    const double mu = 0.5 * (sorted[std::size_t(opt.k - 1)] + sorted[std::size_t(opt.k)]);
+    // Count the eigenvalues below μ, in the first gap at or after the k-th found value (a k
+    // that cuts a repeated eigenvalue moves μ past the whole cluster): a single-vector
+    // Lanczos can miss copies of a repeated eigenvalue.
+    std::size_t j = std::size_t(opt.k);
+    const double tie = 1e-8 * std::max(scale, std::abs(sorted.back()));
+    while (j < sorted.size() && sorted[j] - sorted[j - 1] <= tie) ++j;
+    if (j == sorted.size()) {
+      if (want >= n - 1 || attempt == 3)
+        fail(Exit::internal, "", "the spectrum is one cluster beyond the " + std::to_string(opt.k) +
+                                     "th eigenvalue; ask for more pairs or use --dense-below");
+      want = int(std::min<Eigen::Index>(n - 1, 2 * want));
+      ncv = int(std::min<Eigen::Index>(n, std::max(ncv, 2 * want + 1)));
+      continue;
+    }
+    const double mu = 0.5 * (sorted[j - 1] + sorted[j]);
     Eigen::SparseMatrix<double> shifted = C;
     for (Eigen::Index i = 0; i < n; ++i) shifted.coeffRef(i, i) -= mu * M[i];
     const auto t_inertia = Clock::now();
     const Eigen::Index below = count_negative_eigenvalues(shifted);
     e.seconds_inertia += since(t_inertia);
     e.inertia_checked = true;
-    if (below == opt.k) {
+    if (below == Eigen::Index(j)) {
       e.values = vals;
       e.vectors = solver.eigenvectors();
       break;
     }
     if (attempt == 3 || ncv >= n)
       fail(Exit::internal, "",
-           std::to_string(below) + " eigenvalues lie below " + std::to_string(mu) + " but Lanczos found " +
-               std::to_string(opt.k) + " (clustered spectrum; raise --ncv)");
+           std::to_string(below) + " eigenvalues lie below " + format_double(mu) + " but Lanczos found " +
+               std::to_string(j) + " (a clustered spectrum; try a larger --ncv or --dense-below)");
     ncv = int(std::min<Eigen::Index>(n, 2 * ncv));  // a larger basis picks up the missing copies
   }
   e.method = "shift-invert Lanczos";

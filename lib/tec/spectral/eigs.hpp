@@ -11,7 +11,7 @@ namespace tec::spectral {
 
 struct EigsOptions {
   int k = 200;
-  int ncv = 0;              // Lanczos basis size; 0: min(N, max(2k + 1, k + 32))
+  int ncv = 0;  // Lanczos basis size; 0: min(N, max(2m + 1, m + 32)) for the m = k + max(5, k/10) pairs computed
   double tolerance = 1e-10;  // relative, on the Ritz values
   int max_restarts = 1000;
   // σ = −shift_fraction × (median of C_ii / M_ii): below the zero eigenvalues, whatever the units.
