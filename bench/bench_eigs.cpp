@@ -7,21 +7,11 @@
 
 #include "tec/laplace/laplace.hpp"
 #include "tec/spectral/eigs.hpp"
-#include "tec/synth/synth.hpp"
+#include "bench_common.hpp"
 
 namespace {
 
-const tec::Points& bowl(std::size_t n) {
-  static std::map<std::size_t, tec::Points> cache;
-  auto it = cache.find(n);
-  if (it == cache.end()) {
-    tec::synth::Options o;
-    o.shape = tec::synth::Shape::hemisphere;
-    o.n = n;
-    it = cache.emplace(n, tec::synth::generate(o).points).first;
-  }
-  return it->second;
-}
+const tec::Points& bowl(std::size_t n) { return tec::bench::synthetic(tec::synth::Shape::hemisphere, n, 0.05).points; }
 
 void BM_LaplaceAndEigs(benchmark::State& s) {
   const tec::Points& p = bowl(std::size_t(s.range(0)));

@@ -7,7 +7,7 @@
 #include "tec/geometry/kdtree.hpp"
 #include "tec/io/bytes.hpp"
 #include "tec/io/cloud_io.hpp"
-#include "tec/synth/synth.hpp"
+#include "bench_common.hpp"
 
 #ifdef TEC_BENCH_PCL
 #include <pcl/PCLPointCloud2.h>
@@ -17,15 +17,7 @@
 namespace {
 
 const tec::Cloud& cloud(std::size_t n) {
-  static std::map<std::size_t, tec::Cloud> cache;
-  auto it = cache.find(n);
-  if (it == cache.end()) {
-    tec::synth::Options o;
-    o.n = n;
-    o.target = tec::synth::Target::x;
-    it = cache.emplace(n, tec::synth::generate(o)).first;
-  }
-  return it->second;
+  return tec::bench::synthetic(tec::synth::Shape::sphere, n, 0.05, tec::synth::Target::x);
 }
 
 std::string scratch(const std::string& name) { return (std::filesystem::temp_directory_path() / ("tec-bench-" + name)).string(); }
@@ -41,28 +33,30 @@ void BM_SynthSphere(benchmark::State& s) {
   points_counter(s, o.n);
 }
 
-void BM_PlyWriteBinary(benchmark::State& s) {
+// Writing and reading a cloud of range(0) points as `file` (its extension picks the format).
+void write_bench(benchmark::State& s, const std::string& file) {
   const tec::Cloud& c = cloud(std::size_t(s.range(0)));
-  const std::string path = scratch("w.ply");
+  const std::string path = scratch(file);
   for (auto _ : s) tec::io::write_cloud(path, c);
   points_counter(s, std::size_t(c.size()));
 }
 
-void BM_PlyReadBinary(benchmark::State& s) {
-  const std::string path = scratch("r.ply");
-  tec::io::write_cloud(path, cloud(std::size_t(s.range(0))));
-  for (auto _ : s) benchmark::DoNotOptimize(tec::io::read_cloud(path));
-  points_counter(s, std::size_t(s.range(0)));
-}
-
-void BM_PlyReadAscii(benchmark::State& s) {
-  const std::string path = scratch("ra.ply");
-  tec::io::WriteOptions o;
-  o.ascii = true;
+void read_bench(benchmark::State& s, const std::string& file, const tec::io::WriteOptions& o = {}) {
+  const std::string path = scratch(file);
   tec::io::write_cloud(path, cloud(std::size_t(s.range(0))), o);
   for (auto _ : s) benchmark::DoNotOptimize(tec::io::read_cloud(path));
   points_counter(s, std::size_t(s.range(0)));
 }
+
+void BM_PlyWriteBinary(benchmark::State& s) { write_bench(s, "w.ply"); }
+void BM_PlyReadBinary(benchmark::State& s) { read_bench(s, "r.ply"); }
+void BM_PlyReadAscii(benchmark::State& s) {
+  tec::io::WriteOptions o;
+  o.ascii = true;
+  read_bench(s, "ra.ply", o);
+}
+void BM_H5Write(benchmark::State& s) { write_bench(s, "w.h5"); }
+void BM_H5Read(benchmark::State& s) { read_bench(s, "r.h5"); }
 
 #ifdef TEC_BENCH_PCL
 void BM_PclPlyReadBinary(benchmark::State& s) {  // baseline: PCL's generic PLY reader
@@ -78,20 +72,6 @@ void BM_PclPlyReadBinary(benchmark::State& s) {  // baseline: PCL's generic PLY 
 }
 BENCHMARK(BM_PclPlyReadBinary)->Arg(6000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 #endif
-
-void BM_H5Write(benchmark::State& s) {
-  const tec::Cloud& c = cloud(std::size_t(s.range(0)));
-  const std::string path = scratch("w.h5");
-  for (auto _ : s) tec::io::write_cloud(path, c);
-  points_counter(s, std::size_t(c.size()));
-}
-
-void BM_H5Read(benchmark::State& s) {
-  const std::string path = scratch("r.h5");
-  tec::io::write_cloud(path, cloud(std::size_t(s.range(0))));
-  for (auto _ : s) benchmark::DoNotOptimize(tec::io::read_cloud(path));
-  points_counter(s, std::size_t(s.range(0)));
-}
 
 void BM_MeanSpacing(benchmark::State& s) {
   const tec::Cloud& c = cloud(std::size_t(s.range(0)));

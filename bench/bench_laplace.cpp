@@ -5,21 +5,11 @@
 #include <map>
 
 #include "tec/laplace/laplace.hpp"
-#include "tec/synth/synth.hpp"
+#include "bench_common.hpp"
 
 namespace {
 
-const tec::Points& sphere(std::size_t n) {
-  static std::map<std::size_t, tec::Points> cache;
-  auto it = cache.find(n);
-  if (it == cache.end()) {
-    tec::synth::Options o;
-    o.n = n;
-    o.radius = 1;
-    it = cache.emplace(n, tec::synth::generate(o).points).first;  // random order: the worst case
-  }
-  return it->second;
-}
+const tec::Points& sphere(std::size_t n) { return tec::bench::synthetic(tec::synth::Shape::sphere, n).points; }
 
 void run(benchmark::State& s, tec::laplace::Compat compat) {
   const tec::Points& p = sphere(std::size_t(s.range(0)));
