@@ -1,5 +1,6 @@
 #include "tec/info/info.hpp"
 
+#include <filesystem>
 #include <sstream>
 
 #include "tec/core/error.hpp"
@@ -77,30 +78,40 @@ void walk_h5(const h5::File& f, const std::string& group, json& objects, const O
   }
 }
 
+json inspect_h5(const h5::File& f, const std::string& name, std::uintmax_t size, const Options& opt) {
+  json r;
+  r["file"] = name;
+  r["bytes"] = size;
+  r["format"] = io::format_name(io::Format::hdf5);
+  json objects = json::array();
+  walk_h5(f, "/", objects, opt);
+  r["hdf5"]["objects"] = objects;
+  json root = json::object();
+  for (const std::string& a : f.attr_names("/"))
+    if (a != "history" && a != "parameters") root[a] = f.attr("/", a);
+  r["hdf5"]["attrs"] = root;
+  r["history"] = io::read_history(f);
+  r["file_parameters"] = parsed_parameters(f.attr_string("/", "parameters").value_or(""));
+  if (f.kind("/points") == h5::Kind::dataset) r.update(cloud_report(io::read_cloud_h5(f), opt));
+  return r;
+}
+
 }  // namespace
 
 json inspect(const std::string& path, const Options& opt) {
   const std::string name = display_input(path);
+  // A named HDF5 file is opened in place: eigenvector files run to gigabytes.
+  if (path != "-") {
+    const io::Format f = opt.format != io::Format::unknown ? opt.format : io::detect_input_format(path, io::read_head(path, 4096));
+    if (f == io::Format::hdf5) return inspect_h5(h5::File::open(path), name, std::filesystem::file_size(path), opt);
+  }
   const std::string bytes = io::read_all(path);
   const io::Format fmt = opt.format != io::Format::unknown ? opt.format : io::detect_input_format(path, bytes.substr(0, 4096));
+  if (fmt == io::Format::hdf5) return inspect_h5(h5::File::from_image(bytes, name, false), name, bytes.size(), opt);
   json r;
   r["file"] = name;
   r["bytes"] = bytes.size();
   r["format"] = io::format_name(fmt);
-  if (fmt == io::Format::hdf5) {
-    const h5::File f = h5::File::from_image(bytes, name, false);
-    json objects = json::array();
-    walk_h5(f, "/", objects, opt);
-    r["hdf5"]["objects"] = objects;
-    json root = json::object();
-    for (const std::string& a : f.attr_names("/"))
-      if (a != "history" && a != "parameters") root[a] = f.attr("/", a);
-    r["hdf5"]["attrs"] = root;
-    r["history"] = io::read_history(f);
-    r["file_parameters"] = parsed_parameters(f.attr_string("/", "parameters").value_or(""));
-    if (f.kind("/points") == h5::Kind::dataset) r.update(cloud_report(io::read_cloud_h5(f), opt));
-    return r;
-  }
   if (fmt == io::Format::unknown) {
     if (bytes.empty()) fail(Exit::data, name, "empty file");
     fail(Exit::data, name, "unknown format (expected PLY, HDF5, PCD, XYZ/CSV, OBJ, STL, OFF or glTF)");
