@@ -24,9 +24,7 @@ int main(int argc, char** argv) {
   app.add_option("--dense-below", o.dense_below, "Use the dense solver at or below this many points")
       ->check(tec::cli::non_negative())->capture_default_str();
   return tool.run(argc, argv, [&] {
-    if (output != "-" && tec::io::format_from_extension(output) != tec::io::Format::unknown &&
-        tec::io::format_from_extension(output) != tec::io::Format::hdf5)
-      tec::fail(tec::Exit::usage, output, "tec-eigs writes HDF5: name the output .h5");
+    tec::io::require_h5_name(output, tool.name());
     tec::cli::Progress progress(tool.interactive(), "tec-eigs", 2);
     tec::io::AtomicOutput out(output);
     // The output is the input plus /eigs: a copy of its bytes, in memory for pipes.
@@ -44,13 +42,8 @@ int main(int argc, char** argv) {
     }
     tec::h5::File& f = *source;
     tool.mark("read");
-    tec::spectral::Eigenpairs e;
-    try {
-      e = tec::spectral::smallest_eigenpairs(lap.C, lap.M, o);
-    } catch (const tec::Error& err) {
-      if (!err.file().empty()) throw;
-      throw tec::Error(err.code(), tec::display_input(input), err.what());
-    }
+    const tec::spectral::Eigenpairs e =
+        tec::with_file(tec::display_input(input), [&] { return tec::spectral::smallest_eigenpairs(lap.C, lap.M, o); });
     tool.mark("eigs");
     progress.update(1);
     tec::spectral::write_eigs(f, e, float32 ? tec::h5::Store::f4 : tec::h5::Store::f8);

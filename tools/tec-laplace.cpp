@@ -78,9 +78,7 @@ int main(int argc, char** argv) {
     if (mesh != "tufted" && mesh != "cotan") tec::fail(tec::Exit::usage, "", "--mesh must be tufted or cotan, not '" + mesh + "'");
     if (!sor.empty() && !(sor[0] >= 1 && sor[1] > 0)) tec::fail(tec::Exit::usage, "", "--sor needs K >= 1 and STD > 0");
     // HDF5 out, PLY out: a name that says otherwise is a mistake worth stopping for.
-    if (output != "-" && tec::io::format_from_extension(output) != tec::io::Format::unknown &&
-        tec::io::format_from_extension(output) != tec::io::Format::hdf5)
-      tec::fail(tec::Exit::usage, output, "tec-laplace writes HDF5: name the output .h5");
+    tec::io::require_h5_name(output, tool.name());
     if (!ply.empty() && ply != "-" && tec::io::format_from_extension(ply) != tec::io::Format::ply)
       tec::fail(tec::Exit::usage, ply, "--ply writes PLY: name it .ply");
     tec::cli::Progress progress(tool.interactive(), "tec-laplace", 3);
@@ -101,15 +99,12 @@ int main(int argc, char** argv) {
     if (!is_mesh) c.faces.resize(0, 3);
     tool.mark("preprocess");
     progress.update(1);
-    tec::laplace::Result r;
-    try {
-      r = !is_mesh          ? tec::laplace::point_cloud_laplacian(c.points, o)
-          : mesh == "cotan" ? tec::laplace::cotan_laplacian(c.points, c.faces)
-                            : tec::laplace::mesh_laplacian(c.points, c.faces, o);
-    } catch (const tec::Error& e) {
-      if (!e.file().empty()) throw;
-      throw tec::Error(e.code(), tec::display_input(input), e.what());  // name the input
-    }
+    const std::string name = tec::display_input(input);
+    const tec::laplace::Result r = tec::with_file(name, [&] {
+      return !is_mesh          ? tec::laplace::point_cloud_laplacian(c.points, o)
+             : mesh == "cotan" ? tec::laplace::cotan_laplacian(c.points, c.faces)
+                               : tec::laplace::mesh_laplacian(c.points, c.faces, o);
+    });
     tec::laplace::Description d;
     d.method = !is_mesh ? "robust_point_cloud" : mesh == "cotan" ? "cotan_mesh" : "tufted_mesh";
     d.options = o;
@@ -120,32 +115,18 @@ int main(int argc, char** argv) {
     if (eigs > 0) {
       tec::spectral::EigsOptions eo;
       eo.k = eigs;
-      try {
-        e = tec::spectral::smallest_eigenpairs(r.op.C, r.op.M, eo);
-      } catch (const tec::Error& err) {
-        if (!err.file().empty()) throw;
-        throw tec::Error(err.code(), tec::display_input(input), err.what());
-      }
+      e = tec::with_file(name, [&] { return tec::spectral::smallest_eigenpairs(r.op.C, r.op.M, eo); });
       tool.mark("eigs");
       s["eigs"] = {{"k", e.values.size()}, {"zero_eigenvalues", e.zero_count}, {"max_residual", e.residuals.maxCoeff()},
                    {"method", e.method}};
     }
     progress.update(2);
     tool.stamp(c);
-    auto write = [&](tec::h5::File& f) {
+    tec::io::write_h5(out, [&](tec::h5::File& f) {
       tec::io::write_cloud_h5(f, c);
       tec::laplace::write_laplacian(f, r, d);
       if (eigs > 0) tec::spectral::write_eigs(f, e);
-    };
-    if (out.is_stdout()) {
-      tec::h5::File f = tec::h5::File::in_memory();
-      write(f);
-      out.write(f.image());
-    } else {
-      tec::h5::File f = tec::h5::File::create(out.temp_path());
-      write(f);
-      f.close();
-    }
+    });
     if (ply_out) {
       tec::Cloud v = c;
       Eigen::VectorXd b(c.size()), u(c.size());

@@ -35,6 +35,18 @@ inline void require(bool ok, Exit code, const std::string& file, const std::stri
   if (!ok) fail(code, file, what);
 }
 
+// Runs f; an error it raises without naming a file is re-raised naming `file` (library code
+// that works on data in memory does not know where the data came from).
+template <typename F>
+auto with_file(const std::string& file, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const Error& e) {
+    if (!e.file().empty()) throw;
+    throw Error(e.code(), file, e.what());
+  }
+}
+
 // Display name of a path in messages: "-" reads better as "<stdin>" / "<stdout>".
 std::string display_input(const std::string& path);
 std::string display_output(const std::string& path);

@@ -63,6 +63,23 @@ Format output_format(const std::string& path, const WriteOptions& opt) {
   return f;
 }
 
+void write_h5(AtomicOutput& out, const std::function<void(h5::File&)>& fill) {
+  if (out.is_stdout()) {
+    h5::File h = h5::File::in_memory();
+    fill(h);
+    out.write(h.image());
+  } else {
+    h5::File h = h5::File::create(out.temp_path());
+    fill(h);
+    h.close();
+  }
+}
+
+void require_h5_name(const std::string& path, const std::string& tool) {
+  const Format f = path == "-" ? Format::unknown : format_from_extension(path);
+  if (f != Format::unknown && f != Format::hdf5) fail(Exit::usage, path, tool + " writes HDF5: name the output .h5");
+}
+
 void write_cloud(const std::string& path, const Cloud& c, const WriteOptions& opt) {
   const Format f = output_format(path, opt);
   AtomicOutput out(path);
@@ -74,18 +91,7 @@ void write_cloud(const std::string& path, const Cloud& c, const WriteOptions& op
       out.write(ply::serialize(cloud_to_ply(c, po)));
       break;
     }
-    case Format::hdf5: {
-      if (out.is_stdout()) {
-        h5::File h = h5::File::in_memory();
-        write_cloud_h5(h, c);
-        out.write(h.image());
-      } else {
-        h5::File h = h5::File::create(out.temp_path());
-        write_cloud_h5(h, c);
-        h.close();
-      }
-      break;
-    }
+    case Format::hdf5: write_h5(out, [&](h5::File& h) { write_cloud_h5(h, c); }); break;
     case Format::pcd: {
       if (out.is_stdout()) {
         // PCL writes only to named files: write beside stdout's buffer via a private temporary.

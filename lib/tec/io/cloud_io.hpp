@@ -1,6 +1,7 @@
 #pragma once
 // Reading and writing a Cloud in any supported format, chosen by extension, by an explicit
 // format name, or (for "-" and unknown extensions on input) by the file's first bytes.
+#include <functional>
 #include <string>
 
 #include "tec/io/cloud.hpp"
@@ -8,6 +9,8 @@
 #include "tec/io/h5.hpp"
 
 namespace tec::io {
+
+class AtomicOutput;
 
 struct ReadOptions {
   Format format = Format::unknown;  // unknown: detect
@@ -40,6 +43,11 @@ Cloud read_pcd(const std::string& path, const std::string& bytes, bool require_f
 void write_pcd(const std::string& path, const Cloud& c, bool ascii, bool double_fields);
 // `path` lets formats with external parts (glTF buffers, OBJ materials) find them; "-" = stdin.
 Cloud read_mesh(const std::string& bytes, const std::string& path, Format f, bool require_finite = true);
+
+// Fills an HDF5 output: in memory and then onto stdout for "-", else in the temporary file.
+void write_h5(AtomicOutput& out, const std::function<void(h5::File&)>& fill);
+// Refuses an output name whose extension names another format than HDF5 (Exit::usage).
+void require_h5_name(const std::string& path, const std::string& tool);
 
 // HDF5: /points, /colors, /normals, /faces, /fields/<name>; root attributes conventions,
 // tec_version, history, parameters.
