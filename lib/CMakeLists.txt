@@ -31,6 +31,7 @@ add_library(tec STATIC
   tec/laplace/laplace_h5.cpp
   tec/spectral/cholmod.cpp
   tec/spectral/eigs.cpp
+  tec/spectral/lanczos.cpp
   tec/spectral/eigs_h5.cpp
   tec/cli/tool.cpp
   tec/cli/progress.cpp
@@ -44,6 +45,6 @@ if(TEC_WITH_PCL)
 endif()
 target_link_libraries(tec
   PUBLIC tec_core nlohmann_json::nlohmann_json CLI11::CLI11 OpenMP::OpenMP_CXX Threads::Threads
-         tec_hdf5 tec_cholmod Spectra::Spectra
+         tec_hdf5 tec_cholmod
   PRIVATE tec_warnings assimp::assimp)
 target_include_directories(tec SYSTEM PUBLIC $<TARGET_PROPERTY:nanoflann::nanoflann,INTERFACE_INCLUDE_DIRECTORIES>)

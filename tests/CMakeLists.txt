@@ -16,6 +16,7 @@ add_executable(tec_unit_tests
   unit/test_laplace.cpp
   unit/test_filters.cpp
   unit/test_spectral.cpp
+  unit/test_lanczos.cpp
 )
 target_link_libraries(tec_unit_tests PRIVATE tec tec_warnings GTest::gtest_main)
 target_compile_definitions(tec_unit_tests PRIVATE

@@ -1,7 +1,6 @@
 #include "tec/spectral/eigs.hpp"
 
 #include <Eigen/Eigenvalues>
-#include <Spectra/SymGEigsShiftSolver.h>
 #include <algorithm>
 #include <chrono>
 #include <numeric>
@@ -9,58 +8,20 @@
 #include "tec/core/error.hpp"
 #include "tec/core/strings.hpp"
 #include "tec/spectral/cholmod.hpp"
+#include "tec/spectral/lanczos.hpp"
 
 namespace tec::spectral {
 namespace {
 
-// (C − σM)⁻¹ x by the CHOLMOD factor; Spectra calls set_shift once before any solve.
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-class ShiftSolve {
- public:
-  using Scalar = double;
-  ShiftSolve(const Eigen::SparseMatrix<double>& C, const Eigen::VectorXd& M, Eigenpairs& e)
-      : C_(C), M_(M), e_(e) {}
-  Eigen::Index rows() const { return C_.rows(); }
-  Eigen::Index cols() const { return C_.cols(); }
-  void set_shift(double sigma) {
-    if (factor_ && sigma == sigma_) return;  // a retry with a larger basis keeps the factor
-    const auto t = Clock::now();
-    Eigen::SparseMatrix<double> a = C_;
-    for (Eigen::Index i = 0; i < a.rows(); ++i) a.coeffRef(i, i) -= sigma * M_[i];
-    factor_ = std::make_unique<CholmodFactor>(a);
-    sigma_ = sigma;
-    e_.seconds_factor += since(t);
-  }
-  void perform_op(const double* x, double* y) const {
-    const auto t = Clock::now();
-    ++e_.solves;
-    factor_->solve(x, y);
-    e_.seconds_solve += since(t);
-  }
-
- private:
-  const Eigen::SparseMatrix<double>& C_;
-  const Eigen::VectorXd& M_;
-  std::unique_ptr<CholmodFactor> factor_;
-  double sigma_ = 0;
-  Eigenpairs& e_;
-};
-
-class MassProduct {
- public:
-  using Scalar = double;
-  explicit MassProduct(const Eigen::VectorXd& M) : M_(M) {}
-  Eigen::Index rows() const { return M_.size(); }
-  Eigen::Index cols() const { return M_.size(); }
-  void perform_op(const double* x, double* y) const {
-    for (Eigen::Index i = 0; i < M_.size(); ++i) y[i] = M_[i] * x[i];
-  }
-
- private:
-  const Eigen::VectorXd& M_;
-};
+// C − σM (M diagonal).
+Eigen::SparseMatrix<double> shifted_by(const Eigen::SparseMatrix<double>& C, const Eigen::VectorXd& M, double sigma) {
+  Eigen::SparseMatrix<double> a = C;
+  for (Eigen::Index i = 0; i < a.rows(); ++i) a.coeffRef(i, i) -= sigma * M[i];
+  return a;
+}
 
 void finish(const Eigen::SparseMatrix<double>& C, const Eigen::VectorXd& M, Eigenpairs& e, double scale) {
   const Eigen::Index k = e.values.size();
@@ -120,25 +81,43 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen
   }
   const auto start = Clock::now();
   e.sigma = -opt.shift_fraction * scale;
-  ShiftSolve op(C, M, e);
-  MassProduct bop(M);
+  std::unique_ptr<CholmodFactor> factor;
+  {
+    const auto t = Clock::now();
+    factor = std::make_unique<CholmodFactor>(shifted_by(C, M, e.sigma));
+    e.seconds_factor = since(t);
+  }
+  Eigen::VectorXd mx(n);
+  const Operator op = [&](const double* x, double* y) {
+    const auto t = Clock::now();
+    for (Eigen::Index i = 0; i < n; ++i) mx[i] = M[i] * x[i];
+    factor->solve(mx.data(), y);
+    ++e.solves;
+    e.seconds_solve += since(t);
+  };
   // A few pairs beyond k: the (k+1)-th bounds the window the inertia check counts in, and a
   // cluster cut at k is not left incomplete.
-  int want = int(std::min<Eigen::Index>(n - 1, opt.k + std::max(5, opt.k / 10)));
-  int ncv = int(std::min<Eigen::Index>(n, opt.ncv > 0 ? std::max(opt.ncv, want + 1) : std::max(2 * want + 1, want + 32)));
+  const int want = int(std::min<Eigen::Index>(n - 1, opt.k + std::max(5, opt.k / 10)));
+  LanczosOptions lo;
+  lo.nev = want;
+  lo.ncv = opt.ncv;
+  lo.tolerance = opt.tolerance;
+  lo.max_restarts = opt.max_restarts;
+  Eigen::MatrixXd found(n, 0);
+  std::vector<double> lambda;
   for (int attempt = 0;; ++attempt) {
-    Spectra::SymGEigsShiftSolver<ShiftSolve, MassProduct, Spectra::GEigsMode::ShiftInvert> solver(op, bop, want, ncv,
-                                                                                               e.sigma);
-    solver.init();
-    const Eigen::Index converged = solver.compute(Spectra::SortRule::LargestMagn, opt.max_restarts, opt.tolerance,
-                                                  Spectra::SortRule::SmallestAlge);
-    e.restarts += int(solver.num_iterations());
-    if (solver.info() != Spectra::CompInfo::Successful || converged < want)
+    const LanczosResult lr = thick_restart_lanczos(op, M, found, lo);
+    e.restarts += lr.restarts;
+    if (lr.converged < lo.nev)
       fail(Exit::internal, "",
-           "Lanczos converged for " + std::to_string(converged) + " of " + std::to_string(want) + " eigenpairs in " +
-               std::to_string(solver.num_iterations()) + " iterations (raise --ncv or --max-restarts)");
-    Eigen::VectorXd vals = solver.eigenvalues();  // descending in the shifted sense: sort below
-    std::vector<double> sorted(vals.data(), vals.data() + vals.size());
+           "Lanczos converged for " + std::to_string(lr.converged) + " of " + std::to_string(lo.nev) +
+               " eigenpairs in " + std::to_string(lr.restarts) + " restarts (raise --ncv or --max-restarts)");
+    // θ = 1 / (λ − σ), descending: λ ascending.
+    const Eigen::Index old = found.cols();
+    found.conservativeResize(Eigen::NoChange, old + lr.vectors.cols());
+    found.rightCols(lr.vectors.cols()) = lr.vectors;
+    for (Eigen::Index i = 0; i < lr.values.size(); ++i) lambda.push_back(e.sigma + 1.0 / lr.values[i]);
+    std::vector<double> sorted = lambda;
     std::sort(sorted.begin(), sorted.end());
     // Count the eigenvalues below μ, in the first gap at or after the k-th found value (a k
     // that cuts a repeated eigenvalue moves μ past the whole cluster): a single-vector
@@ -147,31 +126,33 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen
     const double tie = 1e-8 * std::max(scale, std::abs(sorted.back()));
     while (j < sorted.size() && sorted[j] - sorted[j - 1] <= tie) ++j;
     if (j == sorted.size()) {
-      if (want >= n - 1 || attempt == 3)
+      // Every extra pair is a copy of the k-th eigenvalue: compute the next ones as well.
+      if (attempt == 3 || found.cols() + 1 >= n)
         fail(Exit::internal, "", "the spectrum is one cluster beyond the " + std::to_string(opt.k) +
                                      "th eigenvalue; ask for more pairs or use --dense-below");
-      want = int(std::min<Eigen::Index>(n - 1, 2 * want));
-      ncv = int(std::min<Eigen::Index>(n, std::max(ncv, 2 * want + 1)));
+      lo.nev = int(std::min<Eigen::Index>(n - 1 - found.cols(), want));
+      lo.ncv = 0;
+      lo.seed += 1;
       continue;
     }
     const double mu = 0.5 * (sorted[j - 1] + sorted[j]);
-    Eigen::SparseMatrix<double> shifted = C;
-    for (Eigen::Index i = 0; i < n; ++i) shifted.coeffRef(i, i) -= mu * M[i];
     const auto t_inertia = Clock::now();
-    const Eigen::Index below = count_negative_eigenvalues(shifted);
+    const Eigen::Index below = count_negative_eigenvalues(shifted_by(C, M, mu));
     e.seconds_inertia += since(t_inertia);
     e.inertia_checked = true;
-    if (below == Eigen::Index(j)) {
-      e.values = vals;
-      e.vectors = solver.eigenvectors();
-      break;
-    }
-    if (attempt == 3 || ncv >= n)
+    if (below == Eigen::Index(j)) break;
+    if (below < Eigen::Index(j) || attempt == 3 || found.cols() + 1 >= n)
       fail(Exit::internal, "",
            std::to_string(below) + " eigenvalues lie below " + format_double(mu) + " but Lanczos found " +
                std::to_string(j) + " (a clustered spectrum; try a larger --ncv or --dense-below)");
-    ncv = int(std::min<Eigen::Index>(n, 2 * ncv));  // a larger basis picks up the missing copies
+    // Copies of a repeated eigenvalue were missed: look for them in the complement of what
+    // was found, where they are now among the largest of the operator.
+    lo.nev = int(std::min<Eigen::Index>(n - 1 - found.cols(), below - Eigen::Index(j) + 5));
+    lo.ncv = 0;
+    lo.seed += 1;
   }
+  e.values = Eigen::Map<const Eigen::VectorXd>(lambda.data(), Eigen::Index(lambda.size()));
+  e.vectors = std::move(found);
   e.method = "shift-invert Lanczos";
   finish(C, M, e, scale);
   e.values.conservativeResize(opt.k);

@@ -1,6 +1,6 @@
 #pragma once
 // The first k generalized eigenpairs C φ = λ M φ of a weak Laplacian C and a lumped
-// (diagonal) mass M: shift-invert Lanczos (Spectra) on a CHOLMOD factorization of C − σM with
+// (diagonal) mass M: shift-invert thick-restart Lanczos (lanczos.hpp) on a CHOLMOD factorization of C − σM with
 // σ just below zero, or a dense solver for small problems.
 #include <string>
 

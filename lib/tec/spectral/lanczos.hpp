@@ -1,0 +1,35 @@
+#pragma once
+// Thick-restart Lanczos (Wu & Simon 2000) for the largest eigenpairs of an operator that is
+// self-adjoint in the weighted inner product ⟨x, y⟩ = xᵀ diag(w) y — here (C − σM)⁻¹M with
+// w = M. Full reorthogonalization by classical Gram–Schmidt twice, in row chunks so that
+// both cores share the basis work and the sums do not depend on the thread count.
+#include <functional>
+
+#include <Eigen/Core>
+
+namespace tec::spectral {
+
+struct LanczosOptions {
+  int nev = 10;           // eigenpairs wanted (largest)
+  int ncv = 0;            // basis size; 0: max(2 nev + 1, nev + 32), at most N
+  double tolerance = 1e-10;  // ‖op x − θ x‖ ≤ tolerance × θ for each wanted pair
+  int max_restarts = 1000;
+  std::uint64_t seed = 1;  // the start vector
+};
+
+struct LanczosResult {
+  Eigen::VectorXd values;   // descending
+  Eigen::MatrixXd vectors;  // N × nev, orthonormal in the weighted product
+  int converged = 0;        // leading pairs that met the tolerance
+  int restarts = 0, steps = 0;
+};
+
+using Operator = std::function<void(const double* x, double* y)>;
+
+// `locked` (N × p, orthonormal in the weighted product, may be empty): directions already
+// found; the basis is kept orthogonal to them, so the result is the largest pairs of the
+// operator restricted to their complement.
+LanczosResult thick_restart_lanczos(const Operator& op, const Eigen::VectorXd& weight, const Eigen::MatrixXd& locked,
+                                    const LanczosOptions& opt);
+
+}  // namespace tec::spectral
