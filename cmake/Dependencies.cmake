@@ -25,3 +25,10 @@ if(TEC_WITH_PCL)
   # Only io: PCL pulls in VTK and Boost, so it stays confined to one source file.
   find_package(PCL 1.12 REQUIRED COMPONENTS common io filters kdtree)
 endif()
+
+# stb_image (Debian libstb-dev: the implementation is compiled into libstb) reads mask images.
+find_path(STB_INCLUDE_DIR stb/stb_image.h REQUIRED)
+find_library(STB_LIBRARY NAMES stb REQUIRED)
+add_library(tec_stb INTERFACE)
+target_include_directories(tec_stb SYSTEM INTERFACE ${STB_INCLUDE_DIR})
+target_link_libraries(tec_stb INTERFACE ${STB_LIBRARY})

@@ -32,6 +32,10 @@ add_library(tec STATIC
   tec/spectral/cholmod.cpp
   tec/spectral/eigs.cpp
   tec/spectral/lanczos.cpp
+  tec/target/target.cpp
+  tec/target/target_h5.cpp
+  tec/target/build.cpp
+  tec/io/derive.cpp
   tec/spectral/eigs_h5.cpp
   tec/cli/tool.cpp
   tec/cli/progress.cpp
@@ -46,5 +50,5 @@ endif()
 target_link_libraries(tec
   PUBLIC tec_core nlohmann_json::nlohmann_json CLI11::CLI11 OpenMP::OpenMP_CXX Threads::Threads
          tec_hdf5 tec_cholmod
-  PRIVATE tec_warnings assimp::assimp)
+  PRIVATE tec_warnings assimp::assimp tec_stb)
 target_include_directories(tec SYSTEM PUBLIC $<TARGET_PROPERTY:nanoflann::nanoflann,INTERFACE_INCLUDE_DIRECTORIES>)

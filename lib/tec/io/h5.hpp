@@ -39,6 +39,7 @@ class File {
   ~File();
 
   const std::string& name() const { return name_; }
+  void set_name(std::string name) { name_ = std::move(name); }  // what errors call the file
   Hid id() const { return id_; }
   void flush();
   void close();  // closes now; errors surface here rather than in the destructor

@@ -1,0 +1,45 @@
+#include "tec/io/derive.hpp"
+
+#include "tec/core/error.hpp"
+#include "tec/io/atomic.hpp"
+#include "tec/io/bytes.hpp"
+#include "tec/io/cloud_io.hpp"
+
+namespace tec::io {
+
+DerivedH5::DerivedH5(const std::string& input, AtomicOutput& out) : out_(out) {
+  const std::string name = display_input(input);
+  const std::string bytes = input == "-" ? read_all("-") : std::string();
+  const Format f = input == "-" ? detect_input_format(input, bytes.substr(0, 512)) : detect_input_format(input, read_head(input, 512));
+  from_hdf5_ = f == Format::hdf5;
+  in_memory_ = input == "-" || out.is_stdout();
+  if (!from_hdf5_) {
+    cloud_ = input == "-" ? parse_cloud(bytes, input) : read_cloud(input);
+    file_ = std::make_unique<h5::File>(in_memory_ ? h5::File::in_memory() : h5::File::create(out.temp_path()));
+    write_cloud_h5(*file_, cloud_);
+    return;
+  }
+  if (in_memory_) {
+    file_ = std::make_unique<h5::File>(h5::File::from_image(input == "-" ? bytes : read_all(input), name, true));
+  } else {
+    // Check it opens as HDF5 under its own name first, so errors name the input.
+    h5::File::open(input).close();
+    out.write_file_contents(input);
+    file_ = std::make_unique<h5::File>(h5::File::open(out.temp_path(), true));
+    file_->set_name(name);
+  }
+  cloud_ = with_file(name, [&] { return read_cloud_h5(*file_); });
+}
+
+DerivedH5::~DerivedH5() = default;
+
+void DerivedH5::commit(const std::string& history_line, const std::string& parameters) {
+  std::vector<std::string> history = read_history(*file_);
+  history.push_back(history_line);
+  write_root_attrs(*file_, history, parameters);
+  if (in_memory_) out_.write(file_->image());
+  file_->close();
+  out_.commit();
+}
+
+}  // namespace tec::io

@@ -1,0 +1,154 @@
+#include "tec/target/build.hpp"
+
+#include <cmath>
+
+#include "tec/core/error.hpp"
+#include "tec/core/strings.hpp"
+#include "tec/geometry/kdtree.hpp"
+#include "tec/io/cloud_io.hpp"
+#include "tec/spectral/eigs_h5.hpp"
+#include "tec/target/target_h5.hpp"
+
+namespace tec::target {
+namespace {
+
+bool is_color_rule(const std::string& kind) { return kind == "red-full" || kind == "hsv" || kind == "color"; }
+
+// FILE:REST split at the last ':' (HDF5 paths start with '/', columns are names or numbers).
+std::pair<std::string, std::string> file_and_part(const std::string& spec, const std::string& option) {
+  const auto at = spec.rfind(':');
+  if (at == std::string::npos || at == 0 || at + 1 == spec.size())
+    fail(Exit::usage, "", option + " '" + spec + "': want FILE:" + (option == "--dataset" ? "/PATH" : "COLUMN"));
+  return {spec.substr(0, at), spec.substr(at + 1)};
+}
+
+void check_length(const Eigen::VectorXd& v, Eigen::Index n, const std::string& file, const std::string& what) {
+  if (v.size() != n)
+    fail(Exit::data, file, what + " has " + std::to_string(v.size()) + " values for " + std::to_string(n) + " points");
+}
+
+Eigen::VectorXd color_rule(const Cloud& c, const Source& s, const BuildOptions& o, const std::string& name) {
+  if (!c.has_colors()) fail(Exit::data, name, "has no colours: --" + s.kind + " needs red green blue per point");
+  if (s.kind == "red-full") return red_full(c.colors);
+  if (s.kind == "hsv") return hsv_select(c.colors, parse_hsv(s.value));
+  const std::vector<double> rgb = parse_numbers(s.value, 3, "--color");
+  const Eigen::Vector3d ref(rgb[0], rgb[1], rgb[2]);
+  return o.color_sigma > 0 ? color_soft(c.colors, ref, o.color_sigma) : color_within(c.colors, ref, o.color_tolerance);
+}
+
+}  // namespace
+
+std::vector<double> parse_numbers(const std::string& spec, std::size_t n, const std::string& option) {
+  std::vector<double> v;
+  std::string cur;
+  for (std::size_t i = 0; i <= spec.size(); ++i) {
+    if (i == spec.size() || spec[i] == ',') {
+      char* end = nullptr;
+      const double x = std::strtod(cur.c_str(), &end);
+      if (cur.empty() || end != cur.c_str() + cur.size() || !std::isfinite(x))
+        fail(Exit::usage, "", option + " '" + spec + "': '" + cur + "' is not a number");
+      v.push_back(x);
+      cur.clear();
+    } else {
+      cur += spec[i];
+    }
+  }
+  if (v.size() != n) fail(Exit::usage, "", option + " '" + spec + "': want " + std::to_string(n) + " comma-separated numbers");
+  return v;
+}
+
+Built build_target(const Cloud& c, const h5::File* file, const BuildOptions& o, const std::string& name) {
+  Built b;
+  const Eigen::Index n = c.size();
+  if (n == 0) fail(Exit::data, name, "has no points");
+  b.h = file && file->has_attr("/laplacian", "h") ? file->attr("/laplacian", "h").get<double>() : mean_spacing(c.points);
+  const bool closed_loop = std::any_of(o.sources.begin(), o.sources.end(), [](const Source& s) { return s.kind == "measured"; });
+  std::vector<Eigen::VectorXd> terms;
+  std::vector<Source> rules;  // colour rules applied to the capture in the closed loop
+  for (const Source& s : o.sources) {
+    if (closed_loop && is_color_rule(s.kind)) {
+      rules.push_back(s);
+      continue;
+    }
+    nlohmann::json r = {{"kind", s.kind}};
+    if (!s.value.empty()) r["value"] = s.value;
+    Eigen::VectorXd t;
+    if (is_color_rule(s.kind)) {
+      t = color_rule(c, s, o, name);
+    } else if (s.kind == "field") {
+      const Field* f = c.field(s.value);
+      if (!f) fail(Exit::data, name, "has no per-point field '" + s.value + "'");
+      t = f->values;
+    } else if (s.kind == "dataset") {
+      const auto [path, dataset] = file_and_part(s.value, "--dataset");
+      t = h5::File::open(path).read_vector(dataset);
+      check_length(t, n, path, dataset);
+    } else if (s.kind == "column") {
+      const auto [path, column] = file_and_part(s.value, "--column");
+      t = read_text_column(path, column);
+      check_length(t, n, path, "column " + column);
+    } else if (s.kind == "image") {
+      if (o.ortho.has_value() == o.pinhole.has_value())
+        fail(Exit::usage, "", "--image needs one camera: --ortho DX,DY,DZ (with --image-width) or --pinhole FX,FY,CX,CY");
+      const Image img = read_image(s.value);
+      const Projection pr = with_file(s.value, [&] {
+        return o.ortho ? project(c, img, *o.ortho, b.h) : project(c, img, *o.pinhole, b.h);
+      });
+      r["width"] = img.width;
+      r["height"] = img.height;
+      r["visible_points"] = pr.visible;
+      r["points_in_image"] = pr.in_image;
+      t = pr.values;
+    } else if (s.kind == "disk" || s.kind == "gaussian") {
+      const std::vector<double> v = parse_numbers(s.value, 4, "--" + s.kind);
+      const Eigen::Vector3d at(v[0], v[1], v[2]);
+      t = s.kind == "disk" ? disk(c.points, at, v[3]) : gaussian(c.points, at, v[3]);
+    } else if (s.kind == "remaining") {
+      t = h5::File::open(s.value).read_vector("/cover/remaining", "write it with tec-cover");
+      check_length(t, n, s.value, "/cover/remaining");
+    } else if (s.kind == "measured") {
+      const Cloud m = io::read_cloud(s.value);
+      Source rule{"red-full", ""};
+      Eigen::VectorXd marker = Eigen::VectorXd::Zero(m.size());
+      if (rules.empty()) rules.push_back(rule);
+      for (const Source& q : rules) marker = marker.cwiseMax(color_rule(m, q, o, s.value));
+      Eigen::VectorXd previous = Eigen::VectorXd::Zero(n);
+      if (file && file->has("/target/p")) previous = read_target(*file).raw;
+      const double radius = o.radius > 0 ? o.radius : 2 * b.h;
+      const Transfer tr = transfer(c.points, previous, m.points, marker, radius);
+      r["capture_points"] = m.size();
+      r["capture_marked"] = Eigen::Index((marker.array() > 0).count());
+      r["seen"] = tr.seen;
+      r["unseen_kept"] = n - tr.seen;
+      r["radius"] = radius;
+      r["previous_mass"] = previous.sum();
+      t = tr.values;
+    } else {
+      fail(Exit::internal, "", "unknown target source " + s.kind);
+    }
+    if ((t.array() < 0).any() || !t.allFinite())
+      fail(Exit::data, s.kind == "field" ? name : s.value, "--" + s.kind + " gives negative or non-finite values");
+    r["selected"] = Eigen::Index((t.array() > 0).count());
+    r["mass"] = t.sum();
+    b.report.push_back(r);
+    terms.push_back(std::move(t));
+    b.description += (b.description.empty() ? "" : " ") + ("--" + s.kind) + (s.value.empty() ? "" : " " + s.value);
+  }
+  b.raw = combine(terms, o.weights, o.how);
+  if (o.threshold > 0) b.raw = threshold(std::move(b.raw), o.threshold);
+  if (o.smooth_alpha > 0) {
+    if (!file || !file->has("/eigs/values") || !file->has("/laplacian/M"))
+      fail(Exit::data, name, "--smooth needs /laplacian and /eigs (run tec-laplace and tec-eigs first)");
+    const spectral::StoredEigs e = spectral::read_eigs(*file);
+    const Eigen::VectorXd M = file->read_vector("/laplacian/M");
+    check_length(M, n, name, "/laplacian/M");
+    if (e.vectors.rows() != n) fail(Exit::data, name, "/eigs/vectors does not have one row per point");
+    b.raw = smooth(b.raw, M, e.values, e.vectors, o.smooth_alpha * b.h * b.h);
+  }
+  std::string why = "sources: " + b.description;
+  if (o.threshold > 0) why += ", threshold " + format_double(o.threshold);
+  b.p = normalize(b.raw, why);
+  return b;
+}
+
+}  // namespace tec::target
