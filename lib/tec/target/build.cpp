@@ -145,7 +145,11 @@ Built build_target(const Cloud& c, const h5::File* file, const BuildOptions& o, 
     if (e.vectors.rows() != n) fail(Exit::data, name, "/eigs/vectors does not have one row per point");
     b.raw = smooth(b.raw, M, e.values, e.vectors, o.smooth_alpha * b.h * b.h);
   }
-  std::string why = "sources: " + b.description;
+  std::string why;
+  for (const auto& r : b.report)
+    why += (why.empty() ? "" : "; ") + ("--" + r["kind"].get<std::string>()) +
+           (r.contains("value") ? " " + r["value"].get<std::string>() : "") + " selected " +
+           std::to_string(r["selected"].get<Eigen::Index>()) + " of " + std::to_string(n) + " points";
   if (o.threshold > 0) why += ", threshold " + format_double(o.threshold);
   b.p = normalize(b.raw, why);
   return b;

@@ -11,6 +11,7 @@
 #include "tec/core/error.hpp"
 #include "tec/core/strings.hpp"
 #include "tec/geometry/kdtree.hpp"
+#include "tec/laplace/fans.hpp"
 
 namespace tec::target {
 namespace {
@@ -36,45 +37,51 @@ double parse_number(const std::string& s, const std::string& spec) {
   fail(Exit::usage, "", "--hsv '" + spec + "': '" + s + "' is not a number");
 }
 
-// A depth buffer over the image plane: the nearest depth per cell; a point is hidden when
-// something in its cell is nearer by more than the tolerance.
-class DepthBuffer {
- public:
-  explicit DepthBuffer(double cell) : cell_(cell) {}
-  void add(double u, double v, double depth) {
-    auto [it, fresh] = near_.try_emplace(key(u, v), depth);
-    if (!fresh) it->second = std::min(it->second, depth);
-  }
-  bool hidden(double u, double v, double depth, double tolerance) const {
-    return depth > near_.at(key(u, v)) + tolerance;
-  }
-
- private:
-  std::int64_t key(double u, double v) const {
-    const auto a = std::int64_t(std::floor(u / cell_)), b = std::int64_t(std::floor(v / cell_));
-    return std::int64_t((std::uint64_t(a) << 32) ^ (std::uint64_t(b) & 0xffffffffULL));
-  }
-  double cell_;
-  std::unordered_map<std::int64_t, double> near_;
-};
-
 // Common to both cameras: per point, image-plane coordinates (u, v) in the units the depth
-// buffer uses, depth, pixel, and whether it faces the camera.
+// buffer uses, depth, pixel, whether it can face the camera, and the slope of the surface
+// there seen from the camera (tan of the angle between normal and view ray).
 struct Seen {
   double u, v, depth;
   double col, row;
   bool facing;
+  double slope;
 };
 
-Projection sample(const Image& img, const std::vector<Seen>& seen, double cell, double tolerance) {
-  DepthBuffer z(cell);
+// Splatted depth buffer over the image plane: each point writes its depth into the cells
+// within `splat` of it (so no gaps between points), a point is visible when nothing is
+// nearer by more than its tolerance: a base of three spacings plus what its own slope adds
+// over the splat radius.
+Projection sample(const Image& img, const std::vector<Seen>& seen, double splat, double h_depth) {
+  double u0 = INFINITY, v0 = INFINITY, u1 = -INFINITY, v1 = -INFINITY;
   for (const Seen& s : seen)
-    if (s.facing) z.add(s.u, s.v, s.depth);
+    if (s.facing) u0 = std::min(u0, s.u), v0 = std::min(v0, s.v), u1 = std::max(u1, s.u), v1 = std::max(v1, s.v);
   Projection out;
   out.values = Eigen::VectorXd::Zero(Eigen::Index(seen.size()));
+  if (!(u0 <= u1)) return out;
+  double cell = splat / 3;
+  while ((u1 - u0) / cell * (v1 - v0) / cell > 6.4e7) cell *= 2;  // bounded memory
+  const auto nu = std::int64_t((u1 - u0 + 2 * splat) / cell) + 2, nv = std::int64_t((v1 - v0 + 2 * splat) / cell) + 2;
+  std::vector<double> near(std::size_t(nu * nv), INFINITY);
+  const auto iu = [&](double u) { return std::int64_t(std::floor((u - u0 + splat) / cell)); };
+  const auto iv = [&](double v) { return std::int64_t(std::floor((v - v0 + splat) / cell)); };
+  const int reach = int(std::ceil(splat / cell));
+  for (const Seen& s : seen) {
+    if (!s.facing) continue;
+    const std::int64_t a = iu(s.u), b = iv(s.v);
+    for (int da = -reach; da <= reach; ++da)
+      for (int db = -reach; db <= reach; ++db) {
+        if (double(da * da + db * db) * cell * cell > splat * splat + 1e-30) continue;
+        const std::int64_t x = a + da, y = b + db;
+        if (x < 0 || y < 0 || x >= nu || y >= nv) continue;
+        double& z = near[std::size_t(x * nv + y)];
+        z = std::min(z, s.depth);
+      }
+  }
   for (std::size_t i = 0; i < seen.size(); ++i) {
     const Seen& s = seen[i];
-    if (!s.facing || z.hidden(s.u, s.v, s.depth, tolerance)) continue;
+    if (!s.facing) continue;
+    const double tolerance = h_depth * (3 + 4 * std::min(s.slope, 20.0));
+    if (s.depth > near[std::size_t(iu(s.u) * nv + iv(s.v))] + tolerance) continue;
     ++out.visible;
     const double col = std::floor(s.col), row = std::floor(s.row);
     if (col < 0 || row < 0 || col >= img.width || row >= img.height) continue;
@@ -82,6 +89,20 @@ Projection sample(const Image& img, const std::vector<Seen>& seen, double cell, 
     out.values[Eigen::Index(i)] = img.at(int(col), int(row));
   }
   return out;
+}
+
+// Normals for the slope: the cloud's, else PCA normals of ten neighbours (sign unknown,
+// which the slope does not need).
+Points slope_normals(const Cloud& c) {
+  if (c.has_normals()) return c.normals;
+  if (c.size() < 4) return Points::Zero(c.size(), 3);
+  const int k = int(std::min<Eigen::Index>(10, c.size() - 1));
+  return laplace::neighbor_normals(c.points, laplace::nearest_neighbors(c.points, k), k, laplace::Compat::none);
+}
+
+double slope_of(const Eigen::Vector3d& n, const Eigen::Vector3d& ray) {
+  const double cos = std::abs(n.dot(ray)) / std::max(1e-300, n.norm() * ray.norm());
+  return cos <= 0.05 ? 20.0 : std::sqrt(1 - cos * cos) / cos;
 }
 
 }  // namespace
@@ -172,37 +193,42 @@ Projection project(const Cloud& c, const Image& img, const Orthographic& o, doub
   up.normalize();
   const Eigen::Vector3d right = d.cross(up);
   const double pixel = o.width / img.width;
+  const Points n = slope_normals(c);
   std::vector<Seen> seen(std::size_t(c.size()));
   for (Eigen::Index i = 0; i < c.size(); ++i) {
     const Eigen::Vector3d q = c.points.row(i).transpose() - o.center;
     const double u = q.dot(right), v = q.dot(up);
     const bool facing = !c.has_normals() || c.normals.row(i).dot(-d) > 0;
-    seen[std::size_t(i)] = {u, v, q.dot(d), u / pixel + img.width / 2.0, img.height / 2.0 - v / pixel, facing};
+    seen[std::size_t(i)] = {u, v, q.dot(d), u / pixel + img.width / 2.0, img.height / 2.0 - v / pixel, facing,
+                            slope_of(n.row(i).transpose(), d)};
   }
-  return sample(img, seen, 2 * spacing, 4 * spacing);
+  return sample(img, seen, 4 * spacing, spacing);
 }
 
 Projection project(const Cloud& c, const Image& img, const Pinhole& p, double spacing) {
   if (!(p.fx > 0 && p.fy > 0)) fail(Exit::usage, "", "pinhole projection: the focal lengths must be positive");
   const Eigen::Isometry3d world_to_camera = p.camera_to_world.inverse();
   const Eigen::Vector3d eye = p.camera_to_world.translation();
+  const Points n = slope_normals(c);
   std::vector<Seen> seen(std::size_t(c.size()));
   std::vector<double> depths;
   for (Eigen::Index i = 0; i < c.size(); ++i) {
     const Eigen::Vector3d x = world_to_camera * Eigen::Vector3d(c.points.row(i).transpose());
     const bool in_front = x.z() > 0;
     if (in_front) depths.push_back(x.z());
-    const bool facing = in_front && (!c.has_normals() || c.normals.row(i).dot(eye - c.points.row(i).transpose()) > 0);
+    const Eigen::Vector3d ray = eye - c.points.row(i).transpose();
+    const bool facing = in_front && (!c.has_normals() || c.normals.row(i).dot(ray) > 0);
     const double u = in_front ? x.x() / x.z() : 0, v = in_front ? x.y() / x.z() : 0;
     // Pixel centres at integer coordinates (OpenCV): pixel (col, row) spans col ± ½.
-    seen[std::size_t(i)] = {u, v, x.z(), p.fx * u + p.cx + 0.5, p.fy * v + p.cy + 0.5, facing};
+    seen[std::size_t(i)] = {u, v, x.z(), p.fx * u + p.cx + 0.5, p.fy * v + p.cy + 0.5, facing,
+                            slope_of(n.row(i).transpose(), ray)};
   }
   if (depths.empty())
     fail(Exit::data, "", "the camera sees none of the " + std::to_string(c.size()) + " points: all are behind it (check --pose)");
-  // Cells of two spacings at the median depth, in normalized image coordinates.
+  // Splat radius of four spacings at the median depth, in normalized image coordinates.
   std::nth_element(depths.begin(), depths.begin() + std::ptrdiff_t(depths.size() / 2), depths.end());
   const double z = depths[depths.size() / 2];
-  return sample(img, seen, 2 * spacing / z, 4 * spacing);
+  return sample(img, seen, 4 * spacing / z, spacing);
 }
 
 Eigen::VectorXd graph_distance(const Points& p, const Eigen::Vector3d& from, int k) {

@@ -51,15 +51,16 @@ struct Projection {
   Eigen::VectorXd values;
 };
 // The image value at each point that faces the camera: its normal (when the cloud has normals)
-// points toward the camera and nothing nearer covers it (a depth buffer with cells of two
-// point spacings, tolerance four). Others get 0. Fails when every point is behind a pinhole.
+// points toward the camera and nothing nearer covers it (a depth buffer each point splats into
+// within 4 spacings, so sampling gaps do not let hidden points through; tolerance 3 spacings plus what the surface's slope adds: normals from
+// the cloud, else from its neighbours). Others get 0. Fails when every point is behind a pinhole.
 Projection project(const Cloud& c, const Image& img, const Orthographic& o, double spacing);
 Projection project(const Cloud& c, const Image& img, const Pinhole& p, double spacing);
 
 // ---- shapes ----
 // Shortest-path distance along the k-nearest-neighbour graph from the point nearest to
 // `from`: a geodesic distance from above (paths zig-zag), infinite where unreachable.
-Eigen::VectorXd graph_distance(const Points& p, const Eigen::Vector3d& from, int k = 10);
+Eigen::VectorXd graph_distance(const Points& p, const Eigen::Vector3d& from, int k = 16);
 Eigen::VectorXd disk(const Points& p, const Eigen::Vector3d& center, double radius);     // 1 within radius
 Eigen::VectorXd gaussian(const Points& p, const Eigen::Vector3d& center, double sigma);  // exp(−d²/2σ²)
 

@@ -1,0 +1,130 @@
+// tec-target as a user meets it: the paper's clouds, the pipeline, the closed loop, errors.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "../unit/test_util.hpp"
+#include "run.hpp"
+#include "tec/io/atomic.hpp"
+#include "tec/io/bytes.hpp"
+#include "tec/io/cloud_io.hpp"
+#include "tec/io/h5.hpp"
+
+using nlohmann::json;
+
+namespace {
+
+json run_json(const std::string& tool, const std::vector<std::string>& args) {
+  const RunResult r = run_tool(tool, args);
+  EXPECT_EQ(r.status, 0) << r.err;
+  return r.status == 0 ? json::parse(r.out) : json::object();
+}
+
+}  // namespace
+
+TEST(CliTarget, PaperCloudsRedFullBeforeAndAfterTheVoxelFilter) {
+  // The counts the issue gives: raw 193 and 1,456; after Open3D's 3 mm voxel filter the
+  // authors keep 162 and 1,216 (a voxel counts when every point in it was red).
+  const std::string data = TEC_SHARED_DATA;
+  if (!std::ifstream(data + "/cup_X.ply")) GTEST_SKIP() << "../shared/data absent";
+  TempDir d;
+  const std::pair<const char*, std::pair<int, int>> cases[] = {{"cup_X", {193, 162}}, {"plate_shapes", {1456, 1216}}};
+  for (const auto& [name, counts] : cases) {
+    const std::string in = data + "/" + name + ".ply";
+    EXPECT_EQ(run_json("tec-target", {in, "-o", d / "raw.h5", "--red-full", "--json"})["selected"], counts.first) << name;
+    ASSERT_EQ(run_tool("tec-laplace", {in, "--voxel", "0.003", "-k", "40", "-o", d / "v.h5"}).status, 0);
+    const json j = run_json("tec-target", {d / "v.h5", "-o", d / "t.h5", "--red-full", "--json"});
+    EXPECT_EQ(j["selected"], counts.second) << name;
+    const Eigen::VectorXd p = tec::h5::File::open(d / "t.h5").read_vector("/target/p");
+    EXPECT_NEAR(p.sum(), 1.0, 1e-12);
+    EXPECT_NEAR(p.maxCoeff(), 1.0 / counts.second, 1e-15);
+  }
+}
+
+TEST(CliTarget, PipelineKeepsEverythingSmoothsAndIsDeterministic) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "-n", "1500", "--target", "x"}).status, 0);
+  const RunResult lap = run_tool("tec-laplace", {d / "s.ply", "-o", "-", "--eigs", "30"});
+  ASSERT_EQ(lap.status, 0) << lap.err;
+  const RunResult a = run_tool("tec-target", {"-", "-o", "-", "--red-full", "--smooth", "50"}, lap.out);
+  ASSERT_EQ(a.status, 0) << a.err;
+  const RunResult b = run_tool("tec-target", {"-", "-o", "-", "--red-full", "--smooth", "50"}, lap.out);
+  EXPECT_TRUE(a.out == b.out);  // byte-identical
+  tec::io::write_file_atomic(d / "t.h5", a.out);
+  const tec::h5::File f = tec::h5::File::open(d / "t.h5");
+  for (const char* path : {"/points", "/colors", "/laplacian/C", "/eigs/vectors", "/target/p", "/target/raw"})
+    EXPECT_TRUE(f.has(path)) << path;
+  const Eigen::VectorXd p = f.read_vector("/target/p");
+  const Eigen::VectorXd painted = f.read_vector("/fields/target");
+  EXPECT_NEAR(p.sum(), 1, 1e-12);
+  // Diffusion spreads the X: more points carry target, the painted ones still far more than
+  // their share of the surface.
+  EXPECT_GT((p.array() > 1e-6).count(), (painted.array() > 0).count());
+  EXPECT_GT(p.dot(painted), 2 * painted.sum() / double(p.size()));
+  EXPECT_EQ(tec::io::read_history(f).size(), 3u);  // synth, laplace, target
+  // The viewing PLY: scalar_target and red where the target is largest.
+  ASSERT_EQ(run_tool("tec-target", {d / "t.h5", "-o", d / "u.h5", "--field", "target", "--ply", d / "v.ply"}).status, 0);
+  const tec::Cloud v = tec::io::read_cloud(d / "v.ply");
+  ASSERT_NE(v.field("target"), nullptr);
+  Eigen::Index top = 0;
+  v.field("target")->values.maxCoeff(&top);
+  EXPECT_EQ(int(v.colors(top, 0)), 255);
+  EXPECT_EQ(int(v.colors(top, 1)), 0);
+}
+
+TEST(CliTarget, ClosedLoopFromANewCaptureAndFromARemainingField) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "-n", "3000", "--target", "x"}).status, 0);
+  const json first = run_json("tec-target", {d / "s.ply", "-o", d / "t0.h5", "--red-full", "--json"});
+  // The new capture: half of the marker (x < 0) wiped off.
+  tec::Cloud c = tec::io::read_cloud(d / "s.ply");
+  for (Eigen::Index i = 0; i < c.size(); ++i)
+    if (c.points(i, 0) < 0) c.colors.row(i) << 160, 160, 160;
+  tec::io::write_cloud(d / "now.ply", c);
+  const json next = run_json("tec-target", {"--measured", d / "now.ply", "--reference", d / "t0.h5", "-o", d / "t1.h5",
+                                            "--radius", "0.0005", "--json"});
+  EXPECT_NEAR(next["mass"].get<double>() / first["mass"].get<double>(), 0.5, 0.1);
+  EXPECT_EQ(next["sources"][0]["seen"], 3000);
+  EXPECT_EQ(next["sources"][0]["previous_mass"], first["mass"]);
+  // A simulated run's remaining dirt as the next target.
+  {
+    tec::h5::File f = tec::h5::File::create(d / "cover.h5");
+    Eigen::VectorXd rem = Eigen::VectorXd::Zero(3000);
+    rem.head(100).setConstant(0.25);
+    f.write_vector("/cover/remaining", rem);
+  }
+  const json r = run_json("tec-target", {d / "t0.h5", "-o", d / "t2.h5", "--remaining", d / "cover.h5", "--json"});
+  EXPECT_EQ(r["selected"], 100);
+  EXPECT_DOUBLE_EQ(r["mass"].get<double>(), 25.0);
+}
+
+TEST(CliTarget, ClearErrorsAndNothingWritten) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "-n", "500"}).status, 0);  // no target painted
+  const RunResult none = run_tool("tec-target", {d / "s.ply", "-o", d / "t.h5", "--red-full"});
+  EXPECT_EQ(none.status, 65);
+  EXPECT_EQ(none.err, "tec-target: error: " + (d / "s.ply") +
+                          ": the target is zero everywhere, nothing to cover (--red-full selected 0 of 500 points)\n");
+  std::ofstream(d / "mask.png") << "garbage";
+  const RunResult img = run_tool("tec-target", {d / "s.ply", "-o", d / "t.h5", "--image", d / "mask.png", "--ortho", "0,0,-1",
+                                                "--image-width", "0.1"});
+  EXPECT_EQ(img.status, 65);
+  EXPECT_EQ(img.err.rfind("tec-target: error: " + (d / "mask.png") + ": cannot read the image", 0), 0u) << img.err;
+  // A pinhole camera that looks away from every point.
+  std::ofstream pgm(d / "white.pgm", std::ios::binary);
+  pgm << "P5\n4 4\n255\n" << std::string(16, char(255));
+  pgm.close();
+  const RunResult behind = run_tool("tec-target", {d / "s.ply", "-o", d / "t.h5", "--image", d / "white.pgm", "--pinhole",
+                                                   "100,100,2,2", "--pose", "1,0,0,0,0,1,0,0,0,0,1,1"});
+  EXPECT_EQ(behind.status, 65);
+  EXPECT_NE(behind.err.find("sees none of the 500 points: all are behind it"), std::string::npos) << behind.err;
+  std::ofstream(d / "col.txt") << "1\n2\n3\n";
+  const RunResult count = run_tool("tec-target", {d / "s.ply", "-o", d / "t.h5", "--column", d / "col.txt:1"});
+  EXPECT_EQ(count.status, 65);
+  EXPECT_EQ(count.err, "tec-target: error: " + (d / "col.txt") + ": column 1 has 3 values for 500 points\n");
+  EXPECT_EQ(run_tool("tec-target", {d / "s.ply", "-o", d / "t.h5"}).status, 64);  // no source
+  EXPECT_EQ(run_tool("tec-target", {d / "s.ply", "-o", d / "t.h5", "--disk", "0,0,1"}).status, 64);
+  EXPECT_EQ(run_tool("tec-target", {d / "s.ply", "-o", d / "t.h5", "--smooth", "10", "--disk", "0,0,0.05,0.01"}).status, 65);
+  EXPECT_EQ(d.files(), (std::vector<std::string>{"col.txt", "mask.png", "s.ply", "white.pgm"}));
+}
