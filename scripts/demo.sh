@@ -4,7 +4,7 @@
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 sh "$root/scripts/install-deps.sh"
-sh "$root/scripts/build.sh" --target tec-synth tec-info tec-convert tec-diff tec-laplace tec-eigs
+sh "$root/scripts/build.sh" --target tec-synth tec-info tec-convert tec-diff tec-laplace tec-eigs tec-target
 PATH="$root/build/tools:$PATH"
 out="$root/testdata/demo"
 mkdir -p "$out"
@@ -18,3 +18,10 @@ tec-laplace "$out/cup.ply" --voxel 0.003 -k 40 -o "$out/cup.h5" --ply "$out/cup_
 # Its first 200 eigenpairs (the paper's n_M), added to the same file.
 tec-eigs "$out/cup.h5" -k 200 -o "$out/cup_eigs.h5"
 tec-info "$out/cup_eigs.h5"
+# The coverage target: the red 'X' the camera saw (the paper's rule), with a viewing PLY.
+tec-target "$out/cup_eigs.h5" --red-full -o "$out/cup_target.h5" --ply "$out/cup_target.ply" --json
+# The closed loop: a second capture after cleaning (the X's arms half as long) becomes the next
+# target, voxel-filtered as the reference was.
+tec-synth --shape cylinder --radius 0.04 --height 0.1 -n 6000 --view -1,0,0 --noise 0.0005 \
+  --sampling uneven --target x --target-size 0.01 --seed 1 -o "$out/cup_capture2.ply"
+tec-target --measured "$out/cup_capture2.ply" --voxel 0.003 --reference "$out/cup_target.h5" -o "$out/cup_next.h5" --json

@@ -81,6 +81,8 @@ int main(int argc, char** argv) {
       ->type_name("R11,...");
   app.add_option("--radius", o.radius, "--measured: how far a captured point may lie from a reference point (default 2h)")
       ->check(tec::cli::positive());
+  app.add_option("--voxel", o.measured_voxel, "--measured: voxel-average the capture first, as the reference was (m)")
+      ->check(tec::cli::positive());
   app.add_option("--ply", ply, "Also write the cloud with scalar_target, coloured grey to red, as PLY")->type_name("FILE");
   app.add_flag("--ascii", ascii, "Text PLY for --ply");
   tool.watch_output(ply);

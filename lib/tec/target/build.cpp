@@ -4,6 +4,7 @@
 
 #include "tec/core/error.hpp"
 #include "tec/core/strings.hpp"
+#include "tec/geometry/filters.hpp"
 #include "tec/geometry/kdtree.hpp"
 #include "tec/io/cloud_io.hpp"
 #include "tec/spectral/eigs_h5.hpp"
@@ -107,7 +108,7 @@ Built build_target(const Cloud& c, const h5::File* file, const BuildOptions& o, 
       t = h5::File::open(s.value).read_vector("/cover/remaining", "write it with tec-cover");
       check_length(t, n, s.value, "/cover/remaining");
     } else if (s.kind == "measured") {
-      const Cloud m = io::read_cloud(s.value);
+      const Cloud m = o.measured_voxel > 0 ? voxel_average(io::read_cloud(s.value), o.measured_voxel) : io::read_cloud(s.value);
       Source rule{"red-full", ""};
       Eigen::VectorXd marker = Eigen::VectorXd::Zero(m.size());
       if (rules.empty()) rules.push_back(rule);

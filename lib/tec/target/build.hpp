@@ -28,6 +28,7 @@ struct BuildOptions {
   std::optional<Orthographic> ortho;
   std::optional<Pinhole> pinhole;
   double radius = 0;  // closed loop: 0 means 2h
+  double measured_voxel = 0;  // closed loop: voxel-average the capture first (as the reference was), 0: no
 };
 
 struct Built {
