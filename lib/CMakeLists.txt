@@ -35,6 +35,11 @@ add_library(tec STATIC
   tec/target/target.cpp
   tec/target/target_h5.cpp
   tec/target/build.cpp
+  tec/coverage/cga.cpp
+  tec/coverage/poly.cpp
+  tec/coverage/field.cpp
+  tec/coverage/cover.cpp
+  tec/coverage/cover_h5.cpp
   tec/io/derive.cpp
   tec/spectral/eigs_h5.cpp
   tec/cli/tool.cpp

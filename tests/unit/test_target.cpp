@@ -134,7 +134,9 @@ TEST(Target, GraphDistanceIsAGeodesicFromAbove) {
   for (Eigen::Index i = 0; i < c.size(); ++i) {
     const double e = (c.points.row(i) - start).norm();
     EXPECT_GE(d[i], e - 1e-12);
-    if (e > 0.03) EXPECT_LT(d[i], 1.2 * e) << i;
+    if (e > 0.03) {
+      EXPECT_LT(d[i], 1.2 * e) << i;
+    }
   }
   // A disk on the sphere: graph distance ≥ the great-circle distance, cap area close to 2πR²(1 − cos(r/R)).
   const Cloud s = sphere(8000);
@@ -203,8 +205,12 @@ TEST(Target, ClosedLoopHalfTheMarkerRemovedHalvesTheMass) {
   EXPECT_GE(u.seen, Eigen::Index(keep.size()));
   EXPECT_LE(u.seen, Eigen::Index(keep.size()) + 20);  // a few just across the cut see a kept point
   for (Eigen::Index i = 0; i < ref.size(); ++i) {
-    if (ref.points(i, 0) > 0.02) EXPECT_EQ(u.values[i], marked[i]);
-    if (ref.points(i, 0) < 0.02 - h) EXPECT_EQ(u.values[i], previous[i]);
+    if (ref.points(i, 0) > 0.02) {
+      EXPECT_EQ(u.values[i], marked[i]);
+    }
+    if (ref.points(i, 0) < 0.02 - h) {
+      EXPECT_EQ(u.values[i], previous[i]);
+    }
   }
   expect_error([&] { target::transfer(ref.points, previous.head(10), part, part_marked, h); }, Exit::data,
                "10 values for 4000 reference points");

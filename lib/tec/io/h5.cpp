@@ -558,7 +558,7 @@ std::optional<double> File::attr_double(const std::string& obj, const std::strin
 
 Series::Series(File& f, const std::string& path, std::vector<std::uint64_t> row_shape, Store s,
                std::uint64_t chunk_rows)
-    : file_(&f), path_(path), row_shape_(std::move(row_shape)) {
+    : file_(&f), path_(path), row_shape_(std::move(row_shape)), chunk_rows_(std::max<std::uint64_t>(chunk_rows, 1)) {
   for (auto d : row_shape_) row_size_ *= d;
   f.remove(path);
   f.ensure_group(parent_of(path));
@@ -578,16 +578,29 @@ Series::Series(File& f, const std::string& path, std::vector<std::uint64_t> row_
 
 Series::Series(Series&& o) noexcept
     : file_(o.file_), path_(std::move(o.path_)), row_shape_(std::move(o.row_shape_)), row_size_(o.row_size_),
-      rows_(o.rows_), ds_(o.ds_) {
+      rows_(o.rows_), chunk_rows_(o.chunk_rows_), buffered_(o.buffered_), buffer_(std::move(o.buffer_)), ds_(o.ds_) {
   o.ds_ = -1;
+  o.buffered_ = 0;
 }
 
 Series::~Series() {
-  if (ds_ >= 0) H5Dclose(ds_);
+  if (ds_ >= 0) {
+    try {
+      flush();
+    } catch (...) {  // the owner flushes explicitly to see errors
+    }
+    H5Dclose(ds_);
+  }
 }
 
 void Series::append(const double* row) {
-  std::vector<hsize_t> dims{rows_ + 1}, start{rows_}, count{1};
+  buffer_.insert(buffer_.end(), row, row + row_size_);
+  if (++buffered_ == chunk_rows_) flush();
+}
+
+void Series::flush() {
+  if (buffered_ == 0) return;
+  std::vector<hsize_t> dims{rows_ + buffered_}, start{rows_}, count{buffered_};
   for (auto d : row_shape_) {
     dims.push_back(d);
     start.push_back(0);
@@ -597,9 +610,11 @@ void Series::append(const double* row) {
   Handle fspace(H5Dget_space(ds_));
   H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
   Handle mspace(H5Screate_simple(int(count.size()), count.data(), nullptr));
-  if (H5Dwrite(ds_, H5T_NATIVE_DOUBLE, mspace.get(), fspace.get(), H5P_DEFAULT, row) < 0)
+  if (H5Dwrite(ds_, H5T_NATIVE_DOUBLE, mspace.get(), fspace.get(), H5P_DEFAULT, buffer_.data()) < 0)
     h5fail(file_->name(), "cannot write dataset '" + path_ + "'");
-  ++rows_;
+  rows_ += buffered_;
+  buffered_ = 0;
+  buffer_.clear();
 }
 
 }  // namespace tec::h5

@@ -104,14 +104,18 @@ class Series {
   Series(Series&&) noexcept;
   Series(const Series&) = delete;
   ~Series();
-  void append(const double* row);  // prod(row_shape) values
-  std::uint64_t rows() const { return rows_; }
+  // prod(row_shape) values. Rows are buffered and written a chunk at a time: call flush()
+  // (or let the destructor, which cannot report errors) before the file is closed.
+  void append(const double* row);
+  void flush();
+  std::uint64_t rows() const { return rows_ + buffered_; }
 
  private:
   File* file_;
   std::string path_;
   std::vector<std::uint64_t> row_shape_;
-  std::uint64_t row_size_ = 1, rows_ = 0;
+  std::uint64_t row_size_ = 1, rows_ = 0, chunk_rows_ = 256, buffered_ = 0;
+  std::vector<double> buffer_;
   Hid ds_ = -1;
 };
 

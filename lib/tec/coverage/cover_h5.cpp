@@ -1,0 +1,107 @@
+#include "tec/coverage/cover_h5.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "tec/core/error.hpp"
+#include "tec/geometry/kdtree.hpp"
+#include "tec/io/cloud_io.hpp"
+#include "tec/laplace/laplace_h5.hpp"
+#include "tec/spectral/eigs_h5.hpp"
+#include "tec/target/target_h5.hpp"
+
+namespace tec::coverage {
+
+std::unique_ptr<Loaded> load_problem(const h5::File& f, const h5::File* target, bool need_C) {
+  auto L = std::make_unique<Loaded>();
+  const Cloud c = io::read_cloud_h5(f);
+  L->points = c.points;
+  L->normals = c.normals;
+  const Eigen::Index n = c.size();
+  const laplace::Stored lap = laplace::read_laplacian(f);
+  if (lap.M.size() != n) fail(Exit::data, f.name(), "/laplacian/M has " + std::to_string(lap.M.size()) + " values for " + std::to_string(n) + " points");
+  spectral::StoredEigs e = spectral::read_eigs(f);
+  if (e.vectors.rows() != n) fail(Exit::data, f.name(), "/eigs/vectors has " + std::to_string(e.vectors.rows()) + " rows for " + std::to_string(n) + " points");
+  L->phi = e.vectors;
+  if (need_C) L->C = lap.C;
+  const h5::File& tf = target ? *target : f;
+  Eigen::VectorXd p = target::read_target(tf, target ? "make it with tec-target" : "make it with tec-target, or give --target FILE").p;
+  if (p.size() != n) fail(Exit::data, tf.name(), "/target/p has " + std::to_string(p.size()) + " values for " + std::to_string(n) + " points");
+  if ((p.array() < 0).any() || !(p.sum() > 0)) fail(Exit::data, tf.name(), "/target/p must be non-negative with a positive sum");
+  Eigen::VectorXd raw = target::read_target(tf).raw;
+  Problem& pr = L->problem;
+  pr.points = &L->points;
+  pr.normals = &L->normals;
+  pr.phi = &L->phi;
+  pr.lambda = e.values;
+  pr.M = lap.M;
+  pr.C = need_C ? &L->C : nullptr;
+  pr.p = p / p.sum();
+  pr.dirt = raw.size() == n && (raw.array() >= 0).all() ? raw : pr.p;
+  pr.h = lap.h > 0 ? lap.h : mean_spacing(L->points);
+  return L;
+}
+
+CoverWriter::CoverWriter(h5::File& f, std::size_t agents, std::size_t points, bool snapshots)
+    : f_(f),
+      agents_(agents),
+      t_(f, "/cover/t", {}),
+      x_(f, "/cover/x", {agents, 3}),
+      v_(f, "/cover/v", {agents, 3}),
+      projected_(f, "/cover/projected", {agents, 3}),
+      normal_(f, "/cover/normal", {agents, 3}),
+      radius_(f, "/cover/fit_radius", {agents}),
+      eps_(f, "/cover/epsilon", {}),
+      eps_norm_(f, "/cover/epsilon_normalized", {}) {
+  if (snapshots) {
+    snap_t_ = std::make_unique<h5::Series>(f, "/cover/snapshots/t", std::vector<std::uint64_t>{}, h5::Store::f8, 16);
+    snap_c_ = std::make_unique<h5::Series>(f, "/cover/snapshots/c", std::vector<std::uint64_t>{points}, h5::Store::f8, 1);
+    snap_u_ = std::make_unique<h5::Series>(f, "/cover/snapshots/u", std::vector<std::uint64_t>{points}, h5::Store::f8, 1);
+  }
+  row_.resize(agents * 3);
+}
+
+void CoverWriter::step(const StepRecord& r, double epsilon0) {
+  const double t = double(r.t);
+  t_.append(&t);
+  const auto put = [&](h5::Series& s, auto get) {
+    for (std::size_t a = 0; a < agents_; ++a) {
+      const Eigen::Vector3d v = get((*r.agents)[a]);
+      row_[3 * a] = v[0], row_[3 * a + 1] = v[1], row_[3 * a + 2] = v[2];
+    }
+    s.append(row_.data());
+  };
+  put(x_, [](const AgentState& a) { return a.x; });
+  put(v_, [](const AgentState& a) { return a.v; });
+  put(projected_, [](const AgentState& a) { return a.projected; });
+  put(normal_, [](const AgentState& a) { return a.normal; });
+  for (std::size_t a = 0; a < agents_; ++a) row_[a] = (*r.agents)[a].fit_radius;
+  radius_.append(row_.data());
+  eps_.append(&r.epsilon);
+  const double en = epsilon0 > 0 ? r.epsilon / epsilon0 : 0.0;
+  eps_norm_.append(&en);
+}
+
+void CoverWriter::snapshot(long t, const Eigen::VectorXd& c, const Eigen::VectorXd& u) {
+  const double tt = double(t);
+  snap_t_->append(&tt);
+  snap_c_->append(c.data());
+  snap_u_->append(u.data());
+}
+
+void CoverWriter::finish(const Result& r, const nlohmann::json& attrs) {
+  for (h5::Series* s : {&t_, &x_, &v_, &projected_, &normal_, &radius_, &eps_, &eps_norm_}) s->flush();
+  for (auto* s : {snap_t_.get(), snap_c_.get(), snap_u_.get()})
+    if (s) s->flush();
+  f_.write_vector("/cover/c", r.c);
+  f_.write_vector("/cover/u", r.u);
+  f_.write_vector("/cover/s", r.s);
+  f_.write_vector("/cover/remaining", r.remaining);
+  for (const auto& [key, value] : attrs.items()) {
+    if (value.is_string()) f_.set_attr("/cover", key, value.get<std::string>());
+    else if (value.is_number_integer()) f_.set_attr("/cover", key, value.get<std::int64_t>());
+    else if (value.is_number()) f_.set_attr("/cover", key, value.get<double>());
+    else f_.set_attr("/cover", key, value.dump());
+  }
+}
+
+}  // namespace tec::coverage

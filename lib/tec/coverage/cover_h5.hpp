@@ -1,0 +1,40 @@
+#pragma once
+// The coverage loop's files: its inputs from one tec HDF5 file (points, /laplacian, /eigs,
+// /target), and its output, streamed into /cover as the steps run.
+#include <memory>
+#include <string>
+
+#include "tec/coverage/cover.hpp"
+#include "tec/io/h5.hpp"
+
+namespace tec::coverage {
+
+struct Loaded {
+  Points points, normals;
+  RowMatrixXd phi;
+  Eigen::SparseMatrix<double> C;
+  Problem problem;  // points into this struct: do not copy or move a Loaded
+};
+
+// Reads what the loop needs; `target` (may be null) supplies /target/p instead of `f`.
+// Missing groups say which tool makes them.
+std::unique_ptr<Loaded> load_problem(const h5::File& f, const h5::File* target, bool need_C);
+
+// Streams per-step records into /cover (chunked, extended as steps come).
+class CoverWriter {
+ public:
+  CoverWriter(h5::File& f, std::size_t agents, std::size_t points, bool snapshots);
+  void step(const StepRecord& r, double epsilon0);
+  void snapshot(long t, const Eigen::VectorXd& c, const Eigen::VectorXd& u);
+  // Final fields and attributes; flushes every series.
+  void finish(const Result& r, const nlohmann::json& attrs);
+
+ private:
+  h5::File& f_;
+  std::size_t agents_;
+  h5::Series t_, x_, v_, projected_, normal_, radius_, eps_, eps_norm_;
+  std::unique_ptr<h5::Series> snap_t_, snap_c_, snap_u_;
+  std::vector<double> row_;
+};
+
+}  // namespace tec::coverage

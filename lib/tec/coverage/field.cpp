@@ -1,0 +1,124 @@
+#include "tec/coverage/field.hpp"
+
+#include <algorithm>
+
+namespace tec::coverage {
+
+CoverageField::CoverageField(const RowMatrixXd& phi, const Eigen::VectorXd& M, const Eigen::VectorXd& p, bool incremental)
+    : phi_(phi), M_(M), incremental_(incremental) {
+  reset(p);
+}
+
+void CoverageField::reset(const Eigen::VectorXd& p) {
+  p_ = p;
+  p_sum_ = p.sum();
+  const auto n = std::size_t(p.size());
+  ctilde_.assign(n, 0.0);
+  Z_ = 0;
+  is_touched_.assign(n, 0);
+  touched_.clear();
+  refresh();
+}
+
+void CoverageField::add(std::uint32_t i, double amount) {
+  if (amount <= 0) return;
+  if (incremental_ && active_[i]) contribute(i, -1);  // out with the old c̃_i
+  ctilde_[i] += amount;
+  Z_ += amount;
+  if (incremental_ && active_[i]) contribute(i, +1);
+  if (!is_touched_[i]) {
+    is_touched_[i] = 1;
+    touched_.push_back(i);
+  }
+}
+
+void CoverageField::settle() {
+  if (!incremental_) {
+    for (std::uint32_t i : touched_) is_touched_[i] = 0;
+    touched_.clear();
+    return;
+  }
+  // Touched points may have left A (c̃ grew) or, inactive, changed threshold.
+  for (std::uint32_t i : touched_) {
+    is_touched_[i] = 0;
+    if (active_[i] && !should_be_active(i)) leave(i);
+    else if (!active_[i] && p_[i] > 0) push_threshold(i);
+  }
+  touched_.clear();
+  // Z grew: every inactive point whose threshold it passed enters A.
+  while (!heap_.empty() && heap_.top().first < Z_) {
+    const auto [theta, i] = heap_.top();
+    heap_.pop();
+    if (active_[i] || theta != ctilde_[i] / p_[i]) continue;  // stale entry
+    if (should_be_active(i)) enter(i);
+  }
+}
+
+void CoverageField::refresh() {
+  const auto n = std::size_t(p_.size());
+  active_.assign(n, 0);
+  heap_ = {};
+  if (!incremental_) return;
+  a0_ = a1_ = a2_ = Eigen::VectorXd::Zero(phi_.cols());
+  b0_ = b1_ = b2_ = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto k = std::uint32_t(i);
+    if (should_be_active(k)) enter(k);
+    else if (p_[k] > 0) push_threshold(k);
+  }
+}
+
+void CoverageField::push_threshold(std::uint32_t i) { heap_.emplace(ctilde_[i] / p_[i], i); }
+
+void CoverageField::contribute(std::uint32_t i, double sign) {
+  const double m = M_[i], p = p_[i], c = ctilde_[i];
+  const auto row = phi_.row(i);
+  a0_.noalias() += (sign * m * p * p) * row.transpose();
+  a1_.noalias() += (sign * m * p * c) * row.transpose();
+  a2_.noalias() += (sign * m * c * c) * row.transpose();
+  b0_ += sign * p * p;
+  b1_ += sign * p * c;
+  b2_ += sign * c * c;
+}
+
+void CoverageField::enter(std::uint32_t i) {
+  active_[i] = 1;
+  contribute(i, +1);
+}
+
+void CoverageField::leave(std::uint32_t i) {
+  contribute(i, -1);
+  active_[i] = 0;
+  push_threshold(i);
+}
+
+double CoverageField::source(std::uint32_t i) const {
+  const double d = p_[i] - coverage(i);
+  return d > 0 ? d * d : 0.0;
+}
+
+Eigen::VectorXd CoverageField::coverage_vector() const {
+  Eigen::VectorXd c(p_.size());
+  for (Eigen::Index i = 0; i < c.size(); ++i) c[i] = coverage(std::uint32_t(i));
+  return c;
+}
+
+Eigen::VectorXd CoverageField::source_vector() const {
+  Eigen::VectorXd s(p_.size());
+  for (Eigen::Index i = 0; i < s.size(); ++i) s[i] = source(std::uint32_t(i));
+  return s;
+}
+
+Eigen::VectorXd CoverageField::source_coefficients() const {
+  if (!incremental_) return phi_.transpose() * M_.cwiseProduct(source_vector());
+  if (Z_ <= 0) return a0_;
+  return a0_ - (2 / Z_) * a1_ + (1 / (Z_ * Z_)) * a2_;
+}
+
+double CoverageField::source_sum() const {
+  if (!incremental_) return source_vector().sum();
+  if (Z_ <= 0) return b0_;
+  return std::max(0.0, b0_ - (2 / Z_) * b1_ + (1 / (Z_ * Z_)) * b2_);
+}
+
+}  // namespace tec::coverage
