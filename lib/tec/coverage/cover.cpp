@@ -34,7 +34,12 @@ void neighbours(const KdTree& tree, const Eigen::Vector3d& x, double radius, int
 // normals where it has them, else with the agent's previous normal.
 void locate(const Points& P, const Points* normals, const Local& nb, double radius, AgentState& a, bool first,
             TangentFit& fit) {
-  fit = fit_tangent(P, nb.idx, a.x, radius);
+  // Centred on the neighbours, not the agent: an agent far off the surface must not spoil the
+  // conditioning of the fit.
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (std::uint32_t i : nb.idx) centroid += P.row(i).transpose();
+  centroid /= double(nb.idx.size());
+  fit = fit_tangent(P, nb.idx, centroid, radius);
   const Projected pr = project_onto(fit, a.x);
   Eigen::Vector3d n = pr.normal;
   if (normals && normals->rows() > 0) {

@@ -1,0 +1,143 @@
+// tec-cover as a user meets it: the pipeline, streamed output, determinism, the closed loop.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "../unit/test_util.hpp"
+#include "run.hpp"
+#include "tec/io/atomic.hpp"
+#include "tec/io/bytes.hpp"
+#include "tec/io/cloud_io.hpp"
+#include "tec/io/h5.hpp"
+
+using nlohmann::json;
+
+namespace {
+
+// A cup with a red X: Laplacian, 60 eigenpairs and the target, in one file.
+std::string prepared(const TempDir& d) {
+  EXPECT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "-n", "2000", "--shape", "cylinder", "--radius", "0.04", "--height",
+                                   "0.1", "--target", "x"}).status, 0);
+  const RunResult lap = run_tool("tec-laplace", {d / "s.ply", "-o", d / "l.h5", "--eigs", "60"});
+  EXPECT_EQ(lap.status, 0) << lap.err;
+  EXPECT_EQ(run_tool("tec-target", {d / "l.h5", "-o", d / "t.h5", "--red-full"}).status, 0);
+  return d / "t.h5";
+}
+
+}  // namespace
+
+TEST(CliCover, StreamsTheTrajectoryAndIsDeterministic) {
+  TempDir d;
+  const std::string in = prepared(d);
+  std::ofstream(d / "starts.csv") << "x,y,z\n0.04,0,0.05\n-0.04,0,0.02\n0,0.04,0.08\n";
+  const std::vector<std::string> args = {in, "--starts", d / "starts.csv", "--start-index", "0,2", "--steps", "300",
+                                         "--snapshot-every", "100", "--json"};
+  std::vector<std::string> a = args;
+  a.insert(a.end(), {"-o", "c.h5", "--ply", "c.ply"});
+  std::filesystem::create_directories(d / "x");
+  std::filesystem::create_directories(d / "y");
+  const RunResult ra = run_tool("tec-cover", a, "", d / "x");
+  ASSERT_EQ(ra.status, 0) << ra.err;
+  ASSERT_EQ(run_tool("tec-cover", a, "", d / "y").status, 0);
+  EXPECT_TRUE(tec::io::read_all(d / "x/c.h5") == tec::io::read_all(d / "y/c.h5"));  // byte-identical
+  EXPECT_TRUE(tec::io::read_all(d / "x/c.ply") == tec::io::read_all(d / "y/c.ply"));
+  std::filesystem::rename(d / "x/c.h5", d / "a.h5");
+  std::filesystem::rename(d / "x/c.ply", d / "a.ply");
+  const json j = json::parse(ra.out);
+  EXPECT_EQ(j["steps"], 300);
+  EXPECT_EQ(j["agents"], 2);
+  EXPECT_LT(j["epsilon"].get<double>(), j["epsilon0"].get<double>());
+  const tec::h5::File f = tec::h5::File::open(d / "a.h5");
+  EXPECT_EQ(f.info("/cover/x").shape, (std::vector<std::uint64_t>{300, 2, 3}));
+  EXPECT_EQ(f.info("/cover/normal").shape, (std::vector<std::uint64_t>{300, 2, 3}));
+  EXPECT_EQ(f.info("/cover/fit_radius").shape, (std::vector<std::uint64_t>{300, 2}));
+  EXPECT_EQ(f.info("/cover/snapshots/c").shape, (std::vector<std::uint64_t>{3, 2000}));
+  for (const char* path : {"/points", "/laplacian/C", "/eigs/vectors", "/target/p", "/cover/epsilon", "/cover/c", "/cover/u",
+                           "/cover/s", "/cover/remaining"})
+    EXPECT_TRUE(f.has(path)) << path;
+  const Eigen::VectorXd eps = f.read_vector("/cover/epsilon"), en = f.read_vector("/cover/epsilon_normalized");
+  EXPECT_DOUBLE_EQ(en[0], 1.0);
+  EXPECT_DOUBLE_EQ(eps[299], j["epsilon"].get<double>());
+  const Eigen::VectorXd c = f.read_vector("/cover/c");
+  EXPECT_NEAR(c.sum(), 1, 1e-12);
+  // Unit normals; the projected points lie on the cylinder of radius 0.04.
+  std::vector<std::uint64_t> shape;
+  const std::vector<double> x = f.read_flat("/cover/projected", shape);  // (300, 2, 3)
+  ASSERT_EQ(x.size(), 1800u);
+  for (std::size_t q = 0; q < 600; ++q) EXPECT_NEAR(std::hypot(x[3 * q], x[3 * q + 1]), 0.04, 0.002) << q;
+  const tec::Cloud v = tec::io::read_cloud(d / "a.ply");
+  for (const char* name : {"coverage", "potential", "source", "target"}) EXPECT_NE(v.field(name), nullptr) << name;
+}
+
+TEST(CliCover, NaiveIncrementalAndImplicitAgree) {
+  TempDir d;
+  const std::string in = prepared(d);
+  const std::vector<std::string> base = {in, "--start", "0.04,0,0.05", "--steps", "200", "--json"};
+  auto with = [&](std::vector<std::string> extra, const std::string& out) {
+    std::vector<std::string> v = base;
+    v.insert(v.end(), extra.begin(), extra.end());
+    v.insert(v.end(), {"-o", d / out});
+    const RunResult r = run_tool("tec-cover", v);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return json::parse(r.out);
+  };
+  const json inc = with({"--refresh-every", "50"}, "i.h5"), naive = with({"--naive"}, "n.h5");
+  EXPECT_LT(inc["max_incremental_drift"].get<double>(), 1e-12);
+  EXPECT_TRUE(inc["incremental"].get<bool>());
+  EXPECT_FALSE(naive["incremental"].get<bool>());
+  // Same trajectory to rounding.
+  std::vector<std::uint64_t> shape;
+  const std::vector<double> a = tec::h5::File::open(d / "i.h5").read_flat("/cover/x", shape),
+                            b = tec::h5::File::open(d / "n.h5").read_flat("/cover/x", shape);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t q = 0; q < a.size(); ++q) EXPECT_NEAR(a[q], b[q], 1e-9) << q;
+  const json imp = with({"--heat", "implicit"}, "m.h5");
+  EXPECT_LT(imp["epsilon"].get<double>(), imp["epsilon0"].get<double>());
+  const json mem = with({"--preset", "notebook", "--modes", "0"}, "nb.h5");  // all 60 the file has
+  EXPECT_EQ(mem["steps"], 200);  // --steps given wins over the preset's 500
+}
+
+TEST(CliCover, ClosedLoopWithoutACamera) {
+  TempDir d;
+  const std::string in = prepared(d);
+  const RunResult r = run_tool("tec-cover", {in, "--start", "0.04,0,0.05", "--steps", "400", "--dirt-removal", "0.3",
+                                             "--pause", "200", "-o", d / "c.h5", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out)["remeasures"], 1);
+  const tec::h5::File f = tec::h5::File::open(d / "c.h5");
+  const Eigen::VectorXd left = f.read_vector("/cover/remaining"), raw = f.read_vector("/target/raw");
+  EXPECT_LT(left.sum(), raw.sum());  // dirt was removed
+  EXPECT_GE(left.minCoeff(), 0);
+  // The remaining dirt becomes the next target.
+  const RunResult next = run_tool("tec-target", {in, "--remaining", d / "c.h5", "-o", d / "next.h5", "--json"});
+  ASSERT_EQ(next.status, 0) << next.err;
+  EXPECT_NEAR(json::parse(next.out)["mass"].get<double>(), left.sum(), 1e-9 * left.sum());
+}
+
+TEST(CliCover, ClearErrors) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "-n", "500", "--target", "x"}).status, 0);
+  ASSERT_EQ(run_tool("tec-laplace", {d / "s.ply", "-o", d / "l.h5"}).status, 0);
+  const RunResult no_eigs = run_tool("tec-cover", {d / "l.h5", "--start", "0,0,0.05", "-o", d / "c.h5"});
+  EXPECT_EQ(no_eigs.status, 65);
+  EXPECT_NE(no_eigs.err.find("(make it with tec-eigs)"), std::string::npos) << no_eigs.err;
+  ASSERT_EQ(run_tool("tec-eigs", {d / "l.h5", "-o", d / "e.h5", "-k", "20"}).status, 0);
+  const RunResult no_target = run_tool("tec-cover", {d / "e.h5", "--start", "0,0,0.05", "-o", d / "c.h5"});
+  EXPECT_EQ(no_target.status, 65);
+  EXPECT_NE(no_target.err.find("/target/p"), std::string::npos) << no_target.err;
+  ASSERT_EQ(run_tool("tec-target", {d / "e.h5", "-o", d / "t.h5", "--red-full"}).status, 0);
+  const RunResult far = run_tool("tec-cover", {d / "t.h5", "--start", "0,0,3", "-o", d / "c.h5"});
+  EXPECT_EQ(far.status, 65);
+  EXPECT_NE(far.err.find("start 0 lies"), std::string::npos) << far.err;
+  EXPECT_EQ(run_tool("tec-cover", {d / "t.h5", "-o", d / "c.h5"}).status, 64);  // no start
+  EXPECT_EQ(run_tool("tec-cover", {d / "t.h5", "--start", "0,0", "-o", d / "c.h5"}).status, 64);
+  EXPECT_EQ(run_tool("tec-cover", {d / "t.h5", "--start", "0,0,0.05", "--heat", "magic", "-o", d / "c.h5"}).status, 64);
+  EXPECT_EQ(run_tool("tec-cover", {d / "t.h5", "--start", "0,0,0.05", "--modes", "50", "-o", d / "c.h5"}).status, 64);
+  const RunResult warn = run_tool("tec-cover", {d / "t.h5", "--start", "0,0,0.07", "--radius", "0.008", "--steps", "2",
+                                                "-o", d / "w.h5"});
+  EXPECT_EQ(warn.status, 0) << warn.err;
+  EXPECT_NE(warn.err.find("tec-cover: warning: "), std::string::npos);
+  EXPECT_EQ(d.files(), (std::vector<std::string>{"e.h5", "l.h5", "s.ply", "t.h5", "w.h5"}));
+}

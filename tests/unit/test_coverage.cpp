@@ -1,0 +1,285 @@
+#include <gtest/gtest.h>
+
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "tec/core/random.hpp"
+#include "tec/coverage/cga.hpp"
+#include "tec/coverage/cover.hpp"
+#include "tec/coverage/field.hpp"
+#include "tec/coverage/poly.hpp"
+#include "tec/geometry/kdtree.hpp"
+#include "tec/laplace/laplace.hpp"
+#include "tec/spectral/eigs.hpp"
+#include "tec/synth/synth.hpp"
+#include "tec/target/target.hpp"
+#include "test_util.hpp"
+
+using namespace tec;
+using coverage::RowMatrixXd;
+
+namespace {
+
+std::vector<std::uint32_t> all_of(Eigen::Index n) {
+  std::vector<std::uint32_t> v(static_cast<std::size_t>(n));
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = std::uint32_t(i);
+  return v;
+}
+
+// A problem on a synthetic surface: Laplacian, eigenpairs, a target from `target`.
+struct Surface {
+  Cloud cloud;
+  laplace::Result lap;
+  spectral::Eigenpairs eig;
+  RowMatrixXd phi;
+  coverage::Problem problem(const Eigen::VectorXd& p) const {
+    coverage::Problem pr;
+    pr.points = &cloud.points;
+    pr.normals = nullptr;
+    pr.phi = &phi;
+    pr.lambda = eig.values;
+    pr.M = lap.op.M;
+    pr.C = &lap.op.C;
+    pr.p = p / p.sum();
+    pr.h = mean_spacing(cloud.points);
+    return pr;
+  }
+};
+
+Surface surface(synth::Shape shape, std::size_t n, int k) {
+  synth::Options o;
+  o.shape = shape;
+  o.n = n;
+  Surface s;
+  s.cloud = synth::generate(o);
+  s.cloud.normals.resize(0, 3);
+  s.lap = laplace::point_cloud_laplacian(s.cloud.points);
+  spectral::EigsOptions eo;
+  eo.k = k;
+  s.eig = spectral::smallest_eigenpairs(s.lap.op.C, s.lap.op.M, eo);
+  s.phi = s.eig.vectors;
+  return s;
+}
+
+}  // namespace
+
+TEST(Cga, FitRecoversANoisySphericalPatchAndAPlane) {
+  Rng rng(3);
+  const Eigen::Vector3d c(0.3, -0.2, 0.5);
+  const double R = 0.04;
+  Points p(400, 3);
+  for (Eigen::Index i = 0; i < p.rows(); ++i) {
+    // A cap of half-angle 0.4 rad around +z, radial noise 1e-5 (0.025% of R).
+    const double th = 0.4 * std::sqrt(rng.uniform()), ph = 2 * M_PI * rng.uniform(), r = R + 1e-5 * rng.normal();
+    p.row(i) = (c + r * Eigen::Vector3d(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th))).transpose();
+  }
+  const Eigen::Vector3d at = c + Eigen::Vector3d(0.001, 0, R + 0.002);
+  const coverage::TangentFit f = coverage::fit_tangent(p, all_of(400), at, 0.01);
+  ASSERT_FALSE(f.plane);
+  EXPECT_NEAR(f.radius, R, 2e-3 * R);
+  EXPECT_LT((f.center - c).norm(), 2e-3 * R);
+  const std::vector<double> res = coverage::fit_residuals(f, p, all_of(400));
+  EXPECT_LT(*std::max_element(res.begin(), res.end()), 6e-5);  // geometric distances, metres
+  // Projection: the closer point of the sphere on the line through the centre.
+  const coverage::Projected pr = coverage::project_onto(f, at);
+  const Eigen::Vector3d closed = f.center + f.radius * (at - f.center).normalized();
+  EXPECT_LT((pr.point - closed).norm(), 1e-15);
+  EXPECT_LT((pr.normal - (at - f.center).normalized()).norm(), 1e-12);
+  // A tilted plane: recognised as a plane; projection along its normal.
+  const Eigen::Vector3d n = Eigen::Vector3d(1, 2, 3).normalized();
+  const Eigen::Vector3d e1 = n.unitOrthogonal(), e2 = n.cross(e1);
+  for (Eigen::Index i = 0; i < p.rows(); ++i)
+    p.row(i) = (Eigen::Vector3d(0.1, 0.1, 0.1) + 0.01 * rng.uniform(-1, 1) * e1 + 0.01 * rng.uniform(-1, 1) * e2).transpose();
+  const coverage::TangentFit g = coverage::fit_tangent(p, all_of(400), Eigen::Vector3d(0.1, 0.1, 0.1) + 0.003 * n, 0.01);
+  ASSERT_TRUE(g.plane);
+  EXPECT_GT(std::abs(g.normal.dot(n)), 1 - 1e-12);
+  const Eigen::Vector3d q = Eigen::Vector3d(0.1, 0.1, 0.1) + 0.002 * e1 + 0.005 * n;
+  EXPECT_LT((coverage::project_onto(g, q).point - (q - 0.005 * n)).norm(), 1e-12);
+}
+
+TEST(Cga, CubicFitGradientIsExactForACubicField) {
+  Rng rng(5);
+  const coverage::TangentFrame frame = coverage::tangent_frame(Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(0, 0.6, 0.8));
+  const int n = 40;
+  Eigen::Matrix<double, Eigen::Dynamic, 2> uv(n, 2);
+  Eigen::VectorXd f(n), w(n);
+  const auto field = [](double a, double b) {
+    return 0.5 + 2 * a - 3 * b + a * a - 4 * a * b + 0.5 * b * b + 7 * a * a * a - a * a * b + 2 * a * b * b - 3 * b * b * b;
+  };
+  for (int i = 0; i < n; ++i) {
+    uv(i, 0) = 0.01 * rng.uniform(-1, 1);
+    uv(i, 1) = 0.01 * rng.uniform(-1, 1);
+    f[i] = field(uv(i, 0), uv(i, 1));
+    w[i] = 0.2 + rng.uniform();
+  }
+  const Eigen::Vector3d g = coverage::cubic_gradient(frame, uv, f, w, Eigen::Vector2d::Zero(), 0.01);
+  EXPECT_LT((g - (2 * frame.e1 - 3 * frame.e2)).norm(), 1e-9);
+  // At another point of the plane: the analytic gradient there.
+  const double a = 0.004, b = -0.002;
+  const Eigen::Vector3d h = coverage::cubic_gradient(frame, uv, f, w, Eigen::Vector2d(a, b), 0.01);
+  const double ga = 2 + 2 * a - 4 * b + 21 * a * a - 2 * a * b + 2 * b * b, gb = -3 - 4 * a + b - a * a + 4 * a * b - 9 * b * b;
+  EXPECT_LT((h - (ga * frame.e1 + gb * frame.e2)).norm(), 1e-9);
+  EXPECT_NEAR(frame.e1.dot(frame.normal), 0, 1e-15);
+  EXPECT_NEAR(frame.e1.cross(frame.e2).dot(frame.normal), 1, 1e-15);
+}
+
+TEST(Diffusion, FullBasisEqualsTheDenseExponentialAndImplicitAgreesToFirstOrder) {
+  const Surface s = surface(synth::Shape::sphere, 250, 250);  // dense: all N pairs
+  const Eigen::Index n = 250;
+  const Eigen::VectorXd& M = s.lap.op.M;
+  Eigen::VectorXd p = Eigen::VectorXd::Zero(n);
+  for (Eigen::Index i = 0; i < n; ++i) p[i] = s.cloud.points(i, 2) > 0.02 ? 1.0 : 0.0;
+  coverage::CoverageField field(s.phi, M, p / p.sum(), true);
+  field.add(3, 0.5);
+  field.add(7, 1.5);
+  field.settle();
+  const Eigen::VectorXd src = field.source_vector();
+  const Eigen::MatrixXd C = Eigen::MatrixXd(s.lap.op.C);
+  const Eigen::VectorXd r = M.cwiseSqrt(), ri = r.cwiseInverse();
+  const Eigen::MatrixXd S = ri.asDiagonal() * C * ri.asDiagonal();  // M^-½ C M^-½
+  const auto spectral = [&](double tau) {
+    const Eigen::VectorXd d = (-tau * s.eig.values.array()).exp().matrix();
+    return Eigen::VectorXd(s.phi * d.cwiseProduct(field.source_coefficients()));
+  };
+  const double tau = 0.01;
+  const Eigen::MatrixXd E = (-tau * S).exp();  // Padé, independent of the eigensolver
+  const Eigen::VectorXd dense = ri.asDiagonal() * (E * (r.asDiagonal() * src));
+  EXPECT_LT((spectral(tau) - dense).cwiseAbs().maxCoeff(), 1e-10 * dense.cwiseAbs().maxCoeff());
+  // Backward Euler (M + τC)⁻¹ M s differs from the exponential by O(τ²).
+  const auto implicit = [&](double t) {
+    const Eigen::MatrixXd A = Eigen::MatrixXd(M.asDiagonal()) + t * C;
+    return Eigen::VectorXd(A.ldlt().solve(M.cwiseProduct(src)));
+  };
+  const double t1 = 0.01 / s.eig.values[n - 1];  // λτ ≪ 1 for every mode
+  const double e1 = (spectral(t1) - implicit(t1)).norm(), e2 = (spectral(t1 / 2) - implicit(t1 / 2)).norm();
+  EXPECT_GT(e1, 0);
+  EXPECT_NEAR(e2 / e1, 0.25, 0.03);
+}
+
+TEST(Diffusion, IncrementalProjectionMatchesTheFullOneOver10kSteps) {
+  const Surface s = surface(synth::Shape::hemisphere, 1500, 60);
+  const Eigen::Index n = 1500;
+  Eigen::VectorXd p(n);
+  Rng rng(11);
+  for (Eigen::Index i = 0; i < n; ++i) p[i] = s.cloud.points(i, 0) > 0 ? 1 + rng.uniform() : 0.0;
+  p /= p.sum();
+  coverage::CoverageField inc(s.phi, s.lap.op.M, p, true), full(s.phi, s.lap.op.M, p, false);
+  double worst = 0, worst_sum = 0;
+  for (int t = 0; t < 10000; ++t) {
+    // A footprint of 30 points around a wandering centre.
+    const auto centre = std::uint32_t(rng.next() % std::uint64_t(n));
+    for (int j = 0; j < 30; ++j) {
+      const auto i = std::uint32_t((centre + std::uint32_t(j) * 7u) % std::uint32_t(n));
+      const double w = rng.uniform();
+      inc.add(i, w);
+      full.add(i, w);
+    }
+    inc.settle();
+    full.settle();
+    if (t % 500 == 499) {
+      const Eigen::VectorXd a = inc.source_coefficients(), b = full.source_coefficients();
+      worst = std::max(worst, (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff());
+      worst_sum = std::max(worst_sum, std::abs(inc.source_sum() - full.source_sum()) / full.source_sum());
+    }
+  }
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_LT(worst_sum, 1e-12);
+}
+
+TEST(Cover, AgentStaysOnTheSurfaceAndReachesTheCapFromTheAntipode) {
+  const Surface s = surface(synth::Shape::sphere, 3000, 100);
+  const double R = 0.05;
+  Eigen::VectorXd p = target::disk(s.cloud.points, Eigen::Vector3d(0, 0, R), 0.015);  // a cap around +z
+  coverage::Problem pr = s.problem(p);
+  coverage::Options o;
+  o.steps = 400;
+  o.alpha = {{0, 400}};  // λ₁τ ≈ 1: heat from the cap reaches the antipode
+  o.radius = 4 * pr.h;
+  o.v_max = o.a_max = 0.5 * pr.h;
+  const KdTree tree(s.cloud.points);
+  double worst_off = 0;
+  long reached = -1;
+  const auto seen = [&](const coverage::StepRecord& r) {
+    const coverage::AgentState& a = (*r.agents)[0];
+    // On the local fit: a fresh fit at the projected point passes through it.
+    std::vector<std::pair<std::uint32_t, double>> near;
+    tree.radius(a.projected, o.radius, near);
+    std::vector<std::uint32_t> idx;
+    for (const auto& q : near) idx.push_back(q.first);
+    const coverage::TangentFit f = coverage::fit_tangent(s.cloud.points, idx, a.projected, o.radius);
+    worst_off = std::max(worst_off, (coverage::project_onto(f, a.projected).point - a.projected).norm());
+    if (reached < 0 && a.projected.z() > R * std::cos(0.015 / R)) reached = r.t;
+  };
+  const coverage::Result res = coverage::run_coverage(pr, {Eigen::Vector3d(0, 0, -R)}, o, seen);
+  EXPECT_LT(worst_off, 0.05 * pr.h);
+  EXPECT_GE(reached, 0) << "the agent never reached the cap";
+  EXPECT_LT(res.epsilon, res.epsilon0);
+}
+
+TEST(Cover, TwoAgentsShareOneCoverage) {
+  const Surface s = surface(synth::Shape::sphere, 2000, 50);
+  coverage::Problem pr = s.problem(Eigen::VectorXd::Ones(2000));
+  coverage::Options o;
+  o.steps = 1;
+  o.radius = 4 * pr.h;
+  const Eigen::Vector3d a(0, 0, 0.05), b(0, 0, -0.05);
+  const coverage::Result two = coverage::run_coverage(pr, {a, b}, o, {});
+  const coverage::Result one = coverage::run_coverage(pr, {a}, o, {});
+  // One footprint each, normalized together: each half of the coverage.
+  double top = 0, bottom = 0;
+  for (Eigen::Index i = 0; i < 2000; ++i) (s.cloud.points(i, 2) > 0 ? top : bottom) += two.c[i];
+  EXPECT_NEAR(top + bottom, 1, 1e-12);
+  EXPECT_NEAR(top, 0.5, 0.1);
+  EXPECT_GT(bottom, 0.4);
+  EXPECT_NEAR(one.c.sum(), 1, 1e-12);
+  for (Eigen::Index i = 0; i < 2000; ++i) {
+    if (s.cloud.points(i, 2) < 0) {
+      EXPECT_EQ(one.c[i], 0.0);
+    }
+  }
+}
+
+TEST(Cover, StartsAndSchedules) {
+  const Surface s = surface(synth::Shape::sphere, 1000, 30);
+  coverage::Problem pr = s.problem(Eigen::VectorXd::Ones(1000));
+  coverage::Options o;
+  o.steps = 2;
+  o.radius = 0.01;
+  expect_error([&] { coverage::run_coverage(pr, {Eigen::Vector3d(0, 0, 0.2)}, o, {}); }, Exit::data, "start 0 lies",
+               "from the surface");
+  const coverage::Result r = coverage::run_coverage(pr, {Eigen::Vector3d(0, 0, 0.065)}, o, {});
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings[0].find("projected onto it"), std::string::npos);
+  const std::vector<coverage::AlphaStep> a = coverage::parse_alpha("0:100,200:10");
+  EXPECT_EQ(coverage::alpha_at(a, 0), 100);
+  EXPECT_EQ(coverage::alpha_at(a, 199), 100);
+  EXPECT_EQ(coverage::alpha_at(a, 200), 10);
+  EXPECT_TRUE(coverage::parse_alpha("auto").empty());
+  expect_error([] { coverage::parse_alpha("0:10,0:5"); }, Exit::usage, "STEP:ALPHA");
+  expect_error([] { coverage::parse_alpha("-3"); }, Exit::usage, "alpha > 0");
+}
+
+TEST(Cover, AgentStaysOnACup) {
+  const Surface s = surface(synth::Shape::cylinder, 3000, 60);
+  const Eigen::VectorXd p = target::disk(s.cloud.points, Eigen::Vector3d(0.05, 0, 0.05), 0.03);
+  coverage::Problem pr = s.problem(p + 0.01 * Eigen::VectorXd::Ones(3000));
+  coverage::Options o;
+  o.steps = 300;
+  o.radius = 4 * pr.h;
+  const KdTree tree(s.cloud.points);
+  double worst_off = 0;
+  const auto seen = [&](const coverage::StepRecord& r) {
+    const coverage::AgentState& a = (*r.agents)[0];
+    std::vector<std::pair<std::uint32_t, double>> near;
+    tree.radius(a.projected, o.radius, near);
+    std::vector<std::uint32_t> idx;
+    for (const auto& q : near) idx.push_back(q.first);
+    if (idx.size() < 10) return;
+    const coverage::TangentFit f = coverage::fit_tangent(s.cloud.points, idx, a.projected, o.radius);
+    worst_off = std::max(worst_off, (coverage::project_onto(f, a.projected).point - a.projected).norm());
+  };
+  const Eigen::Vector3d start = s.cloud.points.row(0).transpose();
+  const coverage::Result res = coverage::run_coverage(pr, {start}, o, seen);
+  EXPECT_EQ(res.steps, 300);
+  EXPECT_LT(worst_off, 0.05 * pr.h);
+  EXPECT_LT(res.epsilon, res.epsilon0);
+}
