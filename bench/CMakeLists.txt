@@ -23,3 +23,7 @@ add_test(NAME bench.laplace_accuracy_smoke COMMAND laplace_accuracy 3000)
 add_executable(bench_eigs bench_eigs.cpp)
 target_link_libraries(bench_eigs PRIVATE tec tec_warnings benchmark::benchmark)
 add_test(NAME bench.eigs_smoke COMMAND bench_eigs --benchmark_filter=/3000/ --benchmark_min_time=0.01)
+
+add_executable(bench_cover bench_cover.cpp)
+target_link_libraries(bench_cover PRIVATE tec tec_warnings benchmark::benchmark)
+add_test(NAME bench.cover_smoke COMMAND bench_cover --benchmark_filter=/1500/ --benchmark_min_time=0.01)

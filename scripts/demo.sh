@@ -4,7 +4,7 @@
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 sh "$root/scripts/install-deps.sh"
-sh "$root/scripts/build.sh" --target tec-synth tec-info tec-convert tec-diff tec-laplace tec-eigs tec-target
+sh "$root/scripts/build.sh" --target tec-synth tec-info tec-convert tec-diff tec-laplace tec-eigs tec-target tec-cover
 PATH="$root/build/tools:$PATH"
 out="$root/testdata/demo"
 mkdir -p "$out"
@@ -20,6 +20,10 @@ tec-eigs "$out/cup.h5" -k 200 -o "$out/cup_eigs.h5"
 tec-info "$out/cup_eigs.h5"
 # The coverage target: the red 'X' the camera saw (the paper's rule), with a viewing PLY.
 tec-target "$out/cup_eigs.h5" --red-full -o "$out/cup_target.h5" --ply "$out/cup_target.ply" --json
+# The coverage loop: one virtual agent, 1000 steps, from the side of the cup; the trajectory,
+# the surface normals the controller tracks and the metric are in /cover, the final fields in the PLY.
+tec-cover "$out/cup_target.h5" --start 0.04,0,0.05 --radius 0.0075 --v-max 0.003 --a-max 0.003 \
+  --steps 1000 -o "$out/cup_cover.h5" --ply "$out/cup_cover.ply" --json
 # The closed loop: a second capture after cleaning (the X's arms half as long) becomes the next
 # target, voxel-filtered as the reference was.
 tec-synth --shape cylinder --radius 0.04 --height 0.1 -n 6000 --view -1,0,0 --noise 0.0005 \

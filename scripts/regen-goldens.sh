@@ -4,7 +4,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build}
-cmake --build "$build" --target tec-info tec-synth tec-diff tec-convert tec-laplace tec-eigs tec-target -j "$(nproc)" >/dev/null
+cmake --build "$build" --target tec-info tec-synth tec-diff tec-convert tec-laplace tec-eigs tec-target tec-cover -j "$(nproc)" >/dev/null
 grep -E '^[a-z]' "$root/tests/golden/cases.txt" | cut -d'|' -f1 | while read -r name; do
   bash "$root/tests/golden/run.sh" regen "$name" "$build/tools"
 done

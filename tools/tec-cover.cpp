@@ -79,8 +79,8 @@ int main(int argc, char** argv) {
   app.add_option("--steps", o.steps, "Steps to run")->check(tec::cli::positive())->capture_default_str();
   app.add_option("--until-epsilon", o.until_epsilon, "Stop once epsilon_t is at or below this")->check(tec::cli::non_negative());
   app.add_flag("--naive", naive, "Project the source from scratch every step (O(N n_M)) instead of incrementally");
-  app.add_option("--refresh-every", o.refresh_every, "Incremental sums recomputed every this many steps")
-      ->check(tec::cli::positive())->capture_default_str();
+  app.add_option("--refresh-every", o.refresh_every, "Incremental sums recomputed every this many steps (default max(1000, N/10))")
+      ->check(tec::cli::positive());
   app.add_option("--dirt-removal", o.dirt_removal, "Dirt model: fraction of the dirt under the footprint removed per step")
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--pause", o.pause, "Dirt model: re-measure the target as the remaining dirt every this many steps")

@@ -174,6 +174,7 @@ Result run_coverage(const Problem& pr, const std::vector<Eigen::Vector3d>& start
   const double radius = o.radius > 0 ? o.radius : 5 * pr.h;
   const double v_max = o.v_max > 0 ? o.v_max : pr.h, a_max = o.a_max > 0 ? o.a_max : pr.h;
   const double max_start = o.max_start_distance > 0 ? o.max_start_distance : 10 * radius;
+  const long refresh_every = o.refresh_every > 0 ? o.refresh_every : std::max<long>(1000, long(n / 10));
   // The first n_M modes, rows contiguous.
   const Eigen::Index k = o.modes > 0 ? std::min<Eigen::Index>(o.modes, pr.phi->cols()) : pr.phi->cols();
   if (o.modes > pr.phi->cols())
@@ -239,7 +240,7 @@ Result run_coverage(const Problem& pr, const std::vector<Eigen::Vector3d>& start
       }
     }
     field.settle();
-    if (field.incremental() && o.refresh_every > 0 && (t + 1) % o.refresh_every == 0) {
+    if (field.incremental() && (t + 1) % refresh_every == 0) {
       const Eigen::VectorXd before = field.source_coefficients();
       const Eigen::VectorXd full = phi.transpose() * pr.M.cwiseProduct(field.source_vector());
       const double scale = std::max(full.cwiseAbs().maxCoeff(), std::numeric_limits<double>::min());

@@ -45,7 +45,7 @@ struct Options {
   long steps = 1000;
   double until_epsilon = 0;  // stop when ε_t ≤ this (0: never)
   bool incremental = true;
-  long refresh_every = 1000;
+  long refresh_every = 0;  // 0: max(1000, N/10), so the O(N n_M) refresh costs < 10 n_M flops per step
   double dirt_removal = 0;   // fraction of the dirt under the footprint removed per step (0: no dirt model)
   long pause = 0;            // re-measure the target as the remaining dirt every this many steps
   double max_start_distance = 0;  // a start farther from the surface fails; 0: 10 r_a
