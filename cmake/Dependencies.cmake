@@ -32,3 +32,7 @@ find_library(STB_LIBRARY NAMES stb REQUIRED)
 add_library(tec_stb INTERFACE)
 target_include_directories(tec_stb SYSTEM INTERFACE ${STB_INCLUDE_DIR})
 target_link_libraries(tec_stb INTERFACE ${STB_LIBRARY})
+
+# Cairo draws tec-eval's figures (PNG and SVG).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)

@@ -40,6 +40,10 @@ add_library(tec STATIC
   tec/coverage/field.cpp
   tec/coverage/cover.cpp
   tec/coverage/cover_h5.cpp
+  tec/eval/run.cpp
+  tec/eval/metrics.cpp
+  tec/eval/aggregate.cpp
+  tec/eval/plot.cpp
   tec/io/derive.cpp
   tec/spectral/eigs_h5.cpp
   tec/cli/tool.cpp
@@ -55,5 +59,5 @@ endif()
 target_link_libraries(tec
   PUBLIC tec_core nlohmann_json::nlohmann_json CLI11::CLI11 OpenMP::OpenMP_CXX Threads::Threads
          tec_hdf5 tec_cholmod
-  PRIVATE tec_warnings assimp::assimp tec_stb)
+  PRIVATE tec_warnings assimp::assimp tec_stb PkgConfig::CAIRO)
 target_include_directories(tec SYSTEM PUBLIC $<TARGET_PROPERTY:nanoflann::nanoflann,INTERFACE_INCLUDE_DIRECTORIES>)

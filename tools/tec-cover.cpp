@@ -169,8 +169,12 @@ int main(int argc, char** argv) {
     for (const std::string& w : r.warnings)
       if (!tool.quiet()) std::cerr << "tec-cover: warning: " << name << ": " << w << "\n";
     const double radius = o.radius > 0 ? o.radius : 5 * pr.h;
-    writer.finish(r, {{"dt", o.dt}, {"agent_radius", radius}, {"alpha", alpha}, {"h", pr.h}, {"heat", heat},
+    const double alpha0 = o.alpha.empty() ? o.auto_kappa * (radius / pr.h) * (radius / pr.h) : alpha_at(o.alpha, 0);
+    writer.finish(r, {{"dt", o.dt}, {"agent_radius", radius}, {"alpha", alpha}, {"alpha_at_start", alpha0}, {"h", pr.h}, {"heat", heat},
                       {"footprint", footprint}, {"agents", std::int64_t(starts.size())}, {"steps", std::int64_t(r.steps)},
+                      {"falloff", o.falloff}, {"min_neighbors", std::int64_t(o.min_neighbors)},
+                      {"modes", std::int64_t(o.modes > 0 ? o.modes : L->phi.cols())}, {"dirt_removal", o.dirt_removal},
+                      {"pause", std::int64_t(o.pause)}, {"preset", preset},
                       {"epsilon", "||max(p - c_t, 0)||_2 / sum(p)"}});
     if (ply_out) {
       tec::Cloud v = derived.cloud();

@@ -122,6 +122,19 @@ void move(AgentState& a, const Eigen::Vector3d& grad, double u_nearest, const Op
 
 }  // namespace
 
+Touch touch_at(const Points& P, const KdTree& tree, const Eigen::Vector3d& x, const Options& o, double radius) {
+  std::vector<std::pair<std::uint32_t, double>> scratch;
+  std::vector<double> d2;
+  Local nb;
+  neighbours(tree, x, radius, o.min_neighbors, nb, scratch, d2);
+  AgentState a;
+  a.x = x;
+  TangentFit fit;
+  locate(P, nullptr, nb, radius, a, true, fit);
+  footprint(P, fit, a, o, radius, nb);
+  return {nb.idx, nb.weight, a.projected};
+}
+
 double alpha_at(const std::vector<AlphaStep>& schedule, long t) {
   double a = schedule.empty() ? 10 : schedule.front().alpha;
   for (const AlphaStep& s : schedule)

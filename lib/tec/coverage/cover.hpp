@@ -12,6 +12,10 @@
 #include "tec/coverage/field.hpp"
 #include "tec/io/cloud.hpp"
 
+namespace tec {
+class KdTree;
+}
+
 namespace tec::coverage {
 
 // rbf: the published code's kernel exp(−d²/r_a), d in metres (nearly 1 over the whole disk).
@@ -91,6 +95,15 @@ Result run_coverage(const Problem& pr, const std::vector<Eigen::Vector3d>& start
                     const std::function<void(const StepRecord&)>& on_step,
                     const std::function<void(long t, const Eigen::VectorXd& c, const Eigen::VectorXd& u)>& on_snapshot = {},
                     long snapshot_every = 0);
+
+// What an agent at x covers, as the loop computes it: its neighbours, their footprint
+// weights, and the projected point (for recomputing metrics from a stored trajectory).
+struct Touch {
+  std::vector<std::uint32_t> idx;
+  std::vector<double> weight;
+  Eigen::Vector3d projected;
+};
+Touch touch_at(const Points& P, const KdTree& tree, const Eigen::Vector3d& x, const Options& o, double radius);
 
 // The alpha in force at step t.
 double alpha_at(const std::vector<AlphaStep>& schedule, long t);
