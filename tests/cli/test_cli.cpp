@@ -21,7 +21,7 @@ using nlohmann::json;
 
 namespace {
 
-const std::vector<std::string> kTools = {"tec-info", "tec-synth", "tec-diff", "tec-convert", "tec-laplace", "tec-eigs", "tec-target", "tec-cover"};
+const std::vector<std::string> kTools = {"tec-info", "tec-synth", "tec-diff", "tec-convert", "tec-laplace", "tec-eigs", "tec-target", "tec-cover", "tec-eval"};
 
 std::string slurp(const std::string& p) { return tec::io::read_all(p); }
 

@@ -18,7 +18,8 @@ using RowMatrixXd = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen:
 
 class CoverageField {
  public:
-  // phi: N × n_M, rows contiguous (row i is φ(x_i)); M the lumped mass; p the target.
+  // phi: N × n_M, rows contiguous (row i is φ(x_i)); M the lumped mass; p the target (copied).
+  // phi and M are kept by reference: they must outlive the field.
   CoverageField(const RowMatrixXd& phi, const Eigen::VectorXd& M, const Eigen::VectorXd& p, bool incremental);
 
   // c̃_i += amount (amount ≥ 0). Call settle() once all of a step's footprints are added.

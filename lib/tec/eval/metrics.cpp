@@ -30,10 +30,12 @@ Metrics evaluate(const Run& r, const MetricOptions& o) {
   const double removal = r.attrs.value("dirt_removal", 0.0);
   const long pause = long(r.attrs.value("pause", 0.0));
   const KdTree tree(r.points);
+  // ε needs no basis: the fields project onto zero modes. (They keep references: these live on.)
   const coverage::RowMatrixXd none(n, 0);
+  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(n);
   Eigen::VectorXd p = r.p, dirt = r.p;
-  coverage::CoverageField field(none, Eigen::VectorXd::Ones(n), p, true);
-  coverage::CoverageField judge(none, Eigen::VectorXd::Ones(n), r.p, true);
+  coverage::CoverageField field(none, ones, p, true);
+  coverage::CoverageField judge(none, ones, r.p, true);
   std::vector<std::uint8_t> touched(static_cast<std::size_t>(n), 0);
   double untouched_mass = 1.0;
   Eigen::Index target_points = (r.p.array() > 0).count(), covered_points = 0;
