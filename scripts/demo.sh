@@ -4,7 +4,7 @@
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 sh "$root/scripts/install-deps.sh"
-sh "$root/scripts/build.sh" --target tec-synth tec-info tec-convert tec-diff tec-laplace tec-eigs tec-target tec-cover
+sh "$root/scripts/build.sh" --target tec-synth tec-info tec-convert tec-diff tec-laplace tec-eigs tec-target tec-cover tec-eval
 PATH="$root/build/tools:$PATH"
 out="$root/testdata/demo"
 mkdir -p "$out"
@@ -24,6 +24,14 @@ tec-target "$out/cup_eigs.h5" --red-full -o "$out/cup_target.h5" --ply "$out/cup
 # the surface normals the controller tracks and the metric are in /cover, the final fields in the PLY.
 tec-cover "$out/cup_target.h5" --start 0.04,0,0.05 --radius 0.0075 --v-max 0.003 --a-max 0.003 \
   --steps 1000 -o "$out/cup_cover.h5" --ply "$out/cup_cover.ply" --json
+# Three more starts, then the figures: the metric over time (mean ± std) and the cup coloured by
+# coverage with the first run's path.
+for s in 0,0.04,0.02 -0.04,0,0.07 0,-0.04,0.03; do
+  tec-cover "$out/cup_target.h5" --start "$s" --radius 0.0075 --v-max 0.003 --a-max 0.003 --steps 1000 \
+    -o "$out/cup_cover_$s.h5" -q
+done
+tec-eval "$out/cup_cover.h5" "$out"/cup_cover_*.h5 --metric epsilon_p --plot "$out/cup_metric.png" \
+  --render "$out/cup_coverage.png" --color-by c --csv "$out/cup_metric.csv" --json
 # The closed loop: a second capture after cleaning (the X's arms half as long) becomes the next
 # target, voxel-filtered as the reference was.
 tec-synth --shape cylinder --radius 0.04 --height 0.1 -n 6000 --view -1,0,0 --noise 0.0005 \
