@@ -44,6 +44,7 @@ add_library(tec STATIC
   tec/eval/metrics.cpp
   tec/eval/aggregate.cpp
   tec/eval/plot.cpp
+  tec/cga/cga.cpp
   tec/io/derive.cpp
   tec/spectral/eigs_h5.cpp
   tec/cli/tool.cpp

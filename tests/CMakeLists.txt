@@ -20,6 +20,7 @@ add_executable(tec_unit_tests
   unit/test_target.cpp
   unit/test_coverage.cpp
   unit/test_eval.cpp
+  unit/test_cga.cpp
 )
 target_link_libraries(tec_unit_tests PRIVATE tec tec_warnings GTest::gtest_main PkgConfig::CAIRO)
 target_compile_definitions(tec_unit_tests PRIVATE
