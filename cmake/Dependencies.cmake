@@ -36,3 +36,9 @@ target_link_libraries(tec_stb INTERFACE ${STB_LIBRARY})
 # Cairo draws tec-eval's figures (PNG and SVG).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+# urdfdom reads robot models (URDF).
+find_package(urdfdom REQUIRED)
+add_library(tec_urdfdom INTERFACE)
+target_include_directories(tec_urdfdom SYSTEM INTERFACE ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(tec_urdfdom INTERFACE ${urdfdom_LIBRARIES})

@@ -21,10 +21,14 @@ add_executable(tec_unit_tests
   unit/test_coverage.cpp
   unit/test_eval.cpp
   unit/test_cga.cpp
+  unit/test_robot.cpp
 )
-target_link_libraries(tec_unit_tests PRIVATE tec tec_warnings GTest::gtest_main PkgConfig::CAIRO)
+# Orocos KDL: an independent check of the robot kinematics (tests only).
+find_package(orocos_kdl REQUIRED)
+target_link_libraries(tec_unit_tests PRIVATE tec tec_warnings GTest::gtest_main PkgConfig::CAIRO ${orocos_kdl_LIBRARIES})
+target_include_directories(tec_unit_tests SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_compile_definitions(tec_unit_tests PRIVATE
-  TEC_SHARED_DATA="${TEC_SHARED_DATA}" TEC_TESTDATA="${TEC_TESTDATA}")
+  TEC_SHARED_DATA="${TEC_SHARED_DATA}" TEC_TESTDATA="${TEC_TESTDATA}" TEC_SHARE="${PROJECT_SOURCE_DIR}/share/tec")
 gtest_discover_tests(tec_unit_tests DISCOVERY_TIMEOUT 60)
 
 # CLI behaviour: runs the installed-to-be binaries as a user would.

@@ -1,0 +1,192 @@
+#include "tec/robot/robot.hpp"
+
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "tec/cga/cga.hpp"
+#include "tec/core/error.hpp"
+#include "tec/io/bytes.hpp"
+#include "tec/target/build.hpp"
+
+namespace tec::robot {
+namespace {
+
+Eigen::Isometry3d rpy_pose(double x, double y, double z, double r, double p, double yw) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  // URDF: fixed-axis roll about x, then pitch about y, then yaw about z: R = Rz(yaw) Ry(pitch) Rx(roll).
+  T.linear() = (Eigen::AngleAxisd(yw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(p, Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(r, Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  T.translation() = Eigen::Vector3d(x, y, z);
+  return T;
+}
+
+Eigen::Isometry3d pose_of(const urdf::Pose& p) {
+  double r, pi, y;
+  p.rotation.getRPY(r, pi, y);
+  return rpy_pose(p.position.x, p.position.y, p.position.z, r, pi, y);
+}
+
+// The motor of joint j at q: a rotor about (or translator along) its axis.
+Eigen::Isometry3d joint_motion(const Joint& j, double q) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  if (j.prismatic) T.translation() = q * j.axis;
+  else T.linear() = Eigen::AngleAxisd(q, j.axis).toRotationMatrix();
+  return T;
+}
+
+void check_q(const Chain& c, const Eigen::VectorXd& q) {
+  if (q.size() != c.dof())
+    fail(Exit::data, "", std::to_string(q.size()) + " joint values for a chain of " + std::to_string(c.dof()) + " joints");
+}
+
+// Motors along the chain: M_i is the pose of joint i's frame after its own motion.
+std::vector<cga::Multivector> joint_motors(const Chain& c, const Eigen::VectorXd& q, cga::Multivector& flange) {
+  std::vector<cga::Multivector> frames;
+  cga::Multivector M = cga::Multivector::scalar(1);
+  for (int i = 0; i < c.dof(); ++i) {
+    M = M * cga::motor(c.joints[std::size_t(i)].origin);
+    frames.push_back(M);  // the joint's frame, before its motion: the axis lives here
+    M = M * cga::motor(joint_motion(c.joints[std::size_t(i)], q[i]));
+  }
+  flange = M * cga::motor(c.tip_offset);
+  return frames;
+}
+
+}  // namespace
+
+Eigen::VectorXd Chain::effort_limits() const {
+  Eigen::VectorXd e(dof());
+  for (int i = 0; i < dof(); ++i) e[i] = joints[std::size_t(i)].effort;
+  return e;
+}
+
+Chain parse_urdf(const std::string& xml, const std::string& name, const std::string& base, const std::string& tip) {
+  console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);  // our errors are one line, naming the file
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
+  if (!model) fail(Exit::data, name, "not a valid URDF robot description");
+  if (!model->getLink(base)) fail(Exit::data, name, "has no link '" + base + "'");
+  if (!model->getLink(tip)) fail(Exit::data, name, "has no link '" + tip + "'");
+  // Walk up from the tip to the base.
+  std::vector<urdf::JointConstSharedPtr> path;
+  for (urdf::LinkConstSharedPtr l = model->getLink(tip); l->name != base;) {
+    const urdf::JointConstSharedPtr j = l->parent_joint;
+    if (!j) fail(Exit::data, name, "link '" + base + "' is not an ancestor of '" + tip + "'");
+    path.push_back(j);
+    l = model->getLink(j->parent_link_name);
+  }
+  Chain c;
+  c.base = base;
+  c.tip = tip;
+  Eigen::Isometry3d pending = Eigen::Isometry3d::Identity();
+  for (auto it = path.rbegin(); it != path.rend(); ++it) {
+    const urdf::Joint& j = **it;
+    pending = pending * pose_of(j.parent_to_joint_origin_transform);
+    if (j.type == urdf::Joint::FIXED) continue;
+    if (j.type != urdf::Joint::REVOLUTE && j.type != urdf::Joint::CONTINUOUS && j.type != urdf::Joint::PRISMATIC)
+      fail(Exit::data, name, "joint '" + j.name + "': only revolute, continuous, prismatic and fixed joints are supported");
+    Joint out;
+    out.name = j.name;
+    out.origin = pending;
+    pending = Eigen::Isometry3d::Identity();
+    out.axis = Eigen::Vector3d(j.axis.x, j.axis.y, j.axis.z).normalized();
+    out.prismatic = j.type == urdf::Joint::PRISMATIC;
+    if (j.limits) {
+      if (j.type != urdf::Joint::CONTINUOUS) out.lower = j.limits->lower, out.upper = j.limits->upper;
+      out.velocity = j.limits->velocity;
+      out.effort = j.limits->effort;
+    }
+    c.joints.push_back(out);
+  }
+  c.tip_offset = pending;
+  if (c.joints.empty()) fail(Exit::data, name, "no movable joint between '" + base + "' and '" + tip + "'");
+  return c;
+}
+
+Chain load_urdf(const std::string& path, const std::string& base, const std::string& tip) {
+  return parse_urdf(io::read_all(path), path, base, tip);
+}
+
+Eigen::Isometry3d flange_pose(const Chain& c, const Eigen::VectorXd& q) {
+  check_q(c, q);
+  cga::Multivector flange;
+  joint_motors(c, q, flange);
+  return cga::transform(flange);
+}
+
+Eigen::Isometry3d tool_pose(const Chain& c, const Eigen::VectorXd& q) { return flange_pose(c, q) * c.tool; }
+
+Jacobian jacobian_base(const Chain& c, const Eigen::VectorXd& q) {
+  check_q(c, q);
+  cga::Multivector flange;
+  const std::vector<cga::Multivector> frames = joint_motors(c, q, flange);
+  const Eigen::Vector3d p = (cga::transform(flange) * c.tool).translation();
+  Jacobian J(6, c.dof());
+  for (int i = 0; i < c.dof(); ++i) {
+    const Eigen::Isometry3d F = cga::transform(frames[std::size_t(i)]);
+    const Eigen::Vector3d a = F.linear() * c.joints[std::size_t(i)].axis;
+    if (c.joints[std::size_t(i)].prismatic) {
+      J.col(i) << Eigen::Vector3d::Zero(), a;
+    } else {
+      J.col(i) << a, a.cross(p - F.translation());
+    }
+  }
+  return J;
+}
+
+Jacobian jacobian_tool(const Chain& c, const Eigen::VectorXd& q) {
+  const Eigen::Matrix3d Rt = tool_pose(c, q).linear().transpose();
+  Jacobian J = jacobian_base(c, q);
+  J.topRows<3>() = Rt * J.topRows<3>();
+  J.bottomRows<3>() = Rt * J.bottomRows<3>();
+  return J;
+}
+
+Eigen::Matrix<double, 6, 6> adjoint(const Eigen::Isometry3d& T) {
+  const Eigen::Matrix3d R = T.linear();
+  const Eigen::Vector3d p = T.translation();
+  Eigen::Matrix3d P;
+  P << 0, -p.z(), p.y(), p.z(), 0, -p.x(), -p.y(), p.x(), 0;
+  Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
+  A.topLeftCorner<3, 3>() = R;
+  A.bottomLeftCorner<3, 3>() = P * R;
+  A.bottomRightCorner<3, 3>() = R;
+  return A;
+}
+
+Vector6 wrench_to(const Eigen::Isometry3d& T_ab, const Vector6& w_a) {
+  const Eigen::Matrix3d Rt = T_ab.linear().transpose();
+  const Eigen::Vector3d p = T_ab.translation(), tau = w_a.head<3>(), f = w_a.tail<3>();
+  Vector6 w;
+  w << Rt * (tau - p.cross(f)), Rt * f;
+  return w;
+}
+
+Eigen::Isometry3d parse_offset(const std::string& spec) {
+  if (spec.empty()) return Eigen::Isometry3d::Identity();
+  const bool numeric = spec.find_first_not_of("0123456789.,-+eE ") == std::string::npos;
+  if (numeric) {
+    const std::size_t count = std::size_t(std::count(spec.begin(), spec.end(), ',')) + 1;
+    if (count != 3 && count != 6) fail(Exit::usage, "", "--tool '" + spec + "': want X,Y,Z or X,Y,Z,ROLL,PITCH,YAW");
+    const std::vector<double> v = target::parse_numbers(spec, count, "--tool");
+    return rpy_pose(v[0], v[1], v[2], count == 6 ? v[3] : 0, count == 6 ? v[4] : 0, count == 6 ? v[5] : 0);
+  }
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(io::read_all(spec));
+  } catch (const nlohmann::json::exception& e) {
+    fail(Exit::data, spec, std::string("not valid JSON: ") + e.what());
+  }
+  const auto get3 = [&](const char* key) {
+    if (!j.contains(key)) return Eigen::Vector3d::Zero().eval();
+    if (!j[key].is_array() || j[key].size() != 3) fail(Exit::data, spec, std::string("'") + key + "' must be 3 numbers");
+    return Eigen::Vector3d(j[key][0].get<double>(), j[key][1].get<double>(), j[key][2].get<double>());
+  };
+  const Eigen::Vector3d t = get3("translation"), r = get3("rpy");
+  return rpy_pose(t[0], t[1], t[2], r[0], r[1], r[2]);
+}
+
+}  // namespace tec::robot

@@ -1,0 +1,71 @@
+<?xml version="1.0"?>
+<!-- Franka Emika Panda, kinematics and limits from Franka's published parameters (modified
+     Denavit-Hartenberg, Craig): joint i at RotX(alpha_i) TransX(a_i) RotZ(q_i) TransZ(d_i) from frame i-1,
+     i.e. origin xyz = (a_i, -d_i sin alpha_i, d_i cos alpha_i), rpy = (alpha_i, 0, 0); flange d = 0.107.
+     Kinematics and limits only (no meshes, no inertias). URDF has no torque-rate limit: Franka's
+     1000 N*m/s is tec-track's default (option torque-rate). -->
+<robot name="panda">
+  <link name="panda_link0"/>
+  <joint name="panda_joint1" type="revolute">
+    <parent link="panda_link0"/>
+    <child link="panda_link1"/>
+    <origin xyz="0 0 0.333" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-2.8973" upper="2.8973" velocity="2.175" effort="87"/>
+  </joint>
+  <link name="panda_link1"/>
+  <joint name="panda_joint2" type="revolute">
+    <parent link="panda_link1"/>
+    <child link="panda_link2"/>
+    <origin xyz="0 0 0" rpy="-1.5707963267948966 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1.7628" upper="1.7628" velocity="2.175" effort="87"/>
+  </joint>
+  <link name="panda_link2"/>
+  <joint name="panda_joint3" type="revolute">
+    <parent link="panda_link2"/>
+    <child link="panda_link3"/>
+    <origin xyz="0 -0.316 0" rpy="1.5707963267948966 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-2.8973" upper="2.8973" velocity="2.175" effort="87"/>
+  </joint>
+  <link name="panda_link3"/>
+  <joint name="panda_joint4" type="revolute">
+    <parent link="panda_link3"/>
+    <child link="panda_link4"/>
+    <origin xyz="0.0825 0 0" rpy="1.5707963267948966 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-3.0718" upper="-0.0698" velocity="2.175" effort="87"/>
+  </joint>
+  <link name="panda_link4"/>
+  <joint name="panda_joint5" type="revolute">
+    <parent link="panda_link4"/>
+    <child link="panda_link5"/>
+    <origin xyz="-0.0825 0.384 0" rpy="-1.5707963267948966 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-2.8973" upper="2.8973" velocity="2.61" effort="12"/>
+  </joint>
+  <link name="panda_link5"/>
+  <joint name="panda_joint6" type="revolute">
+    <parent link="panda_link5"/>
+    <child link="panda_link6"/>
+    <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-0.0175" upper="3.7525" velocity="2.61" effort="12"/>
+  </joint>
+  <link name="panda_link6"/>
+  <joint name="panda_joint7" type="revolute">
+    <parent link="panda_link6"/>
+    <child link="panda_link7"/>
+    <origin xyz="0.088 0 0" rpy="1.5707963267948966 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-2.8973" upper="2.8973" velocity="2.61" effort="12"/>
+  </joint>
+  <link name="panda_link7"/>
+  <joint name="panda_joint8" type="fixed">
+    <parent link="panda_link7"/>
+    <child link="panda_link8"/>
+    <origin xyz="0 0 0.107" rpy="0 0 0"/>
+  </joint>
+  <link name="panda_link8"/>
+</robot>

@@ -1,0 +1,113 @@
+#include <gtest/gtest.h>
+
+#include <kdl/chain.hpp>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
+
+#include "tec/core/random.hpp"
+#include "tec/robot/robot.hpp"
+#include "test_util.hpp"
+
+using namespace tec;
+
+namespace {
+
+const std::string kPanda = std::string(TEC_SHARE) + "/robots/panda.urdf";
+
+// The Panda built independently in KDL from Franka's modified DH table, with the same tool.
+KDL::Chain kdl_panda(const Eigen::Isometry3d& tool) {
+  const double a[] = {0, 0, 0, 0.0825, -0.0825, 0, 0.088}, d[] = {0.333, 0, 0.316, 0, 0.384, 0, 0},
+               al[] = {0, -M_PI / 2, M_PI / 2, M_PI / 2, -M_PI / 2, M_PI / 2, M_PI / 2};
+  KDL::Chain c;
+  for (int i = 0; i < 7; ++i) {
+    c.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), KDL::Frame::DH_Craig1989(a[i], al[i], d[i], 0)));
+    c.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ), KDL::Frame::Identity()));
+  }
+  KDL::Rotation R(tool.linear()(0, 0), tool.linear()(0, 1), tool.linear()(0, 2), tool.linear()(1, 0), tool.linear()(1, 1),
+                  tool.linear()(1, 2), tool.linear()(2, 0), tool.linear()(2, 1), tool.linear()(2, 2));
+  c.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), KDL::Frame(KDL::Vector(0, 0, 0.107))));
+  c.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None),
+                            KDL::Frame(R, KDL::Vector(tool.translation().x(), tool.translation().y(), tool.translation().z()))));
+  return c;
+}
+
+}  // namespace
+
+TEST(Robot, PandaMatchesKdlAtRandomConfigurations) {
+  robot::Chain c = robot::load_urdf(kPanda, "panda_link0", "panda_link8");
+  ASSERT_EQ(c.dof(), 7);
+  EXPECT_EQ(c.effort_limits(), (Eigen::VectorXd(7) << 87, 87, 87, 87, 12, 12, 12).finished());
+  c.tool = robot::parse_offset("0.01,-0.02,0.15,0.1,0.2,0.3");
+  const KDL::Chain k = kdl_panda(c.tool);
+  KDL::ChainFkSolverPos_recursive fk(k);
+  KDL::ChainJntToJacSolver jac(k);
+  Rng rng(5);
+  double worst_pose = 0, worst_jac = 0, worst_ee = 0;
+  for (int n = 0; n < 1000; ++n) {
+    Eigen::VectorXd q(7);
+    KDL::JntArray kq(7);
+    for (int i = 0; i < 7; ++i) kq(i) = q[i] = rng.uniform(c.joints[std::size_t(i)].lower, c.joints[std::size_t(i)].upper);
+    KDL::Frame F;
+    fk.JntToCart(kq, F);
+    const Eigen::Isometry3d T = robot::tool_pose(c, q);
+    for (int r = 0; r < 3; ++r) {
+      worst_pose = std::max(worst_pose, std::abs(T.translation()[r] - F.p(r)));
+      for (int s = 0; s < 3; ++s) worst_pose = std::max(worst_pose, std::abs(T.linear()(r, s) - F.M(r, s)));
+    }
+    KDL::Jacobian J(7);
+    jac.JntToJac(kq, J);  // rows: linear velocity, then angular; reference point at the tool
+    const robot::Jacobian ours = robot::jacobian_base(c, q);
+    for (int i = 0; i < 7; ++i)
+      for (int r = 0; r < 3; ++r) {
+        worst_jac = std::max(worst_jac, std::abs(ours(r, i) - J(3 + r, i)));
+        worst_jac = std::max(worst_jac, std::abs(ours(3 + r, i) - J(r, i)));
+      }
+    J.changeBase(F.M.Inverse());  // the tool frame's axes
+    const robot::Jacobian ee = robot::jacobian_tool(c, q);
+    for (int i = 0; i < 7; ++i)
+      for (int r = 0; r < 3; ++r) {
+        worst_ee = std::max(worst_ee, std::abs(ee(r, i) - J(3 + r, i)));
+        worst_ee = std::max(worst_ee, std::abs(ee(3 + r, i) - J(r, i)));
+      }
+  }
+  EXPECT_LT(worst_pose, 1e-12);
+  EXPECT_LT(worst_jac, 1e-12);
+  EXPECT_LT(worst_ee, 1e-12);
+}
+
+TEST(Robot, JacobianMatchesFiniteDifferences) {
+  robot::Chain c = robot::load_urdf(kPanda, "panda_link0", "panda_link8");
+  c.tool = robot::parse_offset("0,0,0.1");
+  Eigen::VectorXd q(7);
+  q << 0.1, -0.4, 0.3, -2.0, 0.2, 1.6, 0.7;
+  const robot::Jacobian J = robot::jacobian_base(c, q);
+  const double e = 1e-6;
+  for (int i = 0; i < 7; ++i) {
+    Eigen::VectorXd a = q, b = q;
+    a[i] += e, b[i] -= e;
+    const Eigen::Isometry3d Ta = robot::tool_pose(c, a), Tb = robot::tool_pose(c, b);
+    const Eigen::Vector3d v = (Ta.translation() - Tb.translation()) / (2 * e);
+    const Eigen::AngleAxisd w(Ta.linear() * Tb.linear().transpose());
+    EXPECT_LT((v - J.col(i).tail<3>()).norm(), 1e-8) << i;
+    EXPECT_LT((w.angle() * w.axis() / (2 * e) - J.col(i).head<3>()).norm(), 1e-7) << i;
+  }
+}
+
+TEST(Robot, WrenchesAndErrors) {
+  // A force along x at the origin of A, seen from B one metre up z: a torque about y appears.
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(0, 0, 1);
+  robot::Vector6 w;
+  w << 0, 0, 0, 2, 0, 0;
+  const robot::Vector6 b = robot::wrench_to(T, w);
+  EXPECT_LT((b - (robot::Vector6() << 0, -2, 0, 2, 0, 0).finished()).norm(), 1e-15);
+  // Power is frame-independent: wrench · twist the same in both frames.
+  robot::Vector6 xi;
+  xi << 0.1, -0.2, 0.3, 1, 2, 3;
+  const robot::Vector6 xi_b = robot::adjoint(T.inverse()) * xi;
+  EXPECT_NEAR(w.dot(xi), b.dot(xi_b), 1e-14);
+  expect_error([] { robot::load_urdf(kPanda, "panda_link0", "hand"); }, Exit::data, "has no link 'hand'");
+  expect_error([] { robot::load_urdf(kPanda, "panda_link5", "panda_link2"); }, Exit::data, "is not an ancestor");
+  expect_error([] { robot::parse_urdf("<robot", "x.urdf", "a", "b"); }, Exit::data, "x.urdf", "not a valid URDF");
+  expect_error([] { robot::parse_offset("1,2"); }, Exit::usage, "X,Y,Z");
+}
