@@ -46,6 +46,8 @@ add_library(tec STATIC
   tec/eval/plot.cpp
   tec/cga/cga.cpp
   tec/robot/robot.cpp
+  tec/robot/controller.cpp
+  tec/robot/replay.cpp
   tec/io/derive.cpp
   tec/spectral/eigs_h5.cpp
   tec/cli/tool.cpp

@@ -22,6 +22,7 @@ add_executable(tec_unit_tests
   unit/test_eval.cpp
   unit/test_cga.cpp
   unit/test_robot.cpp
+  unit/test_controller.cpp
 )
 # Orocos KDL: an independent check of the robot kinematics (tests only).
 find_package(orocos_kdl REQUIRED)

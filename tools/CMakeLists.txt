@@ -1,7 +1,10 @@
-set(TEC_TOOLS tec-info tec-synth tec-diff tec-convert tec-laplace tec-eigs tec-target tec-cover tec-eval)
+set(TEC_TOOLS tec-info tec-synth tec-diff tec-convert tec-laplace tec-eigs tec-target tec-cover tec-eval tec-track)
 foreach(t ${TEC_TOOLS})
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE tec tec_warnings)
   install(TARGETS ${t} RUNTIME DESTINATION bin)
 endforeach()
+include(GNUInstallDirs)
+target_compile_definitions(tec-track PRIVATE TEC_SHARE_SOURCE="${PROJECT_SOURCE_DIR}/share/tec"
+                                             TEC_SHARE_INSTALL="${CMAKE_INSTALL_FULL_DATADIR}/tec")
 set(TEC_TOOLS ${TEC_TOOLS} PARENT_SCOPE)

@@ -5,6 +5,7 @@
 #include <kdl/chainjnttojacsolver.hpp>
 
 #include "tec/core/random.hpp"
+#include "tec/robot/replay.hpp"
 #include "tec/robot/robot.hpp"
 #include "test_util.hpp"
 
@@ -110,4 +111,48 @@ TEST(Robot, WrenchesAndErrors) {
   expect_error([] { robot::load_urdf(kPanda, "panda_link5", "panda_link2"); }, Exit::data, "is not an ancestor");
   expect_error([] { robot::parse_urdf("<robot", "x.urdf", "a", "b"); }, Exit::data, "x.urdf", "not a valid URDF");
   expect_error([] { robot::parse_offset("1,2"); }, Exit::usage, "X,Y,Z");
+}
+
+TEST(Robot, ReplayGivesTheTorquesComputedIndependently) {
+  // A hand-made log: the arm still, its tool on the target line, pressing with 2 N where 5 N
+  // are wanted. Then τ = J_toolᵀ (0, 0, 0, 0, 0, F_z) with F_z the PID's output, J from KDL.
+  robot::Chain c = robot::load_urdf(kPanda, "panda_link0", "panda_link8");
+  c.tool = robot::parse_offset("0,0,0.1");
+  Eigen::VectorXd q(7);
+  q << 0.3, -0.5, 0.2, -2.0, 0.1, 1.7, 0.4;
+  const Eigen::Isometry3d T = robot::tool_pose(c, q);
+  robot::Log log;
+  log.name = "hand-made";
+  const int n = 4;
+  log.t = Eigen::VectorXd::LinSpaced(n, 0, 0.003);
+  log.q = q.transpose().replicate(n, 1);
+  log.dq = Eigen::MatrixXd::Zero(n, 7);
+  log.wrench = Eigen::MatrixXd::Zero(n, 6);
+  log.wrench.col(5).setConstant(2);  // z force at the tool point: in the flange frame the same, no torque
+  log.line_point = T.translation().transpose().replicate(n, 1);
+  log.line_normal = (-T.linear().col(2)).transpose().replicate(n, 1);
+  robot::Gains g;
+  robot::ContactController k(c, g, c.effort_limits(), 1000);
+  const robot::ReplayResult r = robot::replay(log, k, nullptr, robot::LineBy::log, 0.5);
+  // KDL's Jacobian of the same chain, in the tool frame.
+  const KDL::Chain kc = kdl_panda(c.tool);
+  KDL::ChainJntToJacSolver jac(kc);
+  KDL::ChainFkSolverPos_recursive fk(kc);
+  KDL::JntArray kq(7);
+  for (int i = 0; i < 7; ++i) kq(i) = q[i];
+  KDL::Frame F;
+  fk.JntToCart(kq, F);
+  KDL::Jacobian J(7);
+  jac.JntToJac(kq, J);
+  J.changeBase(F.M.Inverse());
+  const double e = 3, dt = 0.001;
+  double integral = 0;
+  for (int s = 0; s < n; ++s) {
+    if (s > 0) integral += e * dt;
+    const double Fz = g.kp * e + g.ki * integral;  // constant error: no derivative
+    for (int i = 0; i < 7; ++i) EXPECT_NEAR(r.tau(s, i), J(2, i) * Fz, 1e-9) << s << " " << i;
+    EXPECT_NEAR(r.force_error[s], 3, 1e-12);
+  }
+  EXPECT_NEAR(r.summary["time_in_contact_s"].get<double>(), 0.003, 1e-12);
+  EXPECT_EQ(r.summary["saturation_share"].get<double>(), 0);
 }

@@ -1,0 +1,88 @@
+#include "tec/robot/controller.hpp"
+
+#include <cmath>
+
+#include "tec/cga/cga.hpp"
+#include "tec/core/error.hpp"
+
+namespace tec::robot {
+
+Vector6 WrenchPid::update(const Vector6& e, double dt) {
+  const bool first = first_ || dt <= 0;
+  if (!first) {
+    integral_ += e * dt;
+    integral_ = integral_.cwiseMax(-limit_).cwiseMin(limit_);
+  }
+  const Vector6 de = first ? Vector6::Zero() : Vector6((e - e_prev_) / dt);
+  e_prev_ = e;
+  first_ = false;
+  return kp_ * e + ki_ * integral_ + kd_ * de;
+}
+
+void WrenchPid::reset() {
+  first_ = true;
+  integral_.setZero();
+  e_prev_.setZero();
+}
+
+ContactController::ContactController(Chain chain, Gains gains, Eigen::VectorXd tau_max, double tau_rate)
+    : chain_(std::move(chain)), g_(gains), tau_max_(std::move(tau_max)), tau_rate_(tau_rate),
+      pid_(gains.kp, gains.ki, gains.kd, gains.integral_limit) {
+  if (tau_max_.size() != chain_.dof()) fail(Exit::usage, "", "torque limits for a different number of joints");
+  reset();
+}
+
+void ContactController::reset() {
+  first_ = true;
+  pid_.reset();
+  tau_prev_ = Eigen::VectorXd::Zero(chain_.dof());
+}
+
+ControlOutput ContactController::step(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& dq,
+                                      const Vector6& wrench_sensor, const TargetLine& target) {
+  const double dt = first_ ? 0.0 : t - t_prev_;
+  const Eigen::Isometry3d flange = flange_pose(chain_, q), tool = flange * chain_.tool;
+  const Jacobian J = jacobian_tool(chain_, q);
+  ControlOutput out;
+  // The tool's z axis and the target line, as CGA lines; the motor between them.
+  const cga::Multivector ee = cga::line(tool.translation(), tool.linear().col(2));
+  const cga::Multivector goal = cga::line(target.point, -target.normal.normalized());
+  const cga::Multivector M = cga::line_motor(ee, goal);
+  // The motor's screw, as a twist in the base frame, into the tool frame (the current
+  // end-effector motor is the reference).
+  const Vector6 xi_base = cga::log(M);
+  const Vector6 xi = adjoint(tool.inverse()) * xi_base;
+  out.w_line = g_.K.cwiseProduct(xi);
+  out.w_damping = g_.D.cwiseProduct(J * dq);
+  // Force: the measured wrench in the tool frame against f_d along z.
+  const Vector6 measured = wrench_to(chain_.tool, wrench_sensor);
+  Vector6 desired = Vector6::Zero();
+  desired[5] = g_.force;
+  const Vector6 e = desired - measured;
+  if (!first_ && dt <= 0) fail(Exit::data, "", "time does not advance");
+  out.w_force = pid_.update(e, dt);
+  out.force_error = e[5];
+  // Line error: angle between the axes, distance of the tool point from the target line.
+  const Eigen::Vector3d a = tool.linear().col(2), b = -target.normal.normalized();
+  out.angle_error = std::atan2(a.cross(b).norm(), a.dot(b));
+  out.distance_error = (tool.translation() - target.point).cross(b).norm();
+  Eigen::VectorXd tau = J.transpose() * (out.w_line - out.w_damping + out.w_force);
+  out.saturated.assign(std::size_t(chain_.dof()), 0);
+  for (int i = 0; i < chain_.dof(); ++i) {
+    if (tau_max_[i] > 0 && std::abs(tau[i]) > tau_max_[i]) {
+      tau[i] = std::copysign(tau_max_[i], tau[i]);
+      out.saturated[std::size_t(i)] = 1;
+    }
+    if (!first_ && tau_rate_ > 0 && std::abs(tau[i] - tau_prev_[i]) > tau_rate_ * dt) {
+      tau[i] = tau_prev_[i] + std::copysign(tau_rate_ * dt, tau[i] - tau_prev_[i]);
+      out.saturated[std::size_t(i)] = 2;
+    }
+  }
+  out.tau = tau;
+  tau_prev_ = tau;
+  t_prev_ = t;
+  first_ = false;
+  return out;
+}
+
+}  // namespace tec::robot

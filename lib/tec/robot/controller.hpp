@@ -1,0 +1,76 @@
+#pragma once
+// The paper's contact controller (Section IV-D, eq. 43–56): a task-space impedance that keeps
+// the tool's z axis on the line L⊥ normal to the surface through the agent, and a wrench PID
+// that presses with the desired force along it.
+//
+//   L_ee = M(q) (e₀∧e₃∧e∞) M̃(q)                 the tool's z axis
+//   M_L  = motor from L_ee to L⊥ (line_motor)    ξ_L = log M_L, brought into the tool frame
+//   W_L  = K ⊙ ξ_L                               the twist made a wrench (the conjugate-pseudoscalar duality)
+//   W_V  = D ⊙ (J_tool q̇)                        damping of the tool's twist
+//   W_C  = K_p W_e + K_i ∫W_e + K_d Ẇ_e,  W_e = W_d − W′_m (measured wrench in the tool frame)
+//   τ    = J_toolᵀ (W_L − W_V + W_C)
+// The paper writes τ = −𝒥ᵀ·𝒲 with its multivector Jacobian; with 6-vectors (ω, v) and
+// (τ, f) paired by the dot product, the sign is the ordinary one above.
+#include <vector>
+
+#include "tec/robot/robot.hpp"
+
+namespace tec::robot {
+
+struct Gains {
+  Vector6 K = (Vector6() << 30, 30, 30, 750, 750, 300).finished();  // (rotation, translation)
+  Vector6 D = (Vector6() << 10, 10, 10, 150, 150, 50).finished();
+  double kp = 0.5, ki = 5, kd = 0.5;
+  double force = 5;            // f_d (N) along the tool's z axis, pressing into the surface
+  double integral_limit = 20;  // anti-windup: |∫W_e| per component at most this (N·s, N·m·s)
+};
+
+// The wrench PID (eq. 49–50) with anti-windup: the integral clamped per component.
+class WrenchPid {
+ public:
+  WrenchPid(double kp, double ki, double kd, double integral_limit) : kp_(kp), ki_(ki), kd_(kd), limit_(integral_limit) {}
+  // The control wrench for error e at time step dt (dt = 0 on the first call: no integral, no derivative).
+  Vector6 update(const Vector6& e, double dt);
+  void reset();
+
+ private:
+  double kp_, ki_, kd_, limit_;
+  bool first_ = true;
+  Vector6 integral_ = Vector6::Zero(), e_prev_ = Vector6::Zero();
+};
+
+struct TargetLine {
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // out of the surface: the tool presses along −normal
+};
+
+struct ControlOutput {
+  Eigen::VectorXd tau;  // after the limits
+  Vector6 w_line, w_damping, w_force;
+  double angle_error = 0, distance_error = 0;  // between the tool's axis and the target line (rad, m)
+  double force_error = 0;                      // f_d − measured force along the tool's z (N)
+  std::vector<std::uint8_t> saturated;         // per joint: 1 torque limit, 2 rate limit
+};
+
+class ContactController {
+ public:
+  ContactController(Chain chain, Gains gains, Eigen::VectorXd tau_max, double tau_rate);
+  // One control step at time t: joint state, the measured wrench (τ, f) the tool exerts, in the
+  // sensor frame (the flange), and the target line.
+  ControlOutput step(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& dq, const Vector6& wrench_sensor,
+                     const TargetLine& target);
+  void reset();
+  const Chain& chain() const { return chain_; }
+
+ private:
+  Chain chain_;
+  Gains g_;
+  Eigen::VectorXd tau_max_;
+  double tau_rate_;
+  WrenchPid pid_;
+  bool first_ = true;
+  double t_prev_ = 0;
+  Eigen::VectorXd tau_prev_;
+};
+
+}  // namespace tec::robot

@@ -1,0 +1,240 @@
+#include "tec/robot/replay.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "tec/core/error.hpp"
+#include "tec/core/strings.hpp"
+#include "tec/io/bytes.hpp"
+#include "tec/io/cloud_io.hpp"
+#include "tec/io/format.hpp"
+
+namespace tec::robot {
+namespace {
+
+std::vector<std::string> cells(const std::string& line) {
+  std::vector<std::string> out(1);
+  for (char ch : line) {
+    if (ch == ',') out.emplace_back();
+    else if (ch != ' ' && ch != '\t' && ch != '\r') out.back() += ch;
+  }
+  return out;
+}
+
+Log read_csv(const std::string& path, int dof) {
+  std::istringstream in(io::read_all(path));
+  std::string line;
+  std::size_t row = 0;
+  std::vector<std::string> header;
+  while (header.empty() && std::getline(in, line)) {
+    ++row;
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+    header = cells(line);
+  }
+  if (header.empty()) fail(Exit::data, path, "empty log");
+  const auto column = [&](const std::string& name, bool required) -> long {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return long(i);
+    if (required)
+      fail(Exit::data, path, "no column '" + name + "' (the header names t, q1..q" + std::to_string(dof) + ", dq1..dq" +
+                                 std::to_string(dof) + ", tx ty tz fx fy fz)");
+    return -1;
+  };
+  int joints = 0;
+  while (column("q" + std::to_string(joints + 1), false) >= 0) ++joints;
+  if (joints != dof)
+    fail(Exit::data, path, std::to_string(joints) + " joint columns (q1..q" + std::to_string(joints) + ") for a robot of " +
+                               std::to_string(dof) + " joints");
+  std::vector<long> cols = {column("t", true)};
+  for (int i = 1; i <= dof; ++i) cols.push_back(column("q" + std::to_string(i), true));
+  for (int i = 1; i <= dof; ++i) cols.push_back(column("dq" + std::to_string(i), true));
+  for (const char* n : {"tx", "ty", "tz", "fx", "fy", "fz"}) cols.push_back(column(n, true));
+  const bool has_tau = column("tau1", false) >= 0;
+  if (has_tau)
+    for (int i = 1; i <= dof; ++i) cols.push_back(column("tau" + std::to_string(i), true));
+  const bool has_line = column("px", false) >= 0;
+  if (has_line)
+    for (const char* n : {"px", "py", "pz", "nx", "ny", "nz"}) cols.push_back(column(n, true));
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    ++row;
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+    const std::vector<std::string> c = cells(line);
+    std::vector<double> v;
+    for (long k : cols) {
+      const std::string cell = std::size_t(k) < c.size() ? c[std::size_t(k)] : "";
+      char* end = nullptr;
+      const double x = std::strtod(cell.c_str(), &end);
+      if (cell.empty() || *end || !std::isfinite(x))
+        fail(Exit::data, path, "row " + std::to_string(row) + ", column " + header[std::size_t(k)] + ": '" + cell +
+                                   "' is not a finite number");
+      v.push_back(x);
+    }
+    rows.push_back(std::move(v));
+  }
+  if (rows.empty()) fail(Exit::data, path, "the log has a header but no samples");
+  Log L;
+  const auto T = Eigen::Index(rows.size());
+  L.t.resize(T);
+  L.q.resize(T, dof);
+  L.dq.resize(T, dof);
+  L.wrench.resize(T, 6);
+  if (has_tau) L.tau_applied.resize(T, dof);
+  if (has_line) L.line_point.resize(T, 3), L.line_normal.resize(T, 3);
+  for (Eigen::Index r = 0; r < T; ++r) {
+    const std::vector<double>& v = rows[std::size_t(r)];
+    std::size_t k = 0;
+    L.t[r] = v[k++];
+    for (int i = 0; i < dof; ++i) L.q(r, i) = v[k++];
+    for (int i = 0; i < dof; ++i) L.dq(r, i) = v[k++];
+    for (int i = 0; i < 6; ++i) L.wrench(r, i) = v[k++];
+    if (has_tau)
+      for (int i = 0; i < dof; ++i) L.tau_applied(r, i) = v[k++];
+    if (has_line) {
+      for (int i = 0; i < 3; ++i) L.line_point(r, i) = v[k++];
+      for (int i = 0; i < 3; ++i) L.line_normal(r, i) = v[k++];
+    }
+  }
+  return L;
+}
+
+Log read_h5(const std::string& path, int dof) {
+  const h5::File f = h5::File::open(path);
+  const std::string hint = "a tec-track log has /track/t, q, dq, wrench_measured";
+  Log L;
+  L.t = f.read_vector("/track/t", hint);
+  L.q = f.read_matrix("/track/q", hint);
+  L.dq = f.read_matrix("/track/dq", hint);
+  L.wrench = f.read_matrix("/track/wrench_measured", hint);
+  if (f.has("/track/tau_applied")) L.tau_applied = f.read_matrix("/track/tau_applied");
+  if (f.has("/track/line_point")) L.line_point = f.read_matrix("/track/line_point"), L.line_normal = f.read_matrix("/track/line_normal");
+  const Eigen::Index T = L.t.size();
+  if (L.q.cols() != dof)
+    fail(Exit::data, path, "/track/q has " + std::to_string(L.q.cols()) + " joints for a robot of " + std::to_string(dof));
+  for (auto [m, what, cols] : {std::tuple{&L.q, "/track/q", Eigen::Index(dof)}, std::tuple{&L.dq, "/track/dq", Eigen::Index(dof)},
+                               std::tuple{&L.wrench, "/track/wrench_measured", Eigen::Index(6)}})
+    if (m->rows() != T || m->cols() != cols)
+      fail(Exit::data, path, std::string(what) + " is not " + std::to_string(T) + " × " + std::to_string(cols));
+  for (Eigen::Index r = 0; r < T; ++r)
+    if (!L.q.row(r).allFinite() || !L.dq.row(r).allFinite() || !L.wrench.row(r).allFinite() || !std::isfinite(L.t[r]))
+      fail(Exit::data, path, "sample " + std::to_string(r) + ": a value is not finite");
+  return L;
+}
+
+}  // namespace
+
+Log read_log(const std::string& path, int dof) {
+  const io::Format f = io::detect_input_format(path, io::read_head(path, 512));
+  Log L = f == io::Format::hdf5 ? read_h5(path, dof) : read_csv(path, dof);
+  L.name = path;
+  for (Eigen::Index r = 1; r < L.t.size(); ++r)
+    if (!(L.t[r] > L.t[r - 1]))
+      fail(Exit::data, path, "sample " + std::to_string(r) + ": time " + format_double(L.t[r]) + " does not follow " +
+                                 format_double(L.t[r - 1]));
+  return L;
+}
+
+CoverLines read_cover_lines(const h5::File& f, int agent) {
+  CoverLines c;
+  std::vector<std::uint64_t> shape;
+  const std::vector<double> p = f.read_flat("/cover/projected", shape);
+  std::vector<std::uint64_t> nshape;
+  const std::vector<double> n = f.read_flat("/cover/normal", nshape);
+  if (shape.size() != 3 || shape[2] != 3 || nshape != shape) fail(Exit::data, f.name(), "/cover/projected is not (T, A, 3)");
+  if (agent < 0 || std::uint64_t(agent) >= shape[1])
+    fail(Exit::usage, f.name(), "has " + std::to_string(shape[1]) + " agents, no agent " + std::to_string(agent));
+  const auto T = Eigen::Index(shape[0]), A = Eigen::Index(shape[1]);
+  c.point.resize(T, 3);
+  c.normal.resize(T, 3);
+  for (Eigen::Index t = 0; t < T; ++t)
+    for (int k = 0; k < 3; ++k) {
+      c.point(t, k) = p[std::size_t((t * A + agent) * 3 + k)];
+      c.normal(t, k) = n[std::size_t((t * A + agent) * 3 + k)];
+    }
+  if (f.has_attr("/cover", "dt")) c.dt = f.attr("/cover", "dt").get<double>();
+  return c;
+}
+
+ReplayResult replay(const Log& log, ContactController& c, const CoverLines* lines, LineBy by, double contact_threshold) {
+  const Eigen::Index T = log.t.size();
+  const int N = c.chain().dof();
+  if (by == LineBy::log && log.line_point.rows() != T) fail(Exit::data, log.name, "the log has no px py pz nx ny nz columns for the target line");
+  if (by != LineBy::log && !lines) fail(Exit::usage, "", "give the target lines: --cover FILE, or --line-by log");
+  ReplayResult r;
+  for (Eigen::MatrixXd* m : {&r.w_line, &r.w_damping, &r.w_force}) m->resize(T, 6);
+  r.tau.resize(T, N);
+  r.target_point.resize(T, 3);
+  r.target_normal.resize(T, 3);
+  r.angle_error.resize(T);
+  r.distance_error.resize(T);
+  r.force_error.resize(T);
+  r.saturated.assign(std::size_t(T * N), 0);
+  c.reset();
+  double contact = 0, saturated_samples = 0, applied_sq = 0;
+  for (Eigen::Index s = 0; s < T; ++s) {
+    TargetLine line;
+    if (by == LineBy::log) {
+      line.point = log.line_point.row(s).transpose();
+      line.normal = log.line_normal.row(s).transpose();
+    } else {
+      const Eigen::Index steps = lines->point.rows();
+      Eigen::Index k = by == LineBy::index ? s : Eigen::Index(std::floor((log.t[s] - log.t[0]) / lines->dt));
+      k = std::clamp<Eigen::Index>(k, 0, steps - 1);
+      line.point = lines->point.row(k).transpose();
+      line.normal = lines->normal.row(k).transpose();
+    }
+    const ControlOutput o = with_file(log.name, [&] {
+      return c.step(log.t[s], log.q.row(s).transpose(), log.dq.row(s).transpose(), log.wrench.row(s).transpose(), line);
+    });
+    r.tau.row(s) = o.tau.transpose();
+    r.w_line.row(s) = o.w_line.transpose();
+    r.w_damping.row(s) = o.w_damping.transpose();
+    r.w_force.row(s) = o.w_force.transpose();
+    r.target_point.row(s) = line.point.transpose();
+    r.target_normal.row(s) = line.normal.transpose();
+    r.angle_error[s] = o.angle_error;
+    r.distance_error[s] = o.distance_error;
+    r.force_error[s] = o.force_error;
+    bool any = false;
+    for (int i = 0; i < N; ++i) {
+      r.saturated[std::size_t(s * N + i)] = o.saturated[std::size_t(i)];
+      any = any || o.saturated[std::size_t(i)];
+    }
+    saturated_samples += any;
+    const double dt = s + 1 < T ? log.t[s + 1] - log.t[s] : 0;
+    if (log.wrench.row(s).tail<3>().norm() > contact_threshold) contact += dt;  // in contact: a measured force
+    if (log.tau_applied.rows() == T) applied_sq += (o.tau - log.tau_applied.row(s).transpose()).squaredNorm();
+  }
+  const auto rms = [](const Eigen::VectorXd& v) { return std::sqrt(v.squaredNorm() / double(v.size())); };
+  r.summary = {{"samples", T},
+               {"duration_s", log.t[T - 1] - log.t[0]},
+               {"angle_error_rad", {{"rms", rms(r.angle_error)}, {"max", r.angle_error.cwiseAbs().maxCoeff()}}},
+               {"distance_error_m", {{"rms", rms(r.distance_error)}, {"max", r.distance_error.cwiseAbs().maxCoeff()}}},
+               {"force_error_n", {{"rms", rms(r.force_error)}, {"max", r.force_error.cwiseAbs().maxCoeff()}}},
+               {"time_in_contact_s", contact},
+               {"saturation_share", saturated_samples / double(T)},
+               {"max_torque_nm", r.tau.cwiseAbs().maxCoeff()}};
+  if (log.tau_applied.rows() == T) r.summary["rms_difference_to_applied_nm"] = std::sqrt(applied_sq / double(T * N));
+  return r;
+}
+
+void write_replay(h5::File& f, const Log& log, const ReplayResult& r) {
+  f.write_vector("/track/t", log.t);
+  f.write_matrix("/track/q", log.q);
+  f.write_matrix("/track/dq", log.dq);
+  f.write_matrix("/track/wrench_measured", log.wrench);
+  if (log.tau_applied.rows()) f.write_matrix("/track/tau_applied", log.tau_applied);
+  f.write_matrix("/track/tau", r.tau);
+  f.write_matrix("/track/w_line", r.w_line);
+  f.write_matrix("/track/w_damping", r.w_damping);
+  f.write_matrix("/track/w_force", r.w_force);
+  f.write_matrix("/track/target_point", r.target_point);
+  f.write_matrix("/track/target_normal", r.target_normal);
+  f.write_vector("/track/line_angle", r.angle_error);
+  f.write_vector("/track/line_distance", r.distance_error);
+  f.write_vector("/track/force_error", r.force_error);
+  f.write_u8("/track/saturated", r.saturated.data(), std::uint64_t(log.t.size()), std::uint64_t(r.tau.cols()));
+  f.set_attr("/track", "wrench_frame", std::string("sensor (flange) for wrench_measured; tool for w_*; (torque, force)"));
+}
+
+}  // namespace tec::robot

@@ -1,0 +1,47 @@
+#pragma once
+// Offline replay of the contact controller against a robot's log: joint states and measured
+// wrenches per sample, the target line from a coverage run or from the log.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tec/io/h5.hpp"
+#include "tec/robot/controller.hpp"
+
+namespace tec::robot {
+
+struct Log {
+  std::string name;
+  Eigen::VectorXd t;
+  Eigen::MatrixXd q, dq;       // T × N
+  Eigen::MatrixXd wrench;      // T × 6: (τ, f) the tool exerts, sensor frame
+  Eigen::MatrixXd tau_applied;  // T × N, or 0 × 0 when the log has none
+  Eigen::MatrixXd line_point, line_normal;  // T × 3 each, or empty
+};
+
+// CSV (header: t, q1..qN, dq1..dqN, tx ty tz fx fy fz, optionally tau1..tauN and
+// px py pz nx ny nz) or HDF5 (/track/t, q, dq, wrench_measured, optionally tau_applied,
+// line_point, line_normal). Errors name the row and the column.
+Log read_log(const std::string& path, int dof);
+
+// Target lines per coverage step: /cover/projected and /cover/normal of one agent.
+struct CoverLines {
+  Eigen::MatrixXd point, normal;  // T × 3
+  double dt = 1;
+};
+CoverLines read_cover_lines(const h5::File& f, int agent);
+
+enum class LineBy { time, index, log };
+
+struct ReplayResult {
+  Eigen::MatrixXd tau, w_line, w_damping, w_force, target_point, target_normal;
+  Eigen::VectorXd angle_error, distance_error, force_error;
+  std::vector<std::uint8_t> saturated;  // T × N, row-major
+  nlohmann::json summary;
+};
+
+ReplayResult replay(const Log& log, ContactController& c, const CoverLines* lines, LineBy by, double contact_threshold);
+void write_replay(h5::File& f, const Log& log, const ReplayResult& r);
+
+}  // namespace tec::robot

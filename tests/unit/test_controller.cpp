@@ -1,0 +1,119 @@
+#include <gtest/gtest.h>
+
+#include "tec/robot/controller.hpp"
+#include "test_util.hpp"
+
+using namespace tec;
+
+namespace {
+
+robot::Chain panda() {
+  robot::Chain c = robot::load_urdf(std::string(TEC_SHARE) + "/robots/panda.urdf", "panda_link0", "panda_link8");
+  c.tool = robot::parse_offset("0,0,0.1");
+  return c;
+}
+
+Eigen::VectorXd home() {
+  Eigen::VectorXd q(7);
+  q << 0.2, -0.3, 0.1, -2.2, 0.05, 1.9, 0.6;
+  return q;
+}
+
+// The wrench (τ, f) in the flange (sensor) frame for a force f along the tool's z.
+robot::Vector6 pressing(const robot::Chain& c, double f) {
+  robot::Vector6 w_tool = robot::Vector6::Zero();
+  w_tool[5] = f;
+  return robot::wrench_to(c.tool.inverse(), w_tool);
+}
+
+robot::TargetLine line_of(const Eigen::Isometry3d& T) { return {T.translation(), -T.linear().col(2)}; }
+
+}  // namespace
+
+TEST(Controller, NoTorqueOnTheLineWithTheDesiredForceAndNoMotion) {
+  const robot::Chain c = panda();
+  robot::ContactController k(c, robot::Gains{}, c.effort_limits(), 1000);
+  const Eigen::VectorXd q = home();
+  const robot::TargetLine line = line_of(robot::tool_pose(c, q));
+  for (int s = 0; s < 3; ++s) {
+    const robot::ControlOutput o = k.step(0.001 * s, q, Eigen::VectorXd::Zero(7), pressing(c, 5), line);
+    EXPECT_LT(o.tau.cwiseAbs().maxCoeff(), 1e-9) << s;
+    EXPECT_LT(o.angle_error, 1e-9);
+    EXPECT_LT(o.distance_error, 1e-12);
+    EXPECT_NEAR(o.force_error, 0, 1e-12);
+  }
+}
+
+TEST(Controller, TorquesTurnTheToolOntoTheLineAndPressAlongIt) {
+  const robot::Chain c = panda();
+  const Eigen::VectorXd q = home();
+  const Eigen::Isometry3d T = robot::tool_pose(c, q);
+  const auto flow = [&](const robot::TargetLine& line, double force) {
+    robot::Gains g;
+    robot::ContactController k(c, g, c.effort_limits(), 0);
+    const robot::ControlOutput o = k.step(0, q, Eigen::VectorXd::Zero(7), pressing(c, force), line);
+    // A small joint motion along the torque (the controller's gradient direction).
+    const Eigen::VectorXd q2 = q + 1e-4 * o.tau;
+    robot::ContactController k2(c, g, c.effort_limits(), 0);
+    return std::pair{o, k2.step(0, q2, Eigen::VectorXd::Zero(7), pressing(c, force), line)};
+  };
+  // The line shifted 1 cm along the tool's x: a force toward it, and the error shrinks.
+  robot::TargetLine shifted = line_of(T);
+  shifted.point += 0.01 * T.linear().col(0);
+  const auto [a, a2] = flow(shifted, 5);
+  EXPECT_GT(a.w_line[3], 0);
+  EXPECT_NEAR(a.distance_error, 0.01, 1e-12);
+  EXPECT_LT(a2.distance_error, a.distance_error);
+  // The line tilted 0.1 rad about the tool's y: a torque about +y, and the angle shrinks.
+  robot::TargetLine tilted = line_of(T);
+  tilted.normal = -(Eigen::AngleAxisd(0.1, T.linear().col(1)) * T.linear().col(2));
+  const auto [b, b2] = flow(tilted, 5);
+  EXPECT_GT(b.w_line[1], 0);
+  EXPECT_NEAR(b.angle_error, 0.1, 1e-9);
+  EXPECT_LT(b2.angle_error, b.angle_error);
+  // No contact force yet: the PID pushes along the tool's +z.
+  const auto [f, f2] = flow(line_of(T), 0);
+  EXPECT_GT(f.w_force[5], 0);
+  const Eigen::VectorXd twist = robot::jacobian_tool(c, q) * f.tau;
+  EXPECT_GT(twist[5], 0);
+}
+
+TEST(Controller, WrenchPidReachesTheDesiredForceOnASpring) {
+  // A 1-D plant: the tool, damped (b ẋ = u − f), driven by the PID's force u, and a surface
+  // that pushes back as a spring once touched (f = k x for x > 0).
+  robot::WrenchPid pid(0.5, 5, 0.5, 20);
+  // (kd k / b < 1 keeps the derivative term stable at this sampling.)
+  const double stiffness = 1000, damping = 2000, dt = 0.001, fd = 5;
+  double x = -0.001, t = 0;  // 1 mm above the surface
+  double f = 0;
+  for (int s = 0; s < 20000; ++s, t += dt) {
+    f = x > 0 ? stiffness * x : 0;
+    robot::Vector6 e = robot::Vector6::Zero();
+    e[5] = fd - f;
+    const robot::Vector6 u = pid.update(e, s == 0 ? 0 : dt);
+    x += dt * (u[5] - f) / damping;
+  }
+  EXPECT_NEAR(f, fd, 0.01 * fd);
+  // Anti-windup: a long saturation does not store more than the limit.
+  robot::WrenchPid w(0, 1, 0, 2);
+  robot::Vector6 big = robot::Vector6::Constant(100);
+  w.update(big, 0);
+  robot::Vector6 out;
+  for (int s = 0; s < 100; ++s) out = w.update(big, 1);
+  EXPECT_DOUBLE_EQ(out[0], 2);
+}
+
+TEST(Controller, LimitsAreApplied) {
+  const robot::Chain c = panda();
+  Eigen::VectorXd limit = Eigen::VectorXd::Constant(7, 0.5);
+  robot::ContactController k(c, robot::Gains{}, limit, 10);
+  const Eigen::VectorXd q = home();
+  robot::TargetLine far = line_of(robot::tool_pose(c, q));
+  far.point += Eigen::Vector3d(0.2, 0.1, 0);
+  const robot::ControlOutput a = k.step(0, q, Eigen::VectorXd::Zero(7), pressing(c, 0), far);
+  EXPECT_LE(a.tau.cwiseAbs().maxCoeff(), 0.5 + 1e-15);
+  EXPECT_NE(std::count(a.saturated.begin(), a.saturated.end(), 1), 0);
+  far.point = robot::tool_pose(c, q).translation();  // the target jumps back: the rate limit holds the torque
+  const robot::ControlOutput b = k.step(0.001, q, Eigen::VectorXd::Zero(7), pressing(c, 0), far);
+  EXPECT_LE((b.tau - a.tau).cwiseAbs().maxCoeff(), 10 * 0.001 + 1e-12);
+}

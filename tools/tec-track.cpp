@@ -1,0 +1,107 @@
+// tec-track: the paper's contact controller, replayed offline against a robot's log.
+#include <filesystem>
+#include <fstream>
+
+#include "tec/cli/tool.hpp"
+#include "tec/core/error.hpp"
+#include "tec/io/atomic.hpp"
+#include "tec/io/cloud_io.hpp"
+#include "tec/robot/replay.hpp"
+#include "tec/target/build.hpp"
+
+namespace {
+
+// The shipped Panda: $TEC_SHARE, the installed share folder, or the source tree's.
+std::string default_robot() {
+  std::vector<std::string> dirs;
+  if (const char* env = std::getenv("TEC_SHARE")) dirs.emplace_back(env);
+  dirs.emplace_back(TEC_SHARE_INSTALL);
+  dirs.emplace_back(TEC_SHARE_SOURCE);
+  for (const std::string& d : dirs)
+    if (std::filesystem::exists(d + "/robots/panda.urdf")) return d + "/robots/panda.urdf";
+  return std::string(TEC_SHARE_INSTALL) + "/robots/panda.urdf";
+}
+
+tec::robot::Vector6 six(const std::string& spec, const char* option) {
+  const std::vector<double> v = tec::target::parse_numbers(spec, 6, option);
+  return Eigen::Map<const tec::robot::Vector6>(v.data());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  tec::cli::Tool tool("tec-track", "The paper's geometric-algebra contact controller on a robot arm");
+  auto& app = tool.app();
+  app.require_subcommand(1, 1);
+  CLI::App* rep = app.add_subcommand("replay", "Replay the controller against a robot's log (offline)");
+  std::string log_path, cover, output, robot_path = default_robot(), base = "panda_link0", tip = "panda_link8", tool_spec,
+                                       line_by = "time", K, D;
+  tec::robot::Gains g;
+  double tau_rate = 1000, contact = 0.5;
+  int agent = 0;
+  rep->add_option("--log", log_path, "Robot log: CSV with a header, or HDF5 /track")->required()->type_name("FILE");
+  rep->add_option("--cover", cover, "tec-cover output: the target line per step (/cover/projected, /cover/normal)")->type_name("FILE");
+  rep->add_option("-o,--output", output, "HDF5 output: /track with torques, wrench terms, errors, saturation ('-' = stdout)")
+      ->required()->type_name("FILE");
+  rep->add_option("--line-by", line_by, "time (the cover step at the log's time) | index (sample i, step i) | log (px..nz columns)")
+      ->capture_default_str();
+  rep->add_option("--agent", agent, "Which agent of the coverage run")->check(tec::cli::non_negative())->capture_default_str();
+  rep->add_option("--robot", robot_path, "URDF of the arm")->capture_default_str()->type_name("FILE");
+  rep->add_option("--base", base, "Base link")->capture_default_str();
+  rep->add_option("--tip", tip, "Tip link: the flange, where the F/T sensor sits")->capture_default_str();
+  rep->add_option("--tool", tool_spec, "Sensor-to-tool offset X,Y,Z[,R,P,Y] (m, rad) or a JSON file {translation, rpy}")
+      ->type_name("SPEC");
+  rep->add_option("--force", g.force, "Desired force along the tool axis (N)")->capture_default_str();
+  rep->add_option("--stiffness", K, "K: 6 numbers, rotation then translation (default 30,30,30,750,750,300)")->type_name("K1,...,K6");
+  rep->add_option("--damping", D, "D: 6 numbers (default 10,10,10,150,150,50)")->type_name("D1,...,D6");
+  rep->add_option("--kp", g.kp, "Wrench PID proportional gain")->capture_default_str();
+  rep->add_option("--ki", g.ki, "Wrench PID integral gain")->capture_default_str();
+  rep->add_option("--kd", g.kd, "Wrench PID derivative gain")->capture_default_str();
+  rep->add_option("--integral-limit", g.integral_limit, "Anti-windup bound of the PID's integral")->check(tec::cli::positive())
+      ->capture_default_str();
+  rep->add_option("--torque-rate", tau_rate, "Torque-rate limit (N m/s; Franka: 1000)")->check(tec::cli::non_negative())
+      ->capture_default_str();
+  rep->add_option("--contact-threshold", contact, "A sample is in contact when the measured force exceeds this (N)")
+      ->check(tec::cli::non_negative())->capture_default_str();
+  tool.watch_output(output);
+  return tool.run(argc, argv, [&] {
+    if (!K.empty()) g.K = six(K, "--stiffness");
+    if (!D.empty()) g.D = six(D, "--damping");
+    const tec::robot::LineBy by = line_by == "time"    ? tec::robot::LineBy::time
+                                  : line_by == "index" ? tec::robot::LineBy::index
+                                  : line_by == "log"   ? tec::robot::LineBy::log
+                                                       : (tec::fail(tec::Exit::usage, "", "--line-by must be time, index or log"),
+                                                          tec::robot::LineBy::time);
+    if (by != tec::robot::LineBy::log && cover.empty())
+      tec::fail(tec::Exit::usage, "", "--cover FILE gives the target lines (or --line-by log)");
+    tec::io::require_h5_name(output, tool.name());
+    tec::io::AtomicOutput out(output);
+    tec::robot::Chain chain = tec::robot::load_urdf(robot_path, base, tip);
+    chain.tool = tec::robot::parse_offset(tool_spec);
+    const tec::robot::Log log = tec::robot::read_log(log_path, chain.dof());
+    std::unique_ptr<tec::robot::CoverLines> lines;
+    if (!cover.empty()) {
+      const tec::h5::File cf = tec::h5::File::open(cover);
+      lines = std::make_unique<tec::robot::CoverLines>(
+          tec::with_file(cover, [&] { return tec::robot::read_cover_lines(cf, agent); }));
+    }
+    tool.mark("read");
+    tec::robot::ContactController controller(chain, g, chain.effort_limits(), tau_rate);
+    const tec::robot::ReplayResult r = tec::robot::replay(log, controller, lines.get(), by, contact);
+    tool.mark("replay");
+    tec::io::write_h5(out, [&](tec::h5::File& f) {
+      tec::robot::write_replay(f, log, r);
+      f.set_attr("/track", "robot", robot_path);
+      f.set_attr("/track", "base", base);
+      f.set_attr("/track", "tip", tip);
+      f.set_attr("/track", "force", g.force);
+      tec::io::write_root_attrs(f, {tool.history_line()}, nlohmann::json{{"tool", tool.name()}, {"parameters", tool.parameters()}}.dump());
+    });
+    out.commit();
+    tool.mark("write");
+    auto& s = tool.summary();
+    for (const auto& [k, v] : r.summary.items()) s[k] = v;
+    s["output"] = output;
+    s["joints"] = chain.dof();
+  });
+}
