@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   tec::cli::Tool tool("tec-track", "The paper's geometric-algebra contact controller on a robot arm");
   auto& app = tool.app();
   app.require_subcommand(1, 1);
+  app.fallthrough();  // the common options (--json, --quiet, ...) also after the subcommand
   CLI::App* rep = app.add_subcommand("replay", "Replay the controller against a robot's log (offline)");
   std::string log_path, cover, output, robot_path = default_robot(), base = "panda_link0", tip = "panda_link8", tool_spec,
                                        line_by = "time", K, D;

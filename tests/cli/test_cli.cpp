@@ -21,7 +21,7 @@ using nlohmann::json;
 
 namespace {
 
-const std::vector<std::string> kTools = {"tec-info", "tec-synth", "tec-diff", "tec-convert", "tec-laplace", "tec-eigs", "tec-target", "tec-cover", "tec-eval"};
+const std::vector<std::string> kTools = {"tec-info", "tec-synth", "tec-diff", "tec-convert", "tec-laplace", "tec-eigs", "tec-target", "tec-cover", "tec-eval", "tec-track"};
 
 std::string slurp(const std::string& p) { return tec::io::read_all(p); }
 
