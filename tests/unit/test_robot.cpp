@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
@@ -111,6 +113,13 @@ TEST(Robot, WrenchesAndErrors) {
   expect_error([] { robot::load_urdf(kPanda, "panda_link5", "panda_link2"); }, Exit::data, "is not an ancestor");
   expect_error([] { robot::parse_urdf("<robot", "x.urdf", "a", "b"); }, Exit::data, "x.urdf", "not a valid URDF");
   expect_error([] { robot::parse_offset("1,2"); }, Exit::usage, "X,Y,Z");
+  TempDir d;
+  std::ofstream(d / "tool.json") << R"({"translation": [0, 0, 0.12], "rpy": [0, 0, 1.5707963267948966]})";
+  const Eigen::Isometry3d tool = robot::parse_offset(d / "tool.json");
+  EXPECT_LT((tool.translation() - Eigen::Vector3d(0, 0, 0.12)).norm(), 1e-15);
+  EXPECT_LT((tool.linear() * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitY()).norm(), 1e-15);
+  std::ofstream(d / "bad.json") << R"({"translation": [0, 0]})";
+  expect_error([&] { robot::parse_offset(d / "bad.json"); }, Exit::data, "'translation' must be 3 numbers");
 }
 
 TEST(Robot, ReplayGivesTheTorquesComputedIndependently) {
