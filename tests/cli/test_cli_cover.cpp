@@ -95,6 +95,9 @@ TEST(CliCover, NaiveIncrementalAndImplicitAgree) {
   for (std::size_t q = 0; q < a.size(); ++q) EXPECT_NEAR(a[q], b[q], 1e-9) << q;
   const json imp = with({"--heat", "implicit"}, "m.h5");
   EXPECT_LT(imp["epsilon"].get<double>(), imp["epsilon0"].get<double>());
+  const json until = with({"--until-epsilon", std::to_string(0.9 * inc["epsilon0"].get<double>())}, "u.h5");
+  EXPECT_LT(until["steps"].get<long>(), 200);  // stopped once ε fell below the bound
+  EXPECT_LE(until["epsilon"].get<double>(), 0.9 * inc["epsilon0"].get<double>());
   const json mem = with({"--preset", "notebook", "--modes", "0"}, "nb.h5");  // all 60 the file has
   EXPECT_EQ(mem["steps"], 200);  // --steps given wins over the preset's 500
 }
