@@ -42,3 +42,9 @@ find_package(urdfdom REQUIRED)
 add_library(tec_urdfdom INTERFACE)
 target_include_directories(tec_urdfdom SYSTEM INTERFACE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(tec_urdfdom INTERFACE ${urdfdom_LIBRARIES})
+
+# Orocos KDL: the arm's dynamics in simulation (and an independent check in tests).
+find_package(orocos_kdl REQUIRED)
+add_library(tec_kdl INTERFACE)
+target_include_directories(tec_kdl SYSTEM INTERFACE ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(tec_kdl INTERFACE ${orocos_kdl_LIBRARIES})

@@ -48,6 +48,7 @@ add_library(tec STATIC
   tec/robot/robot.cpp
   tec/robot/controller.cpp
   tec/robot/replay.cpp
+  tec/robot/simulate.cpp
   tec/io/derive.cpp
   tec/spectral/eigs_h5.cpp
   tec/cli/tool.cpp
@@ -63,5 +64,5 @@ endif()
 target_link_libraries(tec
   PUBLIC tec_core nlohmann_json::nlohmann_json CLI11::CLI11 OpenMP::OpenMP_CXX Threads::Threads
          tec_hdf5 tec_cholmod
-  PRIVATE tec_warnings assimp::assimp tec_stb PkgConfig::CAIRO tec_urdfdom)
+  PRIVATE tec_warnings assimp::assimp tec_stb PkgConfig::CAIRO tec_urdfdom tec_kdl)
 target_include_directories(tec SYSTEM PUBLIC $<TARGET_PROPERTY:nanoflann::nanoflann,INTERFACE_INCLUDE_DIRECTORIES>)

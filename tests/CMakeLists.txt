@@ -24,8 +24,7 @@ add_executable(tec_unit_tests
   unit/test_robot.cpp
   unit/test_controller.cpp
 )
-# Orocos KDL: an independent check of the robot kinematics (tests only).
-find_package(orocos_kdl REQUIRED)
+# Orocos KDL (found with the dependencies): an independent check of the robot kinematics.
 target_link_libraries(tec_unit_tests PRIVATE tec tec_warnings GTest::gtest_main PkgConfig::CAIRO ${orocos_kdl_LIBRARIES})
 target_include_directories(tec_unit_tests SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_compile_definitions(tec_unit_tests PRIVATE

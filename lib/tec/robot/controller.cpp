@@ -13,27 +13,35 @@ Vector6 WrenchPid::update(const Vector6& e, double dt) {
     integral_ += e * dt;
     integral_ = integral_.cwiseMax(-limit_).cwiseMin(limit_);
   }
-  const Vector6 de = first ? Vector6::Zero() : Vector6((e - e_prev_) / dt);
+  if (first) {
+    de_.setZero();
+  } else {
+    const Vector6 raw = (e - e_prev_) / dt;
+    const double a = filter_ > 0 ? dt / (filter_ + dt) : 1.0;
+    de_ += a * (raw - de_);
+  }
   e_prev_ = e;
   first_ = false;
-  return kp_ * e + ki_ * integral_ + kd_ * de;
+  return kp_ * e + ki_ * integral_ + kd_ * de_;
 }
 
 void WrenchPid::reset() {
   first_ = true;
   integral_.setZero();
   e_prev_.setZero();
+  de_.setZero();
 }
 
 ContactController::ContactController(Chain chain, Gains gains, Eigen::VectorXd tau_max, double tau_rate)
     : chain_(std::move(chain)), g_(gains), tau_max_(std::move(tau_max)), tau_rate_(tau_rate),
-      pid_(gains.kp, gains.ki, gains.kd, gains.integral_limit) {
+      pid_(gains.kp, gains.ki, gains.kd, gains.integral_limit, gains.derivative_filter) {
   if (tau_max_.size() != chain_.dof()) fail(Exit::usage, "", "torque limits for a different number of joints");
   reset();
 }
 
 void ContactController::reset() {
   first_ = true;
+  touched_ = false;
   pid_.reset();
   tau_prev_ = Eigen::VectorXd::Zero(chain_.dof());
 }
@@ -58,15 +66,28 @@ ControlOutput ContactController::step(double t, const Eigen::VectorXd& q, const 
   const Vector6 measured = wrench_to(chain_.tool, wrench_sensor);
   Vector6 desired = Vector6::Zero();
   desired[5] = g_.force;
-  const Vector6 e = desired - measured;
+  const Vector6 e = (desired - measured).cwiseProduct(g_.pid_axes);
   if (!first_ && dt <= 0) fail(Exit::data, "", "time does not advance");
-  out.w_force = pid_.update(e, dt);
-  out.force_error = e[5];
+  if (!touched_ && measured[5] > g_.contact_force) touched_ = true;
+  if (touched_ || g_.approach_speed <= 0) {
+    out.w_force = pid_.update(e, touched_ ? dt : 0.0);
+  } else {
+    out.w_force.setZero();
+    out.w_force[5] = g_.D[5] * g_.approach_speed;
+  }
+  out.force_error = desired[5] - measured[5];
   // Line error: angle between the axes, distance of the tool point from the target line.
   const Eigen::Vector3d a = tool.linear().col(2), b = -target.normal.normalized();
   out.angle_error = std::atan2(a.cross(b).norm(), a.dot(b));
   out.distance_error = (tool.translation() - target.point).cross(b).norm();
   Eigen::VectorXd tau = J.transpose() * (out.w_line - out.w_damping + out.w_force);
+  if (first_) posture_ = q;
+  if (chain_.dof() > 6 && (g_.nullspace_stiffness > 0 || g_.nullspace_damping > 0)) {
+    const Eigen::MatrixXd JJt = J * J.transpose() + 1e-6 * Eigen::MatrixXd::Identity(6, 6);
+    const Eigen::MatrixXd pinv = J.transpose() * JJt.ldlt().solve(Eigen::MatrixXd::Identity(6, 6));
+    const Eigen::MatrixXd null = Eigen::MatrixXd::Identity(chain_.dof(), chain_.dof()) - pinv * J;
+    tau += null.transpose() * (g_.nullspace_stiffness * (posture_ - q) - g_.nullspace_damping * dq);
+  }
   out.saturated.assign(std::size_t(chain_.dof()), 0);
   for (int i = 0; i < chain_.dof(); ++i) {
     if (tau_max_[i] > 0 && std::abs(tau[i]) > tau_max_[i]) {

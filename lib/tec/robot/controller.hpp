@@ -21,22 +21,38 @@ struct Gains {
   Vector6 K = (Vector6() << 30, 30, 30, 750, 750, 300).finished();  // (rotation, translation)
   Vector6 D = (Vector6() << 10, 10, 10, 150, 150, 50).finished();
   double kp = 0.5, ki = 5, kd = 0.5;
+  // Which wrench components the PID controls (its gain matrices are these times kp, ki, kd):
+  // the force along the tool axis only. Controlling the tangential force too would fight the
+  // impedance on every move: sliding friction is a tangential wrench the PID would try to null.
+  Vector6 pid_axes = (Vector6() << 0, 0, 0, 0, 0, 1).finished();
   double force = 5;            // f_d (N) along the tool's z axis, pressing into the surface
   double integral_limit = 20;  // anti-windup: |∫W_e| per component at most this (N·s, N·m·s)
+  double derivative_filter = 0.1;  // s: low-pass time constant of the PID's derivative (0.01 still chattered at 3 kN/m)
+  // Before the first contact (the measured force along the tool axis never above
+  // contact_force), the PID waits: a constant push D_z × approach_speed moves the tool along
+  // the line instead, so the integral does not wind up in free air.
+  double approach_speed = 0.01;  // m/s (0: the PID from the start)
+  // A 7-joint arm has one more joint than the task: without a posture term its self-motion
+  // drifts. τ_null = (I − J⁺J)ᵀ (k (q₀ − q) − d q̇), q₀ the first sample's posture.
+  double nullspace_stiffness = 5, nullspace_damping = 1;  // N·m/rad, N·m·s/rad
+  double contact_force = 0.2;    // N: below the approach push D_z × approach_speed (0.5 N by default)
 };
 
 // The wrench PID (eq. 49–50) with anti-windup: the integral clamped per component.
 class WrenchPid {
  public:
-  WrenchPid(double kp, double ki, double kd, double integral_limit) : kp_(kp), ki_(ki), kd_(kd), limit_(integral_limit) {}
+  // derivative_filter: time constant (s) of a first-order low-pass on the error's derivative
+  // (0: none) — a raw derivative of a stiff contact's force destabilizes the loop at 1 kHz.
+  WrenchPid(double kp, double ki, double kd, double integral_limit, double derivative_filter = 0)
+      : kp_(kp), ki_(ki), kd_(kd), limit_(integral_limit), filter_(derivative_filter) {}
   // The control wrench for error e at time step dt (dt = 0 on the first call: no integral, no derivative).
   Vector6 update(const Vector6& e, double dt);
   void reset();
 
  private:
-  double kp_, ki_, kd_, limit_;
+  double kp_, ki_, kd_, limit_, filter_;
   bool first_ = true;
-  Vector6 integral_ = Vector6::Zero(), e_prev_ = Vector6::Zero();
+  Vector6 integral_ = Vector6::Zero(), e_prev_ = Vector6::Zero(), de_ = Vector6::Zero();
 };
 
 struct TargetLine {
@@ -68,7 +84,8 @@ class ContactController {
   Eigen::VectorXd tau_max_;
   double tau_rate_;
   WrenchPid pid_;
-  bool first_ = true;
+  bool first_ = true, touched_ = false;
+  Eigen::VectorXd posture_;
   double t_prev_ = 0;
   Eigen::VectorXd tau_prev_;
 };

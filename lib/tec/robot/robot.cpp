@@ -82,10 +82,33 @@ Chain parse_urdf(const std::string& xml, const std::string& name, const std::str
   c.base = base;
   c.tip = tip;
   Eigen::Isometry3d pending = Eigen::Isometry3d::Identity();
+  // Adds link l's inertial, placed at `at` in the current joint's frame, to that joint's body.
+  const auto add_body = [&](const urdf::LinkConstSharedPtr& l, const Eigen::Isometry3d& at) {
+    if (c.joints.empty() || !l->inertial) return;
+    Joint& j = c.joints.back();
+    const urdf::Inertial& in = *l->inertial;
+    const Eigen::Isometry3d T = at * pose_of(in.origin);
+    Eigen::Matrix3d I;
+    I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+    I = T.linear() * I * T.linear().transpose();
+    const double m = j.mass + in.mass;
+    if (m <= 0) return;
+    const Eigen::Vector3d com = (j.mass * j.com + in.mass * T.translation()) / m;
+    // Parallel axis: both bodies' inertias moved to the common centre of mass.
+    const auto shift = [](double mass, const Eigen::Vector3d& d) {
+      return Eigen::Matrix3d(mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose()));
+    };
+    j.inertia = j.inertia + shift(j.mass, j.com - com) + I + shift(in.mass, T.translation() - com);
+    j.mass = m;
+    j.com = com;
+  };
   for (auto it = path.rbegin(); it != path.rend(); ++it) {
     const urdf::Joint& j = **it;
     pending = pending * pose_of(j.parent_to_joint_origin_transform);
-    if (j.type == urdf::Joint::FIXED) continue;
+    if (j.type == urdf::Joint::FIXED) {
+      add_body(model->getLink(j.child_link_name), pending);  // rigidly on the last movable joint's body
+      continue;
+    }
     if (j.type != urdf::Joint::REVOLUTE && j.type != urdf::Joint::CONTINUOUS && j.type != urdf::Joint::PRISMATIC)
       fail(Exit::data, name, "joint '" + j.name + "': only revolute, continuous, prismatic and fixed joints are supported");
     Joint out;
@@ -100,6 +123,7 @@ Chain parse_urdf(const std::string& xml, const std::string& name, const std::str
       out.effort = j.limits->effort;
     }
     c.joints.push_back(out);
+    add_body(model->getLink(j.child_link_name), Eigen::Isometry3d::Identity());
   }
   c.tip_offset = pending;
   if (c.joints.empty()) fail(Exit::data, name, "no movable joint between '" + base + "' and '" + tip + "'");

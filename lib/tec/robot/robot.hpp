@@ -19,6 +19,11 @@ struct Joint {
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
   bool prismatic = false;
   double lower = -1e9, upper = 1e9, velocity = 0, effort = 0;  // limits (0: none given)
+  // The body this joint moves (its child link and fixed links after it on the chain), in the
+  // joint's frame: mass, centre of mass, inertia about the centre of mass.
+  double mass = 0;
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
 };
 
 struct Chain {

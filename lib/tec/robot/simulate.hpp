@@ -1,0 +1,64 @@
+#pragma once
+// The arm pressing a sponge on the captured surface while following the coverage agent:
+// rigid-body dynamics of the chain (Orocos KDL's ChainDynParam, gravity compensated as a
+// Franka does itself), a compliant contact with the point cloud's local surface, a wrist
+// force/torque sensor, and the contact controller in the loop at 1 kHz.
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "tec/io/cloud.hpp"
+#include "tec/robot/replay.hpp"
+
+namespace tec::robot {
+
+struct Sponge {
+  double radius = 0.02;     // m: a sphere at the tool point
+  double stiffness = 3000;  // N/m along the surface normal
+  double damping = 30;      // N·s/m
+  double friction = 0.3;    // Coulomb coefficient, regularized
+  double slip_velocity = 0.002;  // m/s: below it friction grows linearly with the sliding speed
+};
+
+struct SensorModel {
+  double rate = 1000;  // Hz; between samples the last reading is held
+  double force_noise = 0, torque_noise = 0;  // standard deviations (N, N·m)
+  Vector6 bias = Vector6::Zero();
+  std::uint64_t seed = 1;
+};
+
+struct SimOptions {
+  double dt = 0.001;           // s: dynamics and control
+  double approach_height = 0.03;  // m above the surface at the start
+  double settle = 1.0;         // s in contact before the agent starts moving
+  double time_limit_approach = 10;  // s: no contact by then is an error
+  long steps = 0;              // coverage steps to follow (0: all)
+  int agent = 0;
+  Eigen::VectorXd home;        // IK seed (default: Franka's ready pose for 7 joints, else zeros)
+  double joint_friction = 1.0; // N·m·s/rad: the arm's own viscous joint friction (damps its self-motion)
+  // Reflected rotor inertia of the drives (kg·m²), added to the mass matrix's diagonal: geared
+  // motors make a real arm's joints far heavier than its links; empty: 0.3 for the first four
+  // joints, 0.1 for the rest (an approximation of the Panda's drives).
+  Eigen::VectorXd armature;
+  // The agent's normals are those of its local fit, noisy on a captured cloud (10° from one
+  // step to the next on the cup): the target line's direction is their Gaussian-weighted mean
+  // over this many steps (σ), so the tool is not asked to wobble. 0: as recorded.
+  double normal_smoothing = 0;
+};
+
+struct SimResult {
+  Log log;                  // what replay reads: t, q, dq, wrench (sensor), tau applied, target lines
+  Eigen::MatrixXd contact_point, contact_force;  // T × 3, true (base frame), zero when not in contact
+  std::vector<std::uint8_t> in_contact;
+  nlohmann::json summary;   // acceptance figures
+};
+
+SimResult simulate(const Chain& chain, const Gains& gains, double tau_rate, const Points& cloud, const CoverLines& lines,
+                   const Sponge& sponge, const SensorModel& sensor, const SimOptions& o, double agent_radius);
+
+void write_simulation(h5::File& f, const SimResult& r);
+
+// Damped least squares on the tool Jacobian, within joint limits: q with tool pose ≈ goal.
+Eigen::VectorXd inverse_kinematics(const Chain& c, const Eigen::Isometry3d& goal, Eigen::VectorXd q, double* residual = nullptr);
+
+}  // namespace tec::robot
