@@ -5,6 +5,7 @@
 #include "tec/cli/tool.hpp"
 #include "tec/core/error.hpp"
 #include "tec/io/atomic.hpp"
+#include "tec/io/bytes.hpp"
 #include "tec/io/cloud_io.hpp"
 #include "tec/robot/replay.hpp"
 #include "tec/robot/simulate.hpp"
@@ -146,6 +147,7 @@ int main(int argc, char** argv) {
         tec::robot::write_simulation(f, r);
         f.set_attr("/track", "robot", robot_path);
         f.set_attr("/track", "force", g.force);
+        f.set_attr("/track", "tool", tool_spec.empty() ? std::string("0,0,0.1") : tool_spec);
         tec::io::write_root_attrs(f, {tool.history_line()}, nlohmann::json{{"tool", tool.name()}, {"parameters", tool.parameters()}}.dump());
       });
       out.commit();
@@ -165,6 +167,11 @@ int main(int argc, char** argv) {
     tec::io::require_h5_name(output, tool.name());
     tec::io::AtomicOutput out(output);
     tec::robot::Chain chain = tec::robot::load_urdf(robot_path, base, tip);
+    // A log written by simulate records its tool offset: the default for replaying it.
+    if (tool_spec.empty() && tec::io::detect_input_format(log_path, tec::io::read_head(log_path, 512)) == tec::io::Format::hdf5) {
+      const tec::h5::File lf = tec::h5::File::open(log_path);
+      if (lf.has("/track") && lf.has_attr("/track", "tool")) tool_spec = lf.attr("/track", "tool").get<std::string>();
+    }
     chain.tool = tec::robot::parse_offset(tool_spec);
     const tec::robot::Log log = tec::robot::read_log(log_path, chain.dof());
     std::unique_ptr<tec::robot::CoverLines> lines;

@@ -88,3 +88,25 @@ TEST(CliTrack, ClearErrorsNamingTheRowAndColumn) {
   EXPECT_EQ(run_tool("tec-track", {}).status, 64);  // no subcommand
   EXPECT_FALSE(std::filesystem::exists(d / "o.h5"));
 }
+
+TEST(CliTrack, SimulatesAndItsLogReplaysToTheSameTorques) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "-n", "5000", "--shape", "cylinder", "--radius", "0.05", "--height",
+                                   "0.12", "--target", "x"}).status, 0);
+  ASSERT_EQ(run_tool("tec-laplace", {d / "s.ply", "-o", d / "l.h5", "--eigs", "40"}).status, 0);
+  ASSERT_EQ(run_tool("tec-target", {d / "l.h5", "-o", d / "t.h5", "--red-full"}).status, 0);
+  ASSERT_EQ(run_tool("tec-cover", {d / "t.h5", "--start", "0.05,0,0.06", "--radius", "0.0075", "--v-max", "0.003", "--a-max",
+                                   "0.003", "--steps", "8", "-o", d / "c.h5"}).status, 0);
+  const RunResult sim = run_tool("tec-track", {"simulate", "--cover", d / "c.h5", "-o", d / "log.h5", "--json"});
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const json j = json::parse(sim.out);
+  EXPECT_GE(j["force_within_15_percent"].get<double>(), 0.95);
+  EXPECT_EQ(j["loss_of_contact_samples"], 0);
+  const tec::h5::File f = tec::h5::File::open(d / "log.h5");
+  for (const char* path : {"/track/t", "/track/q", "/track/dq", "/track/wrench_measured", "/track/tau_applied",
+                           "/track/contact_point", "/track/contact_force", "/track/in_contact"})
+    EXPECT_TRUE(f.has(path)) << path;
+  const RunResult rep = run_tool("tec-track", {"replay", "--log", d / "log.h5", "--line-by", "log", "-o", d / "r.h5", "--json"});
+  ASSERT_EQ(rep.status, 0) << rep.err;
+  EXPECT_LT(json::parse(rep.out)["rms_difference_to_applied_nm"].get<double>(), 1e-9);
+}

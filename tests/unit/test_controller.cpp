@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include "tec/robot/controller.hpp"
+#include "tec/robot/simulate.hpp"
+#include "tec/synth/synth.hpp"
 #include "test_util.hpp"
 
 using namespace tec;
@@ -116,4 +118,43 @@ TEST(Controller, LimitsAreApplied) {
   far.point = robot::tool_pose(c, q).translation();  // the target jumps back: the rate limit holds the torque
   const robot::ControlOutput b = k.step(0.001, q, Eigen::VectorXd::Zero(7), pressing(c, 0), far);
   EXPECT_LE((b.tau - a.tau).cwiseAbs().maxCoeff(), 10 * 0.001 + 1e-12);
+}
+
+TEST(Simulate, PressesAndFollowsOnACylinderAndReplayReproducesTheTorques) {
+  // A cylinder of radius 5 cm standing on z, the agent walking up its side at 3 mm/s.
+  synth::Options so;
+  so.shape = synth::Shape::cylinder;
+  so.radius = 0.05;
+  so.height = 0.12;
+  so.n = 6000;
+  Points cloud = synth::generate(so).points;
+  robot::CoverLines lines;
+  const int steps = 6;
+  lines.point.resize(steps, 3);
+  lines.normal.resize(steps, 3);
+  for (int k = 0; k < steps; ++k) {
+    lines.point.row(k) << 0.05, 0, 0.04 + 0.003 * k;
+    lines.normal.row(k) << 1, 0, 0;
+  }
+  // Placed in front of the robot, the agent's normal turned up.
+  Eigen::Isometry3d P = Eigen::Isometry3d::Identity();
+  P.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  P.translation() = Eigen::Vector3d(0.5, 0, 0.2) - P.linear() * Eigen::Vector3d(0, 0, 0.06);
+  for (Eigen::Index i = 0; i < cloud.rows(); ++i) cloud.row(i) = (P * Eigen::Vector3d(cloud.row(i).transpose())).transpose();
+  for (int k = 0; k < steps; ++k) {
+    lines.point.row(k) = (P * Eigen::Vector3d(lines.point.row(k).transpose())).transpose();
+    lines.normal.row(k) = (P.linear() * lines.normal.row(k).transpose()).transpose();
+  }
+  robot::Chain c = panda();
+  robot::Gains g;
+  const robot::SimResult r = robot::simulate(c, g, 1000, cloud, lines, robot::Sponge{}, robot::SensorModel{}, robot::SimOptions{}, 0.0075);
+  EXPECT_GE(r.summary["force_within_15_percent"].get<double>(), 0.95);
+  EXPECT_GE(r.summary["contact_within_agent_radius"].get<double>(), 0.95);
+  EXPECT_GE(r.summary["axis_within_3_degrees"].get<double>(), 0.95);
+  EXPECT_EQ(r.summary["loss_of_contact_samples"].get<long>(), 0);
+  EXPECT_EQ(r.summary["samples_beyond_joint_limits"].get<long>(), 0);
+  // Replaying what the simulated robot logged gives the torques it applied.
+  robot::ContactController k(c, g, c.effort_limits(), 1000);
+  const robot::ReplayResult rep = robot::replay(r.log, k, nullptr, robot::LineBy::log, 0.5);
+  EXPECT_LT((rep.tau - r.log.tau_applied).cwiseAbs().maxCoeff(), 1e-9);
 }
