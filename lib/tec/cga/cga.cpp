@@ -64,14 +64,21 @@ Multivector Multivector::operator*(double s) const {
 }
 
 Multivector Multivector::operator*(const Multivector& o) const {
+  // Over the non-zero blades only: motors have 8, points 5, lines 6 of the 32.
   const Table& t = table();
+  int ia[32], ib[32], na = 0, nb = 0;
+  for (int i = 0; i < 32; ++i) {
+    if (c_[std::size_t(i)] != 0) ia[na++] = i;
+    if (o.c_[std::size_t(i)] != 0) ib[nb++] = i;
+  }
   Multivector r;
-  for (int a = 0; a < 32; ++a) {
-    const double x = c_[std::size_t(a)];
-    if (x == 0) continue;
-    for (int b = 0; b < 32; ++b) {
-      const double y = o.c_[std::size_t(b)];
-      if (y != 0) r.c_[std::size_t(a ^ b)] += t.sign[std::size_t(a)][std::size_t(b)] * x * y;
+  for (int x = 0; x < na; ++x) {
+    const int a = ia[x];
+    const double u = c_[std::size_t(a)];
+    const auto& row = t.sign[std::size_t(a)];
+    for (int y = 0; y < nb; ++y) {
+      const int b = ib[y];
+      r.c_[std::size_t(a ^ b)] += row[std::size_t(b)] * u * o.c_[std::size_t(b)];
     }
   }
   return r;
@@ -79,11 +86,17 @@ Multivector Multivector::operator*(const Multivector& o) const {
 
 Multivector Multivector::operator^(const Multivector& o) const {
   const Table& t = table();
+  int ia[32], ib[32], na = 0, nb = 0;
+  for (int i = 0; i < 32; ++i) {
+    if (c_[std::size_t(i)] != 0) ia[na++] = i;
+    if (o.c_[std::size_t(i)] != 0) ib[nb++] = i;
+  }
   Multivector r;
-  for (int a = 0; a < 32; ++a)
-    for (int b = 0; b < 32; ++b)
-      if (!(a & b) && c_[std::size_t(a)] != 0 && o.c_[std::size_t(b)] != 0)
-        r.c_[std::size_t(a | b)] += t.sign[std::size_t(a)][std::size_t(b)] * c_[std::size_t(a)] * o.c_[std::size_t(b)];
+  for (int x = 0; x < na; ++x)
+    for (int y = 0; y < nb; ++y) {
+      const int a = ia[x], b = ib[y];
+      if (!(a & b)) r.c_[std::size_t(a | b)] += t.sign[std::size_t(a)][std::size_t(b)] * c_[std::size_t(a)] * o.c_[std::size_t(b)];
+    }
   return r;
 }
 

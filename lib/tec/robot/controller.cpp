@@ -48,9 +48,14 @@ void ContactController::reset() {
 
 ControlOutput ContactController::step(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& dq,
                                       const Vector6& wrench_sensor, const TargetLine& target) {
+  return step(t, kinematics(chain_, q), q, dq, wrench_sensor, target);
+}
+
+ControlOutput ContactController::step(double t, const Kinematics& k, const Eigen::VectorXd& q, const Eigen::VectorXd& dq,
+                                      const Vector6& wrench_sensor, const TargetLine& target) {
   const double dt = first_ ? 0.0 : t - t_prev_;
-  const Eigen::Isometry3d flange = flange_pose(chain_, q), tool = flange * chain_.tool;
-  const Jacobian J = jacobian_tool(chain_, q);
+  const Eigen::Isometry3d& tool = k.tool;
+  const Jacobian& J = k.tool_frame;
   ControlOutput out;
   // The tool's z axis and the target line, as CGA lines; the motor between them.
   const cga::Multivector ee = cga::line(tool.translation(), tool.linear().col(2));
@@ -82,10 +87,14 @@ ControlOutput ContactController::step(double t, const Eigen::VectorXd& q, const 
   out.distance_error = (tool.translation() - target.point).cross(b).norm();
   Eigen::VectorXd tau = J.transpose() * (out.w_line - out.w_damping + out.w_force);
   if (first_) posture_ = q;
-  if (chain_.dof() > 6 && (g_.nullspace_stiffness > 0 || g_.nullspace_damping > 0)) {
-    const Eigen::MatrixXd JJt = J * J.transpose() + 1e-6 * Eigen::MatrixXd::Identity(6, 6);
-    const Eigen::MatrixXd pinv = J.transpose() * JJt.ldlt().solve(Eigen::MatrixXd::Identity(6, 6));
-    const Eigen::MatrixXd null = Eigen::MatrixXd::Identity(chain_.dof(), chain_.dof()) - pinv * J;
+  if (chain_.dof() > 5 && (g_.nullspace_stiffness > 0 || g_.nullspace_damping > 0)) {
+    // The line leaves the tool's spin about its own axis free (and a 7-joint arm its elbow):
+    // the posture term acts in the null space of the five constrained directions.
+    Eigen::MatrixXd Jc(5, chain_.dof());
+    Jc << J.row(0), J.row(1), J.row(3), J.row(4), J.row(5);
+    const Eigen::MatrixXd JJt = Jc * Jc.transpose() + 1e-6 * Eigen::MatrixXd::Identity(5, 5);
+    const Eigen::MatrixXd pinv = Jc.transpose() * JJt.ldlt().solve(Eigen::MatrixXd::Identity(5, 5));
+    const Eigen::MatrixXd null = Eigen::MatrixXd::Identity(chain_.dof(), chain_.dof()) - pinv * Jc;
     tau += null.transpose() * (g_.nullspace_stiffness * (posture_ - q) - g_.nullspace_damping * dq);
   }
   out.saturated.assign(std::size_t(chain_.dof()), 0);

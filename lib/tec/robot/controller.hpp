@@ -32,8 +32,9 @@ struct Gains {
   // contact_force), the PID waits: a constant push D_z × approach_speed moves the tool along
   // the line instead, so the integral does not wind up in free air.
   double approach_speed = 0.01;  // m/s (0: the PID from the start)
-  // A 7-joint arm has one more joint than the task: without a posture term its self-motion
-  // drifts. τ_null = (I − J⁺J)ᵀ (k (q₀ − q) − d q̇), q₀ the first sample's posture.
+  // The line and the force constrain five directions; the tool's spin about its axis and a
+  // 7-joint arm's elbow are free and drift (to a joint limit) without a posture term:
+  // τ_null = (I − J₅⁺J₅)ᵀ (k (q₀ − q) − d q̇), q₀ the first sample's posture.
   double nullspace_stiffness = 5, nullspace_damping = 1;  // N·m/rad, N·m·s/rad
   double contact_force = 0.2;    // N: below the approach push D_z × approach_speed (0.5 N by default)
 };
@@ -75,6 +76,9 @@ class ContactController {
   // sensor frame (the flange), and the target line.
   ControlOutput step(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& dq, const Vector6& wrench_sensor,
                      const TargetLine& target);
+  // The same with the arm's kinematics at q already computed.
+  ControlOutput step(double t, const Kinematics& k, const Eigen::VectorXd& q, const Eigen::VectorXd& dq,
+                     const Vector6& wrench_sensor, const TargetLine& target);
   void reset();
   const Chain& chain() const { return chain_; }
 

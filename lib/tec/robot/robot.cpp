@@ -143,30 +143,30 @@ Eigen::Isometry3d flange_pose(const Chain& c, const Eigen::VectorXd& q) {
 
 Eigen::Isometry3d tool_pose(const Chain& c, const Eigen::VectorXd& q) { return flange_pose(c, q) * c.tool; }
 
-Jacobian jacobian_base(const Chain& c, const Eigen::VectorXd& q) {
+Jacobian jacobian_base(const Chain& c, const Eigen::VectorXd& q) { return kinematics(c, q).base; }
+
+Jacobian jacobian_tool(const Chain& c, const Eigen::VectorXd& q) { return kinematics(c, q).tool_frame; }
+
+Kinematics kinematics(const Chain& c, const Eigen::VectorXd& q) {
   check_q(c, q);
   cga::Multivector flange;
   const std::vector<cga::Multivector> frames = joint_motors(c, q, flange);
-  const Eigen::Vector3d p = (cga::transform(flange) * c.tool).translation();
-  Jacobian J(6, c.dof());
+  Kinematics k;
+  k.flange = cga::transform(flange);
+  k.tool = k.flange * c.tool;
+  const Eigen::Vector3d p = k.tool.translation();
+  k.base.resize(6, c.dof());
   for (int i = 0; i < c.dof(); ++i) {
     const Eigen::Isometry3d F = cga::transform(frames[std::size_t(i)]);
     const Eigen::Vector3d a = F.linear() * c.joints[std::size_t(i)].axis;
-    if (c.joints[std::size_t(i)].prismatic) {
-      J.col(i) << Eigen::Vector3d::Zero(), a;
-    } else {
-      J.col(i) << a, a.cross(p - F.translation());
-    }
+    if (c.joints[std::size_t(i)].prismatic) k.base.col(i) << Eigen::Vector3d::Zero(), a;
+    else k.base.col(i) << a, a.cross(p - F.translation());
   }
-  return J;
-}
-
-Jacobian jacobian_tool(const Chain& c, const Eigen::VectorXd& q) {
-  const Eigen::Matrix3d Rt = tool_pose(c, q).linear().transpose();
-  Jacobian J = jacobian_base(c, q);
-  J.topRows<3>() = Rt * J.topRows<3>();
-  J.bottomRows<3>() = Rt * J.bottomRows<3>();
-  return J;
+  const Eigen::Matrix3d Rt = k.tool.linear().transpose();
+  k.tool_frame.resize(6, c.dof());
+  k.tool_frame.topRows<3>() = Rt * k.base.topRows<3>();
+  k.tool_frame.bottomRows<3>() = Rt * k.base.bottomRows<3>();
+  return k;
 }
 
 Eigen::Matrix<double, 6, 6> adjoint(const Eigen::Isometry3d& T) {

@@ -49,6 +49,13 @@ Jacobian jacobian_base(const Chain& c, const Eigen::VectorXd& q);
 // The same in the tool frame (reference point and axes of the tool).
 Jacobian jacobian_tool(const Chain& c, const Eigen::VectorXd& q);
 
+// All of the above from one pass along the chain (the controller's and the simulator's step).
+struct Kinematics {
+  Eigen::Isometry3d flange, tool;
+  Jacobian base, tool_frame;  // jacobian_base, jacobian_tool
+};
+Kinematics kinematics(const Chain& c, const Eigen::VectorXd& q);
+
 // Adjoint maps of twists (ω; v) under a rigid motion T: Ad_T ξ.
 Eigen::Matrix<double, 6, 6> adjoint(const Eigen::Isometry3d& T);
 // A wrench (τ; f) given in frame A, expressed in frame B, T the pose of B in A.

@@ -172,9 +172,11 @@ SimResult simulate(const Chain& chain, const Gains& gains, double tau_rate, cons
       line.point = agent;
       line.normal = ((1 - a) * lines.normal.row(k) + a * lines.normal.row(k + 1)).normalized().transpose();
     }
-    const Eigen::Isometry3d flange = flange_pose(chain, q), tool = flange * chain.tool;
+    const Kinematics kin = kinematics(chain, q);
+    const Eigen::Isometry3d& flange = kin.flange;
+    const Eigen::Isometry3d& tool = kin.tool;
     const Eigen::Vector3d c = tool.translation();
-    const Jacobian J = jacobian_base(chain, q);
+    const Jacobian& J = kin.base;
     const Vector6 twist = J * dq;
     // Contact of the sponge sphere with the local surface.
     Eigen::Vector3d s = c, n = Eigen::Vector3d::UnitZ(), F = Eigen::Vector3d::Zero(), contact = Eigen::Vector3d::Zero();
@@ -209,7 +211,7 @@ SimResult simulate(const Chain& chain, const Gains& gains, double tau_rate, cons
       for (int i = 3; i < 6; ++i) held[i] += sensor.force_noise * rng.normal();
       next_sample += 1.0 / sensor.rate;
     }
-    const ControlOutput out = controller.step(t, q, dq, held, line);
+    const ControlOutput out = controller.step(t, kin, q, dq, held, line);
     t_log.push_back(t);
     q_log.push_back(q);
     dq_log.push_back(dq);
@@ -251,7 +253,7 @@ SimResult simulate(const Chain& chain, const Gains& gains, double tau_rate, cons
     for (int i = 0; i < N; ++i) kq(unsigned(i)) = q[i], kdq(unsigned(i)) = dq[i];
     dyn.JntToMass(kq, kM);
     dyn.JntToCoriolis(kq, kdq, kcor);
-    const Jacobian Jt = jacobian_tool(chain, q);
+    const Jacobian& Jt = kin.tool_frame;
     Eigen::MatrixXd A = kM.data + o.dt * Jt.transpose() * gains.D.asDiagonal() * Jt;
     A.diagonal().array() += o.dt * o.joint_friction;
     A.diagonal() += armature;
