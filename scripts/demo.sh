@@ -4,7 +4,7 @@
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 sh "$root/scripts/install-deps.sh"
-sh "$root/scripts/build.sh" --target tec-synth tec-info tec-convert tec-diff tec-laplace tec-eigs tec-target tec-cover tec-eval
+sh "$root/scripts/build.sh" --target tec-synth tec-info tec-convert tec-diff tec-laplace tec-eigs tec-target tec-cover tec-eval tec-track
 PATH="$root/build/tools:$PATH"
 out="$root/testdata/demo"
 mkdir -p "$out"
@@ -32,6 +32,10 @@ for s in 0,0.04,0.02 -0.04,0,0.07 0,-0.04,0.03; do
 done
 tec-eval "$out/cup_cover.h5" "$out"/cup_cover_*.h5 --metric epsilon_p --plot "$out/cup_metric.png" \
   --render "$out/cup_coverage.png" --color-by c --csv "$out/cup_metric.csv" --json
+# The robot side: a Franka Panda pressing a sponge with 5 N while following the first 10 s of the
+# agent (simulated at 1 kHz), and the controller replayed against the log it wrote.
+tec-track simulate --cover "$out/cup_cover.h5" --steps 10 -o "$out/cup_robot.h5" --json
+tec-track replay --log "$out/cup_robot.h5" --line-by log -o "$out/cup_replay.h5" --json
 # The closed loop: a second capture after cleaning (the X's arms half as long) becomes the next
 # target, voxel-filtered as the reference was.
 tec-synth --shape cylinder --radius 0.04 --height 0.1 -n 6000 --view -1,0,0 --noise 0.0005 \
