@@ -44,6 +44,7 @@ add_library(tec STATIC
   tec/eval/metrics.cpp
   tec/eval/aggregate.cpp
   tec/eval/plot.cpp
+  tec/eval/track.cpp
   tec/cga/cga.cpp
   tec/robot/robot.cpp
   tec/robot/controller.cpp

@@ -10,6 +10,7 @@
 #include "tec/eval/aggregate.hpp"
 #include "tec/eval/metrics.hpp"
 #include "tec/eval/plot.hpp"
+#include "tec/eval/track.hpp"
 #include "tec/io/atomic.hpp"
 #include "tec/target/build.hpp"
 
@@ -78,7 +79,11 @@ int main(int argc, char** argv) {
   app.add_option("--view", view, "--render: looking along DX,DY,DZ (default: least spread)")->type_name("DX,DY,DZ");
   app.add_option("--up", up, "--render: image up (default: most spread)")->type_name("X,Y,Z");
   app.add_option("--colormap", cmap, "--render: coolwarm | viridis | grey-red (default: grey-red for p and dirt, viridis otherwise)");
-  for (std::string* out : {&csv, &plot, &box, &render}) tool.watch_output(*out);
+  std::string track, track_plot;
+  app.add_option("--track", track, "A tec-track simulate log of the first run: force, contact, and the sponge's actual coverage")
+      ->type_name("LOG.h5");
+  app.add_option("--track-plot", track_plot, "--track: the normal contact force over time (.png or .svg)")->type_name("FILE");
+  for (std::string* out : {&csv, &plot, &box, &render, &track_plot}) tool.watch_output(*out);
   return tool.run(argc, argv, [&] {
     const std::vector<std::string>& names = tec::eval::series_names();
     if (std::find(names.begin(), names.end(), metric) == names.end())
@@ -172,8 +177,26 @@ int main(int argc, char** argv) {
       render_info = {{"file", render}, {"view", {used.view[0], used.view[1], used.view[2]}},
                      {"up", {used.up[0], used.up[1], used.up[2]}}, {"colormap", used.colormap}};
     }
+    nlohmann::json track_info;
+    if (!track.empty()) {
+      const tec::eval::TrackSeries ts = tec::eval::evaluate_track(track);
+      const tec::eval::ActualCoverage ac = tec::eval::actual_coverage(track, runs.front(), runs.front().radius());
+      track_info = ts.summary;
+      track_info["file"] = track;
+      track_info["actual_coverage"] = {{"epsilon_p", ac.epsilon_p}, {"virtual_epsilon_p", ac.virtual_epsilon_p},
+                                       {"total_variation_to_virtual", ac.difference}};
+      if (!track_plot.empty()) {
+        const double sample_dt = ts.t.size() > 1 ? ts.t[1] - ts.t[0] : 1.0;
+        tec::eval::plot_metric(track_plot, {{"contact force", {}, ts.force, Eigen::VectorXd::Zero(ts.force.size())}}, sample_dt,
+                               "normal force (N)", "the sponge's contact force");
+        track_info["plot"] = track_plot;
+      }
+    } else if (!track_plot.empty()) {
+      tec::fail(tec::Exit::usage, "", "--track-plot needs --track LOG.h5");
+    }
     tool.mark("output");
     auto& s = tool.summary();
+    if (!track_info.is_null()) s["track"] = track_info;
     s["metric"] = metric;
     s["runs"] = nlohmann::json::array();
     for (std::size_t i = 0; i < runs.size(); ++i) {

@@ -148,6 +148,9 @@ int main(int argc, char** argv) {
         f.set_attr("/track", "robot", robot_path);
         f.set_attr("/track", "force", g.force);
         f.set_attr("/track", "tool", tool_spec.empty() ? std::string("0,0,0.1") : tool_spec);
+        // Where the object was put: maps the true contacts back onto the coverage run's cloud.
+        const Eigen::Matrix4d pm = P.matrix();
+        f.set_attr("/track", "object_pose", std::vector<double>(pm.data(), pm.data() + 16));
         tec::io::write_root_attrs(f, {tool.history_line()}, nlohmann::json{{"tool", tool.name()}, {"parameters", tool.parameters()}}.dump());
       });
       out.commit();

@@ -1,6 +1,7 @@
 // tec-track replay as a user meets it: a CSV log, a coverage run's lines, errors by row and column.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -109,4 +110,14 @@ TEST(CliTrack, SimulatesAndItsLogReplaysToTheSameTorques) {
   const RunResult rep = run_tool("tec-track", {"replay", "--log", d / "log.h5", "--line-by", "log", "-o", d / "r.h5", "--json"});
   ASSERT_EQ(rep.status, 0) << rep.err;
   EXPECT_LT(json::parse(rep.out)["rms_difference_to_applied_nm"].get<double>(), 1e-9);
+  // tec-eval on the simulated log: no contact lost, and the sponge's actual coverage.
+  const RunResult ev = run_tool("tec-eval", {d / "c.h5", "--track", d / "log.h5", "--track-plot", d / "f.png", "--json"});
+  ASSERT_EQ(ev.status, 0) << ev.err;
+  const json e = json::parse(ev.out)["track"];
+  EXPECT_EQ(e["loss_of_contact_episodes"], 0);
+  EXPECT_GT(e["time_in_contact_s"].get<double>(), 8);
+  EXPECT_GT(e["actual_coverage"]["epsilon_p"].get<double>(), 0);
+  EXPECT_LT(e["actual_coverage"]["epsilon_p"].get<double>(), 1);
+  EXPECT_TRUE(std::filesystem::exists(d / "f.png"));
+  EXPECT_EQ(run_tool("tec-eval", {d / "c.h5", "--track", d / "c.h5"}).status, 65);  // not a simulated log
 }

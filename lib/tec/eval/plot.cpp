@@ -154,9 +154,15 @@ void plot_metric(const std::string& path, const std::vector<LineSet>& sets, doub
       if (r.size()) ymax = std::max(ymax, r.maxCoeff());
       tmax = std::max(tmax, double(r.size() - 1) * dt);
     }
-    if (s.mean.size()) ymax = std::max(ymax, (s.mean + s.std).maxCoeff());
+    if (s.mean.size()) {
+      ymax = std::max(ymax, (s.mean + s.std).maxCoeff());
+      tmax = std::max(tmax, double(s.mean.size() - 1) * dt);
+    }
   }
   const Frame f(0, std::max(tmax, dt), 0, ymax > 0 ? 1.05 * ymax : 1, 900, 560);
+  cairo_save(cr);
+  cairo_rectangle(cr, f.left, f.top, f.W - f.left - f.right, f.H - f.top - f.bottom);
+  cairo_clip(cr);
   for (std::size_t g = 0; g < sets.size(); ++g) {
     const LineSet& s = sets[g];
     const Eigen::Vector3d col = kPalette[g % 8];
@@ -180,12 +186,17 @@ void plot_metric(const std::string& path, const std::vector<LineSet>& sets, doub
     for (Eigen::Index t = 0; t < s.mean.size(); ++t)
       (t ? cairo_line_to : cairo_move_to)(cr, f.px(double(t) * dt), f.py(s.mean[t]));
     cairo_stroke(cr);
-    // Legend.
+  }
+  cairo_restore(cr);
+  for (std::size_t g = 0; g < sets.size(); ++g) {  // legend, outside the clip
+    const Eigen::Vector3d col = kPalette[g % 8];
     const double ly = f.top + 14 + 18 * double(g);
+    cairo_set_source_rgb(cr, col[0], col[1], col[2]);
     cairo_rectangle(cr, f.W - f.right - 230, ly - 5, 18, 4);
     cairo_fill(cr);
     cairo_set_source_rgb(cr, 0, 0, 0);
-    text(cr, f.W - f.right - 205, ly - 3, s.label + " (n=" + std::to_string(s.runs.size()) + ")", 0, 0.5);
+    const std::string n = sets[g].runs.empty() ? "" : " (n=" + std::to_string(sets[g].runs.size()) + ")";
+    text(cr, f.W - f.right - 205, ly - 3, sets[g].label + n, 0, 0.5);
   }
   f.axes(cr, "time (s)", ylabel, title);
   c.finish();

@@ -1,0 +1,74 @@
+#include "tec/eval/track.hpp"
+
+#include <cmath>
+
+#include "tec/core/error.hpp"
+#include "tec/geometry/kdtree.hpp"
+#include "tec/io/h5.hpp"
+
+namespace tec::eval {
+
+TrackSeries evaluate_track(const std::string& path) {
+  const h5::File f = h5::File::open(path);
+  if (!f.has("/track/contact_force")) fail(Exit::data, path, "no /track/contact_force: not a simulated log (make it with tec-track simulate)");
+  TrackSeries s;
+  s.t = f.read_vector("/track/t");
+  const h5::RowMatrixXd F = f.read_matrix("/track/contact_force"), C = f.read_matrix("/track/contact_point"),
+                        L = f.read_matrix("/track/line_point"), N = f.read_matrix("/track/line_normal");
+  std::vector<std::uint64_t> shape;
+  const std::vector<double> contact = f.read_flat("/track/in_contact", shape);
+  const Eigen::Index T = s.t.size();
+  s.force.resize(T), s.force_angle_deg.resize(T), s.distance.resize(T);
+  s.contact.resize(std::size_t(T));
+  long episodes = 0;
+  double in_contact = 0;
+  bool touched = false;
+  for (Eigen::Index i = 0; i < T; ++i) {
+    const bool c = contact[std::size_t(i)] != 0;
+    s.contact[std::size_t(i)] = c;
+    const Eigen::Vector3d n = N.row(i).transpose().normalized();
+    s.force[i] = c ? F.row(i).dot(n) : 0.0;  // the normal part, along the agent's normal
+    s.distance[i] = c ? (C.row(i) - L.row(i)).norm() : NAN;
+    const Eigen::Vector3d f3 = F.row(i).transpose();
+    s.force_angle_deg[i] = c && f3.norm() > 0 ? std::acos(std::clamp(f3.normalized().dot(n), -1.0, 1.0)) * 180 / M_PI : NAN;
+    if (i > 0 && c) in_contact += s.t[i] - s.t[i - 1];
+    if (touched && !c && contact[std::size_t(i - 1)]) ++episodes;
+    touched = touched || c;
+  }
+  s.summary = {{"samples", T}, {"time_in_contact_s", in_contact}, {"loss_of_contact_episodes", episodes}};
+  return s;
+}
+
+ActualCoverage actual_coverage(const std::string& path, const Run& run, double radius) {
+  const h5::File f = h5::File::open(path);
+  if (!f.has_attr("/track", "object_pose")) fail(Exit::data, path, "no object_pose: not a tec-track simulate log");
+  const nlohmann::json pose = f.attr("/track", "object_pose");
+  Eigen::Matrix4d m;
+  for (int k = 0; k < 16; ++k) m.data()[k] = pose[std::size_t(k)].get<double>();
+  Eigen::Isometry3d P;
+  P.matrix() = m;
+  const Eigen::Isometry3d back = P.inverse();
+  const Eigen::VectorXd t = f.read_vector("/track/t");
+  const h5::RowMatrixXd F = f.read_matrix("/track/contact_force"), C = f.read_matrix("/track/contact_point");
+  std::vector<std::uint64_t> shape;
+  const std::vector<double> contact = f.read_flat("/track/in_contact", shape);
+  const KdTree tree(run.points);
+  std::vector<std::pair<std::uint32_t, double>> near;
+  ActualCoverage a;
+  a.c = Eigen::VectorXd::Zero(run.points.rows());
+  for (Eigen::Index i = 1; i < t.size(); ++i) {
+    if (!contact[std::size_t(i)]) continue;
+    tree.radius(back * Eigen::Vector3d(C.row(i).transpose()), radius, near);
+    const double w = F.row(i).norm() * (t[i] - t[i - 1]);
+    for (const auto& q : near) a.c[q.first] += w;
+  }
+  if (!(a.c.sum() > 0)) fail(Exit::data, path, "the sponge never touched the run's surface");
+  a.c /= a.c.sum();
+  const Eigen::VectorXd& p = run.p;
+  a.epsilon_p = (p - a.c).cwiseMax(0.0).norm() / p.norm();
+  a.virtual_epsilon_p = (p - run.c).cwiseMax(0.0).norm() / p.norm();
+  a.difference = 0.5 * (a.c - run.c).cwiseAbs().sum();
+  return a;
+}
+
+}  // namespace tec::eval
