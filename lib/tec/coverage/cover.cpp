@@ -156,7 +156,8 @@ std::vector<AlphaStep> parse_alpha(const std::string& spec) {
       s.alpha = std::strtod(item.c_str(), &end);
       if (*end) bad();
     } else {
-      s.from_step = std::strtol(item.substr(0, colon).c_str(), &end, 10);
+      const std::string step = item.substr(0, colon);  // named: `end` points into it
+      s.from_step = std::strtol(step.c_str(), &end, 10);
       if (*end || colon == 0) bad();
       const std::string v = item.substr(colon + 1);
       s.alpha = std::strtod(v.c_str(), &end);
