@@ -63,52 +63,44 @@ Multivector Multivector::operator*(double s) const {
   return r;
 }
 
-Multivector Multivector::operator*(const Multivector& o) const {
-  // Over the non-zero blades only: motors have 8, points 5, lines 6 of the 32.
+namespace {
+
+// Sum over the pairs of non-zero blades (a, b) that `keep` accepts of sign(a, b) x_a y_b on blade
+// a ^ b: the geometric product keeps every pair, the outer product disjoint blades (where
+// a ^ b = a | b), the left contraction a ⊆ b. Motors have 8 of the 32 blades, points 5.
+template <class Keep>
+Multivector blade_product(const Multivector& x, const Multivector& y, Keep keep) {
   const Table& t = table();
   int ia[32], ib[32], na = 0, nb = 0;
   for (int i = 0; i < 32; ++i) {
-    if (c_[std::size_t(i)] != 0) ia[na++] = i;
-    if (o.c_[std::size_t(i)] != 0) ib[nb++] = i;
+    if (x[i] != 0) ia[na++] = i;
+    if (y[i] != 0) ib[nb++] = i;
   }
   Multivector r;
-  for (int x = 0; x < na; ++x) {
-    const int a = ia[x];
-    const double u = c_[std::size_t(a)];
+  for (int u = 0; u < na; ++u) {
+    const int a = ia[u];
     const auto& row = t.sign[std::size_t(a)];
-    for (int y = 0; y < nb; ++y) {
-      const int b = ib[y];
-      r.c_[std::size_t(a ^ b)] += row[std::size_t(b)] * u * o.c_[std::size_t(b)];
+    for (int v = 0; v < nb; ++v) {
+      const int b = ib[v];
+      if (keep(a, b)) r[a ^ b] += row[std::size_t(b)] * x[a] * y[b];
     }
   }
   return r;
 }
 
+}  // namespace
+
+Multivector Multivector::operator*(const Multivector& o) const {
+  return blade_product(*this, o, [](int, int) { return true; });
+}
+
 Multivector Multivector::operator^(const Multivector& o) const {
-  const Table& t = table();
-  int ia[32], ib[32], na = 0, nb = 0;
-  for (int i = 0; i < 32; ++i) {
-    if (c_[std::size_t(i)] != 0) ia[na++] = i;
-    if (o.c_[std::size_t(i)] != 0) ib[nb++] = i;
-  }
-  Multivector r;
-  for (int x = 0; x < na; ++x)
-    for (int y = 0; y < nb; ++y) {
-      const int a = ia[x], b = ib[y];
-      if (!(a & b)) r.c_[std::size_t(a | b)] += t.sign[std::size_t(a)][std::size_t(b)] * c_[std::size_t(a)] * o.c_[std::size_t(b)];
-    }
-  return r;
+  return blade_product(*this, o, [](int a, int b) { return (a & b) == 0; });
 }
 
 Multivector Multivector::operator|(const Multivector& o) const {
   // Left contraction: for orthogonal basis blades, the geometric product when a ⊆ b, else 0.
-  const Table& t = table();
-  Multivector r;
-  for (int a = 0; a < 32; ++a)
-    for (int b = 0; b < 32; ++b)
-      if ((a & b) == a && c_[std::size_t(a)] != 0 && o.c_[std::size_t(b)] != 0)
-        r.c_[std::size_t(a ^ b)] += t.sign[std::size_t(a)][std::size_t(b)] * c_[std::size_t(a)] * o.c_[std::size_t(b)];
-  return r;
+  return blade_product(*this, o, [](int a, int b) { return (a & b) == a; });
 }
 
 Multivector Multivector::reverse() const {
