@@ -218,12 +218,16 @@ ReplayResult replay(const Log& log, ContactController& c, const CoverLines* line
   return r;
 }
 
-void write_replay(h5::File& f, const Log& log, const ReplayResult& r) {
+void write_log(h5::File& f, const Log& log) {
   f.write_vector("/track/t", log.t);
   f.write_matrix("/track/q", log.q);
   f.write_matrix("/track/dq", log.dq);
   f.write_matrix("/track/wrench_measured", log.wrench);
   if (log.tau_applied.rows()) f.write_matrix("/track/tau_applied", log.tau_applied);
+}
+
+void write_replay(h5::File& f, const Log& log, const ReplayResult& r) {
+  write_log(f, log);
   f.write_matrix("/track/tau", r.tau);
   f.write_matrix("/track/w_line", r.w_line);
   f.write_matrix("/track/w_damping", r.w_damping);

@@ -43,5 +43,8 @@ struct ReplayResult {
 
 ReplayResult replay(const Log& log, ContactController& c, const CoverLines* lines, LineBy by, double contact_threshold);
 void write_replay(h5::File& f, const Log& log, const ReplayResult& r);
+// The log itself under /track, as read_log reads it back: t, q, dq, wrench_measured, and
+// tau_applied when the log has it.
+void write_log(h5::File& f, const Log& log);
 
 }  // namespace tec::robot

@@ -314,11 +314,7 @@ SimResult simulate(const Chain& chain, const Gains& gains, double tau_rate, cons
 
 void write_simulation(h5::File& f, const SimResult& r) {
   const Log& L = r.log;
-  f.write_vector("/track/t", L.t);
-  f.write_matrix("/track/q", L.q);
-  f.write_matrix("/track/dq", L.dq);
-  f.write_matrix("/track/wrench_measured", L.wrench);
-  f.write_matrix("/track/tau_applied", L.tau_applied);
+  write_log(f, L);
   f.write_matrix("/track/line_point", L.line_point);
   f.write_matrix("/track/line_normal", L.line_normal);
   f.write_matrix("/track/contact_point", r.contact_point);
