@@ -132,11 +132,8 @@ int main(int argc, char** argv) {
     }
     if (!starts_file.empty()) starts = read_starts(starts_file, start_index);
     tec::io::require_h5_name(output, tool.name());
-    if (!ply.empty() && ply != "-" && tec::io::format_from_extension(ply) != tec::io::Format::ply)
-      tec::fail(tec::Exit::usage, ply, "--ply writes PLY: name it .ply");
     tec::io::AtomicOutput out(output);
-    std::unique_ptr<tec::io::AtomicOutput> ply_out;
-    if (!ply.empty()) ply_out = std::make_unique<tec::io::AtomicOutput>(ply);
+    tec::io::PlySideOutput ply_out(ply);
     tec::io::DerivedH5 derived(input, out);
     if (!derived.from_hdf5()) tec::fail(tec::Exit::data, tec::display_input(input), "is not HDF5: run tec-laplace, tec-eigs and tec-target first");
     const std::string name = tec::display_input(input);
@@ -183,12 +180,10 @@ int main(int argc, char** argv) {
       v.set_field("source", r.s);
       v.set_field("target", pr.p);
       tool.stamp(v);
-      tec::PlyWriteOptions po;
-      po.format = ascii ? tec::ply::Format::ascii : tec::ply::Format::binary_little_endian;
-      ply_out->write(tec::ply::serialize(tec::cloud_to_ply(v, po)));
+      ply_out.write(v, ascii);
     }
-    derived.commit(tool.history_line(), nlohmann::json{{"tool", tool.name()}, {"parameters", tool.parameters()}}.dump());
-    if (ply_out) ply_out->commit();
+    derived.commit(tool.history_line(), tool.provenance());
+    if (ply_out) ply_out.commit();
     tool.mark("write");
     auto& s = tool.summary();
     s["output"] = output;

@@ -3,8 +3,8 @@
 #include "tec/cli/tool.hpp"
 #include "tec/core/error.hpp"
 #include "tec/io/atomic.hpp"
-#include "tec/io/bytes.hpp"
 #include "tec/io/cloud_io.hpp"
+#include "tec/io/derive.hpp"
 #include "tec/laplace/laplace_h5.hpp"
 #include "tec/spectral/eigs_h5.hpp"
 
@@ -27,32 +27,16 @@ int main(int argc, char** argv) {
     tec::io::require_h5_name(output, tool.name());
     tec::cli::Progress progress(tool.interactive(), "tec-eigs", 2);
     tec::io::AtomicOutput out(output);
-    // The output is the input plus /eigs: a copy of its bytes, in memory for pipes.
-    const bool in_memory = input == "-" || out.is_stdout();
-    std::unique_ptr<tec::h5::File> source;
-    tec::laplace::Stored lap;
-    if (in_memory) {
-      source = std::make_unique<tec::h5::File>(
-          tec::h5::File::from_image(tec::io::read_all(input), tec::display_input(input), true));
-      lap = tec::laplace::read_laplacian(*source);
-    } else {
-      lap = tec::laplace::read_laplacian(tec::h5::File::open(input));  // errors name the input
-      out.write_file_contents(input);
-      source = std::make_unique<tec::h5::File>(tec::h5::File::open(out.temp_path(), true));
-    }
-    tec::h5::File& f = *source;
+    // The output is the input plus /eigs.
+    tec::io::DerivedH5 derived(input, out, true);
+    const tec::laplace::Stored lap = tec::laplace::read_laplacian(derived.file());  // errors name the input
     tool.mark("read");
     const tec::spectral::Eigenpairs e =
         tec::with_file(tec::display_input(input), [&] { return tec::spectral::smallest_eigenpairs(lap.C, lap.M, o); });
     tool.mark("eigs");
     progress.update(1);
-    tec::spectral::write_eigs(f, e, float32 ? tec::h5::Store::f4 : tec::h5::Store::f8);
-    std::vector<std::string> history = tec::io::read_history(f);
-    history.push_back(tool.history_line());
-    tec::io::write_root_attrs(f, history, nlohmann::json{{"tool", tool.name()}, {"parameters", tool.parameters()}}.dump());
-    if (in_memory) out.write(f.image());
-    f.close();
-    out.commit();
+    tec::spectral::write_eigs(derived.file(), e, float32 ? tec::h5::Store::f4 : tec::h5::Store::f8);
+    derived.commit(tool.history_line(), tool.provenance());
     tool.mark("write");
     progress.update(2);
     auto& s = tool.summary();

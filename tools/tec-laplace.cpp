@@ -79,13 +79,10 @@ int main(int argc, char** argv) {
     if (!sor.empty() && !(sor[0] >= 1 && sor[1] > 0)) tec::fail(tec::Exit::usage, "", "--sor needs K >= 1 and STD > 0");
     // HDF5 out, PLY out: a name that says otherwise is a mistake worth stopping for.
     tec::io::require_h5_name(output, tool.name());
-    if (!ply.empty() && ply != "-" && tec::io::format_from_extension(ply) != tec::io::Format::ply)
-      tec::fail(tec::Exit::usage, ply, "--ply writes PLY: name it .ply");
     tec::cli::Progress progress(tool.interactive(), "tec-laplace", 3);
     // Outputs first: an unwritable destination fails before minutes of work.
     tec::io::AtomicOutput out(output);
-    std::unique_ptr<tec::io::AtomicOutput> ply_out;
-    if (!ply.empty()) ply_out = std::make_unique<tec::io::AtomicOutput>(ply);
+    tec::io::PlySideOutput ply_out(ply);
     tec::io::ReadOptions ro;
     ro.allow_nonfinite = drop_nonfinite;
     auto& s = tool.summary();
@@ -136,12 +133,10 @@ int main(int argc, char** argv) {
       }
       v.set_field("boundary", b);
       v.set_field("unreferenced", u);
-      tec::PlyWriteOptions po;
-      po.format = ascii ? tec::ply::Format::ascii : tec::ply::Format::binary_little_endian;
-      ply_out->write(tec::ply::serialize(tec::cloud_to_ply(v, po)));
+      ply_out.write(v, ascii);
     }
     out.commit();
-    if (ply_out) ply_out->commit();
+    if (ply_out) ply_out.commit();
     tool.mark("write");
     progress.update(3);
     s["output"] = output;

@@ -151,7 +151,7 @@ int main(int argc, char** argv) {
         // Where the object was put: maps the true contacts back onto the coverage run's cloud.
         const Eigen::Matrix4d pm = P.matrix();
         f.set_attr("/track", "object_pose", std::vector<double>(pm.data(), pm.data() + 16));
-        tec::io::write_root_attrs(f, {tool.history_line()}, nlohmann::json{{"tool", tool.name()}, {"parameters", tool.parameters()}}.dump());
+        tec::io::write_root_attrs(f, {tool.history_line()}, tool.provenance());
       });
       out.commit();
       tool.mark("write");
@@ -193,7 +193,7 @@ int main(int argc, char** argv) {
       f.set_attr("/track", "base", base);
       f.set_attr("/track", "tip", tip);
       f.set_attr("/track", "force", g.force);
-      tec::io::write_root_attrs(f, {tool.history_line()}, nlohmann::json{{"tool", tool.name()}, {"parameters", tool.parameters()}}.dump());
+      tec::io::write_root_attrs(f, {tool.history_line()}, tool.provenance());
     });
     out.commit();
     tool.mark("write");

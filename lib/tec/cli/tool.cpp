@@ -138,9 +138,11 @@ nlohmann::json Tool::parameters() const {
   return p;
 }
 
+std::string Tool::provenance() const { return nlohmann::json{{"tool", name_}, {"parameters", parameters()}}.dump(); }
+
 void Tool::stamp(Cloud& c) const {
   c.history.push_back(history_line_);
-  c.parameters = nlohmann::json{{"tool", name_}, {"parameters", parameters()}}.dump();
+  c.parameters = provenance();
 }
 
 void Tool::emit_summary(io::AtomicOutput* file) {

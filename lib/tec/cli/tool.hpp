@@ -49,6 +49,8 @@ class Tool {
   std::string history_line() const { return history_line_; }
   // Options actually used (defaults included), without output paths and plumbing options.
   nlohmann::json parameters() const;
+  // The JSON a file's "parameters" attribute holds: {"tool": name, "parameters": parameters()}.
+  std::string provenance() const;
   // Appends history_line() and sets parameters() on a cloud that is about to be written.
   void stamp(Cloud& c) const;
 

@@ -75,6 +75,22 @@ void write_h5(AtomicOutput& out, const std::function<void(h5::File&)>& fill) {
   }
 }
 
+PlySideOutput::PlySideOutput(const std::string& path) {
+  if (path.empty()) return;
+  if (path != "-" && format_from_extension(path) != Format::ply) fail(Exit::usage, path, "--ply writes PLY: name it .ply");
+  out_ = std::make_unique<AtomicOutput>(path);
+}
+
+PlySideOutput::~PlySideOutput() = default;
+
+void PlySideOutput::write(const Cloud& c, bool ascii) {
+  PlyWriteOptions po;
+  po.format = ascii ? ply::Format::ascii : ply::Format::binary_little_endian;
+  out_->write(ply::serialize(cloud_to_ply(c, po)));
+}
+
+void PlySideOutput::commit() { out_->commit(); }
+
 void require_h5_name(const std::string& path, const std::string& tool) {
   const Format f = path == "-" ? Format::unknown : format_from_extension(path);
   if (f != Format::unknown && f != Format::hdf5) fail(Exit::usage, path, tool + " writes HDF5: name the output .h5");

@@ -2,6 +2,7 @@
 // Reading and writing a Cloud in any supported format, chosen by extension, by an explicit
 // format name, or (for "-" and unknown extensions on input) by the file's first bytes.
 #include <functional>
+#include <memory>
 #include <string>
 
 #include "tec/io/cloud.hpp"
@@ -46,6 +47,20 @@ Cloud read_mesh(const std::string& bytes, const std::string& path, Format f, boo
 
 // Fills an HDF5 output: in memory and then onto stdout for "-", else in the temporary file.
 void write_h5(AtomicOutput& out, const std::function<void(h5::File&)>& fill);
+// The optional PLY a tool writes beside its HDF5 output (--ply FILE; "" = none): the name is
+// checked (Exit::usage unless .ply or "-") and the temporary opened at once.
+class PlySideOutput {
+ public:
+  explicit PlySideOutput(const std::string& path);
+  ~PlySideOutput();
+  explicit operator bool() const { return out_ != nullptr; }
+  void write(const Cloud& c, bool ascii);
+  void commit();
+
+ private:
+  std::unique_ptr<AtomicOutput> out_;
+};
+
 // Refuses an output name whose extension names another format than HDF5 (Exit::usage).
 void require_h5_name(const std::string& path, const std::string& tool);
 

@@ -7,14 +7,18 @@
 
 namespace tec::io {
 
-DerivedH5::DerivedH5(const std::string& input, AtomicOutput& out) : out_(out) {
-  const std::string name = display_input(input);
+DerivedH5::DerivedH5(const std::string& input, AtomicOutput& out, bool hdf5_only) : out_(out), name_(display_input(input)) {
+  const std::string& name = name_;
   const std::string bytes = input == "-" ? read_all("-") : std::string();
-  const Format f = input == "-" ? detect_input_format(input, bytes.substr(0, 512)) : detect_input_format(input, read_head(input, 512));
+  // hdf5_only: whatever the input is, it is opened as HDF5 below, which says why it is not.
+  const Format f = hdf5_only ? Format::hdf5
+                   : input == "-" ? detect_input_format(input, bytes.substr(0, 512))
+                                  : detect_input_format(input, read_head(input, 512));
   from_hdf5_ = f == Format::hdf5;
   in_memory_ = input == "-" || out.is_stdout();
   if (!from_hdf5_) {
     cloud_ = input == "-" ? parse_cloud(bytes, input) : read_cloud(input);
+    have_cloud_ = true;
     file_ = std::make_unique<h5::File>(in_memory_ ? h5::File::in_memory() : h5::File::create(out.temp_path()));
     write_cloud_h5(*file_, cloud_);
     return;
@@ -28,7 +32,14 @@ DerivedH5::DerivedH5(const std::string& input, AtomicOutput& out) : out_(out) {
     file_ = std::make_unique<h5::File>(h5::File::open(out.temp_path(), true));
     file_->set_name(name);
   }
-  cloud_ = with_file(name, [&] { return read_cloud_h5(*file_); });
+}
+
+const Cloud& DerivedH5::cloud() {
+  if (!have_cloud_) {
+    cloud_ = with_file(name_, [&] { return read_cloud_h5(*file_); });
+    have_cloud_ = true;
+  }
+  return cloud_;
 }
 
 DerivedH5::~DerivedH5() = default;

@@ -16,14 +16,16 @@ class DerivedH5 {
  public:
   // An HDF5 input is copied: byte for byte into the output's temporary (a named input and
   // output), or in memory (stdin or stdout). Any other cloud format starts a new file that
-  // holds the cloud. Errors reading it name the input.
-  DerivedH5(const std::string& input, AtomicOutput& out);
+  // holds the cloud, unless `hdf5_only` (then it is refused as not HDF5). Errors reading it
+  // name the input.
+  DerivedH5(const std::string& input, AtomicOutput& out, bool hdf5_only = false);
   ~DerivedH5();
   DerivedH5(const DerivedH5&) = delete;
   DerivedH5& operator=(const DerivedH5&) = delete;
 
   h5::File& file() { return *file_; }
-  const Cloud& cloud() const { return cloud_; }  // the input's points, colours, normals, fields
+  // The input's points, colours, normals, fields (read from an HDF5 input on first use).
+  const Cloud& cloud();
   bool from_hdf5() const { return from_hdf5_; }
   // Appends the history line, sets the parameters, writes the bytes out (stdout) or closes
   // the temporary, and commits the output.
@@ -33,7 +35,8 @@ class DerivedH5 {
   AtomicOutput& out_;
   std::unique_ptr<h5::File> file_;
   Cloud cloud_;
-  bool in_memory_ = false, from_hdf5_ = false;
+  std::string name_;
+  bool in_memory_ = false, from_hdf5_ = false, have_cloud_ = false;
 };
 
 }  // namespace tec::io
