@@ -60,6 +60,18 @@ Surface surface(synth::Shape shape, std::size_t n, int k) {
   return s;
 }
 
+// How far a projected agent lies from a fresh local fit at it (0 when it is on the surface the
+// loop sees); −1 when fewer than 10 points are near.
+double off_local_fit(const KdTree& tree, const Points& P, const Eigen::Vector3d& x, double radius) {
+  std::vector<std::pair<std::uint32_t, double>> near;
+  tree.radius(x, radius, near);
+  std::vector<std::uint32_t> idx;
+  for (const auto& q : near) idx.push_back(q.first);
+  if (idx.size() < 10) return -1;
+  const coverage::TangentFit f = coverage::fit_tangent(P, idx, x, radius);
+  return (coverage::project_onto(f, x).point - x).norm();
+}
+
 }  // namespace
 
 TEST(Cga, FitRecoversANoisySphericalPatchAndAPlane) {
@@ -201,12 +213,7 @@ TEST(Cover, AgentStaysOnTheSurfaceAndReachesTheCapFromTheAntipode) {
   const auto seen = [&](const coverage::StepRecord& r) {
     const coverage::AgentState& a = (*r.agents)[0];
     // On the local fit: a fresh fit at the projected point passes through it.
-    std::vector<std::pair<std::uint32_t, double>> near;
-    tree.radius(a.projected, o.radius, near);
-    std::vector<std::uint32_t> idx;
-    for (const auto& q : near) idx.push_back(q.first);
-    const coverage::TangentFit f = coverage::fit_tangent(s.cloud.points, idx, a.projected, o.radius);
-    worst_off = std::max(worst_off, (coverage::project_onto(f, a.projected).point - a.projected).norm());
+    worst_off = std::max(worst_off, off_local_fit(tree, s.cloud.points, a.projected, o.radius));
     if (reached < 0 && a.projected.z() > R * std::cos(0.015 / R)) reached = r.t;
   };
   const coverage::Result res = coverage::run_coverage(pr, {Eigen::Vector3d(0, 0, -R)}, o, seen);
@@ -269,13 +276,7 @@ TEST(Cover, AgentStaysOnACup) {
   double worst_off = 0;
   const auto seen = [&](const coverage::StepRecord& r) {
     const coverage::AgentState& a = (*r.agents)[0];
-    std::vector<std::pair<std::uint32_t, double>> near;
-    tree.radius(a.projected, o.radius, near);
-    std::vector<std::uint32_t> idx;
-    for (const auto& q : near) idx.push_back(q.first);
-    if (idx.size() < 10) return;
-    const coverage::TangentFit f = coverage::fit_tangent(s.cloud.points, idx, a.projected, o.radius);
-    worst_off = std::max(worst_off, (coverage::project_onto(f, a.projected).point - a.projected).norm());
+    worst_off = std::max(worst_off, off_local_fit(tree, s.cloud.points, a.projected, o.radius));
   };
   const Eigen::Vector3d start = s.cloud.points.row(0).transpose();
   const coverage::Result res = coverage::run_coverage(pr, {start}, o, seen);

@@ -34,6 +34,29 @@ KDL::Chain kdl_panda(const Eigen::Isometry3d& tool) {
   return c;
 }
 
+// KDL's tool pose and Jacobian (rows: linear, then angular; reference point at the tool), the
+// Jacobian's axes those of the base or, with tool_axes, of the tool.
+KDL::Jacobian kdl_jacobian(const KDL::Chain& k, const Eigen::VectorXd& q, bool tool_axes, KDL::Frame& F) {
+  KDL::JntArray kq(k.getNrOfJoints());
+  for (unsigned i = 0; i < kq.rows(); ++i) kq(i) = q[i];
+  KDL::ChainFkSolverPos_recursive(k).JntToCart(kq, F);
+  KDL::Jacobian J(k.getNrOfJoints());
+  KDL::ChainJntToJacSolver(k).JntToJac(kq, J);
+  if (tool_axes) J.changeBase(F.M.Inverse());
+  return J;
+}
+
+// Largest difference between ours (ω; v) and KDL's (v; ω).
+double worst_difference(const robot::Jacobian& ours, const KDL::Jacobian& J) {
+  double worst = 0;
+  for (int i = 0; i < ours.cols(); ++i)
+    for (int r = 0; r < 3; ++r) {
+      worst = std::max(worst, std::abs(ours(r, i) - J(3 + r, i)));
+      worst = std::max(worst, std::abs(ours(3 + r, i) - J(r, i)));
+    }
+  return worst;
+}
+
 }  // namespace
 
 TEST(Robot, PandaMatchesKdlAtRandomConfigurations) {
@@ -42,36 +65,20 @@ TEST(Robot, PandaMatchesKdlAtRandomConfigurations) {
   EXPECT_EQ(c.effort_limits(), (Eigen::VectorXd(7) << 87, 87, 87, 87, 12, 12, 12).finished());
   c.tool = robot::parse_offset("0.01,-0.02,0.15,0.1,0.2,0.3");
   const KDL::Chain k = kdl_panda(c.tool);
-  KDL::ChainFkSolverPos_recursive fk(k);
-  KDL::ChainJntToJacSolver jac(k);
   Rng rng(5);
   double worst_pose = 0, worst_jac = 0, worst_ee = 0;
   for (int n = 0; n < 1000; ++n) {
     Eigen::VectorXd q(7);
-    KDL::JntArray kq(7);
-    for (int i = 0; i < 7; ++i) kq(i) = q[i] = rng.uniform(c.joints[std::size_t(i)].lower, c.joints[std::size_t(i)].upper);
+    for (int i = 0; i < 7; ++i) q[i] = rng.uniform(c.joints[std::size_t(i)].lower, c.joints[std::size_t(i)].upper);
     KDL::Frame F;
-    fk.JntToCart(kq, F);
+    const KDL::Jacobian J = kdl_jacobian(k, q, false, F);
     const Eigen::Isometry3d T = robot::tool_pose(c, q);
     for (int r = 0; r < 3; ++r) {
       worst_pose = std::max(worst_pose, std::abs(T.translation()[r] - F.p(r)));
       for (int s = 0; s < 3; ++s) worst_pose = std::max(worst_pose, std::abs(T.linear()(r, s) - F.M(r, s)));
     }
-    KDL::Jacobian J(7);
-    jac.JntToJac(kq, J);  // rows: linear velocity, then angular; reference point at the tool
-    const robot::Jacobian ours = robot::jacobian_base(c, q);
-    for (int i = 0; i < 7; ++i)
-      for (int r = 0; r < 3; ++r) {
-        worst_jac = std::max(worst_jac, std::abs(ours(r, i) - J(3 + r, i)));
-        worst_jac = std::max(worst_jac, std::abs(ours(3 + r, i) - J(r, i)));
-      }
-    J.changeBase(F.M.Inverse());  // the tool frame's axes
-    const robot::Jacobian ee = robot::jacobian_tool(c, q);
-    for (int i = 0; i < 7; ++i)
-      for (int r = 0; r < 3; ++r) {
-        worst_ee = std::max(worst_ee, std::abs(ee(r, i) - J(3 + r, i)));
-        worst_ee = std::max(worst_ee, std::abs(ee(3 + r, i) - J(r, i)));
-      }
+    worst_jac = std::max(worst_jac, worst_difference(robot::jacobian_base(c, q), J));
+    worst_ee = std::max(worst_ee, worst_difference(robot::jacobian_tool(c, q), kdl_jacobian(k, q, true, F)));
   }
   EXPECT_LT(worst_pose, 1e-12);
   EXPECT_LT(worst_jac, 1e-12);
@@ -144,16 +151,8 @@ TEST(Robot, ReplayGivesTheTorquesComputedIndependently) {
   robot::ContactController k(c, g, c.effort_limits(), 1000);
   const robot::ReplayResult r = robot::replay(log, k, nullptr, robot::LineBy::log, 0.5);
   // KDL's Jacobian of the same chain, in the tool frame.
-  const KDL::Chain kc = kdl_panda(c.tool);
-  KDL::ChainJntToJacSolver jac(kc);
-  KDL::ChainFkSolverPos_recursive fk(kc);
-  KDL::JntArray kq(7);
-  for (int i = 0; i < 7; ++i) kq(i) = q[i];
   KDL::Frame F;
-  fk.JntToCart(kq, F);
-  KDL::Jacobian J(7);
-  jac.JntToJac(kq, J);
-  J.changeBase(F.M.Inverse());
+  const KDL::Jacobian J = kdl_jacobian(kdl_panda(c.tool), q, true, F);
   const double e = 3, dt = 0.001;
   double integral = 0;
   for (int s = 0; s < n; ++s) {
