@@ -79,11 +79,13 @@ int main(int argc, char** argv) {
   app.add_option("--view", view, "--render: looking along DX,DY,DZ (default: least spread)")->type_name("DX,DY,DZ");
   app.add_option("--up", up, "--render: image up (default: most spread)")->type_name("X,Y,Z");
   app.add_option("--colormap", cmap, "--render: coolwarm | viridis | grey-red (default: grey-red for p and dirt, viridis otherwise)");
-  std::string track, track_plot;
+  std::string track, track_plot, track_axis_plot, track_distance_plot;
   app.add_option("--track", track, "A tec-track simulate log of the first run: force, contact, and the sponge's actual coverage")
       ->type_name("LOG.h5");
-  app.add_option("--track-plot", track_plot, "--track: the normal contact force over time (.png or .svg)")->type_name("FILE");
-  for (std::string* out : {&csv, &plot, &box, &render, &track_plot}) tool.watch_output(*out);
+  app.add_option("--track-plot", track_plot, "--track: the normal contact force against f_d over time (.png or .svg)")->type_name("FILE");
+  app.add_option("--track-axis-plot", track_axis_plot, "--track: the tool axis's angle to the surface normal over time")->type_name("FILE");
+  app.add_option("--track-distance-plot", track_distance_plot, "--track: the contact's distance to the agent over time")->type_name("FILE");
+  for (std::string* out : {&csv, &plot, &box, &render, &track_plot, &track_axis_plot, &track_distance_plot}) tool.watch_output(*out);
   return tool.run(argc, argv, [&] {
     const std::vector<std::string>& names = tec::eval::series_names();
     if (std::find(names.begin(), names.end(), metric) == names.end())
@@ -179,20 +181,35 @@ int main(int argc, char** argv) {
     }
     nlohmann::json track_info;
     if (!track.empty()) {
-      const tec::eval::TrackSeries ts = tec::eval::evaluate_track(track);
+      const tec::eval::TrackSeries ts = tec::eval::evaluate_track(track, runs.front().radius());
       const tec::eval::ActualCoverage ac = tec::eval::actual_coverage(track, runs.front(), runs.front().radius());
       track_info = ts.summary;
       track_info["file"] = track;
       track_info["actual_coverage"] = {{"epsilon_p", ac.epsilon_p}, {"virtual_epsilon_p", ac.virtual_epsilon_p},
                                        {"total_variation_to_virtual", ac.difference}};
+      const double sample_dt = ts.t.size() > 1 ? ts.t[1] - ts.t[0] : 1.0;
+      const Eigen::VectorXd none = Eigen::VectorXd::Zero(ts.t.size());
       if (!track_plot.empty()) {
-        const double sample_dt = ts.t.size() > 1 ? ts.t[1] - ts.t[0] : 1.0;
-        tec::eval::plot_metric(track_plot, {{"contact force", {}, ts.force, Eigen::VectorXd::Zero(ts.force.size())}}, sample_dt,
-                               "normal force (N)", "the sponge's contact force");
+        std::vector<tec::eval::LineSet> sets{{"contact force", {}, ts.force, none}};
+        if (std::isfinite(ts.desired_force)) sets.push_back({"f_d", {}, Eigen::VectorXd::Constant(ts.t.size(), ts.desired_force), none});
+        tec::eval::plot_metric(track_plot, sets, sample_dt, "normal force (N)", "the sponge's contact force");
         track_info["plot"] = track_plot;
       }
-    } else if (!track_plot.empty()) {
-      tec::fail(tec::Exit::usage, "", "--track-plot needs --track LOG.h5");
+      if (!track_axis_plot.empty()) {
+        tec::eval::plot_metric(track_axis_plot,
+                               {{"tool axis", {}, ts.axis_angle_deg, none}, {"3 degrees", {}, Eigen::VectorXd::Constant(ts.t.size(), 3.0), none}},
+                               sample_dt, "angle to the surface normal (deg)", "the tool axis against the normal at the contact");
+        track_info["axis_plot"] = track_axis_plot;
+      }
+      if (!track_distance_plot.empty()) {
+        const double r_a = runs.front().radius();
+        tec::eval::plot_metric(track_distance_plot,
+                               {{"contact to agent", {}, ts.distance * 1000, none}, {"r_a", {}, Eigen::VectorXd::Constant(ts.t.size(), r_a * 1000), none}},
+                               sample_dt, "distance (mm)", "the sponge's contact against the agent");
+        track_info["distance_plot"] = track_distance_plot;
+      }
+    } else if (!track_plot.empty() || !track_axis_plot.empty() || !track_distance_plot.empty()) {
+      tec::fail(tec::Exit::usage, "", "--track-plot, --track-axis-plot and --track-distance-plot need --track LOG.h5");
     }
     tool.mark("output");
     auto& s = tool.summary();

@@ -107,13 +107,17 @@ int main(int argc, char** argv) {
   sim->add_option("--approach-height", so.approach_height, "Start this far above the surface (m)")->check(tec::cli::positive())
       ->capture_default_str();
   sim->add_option("--seed", sensor.seed, "Seed of the sensor noise")->capture_default_str();
-  sim->add_option("--normal-smoothing", so.normal_smoothing, "Gaussian smoothing of the agent's normals over steps (sigma; 0: none)")
+  sim->add_option("--surface-radius", so.surface_radius, "Radius of the local surface fit the sponge touches (m; 0: twice the agent's)")
       ->check(tec::cli::non_negative())->capture_default_str();
+  std::string line_normals = "surface";
+  sim->add_option("--line-normals", line_normals, "Target line direction: the surface fit at the agent, or the run's recorded normals")
+      ->check(CLI::IsMember({"surface", "cover"}))->capture_default_str();
   tool.watch_output(sim_out);
   return tool.run(argc, argv, [&] {
     if (!K.empty()) g.K = six(K, "--stiffness");
     if (!D.empty()) g.D = six(D, "--damping");
     if (sim->parsed()) {
+      so.refit_line_normals = line_normals == "surface";
       tec::io::require_h5_name(sim_out, tool.name());
       tec::io::AtomicOutput out(sim_out);
       tec::robot::Chain chain = tec::robot::load_urdf(robot_path, base, tip);

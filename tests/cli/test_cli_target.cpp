@@ -1,6 +1,7 @@
 // tec-target as a user meets it: the paper's clouds, the pipeline, the closed loop, errors.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -127,4 +128,48 @@ TEST(CliTarget, ClearErrorsAndNothingWritten) {
   EXPECT_EQ(run_tool("tec-target", {d / "s.ply", "-o", d / "t.h5", "--disk", "0,0,1"}).status, 64);
   EXPECT_EQ(run_tool("tec-target", {d / "s.ply", "-o", d / "t.h5", "--smooth", "10", "--disk", "0,0,0.05,0.01"}).status, 65);
   EXPECT_EQ(d.files(), (std::vector<std::string>{"col.txt", "mask.png", "s.ply", "white.pgm"}));
+}
+
+TEST(CliTarget, ColourRulesAndADatasetGiveTheSameTargetAsThePaintedField) {
+  // tec-synth paints its X pure red on grey: an RGB tolerance, an HSV range and the painted
+  // field itself as a dataset all select exactly the painted points.
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "-n", "1500", "--target", "x"}).status, 0);
+  ASSERT_EQ(run_tool("tec-laplace", {d / "s.ply", "-o", d / "l.h5"}).status, 0);
+  const Eigen::VectorXd painted = tec::h5::File::open(d / "l.h5").read_vector("/fields/target");
+  ASSERT_GT((painted.array() > 0).count(), 10);
+  const auto raw_of = [&](const std::vector<std::string>& source) {
+    std::vector<std::string> args{d / "l.h5", "-o", d / "t.h5"};
+    args.insert(args.end(), source.begin(), source.end());
+    const RunResult r = run_tool("tec-target", args);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return r.status == 0 ? Eigen::VectorXd(tec::h5::File::open(d / "t.h5").read_vector("/target/raw")) : Eigen::VectorXd();
+  };
+  const Eigen::VectorXd rgb = raw_of({"--color", "255,0,0", "--tolerance", "20"});
+  const Eigen::VectorXd hsv = raw_of({"--hsv", "350:10,0.8:1,0.8:1"});
+  const Eigen::VectorXd set = raw_of({"--dataset", std::string(d / "l.h5") + ":/fields/target"});
+  for (const Eigen::VectorXd* v : {&rgb, &hsv, &set}) {
+    ASSERT_EQ(v->size(), painted.size());
+    for (Eigen::Index i = 0; i < painted.size(); ++i) ASSERT_EQ((*v)[i] > 0, painted[i] > 0) << i;
+  }
+  EXPECT_LT((set - painted).cwiseAbs().maxCoeff(), 1e-12);  // the values themselves, not a mask
+  // A soft colour rule weighs by distance: the painted points still carry the most.
+  const Eigen::VectorXd soft = raw_of({"--color", "255,0,0", "--soft", "40"});
+  ASSERT_EQ(soft.size(), painted.size());
+  EXPECT_GT(soft.minCoeff(), -1e-15);
+  double least_painted = INFINITY, most_other = 0;
+  for (Eigen::Index i = 0; i < painted.size(); ++i) {
+    if (painted[i] > 0) least_painted = std::min(least_painted, soft[i]);
+    else most_other = std::max(most_other, soft[i]);
+  }
+  EXPECT_GT(least_painted, most_other);
+  // Errors name the source and leave nothing.
+  std::filesystem::remove(d / "t.h5");
+  const RunResult missing = run_tool("tec-target", {d / "l.h5", "-o", d / "t.h5", "--dataset", std::string(d / "l.h5") + ":/fields/nope"});
+  EXPECT_EQ(missing.status, 65);
+  EXPECT_NE(missing.err.find("/fields/nope"), std::string::npos) << missing.err;
+  const RunResult bad = run_tool("tec-target", {d / "l.h5", "-o", d / "t.h5", "--hsv", "350:10,0.8"});
+  EXPECT_EQ(bad.status, 64) << bad.err;
+  EXPECT_NE(bad.err.find("--hsv"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(d / "t.h5"));
 }

@@ -105,19 +105,26 @@ TEST(CliTrack, SimulatesAndItsLogReplaysToTheSameTorques) {
   EXPECT_EQ(j["loss_of_contact_samples"], 0);
   const tec::h5::File f = tec::h5::File::open(d / "log.h5");
   for (const char* path : {"/track/t", "/track/q", "/track/dq", "/track/wrench_measured", "/track/tau_applied",
-                           "/track/contact_point", "/track/contact_force", "/track/in_contact"})
+                           "/track/contact_point", "/track/contact_force", "/track/in_contact", "/track/contact_normal", "/track/axis_angle"})
     EXPECT_TRUE(f.has(path)) << path;
   const RunResult rep = run_tool("tec-track", {"replay", "--log", d / "log.h5", "--line-by", "log", "-o", d / "r.h5", "--json"});
   ASSERT_EQ(rep.status, 0) << rep.err;
   EXPECT_LT(json::parse(rep.out)["rms_difference_to_applied_nm"].get<double>(), 1e-9);
   // tec-eval on the simulated log: no contact lost, and the sponge's actual coverage.
-  const RunResult ev = run_tool("tec-eval", {d / "c.h5", "--track", d / "log.h5", "--track-plot", d / "f.png", "--json"});
+  const RunResult ev = run_tool("tec-eval", {d / "c.h5", "--track", d / "log.h5", "--track-plot", d / "f.png", "--track-axis-plot",
+                                             d / "a.svg", "--track-distance-plot", d / "dist.png", "--json"});
   ASSERT_EQ(ev.status, 0) << ev.err;
   const json e = json::parse(ev.out)["track"];
   EXPECT_EQ(e["loss_of_contact_episodes"], 0);
   EXPECT_GT(e["time_in_contact_s"].get<double>(), 8);
   EXPECT_GT(e["actual_coverage"]["epsilon_p"].get<double>(), 0);
   EXPECT_LT(e["actual_coverage"]["epsilon_p"].get<double>(), 1);
-  EXPECT_TRUE(std::filesystem::exists(d / "f.png"));
+  // The shares agree with the simulator's own (same samples, same normals).
+  for (const char* k : {"force_within_15_percent", "axis_within_3_degrees"})
+    EXPECT_NEAR(e[k].get<double>(), j[k].get<double>(), 2e-3) << k;
+  for (const char* plot : {"f.png", "a.svg", "dist.png"}) EXPECT_TRUE(std::filesystem::exists(d / plot)) << plot;
+  const RunResult lone = run_tool("tec-eval", {d / "c.h5", "--track-axis-plot", d / "x.png"});
+  EXPECT_EQ(lone.status, 64);
+  EXPECT_NE(lone.err.find("need --track"), std::string::npos) << lone.err;
   EXPECT_EQ(run_tool("tec-eval", {d / "c.h5", "--track", d / "c.h5"}).status, 65);  // not a simulated log
 }

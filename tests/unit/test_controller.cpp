@@ -120,41 +120,116 @@ TEST(Controller, LimitsAreApplied) {
   EXPECT_LE((b.tau - a.tau).cwiseAbs().maxCoeff(), 10 * 0.001 + 1e-12);
 }
 
-TEST(Simulate, PressesAndFollowsOnACylinderAndReplayReproducesTheTorques) {
-  // A cylinder of radius 5 cm standing on z, the agent walking up its side at 3 mm/s.
+namespace {
+
+// A cylinder of radius 5 cm standing on z, its side's point (0.05, 0, 6 cm) turned up
+// (then turned by `extra_turn`) and put at (0.5, 0, 0.2) in front of the robot; `steps` agent
+// positions walk up the side from 4 cm at 3 mm per 1 s step.
+struct Scene {
+  Points cloud;
+  robot::CoverLines lines;
+};
+Scene cylinder_scene(int steps, const Eigen::Matrix3d& extra_turn = Eigen::Matrix3d::Identity()) {
   synth::Options so;
   so.shape = synth::Shape::cylinder;
   so.radius = 0.05;
   so.height = 0.12;
   so.n = 6000;
-  Points cloud = synth::generate(so).points;
-  robot::CoverLines lines;
-  const int steps = 6;
-  lines.point.resize(steps, 3);
-  lines.normal.resize(steps, 3);
+  Scene sc;
+  sc.cloud = synth::generate(so).points;
+  sc.lines.point.resize(steps, 3);
+  sc.lines.normal.resize(steps, 3);
   for (int k = 0; k < steps; ++k) {
-    lines.point.row(k) << 0.05, 0, 0.04 + 0.003 * k;
-    lines.normal.row(k) << 1, 0, 0;
+    sc.lines.point.row(k) << 0.05, 0, 0.04 + 0.003 * k;
+    sc.lines.normal.row(k) << 1, 0, 0;
   }
-  // Placed in front of the robot, the agent's normal turned up.
   Eigen::Isometry3d P = Eigen::Isometry3d::Identity();
-  P.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  P.linear() = extra_turn * Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
   P.translation() = Eigen::Vector3d(0.5, 0, 0.2) - P.linear() * Eigen::Vector3d(0, 0, 0.06);
-  for (Eigen::Index i = 0; i < cloud.rows(); ++i) cloud.row(i) = (P * Eigen::Vector3d(cloud.row(i).transpose())).transpose();
+  for (Eigen::Index i = 0; i < sc.cloud.rows(); ++i) sc.cloud.row(i) = (P * Eigen::Vector3d(sc.cloud.row(i).transpose())).transpose();
   for (int k = 0; k < steps; ++k) {
-    lines.point.row(k) = (P * Eigen::Vector3d(lines.point.row(k).transpose())).transpose();
-    lines.normal.row(k) = (P.linear() * lines.normal.row(k).transpose()).transpose();
+    sc.lines.point.row(k) = (P * Eigen::Vector3d(sc.lines.point.row(k).transpose())).transpose();
+    sc.lines.normal.row(k) = (P.linear() * sc.lines.normal.row(k).transpose()).transpose();
   }
+  return sc;
+}
+
+robot::SimResult simulate(const Scene& sc, const robot::Chain& c, robot::SimOptions o = {}) {
+  return robot::simulate(c, robot::Gains{}, 1000, sc.cloud, sc.lines, robot::Sponge{}, robot::SensorModel{}, o, 0.0075);
+}
+
+}  // namespace
+
+TEST(Simulate, PressesAndFollowsOnACylinderAndReplayReproducesTheTorques) {
+  const Scene sc = cylinder_scene(6);
   robot::Chain c = panda();
-  robot::Gains g;
-  const robot::SimResult r = robot::simulate(c, g, 1000, cloud, lines, robot::Sponge{}, robot::SensorModel{}, robot::SimOptions{}, 0.0075);
+  const robot::SimResult r = simulate(sc, c);
   EXPECT_GE(r.summary["force_within_15_percent"].get<double>(), 0.95);
   EXPECT_GE(r.summary["contact_within_agent_radius"].get<double>(), 0.95);
   EXPECT_GE(r.summary["axis_within_3_degrees"].get<double>(), 0.95);
   EXPECT_EQ(r.summary["loss_of_contact_samples"].get<long>(), 0);
   EXPECT_EQ(r.summary["samples_beyond_joint_limits"].get<long>(), 0);
+  // The start's free spin about the tool axis is chosen away from the joint limits (an
+  // arbitrary one left the Panda's wrist 0.05 rad from its limit).
+  for (int i = 0; i < c.dof(); ++i) {
+    const robot::Joint& j = c.joints[std::size_t(i)];
+    EXPECT_GT(std::min(r.log.q(0, i) - j.lower, j.upper - r.log.q(0, i)), 0.05 * (j.upper - j.lower)) << j.name;
+  }
+  // The recorded axis angle is the tool's z against the contact normal, per sample.
+  ASSERT_EQ(r.axis_angle_deg.size(), r.log.t.size());
+  for (Eigen::Index s = 0; s < r.log.t.size(); ++s) {
+    if (!r.in_contact[std::size_t(s)]) {
+      EXPECT_TRUE(std::isnan(r.axis_angle_deg[s]));
+      continue;
+    }
+    const Eigen::Isometry3d T = robot::tool_pose(c, r.log.q.row(s).transpose());
+    const double expected = std::acos(std::clamp(-T.linear().col(2).dot(r.contact_normal.row(s).transpose()), -1.0, 1.0)) * 180 / M_PI;
+    ASSERT_NEAR(r.axis_angle_deg[s], expected, 1e-9) << s;
+  }
   // Replaying what the simulated robot logged gives the torques it applied.
-  robot::ContactController k(c, g, c.effort_limits(), 1000);
+  robot::ContactController k(c, robot::Gains{}, c.effort_limits(), 1000);
   const robot::ReplayResult rep = robot::replay(r.log, k, nullptr, robot::LineBy::log, 0.5);
   EXPECT_LT((rep.tau - r.log.tau_applied).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(Simulate, TheContactSurfaceIsContinuousSoTheForceDoesNotJump) {
+  // Sliding over 6k sampled points changes the nearest point every few hundred samples; with
+  // one fit per nearest point the normal force jumped by ~1 N in one sample each time.
+  const robot::SimResult r = simulate(cylinder_scene(6), panda());
+  double worst = 0;
+  for (Eigen::Index s = 1; s < r.log.t.size(); ++s) {
+    if (!r.in_contact[std::size_t(s)] || !r.in_contact[std::size_t(s - 1)]) continue;
+    const double f1 = r.contact_force.row(s).dot(r.contact_normal.row(s)), f0 = r.contact_force.row(s - 1).dot(r.contact_normal.row(s - 1));
+    if (r.log.t[s] > double(r.summary["following_from_s"])) worst = std::max(worst, std::abs(f1 - f0));
+  }
+  EXPECT_LT(worst, 0.1);  // N per millisecond
+  EXPECT_EQ(r.summary["samples_torque_clipped"].get<long>(), 0);
+}
+
+TEST(Simulate, ApproachesATiltedStartAtTheApproachSpeed) {
+  // The start's normal 50° from vertical (the plate's rim): a constant push crawled there
+  // (0.15 mm/s, no contact in 10 s); the moving set-point reaches the surface 3 cm away in
+  // about 3 s at 1 cm/s.
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(50 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const robot::SimResult r = simulate(cylinder_scene(3, turn), panda());
+  EXPECT_GT(r.summary["contact_at_s"].get<double>(), 2.5);
+  EXPECT_LT(r.summary["contact_at_s"].get<double>(), 4.0);
+  EXPECT_EQ(r.summary["loss_of_contact_samples"].get<long>(), 0);
+}
+
+TEST(Simulate, ErrorsOutOfReachWithoutContactAndWithoutInertials) {
+  const robot::Chain c = panda();
+  Scene far = cylinder_scene(3);
+  for (Eigen::Index k = 0; k < far.lines.point.rows(); ++k) far.lines.point.row(k) += Eigen::RowVector3d(2.0, 0, 0);
+  expect_error([&] { simulate(far, c); }, Exit::data, "out of the arm's reach");
+  Scene empty = cylinder_scene(3);
+  empty.cloud.rowwise() += Eigen::RowVector3d(0, 0.5, 0);  // the surface moved away from the path
+  robot::SimOptions o;
+  o.time_limit_approach = 2;
+  expect_error([&] { simulate(empty, c, o); }, Exit::data, "no contact after");
+  robot::Chain massless = c;
+  massless.joints[3].mass = 0;
+  expect_error([&] { simulate(cylinder_scene(3), massless); }, Exit::data, "joint", "needs inertial parameters");
+  Scene one = cylinder_scene(1);
+  expect_error([&] { simulate(one, c); }, Exit::data, "fewer than 2 steps");
 }

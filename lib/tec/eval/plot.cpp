@@ -144,6 +144,29 @@ Eigen::Vector3d colormap(const std::string& name, double t) {
   return anchors[i] + (pos - double(i)) * (anchors[i + 1] - anchors[i]);
 }
 
+namespace {
+// The largest finite value (NaN marks a gap: a sample out of contact, say).
+double finite_max(const Eigen::VectorXd& v) {
+  double m = -INFINITY;
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    if (std::isfinite(v[i])) m = std::max(m, v[i]);
+  return m;
+}
+// A line through (t dt, v[t]), broken where v is not finite.
+void polyline(cairo_t* cr, const Frame& f, const Eigen::VectorXd& v, double dt) {
+  bool open = false;
+  for (Eigen::Index t = 0; t < v.size(); ++t) {
+    if (!std::isfinite(v[t])) {
+      open = false;
+      continue;
+    }
+    (open ? cairo_line_to : cairo_move_to)(cr, f.px(double(t) * dt), f.py(v[t]));
+    open = true;
+  }
+  cairo_stroke(cr);
+}
+}  // namespace
+
 void plot_metric(const std::string& path, const std::vector<LineSet>& sets, double dt, const std::string& ylabel,
                  const std::string& title) {
   Canvas c(path, 900, 560);
@@ -151,11 +174,11 @@ void plot_metric(const std::string& path, const std::vector<LineSet>& sets, doub
   double ymax = 0, tmax = 0;
   for (const LineSet& s : sets) {
     for (const auto& r : s.runs) {
-      if (r.size()) ymax = std::max(ymax, r.maxCoeff());
+      if (r.size()) ymax = std::max(ymax, finite_max(r));
       tmax = std::max(tmax, double(r.size() - 1) * dt);
     }
     if (s.mean.size()) {
-      ymax = std::max(ymax, (s.mean + s.std).maxCoeff());
+      ymax = std::max(ymax, finite_max(s.mean + s.std));
       tmax = std::max(tmax, double(s.mean.size() - 1) * dt);
     }
   }
@@ -168,24 +191,20 @@ void plot_metric(const std::string& path, const std::vector<LineSet>& sets, doub
     const Eigen::Vector3d col = kPalette[g % 8];
     cairo_set_source_rgba(cr, col[0], col[1], col[2], 0.35);
     cairo_set_line_width(cr, 0.8);
-    for (const auto& r : s.runs) {
-      for (Eigen::Index t = 0; t < r.size(); ++t)
-        (t ? cairo_line_to : cairo_move_to)(cr, f.px(double(t) * dt), f.py(r[t]));
-      cairo_stroke(cr);
-    }
+    for (const auto& r : s.runs) polyline(cr, f, r, dt);
     if (s.mean.size() == 0) continue;
-    // ± std band, then the mean.
-    cairo_set_source_rgba(cr, col[0], col[1], col[2], 0.2);
-    for (Eigen::Index t = 0; t < s.mean.size(); ++t)
-      (t ? cairo_line_to : cairo_move_to)(cr, f.px(double(t) * dt), f.py(s.mean[t] + s.std[t]));
-    for (Eigen::Index t = s.mean.size() - 1; t >= 0; --t) cairo_line_to(cr, f.px(double(t) * dt), f.py(std::max(0.0, s.mean[t] - s.std[t])));
-    cairo_close_path(cr);
-    cairo_fill(cr);
+    // ± std band (where there is one), then the mean.
+    if (s.std.size() == s.mean.size() && s.std.cwiseAbs().maxCoeff() > 0) {
+      cairo_set_source_rgba(cr, col[0], col[1], col[2], 0.2);
+      for (Eigen::Index t = 0; t < s.mean.size(); ++t)
+        (t ? cairo_line_to : cairo_move_to)(cr, f.px(double(t) * dt), f.py(s.mean[t] + s.std[t]));
+      for (Eigen::Index t = s.mean.size() - 1; t >= 0; --t) cairo_line_to(cr, f.px(double(t) * dt), f.py(std::max(0.0, s.mean[t] - s.std[t])));
+      cairo_close_path(cr);
+      cairo_fill(cr);
+    }
     cairo_set_source_rgb(cr, col[0], col[1], col[2]);
     cairo_set_line_width(cr, 2.5);
-    for (Eigen::Index t = 0; t < s.mean.size(); ++t)
-      (t ? cairo_line_to : cairo_move_to)(cr, f.px(double(t) * dt), f.py(s.mean[t]));
-    cairo_stroke(cr);
+    polyline(cr, f, s.mean, dt);
   }
   cairo_restore(cr);
   for (std::size_t g = 0; g < sets.size(); ++g) {  // legend, outside the clip

@@ -8,7 +8,7 @@
 
 namespace tec::eval {
 
-TrackSeries evaluate_track(const std::string& path) {
+TrackSeries evaluate_track(const std::string& path, double radius) {
   const h5::File f = h5::File::open(path);
   if (!f.has("/track/contact_force")) fail(Exit::data, path, "no /track/contact_force: not a simulated log (make it with tec-track simulate)");
   TrackSeries s;
@@ -18,7 +18,13 @@ TrackSeries evaluate_track(const std::string& path) {
   std::vector<std::uint64_t> shape;
   const std::vector<double> contact = f.read_flat("/track/in_contact", shape);
   const Eigen::Index T = s.t.size();
+  const bool has_normal = f.has("/track/contact_normal");
+  const h5::RowMatrixXd CN = has_normal ? f.read_matrix("/track/contact_normal") : h5::RowMatrixXd(T, 3);
+  if (CN.rows() != T) fail(Exit::data, path, "/track/contact_normal has " + std::to_string(CN.rows()) + " samples, /track/t " + std::to_string(T));
   s.force.resize(T), s.force_angle_deg.resize(T), s.distance.resize(T);
+  s.axis_angle_deg = f.has("/track/axis_angle") ? f.read_vector("/track/axis_angle") : Eigen::VectorXd::Constant(T, NAN);
+  if (s.axis_angle_deg.size() != T) fail(Exit::data, path, "/track/axis_angle has " + std::to_string(s.axis_angle_deg.size()) + " samples, /track/t " + std::to_string(T));
+  if (f.has_attr("/track", "force")) s.desired_force = f.attr("/track", "force").get<double>();
   s.contact.resize(std::size_t(T));
   long episodes = 0;
   double in_contact = 0;
@@ -27,7 +33,10 @@ TrackSeries evaluate_track(const std::string& path) {
     const bool c = contact[std::size_t(i)] != 0;
     s.contact[std::size_t(i)] = c;
     const Eigen::Vector3d n = N.row(i).transpose().normalized();
-    s.force[i] = c ? F.row(i).dot(n) : 0.0;  // the normal part, along the agent's normal
+    // The normal part: along the surface's normal at the contact where the log has it (as
+    // tec-track simulate judges), else along the agent's.
+    const Eigen::Vector3d nc = has_normal && c ? Eigen::Vector3d(CN.row(i).transpose()) : n;
+    s.force[i] = c ? F.row(i).dot(nc) : 0.0;
     s.distance[i] = c ? (C.row(i) - L.row(i)).norm() : NAN;
     const Eigen::Vector3d f3 = F.row(i).transpose();
     s.force_angle_deg[i] = c && f3.norm() > 0 ? std::acos(std::clamp(f3.normalized().dot(n), -1.0, 1.0)) * 180 / M_PI : NAN;
@@ -36,6 +45,23 @@ TrackSeries evaluate_track(const std::string& path) {
     touched = touched || c;
   }
   s.summary = {{"samples", T}, {"time_in_contact_s", in_contact}, {"loss_of_contact_episodes", episodes}};
+  // The acceptance shares, from 1 s after the first contact.
+  Eigen::Index first = 0;
+  while (first < T && !s.contact[std::size_t(first)]) ++first;
+  long judged = 0, force_ok = 0, axis_ok = 0, near_ok = 0;
+  for (Eigen::Index i = first; i < T; ++i) {
+    if (s.t[i] < s.t[first] + 1.0) continue;
+    ++judged;
+    if (!s.contact[std::size_t(i)]) continue;
+    force_ok += std::abs(s.force[i] - s.desired_force) <= 0.15 * s.desired_force;
+    axis_ok += s.axis_angle_deg[i] <= 3.0;
+    near_ok += s.distance[i] <= radius;
+  }
+  const auto share = [&](long k) { return judged > 0 ? double(k) / double(judged) : 0.0; };
+  s.summary["judged_samples"] = judged;
+  if (std::isfinite(s.desired_force)) s.summary["force_within_15_percent"] = share(force_ok);
+  if (f.has("/track/axis_angle")) s.summary["axis_within_3_degrees"] = share(axis_ok);
+  s.summary["contact_within_radius"] = share(near_ok);
   return s;
 }
 

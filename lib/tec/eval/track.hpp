@@ -12,12 +12,17 @@
 namespace tec::eval {
 
 struct TrackSeries {
-  // Per sample: normal force (N), angle of the contact force to the agent's normal (°), contact to agent (m).
-  Eigen::VectorXd t, force, force_angle_deg, distance;
+  // Per sample: normal force (N), angle of the contact force to the agent's normal (°), contact
+  // to agent (m), the tool axis to the surface normal at the contact (°; NaN out of contact).
+  Eigen::VectorXd t, force, force_angle_deg, distance, axis_angle_deg;
+  double desired_force = NAN;  // f_d of the log's /track attribute
   std::vector<std::uint8_t> contact;
-  nlohmann::json summary;  // episodes of lost contact, time in contact, …
+  nlohmann::json summary;  // episodes of lost contact, time in contact, the acceptance shares, …
 };
-TrackSeries evaluate_track(const std::string& log_path);
+// The summary's shares (force within ±15 % of f_d, axis within 3°, contact within `radius`
+// of the agent) count the samples from 1 s after the first contact on, as tec-track simulate
+// judges (its settling); a sample out of contact fails all three.
+TrackSeries evaluate_track(const std::string& log_path, double radius);
 
 // The sponge's coverage on the run's cloud: each sample in contact adds its normal force × dt
 // to the points within `radius` of the true contact point (mapped back by the log's

@@ -77,8 +77,12 @@ ControlOutput ContactController::step(double t, const Kinematics& k, const Eigen
   if (touched_ || g_.approach_speed <= 0) {
     out.w_force = pid_.update(e, touched_ ? dt : 0.0);
   } else {
+    const Eigen::Vector3d into = -target.normal.normalized();
+    const double along = (tool.translation() - target.point).dot(into);
+    if (first_) approach_from_ = along, approach_t0_ = t;
+    const double lead = approach_from_ + g_.approach_speed * (t - approach_t0_) - along;
     out.w_force.setZero();
-    out.w_force[5] = g_.D[5] * g_.approach_speed;
+    out.w_force[5] = g_.D[5] * g_.approach_speed + std::min(g_.K[5] * lead, g_.force);
   }
   out.force_error = desired[5] - measured[5];
   // Line error: angle between the axes, distance of the tool point from the target line.

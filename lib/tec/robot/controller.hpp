@@ -29,8 +29,10 @@ struct Gains {
   double integral_limit = 20;  // anti-windup: |∫W_e| per component at most this (N·s, N·m·s)
   double derivative_filter = 0.1;  // s: low-pass time constant of the PID's derivative (0.01 still chattered at 3 kN/m)
   // Before the first contact (the measured force along the tool axis never above
-  // contact_force), the PID waits: a constant push D_z × approach_speed moves the tool along
-  // the line instead, so the integral does not wind up in free air.
+  // contact_force), the PID waits, so the integral does not wind up in free air: the tool
+  // tracks a set-point moving down the line at approach_speed instead, with the line's
+  // K_z and D_z (a constant push D_z × speed alone crawled where joint friction and the
+  // posture term resist it), the set-point's lead force capped at f_d.
   double approach_speed = 0.01;  // m/s (0: the PID from the start)
   // The line and the force constrain five directions; the tool's spin about its axis and a
   // 7-joint arm's elbow are free and drift (to a joint limit) without a posture term:
@@ -89,6 +91,7 @@ class ContactController {
   double tau_rate_;
   WrenchPid pid_;
   bool first_ = true, touched_ = false;
+  double approach_from_ = 0, approach_t0_ = 0;  // the set-point's start along the line, and when
   Eigen::VectorXd posture_;
   double t_prev_ = 0;
   Eigen::VectorXd tau_prev_;

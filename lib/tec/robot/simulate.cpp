@@ -4,6 +4,8 @@
 #include <kdl/chaindynparam.hpp>
 
 #include <cmath>
+#include <limits>
+#include <unordered_map>
 
 #include "tec/cga/cga.hpp"
 #include "tec/core/error.hpp"
@@ -35,37 +37,62 @@ KDL::Chain to_kdl(const Chain& c) {
   return k;
 }
 
-// The local surface under the sponge, from the same CGA fit as the coverage loop.
+// The local surface under the sponge, from the same CGA fit as the coverage loop. One fit
+// per cloud point would make the surface jump (and the contact force spike) each time the
+// nearest point changes; the surface is instead a blend of the fits around the k nearest
+// points, weighted (1 − d_i/d_{k+1})²: a point's weight is zero when it enters or leaves the
+// k nearest, so the surface and its normal are continuous in x.
 struct Surface {
+  static constexpr int k = 4;
   const Points& P;
   KdTree tree;
   double reach;
   std::vector<std::pair<std::uint32_t, double>> near;
+  std::unordered_map<std::uint32_t, coverage::TangentFit> fits;  // by cloud point, computed once
   Surface(const Points& p, double r) : P(p), tree(p), reach(r) {}
-  // Nearest surface point to x and the normal there, oriented toward x: the local fit around
-  // the cloud point nearest x, over the agent's radius (as tec-cover fits). False when x is
-  // farther than `far` from the cloud.
-  bool locate(const Eigen::Vector3d& x, double far, Eigen::Vector3d& s, Eigen::Vector3d& n) {
-    std::vector<std::uint32_t> idx;
-    std::vector<double> d2;
-    tree.knn(x, 1, idx, d2);
-    if (std::sqrt(d2[0]) > far) return false;
-    const Eigen::Vector3d q = P.row(idx[0]).transpose();
+  const coverage::TangentFit& fit_at(std::uint32_t i) {
+    auto it = fits.find(i);
+    if (it != fits.end()) return it->second;
+    const Eigen::Vector3d q = P.row(i).transpose();
     tree.radius(q, reach, near);
-    idx.clear();
+    std::vector<std::uint32_t> idx;
     if (near.size() < 10) {
+      std::vector<double> d2;
       tree.knn(q, 10, idx, d2);
     } else {
       for (const auto& e : near) idx.push_back(e.first);
     }
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-    for (std::uint32_t i : idx) centroid += P.row(i).transpose();
+    for (std::uint32_t j : idx) centroid += P.row(j).transpose();
     centroid /= double(idx.size());
-    const coverage::TangentFit f = coverage::fit_tangent(P, idx, centroid, reach);
-    const coverage::Projected pr = coverage::project_onto(f, x);
-    s = pr.point;
-    n = pr.normal;
-    if (n.dot(x - s) < 0) n = -n;
+    return fits.emplace(i, coverage::fit_tangent(P, idx, centroid, reach)).first->second;
+  }
+  // Nearest surface point to x and the normal there, oriented toward x. False when x is
+  // farther than `far` from the cloud.
+  bool locate(const Eigen::Vector3d& x, double far, Eigen::Vector3d& s, Eigen::Vector3d& n) {
+    std::vector<std::uint32_t> idx;
+    std::vector<double> d2;
+    tree.knn(x, k + 1, idx, d2);
+    if (std::sqrt(d2[0]) > far) return false;
+    const int m = int(idx.size()) - 1;
+    const double d_out = std::sqrt(d2.back());
+    Eigen::Vector3d point = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::Zero();
+    double total = 0;
+    for (int j = 0; j < std::max(m, 1); ++j) {
+      const double w = m > 0 && d_out > 0 ? std::pow(1 - std::sqrt(d2[std::size_t(j)]) / d_out, 2) : 1.0;
+      if (!(w > 0)) continue;
+      const coverage::Projected pr = coverage::project_onto(fit_at(idx[std::size_t(j)]), x);
+      Eigen::Vector3d nj = pr.normal;
+      if (nj.dot(x - pr.point) < 0) nj = -nj;
+      point += w * pr.point, normal += w * nj, total += w;
+    }
+    if (!(total > 0)) {  // all k at the same distance as the next: take the nearest alone
+      const coverage::Projected pr = coverage::project_onto(fit_at(idx[0]), x);
+      point = pr.point, normal = pr.normal, total = 1;
+      if (normal.dot(x - point) < 0) normal = -normal;
+    }
+    s = point / total;
+    n = normal.normalized();
     return true;
   }
 };
@@ -94,27 +121,11 @@ Eigen::VectorXd inverse_kinematics(const Chain& c, const Eigen::Isometry3d& goal
   return q;
 }
 
-namespace {
-Eigen::MatrixXd smoothed_normals(const Eigen::MatrixXd& n, double sigma) {
-  if (sigma <= 0) return n;
-  const Eigen::Index T = n.rows();
-  const auto w = Eigen::Index(std::ceil(3 * sigma));
-  Eigen::MatrixXd out(T, 3);
-  for (Eigen::Index t = 0; t < T; ++t) {
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    for (Eigen::Index k = std::max<Eigen::Index>(0, t - w); k <= std::min<Eigen::Index>(T - 1, t + w); ++k)
-      sum += std::exp(-0.5 * double((k - t) * (k - t)) / (sigma * sigma)) * n.row(k).transpose();
-    out.row(t) = sum.normalized().transpose();
-  }
-  return out;
-}
-}  // namespace
 
 SimResult simulate(const Chain& chain, const Gains& gains, double tau_rate, const Points& cloud, const CoverLines& raw_lines,
                    const Sponge& sponge, const SensorModel& sensor, const SimOptions& o, double agent_radius) {
   const int N = chain.dof();
   CoverLines lines = raw_lines;
-  lines.normal = smoothed_normals(raw_lines.normal, o.normal_smoothing);
   const long steps = o.steps > 0 ? std::min<long>(o.steps, long(lines.point.rows())) : long(lines.point.rows());
   if (steps < 2) fail(Exit::data, "", "the coverage run has fewer than 2 steps to follow");
   for (const Joint& j : chain.joints)
@@ -124,21 +135,49 @@ SimResult simulate(const Chain& chain, const Gains& gains, double tau_rate, cons
   const auto dof = static_cast<unsigned>(N);
   KDL::JntArray kq(dof), kdq(dof), kcor(dof);
   KDL::JntSpaceInertiaMatrix kM(dof);
-  Surface surface(cloud, agent_radius);
-  // Start: above the first agent position, tool axis into the surface.
+  Surface surface(cloud, o.surface_radius > 0 ? o.surface_radius : 2 * agent_radius);
+  if (o.refit_line_normals) {
+    for (Eigen::Index k = 0; k < lines.point.rows(); ++k) {
+      // Seen from just above the agent, so that the fit's normal keeps the run's side.
+      const Eigen::Vector3d above = (lines.point.row(k) + surface.reach * lines.normal.row(k).normalized()).transpose();
+      Eigen::Vector3d foot, normal;
+      if (surface.locate(above, INFINITY, foot, normal)) lines.normal.row(k) = normal.transpose();
+    }
+  }
+  // Start: above the first agent position, tool axis into the surface. The line leaves the
+  // tool's spin about its axis free: of the spins every 30°, take the reachable pose whose
+  // joints are farthest (relative to their ranges) from a limit — an arbitrary spin put the
+  // Panda's wrist 3° from its limit, and the posture drifted past it while following.
   const Eigen::Vector3d p0 = lines.point.row(0).transpose(), n0 = lines.normal.row(0).normalized().transpose();
-  Eigen::Isometry3d goal = Eigen::Isometry3d::Identity();
-  const Eigen::Vector3d z = -n0, x = z.unitOrthogonal(), y = z.cross(x);
-  goal.linear().col(0) = x, goal.linear().col(1) = y, goal.linear().col(2) = z;
-  goal.translation() = p0 + n0 * (sponge.radius + o.approach_height);
   Eigen::VectorXd seed = o.home;
   if (seed.size() != N) {
     seed = Eigen::VectorXd::Zero(N);
     if (N == 7) seed << 0, -0.785, 0, -2.356, 0, 1.571, 0.785;
   }
-  double ik_residual = 0;
-  Eigen::VectorXd q = inverse_kinematics(chain, goal, seed, &ik_residual);
-  if (ik_residual > 1e-6) fail(Exit::data, "", "the start above the surface is out of the arm's reach (inverse kinematics residual " + std::to_string(ik_residual) + ")");
+  const auto margin = [&](const Eigen::VectorXd& qs) {
+    double m = INFINITY;
+    for (int i = 0; i < N; ++i) {
+      const Joint& j = chain.joints[std::size_t(i)];
+      if (j.upper > j.lower) m = std::min(m, std::min(qs[i] - j.lower, j.upper - qs[i]) / (j.upper - j.lower));
+    }
+    return m;
+  };
+  const Eigen::Vector3d z = -n0, x0 = z.unitOrthogonal(), y0 = z.cross(x0);
+  double ik_residual = INFINITY, best_margin = -INFINITY;
+  Eigen::VectorXd q;
+  for (int k = 0; k < 12; ++k) {
+    const double spin = k * M_PI / 6;
+    const Eigen::Vector3d x = std::cos(spin) * x0 + std::sin(spin) * y0;
+    Eigen::Isometry3d goal = Eigen::Isometry3d::Identity();
+    goal.linear().col(0) = x, goal.linear().col(1) = z.cross(x), goal.linear().col(2) = z;
+    goal.translation() = p0 + n0 * (sponge.radius + o.approach_height);
+    double residual = 0;
+    const Eigen::VectorXd qk = inverse_kinematics(chain, goal, seed, &residual);
+    const bool reached = residual <= 1e-6;
+    if (reached && margin(qk) > best_margin) best_margin = margin(qk), q = qk, ik_residual = residual;
+    if (!reached && best_margin == -INFINITY) ik_residual = std::min(ik_residual, residual);
+  }
+  if (best_margin == -INFINITY) fail(Exit::data, "", "the start above the surface is out of the arm's reach (inverse kinematics residual " + std::to_string(ik_residual) + ")");
   Eigen::VectorXd dq = Eigen::VectorXd::Zero(N);
   Eigen::VectorXd armature = o.armature;
   if (armature.size() != N) {
@@ -151,7 +190,8 @@ SimResult simulate(const Chain& chain, const Gains& gains, double tau_rate, cons
   std::vector<double> t_log;
   std::vector<Eigen::VectorXd> q_log, dq_log, tau_log;
   std::vector<Vector6> w_log;
-  std::vector<Eigen::Vector3d> lp, ln, cp, cf;
+  std::vector<Eigen::Vector3d> lp, ln, cp, cf, cn;
+  std::vector<double> axis_deg;
   Vector6 held = Vector6::Zero();
   double next_sample = 0;
   enum Phase { approach, settle, follow } phase = approach;
@@ -222,6 +262,9 @@ SimResult simulate(const Chain& chain, const Gains& gains, double tau_rate, cons
     cp.push_back(touching ? contact : Eigen::Vector3d::Zero());
     cf.push_back(F);
     r.in_contact.push_back(touching);
+    const double ang = touching ? std::acos(std::clamp(tool.linear().col(2).dot(-n), -1.0, 1.0)) : M_PI;
+    cn.push_back(touching ? n : Eigen::Vector3d::Zero());
+    axis_deg.push_back(touching ? ang * 180 / M_PI : NAN);
     // Phases and the acceptance figures.
     if (phase == approach && touching) phase = settle, t_contact = t;
     if (phase == approach && t > o.time_limit_approach) fail(Exit::data, "", "no contact after " + std::to_string(o.time_limit_approach) + " s of approach");
@@ -233,7 +276,6 @@ SimResult simulate(const Chain& chain, const Gains& gains, double tau_rate, cons
       const double ferr = std::abs(fnorm - fd) / fd;
       worst_force = std::max(worst_force, ferr);
       if (ferr <= 0.15) ++force_ok;
-      const double ang = touching ? std::acos(std::clamp(tool.linear().col(2).dot(-n), -1.0, 1.0)) : M_PI;
       worst_angle = std::max(worst_angle, ang);
       if (ang <= 3 * M_PI / 180) ++angle_ok;
       const double dist = touching ? (contact - agent).norm() : INFINITY;
@@ -282,6 +324,8 @@ SimResult simulate(const Chain& chain, const Gains& gains, double tau_rate, cons
   L.line_normal.resize(T, 3);
   r.contact_point.resize(T, 3);
   r.contact_force.resize(T, 3);
+  r.contact_normal.resize(T, 3);
+  r.axis_angle_deg = Eigen::Map<const Eigen::VectorXd>(axis_deg.data(), T);
   for (Eigen::Index s = 0; s < T; ++s) {
     L.q.row(s) = q_log[std::size_t(s)].transpose();
     L.dq.row(s) = dq_log[std::size_t(s)].transpose();
@@ -291,6 +335,7 @@ SimResult simulate(const Chain& chain, const Gains& gains, double tau_rate, cons
     L.line_normal.row(s) = ln[std::size_t(s)].transpose();
     r.contact_point.row(s) = cp[std::size_t(s)].transpose();
     r.contact_force.row(s) = cf[std::size_t(s)].transpose();
+    r.contact_normal.row(s) = cn[std::size_t(s)].transpose();
   }
   const auto share = [&](long k) { return samples_eval > 0 ? double(k) / double(samples_eval) : 0.0; };
   r.summary = {{"samples", T},
@@ -319,6 +364,9 @@ void write_simulation(h5::File& f, const SimResult& r) {
   f.write_matrix("/track/line_normal", L.line_normal);
   f.write_matrix("/track/contact_point", r.contact_point);
   f.write_matrix("/track/contact_force", r.contact_force);
+  f.write_matrix("/track/contact_normal", r.contact_normal);
+  f.write_vector("/track/axis_angle", r.axis_angle_deg);
+  f.set_attr("/track/axis_angle", "units", std::string("degree"));
   f.write_u8("/track/in_contact", r.in_contact.data(), std::uint64_t(r.in_contact.size()), 0);
   f.set_attr("/track", "wrench_frame", std::string("sensor (flange): (torque, force) the tool exerts"));
   f.set_attr("/track", "source", std::string("tec-track simulate"));

@@ -40,16 +40,23 @@ struct SimOptions {
   // motors make a real arm's joints far heavier than its links; empty: 0.3 for the first four
   // joints, 0.1 for the rest (an approximation of the Panda's drives).
   Eigen::VectorXd armature;
-  // The agent's normals are those of its local fit, noisy on a captured cloud (10° from one
-  // step to the next on the cup): the target line's direction is their Gaussian-weighted mean
-  // over this many steps (σ), so the tool is not asked to wobble. 0: as recorded.
-  double normal_smoothing = 0;
+  // The surface the sponge touches is the local fit around the contact over this radius
+  // (m; 0: twice the agent's radius). A captured cloud's fit over the agent's own radius is
+  // noisy (its normal turns ~10° between neighbouring steps on the cup); a sponge presses a
+  // patch, and twice the radius halved the axis errors on the cup and plate.
+  double surface_radius = 0;
+  // Where the target line's direction comes from: the same fit of the surface at the agent's
+  // position (true: the controller and the contact see one surface), or the normals the
+  // coverage run recorded (false: the fit over the agent's radius, as the agent moved).
+  bool refit_line_normals = true;
 };
 
 struct SimResult {
   Log log;                  // what replay reads: t, q, dq, wrench (sensor), tau applied, target lines
   Eigen::MatrixXd contact_point, contact_force;  // T × 3, true (base frame), zero when not in contact
   std::vector<std::uint8_t> in_contact;
+  Eigen::MatrixXd contact_normal;  // T × 3, the surface's normal at the contact (zero when not in contact)
+  Eigen::VectorXd axis_angle_deg;  // the tool axis against that normal (NaN when not in contact)
   nlohmann::json summary;   // acceptance figures
 };
 
