@@ -17,9 +17,12 @@ else
   "$T/tec-laplace" "$d/s.ply" -o "$d/l.h5" --eigs 60 -q
   "$T/tec-target" "$d/l.h5" --red-full -o "$d/t.h5" -q
   "$T/tec-cover" "$d/t.h5" --start 0.05,0,0.06 --radius 0.0075 --v-max 0.003 --a-max 0.003 --steps "$steps" -o "$d/c.h5" -q
-  "$T/tec-cover" "$d/t.h5" --start 0.05,0,0.06 --radius 0.0075 --v-max 0.015 --a-max 0.015 --steps "$steps" -o "$d/fast.h5" -q
+  for x in 5 20; do
+    v=$(awk -v x=$x 'BEGIN { print 0.003 * x }')
+    "$T/tec-cover" "$d/t.h5" --start 0.05,0,0.06 --radius 0.0075 --v-max "$v" --a-max "$v" --steps "$steps" -o "$d/fast$x.h5" -q
+  done
   cover="$d/c.h5"
-  fast="$d/fast.h5"
+  fast=yes
 fi
 echo "| variant | force ±15 % | axis ≤ 3° | contact ≤ r_a | lost samples | beyond joint limits | torque clipped | worst force error | worst axis (°) |"
 echo "|---|---|---|---|---|---|---|---|---|"
@@ -41,16 +44,20 @@ PY
   fi
 }
 row "defaults (3 kN/m, f_d 5 N, paper gains)" --cover "$cover"
-for k in 10000 20000 50000; do row "sponge $((k / 1000)) kN/m" --cover "$cover" --sponge-stiffness $k; done
+for k in 10000 50000 200000 1000000; do row "sponge $((k / 1000)) kN/m" --cover "$cover" --sponge-stiffness $k; done
 row "sponge damping 3 N·s/m" --cover "$cover" --sponge-damping 3
 row "PID derivative filter 0.01 s" --cover "$cover" --derivative-filter 0.01
 row "PID ×4 (K_p 2, K_i 20)" --cover "$cover" --kp 2 --ki 20
 row "PID ×10 (K_p 5, K_i 50, K_d 5)" --cover "$cover" --kp 5 --ki 50 --kd 5
+row "PID ×40 (K_p 20, K_i 200, K_d 20)" --cover "$cover" --kp 20 --ki 200 --kd 20
 row "impedance K ×4, D ×2" --cover "$cover" --stiffness 120,120,120,3000,3000,1200 --damping 20,20,20,300,300,100
 row "impedance K ×16, D ×4" --cover "$cover" --stiffness 480,480,480,12000,12000,4800 --damping 40,40,40,600,600,200
 for f in 10 20 40; do row "f_d $f N" --cover "$cover" --force $f; done
 row "friction μ 0.8" --cover "$cover" --friction 0.8
 row "torque rate 100 N·m/s" --cover "$cover" --torque-rate 100
 row "F/T noise 0.2 N, 0.01 N·m" --cover "$cover" --force-noise 0.2 --torque-noise 0.01
-[ -n "$fast" ] && row "agent 5× faster (15 mm/s)" --cover "$fast"
+if [ -n "$fast" ]; then
+  row "agent 5× faster (15 mm/s)" --cover "$d/fast5.h5"
+  row "agent 20× faster (60 mm/s)" --cover "$d/fast20.h5"
+fi
 exit 0

@@ -122,6 +122,82 @@ Eigen::VectorXd inverse_kinematics(const Chain& c, const Eigen::Isometry3d& goal
 }
 
 
+namespace {
+
+// The smallest distance of a joint from its limits, relative to its range.
+double limit_margin(const Chain& c, const Eigen::VectorXd& q) {
+  double m = INFINITY;
+  for (int i = 0; i < c.dof(); ++i) {
+    const Joint& j = c.joints[std::size_t(i)];
+    if (j.upper > j.lower) m = std::min(m, std::min(q[i] - j.lower, j.upper - q[i]) / (j.upper - j.lower));
+  }
+  return m;
+}
+
+struct StartChoice {
+  Eigen::VectorXd q;
+  double residual = INFINITY, margin = -INFINITY;
+  bool reachable = false;
+};
+
+StartChoice choose_start(const Chain& chain, const CoverLines& lines, long steps, double sponge_radius, double height,
+                         const Eigen::VectorXd& home) {
+  const int N = chain.dof();
+  std::vector<Eigen::VectorXd> seeds;
+  if (home.size() == N) {
+    seeds.push_back(home);
+  } else {
+    Eigen::VectorXd q0 = Eigen::VectorXd::Zero(N);
+    if (N == 7) q0 << 0, -0.785, 0, -2.356, 0, 1.571, 0.785;  // Franka's ready pose
+    seeds.push_back(q0);
+    if (N == 7)
+      for (double w : {-1.5, 1.5}) {  // its wrist turned either way
+        Eigen::VectorXd s = q0;
+        s[4] += w;
+        seeds.push_back(s);
+      }
+  }
+  const Eigen::Vector3d p0 = lines.point.row(0).transpose(), n0 = lines.normal.row(0).normalized().transpose();
+  const Eigen::Vector3d z = -n0, x0 = z.unitOrthogonal(), y0 = z.cross(x0);
+  // Every agent step for short paths, about 200 samples of a long one.
+  const long stride = std::max<long>(1, steps / 200);
+  StartChoice best;
+  for (const Eigen::VectorXd& seed : seeds) {
+    for (int k = 0; k < 12; ++k) {
+      const double spin = k * M_PI / 6;
+      const Eigen::Vector3d x = std::cos(spin) * x0 + std::sin(spin) * y0;
+      Eigen::Isometry3d goal = Eigen::Isometry3d::Identity();
+      goal.linear().col(0) = x, goal.linear().col(1) = z.cross(x), goal.linear().col(2) = z;
+      goal.translation() = p0 + n0 * (sponge_radius + height);
+      StartChoice c;
+      c.q = inverse_kinematics(chain, goal, seed, &c.residual);
+      c.reachable = c.residual <= 1e-6;
+      if (!c.reachable) {
+        if (!best.reachable) best.residual = std::min(best.residual, c.residual);
+        continue;
+      }
+      c.margin = limit_margin(chain, c.q);
+      // Along the path: the tool's frame turned by the smallest rotation onto each normal.
+      Eigen::VectorXd q = c.q;
+      Eigen::Matrix3d R = goal.linear();
+      for (long t = stride; t < steps && c.margin > best.margin; t += stride) {
+        const Eigen::Vector3d zt = -lines.normal.row(t).normalized().transpose();
+        R = Eigen::Quaterniond::FromTwoVectors(R.col(2), zt).toRotationMatrix() * R;
+        Eigen::Isometry3d g = Eigen::Isometry3d::Identity();
+        g.linear() = R;
+        g.translation() = lines.point.row(t).transpose() - zt * sponge_radius;
+        double residual = 0;
+        q = inverse_kinematics(chain, g, q, &residual);
+        c.margin = std::min(c.margin, residual <= 1e-4 ? limit_margin(chain, q) : -1.0);
+      }
+      if (c.margin > best.margin) best = c;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
 SimResult simulate(const Chain& chain, const Gains& gains, double tau_rate, const Points& cloud, const CoverLines& raw_lines,
                    const Sponge& sponge, const SensorModel& sensor, const SimOptions& o, double agent_radius) {
   const int N = chain.dof();
@@ -145,39 +221,17 @@ SimResult simulate(const Chain& chain, const Gains& gains, double tau_rate, cons
     }
   }
   // Start: above the first agent position, tool axis into the surface. The line leaves the
-  // tool's spin about its axis free: of the spins every 30°, take the reachable pose whose
-  // joints are farthest (relative to their ranges) from a limit — an arbitrary spin put the
-  // Panda's wrist 3° from its limit, and the posture drifted past it while following.
+  // tool's spin about its axis free, and a 7-joint arm has several postures for one pose: of
+  // the spins every 30° from a few seeds, take the posture from which inverse kinematics can
+  // follow the whole path (the tool's frame carried along the normals without spin) farthest
+  // from a joint limit. A posture chosen at the start alone put the Panda's wrist where the
+  // cup's path drove joint 6 past its limit.
   const Eigen::Vector3d p0 = lines.point.row(0).transpose(), n0 = lines.normal.row(0).normalized().transpose();
-  Eigen::VectorXd seed = o.home;
-  if (seed.size() != N) {
-    seed = Eigen::VectorXd::Zero(N);
-    if (N == 7) seed << 0, -0.785, 0, -2.356, 0, 1.571, 0.785;
-  }
-  const auto margin = [&](const Eigen::VectorXd& qs) {
-    double m = INFINITY;
-    for (int i = 0; i < N; ++i) {
-      const Joint& j = chain.joints[std::size_t(i)];
-      if (j.upper > j.lower) m = std::min(m, std::min(qs[i] - j.lower, j.upper - qs[i]) / (j.upper - j.lower));
-    }
-    return m;
-  };
-  const Eigen::Vector3d z = -n0, x0 = z.unitOrthogonal(), y0 = z.cross(x0);
-  double ik_residual = INFINITY, best_margin = -INFINITY;
-  Eigen::VectorXd q;
-  for (int k = 0; k < 12; ++k) {
-    const double spin = k * M_PI / 6;
-    const Eigen::Vector3d x = std::cos(spin) * x0 + std::sin(spin) * y0;
-    Eigen::Isometry3d goal = Eigen::Isometry3d::Identity();
-    goal.linear().col(0) = x, goal.linear().col(1) = z.cross(x), goal.linear().col(2) = z;
-    goal.translation() = p0 + n0 * (sponge.radius + o.approach_height);
-    double residual = 0;
-    const Eigen::VectorXd qk = inverse_kinematics(chain, goal, seed, &residual);
-    const bool reached = residual <= 1e-6;
-    if (reached && margin(qk) > best_margin) best_margin = margin(qk), q = qk, ik_residual = residual;
-    if (!reached && best_margin == -INFINITY) ik_residual = std::min(ik_residual, residual);
-  }
-  if (best_margin == -INFINITY) fail(Exit::data, "", "the start above the surface is out of the arm's reach (inverse kinematics residual " + std::to_string(ik_residual) + ")");
+  const StartChoice start = choose_start(chain, lines, steps, sponge.radius, o.approach_height, o.home);
+  if (!start.reachable)
+    fail(Exit::data, "", "the start above the surface is out of the arm's reach (inverse kinematics residual " + std::to_string(start.residual) + ")");
+  Eigen::VectorXd q = start.q;
+  const double ik_residual = start.residual;
   Eigen::VectorXd dq = Eigen::VectorXd::Zero(N);
   Eigen::VectorXd armature = o.armature;
   if (armature.size() != N) {
