@@ -36,6 +36,8 @@ tec-eval "$out/cup_cover.h5" "$out"/cup_cover_*.h5 --metric epsilon_p --plot "$o
 # agent (simulated at 1 kHz), and the controller replayed against the log it wrote.
 tec-track simulate --cover "$out/cup_cover.h5" --steps 10 -o "$out/cup_robot.h5" --json
 tec-track replay --log "$out/cup_robot.h5" --line-by log -o "$out/cup_replay.h5" --json
+tec-eval "$out/cup_cover.h5" --track "$out/cup_robot.h5" --track-plot "$out/cup_robot_force.png" \
+  --track-axis-plot "$out/cup_robot_axis.png" --track-distance-plot "$out/cup_robot_distance.png" --json
 # The closed loop: a second capture after cleaning (the X's arms half as long) becomes the next
 # target, voxel-filtered as the reference was.
 tec-synth --shape cylinder --radius 0.04 --height 0.1 -n 6000 --view -1,0,0 --noise 0.0005 \

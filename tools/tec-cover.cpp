@@ -201,5 +201,11 @@ int main(int argc, char** argv) {
     s["warnings"] = r.warnings;
     const double cover_s = tool.summary()["timings"].value("cover_s", 0.0);
     s["us_per_step"] = r.steps > 0 ? 1e6 * cover_s / double(r.steps) : 0.0;
+    if (o.heat == Heat::implicit) {
+      // The implicit step's preprocessing (the paper's Fig. 4) apart from its per-step cost (Fig. 5).
+      s["timings"]["factorize_s"] = r.factorize_s;
+      s["factorizations"] = r.factorizations;
+      s["us_per_step_after_factorization"] = r.steps > 0 ? 1e6 * (cover_s - r.factorize_s) / double(r.steps) : 0.0;
+    }
   });
 }

@@ -1,5 +1,6 @@
 #include "tec/coverage/cover.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -237,7 +238,10 @@ Result run_coverage(const Problem& pr, const std::vector<Eigen::Vector3d>& start
         if (!pr.C) fail(Exit::data, "", "--heat implicit needs /laplacian/C");
         Eigen::SparseMatrix<double> A = tau * *pr.C;
         for (Eigen::Index i = 0; i < n; ++i) A.coeffRef(i, i) += pr.M[i];
+        const auto t0 = std::chrono::steady_clock::now();
         implicit = std::make_unique<spectral::CholmodFactor>(A);
+        res.factorize_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        ++res.factorizations;
       }
     }
     // Where each agent is, and what it covers.

@@ -87,6 +87,8 @@ struct Result {
   std::vector<std::string> warnings;
   long refreshes = 0, remeasures = 0;
   double max_incremental_drift = 0;  // largest |incremental − full| / |full| seen at refreshes
+  double factorize_s = 0;  // --heat implicit: time spent factorizing M + τC (once per α)
+  long factorizations = 0;
 };
 
 // Runs the loop from `starts` (one agent each). `on_step` sees every step (for streaming
