@@ -45,6 +45,7 @@ add_library(tec STATIC
   tec/eval/aggregate.cpp
   tec/eval/plot.cpp
   tec/eval/track.cpp
+  tec/eval/collect.cpp
   tec/cga/cga.cpp
   tec/robot/robot.cpp
   tec/robot/controller.cpp

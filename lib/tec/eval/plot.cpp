@@ -81,6 +81,20 @@ std::vector<double> ticks(double lo, double hi, int target = 6) {
   return t;
 }
 
+// Whole powers of ten in a log10 range (at least the two ends when it spans less than one).
+std::vector<double> decades(double lo, double hi) {
+  std::vector<double> t;
+  // Fewer than three decades: 1, 2 and 5 of each.
+  const bool fine = hi - lo < 3;
+  for (double d = std::floor(lo); d <= hi + 1e-9; d += 1)
+    for (double m : fine ? std::vector<double>{1, 2, 5} : std::vector<double>{1}) {
+      const double v = d + std::log10(m);
+      if (v >= lo - 1e-9 && v <= hi + 1e-9) t.push_back(v);
+    }
+  if (t.size() < 2) t = {lo, hi};
+  return t;
+}
+
 std::string short_number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.4g", v);
@@ -93,6 +107,7 @@ struct Frame {
   double x0, x1, y0, y1;  // data range
   double W, H;
   double left = 80, right = 30, top = 40, bottom = 60;
+  bool log_x = false, log_y = false;  // the range is log10 of the data: ticks at decades
   double px(double x) const { return left + (x - x0) / (x1 - x0) * (W - left - right); }
   double py(double y) const { return H - bottom - (y - y0) / (y1 - y0) * (H - top - bottom); }
   void axes(cairo_t* cr, const std::string& xlabel, const std::string& ylabel, const std::string& title,
@@ -101,18 +116,18 @@ struct Frame {
     cairo_set_line_width(cr, 1);
     cairo_rectangle(cr, left, top, W - left - right, H - top - bottom);
     cairo_stroke(cr);
-    for (double t : ticks(y0, y1)) {
+    for (double t : log_y ? decades(y0, y1) : ticks(y0, y1)) {
       cairo_move_to(cr, left - 5, py(t));
       cairo_line_to(cr, left, py(t));
       cairo_stroke(cr);
-      text(cr, left - 8, py(t), short_number(t), 1, 0.5);
+      text(cr, left - 8, py(t), short_number(log_y ? std::pow(10.0, t) : t), 1, 0.5);
     }
     if (x_ticks)
-      for (double t : ticks(x0, x1)) {
+      for (double t : log_x ? decades(x0, x1) : ticks(x0, x1)) {
         cairo_move_to(cr, px(t), H - bottom);
         cairo_line_to(cr, px(t), H - bottom + 5);
         cairo_stroke(cr);
-        text(cr, px(t), H - bottom + 8, short_number(t), 0.5, 0);
+        text(cr, px(t), H - bottom + 8, short_number(log_x ? std::pow(10.0, t) : t), 0.5, 0);
       }
     text(cr, (left + W - right) / 2, H - 22, xlabel, 0.5, 0);
     cairo_save(cr);
@@ -351,6 +366,55 @@ Render render_cloud(const std::string& path, const Points& points, const Eigen::
   text(cr, (W - bar) / 2, 10, r.title.empty() ? r.label : r.title + " — " + r.label, 0.5, 0);
   c.finish();
   return r;
+}
+
+void plot_xy(const std::string& path, const std::vector<XYLine>& lines, const XYAxes& ax) {
+  if (lines.empty()) fail(Exit::data, path, "nothing to draw: no record has both the x and the y key");
+  const auto tx = [&](double v) { return ax.log_x ? std::log10(v) : v; };
+  const auto ty = [&](double v) { return ax.log_y ? std::log10(v) : v; };
+  double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
+  for (const XYLine& l : lines)
+    for (std::size_t i = 0; i < l.x.size(); ++i) {
+      if ((ax.log_x && !(l.x[i] > 0)) || (ax.log_y && !(l.y[i] > 0)))
+        fail(Exit::data, path, "a logarithmic axis needs positive values ('" + l.label + "' has " + short_number(ax.log_y ? l.y[i] : l.x[i]) + ")");
+      xmin = std::min(xmin, tx(l.x[i])), xmax = std::max(xmax, tx(l.x[i]));
+      ymin = std::min(ymin, ty(l.y[i])), ymax = std::max(ymax, ty(l.y[i]));
+    }
+  if (!(xmax > xmin)) xmin -= 0.5, xmax += 0.5;
+  if (!(ymax > ymin)) ymin -= 0.5, ymax += 0.5;
+  const double padx = 0.04 * (xmax - xmin), pady = 0.06 * (ymax - ymin);
+  const double ylo = !ax.log_y && ymin >= 0 && ymin - pady < 0 ? 0.0 : ymin - pady;  // non-negative: from 0
+  Frame f(xmin - padx, xmax + padx, ylo, ymax + pady, 900, 560);
+  f.log_x = ax.log_x, f.log_y = ax.log_y;
+  Canvas c(path, 900, 560);
+  cairo_t* cr = c.cr();
+  cairo_save(cr);
+  cairo_rectangle(cr, f.left, f.top, f.W - f.left - f.right, f.H - f.top - f.bottom);
+  cairo_clip(cr);
+  for (std::size_t g = 0; g < lines.size(); ++g) {
+    const XYLine& l = lines[g];
+    const Eigen::Vector3d col = kPalette[g % 8];
+    cairo_set_source_rgb(cr, col[0], col[1], col[2]);
+    cairo_set_line_width(cr, 2);
+    for (std::size_t i = 0; i < l.x.size(); ++i) (i ? cairo_line_to : cairo_move_to)(cr, f.px(tx(l.x[i])), f.py(ty(l.y[i])));
+    cairo_stroke(cr);
+    for (std::size_t i = 0; i < l.x.size(); ++i) {  // markers
+      cairo_arc(cr, f.px(tx(l.x[i])), f.py(ty(l.y[i])), 3.5, 0, 2 * M_PI);
+      cairo_fill(cr);
+    }
+  }
+  cairo_restore(cr);
+  for (std::size_t g = 0; g < lines.size(); ++g) {  // legend, top left
+    const Eigen::Vector3d col = kPalette[g % 8];
+    const double ly = f.top + 14 + 18 * double(g);
+    cairo_set_source_rgb(cr, col[0], col[1], col[2]);
+    cairo_rectangle(cr, f.left + 12, ly - 5, 18, 4);
+    cairo_fill(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    text(cr, f.left + 36, ly - 3, lines[g].label, 0, 0.5);
+  }
+  f.axes(cr, ax.xlabel, ax.ylabel, ax.title);
+  c.finish();
 }
 
 }  // namespace tec::eval

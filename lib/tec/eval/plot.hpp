@@ -40,6 +40,17 @@ struct Render {
 Render render_cloud(const std::string& path, const Points& points, const Eigen::VectorXd& value,
                     const std::vector<Eigen::Vector3d>& trajectory, Render r);
 
+// Lines through points (a timing against n_P), each with markers; optional log10 axes.
+struct XYLine {
+  std::string label;
+  std::vector<double> x, y;
+};
+struct XYAxes {
+  std::string xlabel, ylabel, title;
+  bool log_x = false, log_y = false;
+};
+void plot_xy(const std::string& path, const std::vector<XYLine>& lines, const XYAxes& axes);
+
 // The colour of t in [0, 1] for a colormap name (Exit::usage for an unknown one).
 Eigen::Vector3d colormap(const std::string& name, double t);
 

@@ -1,0 +1,184 @@
+#include "tec/eval/collect.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "tec/core/error.hpp"
+#include "tec/core/strings.hpp"
+
+namespace tec::eval {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void flatten_into(const nlohmann::json& j, const std::string& prefix, std::map<std::string, nlohmann::json>& out) {
+  if (j.is_object() && !(j.empty() && !prefix.empty())) {
+    for (const auto& [k, v] : j.items()) flatten_into(v, prefix.empty() ? k : prefix + "." + k, out);
+    return;
+  }
+  out[prefix] = j;
+}
+
+std::string scalar_text(const nlohmann::json& v) {
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_number_float()) return format_double(v.get<double>());
+  if (v.is_null()) return "";
+  if (v.is_array()) {
+    std::string s;
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + scalar_text(v[i]);
+    return s;
+  }
+  return v.dump();
+}
+
+Record read_one(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(Exit::no_input, path, "cannot read the file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  Record r;
+  r.file = path;
+  try {
+    r.summary = nlohmann::json::parse(ss.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    fail(Exit::data, path, std::string("not JSON: ") + e.what());
+  }
+  if (!r.summary.is_object()) fail(Exit::data, path, "not a JSON object (a tool's --summary)");
+  r.flat = flatten(r.summary);
+  return r;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+std::map<std::string, nlohmann::json> flatten(const nlohmann::json& j) {
+  std::map<std::string, nlohmann::json> out;
+  flatten_into(j, "", out);
+  return out;
+}
+
+std::vector<Record> read_summaries(const std::vector<std::string>& paths) {
+  std::vector<std::string> files;
+  for (const std::string& p : paths) {
+    std::error_code ec;
+    if (fs::is_directory(p, ec)) {
+      std::vector<std::string> found;
+      for (fs::recursive_directory_iterator it(p, ec), end; it != end && !ec; it.increment(ec))
+        if (it->is_regular_file() && it->path().extension() == ".json") found.push_back(it->path().string());
+      if (ec) fail(Exit::io, p, "cannot list the folder: " + ec.message());
+      std::sort(found.begin(), found.end());
+      files.insert(files.end(), found.begin(), found.end());
+    } else if (fs::exists(p, ec)) {
+      files.push_back(p);
+    } else {
+      fail(Exit::no_input, p, "no such file or folder");
+    }
+  }
+  std::vector<Record> out;
+  out.reserve(files.size());
+  for (const std::string& f : files) out.push_back(read_one(f));
+  return out;
+}
+
+std::string text_of(const Record& r, const std::string& key) {
+  if (key == "file") return r.file;
+  const auto it = r.flat.find(key);
+  return it == r.flat.end() ? std::string() : scalar_text(it->second);
+}
+
+Where parse_where(const std::string& spec) {
+  Where w;
+  const auto eq = spec.find('=');
+  w.key = spec.substr(0, eq);
+  if (w.key.empty()) fail(Exit::usage, "", "--where expects KEY=VALUE or KEY, got '" + spec + "'");
+  if (eq == std::string::npos) {
+    w.any = true;
+  } else {
+    w.value = spec.substr(eq + 1);
+  }
+  return w;
+}
+
+std::vector<Record> select(std::vector<Record> records, const std::vector<Where>& where) {
+  records.erase(std::remove_if(records.begin(), records.end(),
+                               [&](const Record& r) {
+                                 for (const Where& w : where) {
+                                   const bool present = w.key == "file" || r.flat.count(w.key);
+                                   if (w.any ? !present : (!present || text_of(r, w.key) != w.value)) return true;
+                                 }
+                                 return false;
+                               }),
+                records.end());
+  return records;
+}
+
+nlohmann::json results_index(const std::vector<Record>& records) {
+  nlohmann::json runs = nlohmann::json::array(), tools = nlohmann::json::object();
+  for (const Record& r : records) {
+    const std::string tool = r.summary.value("tool", std::string());
+    tools[tool.empty() ? "(none)" : tool] = tools.value(tool.empty() ? "(none)" : tool, 0) + 1;
+    runs.push_back({{"file", r.file}, {"tool", tool}, {"output", r.summary.value("output", nlohmann::json())}, {"summary", r.summary}});
+  }
+  return {{"count", records.size()}, {"tools", tools}, {"runs", runs}};
+}
+
+std::string table(const std::vector<Record>& records, const std::vector<std::string>& columns, char sep) {
+  const auto field = [&](const std::string& s) {
+    if (s.find_first_of(std::string(1, sep) + "\"\n\r") == std::string::npos) return s;
+    std::string q = "\"";
+    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+  };
+  std::string out;
+  for (std::size_t c = 0; c < columns.size(); ++c) out += (c ? std::string(1, sep) : "") + field(columns[c]);
+  out += "\n";
+  for (const Record& r : records) {
+    for (std::size_t c = 0; c < columns.size(); ++c) out += (c ? std::string(1, sep) : "") + field(text_of(r, columns[c]));
+    out += "\n";
+  }
+  return out;
+}
+
+std::vector<XYSeries> xy_series(const std::vector<Record>& records, const std::string& x_key,
+                                const std::vector<std::string>& y_keys, const std::vector<std::string>& series_keys) {
+  std::vector<XYSeries> out;
+  for (const std::string& yk : y_keys) {
+    // label -> x -> y values, labels in the order first seen
+    std::vector<std::string> order;
+    std::map<std::string, std::map<double, std::vector<double>>> points;
+    for (const Record& r : records) {
+      const auto xi = r.flat.find(x_key), yi = r.flat.find(yk);
+      if (xi == r.flat.end() || yi == r.flat.end() || !xi->second.is_number() || !yi->second.is_number()) continue;
+      // "y-key name=value …": the y key only when there are several, the series keys by
+      // their last component.
+      std::string label = y_keys.size() > 1 || series_keys.empty() ? yk : "";
+      for (const std::string& sk : series_keys) {
+        const std::string v = text_of(r, sk);
+        if (!v.empty()) label += (label.empty() ? "" : " ") + sk.substr(sk.rfind('.') + 1) + "=" + v;
+      }
+      if (!points.count(label)) order.push_back(label);
+      points[label][xi->second.get<double>()].push_back(yi->second.get<double>());
+    }
+    for (const std::string& label : order) {
+      XYSeries s;
+      s.label = label;
+      for (const auto& [x, ys] : points[label]) {
+        s.x.push_back(x);
+        s.y.push_back(median(ys));
+        s.samples.push_back(int(ys.size()));
+      }
+      out.push_back(std::move(s));
+    }
+  }
+  return out;
+}
+
+}  // namespace tec::eval
