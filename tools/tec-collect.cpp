@@ -12,16 +12,17 @@ int main(int argc, char** argv) {
   tec::cli::Tool tool("tec-collect", "Collect the JSON summaries of many runs into a results index, a table or an x-y figure");
   std::vector<std::string> inputs, where_specs, y_keys;
   std::string index, table, columns = "file,tool,output", plot, x_key, series, xlabel, ylabel, title;
-  bool log_x = false, log_y = false;
+  bool log_x = false, log_y = false, first_y = false;
   auto& app = tool.app();
   app.add_option("inputs", inputs, "Summaries (--summary files) or folders searched for *.json (default: .)")->type_name("PATH");
   app.add_option("--index", index, "Write the results index (JSON: every run, its tool, output and summary); '-' = stdout")->type_name("FILE");
   app.add_option("--table", table, "Write a table of --columns: CSV, or TSV when FILE ends in .tsv; '-' = stdout")->type_name("FILE");
   app.add_option("--columns", columns, "Dotted keys of the table, comma separated (file = the summary's path)")->capture_default_str();
-  app.add_option("--where", where_specs, "Keep runs whose KEY has VALUE (KEY=VALUE) or that have KEY; repeatable")->type_name("KEY[=VALUE]");
+  app.add_option("--where", where_specs, "Keep runs whose KEY has VALUE (KEY=VALUE) or that have KEY; A|B: either; repeatable: all")->type_name("KEY[=VALUE]");
   app.add_option("--plot", plot, "Draw --y against --x (.png or .svg)")->type_name("FILE");
   app.add_option("--x", x_key, "--plot: the x key (e.g. points)");
-  app.add_option("--y", y_keys, "--plot: a y key (e.g. timings.eigs_s); repeatable, one family of lines each");
+  app.add_option("--y", y_keys, "--plot: a y key, KEY or KEY=LABEL (e.g. timings.eigs_s=eigenbasis); repeatable, one family of lines each");
+  app.add_flag("--first-y", first_y, "--plot: a run counts only for the first --y key it has");
   app.add_option("--series", series, "--plot: one line per value of these keys, comma separated (e.g. k)");
   app.add_flag("--log-x", log_x, "--plot: logarithmic x axis");
   app.add_flag("--log-y", log_y, "--plot: logarithmic y axis");
@@ -54,7 +55,7 @@ int main(int argc, char** argv) {
       if (x_key.empty() || y_keys.empty()) tec::fail(tec::Exit::usage, "", "--plot needs --x and --y");
       std::vector<std::string> keys;
       for (auto k : tec::split_tokens(series, ",")) keys.emplace_back(k);
-      const auto xy = tec::eval::xy_series(records, x_key, y_keys, keys);
+      const auto xy = tec::eval::xy_series(records, x_key, y_keys, keys, first_y);
       std::vector<tec::eval::XYLine> lines;
       nlohmann::json drawn = nlohmann::json::array();
       for (const auto& l : xy) {

@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
   tec::coverage::Options o;
   double voxel = 0;
   long snapshot_every = 0;
-  bool naive = false, ascii = false;
+  bool naive = false, ascii = false, lean = false;
   auto& app = tool.app();
   app.add_option("input", input, "HDF5 with points, /laplacian, /eigs and /target (tec-laplace, tec-eigs, tec-target; '-' = stdin)")
       ->required()->type_name("FILE");
@@ -78,6 +78,7 @@ int main(int argc, char** argv) {
   app.add_option("--dt", o.dt, "Seconds per step")->check(tec::cli::positive())->capture_default_str();
   app.add_option("--steps", o.steps, "Steps to run")->check(tec::cli::positive())->capture_default_str();
   app.add_option("--until-epsilon", o.until_epsilon, "Stop once epsilon_t is at or below this")->check(tec::cli::non_negative());
+  app.add_flag("--lean", lean, "Leave the input's /eigs and /laplacian (but its mass M) out of the output: sweeps on large clouds");
   app.add_flag("--naive", naive, "Project the source from scratch every step (O(N n_M)) instead of incrementally");
   app.add_option("--refresh-every", o.refresh_every, "Incremental sums recomputed every this many steps (default max(1000, N/10))")
       ->check(tec::cli::positive());
@@ -134,14 +135,15 @@ int main(int argc, char** argv) {
     tec::io::require_h5_name(output, tool.name());
     tec::io::AtomicOutput out(output);
     tec::io::PlySideOutput ply_out(ply);
-    tec::io::DerivedH5 derived(input, out);
+    tec::io::DerivedH5 derived(input, out, false, lean ? std::vector<std::string>{"/eigs", "/laplacian"} : std::vector<std::string>{});
     if (!derived.from_hdf5()) tec::fail(tec::Exit::data, tec::display_input(input), "is not HDF5: run tec-laplace, tec-eigs and tec-target first");
     const std::string name = tec::display_input(input);
     std::unique_ptr<tec::h5::File> tfile;
     if (!target_file.empty()) tfile = std::make_unique<tec::h5::File>(tec::h5::File::open(target_file));
     const std::unique_ptr<Loaded> L =
-        tec::with_file(name, [&] { return load_problem(derived.file(), tfile.get(), o.heat == Heat::implicit); });
+        tec::with_file(name, [&] { return load_problem(derived.source(), tfile.get(), o.heat == Heat::implicit); });
     const Problem& pr = L->problem;
+    if (lean) derived.file().write_vector("/laplacian/M", pr.M);  // the metrics' mass weights
     if (preset == "notebook") {
       const double vox = voxel > 0 ? voxel : pr.h;
       if (!given("--radius")) o.radius = 2.5 * vox;
@@ -188,6 +190,7 @@ int main(int argc, char** argv) {
     auto& s = tool.summary();
     s["output"] = output;
     s["points"] = pr.p.size();
+    if (o.heat != Heat::implicit) s["modes"] = o.modes > 0 ? o.modes : L->phi.cols();  // eigenpairs used
     s["agents"] = starts.size();
     s["steps"] = r.steps;
     s["h"] = pr.h;

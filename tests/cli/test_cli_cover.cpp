@@ -144,3 +144,41 @@ TEST(CliCover, ClearErrors) {
   EXPECT_NE(warn.err.find("tec-cover: warning: "), std::string::npos);
   EXPECT_EQ(d.files(), (std::vector<std::string>{"e.h5", "l.h5", "s.ply", "t.h5", "w.h5"}));
 }
+
+TEST(CliCover, LeanOutputHoldsTheRunWithoutTheEigenbasis) {
+  // A sweep on a large cloud: each run's output need not repeat the input's /eigs and /laplacian.
+  TempDir d;
+  const std::string in = prepared(d);
+  const std::vector<std::string> args = {in, "--start", "0.04,0,0.05", "--steps", "100", "--modes", "40"};
+  auto run = [&](const std::string& out, bool lean) {
+    std::vector<std::string> v = args;
+    if (lean) v.push_back("--lean");
+    v.insert(v.end(), {"-o", d / out, "--json"});
+    const RunResult r = run_tool("tec-cover", v);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return r.status == 0 ? json::parse(r.out) : json::object();
+  };
+  const json full = run("full.h5", false), lean = run("lean.h5", true);
+  EXPECT_EQ(full["epsilon"], lean["epsilon"]);  // the same run
+  EXPECT_EQ(lean["modes"], 40);
+  const std::string first = tec::io::read_all(d / "lean.h5");
+  run("lean.h5", true);
+  EXPECT_TRUE(first == tec::io::read_all(d / "lean.h5"));  // deterministic
+  EXPECT_LT(std::filesystem::file_size(d / "lean.h5"), std::filesystem::file_size(d / "full.h5") / 3);
+  const tec::h5::File f = tec::h5::File::open(d / "lean.h5");
+  EXPECT_FALSE(f.has("/eigs"));
+  EXPECT_FALSE(f.has("/laplacian/C"));
+  for (const char* path : {"/points", "/colors", "/target/p", "/laplacian/M", "/cover/x", "/cover/c"}) EXPECT_TRUE(f.has(path)) << path;
+  EXPECT_EQ(tec::io::read_history(f).size(), 4u);  // synth, laplace, target, cover
+  // tec-eval replays the lean run to the same metric; tec-info reads its (T, agents, 3) datasets.
+  const RunResult ef = run_tool("tec-eval", {d / "full.h5", "--json"}), el = run_tool("tec-eval", {d / "lean.h5", "--json"});
+  ASSERT_EQ(ef.status, 0) << ef.err;
+  ASSERT_EQ(el.status, 0) << el.err;
+  EXPECT_EQ(json::parse(ef.out)["groups"][0]["final"], json::parse(el.out)["groups"][0]["final"]);
+  const RunResult info = run_tool("tec-info", {d / "lean.h5", "--json"});
+  ASSERT_EQ(info.status, 0) << info.err;
+  // The lean output has no eigenbasis to continue from: a clear error.
+  const RunResult again_cover = run_tool("tec-cover", {d / "lean.h5", "--start", "0.04,0,0.05", "--steps", "5", "-o", d / "x.h5"});
+  EXPECT_EQ(again_cover.status, 65);
+  EXPECT_NE(again_cover.err.find("make it with tec-laplace"), std::string::npos) << again_cover.err;
+}

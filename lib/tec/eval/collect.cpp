@@ -90,30 +90,42 @@ std::vector<Record> read_summaries(const std::vector<std::string>& paths) {
 
 std::string text_of(const Record& r, const std::string& key) {
   if (key == "file") return r.file;
+  if (key == "dir") return fs::path(r.file).parent_path().filename().string();
   const auto it = r.flat.find(key);
   return it == r.flat.end() ? std::string() : scalar_text(it->second);
 }
 
 Where parse_where(const std::string& spec) {
   Where w;
-  const auto eq = spec.find('=');
-  w.key = spec.substr(0, eq);
-  if (w.key.empty()) fail(Exit::usage, "", "--where expects KEY=VALUE or KEY, got '" + spec + "'");
-  if (eq == std::string::npos) {
-    w.any = true;
-  } else {
-    w.value = spec.substr(eq + 1);
+  for (auto alt : split_tokens(spec, "|")) {
+    const std::string a(alt);
+    Where::Term t;
+    const auto eq = a.find('=');
+    t.key = a.substr(0, eq);
+    if (eq == std::string::npos) t.any = true;
+    else t.value = a.substr(eq + 1);
+    if (t.key.empty()) break;
+    w.alternatives.push_back(t);
   }
+  const bool empty_alternative = spec.empty() || spec.front() == '|' || spec.back() == '|' || spec.find("||") != std::string::npos;
+  if (empty_alternative || w.alternatives.size() != split_tokens(spec, "|").size())
+    fail(Exit::usage, "", "--where expects KEY=VALUE or KEY, alternatives joined by '|', got '" + spec + "'");
   return w;
 }
+
+namespace {
+bool holds(const Record& r, const Where::Term& t) {
+  const bool present = t.key == "file" || t.key == "dir" || r.flat.count(t.key);
+  return t.any ? present : present && text_of(r, t.key) == t.value;
+}
+}  // namespace
 
 std::vector<Record> select(std::vector<Record> records, const std::vector<Where>& where) {
   records.erase(std::remove_if(records.begin(), records.end(),
                                [&](const Record& r) {
-                                 for (const Where& w : where) {
-                                   const bool present = w.key == "file" || r.flat.count(w.key);
-                                   if (w.any ? !present : (!present || text_of(r, w.key) != w.value)) return true;
-                                 }
+                                 for (const Where& w : where)
+                                   if (std::none_of(w.alternatives.begin(), w.alternatives.end(), [&](const Where::Term& t) { return holds(r, t); }))
+                                     return true;
                                  return false;
                                }),
                 records.end());
@@ -148,18 +160,32 @@ std::string table(const std::vector<Record>& records, const std::vector<std::str
 }
 
 std::vector<XYSeries> xy_series(const std::vector<Record>& records, const std::string& x_key,
-                                const std::vector<std::string>& y_keys, const std::vector<std::string>& series_keys) {
+                                const std::vector<std::string>& y_specs, const std::vector<std::string>& series_keys,
+                                bool first_y) {
+  std::vector<std::string> y_keys, y_labels;
+  for (const std::string& spec : y_specs) {
+    const auto eq = spec.find('=');
+    y_keys.push_back(spec.substr(0, eq));
+    y_labels.push_back(eq == std::string::npos ? spec : spec.substr(eq + 1));
+  }
+  const auto numeric = [](const Record& r, const std::string& k) {
+    const auto it = r.flat.find(k);
+    return it != r.flat.end() && it->second.is_number();
+  };
   std::vector<XYSeries> out;
-  for (const std::string& yk : y_keys) {
+  for (std::size_t yi_index = 0; yi_index < y_keys.size(); ++yi_index) {
+    const std::string& yk = y_keys[yi_index];
     // label -> x -> y values, labels in the order first seen
     std::vector<std::string> order;
     std::map<std::string, std::map<double, std::vector<double>>> points;
     for (const Record& r : records) {
       const auto xi = r.flat.find(x_key), yi = r.flat.find(yk);
       if (xi == r.flat.end() || yi == r.flat.end() || !xi->second.is_number() || !yi->second.is_number()) continue;
-      // "y-key name=value …": the y key only when there are several, the series keys by
+      if (first_y && std::any_of(y_keys.begin(), y_keys.begin() + std::ptrdiff_t(yi_index), [&](const std::string& k) { return numeric(r, k); }))
+        continue;
+      // "y-label name=value …": the y label only when there are several, the series keys by
       // their last component.
-      std::string label = y_keys.size() > 1 || series_keys.empty() ? yk : "";
+      std::string label = y_keys.size() > 1 || series_keys.empty() ? y_labels[yi_index] : "";
       for (const std::string& sk : series_keys) {
         const std::string v = text_of(r, sk);
         if (!v.empty()) label += (label.empty() ? "" : " ") + sk.substr(sk.rfind('.') + 1) + "=" + v;

@@ -25,13 +25,18 @@ std::vector<Record> read_summaries(const std::vector<std::string>& paths);
 std::map<std::string, nlohmann::json> flatten(const nlohmann::json& j);
 
 // The value of a flattened key as text for tables and labels: strings as they are, numbers
-// shortest round-trip, arrays joined by ','; "" when absent.
+// shortest round-trip, arrays joined by ','; "" when absent. Two keys are the summary file's:
+// "file" (its path) and "dir" (the name of its folder: one family per folder).
 std::string text_of(const Record& r, const std::string& key);
 
-// KEY=VALUE (the value compared as text_of gives it) or KEY (present).
+// KEY=VALUE (the value compared as text_of gives it) or KEY (present); alternatives joined
+// by '|' (KEY=A|OTHER=B: either holds). Several Where must all hold.
 struct Where {
-  std::string key, value;
-  bool any = false;
+  struct Term {
+    std::string key, value;
+    bool any = false;
+  };
+  std::vector<Term> alternatives;
 };
 Where parse_where(const std::string& spec);
 std::vector<Record> select(std::vector<Record> records, const std::vector<Where>& where);
@@ -44,13 +49,16 @@ nlohmann::json results_index(const std::vector<Record>& records);
 std::string table(const std::vector<Record>& records, const std::vector<std::string>& columns, char sep = ',');
 
 // Series for an x–y figure: one per y key and per distinct value of the series keys; the
-// points sorted by x; several records at one x give their median (repeated timings).
+// points sorted by x; several records at one x give their median (repeated timings). A y key
+// may carry a label, KEY=LABEL. With `first_y`, a record counts only for the first y key it
+// has (runs of two kinds, each timed under its own key).
 struct XYSeries {
   std::string label;
   std::vector<double> x, y;
   std::vector<int> samples;  // how many records each point's median took
 };
 std::vector<XYSeries> xy_series(const std::vector<Record>& records, const std::string& x_key,
-                                const std::vector<std::string>& y_keys, const std::vector<std::string>& series_keys);
+                                const std::vector<std::string>& y_keys, const std::vector<std::string>& series_keys,
+                                bool first_y = false);
 
 }  // namespace tec::eval

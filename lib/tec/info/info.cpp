@@ -1,5 +1,6 @@
 #include "tec/info/info.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 
@@ -65,9 +66,11 @@ void walk_h5(const h5::File& f, const std::string& group, json& objects, const O
       std::uint64_t total = 1;
       for (auto d : di.shape) total *= d;
       if (di.dtype != "str" && di.dtype != "?" && total > 0 && total <= opt.range_limit) {
-        const h5::RowMatrixXd m = f.read_matrix(path);
-        o["min"] = m.minCoeff();
-        o["max"] = m.maxCoeff();
+        std::vector<std::uint64_t> shape;  // any rank (tec-cover's per-agent (T, agents, 3))
+        const std::vector<double> v = f.read_flat(path, shape);
+        const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+        o["min"] = *lo;
+        o["max"] = *hi;
       }
     } else {
       o["kind"] = k == h5::Kind::group ? "group" : "other";

@@ -1,5 +1,7 @@
 #include "tec/io/derive.hpp"
 
+#include <algorithm>
+
 #include "tec/core/error.hpp"
 #include "tec/io/atomic.hpp"
 #include "tec/io/bytes.hpp"
@@ -7,7 +9,8 @@
 
 namespace tec::io {
 
-DerivedH5::DerivedH5(const std::string& input, AtomicOutput& out, bool hdf5_only) : out_(out), name_(display_input(input)) {
+DerivedH5::DerivedH5(const std::string& input, AtomicOutput& out, bool hdf5_only, const std::vector<std::string>& drop)
+    : out_(out), name_(display_input(input)) {
   const std::string& name = name_;
   const std::string bytes = input == "-" ? read_all("-") : std::string();
   // hdf5_only: whatever the input is, it is opened as HDF5 below, which says why it is not.
@@ -23,6 +26,16 @@ DerivedH5::DerivedH5(const std::string& input, AtomicOutput& out, bool hdf5_only
     write_cloud_h5(*file_, cloud_);
     return;
   }
+  if (!drop.empty()) {
+    source_ = std::make_unique<h5::File>(input == "-" ? h5::File::from_image(bytes, name, false) : h5::File::open(input));
+    source_->set_name(name);
+    file_ = std::make_unique<h5::File>(in_memory_ ? h5::File::in_memory() : h5::File::create(out.temp_path()));
+    for (const std::string& child : source_->children("/"))
+      if (std::find(drop.begin(), drop.end(), "/" + child) == drop.end()) file_->copy_from(*source_, "/" + child);
+    if (const auto comments = source_->attr_string("/", "comments")) file_->set_attr("/", "comments", *comments);
+    history_ = read_history(*source_);
+    return;
+  }
   if (in_memory_) {
     file_ = std::make_unique<h5::File>(h5::File::from_image(input == "-" ? bytes : read_all(input), name, true));
   } else {
@@ -36,7 +49,7 @@ DerivedH5::DerivedH5(const std::string& input, AtomicOutput& out, bool hdf5_only
 
 const Cloud& DerivedH5::cloud() {
   if (!have_cloud_) {
-    cloud_ = with_file(name_, [&] { return read_cloud_h5(*file_); });
+    cloud_ = with_file(name_, [&] { return read_cloud_h5(source()); });
     have_cloud_ = true;
   }
   return cloud_;
@@ -45,7 +58,7 @@ const Cloud& DerivedH5::cloud() {
 DerivedH5::~DerivedH5() = default;
 
 void DerivedH5::commit(const std::string& history_line, const std::string& parameters) {
-  std::vector<std::string> history = read_history(*file_);
+  std::vector<std::string> history = source_ ? history_ : read_history(*file_);
   history.push_back(history_line);
   write_root_attrs(*file_, history, parameters);
   if (in_memory_) out_.write(file_->image());

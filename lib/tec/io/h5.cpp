@@ -251,6 +251,14 @@ void File::ensure_group(const std::string& path) {
   }
 }
 
+void File::copy_from(const File& source, const std::string& path) {
+  if (!source.has(path)) fail(Exit::data, source.name(), "no '" + path + "' to copy");
+  Handle lcpl(H5Pcreate(H5P_LINK_CREATE));
+  H5Pset_create_intermediate_group(lcpl.get(), 1);
+  if (H5Ocopy(source.id_, path.c_str(), id_, path.c_str(), H5P_DEFAULT, lcpl.get()) < 0)
+    h5fail(name_, "cannot copy '" + path + "' from " + source.name(), Exit::io);
+}
+
 void File::remove(const std::string& path) {
   if (!has(path)) return;
   if (H5Ldelete(id_, path.c_str(), H5P_DEFAULT) < 0) h5fail(name_, "cannot remove '" + path + "'");

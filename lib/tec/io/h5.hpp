@@ -51,6 +51,8 @@ class File {
   DatasetInfo info(const std::string& dataset) const;
   void ensure_group(const std::string& path);
   void remove(const std::string& path);
+  // A group or dataset of another file, with everything under it, to the same path here.
+  void copy_from(const File& source, const std::string& path);
 
   // Writes replace an existing dataset of that name.
   void write_matrix(const std::string& path, const Eigen::Ref<const RowMatrixXd>& m, Store s = Store::f8);
