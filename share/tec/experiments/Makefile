@@ -1,0 +1,61 @@
+# The paper's studies (Section V-B) with the tec tools, one tool invocation per run.
+#
+#   make -C share/tec/experiments quick         a reduced grid of every study (minutes; CI)
+#   make -C share/tec/experiments full -j2      the paper's grid (hours; see docs/reproduction.md)
+#   make -C share/tec/experiments tiny          12 coverage runs (the Slurm test's grid)
+#   make ... GRID=full timing                   one study: prep timing coverage closed figures
+#   make ... GRID=full table                    print the runs as TSV (what share/tec/slurm runs)
+#
+# Variables: OUT (default results/GRID here), BIN (the tools' folder; default the build
+# tree's, else the PATH's), DATA (the authors' clouds; default ../shared beside the
+# checkout), THREADS per run (default 1: make -j runs N at once). The runs are defined once,
+# in runs.sh; only missing outputs are recomputed, and every tool writes atomically, so an
+# interrupted sweep resumes where it stopped. $(OUT)/index.json lists every run.
+SHELL := /bin/sh
+.DELETE_ON_ERROR:
+.SUFFIXES:
+MAKEFLAGS += --no-builtin-rules
+
+HERE := $(patsubst %/,%,$(dir $(abspath $(lastword $(MAKEFILE_LIST)))))
+ROOT := $(abspath $(HERE)/../../..)
+GRID ?= quick
+OUT ?= $(HERE)/results/$(GRID)
+override OUT := $(abspath $(OUT))
+BIN ?= $(if $(wildcard $(ROOT)/build/tools/tec-cover),$(ROOT)/build/tools/,)
+DATA ?= $(abspath $(ROOT)/../shared/data)
+THREADS ?= 1
+
+GRIDS := tiny quick full
+.PHONY: all help table clean prep timing coverage closed figures $(GRIDS)
+all: figures
+
+# `make quick` and friends: the whole sweep of that grid in a make of its own.
+$(GRIDS):
+	@$(MAKE) --no-print-directory -f $(HERE)/Makefile GRID=$@ all
+
+help:
+	@sed -n '2,14p' $(HERE)/Makefile
+
+# The rules, generated from runs.sh when the makefile is read (unless only a grid's name or
+# help was asked for: that make generates its own).
+ifneq ($(filter-out $(GRIDS) help,$(or $(MAKECMDGOALS),all)),)
+generated := $(shell mkdir -p '$(OUT)' && GRID='$(GRID)' OUT='$(OUT)' BIN='$(BIN)' DATA='$(DATA)' THREADS='$(THREADS)' \
+  sh '$(HERE)/runs.sh' > '$(OUT)/runs.tsv.tmp' && awk -f '$(HERE)/rules.awk' '$(OUT)/runs.tsv.tmp' > '$(OUT)/runs.mk.tmp' && \
+  mv '$(OUT)/runs.tsv.tmp' '$(OUT)/runs.tsv' && mv '$(OUT)/runs.mk.tmp' '$(OUT)/runs.mk' && echo ok)
+ifneq ($(generated),ok)
+$(error cannot generate the runs of GRID=$(GRID) into $(OUT))
+endif
+include $(OUT)/runs.mk
+endif
+
+prep: $(STUDY_prep)
+timing: $(STUDY_timing)
+coverage: $(STUDY_coverage)
+closed: $(STUDY_closed)
+figures: $(STUDY_figures)
+
+table:
+	@cat '$(OUT)/runs.tsv'
+
+clean:
+	rm -rf '$(OUT)'

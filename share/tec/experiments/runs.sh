@@ -1,0 +1,166 @@
+#!/bin/sh
+# The runs of the paper's studies (Section V-B), one per line, tab-separated:
+#
+#   STUDY  LEVEL  TARGET  PREREQUISITES  COMMAND
+#
+# The one definition of the experiments: the Makefile beside this file turns the lines into
+# rules, and share/tec/slurm/submit.sh runs each LEVEL as a job array after the one before
+# (a line depends only on lines of lower levels). Each COMMAND is one tool invocation with
+# every parameter explicit; tools write their outputs atomically (and a JSON summary next to
+# them), so an interrupted sweep resumes from what is there.
+#
+# Environment: GRID (tiny | quick | full), OUT (absolute folder of the results), BIN (the
+# tools' folder with a trailing /, or empty for the PATH's), DATA (the authors' clouds: cup_X
+# and plate_shapes; when absent, only tec-synth shapes), THREADS (a number, or the
+# placeholder @THREADS@ that the Slurm script replaces with SLURM_CPUS_PER_TASK).
+set -eu
+: "${GRID:=quick}" "${OUT:?OUT must be set}" "${BIN=}" "${DATA=}" "${THREADS:=1}"
+SHARE=$(cd "$(dirname "$0")" && pwd)
+
+case $GRID in
+tiny) # the Slurm test's grid: 12 coverage runs on the bowl, one small timing chain
+  TIMING_NP="1000" TIMING_NM="25" TIMING_STEPS=50 NAIVE_NP_MAX=1000 TIMING_VOXELS=""
+  OBJECTS="bowl" COVER_NM="25 100" COVER_ALPHA="1 10" COVER_STARTS="0 1 2" COVER_STEPS=200
+  CLOSED_PAUSE="" CLOSED_STARTS="" CLOSED_STEPS=0 FIG9_NM=100 FIG9_ALPHA=10 ;;
+quick) # minutes on a laptop: every study and figure on a reduced grid (CI runs it)
+  TIMING_NP="1000 3000 10000" TIMING_NM="25 100" TIMING_STEPS=100 NAIVE_NP_MAX=10000 TIMING_VOXELS="0.003 0.005"
+  OBJECTS="bowl cup plate" COVER_NM="25 100 200" COVER_ALPHA="1 10 100" COVER_STARTS="0 1 2" COVER_STEPS=1000
+  CLOSED_PAUSE="none 100 500" CLOSED_STARTS="0 1 2" CLOSED_STEPS=1000 FIG9_NM=200 FIG9_ALPHA=10 ;;
+full) # the paper's grid: 3 objects x 4 n_M x 5 alpha x 10 starts, n_P to a million
+  TIMING_NP="1000 3000 10000 30000 100000 300000 1000000" TIMING_NM="25 50 100 200" TIMING_STEPS=200
+  NAIVE_NP_MAX=1000000 TIMING_VOXELS="0.0015 0.002 0.003 0.005"
+  OBJECTS="bowl cup plate" COVER_NM="25 50 100 200" COVER_ALPHA="1 5 10 50 100" COVER_STARTS="0 1 2 3 4 5 6 7 8 9"
+  COVER_STEPS=1000 CLOSED_PAUSE="none 100 200 500" CLOSED_STARTS="0 1 2 3 4 5 6 7 8 9" CLOSED_STEPS=2000
+  FIG9_NM=200 FIG9_ALPHA=10 ;;
+*) echo "runs.sh: GRID must be tiny, quick or full, not '$GRID'" >&2; exit 64 ;;
+esac
+
+have_data=no
+[ -n "$DATA" ] && [ -f "$DATA/cup_X.ply" ] && [ -f "$DATA/plate_shapes.ply" ] && have_data=yes
+if [ $have_data = no ]; then
+  OBJECTS=$(echo "$OBJECTS" | tr ' ' '\n' | grep -v -e '^cup$' -e '^plate$' | tr '\n' ' ')
+  TIMING_VOXELS=""
+fi
+
+ALL_RUNS=""
+emit() {
+  printf '%s\t%s\t%s\t%s\t%s\n' "$1" "$2" "$3" "$4" "$5"
+  [ "$2" -ge 9 ] || ALL_RUNS="$ALL_RUNS $3"
+}
+last() { for w in "$@"; do :; done; echo "$w"; }
+T="--threads $THREADS"
+P="$OUT/prep" F="$OUT/figures"
+
+# The objects: source, agent radius (the paper: 7.5 mm, the plate 15 mm), starts.
+radius() { case $1 in plate) echo 0.015 ;; *) echo 0.0075 ;; esac; }
+starts() { case $1 in cup) echo "$DATA/cup_X.starts.csv" ;; plate) echo "$DATA/plate_shapes.starts.csv" ;; bowl) echo "$SHARE/starts/bowl.starts.csv" ;; esac; }
+for o in $OBJECTS; do
+  case $o in
+  bowl)
+    emit prep 0 "$P/bowl.ply" "" "${BIN}tec-synth --shape hemisphere -n 3000 --target x --seed 1 -o $P/bowl.ply --summary $P/bowl.ply.json -q"
+    emit prep 1 "$P/bowl.h5" "$P/bowl.ply" "${BIN}tec-laplace $P/bowl.ply --eigs 200 $T -o $P/bowl.h5 --summary $P/bowl.json -q" ;;
+  cup) emit prep 1 "$P/cup.h5" "" "${BIN}tec-laplace $DATA/cup_X.ply --voxel 0.003 -k 40 --eigs 200 $T -o $P/cup.h5 --summary $P/cup.json -q" ;;
+  plate) emit prep 1 "$P/plate.h5" "" "${BIN}tec-laplace $DATA/plate_shapes.ply --voxel 0.003 -k 40 --eigs 200 $T -o $P/plate.h5 --summary $P/plate.json -q" ;;
+  esac
+  emit prep 2 "$P/$o.target.h5" "$P/$o.h5" "${BIN}tec-target $P/$o.h5 --red-full -o $P/$o.target.h5 --summary $P/$o.target.json -q"
+done
+
+# Timing (Figs. 4-5): per cloud, the eigenbasis for each n_M against the factorization of
+# the implicit step, then the cost per step of spectral diffusion (incremental, and the
+# paper's formulation recomputed from scratch) against the implicit step. The agent radius
+# is tec-cover's default 5 h: it covers the same number of points at every n_P.
+nm_max=$(last $TIMING_NM)
+timing_chain() { # cloud-stem start-options n_P
+  c=$1
+  for nm in $TIMING_NM; do
+    emit timing 2 "$c.eigs$nm.h5" "$c.h5" "${BIN}tec-eigs $c.h5 -k $nm $T -o $c.eigs$nm.h5 --summary $c.eigs$nm.json -q"
+  done
+  emit timing 3 "$c.target.h5" "$c.eigs$nm_max.h5" "${BIN}tec-target $c.eigs$nm_max.h5 --red-full -o $c.target.h5 --summary $c.target.json -q"
+  run="${BIN}tec-cover $c.target.h5 $2 --alpha 10 --steps $TIMING_STEPS --lean $T"
+  emit timing 4 "$c.implicit.h5" "$c.target.h5" "$run --heat implicit -o $c.implicit.h5 --summary $c.implicit.json -q"
+  for nm in $TIMING_NM; do
+    emit timing 4 "$c.spectral$nm.h5" "$c.target.h5" "$run --modes $nm -o $c.spectral$nm.h5 --summary $c.spectral$nm.json -q"
+    if [ "$3" -le "$NAIVE_NP_MAX" ]; then
+      emit timing 4 "$c.naive$nm.h5" "$c.target.h5" "$run --modes $nm --naive -o $c.naive$nm.h5 --summary $c.naive$nm.json -q"
+    fi
+  done
+}
+for np in $TIMING_NP; do
+  c="$OUT/timing/sphere/n$np"
+  emit timing 0 "$c.ply" "" "${BIN}tec-synth --shape sphere -n $np --target x --seed 1 -o $c.ply --summary $c.ply.json -q"
+  emit timing 1 "$c.h5" "$c.ply" "${BIN}tec-laplace $c.ply $T -o $c.h5 --summary $c.json -q"
+  timing_chain "$c" "--start 0.05,0,0" "$np"
+done
+for v in $TIMING_VOXELS; do  # the plate voxel-filtered at several resolutions (as the paper's bunny)
+  c="$OUT/timing/plate/v$v"
+  emit timing 1 "$c.h5" "" "${BIN}tec-laplace $DATA/plate_shapes.ply --voxel $v -k 40 $T -o $c.h5 --summary $c.json -q"
+  timing_chain "$c" "--starts $DATA/plate_shapes.starts.csv --start-index 0" 0
+done
+
+# Coverage (Figs. 6-9): every object x n_M x alpha x start, the paper's limits.
+for o in $OBJECTS; do
+  for nm in $COVER_NM; do for a in $COVER_ALPHA; do for s in $COVER_STARTS; do
+    r="$OUT/coverage/$o/nm$nm-a$a-s$s"
+    emit coverage 3 "$r.h5" "$P/$o.target.h5" "${BIN}tec-cover $P/$o.target.h5 --modes $nm --alpha $a --starts $(starts $o) --start-index $s --radius $(radius $o) --v-max 0.003 --a-max 0.003 --steps $COVER_STEPS --lean $T -o $r.h5 --summary $r.json -q"
+  done; done; done
+done
+
+# Closed loop: the dirt model, re-measured every 100, 200, 500 steps or never.
+for o in $OBJECTS; do
+  for pause in $CLOSED_PAUSE; do for s in $CLOSED_STARTS; do
+    r="$OUT/closed/$o/pause$pause-s$s"
+    opt=""
+    [ "$pause" = none ] || opt="--pause $pause"
+    emit closed 3 "$r.h5" "$P/$o.target.h5" "${BIN}tec-cover $P/$o.target.h5 --modes 200 --alpha 10 --starts $(starts $o) --start-index $s --radius $(radius $o) --v-max 0.003 --a-max 0.003 --steps $CLOSED_STEPS --dirt-removal 0.5 $opt --lean $T -o $r.h5 --summary $r.json -q"
+  done; done
+done
+
+# Figures and tables (level 9: after every run).
+timing_targets() { # family
+  fam=$1
+  for np in $TIMING_NP; do [ "$fam" = sphere ] && printf '%s ' "$OUT/timing/sphere/n$np"; done
+  for v in $TIMING_VOXELS; do [ "$fam" = plate ] && printf '%s ' "$OUT/timing/plate/v$v"; done
+}
+families="sphere"
+[ -n "$TIMING_VOXELS" ] && families="sphere plate"
+for fam in $families; do
+  deps=""
+  for c in $(timing_targets $fam); do
+    deps="$deps $c.implicit.h5"
+    for nm in $TIMING_NM; do deps="$deps $c.eigs$nm.h5 $c.spectral$nm.h5"; done
+  done
+  deps=${deps# }
+  collect="${BIN}tec-collect $OUT/timing/$fam --x points --log-x --log-y --xlabel 'points n_P' -q"
+  emit figures 9 "$F/fig4-$fam.png" "$deps" "$collect --where 'timings.eigs_s|timings.factorize_s' --y timings.factorize_s=factorization --y timings.eigs_s=eigenbasis --first-y --series k --ylabel 'preprocessing (s)' --title 'Fig. 4 ($fam): eigenbasis against sparse factorization' --plot $F/fig4-$fam.png --table $F/fig4-$fam.csv --columns points,k,timings.eigs_s,timings.factorize_s"
+  emit figures 9 "$F/fig5-$fam.png" "$deps" "$collect --where 'parameters.naive=true|parameters.heat=implicit' --y us_per_step_after_factorization=implicit --y us_per_step=spectral --first-y --series modes --ylabel 'time per step (us)' --title 'Fig. 5 ($fam): spectral diffusion (paper formulation) against implicit' --plot $F/fig5-$fam.png --table $F/fig5-$fam.csv --columns points,parameters.heat,modes,parameters.naive,us_per_step,us_per_step_after_factorization"
+  emit figures 9 "$F/fig5-incremental-$fam.png" "$deps" "$collect --where parameters.naive=false --y us_per_step_after_factorization=implicit --y us_per_step=spectral --first-y --series modes --ylabel 'time per step (us)' --title 'Fig. 5 ($fam): incremental spectral source against implicit' --plot $F/fig5-incremental-$fam.png"
+done
+for o in $OBJECTS; do
+  runs=""
+  for nm in $COVER_NM; do for a in $COVER_ALPHA; do for s in $COVER_STARTS; do runs="$runs $OUT/coverage/$o/nm$nm-a$a-s$s.h5"; done; done; done
+  runs=${runs# }
+  ev="${BIN}tec-eval $runs --metric epsilon_p -q"
+  emit figures 9 "$F/fig7-$o.png" "$runs" "$ev --group-by modes --box $F/fig7-$o.png --box-by modes --csv $F/fig7-$o.csv --summary $F/fig7-$o.json"
+  emit figures 9 "$F/fig8-$o.png" "$runs" "$ev --group-by alpha --box $F/fig8-$o.png --box-by alpha --csv $F/fig8-$o.csv --summary $F/fig8-$o.json"
+  best=""
+  for s in $COVER_STARTS; do best="$best $OUT/coverage/$o/nm$FIG9_NM-a$FIG9_ALPHA-s$s.h5"; done
+  best=${best# }
+  emit figures 9 "$F/fig9-$o.png" "$best" "${BIN}tec-eval $best --metric epsilon_p -q --plot $F/fig9-$o.png --csv $F/fig9-$o.csv --summary $F/fig9-$o.json"
+  # Fig. 6: the smallest basis with the slowest diffusion, and the recommended pair, start 0.
+  nm0=$(echo $COVER_NM | cut -d' ' -f1) a0=$(echo $COVER_ALPHA | cut -d' ' -f1) s0=$(echo $COVER_STARTS | cut -d' ' -f1)
+  for pair in "$nm0 $a0" "$FIG9_NM $FIG9_ALPHA"; do
+    set -- $pair
+    r="$OUT/coverage/$o/nm$1-a$2-s$s0.h5"
+    emit figures 9 "$F/fig6-$o-nm$1-a$2.png" "$r" "${BIN}tec-eval $r -q --render $F/fig6-$o-nm$1-a$2.png --color-by p"
+  done
+  if [ -n "$CLOSED_PAUSE" ]; then
+    cl=""
+    for pause in $CLOSED_PAUSE; do for s in $CLOSED_STARTS; do cl="$cl $OUT/closed/$o/pause$pause-s$s.h5"; done; done
+    cl=${cl# }
+    emit figures 9 "$F/closed-$o.png" "$cl" "${BIN}tec-eval $cl --metric dirt --group-by pause -q --plot $F/closed-$o.png --csv $F/closed-$o.csv --summary $F/closed-$o.json"
+  fi
+done
+# The results index: every run's summary.
+dirs="$P $OUT/timing $OUT/coverage"
+[ -n "$CLOSED_PAUSE" ] && dirs="$dirs $OUT/closed"
+emit figures 9 "$OUT/index.json" "${ALL_RUNS# }" "${BIN}tec-collect $dirs --index $OUT/index.json --table $OUT/index.csv --columns dir,file,tool,points,steps,epsilon,timings.total_s -q"
