@@ -5,7 +5,8 @@ PACKAGES="build-essential cmake pkg-config git
   libeigen3-dev libsuitesparse-dev libpcl-dev libassimp-dev libcli11-dev nlohmann-json3-dev
   libhdf5-dev libnanoflann-dev libstb-dev libcairo2-dev liburdfdom-dev liborocos-kdl-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev libomp-14-dev
-  python3 python3-h5py python3-scipy python3-numpy"
+  python3 python3-h5py python3-scipy python3-numpy
+  procps munge slurmctld slurmd slurm-client"
 if [ "$(id -u)" -eq 0 ]; then
   SUDO=""
 elif command -v sudo >/dev/null 2>&1; then

@@ -63,3 +63,10 @@ if(TEC_SYSTEM_PYTHON)
                    $<TARGET_FILE:tec_h5_interop> $<TARGET_FILE_DIR:tec-info> ${CMAKE_CURRENT_BINARY_DIR}/python-out)
   set_tests_properties(python.h5_interop PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+
+# The paper's studies as one make (share/tec/experiments, the quick grid), and the same runs
+# on a real single-node Slurm cluster started from Debian's daemons (needs root for them).
+add_test(NAME experiments.make_quick
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/experiments/test_make.sh $<TARGET_FILE_DIR:tec-info> ${TEC_SHARED_DATA})
+add_test(NAME experiments.slurm COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm.sh $<TARGET_FILE_DIR:tec-info>)
+set_tests_properties(experiments.make_quick experiments.slurm PROPERTIES TIMEOUT 1200)
