@@ -204,6 +204,10 @@ int main(int argc, char** argv) {
     s["warnings"] = r.warnings;
     const double cover_s = tool.summary()["timings"].value("cover_s", 0.0);
     s["us_per_step"] = r.steps > 0 ? 1e6 * cover_s / double(r.steps) : 0.0;
+    // The loop alone, without the setup and the implicit step's factorization: what one more
+    // step costs (the paper's Fig. 5).
+    s["timings"]["setup_s"] = r.setup_s;
+    s["us_per_step_loop"] = r.steps > 0 ? 1e6 * (cover_s - r.setup_s - r.factorize_s) / double(r.steps) : 0.0;
     if (o.heat == Heat::implicit) {
       // The implicit step's preprocessing (the paper's Fig. 4) apart from its per-step cost (Fig. 5).
       s["timings"]["factorize_s"] = r.factorize_s;

@@ -79,7 +79,8 @@ int main(int argc, char** argv) {
   app.add_option("--view", view, "--render: looking along DX,DY,DZ (default: least spread)")->type_name("DX,DY,DZ");
   app.add_option("--up", up, "--render: image up (default: most spread)")->type_name("X,Y,Z");
   app.add_option("--colormap", cmap, "--render: coolwarm | viridis | grey-red (default: grey-red for p and dirt, viridis otherwise)");
-  std::string track, track_plot, track_axis_plot, track_distance_plot;
+  std::string track, track_plot, track_axis_plot, track_distance_plot, title;
+  app.add_option("--title", title, "Title of --plot, --box and --render (default: what they show)");
   app.add_option("--track", track, "A tec-track simulate log of the first run: force, contact, and the sponge's actual coverage")
       ->type_name("LOG.h5");
   app.add_option("--track-plot", track_plot, "--track: the normal contact force against f_d over time (.png or .svg)")->type_name("FILE");
@@ -132,7 +133,7 @@ int main(int argc, char** argv) {
         for (std::size_t i : groups[g].runs) s.runs.push_back(metrics[i].series.values.at(metric));
         sets.push_back(std::move(s));
       }
-      tec::eval::plot_metric(plot, sets, dt, metric, "coverage metric over time");
+      tec::eval::plot_metric(plot, sets, dt, metric, title.empty() ? metric + " over time" : title);
     }
     if (!box.empty()) {
       std::vector<std::string> bkeys = keys;
@@ -154,7 +155,7 @@ int main(int argc, char** argv) {
         const double x = std::strtod(a.label.c_str(), &ea), y = std::strtod(b.label.c_str(), &eb);
         return (*ea == 0 && *eb == 0) ? x < y : a.label < b.label;
       });
-      tec::eval::plot_boxes(box, boxes, box_by, metric + " (final)", metric + " against " + box_by);
+      tec::eval::plot_boxes(box, boxes, box_by, metric + " (final)", title.empty() ? metric + " against " + box_by : title);
     }
     nlohmann::json render_info;
     if (!render.empty()) {
@@ -172,7 +173,7 @@ int main(int argc, char** argv) {
       opt.colormap = !cmap.empty() ? cmap : (color_by == "p" || color_by == "dirt") ? "grey-red" : "viridis";
       const Eigen::VectorXd& value = color_by == "p" ? r.p : color_by == "c" ? r.c : color_by == "u" ? r.u : r.remaining;
       opt.label = color_by;
-      opt.title = r.path.substr(r.path.find_last_of('/') + 1);
+      opt.title = title.empty() ? r.path.substr(r.path.find_last_of('/') + 1) : title;
       std::vector<Eigen::Vector3d> path;
       for (long t = 0; t < r.steps; ++t) path.push_back(r.projected[std::size_t(t) * r.agents]);
       const tec::eval::Render used = tec::eval::render_cloud(render, r.points, value, path, opt);

@@ -181,6 +181,7 @@ Result run_coverage(const Problem& pr, const std::vector<Eigen::Vector3d>& start
                     const std::function<void(const StepRecord&)>& on_step,
                     const std::function<void(long, const Eigen::VectorXd&, const Eigen::VectorXd&)>& on_snapshot,
                     long snapshot_every) {
+  const auto setup_start = std::chrono::steady_clock::now();
   const Points& P = *pr.points;
   const Eigen::Index n = P.rows();
   if (n < o.min_neighbors) fail(Exit::data, "", "the cloud has fewer points than --min-neighbors");
@@ -227,6 +228,7 @@ Result run_coverage(const Problem& pr, const std::vector<Eigen::Vector3d>& start
   // Memory: the heat starts as the target itself (as the published code).
   Eigen::VectorXd H = phi.transpose() * pr.M.cwiseProduct(pr.p), coef = Eigen::VectorXd::Zero(k), u_full;
   res.epsilon0 = std::sqrt(field.source_sum()) / field.target_sum();
+  res.setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - setup_start).count();
   for (long t = 0; t < o.steps; ++t) {
     // No schedule: τ = κ r_a² (the diffusion length follows the agent's size), i.e. α = κ (r_a/h)².
     const double alpha = o.alpha.empty() ? o.auto_kappa * (radius / pr.h) * (radius / pr.h) : alpha_at(o.alpha, t);

@@ -87,6 +87,7 @@ struct Result {
   std::vector<std::string> warnings;
   long refreshes = 0, remeasures = 0;
   double max_incremental_drift = 0;  // largest |incremental − full| / |full| seen at refreshes
+  double setup_s = 0;      // before the first step: the k-d tree, the projected source, the starts
   double factorize_s = 0;  // --heat implicit: time spent factorizing M + τC (once per α)
   long factorizations = 0;
 };

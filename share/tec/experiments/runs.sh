@@ -132,32 +132,32 @@ for fam in $families; do
   deps=${deps# }
   collect="${BIN}tec-collect $OUT/timing/$fam --x points --log-x --log-y --xlabel 'points n_P' -q"
   emit figures 9 "$F/fig4-$fam.png" "$deps" "$collect --where 'timings.eigs_s|timings.factorize_s' --y timings.factorize_s=factorization --y timings.eigs_s=eigenbasis --first-y --series k --ylabel 'preprocessing (s)' --title 'Fig. 4 ($fam): eigenbasis against sparse factorization' --plot $F/fig4-$fam.png --table $F/fig4-$fam.csv --columns points,k,timings.eigs_s,timings.factorize_s"
-  emit figures 9 "$F/fig5-$fam.png" "$deps" "$collect --where 'parameters.naive=true|parameters.heat=implicit' --y us_per_step_after_factorization=implicit --y us_per_step=spectral --first-y --series modes --ylabel 'time per step (us)' --title 'Fig. 5 ($fam): spectral diffusion (paper formulation) against implicit' --plot $F/fig5-$fam.png --table $F/fig5-$fam.csv --columns points,parameters.heat,modes,parameters.naive,us_per_step,us_per_step_after_factorization"
-  emit figures 9 "$F/fig5-incremental-$fam.png" "$deps" "$collect --where parameters.naive=false --y us_per_step_after_factorization=implicit --y us_per_step=spectral --first-y --series modes --ylabel 'time per step (us)' --title 'Fig. 5 ($fam): incremental spectral source against implicit' --plot $F/fig5-incremental-$fam.png"
+  emit figures 9 "$F/fig5-$fam.png" "$deps" "$collect --where 'parameters.naive=true|parameters.heat=implicit' --y us_per_step_loop --series parameters.heat,modes --ylabel 'time per step (us)' --title 'Fig. 5 ($fam): spectral diffusion (paper formulation) against implicit' --plot $F/fig5-$fam.png --table $F/fig5-$fam.csv --columns points,parameters.heat,modes,parameters.naive,us_per_step_loop,timings.setup_s,timings.factorize_s"
+  emit figures 9 "$F/fig5-incremental-$fam.png" "$deps" "$collect --where parameters.naive=false --y us_per_step_loop --series parameters.heat,modes --ylabel 'time per step (us)' --title 'Fig. 5 ($fam): incremental spectral source against implicit' --plot $F/fig5-incremental-$fam.png --table $F/fig5-incremental-$fam.csv --columns points,parameters.heat,modes,us_per_step_loop,timings.setup_s"
 done
 for o in $OBJECTS; do
   runs=""
   for nm in $COVER_NM; do for a in $COVER_ALPHA; do for s in $COVER_STARTS; do runs="$runs $OUT/coverage/$o/nm$nm-a$a-s$s.h5"; done; done; done
   runs=${runs# }
   ev="${BIN}tec-eval $runs --metric epsilon_p -q"
-  emit figures 9 "$F/fig7-$o.png" "$runs" "$ev --group-by modes --box $F/fig7-$o.png --box-by modes --csv $F/fig7-$o.csv --summary $F/fig7-$o.json"
-  emit figures 9 "$F/fig8-$o.png" "$runs" "$ev --group-by alpha --box $F/fig8-$o.png --box-by alpha --csv $F/fig8-$o.csv --summary $F/fig8-$o.json"
+  emit figures 9 "$F/fig7-$o.png" "$runs" "$ev --group-by modes --box $F/fig7-$o.png --box-by modes --title 'Fig. 7 ($o): epsilon_p after $COVER_STEPS steps against n_M' --csv $F/fig7-$o.csv --summary $F/fig7-$o.json"
+  emit figures 9 "$F/fig8-$o.png" "$runs" "$ev --group-by alpha --box $F/fig8-$o.png --box-by alpha --title 'Fig. 8 ($o): epsilon_p after $COVER_STEPS steps against alpha' --csv $F/fig8-$o.csv --summary $F/fig8-$o.json"
   best=""
   for s in $COVER_STARTS; do best="$best $OUT/coverage/$o/nm$FIG9_NM-a$FIG9_ALPHA-s$s.h5"; done
   best=${best# }
-  emit figures 9 "$F/fig9-$o.png" "$best" "${BIN}tec-eval $best --metric epsilon_p -q --plot $F/fig9-$o.png --csv $F/fig9-$o.csv --summary $F/fig9-$o.json"
+  emit figures 9 "$F/fig9-$o.png" "$best" "${BIN}tec-eval $best --metric epsilon_p -q --plot $F/fig9-$o.png --title 'Fig. 9 ($o): n_M = $FIG9_NM, alpha = $FIG9_ALPHA, $(echo $COVER_STARTS | wc -w) starts' --csv $F/fig9-$o.csv --summary $F/fig9-$o.json"
   # Fig. 6: the smallest basis with the slowest diffusion, and the recommended pair, start 0.
   nm0=$(echo $COVER_NM | cut -d' ' -f1) a0=$(echo $COVER_ALPHA | cut -d' ' -f1) s0=$(echo $COVER_STARTS | cut -d' ' -f1)
   for pair in "$nm0 $a0" "$FIG9_NM $FIG9_ALPHA"; do
     set -- $pair
     r="$OUT/coverage/$o/nm$1-a$2-s$s0.h5"
-    emit figures 9 "$F/fig6-$o-nm$1-a$2.png" "$r" "${BIN}tec-eval $r -q --render $F/fig6-$o-nm$1-a$2.png --color-by p"
+    emit figures 9 "$F/fig6-$o-nm$1-a$2.png" "$r" "${BIN}tec-eval $r -q --render $F/fig6-$o-nm$1-a$2.png --color-by p --title 'Fig. 6 ($o): n_M = $1, alpha = $2, r_a = $(radius $o) m'"
   done
   if [ -n "$CLOSED_PAUSE" ]; then
     cl=""
     for pause in $CLOSED_PAUSE; do for s in $CLOSED_STARTS; do cl="$cl $OUT/closed/$o/pause$pause-s$s.h5"; done; done
     cl=${cl# }
-    emit figures 9 "$F/closed-$o.png" "$cl" "${BIN}tec-eval $cl --metric dirt --group-by pause -q --plot $F/closed-$o.png --csv $F/closed-$o.csv --summary $F/closed-$o.json"
+    emit figures 9 "$F/closed-$o.png" "$cl" "${BIN}tec-eval $cl --metric dirt --group-by pause -q --plot $F/closed-$o.png --title 'Closed loop ($o): remaining dirt, re-measured every N steps (0: never)' --csv $F/closed-$o.csv --summary $F/closed-$o.json"
   fi
 done
 # The results index: every run's summary.
