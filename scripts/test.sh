@@ -1,6 +1,7 @@
 #!/bin/sh
-# The whole test suite: unit, CLI, golden-file and Python interoperability tests (ctest),
-# then a short libFuzzer run of the PLY reader (clang). Installs what it needs first.
+# The whole test suite: unit, CLI, golden-file and Python interoperability tests, the
+# experiments' `make quick` and the Slurm test on a single-node cluster of Debian's daemons
+# (ctest), then a short libFuzzer run of the PLY reader (clang). Installs what it needs first.
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 sh "$root/scripts/install-deps.sh"

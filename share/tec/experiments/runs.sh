@@ -142,6 +142,7 @@ for o in $OBJECTS; do
   ev="${BIN}tec-eval $runs --metric epsilon_p -q"
   emit figures 9 "$F/fig7-$o.png" "$runs" "$ev --group-by modes --box $F/fig7-$o.png --box-by modes --title 'Fig. 7 ($o): epsilon_p after $COVER_STEPS steps against n_M' --csv $F/fig7-$o.csv --summary $F/fig7-$o.json"
   emit figures 9 "$F/fig8-$o.png" "$runs" "$ev --group-by alpha --box $F/fig8-$o.png --box-by alpha --title 'Fig. 8 ($o): epsilon_p after $COVER_STEPS steps against alpha' --csv $F/fig8-$o.csv --summary $F/fig8-$o.json"
+  emit figures 9 "$F/grid-$o.json" "$runs" "$ev --group-by modes,alpha --csv $F/grid-$o.csv --summary $F/grid-$o.json"
   best=""
   for s in $COVER_STARTS; do best="$best $OUT/coverage/$o/nm$FIG9_NM-a$FIG9_ALPHA-s$s.h5"; done
   best=${best# }
