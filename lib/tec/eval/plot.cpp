@@ -108,6 +108,12 @@ struct Frame {
   double W, H;
   double left = 80, right = 30, top = 40, bottom = 60;
   bool log_x = false, log_y = false;  // the range is log10 of the data: ticks at decades
+  // Saves the state and clips drawing to the plot area (the caller restores).
+  void clip(cairo_t* cr) const {
+    cairo_save(cr);
+    cairo_rectangle(cr, left, top, W - left - right, H - top - bottom);
+    cairo_clip(cr);
+  }
   double px(double x) const { return left + (x - x0) / (x1 - x0) * (W - left - right); }
   double py(double y) const { return H - bottom - (y - y0) / (y1 - y0) * (H - top - bottom); }
   void axes(cairo_t* cr, const std::string& xlabel, const std::string& ylabel, const std::string& title,
@@ -198,9 +204,7 @@ void plot_metric(const std::string& path, const std::vector<LineSet>& sets, doub
     }
   }
   const Frame f(0, std::max(tmax, dt), 0, ymax > 0 ? 1.05 * ymax : 1, 900, 560);
-  cairo_save(cr);
-  cairo_rectangle(cr, f.left, f.top, f.W - f.left - f.right, f.H - f.top - f.bottom);
-  cairo_clip(cr);
+  f.clip(cr);
   for (std::size_t g = 0; g < sets.size(); ++g) {
     const LineSet& s = sets[g];
     const Eigen::Vector3d col = kPalette[g % 8];
@@ -388,9 +392,7 @@ void plot_xy(const std::string& path, const std::vector<XYLine>& lines, const XY
   f.log_x = ax.log_x, f.log_y = ax.log_y;
   Canvas c(path, 900, 560);
   cairo_t* cr = c.cr();
-  cairo_save(cr);
-  cairo_rectangle(cr, f.left, f.top, f.W - f.left - f.right, f.H - f.top - f.bottom);
-  cairo_clip(cr);
+  f.clip(cr);
   for (std::size_t g = 0; g < lines.size(); ++g) {
     const XYLine& l = lines[g];
     const Eigen::Vector3d col = kPalette[g % 8];
