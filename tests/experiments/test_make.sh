@@ -22,7 +22,7 @@ while IFS="$(printf '\t')" read -r study level target prereq command; do
 done < "$d/out/runs.tsv"
 count=$(sed -n 's/^  "count": \([0-9]*\),*$/\1/p' "$d/out/index.json")
 [ "$count" = "$runs" ] || fail "index.json lists $count runs, runs.tsv $runs"
-for f in fig4-sphere fig5-sphere fig7-bowl fig8-bowl fig9-bowl closed-bowl; do
+for f in fig4-sphere fig5-sphere fig7-bowl fig8-bowl fig9-bowl closed-bowl-a10 closed-bowl-aauto; do
   head -c 8 "$d/out/figures/$f.png" | od -An -tx1 | tr -d ' \n' | grep -q '^89504e470d0a1a0a$' || fail "$f.png is not a PNG"
 done
 m -q GRID=quick all || fail "a second make still had work to do"

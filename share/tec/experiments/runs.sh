@@ -21,16 +21,17 @@ case $GRID in
 tiny) # the Slurm test's grid: 12 coverage runs on the bowl, one small timing chain
   TIMING_NP="1000" TIMING_NM="25" TIMING_STEPS=50 NAIVE_NP_MAX=1000 TIMING_VOXELS=""
   OBJECTS="bowl" COVER_NM="25 100" COVER_ALPHA="1 10" COVER_STARTS="0 1 2" COVER_STEPS=200
-  CLOSED_PAUSE="" CLOSED_STARTS="" CLOSED_STEPS=0 FIG9_NM=100 FIG9_ALPHA=10 ;;
+  CLOSED_PAUSE="" CLOSED_STARTS="" CLOSED_STEPS=0 CLOSED_ALPHA="" FIG9_NM=100 FIG9_ALPHA=10 ;;
 quick) # minutes on a laptop: every study and figure on a reduced grid (CI runs it)
   TIMING_NP="1000 3000 10000" TIMING_NM="25 100" TIMING_STEPS=100 NAIVE_NP_MAX=10000 TIMING_VOXELS="0.003 0.005"
   OBJECTS="bowl cup plate" COVER_NM="25 100 200" COVER_ALPHA="1 10 100" COVER_STARTS="0 1 2" COVER_STEPS=1000
-  CLOSED_PAUSE="none 100 500" CLOSED_STARTS="0 1 2" CLOSED_STEPS=1000 FIG9_NM=200 FIG9_ALPHA=10 ;;
+  CLOSED_PAUSE="none 100 500" CLOSED_STARTS="0 1 2" CLOSED_STEPS=1000 CLOSED_ALPHA="10 auto" FIG9_NM=200 FIG9_ALPHA=10 ;;
 full) # the paper's grid: 3 objects x 4 n_M x 5 alpha x 10 starts, n_P to a million
   TIMING_NP="1000 3000 10000 30000 100000 300000 1000000" TIMING_NM="25 50 100 200" TIMING_STEPS=200
   NAIVE_NP_MAX=1000000 TIMING_VOXELS="0.0015 0.002 0.003 0.005"
   OBJECTS="bowl cup plate" COVER_NM="25 50 100 200" COVER_ALPHA="1 5 10 50 100" COVER_STARTS="0 1 2 3 4 5 6 7 8 9"
   COVER_STEPS=1000 CLOSED_PAUSE="none 100 200 500" CLOSED_STARTS="0 1 2 3 4 5 6 7 8 9" CLOSED_STEPS=2000
+  CLOSED_ALPHA="10 auto"
   FIG9_NM=200 FIG9_ALPHA=10 ;;
 *) echo "runs.sh: GRID must be tiny, quick or full, not '$GRID'" >&2; exit 64 ;;
 esac
@@ -105,14 +106,15 @@ for o in $OBJECTS; do
   done; done; done
 done
 
-# Closed loop: the dirt model, re-measured every 100, 200, 500 steps or never.
+# Closed loop: the dirt model (half the dirt under the footprint removed per step),
+# re-measured every 100, 200, 500 steps or never; the paper's alpha = 10 and tec's auto.
 for o in $OBJECTS; do
-  for pause in $CLOSED_PAUSE; do for s in $CLOSED_STARTS; do
-    r="$OUT/closed/$o/pause$pause-s$s"
+  for a in $CLOSED_ALPHA; do for pause in $CLOSED_PAUSE; do for s in $CLOSED_STARTS; do
+    r="$OUT/closed/$o/a$a-pause$pause-s$s"
     opt=""
     [ "$pause" = none ] || opt="--pause $pause"
-    emit closed 3 "$r.h5" "$P/$o.target.h5" "${BIN}tec-cover $P/$o.target.h5 --modes 200 --alpha 10 --starts $(starts $o) --start-index $s --radius $(radius $o) --v-max 0.003 --a-max 0.003 --steps $CLOSED_STEPS --dirt-removal 0.5 $opt --lean $T -o $r.h5 --summary $r.json -q"
-  done; done
+    emit closed 3 "$r.h5" "$P/$o.target.h5" "${BIN}tec-cover $P/$o.target.h5 --modes 200 --alpha $a --starts $(starts $o) --start-index $s --radius $(radius $o) --v-max 0.003 --a-max 0.003 --steps $CLOSED_STEPS --dirt-removal 0.5 $opt --lean $T -o $r.h5 --summary $r.json -q"
+  done; done; done
 done
 
 # Figures and tables (level 9: after every run).
@@ -154,12 +156,12 @@ for o in $OBJECTS; do
     r="$OUT/coverage/$o/nm$1-a$2-s$s0.h5"
     emit figures 9 "$F/fig6-$o-nm$1-a$2.png" "$r" "${BIN}tec-eval $r -q --render $F/fig6-$o-nm$1-a$2.png --color-by p --title 'Fig. 6 ($o): n_M = $1, alpha = $2, r_a = $(radius $o) m'"
   done
-  if [ -n "$CLOSED_PAUSE" ]; then
+  for a in $CLOSED_ALPHA; do
     cl=""
-    for pause in $CLOSED_PAUSE; do for s in $CLOSED_STARTS; do cl="$cl $OUT/closed/$o/pause$pause-s$s.h5"; done; done
+    for pause in $CLOSED_PAUSE; do for s in $CLOSED_STARTS; do cl="$cl $OUT/closed/$o/a$a-pause$pause-s$s.h5"; done; done
     cl=${cl# }
-    emit figures 9 "$F/closed-$o.png" "$cl" "${BIN}tec-eval $cl --metric dirt --group-by pause -q --plot $F/closed-$o.png --title 'Closed loop ($o): remaining dirt, re-measured every N steps (0: never)' --csv $F/closed-$o.csv --summary $F/closed-$o.json"
-  fi
+    emit figures 9 "$F/closed-$o-a$a.png" "$cl" "${BIN}tec-eval $cl --metric dirt --group-by pause -q --plot $F/closed-$o-a$a.png --title 'Closed loop ($o, alpha $a): remaining dirt, re-measured every N steps (0: never)' --csv $F/closed-$o-a$a.csv --summary $F/closed-$o-a$a.json"
+  done
 done
 # The results index: every run's summary.
 dirs="$P $OUT/timing $OUT/coverage"
