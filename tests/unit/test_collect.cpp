@@ -65,8 +65,10 @@ TEST(Collect, SeriesSortByXAndTakeTheMedianOfRepeats) {
   rs.push_back(record("4", json::parse(R"({"points": 1000, "k": 25, "t": 2.0})")));
   rs.push_back(record("5", json::parse(R"({"points": 1000, "k": 50, "t": 7.0})")));
   rs.push_back(record("6", json::parse(R"({"points": 1000, "k": 50})")));  // no y: skipped
+  rs.insert(rs.begin(), record("0", json::parse(R"({"points": 1000, "k": 200, "t": 9.0})")));  // read first, drawn last
   const auto s = eval::xy_series(rs, "points", {"t"}, {"k"});
-  ASSERT_EQ(s.size(), 2u);
+  ASSERT_EQ(s.size(), 3u);
+  EXPECT_EQ(s[2].label, "k=200");  // natural order, not text order (k=200 < k=25) or first seen
   EXPECT_EQ(s[0].label, "k=25");
   EXPECT_EQ(s[0].x, (std::vector<double>{1000, 3000}));
   EXPECT_EQ(s[0].y, (std::vector<double>{2.0, 3.0}));  // median of 1, 5, 2

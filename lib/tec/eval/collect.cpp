@@ -1,6 +1,7 @@
 #include "tec/eval/collect.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -49,6 +50,25 @@ Record read_one(const std::string& path) {
   if (!r.summary.is_object()) fail(Exit::data, path, "not a JSON object (a tool's --summary)");
   r.flat = flatten(r.summary);
   return r;
+}
+
+// Labels in natural order: digit runs compare as numbers ("k=25" before "k=100").
+bool natural_less(const std::string& a, const std::string& b) {
+  std::size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    if (std::isdigit(static_cast<unsigned char>(a[i])) && std::isdigit(static_cast<unsigned char>(b[j]))) {
+      std::size_t i2 = i, j2 = j;
+      while (i2 < a.size() && std::isdigit(static_cast<unsigned char>(a[i2]))) ++i2;
+      while (j2 < b.size() && std::isdigit(static_cast<unsigned char>(b[j2]))) ++j2;
+      const double x = std::stod(a.substr(i, i2 - i)), y = std::stod(b.substr(j, j2 - j));
+      if (x != y) return x < y;
+      i = i2, j = j2;
+    } else {
+      if (a[i] != b[j]) return a[i] < b[j];
+      ++i, ++j;
+    }
+  }
+  return a.size() - i < b.size() - j;
 }
 
 double median(std::vector<double> v) {
@@ -193,6 +213,7 @@ std::vector<XYSeries> xy_series(const std::vector<Record>& records, const std::s
       if (!points.count(label)) order.push_back(label);
       points[label][xi->second.get<double>()].push_back(yi->second.get<double>());
     }
+    std::stable_sort(order.begin(), order.end(), natural_less);
     for (const std::string& label : order) {
       XYSeries s;
       s.label = label;

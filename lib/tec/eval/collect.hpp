@@ -48,8 +48,8 @@ nlohmann::json results_index(const std::vector<Record>& records);
 // CSV (or TSV with tab) with a header row; fields with the separator, quotes or newlines quoted.
 std::string table(const std::vector<Record>& records, const std::vector<std::string>& columns, char sep = ',');
 
-// Series for an x–y figure: one per y key and per distinct value of the series keys; the
-// points sorted by x; several records at one x give their median (repeated timings). A y key
+// Series for an x–y figure: one per y key and per distinct value of the series keys (in
+// natural order of their labels: k=25 before k=100); the points sorted by x; several records at one x give their median (repeated timings). A y key
 // may carry a label, KEY=LABEL. With `first_y`, a record counts only for the first y key it
 // has (runs of two kinds, each timed under its own key).
 struct XYSeries {

@@ -37,11 +37,14 @@ help:
 	@sed -n '2,14p' $(HERE)/Makefile
 
 # The rules, generated from runs.sh when the makefile is read (unless only a grid's name or
-# help was asked for: that make generates its own).
+# help was asked for: that make generates its own). runs.tsv changes only when a definition
+# does; the figures depend on it, so a changed figure command redraws them (runs are not
+# redone: delete a run's output to redo it).
 ifneq ($(filter-out $(GRIDS) help,$(or $(MAKECMDGOALS),all)),)
 generated := $(shell mkdir -p '$(OUT)' && GRID='$(GRID)' OUT='$(OUT)' BIN='$(BIN)' DATA='$(DATA)' THREADS='$(THREADS)' \
-  sh '$(HERE)/runs.sh' > '$(OUT)/runs.tsv.tmp' && awk -f '$(HERE)/rules.awk' '$(OUT)/runs.tsv.tmp' > '$(OUT)/runs.mk.tmp' && \
-  mv '$(OUT)/runs.tsv.tmp' '$(OUT)/runs.tsv' && mv '$(OUT)/runs.mk.tmp' '$(OUT)/runs.mk' && echo ok)
+  sh '$(HERE)/runs.sh' > '$(OUT)/runs.tsv.tmp' && awk -v table='$(OUT)/runs.tsv' -f '$(HERE)/rules.awk' '$(OUT)/runs.tsv.tmp' > '$(OUT)/runs.mk.tmp' && \
+  { cmp -s '$(OUT)/runs.tsv.tmp' '$(OUT)/runs.tsv' && rm -f '$(OUT)/runs.tsv.tmp' || mv '$(OUT)/runs.tsv.tmp' '$(OUT)/runs.tsv'; } && \
+  mv '$(OUT)/runs.mk.tmp' '$(OUT)/runs.mk' && echo ok)
 ifneq ($(generated),ok)
 $(error cannot generate the runs of GRID=$(GRID) into $(OUT))
 endif

@@ -1,5 +1,6 @@
 # runs.sh's lines (STUDY LEVEL TARGET PREREQUISITES COMMAND) as make rules; STUDY_<study>
-# lists each study's targets. `$` is doubled so that make passes commands through unchanged.
+# lists each study's targets; level-9 lines (figures) also depend on the table (-v table=).
+# `$` is doubled so that make passes commands through unchanged.
 BEGIN { FS = "\t" }
 NF != 5 { printf "runs.sh line %d has %d fields, not 5\n", NR, NF > "/dev/stderr"; exit 65 }
 {
@@ -7,5 +8,7 @@ NF != 5 { printf "runs.sh line %d has %d fields, not 5\n", NR, NF > "/dev/stderr
   gsub(/\$/, "$$", cmd)
   dir = $3
   sub(/\/[^\/]*$/, "", dir)
-  printf "STUDY_%s += %s\n%s: %s\n\t@mkdir -p %s\n\t%s\n\n", $1, $3, $3, $4, dir, cmd
+  deps = $4
+  if ($2 >= 9 && table != "") deps = deps " " table  # figures: redrawn when a definition changed
+  printf "STUDY_%s += %s\n%s: %s\n\t@mkdir -p %s\n\t%s\n\n", $1, $3, $3, deps, dir, cmd
 }
