@@ -6,7 +6,8 @@
 # Usage: test_make.sh TOOLS_DIR [DATA_DIR]
 set -eu
 tools=$(cd "$1" && pwd)
-data=${2:-}
+data=""
+[ -n "${2:-}" ] && [ -d "$2" ] && data=$(cd "$2" && pwd)  # absent: the grid runs on tec-synth shapes only
 here=$(cd "$(dirname "$0")" && pwd)
 exp=$(cd "$here/../../share/tec/experiments" && pwd)
 d=$(mktemp -d /tmp/tec-make.XXXXXX)

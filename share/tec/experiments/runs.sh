@@ -149,9 +149,10 @@ for o in $OBJECTS; do
   for s in $COVER_STARTS; do best="$best $OUT/coverage/$o/nm$FIG9_NM-a$FIG9_ALPHA-s$s.h5"; done
   best=${best# }
   emit figures 9 "$F/fig9-$o.png" "$best" "${BIN}tec-eval $best --metric epsilon_p -q --plot $F/fig9-$o.png --title 'Fig. 9 ($o): n_M = $FIG9_NM, alpha = $FIG9_ALPHA, $(echo $COVER_STARTS | wc -w) starts' --csv $F/fig9-$o.csv --summary $F/fig9-$o.json"
-  # Fig. 6: the smallest basis with the slowest diffusion, and the recommended pair, start 0.
+  # Fig. 6: the smallest basis with the slowest diffusion, the recommended pair, and the
+  # recommended basis with the fastest diffusion; the first start.
   nm0=$(echo $COVER_NM | cut -d' ' -f1) a0=$(echo $COVER_ALPHA | cut -d' ' -f1) s0=$(echo $COVER_STARTS | cut -d' ' -f1)
-  for pair in "$nm0 $a0" "$FIG9_NM $FIG9_ALPHA"; do
+  for pair in "$nm0 $a0" "$FIG9_NM $FIG9_ALPHA" "$FIG9_NM $(last $COVER_ALPHA)"; do
     set -- $pair
     r="$OUT/coverage/$o/nm$1-a$2-s$s0.h5"
     emit figures 9 "$F/fig6-$o-nm$1-a$2.png" "$r" "${BIN}tec-eval $r -q --render $F/fig6-$o-nm$1-a$2.png --color-by p --title 'Fig. 6 ($o): n_M = $1, alpha = $2, r_a = $(radius $o) m'"
