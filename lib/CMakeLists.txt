@@ -46,6 +46,7 @@ add_library(tec STATIC
   tec/eval/plot.cpp
   tec/eval/track.cpp
   tec/eval/collect.cpp
+  tec/view/view.cpp
   tec/cga/cga.cpp
   tec/robot/robot.cpp
   tec/robot/controller.cpp

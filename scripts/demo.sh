@@ -43,3 +43,6 @@ tec-eval "$out/cup_cover.h5" --track "$out/cup_robot.h5" --track-plot "$out/cup_
 tec-synth --shape cylinder --radius 0.04 --height 0.1 -n 6000 --view -1,0,0 --noise 0.0005 \
   --sampling uneven --target x --target-size 0.01 --seed 1 -o "$out/cup_capture2.ply"
 tec-target --measured "$out/cup_capture2.ply" --voxel 0.003 --reference "$out/cup_target.h5" -o "$out/cup_next.h5" --json
+# The run as one page that opens offline in any browser: orbit the cup, replay the coverage.
+tec-view "$out/cup_cover.h5" -o "$out/cup.html" --json
+echo "demo: open $out/cup.html in a browser" >&2

@@ -6,7 +6,12 @@ PACKAGES="build-essential cmake pkg-config git
   libhdf5-dev libnanoflann-dev libstb-dev libcairo2-dev liburdfdom-dev liborocos-kdl-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev libomp-14-dev
   python3 python3-h5py python3-scipy python3-numpy
-  procps munge slurmctld slurmd slurm-client"
+  procps munge slurmctld slurmd slurm-client chromium"
+# tec-view's viewer is bundled from npm packages at build time: Debian's node and npm unless the
+# machine has its own (a NodeSource node ships its npm; Debian's npm package would conflict).
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  PACKAGES="$PACKAGES nodejs npm"
+fi
 if [ "$(id -u)" -eq 0 ]; then
   SUDO=""
 elif command -v sudo >/dev/null 2>&1; then

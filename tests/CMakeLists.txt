@@ -21,6 +21,7 @@ add_executable(tec_unit_tests
   unit/test_coverage.cpp
   unit/test_eval.cpp
   unit/test_collect.cpp
+  unit/test_view.cpp
   unit/test_cga.cpp
   unit/test_robot.cpp
   unit/test_controller.cpp
@@ -33,7 +34,7 @@ target_compile_definitions(tec_unit_tests PRIVATE
 gtest_discover_tests(tec_unit_tests DISCOVERY_TIMEOUT 60)
 
 # CLI behaviour: runs the installed-to-be binaries as a user would.
-add_executable(tec_cli_tests cli/test_cli.cpp cli/test_cli_target.cpp cli/test_cli_cover.cpp cli/test_cli_eval.cpp cli/test_cli_track.cpp cli/test_cli_collect.cpp cli/run.cpp)
+add_executable(tec_cli_tests cli/test_cli.cpp cli/test_cli_target.cpp cli/test_cli_cover.cpp cli/test_cli_eval.cpp cli/test_cli_track.cpp cli/test_cli_collect.cpp cli/test_cli_view.cpp cli/run.cpp)
 target_link_libraries(tec_cli_tests PRIVATE tec tec_warnings GTest::gtest_main util)
 add_dependencies(tec_cli_tests ${TEC_TOOLS})
 target_compile_definitions(tec_cli_tests PRIVATE
@@ -70,3 +71,9 @@ add_test(NAME experiments.make_quick
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/experiments/test_make.sh $<TARGET_FILE_DIR:tec-info> ${TEC_SHARED_DATA})
 add_test(NAME experiments.slurm COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm.sh $<TARGET_FILE_DIR:tec-info>)
 set_tests_properties(experiments.make_quick experiments.slurm PROPERTIES TIMEOUT 1200)
+
+# tec-view's pages in headless Chromium (Debian's chromium, playwright-core from npm).
+if(TARGET tec-view)
+  add_test(NAME view.browser COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/view/run.sh $<TARGET_FILE_DIR:tec-info> ${CMAKE_CURRENT_BINARY_DIR}/view-test)
+  set_tests_properties(view.browser PROPERTIES TIMEOUT 600)
+endif()

@@ -45,11 +45,12 @@ chmod 400 "$d/munge/munge.key"
 $as_root /usr/sbin/munged --force --key-file="$d/munge/munge.key" --socket="$d/munge/munge.socket" \
   --pid-file="$d/munge/munged.pid" --log-file="$d/log/munged.log" --seed-file="$d/munge/seed" || fail "munged did not start"
 host=$(hostname -s)
-# Ports away from a system Slurm's 6817/6818; the node as large as the machine.
+# Ports away from a system Slurm's 6817/6818; the node as large as the machine; addresses
+# given, because a fresh machine's own name need not resolve (no /etc/hosts entry).
 port=$((16800 + $$ % 1000))
 cat > "$SLURM_CONF" <<CONF
 ClusterName=tectest
-SlurmctldHost=$host
+SlurmctldHost=$host(127.0.0.1)
 SlurmUser=root
 SlurmdUser=root
 AuthType=auth/munge
@@ -72,14 +73,14 @@ SelectTypeParameters=CR_Core
 SchedulerType=sched/backfill
 ReturnToService=2
 MpiDefault=none
-NodeName=$host CPUs=$(nproc) RealMemory=1000 State=UNKNOWN
+NodeName=$host NodeAddr=127.0.0.1 NodeHostname=$host CPUs=$(nproc) RealMemory=1000 State=UNKNOWN
 PartitionName=test Nodes=$host Default=YES MaxTime=INFINITE State=UP
 CONF
 $as_root env SLURM_CONF="$SLURM_CONF" /usr/sbin/slurmctld || fail "slurmctld did not start"
 $as_root env SLURM_CONF="$SLURM_CONF" /usr/sbin/slurmd || fail "slurmd did not start"
 up=no
 for _ in $(seq 1 60); do
-  if sinfo -h -o '%T' 2>/dev/null | grep -q -x idle; then up=yes; break; fi
+  if timeout 5 sinfo -h -o '%T' 2>/dev/null | grep -q -x idle; then up=yes; break; fi
   sleep 1
 done
 [ $up = yes ] || fail "the node never became idle: $(sinfo 2>&1 | tr '\n' ' ')"

@@ -1,0 +1,239 @@
+#include "tec/view/view.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "tec/core/error.hpp"
+#include "tec/geometry/kdtree.hpp"
+#include "tec/io/cloud_io.hpp"
+
+namespace tec::view {
+
+using nlohmann::json;
+
+std::string base64(const void* data, std::size_t bytes) {
+  static const char* alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  const auto* p = static_cast<const unsigned char*>(data);
+  std::string out;
+  out.reserve((bytes + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < bytes; i += 3) {
+    const unsigned v = unsigned(p[i]) << 16 | unsigned(p[i + 1]) << 8 | p[i + 2];
+    for (int s : {18, 12, 6, 0}) out += alphabet[(v >> s) & 63];
+  }
+  if (i < bytes) {
+    const unsigned v = unsigned(p[i]) << 16 | (i + 1 < bytes ? unsigned(p[i + 1]) << 8 : 0u);
+    out += alphabet[(v >> 18) & 63];
+    out += alphabet[(v >> 12) & 63];
+    out += i + 1 < bytes ? alphabet[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+namespace {
+
+template <typename T>
+json buffer(const std::vector<T>& v, const char* dtype) {
+  return {{"dtype", dtype}, {"length", v.size()}, {"b64", base64(v.data(), v.size() * sizeof(T))}};
+}
+
+struct Shown {
+  std::vector<Eigen::Index> rows;  // the cloud's rows on the page
+  std::size_t stride = 1;
+};
+
+std::vector<float> pick(const Eigen::VectorXd& v, const Shown& s) {
+  std::vector<float> out;
+  out.reserve(s.rows.size());
+  for (Eigen::Index i : s.rows) out.push_back(float(v[i]));
+  return out;
+}
+
+// A field for the selector: its values on the shown points and its range.
+void add_field(json& fields, json& buffers, const std::string& name, const std::string& label, const Eigen::VectorXd& v,
+               const Shown& s, const std::string& colormap) {
+  if (v.size() == 0) return;
+  const std::vector<float> vals = pick(v, s);
+  const auto [lo, hi] = std::minmax_element(vals.begin(), vals.end());
+  fields.push_back({{"name", name}, {"label", label}, {"min", *lo}, {"max", *hi}, {"colormap", colormap}});
+  buffers["field:" + name] = buffer(vals, "f32");
+}
+
+}  // namespace
+
+json page_data(const h5::File& f, const std::string& name, const Options& o) {
+  const Cloud cloud = with_file(name, [&] { return io::read_cloud_h5(f); });
+  const Eigen::Index N = cloud.points.rows();
+  if (N == 0) fail(Exit::data, name, "no points to show");
+  Shown shown;
+  shown.stride = o.max_points > 0 ? std::max<std::size_t>(1, (std::size_t(N) + o.max_points - 1) / o.max_points) : 1;
+  for (Eigen::Index i = 0; i < N; i += Eigen::Index(shown.stride)) shown.rows.push_back(i);
+  const auto n = Eigen::Index(shown.rows.size());
+  Points P(n, 3);
+  for (Eigen::Index k = 0; k < n; ++k) P.row(k) = cloud.points.row(shown.rows[std::size_t(k)]);
+
+  json d, buffers = json::object(), fields = json::array();
+  std::vector<float> pos;
+  pos.reserve(std::size_t(3 * n));
+  for (Eigen::Index k = 0; k < n; ++k)
+    for (int c = 0; c < 3; ++c) pos.push_back(float(P(k, c)));
+  buffers["positions"] = buffer(pos, "f32");
+  // Where to look from: along the least spread, the most spread up (as tec-eval renders).
+  const Eigen::RowVector3d centre = P.colwise().mean();
+  const Eigen::MatrixXd Q = P.rowwise() - centre;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(Q.transpose() * Q / double(std::max<Eigen::Index>(1, n - 1)));
+  const Eigen::Vector3d view_dir = es.eigenvectors().col(0), up = es.eigenvectors().col(2);
+  const double size = (P.colwise().maxCoeff() - P.colwise().minCoeff()).norm();
+  // Point size: about the mean spacing of the shown points.
+  const KdTree tree(P);
+  double spacing = 0;
+  const Eigen::Index probes = std::min<Eigen::Index>(n, 500);
+  std::vector<std::uint32_t> idx;
+  std::vector<double> d2;
+  for (Eigen::Index k = 0; k < probes; ++k) {
+    tree.knn(P.row(k * (n / probes)).transpose(), 2, idx, d2);
+    spacing += d2.size() > 1 ? std::sqrt(d2[1]) : 0.0;
+  }
+  spacing = probes > 0 && spacing > 0 ? spacing / double(probes) : size / std::sqrt(double(n));
+
+  if (f.has("/target/p")) add_field(fields, buffers, "target", "target p", f.read_vector("/target/p"), shown, "grey-red");
+  const bool run = f.has("/cover/projected");
+  if (run) {
+    if (f.has("/cover/c")) add_field(fields, buffers, "coverage", "coverage c (final)", f.read_vector("/cover/c"), shown, "viridis");
+    if (f.has("/cover/u")) add_field(fields, buffers, "potential", "potential u (final)", f.read_vector("/cover/u"), shown, "coolwarm");
+    if (f.has("/cover/s")) add_field(fields, buffers, "source", "source s (final)", f.read_vector("/cover/s"), shown, "viridis");
+    if (f.has("/cover/remaining")) add_field(fields, buffers, "remaining", "remaining (dirt)", f.read_vector("/cover/remaining"), shown, "grey-red");
+  }
+  for (const Field& fl : cloud.fields) add_field(fields, buffers, "fields/" + fl.name, fl.name, fl.values, shown, "viridis");
+  if (cloud.has_colors()) {
+    std::vector<std::uint8_t> rgb;
+    rgb.reserve(std::size_t(3 * n));
+    for (Eigen::Index i : shown.rows)
+      for (int c = 0; c < 3; ++c) rgb.push_back(cloud.colors(i, c));
+    fields.push_back({{"name", "rgb"}, {"label", "camera colour"}, {"min", 0}, {"max", 255}, {"colormap", "rgb"}});
+    buffers["field:rgb"] = buffer(rgb, "u8");
+  }
+  if (fields.empty()) {  // a bare cloud: height along the view's up
+    Eigen::VectorXd height(N);
+    for (Eigen::Index i = 0; i < N; ++i) height[i] = cloud.points.row(i).dot(up);
+    add_field(fields, buffers, "height", "height", height, shown, "viridis");
+  }
+
+  json params = json::object();
+  if (const auto p = f.attr_string("/", "parameters")) {
+    try {
+      params["file"] = json::parse(*p);
+    } catch (const json::exception&) {
+      params["file"] = *p;
+    }
+  }
+  if (run) {
+    json attrs = json::object();
+    for (const std::string& a : f.attr_names("/cover")) attrs[a] = f.attr("/cover", a);
+    params["cover"] = attrs;
+    std::vector<std::uint64_t> shape;
+    const std::vector<double> proj = f.read_flat("/cover/projected", shape);
+    if (shape.size() != 3 || shape[2] != 3) fail(Exit::data, name, "/cover/projected is not (steps, agents, 3)");
+    const std::uint64_t T = shape[0], agents = shape[1];
+    if (o.agent < 0 || std::uint64_t(o.agent) >= agents)
+      fail(Exit::usage, name, "--agent " + std::to_string(o.agent) + ": the run has " + std::to_string(agents) + " agent(s)");
+    std::vector<std::uint64_t> nshape;
+    const std::vector<double> nor = f.has("/cover/normal") ? f.read_flat("/cover/normal", nshape) : std::vector<double>(proj.size(), 0.0);
+    if (nor.size() != proj.size()) fail(Exit::data, name, "/cover/normal and /cover/projected differ in shape");
+    const double radius = attrs.value("agent_radius", 5 * spacing);
+    std::vector<float> path, normal;
+    std::vector<std::uint32_t> ptr{0}, touched;
+    std::vector<std::pair<std::uint32_t, double>> near;
+    for (std::uint64_t t = 0; t < T; ++t) {
+      const std::size_t at = std::size_t((t * agents + std::uint64_t(o.agent)) * 3);
+      const Eigen::Vector3d x(proj[at], proj[at + 1], proj[at + 2]);
+      for (int c = 0; c < 3; ++c) path.push_back(float(x[c])), normal.push_back(float(nor[at + std::size_t(c)]));
+      tree.radius(x, radius, near);
+      for (const auto& e : near) touched.push_back(e.first);
+      ptr.push_back(std::uint32_t(touched.size()));
+    }
+    buffers["path"] = buffer(path, "f32");
+    buffers["normal"] = buffer(normal, "f32");
+    buffers["touch_ptr"] = buffer(ptr, "u32");
+    buffers["touch_idx"] = buffer(touched, "u32");
+    d["trajectory"] = {{"steps", T}, {"dt", attrs.value("dt", 1.0)}, {"radius", radius}, {"agents", agents}, {"agent", o.agent}};
+    if (f.has("/cover/epsilon_normalized")) {
+      const Eigen::VectorXd e = f.read_vector("/cover/epsilon_normalized");
+      buffers["metric"] = buffer(std::vector<float>(e.data(), e.data() + e.size()), "f32");
+      d["metric_name"] = "epsilon_t / epsilon_0";
+    }
+  }
+  std::string def = o.field;
+  if (def.empty()) def = f.has("/target/p") ? "target" : fields[0]["name"].get<std::string>();
+  if (std::none_of(fields.begin(), fields.end(), [&](const json& x) { return x["name"] == def; })) {
+    std::string names;
+    for (const json& x : fields) names += (names.empty() ? "" : ", ") + x["name"].get<std::string>();
+    fail(Exit::usage, name, "--field '" + def + "': the file has " + names);
+  }
+  d["fields"] = fields;
+  d["default_field"] = def;
+  d["buffers"] = buffers;
+  d["center"] = {centre[0], centre[1], centre[2]};
+  d["size"] = size;
+  d["view"] = {view_dir[0], view_dir[1], view_dir[2]};
+  d["up"] = {up[0], up[1], up[2]};
+  d["point_size"] = 1.6 * spacing;
+  d["points_total"] = N;
+  d["points_shown"] = n;
+  d["note"] = shown.stride > 1 ? "showing " + std::to_string(n) + " of " + std::to_string(N) + " points (every " +
+                                     std::to_string(shown.stride) + "th; --max-points)"
+                               : "all " + std::to_string(N) + " points";
+  d["parameters"] = params;
+  d["history"] = cloud.history;
+  d["file"] = name;
+  return d;
+}
+
+namespace {
+
+// JSON inside <script>: "</" would end the element; "<\/" is the same JSON string.
+std::string script_safe(std::string s) {
+  for (std::size_t at = s.find("</"); at != std::string::npos; at = s.find("</", at + 3)) s.replace(at, 2, "<\\/");
+  return s;
+}
+
+std::string html_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : c == '"' ? "&quot;" : std::string(1, c);
+  return o;
+}
+
+const char* kStyle = R"(
+body { margin: 0; font: 13px sans-serif; display: flex; height: 100vh; overflow: hidden; }
+#view { flex: 1; min-width: 0; position: relative; }
+#side { width: 340px; padding: 10px; overflow-y: auto; border-left: 1px solid #ccc; box-sizing: border-box; }
+#side h1 { font-size: 15px; margin: 0 0 6px; word-break: break-all; }
+#side h2 { font-size: 13px; margin: 12px 0 4px; }
+#params { font-size: 11px; white-space: pre-wrap; word-break: break-all; background: #f6f6f6; padding: 4px; }
+#history { font-size: 11px; padding-left: 16px; word-break: break-all; }
+#timeline { margin: 8px 0; }
+#step { width: 100%; }
+#note { color: #555; }
+)";
+
+}  // namespace
+
+std::string page(const json& data, const std::string& script, const std::string& notices, const std::string& title) {
+  std::string h;
+  h += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + html_escape(title) + "</title>\n";
+  h += "<!-- Made by tec-view. It loads nothing: the viewer and the data are below.\n" + html_escape(notices) + "\n-->\n";
+  h += std::string("<style>") + kStyle + "</style>\n</head>\n<body>\n<div id=\"view\"></div>\n<div id=\"side\">\n";
+  h += "<h1>" + html_escape(title) + "</h1>\n<div id=\"note\"></div>\n";
+  h += "<h2>Colour</h2>\n<select id=\"field\"></select>\n<canvas id=\"colorbar\" width=\"220\" height=\"220\"></canvas>\n";
+  h += "<div id=\"timeline\"><h2>Time</h2><button id=\"play\">play</button> <span id=\"step-label\"></span>\n"
+       "<input id=\"step\" type=\"range\" min=\"0\" max=\"0\" value=\"0\">\n"
+       "<canvas id=\"metric\" width=\"320\" height=\"160\"></canvas></div>\n";
+  h += "<h2>Parameters</h2>\n<pre id=\"params\"></pre>\n<h2>History</h2>\n<ol id=\"history\"></ol>\n</div>\n";
+  h += "<script id=\"tec-data\" type=\"application/json\">" + script_safe(data.dump()) + "</script>\n";
+  h += "<script>" + script + "</script>\n</body>\n</html>\n";
+  return h;
+}
+
+}  // namespace tec::view

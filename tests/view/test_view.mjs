@@ -1,0 +1,98 @@
+// A tec-view page in headless Chromium (Debian's, driven by playwright-core): it loads with no
+// console error and no request beyond the file itself, draws the cloud, shows the target red
+// where the target projects, switches fields, and the slider moves the agent along its path.
+// Usage: node test_view.mjs PAGE.html [CHROMIUM]   (beside a node_modules with playwright-core)
+import { chromium } from 'playwright-core';
+
+const [page_path, browser_path = '/usr/bin/chromium'] = process.argv.slice(2);
+const failures = [];
+const check = (ok, what) => { if (!ok) failures.push(what); };
+
+const browser = await chromium.launch({
+  executablePath: browser_path,
+  args: ['--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--no-sandbox'],
+});
+const context = await browser.newContext({ viewport: { width: 1100, height: 700 }, offline: true });
+const page = await context.newPage();
+const errors = [], requests = [];
+page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+page.on('pageerror', (e) => errors.push(String(e)));
+page.on('request', (r) => { if (!r.url().startsWith('file:')) requests.push(r.url()); });
+await page.goto('file://' + page_path);
+await page.waitForFunction(() => window.tecView && window.tecView.ready, null, { timeout: 60000 });
+await page.waitForTimeout(500);
+
+// Pixels of the WebGL canvas: how many are not background, how many are target red, and
+// where the red ones are.
+const pixels = () => page.evaluate(() => {
+  const c = document.querySelector('#view canvas');
+  const t = document.createElement('canvas');
+  t.width = c.width; t.height = c.height;
+  const ctx = t.getContext('2d');
+  ctx.drawImage(c, 0, 0);
+  const d = ctx.getImageData(0, 0, t.width, t.height).data;
+  let drawn = 0, red = 0, rx = 0, ry = 0;
+  for (let i = 0; i < d.length; i += 4) {
+    if (d[i] < 245 || d[i + 1] < 245 || d[i + 2] < 245) ++drawn;
+    if (d[i] > 200 && d[i + 1] < 90 && d[i + 2] < 90) {
+      ++red;
+      const p = i / 4;
+      rx += p % t.width; ry += Math.floor(p / t.width);
+    }
+  }
+  return { drawn, red, rx: red ? rx / red : 0, ry: red ? ry / red : 0, w: t.width, h: t.height };
+});
+
+const target = await pixels();
+check(target.drawn > 0.02 * target.w * target.h, `the canvas is blank (${target.drawn} drawn pixels)`);
+check(target.red > 50, `no target red on the page (${target.red} red pixels)`);
+// Where the target's centre of mass projects (from the page's own data and camera).
+const expected = await page.evaluate(() => {
+  const data = JSON.parse(document.getElementById('tec-data').textContent);
+  const f = data.fields.find((x) => x.name === 'target');
+  const dec = (b) => { const s = atob(b.b64); const u = new Uint8Array(s.length); for (let i = 0; i < s.length; ++i) u[i] = s.charCodeAt(i); return new Float32Array(u.buffer); };
+  const p = dec(data.buffers['field:target']), x = dec(data.buffers.positions);
+  let w = 0; const m = [0, 0, 0];
+  for (let i = 0; i < p.length; ++i) if (p[i] > 0.5 * f.max) { w += 1; for (let k = 0; k < 3; ++k) m[k] += x[3 * i + k]; }
+  return window.tecView.project(m.map((v) => v / w));
+});
+const off = Math.hypot(target.rx - expected[0], target.ry - expected[1]);
+check(off < 0.12 * Math.max(target.w, target.h), `the red pixels centre at (${target.rx.toFixed(0)}, ${target.ry.toFixed(0)}), the target projects to (${expected[0].toFixed(0)}, ${expected[1].toFixed(0)})`);
+
+// Another field: no target red left, still drawn.
+await page.selectOption('#field', 'coverage');
+await page.waitForTimeout(300);
+const coverage = await pixels();
+check(coverage.red < 0.1 * target.red, `the field did not switch (${coverage.red} red pixels with coverage)`);
+check(coverage.drawn > 0.02 * coverage.w * coverage.h, 'blank after switching the field');
+check(await page.evaluate(() => window.tecView.state.field) === 'coverage', 'state.field is not coverage');
+
+// The slider: the agent moves along the path; the replayed coverage grows with the step.
+const steps = await page.evaluate(() => window.tecView.steps);
+check(steps > 10, `only ${steps} steps`);
+await page.locator('#step').fill('0');
+const a0 = await page.evaluate(() => window.tecView.agentAt());
+await page.locator('#step').fill(String(steps - 1));
+const a1 = await page.evaluate(() => window.tecView.agentAt());
+check(Math.hypot(a1[0] - a0[0], a1[1] - a0[1], a1[2] - a0[2]) > 0, 'the agent did not move with the slider');
+check(await page.evaluate(() => window.tecView.state.step) === steps - 1, 'the slider did not set the step');
+await page.selectOption('#field', 'replay');
+await page.locator('#step').fill('1');
+await page.waitForTimeout(300);
+const early = await pixels();
+await page.locator('#step').fill(String(steps - 1));
+await page.waitForTimeout(300);
+const late = await pixels();
+check(JSON.stringify(early) !== JSON.stringify(late), 'the replayed coverage does not change with the step');
+await page.click('#play');
+await page.waitForTimeout(200);
+check(await page.evaluate(() => window.tecView.state.playing), 'play did not start');
+
+check(errors.length === 0, 'console errors: ' + errors.join(' | '));
+check(requests.length === 0, 'network requests: ' + requests.join(' '));
+await browser.close();
+if (failures.length) {
+  console.error('test_view: FAIL\n  ' + failures.join('\n  '));
+  process.exit(1);
+}
+console.log(`test_view: ok (${target.red} target pixels, ${steps} steps)`);
