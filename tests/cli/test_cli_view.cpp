@@ -1,6 +1,7 @@
 // tec-view as a user meets it: a run's page, deterministic, on stdout, decimated, errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -51,4 +52,25 @@ TEST(CliView, APageOfARunThatLoadsNothingAndRepeatsByteForByte) {
   const RunResult lap = run_tool("tec-view", {d / "l.h5", "-o", d / "l.html", "--json"});
   ASSERT_EQ(lap.status, 0) << lap.err;
   EXPECT_EQ(json::parse(lap.out)["steps"], 0);  // a cloud with its Laplacian: no timeline
+  const json lap_fields = json::parse(lap.out)["fields"];
+  EXPECT_NE(std::find(lap_fields.begin(), lap_fields.end(), "boundary"), lap_fields.end()) << lap_fields;
+}
+
+TEST(CliView, TheSpongesContactFromASimulatedLog) {
+  if (!std::filesystem::exists(tool_path("tec-view"))) GTEST_SKIP() << "tec-view not built (needs npm)";
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "-n", "5000", "--shape", "cylinder", "--radius", "0.05", "--height",
+                                   "0.12", "--target", "x"}).status, 0);
+  ASSERT_EQ(run_tool("tec-laplace", {d / "s.ply", "-o", d / "l.h5", "--eigs", "40"}).status, 0);
+  ASSERT_EQ(run_tool("tec-target", {d / "l.h5", "-o", d / "t.h5", "--red-full"}).status, 0);
+  ASSERT_EQ(run_tool("tec-cover", {d / "t.h5", "--start", "0.05,0,0.06", "--radius", "0.0075", "--v-max", "0.003", "--a-max",
+                                   "0.003", "--steps", "4", "-o", d / "c.h5"}).status, 0);
+  ASSERT_EQ(run_tool("tec-track", {"simulate", "--cover", d / "c.h5", "-o", d / "log.h5"}).status, 0);
+  const RunResult v = run_tool("tec-view", {d / "c.h5", "--track", d / "log.h5", "-o", d / "p.html", "--json"});
+  ASSERT_EQ(v.status, 0) << v.err;
+  EXPECT_GT(json::parse(v.out)["contact_samples"].get<long>(), 1000);  // seconds in contact at 1 kHz
+  const RunResult bad = run_tool("tec-view", {d / "c.h5", "--track", d / "c.h5", "-o", d / "q.html"});
+  EXPECT_EQ(bad.status, 65);
+  EXPECT_NE(bad.err.find("not a tec-track simulate log"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(d / "q.html"));
 }

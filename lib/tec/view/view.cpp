@@ -63,7 +63,7 @@ void add_field(json& fields, json& buffers, const std::string& name, const std::
 
 }  // namespace
 
-json page_data(const h5::File& f, const std::string& name, const Options& o) {
+json page_data(const h5::File& f, const std::string& name, const Options& o, const h5::File* track) {
   const Cloud cloud = with_file(name, [&] { return io::read_cloud_h5(f); });
   const Eigen::Index N = cloud.points.rows();
   if (N == 0) fail(Exit::data, name, "no points to show");
@@ -107,6 +107,12 @@ json page_data(const h5::File& f, const std::string& name, const Options& o) {
     if (f.has("/cover/remaining")) add_field(fields, buffers, "remaining", "remaining (dirt)", f.read_vector("/cover/remaining"), shown, "grey-red");
   }
   for (const Field& fl : cloud.fields) add_field(fields, buffers, "fields/" + fl.name, fl.name, fl.values, shown, "viridis");
+  if (f.has("/laplacian/boundary")) {
+    const std::vector<std::uint8_t> b = f.read_u8("/laplacian/boundary");
+    Eigen::VectorXd v(N);
+    for (Eigen::Index i = 0; i < N && std::size_t(i) < b.size(); ++i) v[i] = b[std::size_t(i)];
+    add_field(fields, buffers, "boundary", "boundary (fan not closed)", v, shown, "grey-red");
+  }
   if (cloud.has_colors()) {
     std::vector<std::uint8_t> rgb;
     rgb.reserve(std::size_t(3 * n));
@@ -165,8 +171,31 @@ json page_data(const h5::File& f, const std::string& name, const Options& o) {
       d["metric_name"] = "epsilon_t / epsilon_0";
     }
   }
+  if (track) {
+    // The sponge's contact in the log's base frame, back onto the run's cloud; at most 20,000
+    // samples of those in contact.
+    if (!track->has("/track/contact_point") || !track->has_attr("/track", "object_pose"))
+      fail(Exit::data, track->name(), "not a tec-track simulate log (no /track/contact_point or object_pose)");
+    const json pose = track->attr("/track", "object_pose");
+    Eigen::Matrix4d m;
+    for (int k = 0; k < 16; ++k) m.data()[k] = pose.at(std::size_t(k)).get<double>();
+    Eigen::Isometry3d back;
+    back.matrix() = m;
+    back = back.inverse();
+    const h5::RowMatrixXd C = track->read_matrix("/track/contact_point");
+    const std::vector<std::uint8_t> in = track->read_u8("/track/in_contact");
+    const Eigen::Index every = std::max<Eigen::Index>(1, (C.rows() + 19999) / 20000);
+    std::vector<float> contact;
+    for (Eigen::Index t = 0; t < C.rows(); t += every) {
+      if (std::size_t(t) >= in.size() || !in[std::size_t(t)]) continue;
+      const Eigen::Vector3d x = back * Eigen::Vector3d(C.row(t).transpose());
+      for (int c = 0; c < 3; ++c) contact.push_back(float(x[c]));
+    }
+    buffers["contact"] = buffer(contact, "f32");
+    d["contact"] = {{"samples", contact.size() / 3}, {"every", every}, {"log", track->name()}};
+  }
   std::string def = o.field;
-  if (def.empty()) def = f.has("/target/p") ? "target" : fields[0]["name"].get<std::string>();
+  if (def.empty()) def = f.has("/target/p") ? "target" : cloud.has_colors() ? "rgb" : fields[0]["name"].get<std::string>();
   if (std::none_of(fields.begin(), fields.end(), [&](const json& x) { return x["name"] == def; })) {
     std::string names;
     for (const json& x : fields) names += (names.empty() ? "" : ", ") + x["name"].get<std::string>();

@@ -25,7 +25,9 @@ std::string base64(const void* data, std::size_t bytes);
 // The data the page embeds (#tec-data), from a tec HDF5 file: points, colours, target,
 // coverage, potential, source, remaining dirt, /fields/*, and of a coverage run its path,
 // normals, footprint touches per step and ε. `name` is what the page and errors call it.
-nlohmann::json page_data(const h5::File& f, const std::string& name, const Options& o);
+// With `track` (a tec-track simulate log of that run): the sponge's true contact points too,
+// mapped back onto the cloud by the log's object pose.
+nlohmann::json page_data(const h5::File& f, const std::string& name, const Options& o, const h5::File* track = nullptr);
 
 // The whole page: `script` is the viewer bundle, `notices` the bundled libraries' licences.
 std::string page(const nlohmann::json& data, const std::string& script, const std::string& notices, const std::string& title);

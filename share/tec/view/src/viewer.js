@@ -94,6 +94,15 @@ function main() {
     scene.add(start);
   }
 
+  // The sponge's true contact (a tec-track simulate log), orange.
+  if (buffers.contact && buffers.contact.length) {
+    const q = new Float32Array(buffers.contact.length);
+    for (let i = 0; i < q.length; ++i) q[i] = buffers.contact[i] - c[i % 3];
+    const g = new THREE.BufferGeometry();
+    g.setAttribute('position', new THREE.BufferAttribute(q, 3));
+    scene.add(new THREE.Points(g, new THREE.PointsMaterial({ color: 0xff8800, size: data.point_size * 0.6, sizeAttenuation: true })));
+  }
+
   // Coverage replayed from the footprints: touches per step (CSR), counted up to the step.
   const touchPtr = buffers.touch_ptr, touchIdx = buffers.touch_idx;
   const counts = touchPtr ? new Float32Array(n) : null;
@@ -247,7 +256,7 @@ function main() {
   document.getElementById('params').textContent = JSON.stringify(data.parameters, null, 1);
   const hist = document.getElementById('history');
   for (const line of data.history) hist.appendChild(element('li', {}, line));
-  document.getElementById('note').textContent = data.note;
+  document.getElementById('note').textContent = data.note + (data.contact ? `; orange: the sponge's contact (${data.contact.samples} samples of ${data.contact.log})` : '');
 
   function resize() {
     const w = view.clientWidth, h = view.clientHeight;
