@@ -102,3 +102,13 @@ RunResult run_tool_on_terminal(const std::string& tool, const std::vector<std::s
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
   return r;
 }
+
+std::string cylinder_run(const std::string& dir, int steps) {
+  const std::string s = dir + "/s.ply", l = dir + "/l.h5", t = dir + "/t.h5", c = dir + "/c.h5";
+  if (run_tool("tec-synth", {"-o", s, "-n", "5000", "--shape", "cylinder", "--radius", "0.05", "--height", "0.12", "--target", "x"}).status != 0 ||
+      run_tool("tec-laplace", {s, "-o", l, "--eigs", "40"}).status != 0 || run_tool("tec-target", {l, "-o", t, "--red-full"}).status != 0 ||
+      run_tool("tec-cover", {t, "--start", "0.05,0,0.06", "--radius", "0.0075", "--v-max", "0.003", "--a-max", "0.003", "--steps",
+                             std::to_string(steps), "-o", c}).status != 0)
+    return "";
+  return c;
+}

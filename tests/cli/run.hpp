@@ -15,3 +15,8 @@ std::string tool_path(const std::string& tool);
 // As run_tool, but with stderr on a pseudo-terminal (what a user at a shell sees); stdout
 // is discarded. Returns what the terminal received.
 RunResult run_tool_on_terminal(const std::string& tool, const std::vector<std::string>& args);
+
+// A coverage run on a tec-synth cylinder (r = 5 cm, 5000 points, a red X) in `dir`, the agent
+// walking its side from (0.05, 0, 0.06) at 3 mm/step for `steps` steps: dir/c.h5 (and s.ply,
+// l.h5, t.h5). Empty when a stage failed (the test's ASSERT then names it).
+std::string cylinder_run(const std::string& dir, int steps);

@@ -92,12 +92,7 @@ TEST(CliTrack, ClearErrorsNamingTheRowAndColumn) {
 
 TEST(CliTrack, SimulatesAndItsLogReplaysToTheSameTorques) {
   TempDir d;
-  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "-n", "5000", "--shape", "cylinder", "--radius", "0.05", "--height",
-                                   "0.12", "--target", "x"}).status, 0);
-  ASSERT_EQ(run_tool("tec-laplace", {d / "s.ply", "-o", d / "l.h5", "--eigs", "40"}).status, 0);
-  ASSERT_EQ(run_tool("tec-target", {d / "l.h5", "-o", d / "t.h5", "--red-full"}).status, 0);
-  ASSERT_EQ(run_tool("tec-cover", {d / "t.h5", "--start", "0.05,0,0.06", "--radius", "0.0075", "--v-max", "0.003", "--a-max",
-                                   "0.003", "--steps", "8", "-o", d / "c.h5"}).status, 0);
+  ASSERT_EQ(cylinder_run(d.path().string(), 8), d / "c.h5");
   const RunResult sim = run_tool("tec-track", {"simulate", "--cover", d / "c.h5", "-o", d / "log.h5", "--json"});
   ASSERT_EQ(sim.status, 0) << sim.err;
   const json j = json::parse(sim.out);

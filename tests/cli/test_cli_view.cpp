@@ -59,12 +59,7 @@ TEST(CliView, APageOfARunThatLoadsNothingAndRepeatsByteForByte) {
 TEST(CliView, TheSpongesContactFromASimulatedLog) {
   if (!std::filesystem::exists(tool_path("tec-view"))) GTEST_SKIP() << "tec-view not built (needs npm)";
   TempDir d;
-  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "-n", "5000", "--shape", "cylinder", "--radius", "0.05", "--height",
-                                   "0.12", "--target", "x"}).status, 0);
-  ASSERT_EQ(run_tool("tec-laplace", {d / "s.ply", "-o", d / "l.h5", "--eigs", "40"}).status, 0);
-  ASSERT_EQ(run_tool("tec-target", {d / "l.h5", "-o", d / "t.h5", "--red-full"}).status, 0);
-  ASSERT_EQ(run_tool("tec-cover", {d / "t.h5", "--start", "0.05,0,0.06", "--radius", "0.0075", "--v-max", "0.003", "--a-max",
-                                   "0.003", "--steps", "4", "-o", d / "c.h5"}).status, 0);
+  ASSERT_EQ(cylinder_run(d.path().string(), 4), d / "c.h5");
   ASSERT_EQ(run_tool("tec-track", {"simulate", "--cover", d / "c.h5", "-o", d / "log.h5"}).status, 0);
   const RunResult v = run_tool("tec-view", {d / "c.h5", "--track", d / "log.h5", "-o", d / "p.html", "--json"});
   ASSERT_EQ(v.status, 0) << v.err;
