@@ -38,6 +38,7 @@ add_library(tec STATIC
   tec/coverage/cga.cpp
   tec/coverage/poly.cpp
   tec/coverage/field.cpp
+  tec/coverage/smc.cpp
   tec/coverage/cover.cpp
   tec/coverage/cover_h5.cpp
   tec/eval/run.cpp

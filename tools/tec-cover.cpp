@@ -63,6 +63,10 @@ int main(int argc, char** argv) {
   app.add_option("--min-neighbors", o.min_neighbors, "Fewer within r_a: the nearest this many")->check(CLI::Range(10, 100000))->capture_default_str();
   app.add_option("--footprint", footprint, "cga (eq. 37) | disk | gaussian | rbf (the published code's)")->capture_default_str();
   app.add_option("--falloff", o.falloff, "epsilon of the CGA footprint exp(-eps^2 r^2)")->check(tec::cli::non_negative())->capture_default_str();
+  std::string controller = "diffusion";
+  app.add_option("--controller", controller, "diffusion (the paper: the diffusion potential's gradient) | smc (spectral multiscale coverage on the eigenbasis)")
+      ->capture_default_str();
+  app.add_option("--smc-s", o.smc_s, "--controller smc: weights (1 + lambda_k)^(-s)")->check(tec::cli::positive())->capture_default_str();
   app.add_option("--heat", heat, "spectral (eq. 28) | implicit (backward Euler) | memory (the published code)")->capture_default_str();
   app.add_option("--alpha", alpha, "tau = alpha h^2: a number, a schedule STEP:ALPHA,... (e.g. 0:100,300:10), or auto (alpha = KAPPA (r_a/h)^2)")->capture_default_str();
   app.add_option("--kappa", o.auto_kappa, "--alpha auto: tau = KAPPA r_a^2")->check(tec::cli::positive())->capture_default_str();
@@ -120,6 +124,7 @@ int main(int argc, char** argv) {
     }
     o.footprint = Footprint(choose(footprint, "--footprint", {"cga", "disk", "gaussian", "rbf"}));
     o.heat = Heat(choose(heat, "--heat", {"spectral", "implicit", "memory"}));
+    o.controller = Controller(choose(controller, "--controller", {"diffusion", "smc"}));
     o.gradient = Gradient(choose(gradient, "--gradient", {"agent", "nearest-unit"}));
     o.second_order = choose(dynamics, "--dynamics", {"second", "first"}) == 0;
     o.drive = Drive(choose(drive, "--drive", {"unit", "gain", "heat"}));
@@ -173,7 +178,7 @@ int main(int argc, char** argv) {
                       {"footprint", footprint}, {"agents", std::int64_t(starts.size())}, {"steps", std::int64_t(r.steps)},
                       {"falloff", o.falloff}, {"min_neighbors", std::int64_t(o.min_neighbors)},
                       {"modes", std::int64_t(o.modes > 0 ? o.modes : L->phi.cols())}, {"dirt_removal", o.dirt_removal},
-                      {"pause", std::int64_t(o.pause)}, {"preset", preset},
+                      {"pause", std::int64_t(o.pause)}, {"preset", preset}, {"controller", controller},
                       {"epsilon", "||max(p - c_t, 0)||_2 / sum(p)"}});
     if (ply_out) {
       tec::Cloud v = derived.cloud();
@@ -190,6 +195,8 @@ int main(int argc, char** argv) {
     auto& s = tool.summary();
     s["output"] = output;
     s["points"] = pr.p.size();
+    s["controller"] = controller;
+    if (r.smc_metric >= 0) s["smc_metric"] = r.smc_metric;
     if (o.heat != Heat::implicit) s["modes"] = o.modes > 0 ? o.modes : L->phi.cols();  // eigenpairs used
     s["agents"] = starts.size();
     s["steps"] = r.steps;

@@ -182,3 +182,30 @@ TEST(CliCover, LeanOutputHoldsTheRunWithoutTheEigenbasis) {
   EXPECT_EQ(again_cover.status, 65);
   EXPECT_NE(again_cover.err.find("make it with tec-laplace"), std::string::npos) << again_cover.err;
 }
+
+TEST(CliCover, SmcControllerRunsRepeatsByteForByteAndSaysSo) {
+  TempDir d;
+  const std::string in = prepared(d);
+  const std::vector<std::string> args = {in, "--start", "0.04,0,0.05", "--steps", "150", "--controller", "smc", "--lean", "-o"};
+  auto run = [&](const std::string& out) {
+    std::vector<std::string> v = args;
+    v.insert(v.end(), {d / out, "--json"});
+    const RunResult r = run_tool("tec-cover", v);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return r.status == 0 ? json::parse(r.out) : json::object();
+  };
+  const json a = run("s.h5");
+  const std::string first = tec::io::read_all(d / "s.h5");
+  run("s.h5");
+  EXPECT_TRUE(first == tec::io::read_all(d / "s.h5"));
+  EXPECT_EQ(a["controller"], "smc");
+  EXPECT_GT(a["smc_metric"].get<double>(), 0);
+  EXPECT_LT(a["epsilon"].get<double>(), a["epsilon0"].get<double>());
+  EXPECT_EQ(tec::h5::File::open(d / "s.h5").attr("/cover", "controller"), "smc");
+  const RunResult bad = run_tool("tec-cover", {in, "--start", "0.04,0,0.05", "--controller", "greedyish", "-o", d / "x.h5"});
+  EXPECT_EQ(bad.status, 64);
+  EXPECT_NE(bad.err.find("--controller"), std::string::npos) << bad.err;
+  const RunResult imp = run_tool("tec-cover", {in, "--start", "0.04,0,0.05", "--controller", "smc", "--heat", "implicit", "-o", d / "x.h5"});
+  EXPECT_EQ(imp.status, 64);
+  EXPECT_FALSE(std::filesystem::exists(d / "x.h5"));
+}

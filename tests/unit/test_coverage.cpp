@@ -5,6 +5,7 @@
 #include "tec/core/random.hpp"
 #include "tec/coverage/cga.hpp"
 #include "tec/coverage/cover.hpp"
+#include "tec/coverage/smc.hpp"
 #include "tec/coverage/field.hpp"
 #include "tec/coverage/poly.hpp"
 #include "tec/geometry/kdtree.hpp"
@@ -283,4 +284,47 @@ TEST(Cover, AgentStaysOnACup) {
   EXPECT_EQ(res.steps, 300);
   EXPECT_LT(worst_off, 0.05 * pr.h);
   EXPECT_LT(res.epsilon, res.epsilon0);
+}
+
+TEST(Smc, CoefficientsOfATrajectoryAtOnePointAreTheEigenfunctionsThere) {
+  const Surface s = surface(synth::Shape::sphere, 1000, 30);
+  Eigen::VectorXd p = Eigen::VectorXd::Zero(1000);
+  p[17] = 1;  // the target: all mass at point 17
+  coverage::SmcState smc(s.phi, s.eig.values, p, 1.5);
+  EXPECT_LT((smc.pk - s.phi.row(17).transpose()).cwiseAbs().maxCoeff(), 1e-14);
+  for (int t = 0; t < 5; ++t) smc.visit(s.phi.row(17));
+  EXPECT_LT((smc.ck() - s.phi.row(17).transpose()).cwiseAbs().maxCoeff(), 1e-14);
+  EXPECT_LT(smc.metric(), 1e-20);  // the trajectory's statistics are the target's
+  smc.visit(s.phi.row(400));
+  EXPECT_GT(smc.metric(), 0);
+  // Λ_k = (1 + λ_k)^(−3/2), and w's coefficients are Λ ⊙ (p_k − c_k).
+  EXPECT_NEAR(smc.weights[5], std::pow(1 + s.eig.values[5], -1.5), 1e-15);
+  EXPECT_LT((smc.field_coefficients() - smc.weights.cwiseProduct(smc.pk - smc.ck())).cwiseAbs().maxCoeff(), 1e-18);
+}
+
+TEST(Smc, OnASphereWithAUniformTargetTheMetricFallsAndTheAgentStaysOnTheSurface) {
+  const Surface s = surface(synth::Shape::sphere, 2000, 60);
+  coverage::Problem pr = s.problem(Eigen::VectorXd::Ones(2000));
+  coverage::Options o;
+  o.controller = coverage::Controller::smc;
+  o.radius = 4 * pr.h;
+  o.v_max = o.a_max = 0.5 * pr.h;
+  const KdTree tree(s.cloud.points);
+  double worst_off = 0, fastest = 0;
+  const auto seen = [&](const coverage::StepRecord& r) {
+    const coverage::AgentState& a = (*r.agents)[0];
+    worst_off = std::max(worst_off, off_local_fit(tree, s.cloud.points, a.projected, o.radius));
+    fastest = std::max(fastest, a.v.norm());
+  };
+  o.steps = 200;
+  const double early = coverage::run_coverage(pr, {Eigen::Vector3d(0.05, 0, 0)}, o, {}).smc_metric;
+  o.steps = 2000;
+  const coverage::Result late = coverage::run_coverage(pr, {Eigen::Vector3d(0.05, 0, 0)}, o, seen);
+  EXPECT_GT(early, 0);
+  EXPECT_LT(late.smc_metric, 0.5 * early);
+  EXPECT_LT(late.epsilon, late.epsilon0);
+  EXPECT_LT(worst_off, 0.05 * pr.h);
+  EXPECT_LE(fastest, o.v_max * (1 + 1e-9));
+  o.heat = coverage::Heat::implicit;
+  expect_error([&] { coverage::run_coverage(pr, {Eigen::Vector3d(0.05, 0, 0)}, o, {}); }, Exit::usage, "--heat spectral");
 }

@@ -9,6 +9,7 @@
 #include "tec/core/strings.hpp"
 #include "tec/coverage/cga.hpp"
 #include "tec/coverage/poly.hpp"
+#include "tec/coverage/smc.hpp"
 #include "tec/geometry/kdtree.hpp"
 #include "tec/spectral/cholmod.hpp"
 
@@ -228,6 +229,11 @@ Result run_coverage(const Problem& pr, const std::vector<Eigen::Vector3d>& start
   // Memory: the heat starts as the target itself (as the published code).
   Eigen::VectorXd H = phi.transpose() * pr.M.cwiseProduct(pr.p), coef = Eigen::VectorXd::Zero(k), u_full;
   res.epsilon0 = std::sqrt(field.source_sum()) / field.target_sum();
+  std::unique_ptr<SmcState> smc;
+  if (o.controller == Controller::smc) {
+    if (o.heat != Heat::spectral) fail(Exit::usage, "", "--controller smc steers by the eigenbasis: it needs --heat spectral");
+    smc = std::make_unique<SmcState>(phi, lambda, field.target(), o.smc_s);
+  }
   res.setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - setup_start).count();
   for (long t = 0; t < o.steps; ++t) {
     // No schedule: τ = κ r_a² (the diffusion length follows the agent's size), i.e. α = κ (r_a/h)².
@@ -254,6 +260,7 @@ Result run_coverage(const Problem& pr, const std::vector<Eigen::Vector3d>& start
       }
       agents[a].v -= agents[a].v.dot(agents[a].normal) * agents[a].normal;  // stays tangent
       footprint(P, fits[a], agents[a], o, radius, local[a]);
+      if (smc && !local[a].idx.empty()) smc->visit(phi.row(local[a].idx[0]));  // nearest first
       for (std::size_t j = 0; j < local[a].idx.size(); ++j) {
         field.add(local[a].idx[j], local[a].weight[j]);
         if (o.dirt_removal > 0) dirt[local[a].idx[j]] *= 1 - o.dirt_removal * local[a].weight[j];
@@ -272,7 +279,9 @@ Result run_coverage(const Problem& pr, const std::vector<Eigen::Vector3d>& start
     const double eps = std::sqrt(ssum) / field.target_sum();
     // The potential: its coefficients (spectral, memory) or the whole field (implicit).
     Eigen::VectorXd s_full;
-    if (o.heat == Heat::spectral) {
+    if (smc) {
+      coef = smc->field_coefficients();  // w = Σ Λ_k (p_k − c_k) φ_k: ∇w is SMC's feedback
+    } else if (o.heat == Heat::spectral) {
       coef = decay.cwiseProduct(field.source_coefficients());
     } else if (o.heat == Heat::memory) {
       // u_t = Φ(e^(−λτ) ⊙ ΦᵀM u_{t−1}) + s_t/Σs_t: in coefficients H_t = e^(−λτ) ⊙ H_{t−1} + ΦᵀM s_t/Σs_t.
@@ -314,10 +323,12 @@ Result run_coverage(const Problem& pr, const std::vector<Eigen::Vector3d>& start
       const double left = dirt.sum();
       if (!(left > 0)) break;
       field.reset(dirt / left);
+      if (smc) *smc = SmcState(phi, lambda, field.target(), o.smc_s);  // the new target, c_k anew
       H = phi.transpose() * pr.M.cwiseProduct(field.target());
       ++res.remeasures;
     }
   }
+  if (smc) res.smc_metric = smc->metric();
   res.c = field.coverage_vector();
   res.s = field.source_vector();
   res.u.resize(n);

@@ -24,6 +24,9 @@ enum class Heat { spectral, implicit, memory };
 enum class Gradient { agent, nearest_unit };
 // heat: the published code — unit gradient times the potential at the nearest neighbour.
 enum class Drive { unit, gain, heat };
+// What steers the agent: the diffusion potential's gradient (the paper), or spectral multiscale
+// coverage (SMC) on the eigenbasis, −Σ_k Λ_k (c_k − p_k) ∇φ_k (Mathew & Mezić; smc.hpp).
+enum class Controller { diffusion, smc };
 
 struct AlphaStep {
   long from_step = 0;
@@ -43,6 +46,8 @@ struct Options {
   int degree = 3;           // of the polynomial the gradient comes from (eq. 41: 3)
   bool second_order = true;
   Drive drive = Drive::unit;
+  Controller controller = Controller::diffusion;
+  double smc_s = 1.5;  // SMC: Λ_k = (1 + λ_k)^(−s); 3/2 for surfaces (Sobolev H^(−3/2))
   double gain = 1;
   double v_max = 0, a_max = 0;  // m/step, m/step²; 0: h per step (per step²)
   double dt = 1;
@@ -87,6 +92,7 @@ struct Result {
   std::vector<std::string> warnings;
   long refreshes = 0, remeasures = 0;
   double max_incremental_drift = 0;  // largest |incremental − full| / |full| seen at refreshes
+  double smc_metric = -1;  // SMC: Σ_k Λ_k (c_k − p_k)² at the end (−1: another controller)
   double setup_s = 0;      // before the first step: the k-d tree, the projected source, the starts
   double factorize_s = 0;  // --heat implicit: time spent factorizing M + τC (once per α)
   long factorizations = 0;
