@@ -64,8 +64,11 @@ int main(int argc, char** argv) {
   app.add_option("--footprint", footprint, "cga (eq. 37) | disk | gaussian | rbf (the published code's)")->capture_default_str();
   app.add_option("--falloff", o.falloff, "epsilon of the CGA footprint exp(-eps^2 r^2)")->check(tec::cli::non_negative())->capture_default_str();
   std::string controller = "diffusion";
-  app.add_option("--controller", controller, "diffusion (the paper: the diffusion potential's gradient) | smc (spectral multiscale coverage on the eigenbasis)")
+  app.add_option("--controller", controller, "diffusion (the paper: the diffusion potential's gradient) | smc (spectral multiscale coverage on the eigenbasis) | greedy | random (baselines)")
       ->capture_default_str();
+  app.add_option("--lookahead", o.lookahead, "--controller greedy: radius searched for the largest source (m; default 5 r_a)")
+      ->check(tec::cli::non_negative());
+  tool.add_seed(1);
   app.add_option("--smc-s", o.smc_s, "--controller smc: weights (1 + lambda_k)^(-s)")->check(tec::cli::positive())->capture_default_str();
   app.add_option("--heat", heat, "spectral (eq. 28) | implicit (backward Euler) | memory (the published code)")->capture_default_str();
   app.add_option("--alpha", alpha, "tau = alpha h^2: a number, a schedule STEP:ALPHA,... (e.g. 0:100,300:10), or auto (alpha = KAPPA (r_a/h)^2)")->capture_default_str();
@@ -124,7 +127,8 @@ int main(int argc, char** argv) {
     }
     o.footprint = Footprint(choose(footprint, "--footprint", {"cga", "disk", "gaussian", "rbf"}));
     o.heat = Heat(choose(heat, "--heat", {"spectral", "implicit", "memory"}));
-    o.controller = Controller(choose(controller, "--controller", {"diffusion", "smc"}));
+    o.controller = Controller(choose(controller, "--controller", {"diffusion", "smc", "greedy", "random"}));
+    o.seed = tool.seed();
     o.gradient = Gradient(choose(gradient, "--gradient", {"agent", "nearest-unit"}));
     o.second_order = choose(dynamics, "--dynamics", {"second", "first"}) == 0;
     o.drive = Drive(choose(drive, "--drive", {"unit", "gain", "heat"}));

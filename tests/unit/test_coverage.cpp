@@ -328,3 +328,40 @@ TEST(Smc, OnASphereWithAUniformTargetTheMetricFallsAndTheAgentStaysOnTheSurface)
   o.heat = coverage::Heat::implicit;
   expect_error([&] { coverage::run_coverage(pr, {Eigen::Vector3d(0.05, 0, 0)}, o, {}); }, Exit::usage, "--heat spectral");
 }
+
+TEST(Baselines, GreedyAndRandomStayOnTheSurfaceWithinLimitsAndRandomIsSeeded) {
+  const Surface s = surface(synth::Shape::sphere, 2000, 40);
+  const double R = 0.05;
+  coverage::Problem pr = s.problem(target::disk(s.cloud.points, Eigen::Vector3d(0, 0, R), 0.015) + 0.001 * Eigen::VectorXd::Ones(2000));
+  const KdTree tree(s.cloud.points);
+  const auto run = [&](coverage::Controller c, std::uint64_t seed, std::vector<Eigen::Vector3d>* path) {
+    coverage::Options o;
+    o.controller = c;
+    o.seed = seed;
+    o.steps = 600;
+    o.radius = 4 * pr.h;
+    o.v_max = o.a_max = 0.5 * pr.h;
+    double worst_off = 0, fastest = 0;
+    const auto seen = [&](const coverage::StepRecord& r) {
+      const coverage::AgentState& a = (*r.agents)[0];
+      worst_off = std::max(worst_off, off_local_fit(tree, s.cloud.points, a.projected, o.radius));
+      fastest = std::max(fastest, a.v.norm());
+      if (path) path->push_back(a.x);
+    };
+    const coverage::Result r = coverage::run_coverage(pr, {Eigen::Vector3d(R, 0, 0)}, o, seen);
+    EXPECT_LT(worst_off, 0.05 * pr.h);
+    EXPECT_LE(fastest, o.v_max * (1 + 1e-9));
+    return r;
+  };
+  const coverage::Result g = run(coverage::Controller::greedy, 1, nullptr);
+  EXPECT_LT(g.epsilon, g.epsilon0);
+  std::vector<Eigen::Vector3d> a, b, c;
+  run(coverage::Controller::random, 7, &a);
+  run(coverage::Controller::random, 7, &b);
+  run(coverage::Controller::random, 8, &c);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t t = 0; t < a.size(); ++t) ASSERT_EQ(a[t], b[t]) << t;  // the same seed, the same walk
+  double apart = 0;
+  for (std::size_t t = 0; t < a.size(); ++t) apart = std::max(apart, (a[t] - c[t]).norm());
+  EXPECT_GT(apart, pr.h);  // another seed, another walk
+}

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "tec/core/error.hpp"
+#include "tec/core/random.hpp"
 #include "tec/core/strings.hpp"
 #include "tec/coverage/cga.hpp"
 #include "tec/coverage/poly.hpp"
@@ -178,6 +179,35 @@ std::vector<AlphaStep> parse_alpha(const std::string& spec) {
   return out;
 }
 
+namespace {
+
+// Greedy: toward the point of largest remaining source within `lookahead` of the agent (the
+// whole cloud's when none is left there), along the surface's tangent.
+Eigen::Vector3d greedy_direction(const Points& P, const KdTree& tree, const CoverageField& field, const AgentState& a,
+                                 double lookahead, std::vector<std::pair<std::uint32_t, double>>& near) {
+  tree.radius(a.projected, lookahead, near);
+  double best = 0;
+  Eigen::Index at = -1;
+  for (const auto& e : near)
+    if (const double s = field.source(e.first); s > best) best = s, at = e.first;
+  if (at < 0)
+    for (Eigen::Index i = 0; i < P.rows(); ++i)
+      if (const double s = field.source(std::uint32_t(i)); s > best) best = s, at = i;
+  if (at < 0) return Eigen::Vector3d::Zero();  // nothing left anywhere
+  Eigen::Vector3d d = P.row(at).transpose() - a.projected;
+  d -= d.dot(a.normal) * a.normal;
+  return d;
+}
+
+// Random: a seeded direction in the tangent plane.
+Eigen::Vector3d random_tangent(Rng& rng, const Eigen::Vector3d& normal) {
+  Eigen::Vector3d d(rng.normal(), rng.normal(), rng.normal());
+  d -= d.dot(normal) * normal;
+  return d;
+}
+
+}  // namespace
+
 Result run_coverage(const Problem& pr, const std::vector<Eigen::Vector3d>& starts, const Options& o,
                     const std::function<void(const StepRecord&)>& on_step,
                     const std::function<void(long, const Eigen::VectorXd&, const Eigen::VectorXd&)>& on_snapshot,
@@ -229,6 +259,8 @@ Result run_coverage(const Problem& pr, const std::vector<Eigen::Vector3d>& start
   // Memory: the heat starts as the target itself (as the published code).
   Eigen::VectorXd H = phi.transpose() * pr.M.cwiseProduct(pr.p), coef = Eigen::VectorXd::Zero(k), u_full;
   res.epsilon0 = std::sqrt(field.source_sum()) / field.target_sum();
+  const double lookahead = o.lookahead > 0 ? o.lookahead : 5 * radius;
+  Rng rng(o.seed);
   std::unique_ptr<SmcState> smc;
   if (o.controller == Controller::smc) {
     if (o.heat != Heat::spectral) fail(Exit::usage, "", "--controller smc steers by the eigenbasis: it needs --heat spectral");
@@ -315,8 +347,11 @@ Result run_coverage(const Problem& pr, const std::vector<Eigen::Vector3d>& start
       Eigen::VectorXd u_nb(Eigen::Index(local[a].idx.size()));
       for (std::size_t j = 0; j < local[a].idx.size(); ++j) u_nb[Eigen::Index(j)] = u_at(local[a].idx[j]);
       // The neighbour list is nearest first (radius queries and kNN both).
-      move(agents[a], gradient_at(P, agents[a], local[a], u_nb, o, radius), u_nb.size() > 0 ? u_nb[0] : 0.0, o, v_max,
-           a_max);
+      Eigen::Vector3d steer;
+      if (o.controller == Controller::greedy) steer = greedy_direction(P, tree, field, agents[a], lookahead, scratch);
+      else if (o.controller == Controller::random) steer = random_tangent(rng, agents[a].normal);
+      else steer = gradient_at(P, agents[a], local[a], u_nb, o, radius);
+      move(agents[a], steer, u_nb.size() > 0 ? u_nb[0] : 0.0, o, v_max, a_max);
     }
     if (o.pause > 0 && (t + 1) % o.pause == 0 && t + 1 < o.steps) {
       // Re-measure: what dirt is left becomes the target, coverage starts over.

@@ -2,6 +2,7 @@
 // The virtual coverage agents of the paper (Section IV-C), simulated kinematically on the
 // point cloud: each step, the local tangent sphere (CGA fit), the footprint, the coverage,
 // the source, its diffusion, the gradient at the agent, and a move along it.
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -24,9 +25,11 @@ enum class Heat { spectral, implicit, memory };
 enum class Gradient { agent, nearest_unit };
 // heat: the published code — unit gradient times the potential at the nearest neighbour.
 enum class Drive { unit, gain, heat };
-// What steers the agent: the diffusion potential's gradient (the paper), or spectral multiscale
-// coverage (SMC) on the eigenbasis, −Σ_k Λ_k (c_k − p_k) ∇φ_k (Mathew & Mezić; smc.hpp).
-enum class Controller { diffusion, smc };
+// What steers the agent: the diffusion potential's gradient (the paper); spectral multiscale
+// coverage (SMC) on the eigenbasis, −Σ_k Λ_k (c_k − p_k) ∇φ_k (Mathew & Mezić; smc.hpp); or a
+// baseline: greedy (toward the largest remaining source within a look-ahead radius) or random
+// (a seeded random walk). All share the agent dynamics, limits and surface projection.
+enum class Controller { diffusion, smc, greedy, random };
 
 struct AlphaStep {
   long from_step = 0;
@@ -48,6 +51,8 @@ struct Options {
   Drive drive = Drive::unit;
   Controller controller = Controller::diffusion;
   double smc_s = 1.5;  // SMC: Λ_k = (1 + λ_k)^(−s); 3/2 for surfaces (Sobolev H^(−3/2))
+  double lookahead = 0;  // greedy: the radius searched for the largest source (0: 5 r_a)
+  std::uint64_t seed = 1;  // random: the walk's seed
   double gain = 1;
   double v_max = 0, a_max = 0;  // m/step, m/step²; 0: h per step (per step²)
   double dt = 1;
