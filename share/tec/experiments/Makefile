@@ -3,7 +3,7 @@
 #   make -C share/tec/experiments quick         a reduced grid of every study (minutes; CI)
 #   make -C share/tec/experiments full -j2      the paper's grid (hours; see docs/reproduction.md)
 #   make -C share/tec/experiments tiny          12 coverage runs (the Slurm test's grid)
-#   make ... GRID=full timing                   one study: prep timing coverage closed figures
+#   make ... GRID=full timing                   one study: prep timing coverage closed compare figures
 #   make ... GRID=full table                    print the runs as TSV (what share/tec/slurm runs)
 #
 # Variables: OUT (default results/GRID here), BIN (the tools' folder; default the build
@@ -26,7 +26,7 @@ DATA ?= $(abspath $(ROOT)/../shared/data)
 THREADS ?= 1
 
 GRIDS := tiny quick full
-.PHONY: all help table clean prep timing coverage closed figures $(GRIDS)
+.PHONY: all help table clean prep timing coverage closed compare figures $(GRIDS)
 all: figures
 
 # `make quick` and friends: the whole sweep of that grid in a make of its own.
@@ -55,6 +55,7 @@ prep: $(STUDY_prep)
 timing: $(STUDY_timing)
 coverage: $(STUDY_coverage)
 closed: $(STUDY_closed)
+compare: $(STUDY_compare)
 figures: $(STUDY_figures)
 
 table:

@@ -21,18 +21,20 @@ case $GRID in
 tiny) # the Slurm test's grid: 12 coverage runs on the bowl, one small timing chain
   TIMING_NP="1000" TIMING_NM="25" TIMING_STEPS=50 NAIVE_NP_MAX=1000 TIMING_VOXELS=""
   OBJECTS="bowl" COVER_NM="25 100" COVER_ALPHA="1 10" COVER_STARTS="0 1 2" COVER_STEPS=200
-  CLOSED_PAUSE="" CLOSED_STARTS="" CLOSED_STEPS=0 CLOSED_ALPHA="" FIG9_NM=100 FIG9_ALPHA=10 ;;
+  CLOSED_PAUSE="" CLOSED_STARTS="" CLOSED_STEPS=0 CLOSED_ALPHA="" FIG9_NM=100 FIG9_ALPHA=10
+  COMPARE_STARTS="" ;;
 quick) # minutes on a laptop: every study and figure on a reduced grid (CI runs it)
   TIMING_NP="1000 3000 10000" TIMING_NM="25 100" TIMING_STEPS=100 NAIVE_NP_MAX=10000 TIMING_VOXELS="0.003 0.005"
   OBJECTS="bowl cup plate" COVER_NM="25 100 200" COVER_ALPHA="1 10 100" COVER_STARTS="0 1 2" COVER_STEPS=1000
-  CLOSED_PAUSE="none 100 500" CLOSED_STARTS="0 1 2" CLOSED_STEPS=1000 CLOSED_ALPHA="10 auto" FIG9_NM=200 FIG9_ALPHA=10 ;;
+  CLOSED_PAUSE="none 100 500" CLOSED_STARTS="0 1 2" CLOSED_STEPS=1000 CLOSED_ALPHA="10 auto" FIG9_NM=200 FIG9_ALPHA=10
+  COMPARE_STARTS="0 1" ;;
 full) # the paper's grid: 3 objects x 4 n_M x 5 alpha x 10 starts, n_P to a million
   TIMING_NP="1000 3000 10000 30000 100000 300000 1000000" TIMING_NM="25 50 100 200" TIMING_STEPS=200
   NAIVE_NP_MAX=1000000 TIMING_VOXELS="0.0015 0.002 0.003 0.005"
   OBJECTS="bowl cup plate" COVER_NM="25 50 100 200" COVER_ALPHA="1 5 10 50 100" COVER_STARTS="0 1 2 3 4 5 6 7 8 9"
   COVER_STEPS=1000 CLOSED_PAUSE="none 100 200 500" CLOSED_STARTS="0 1 2 3 4 5 6 7 8 9" CLOSED_STEPS=2000
   CLOSED_ALPHA="10 auto"
-  FIG9_NM=200 FIG9_ALPHA=10 ;;
+  FIG9_NM=200 FIG9_ALPHA=10 COMPARE_STARTS="0 1 2 3 4 5 6 7 8 9" ;;
 *) echo "runs.sh: GRID must be tiny, quick or full, not '$GRID'" >&2; exit 64 ;;
 esac
 
@@ -117,6 +119,15 @@ for o in $OBJECTS; do
   done; done; done
 done
 
+# Comparison of controllers (issue 12): the diffusion controller, SMC on the eigenbasis, and
+# the greedy and random baselines, n_M = 200, alpha = 10, the same starts and limits.
+for o in $OBJECTS; do
+  for ctl in diffusion smc greedy random; do for s in $COMPARE_STARTS; do
+    r="$OUT/compare/$o/$ctl-s$s"
+    emit compare 3 "$r.h5" "$P/$o.target.h5" "${BIN}tec-cover $P/$o.target.h5 --controller $ctl --modes 200 --alpha 10 --starts $(starts $o) --start-index $s --radius $(radius $o) --v-max 0.003 --a-max 0.003 --steps 1000 --seed $((s + 1)) --lean $T -o $r.h5 --summary $r.json -q"
+  done; done
+done
+
 # Figures and tables (level 9: after every run).
 timing_targets() { # family
   fam=$1
@@ -164,7 +175,15 @@ for o in $OBJECTS; do
     emit figures 9 "$F/closed-$o-a$a.png" "$cl" "${BIN}tec-eval $cl --metric dirt --group-by pause -q --plot $F/closed-$o-a$a.png --title 'Closed loop ($o, alpha $a): remaining dirt, re-measured every N steps (0: never)' --csv $F/closed-$o-a$a.csv --summary $F/closed-$o-a$a.json"
   done
 done
+for o in $OBJECTS; do
+  [ -n "$COMPARE_STARTS" ] || continue
+  cr=""
+  for ctl in diffusion smc greedy random; do for s in $COMPARE_STARTS; do cr="$cr $OUT/compare/$o/$ctl-s$s.h5"; done; done
+  cr=${cr# }
+  emit figures 9 "$F/compare-$o.png" "$cr" "${BIN}tec-eval $cr --metric epsilon_p --group-by controller -q --plot $F/compare-$o.png --box $F/compare-box-$o.png --box-by controller --title 'Controllers ($o): epsilon_p, n_M = 200, alpha = 10' --csv $F/compare-$o.csv --summary $F/compare-$o.json"
+done
 # The results index: every run's summary.
 dirs="$P $OUT/timing $OUT/coverage"
 [ -n "$CLOSED_PAUSE" ] && dirs="$dirs $OUT/closed"
+[ -n "$COMPARE_STARTS" ] && dirs="$dirs $OUT/compare"
 emit figures 9 "$OUT/index.json" "${ALL_RUNS# }" "${BIN}tec-collect $dirs --index $OUT/index.json --table $OUT/index.csv --columns dir,file,tool,points,steps,epsilon,timings.total_s -q"
