@@ -109,7 +109,7 @@ json page_data(const h5::File& f, const std::string& name, const Options& o, con
   for (const Field& fl : cloud.fields) add_field(fields, buffers, "fields/" + fl.name, fl.name, fl.values, shown, "viridis");
   if (f.has("/laplacian/boundary")) {
     const std::vector<std::uint8_t> b = f.read_u8("/laplacian/boundary");
-    Eigen::VectorXd v(N);
+    Eigen::VectorXd v = Eigen::VectorXd::Zero(N);  // a shorter dataset leaves the rest unflagged
     for (Eigen::Index i = 0; i < N && std::size_t(i) < b.size(); ++i) v[i] = b[std::size_t(i)];
     add_field(fields, buffers, "boundary", "boundary (fan not closed)", v, shown, "grey-red");
   }
