@@ -3,7 +3,6 @@
 #include <cairo-svg.h>
 #include <cairo.h>
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -11,6 +10,7 @@
 #include "tec/core/error.hpp"
 #include "tec/core/strings.hpp"
 #include "tec/eval/aggregate.hpp"
+#include "tec/geometry/axes.hpp"
 #include "tec/geometry/kdtree.hpp"
 #include "tec/io/atomic.hpp"
 #include "tec/io/bytes.hpp"
@@ -296,10 +296,9 @@ Render render_cloud(const std::string& path, const Points& points, const Eigen::
   const Eigen::RowVector3d mean = points.colwise().mean();
   if (r.view.norm() == 0 || r.up.norm() == 0) {
     // Automatic: look along the direction of least spread, up along the most.
-    const Eigen::Matrix3d cov = (points.rowwise() - mean).transpose() * (points.rowwise() - mean);
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
-    if (r.view.norm() == 0) r.view = es.eigenvectors().col(0);
-    if (r.up.norm() == 0) r.up = es.eigenvectors().col(2);
+    const Eigen::Matrix3d axes = principal_axes(points);
+    if (r.view.norm() == 0) r.view = axes.col(0);
+    if (r.up.norm() == 0) r.up = axes.col(2);
   }
   const Eigen::Vector3d d = r.view.normalized();
   Eigen::Vector3d up = r.up - r.up.dot(d) * d;

@@ -1,10 +1,10 @@
 #include "tec/view/view.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
 #include "tec/core/error.hpp"
+#include "tec/geometry/axes.hpp"
 #include "tec/geometry/kdtree.hpp"
 #include "tec/io/cloud_io.hpp"
 
@@ -82,21 +82,13 @@ json page_data(const h5::File& f, const std::string& name, const Options& o, con
   buffers["positions"] = buffer(pos, "f32");
   // Where to look from: along the least spread, the most spread up (as tec-eval renders).
   const Eigen::RowVector3d centre = P.colwise().mean();
-  const Eigen::MatrixXd Q = P.rowwise() - centre;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(Q.transpose() * Q / double(std::max<Eigen::Index>(1, n - 1)));
-  const Eigen::Vector3d view_dir = es.eigenvectors().col(0), up = es.eigenvectors().col(2);
+  const Eigen::Matrix3d axes = principal_axes(P);
+  const Eigen::Vector3d view_dir = axes.col(0), up = axes.col(2);
   const double size = (P.colwise().maxCoeff() - P.colwise().minCoeff()).norm();
   // Point size: about the mean spacing of the shown points.
+  double spacing = mean_spacing(P);
+  if (!(spacing > 0)) spacing = size / std::sqrt(double(n));  // one point, or all coincident
   const KdTree tree(P);
-  double spacing = 0;
-  const Eigen::Index probes = std::min<Eigen::Index>(n, 500);
-  std::vector<std::uint32_t> idx;
-  std::vector<double> d2;
-  for (Eigen::Index k = 0; k < probes; ++k) {
-    tree.knn(P.row(k * (n / probes)).transpose(), 2, idx, d2);
-    spacing += d2.size() > 1 ? std::sqrt(d2[1]) : 0.0;
-  }
-  spacing = probes > 0 && spacing > 0 ? spacing / double(probes) : size / std::sqrt(double(n));
 
   if (f.has("/target/p")) add_field(fields, buffers, "target", "target p", f.read_vector("/target/p"), shown, "grey-red");
   const bool run = f.has("/cover/projected");
