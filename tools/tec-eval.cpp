@@ -183,7 +183,7 @@ int main(int argc, char** argv) {
     nlohmann::json track_info;
     if (!track.empty()) {
       const tec::eval::TrackSeries ts = tec::eval::evaluate_track(track, runs.front().radius());
-      const tec::eval::ActualCoverage ac = tec::eval::actual_coverage(track, runs.front(), runs.front().radius());
+      const tec::eval::ActualCoverage ac = tec::eval::actual_coverage(ts, runs.front(), runs.front().radius());
       track_info = ts.summary;
       track_info["file"] = track;
       track_info["actual_coverage"] = {{"epsilon_p", ac.epsilon_p}, {"virtual_epsilon_p", ac.virtual_epsilon_p},

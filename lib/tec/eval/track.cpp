@@ -12,9 +12,13 @@ TrackSeries evaluate_track(const std::string& path, double radius) {
   const h5::File f = h5::File::open(path);
   if (!f.has("/track/contact_force")) fail(Exit::data, path, "no /track/contact_force: not a simulated log (make it with tec-track simulate)");
   TrackSeries s;
+  s.path = path;
   s.t = f.read_vector("/track/t");
-  const h5::RowMatrixXd F = f.read_matrix("/track/contact_force"), C = f.read_matrix("/track/contact_point"),
-                        L = f.read_matrix("/track/line_point"), N = f.read_matrix("/track/line_normal");
+  s.contact_force = f.read_matrix("/track/contact_force");
+  s.contact_point = f.read_matrix("/track/contact_point");
+  if (f.has_attr("/track", "object_pose")) s.to_cloud = log_to_cloud(f);
+  const h5::RowMatrixXd &F = s.contact_force, &C = s.contact_point;
+  const h5::RowMatrixXd L = f.read_matrix("/track/line_point"), N = f.read_matrix("/track/line_normal");
   std::vector<std::uint64_t> shape;
   const std::vector<double> contact = f.read_flat("/track/in_contact", shape);
   const Eigen::Index T = s.t.size();
@@ -65,30 +69,32 @@ TrackSeries evaluate_track(const std::string& path, double radius) {
   return s;
 }
 
-ActualCoverage actual_coverage(const std::string& path, const Run& run, double radius) {
-  const h5::File f = h5::File::open(path);
-  if (!f.has_attr("/track", "object_pose")) fail(Exit::data, path, "no object_pose: not a tec-track simulate log");
+Eigen::Isometry3d log_to_cloud(const h5::File& f) {
+  if (!f.has_attr("/track", "object_pose")) fail(Exit::data, f.name(), "no object_pose: not a tec-track simulate log");
   const nlohmann::json pose = f.attr("/track", "object_pose");
   Eigen::Matrix4d m;
   for (int k = 0; k < 16; ++k) m.data()[k] = pose[std::size_t(k)].get<double>();
   Eigen::Isometry3d P;
   P.matrix() = m;
-  const Eigen::Isometry3d back = P.inverse();
-  const Eigen::VectorXd t = f.read_vector("/track/t");
-  const h5::RowMatrixXd F = f.read_matrix("/track/contact_force"), C = f.read_matrix("/track/contact_point");
-  std::vector<std::uint64_t> shape;
-  const std::vector<double> contact = f.read_flat("/track/in_contact", shape);
+  return P.inverse();
+}
+
+ActualCoverage actual_coverage(const TrackSeries& s, const Run& run, double radius) {
+  if (!s.to_cloud) fail(Exit::data, s.path, "no object_pose: not a tec-track simulate log");
+  const Eigen::Isometry3d& back = *s.to_cloud;
+  const Eigen::VectorXd& t = s.t;
+  const h5::RowMatrixXd &F = s.contact_force, &C = s.contact_point;
   const KdTree tree(run.points);
   std::vector<std::pair<std::uint32_t, double>> near;
   ActualCoverage a;
   a.c = Eigen::VectorXd::Zero(run.points.rows());
   for (Eigen::Index i = 1; i < t.size(); ++i) {
-    if (!contact[std::size_t(i)]) continue;
+    if (!s.contact[std::size_t(i)]) continue;
     tree.radius(back * Eigen::Vector3d(C.row(i).transpose()), radius, near);
     const double w = F.row(i).norm() * (t[i] - t[i - 1]);
     for (const auto& q : near) a.c[q.first] += w;
   }
-  if (!(a.c.sum() > 0)) fail(Exit::data, path, "the sponge never touched the run's surface");
+  if (!(a.c.sum() > 0)) fail(Exit::data, s.path, "the sponge never touched the run's surface");
   a.c /= a.c.sum();
   const Eigen::VectorXd& p = run.p;
   a.epsilon_p = (p - a.c).cwiseMax(0.0).norm() / p.norm();

@@ -2,16 +2,23 @@
 // Evaluation of a simulated robot log (tec-track simulate): contact force, tool axis, contact
 // distance to the agent, loss-of-contact episodes, and the coverage the sponge really
 // achieved next to the virtual agent's.
+#include <optional>
 #include <string>
+
+#include <Eigen/Geometry>
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
 #include "tec/eval/run.hpp"
+#include "tec/io/h5.hpp"
 
 namespace tec::eval {
 
 struct TrackSeries {
+  std::string path;
+  h5::RowMatrixXd contact_point, contact_force;  // T × 3, the log's base frame
+  std::optional<Eigen::Isometry3d> to_cloud;     // the log's object pose inverted, when it has one
   // Per sample: normal force (N), angle of the contact force to the agent's normal (°), contact
   // to agent (m), the tool axis to the surface normal at the contact (°; NaN out of contact).
   Eigen::VectorXd t, force, force_angle_deg, distance, axis_angle_deg;
@@ -33,6 +40,10 @@ struct ActualCoverage {
   double virtual_epsilon_p = 0;    // the same of the virtual agent's coverage
   double difference = 0;           // ‖c_actual − c_virtual‖₁ / 2 (total variation)
 };
-ActualCoverage actual_coverage(const std::string& log_path, const Run& run, double radius);
+ActualCoverage actual_coverage(const TrackSeries& log, const Run& run, double radius);
+
+// Where a simulated log put the run's cloud, inverted: from the log's base frame back onto the
+// cloud (Exit::data, naming the log, when it has no object_pose).
+Eigen::Isometry3d log_to_cloud(const h5::File& log);
 
 }  // namespace tec::eval

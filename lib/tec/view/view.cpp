@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "tec/core/error.hpp"
+#include "tec/eval/track.hpp"
 #include "tec/geometry/axes.hpp"
 #include "tec/geometry/kdtree.hpp"
 #include "tec/io/cloud_io.hpp"
@@ -168,12 +169,7 @@ json page_data(const h5::File& f, const std::string& name, const Options& o, con
     // samples of those in contact.
     if (!track->has("/track/contact_point") || !track->has_attr("/track", "object_pose"))
       fail(Exit::data, track->name(), "not a tec-track simulate log (no /track/contact_point or object_pose)");
-    const json pose = track->attr("/track", "object_pose");
-    Eigen::Matrix4d m;
-    for (int k = 0; k < 16; ++k) m.data()[k] = pose.at(std::size_t(k)).get<double>();
-    Eigen::Isometry3d back;
-    back.matrix() = m;
-    back = back.inverse();
+    const Eigen::Isometry3d back = eval::log_to_cloud(*track);
     const h5::RowMatrixXd C = track->read_matrix("/track/contact_point");
     const std::vector<std::uint8_t> in = track->read_u8("/track/in_contact");
     const Eigen::Index every = std::max<Eigen::Index>(1, (C.rows() + 19999) / 20000);
