@@ -188,27 +188,23 @@ int main(int argc, char** argv) {
       track_info["file"] = track;
       track_info["actual_coverage"] = {{"epsilon_p", ac.epsilon_p}, {"virtual_epsilon_p", ac.virtual_epsilon_p},
                                        {"total_variation_to_virtual", ac.difference}};
+      // One quantity over the log's time against its bound (a flat line; none when NaN).
       const double sample_dt = ts.t.size() > 1 ? ts.t[1] - ts.t[0] : 1.0;
       const Eigen::VectorXd none = Eigen::VectorXd::Zero(ts.t.size());
-      if (!track_plot.empty()) {
-        std::vector<tec::eval::LineSet> sets{{"contact force", {}, ts.force, none}};
-        if (std::isfinite(ts.desired_force)) sets.push_back({"f_d", {}, Eigen::VectorXd::Constant(ts.t.size(), ts.desired_force), none});
-        tec::eval::plot_metric(track_plot, sets, sample_dt, "normal force (N)", "the sponge's contact force");
-        track_info["plot"] = track_plot;
-      }
-      if (!track_axis_plot.empty()) {
-        tec::eval::plot_metric(track_axis_plot,
-                               {{"tool axis", {}, ts.axis_angle_deg, none}, {"3 degrees", {}, Eigen::VectorXd::Constant(ts.t.size(), 3.0), none}},
-                               sample_dt, "angle to the surface normal (deg)", "the tool axis against the normal at the contact");
-        track_info["axis_plot"] = track_axis_plot;
-      }
-      if (!track_distance_plot.empty()) {
-        const double r_a = runs.front().radius();
-        tec::eval::plot_metric(track_distance_plot,
-                               {{"contact to agent", {}, ts.distance * 1000, none}, {"r_a", {}, Eigen::VectorXd::Constant(ts.t.size(), r_a * 1000), none}},
-                               sample_dt, "distance (mm)", "the sponge's contact against the agent");
-        track_info["distance_plot"] = track_distance_plot;
-      }
+      const auto against = [&](const std::string& file, const char* key, const std::string& label, const Eigen::VectorXd& v,
+                               const std::string& bound_label, double bound, const std::string& ylabel, const std::string& heading) {
+        if (file.empty()) return;
+        std::vector<tec::eval::LineSet> sets{{label, {}, v, none}};
+        if (std::isfinite(bound)) sets.push_back({bound_label, {}, Eigen::VectorXd::Constant(ts.t.size(), bound), none});
+        tec::eval::plot_metric(file, sets, sample_dt, ylabel, heading);
+        track_info[key] = file;
+      };
+      against(track_plot, "plot", "contact force", ts.force, "f_d", ts.desired_force, "normal force (N)", "the sponge's contact force");
+      against(track_axis_plot, "axis_plot", "tool axis", ts.axis_angle_deg, "3 degrees", 3.0, "angle to the surface normal (deg)",
+              "the tool axis against the normal at the contact");
+      const double r_a = runs.front().radius();
+      against(track_distance_plot, "distance_plot", "contact to agent", ts.distance * 1000, "r_a", r_a * 1000, "distance (mm)",
+              "the sponge's contact against the agent");
     } else if (!track_plot.empty() || !track_axis_plot.empty() || !track_distance_plot.empty()) {
       tec::fail(tec::Exit::usage, "", "--track-plot, --track-axis-plot and --track-distance-plot need --track LOG.h5");
     }
