@@ -3,6 +3,7 @@
 #include <kdl/chain.hpp>
 #include <kdl/chaindynparam.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <unordered_map>
@@ -74,22 +75,21 @@ struct Surface {
     std::vector<double> d2;
     tree.knn(x, k + 1, idx, d2);
     if (std::sqrt(d2[0]) > far) return false;
-    const int m = int(idx.size()) - 1;
-    const double d_out = std::sqrt(d2.back());
+    // The k nearest are blended; the (k+1)-th sets the scale. All at one distance (or a
+    // single point): equal weights.
+    const std::size_t m = std::max<std::size_t>(idx.size() - 1, 1);
+    const double d_out = idx.size() > 1 ? std::sqrt(d2.back()) : 0.0;
+    std::vector<double> w(m, 1.0);
+    if (d_out > 0)
+      for (std::size_t j = 0; j < m; ++j) w[j] = std::pow(1 - std::sqrt(d2[j]) / d_out, 2);
+    if (std::none_of(w.begin(), w.end(), [](double wj) { return wj > 0; })) w.assign(1, 1.0);  // k tied with the next: the nearest
     Eigen::Vector3d point = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::Zero();
     double total = 0;
-    for (int j = 0; j < std::max(m, 1); ++j) {
-      const double w = m > 0 && d_out > 0 ? std::pow(1 - std::sqrt(d2[std::size_t(j)]) / d_out, 2) : 1.0;
-      if (!(w > 0)) continue;
-      const coverage::Projected pr = coverage::project_onto(fit_at(idx[std::size_t(j)]), x);
-      Eigen::Vector3d nj = pr.normal;
-      if (nj.dot(x - pr.point) < 0) nj = -nj;
-      point += w * pr.point, normal += w * nj, total += w;
-    }
-    if (!(total > 0)) {  // all k at the same distance as the next: take the nearest alone
-      const coverage::Projected pr = coverage::project_onto(fit_at(idx[0]), x);
-      point = pr.point, normal = pr.normal, total = 1;
-      if (normal.dot(x - point) < 0) normal = -normal;
+    for (std::size_t j = 0; j < w.size(); ++j) {
+      if (!(w[j] > 0)) continue;
+      const coverage::Projected pr = coverage::project_onto(fit_at(idx[j]), x);
+      const Eigen::Vector3d nj = pr.normal.dot(x - pr.point) < 0 ? Eigen::Vector3d(-pr.normal) : pr.normal;
+      point += w[j] * pr.point, normal += w[j] * nj, total += w[j];
     }
     s = point / total;
     n = normal.normalized();
@@ -213,7 +213,7 @@ SimResult simulate(const Chain& chain, const Gains& gains, double tau_rate, cons
   KDL::JntSpaceInertiaMatrix kM(dof);
   Surface surface(cloud, o.surface_radius > 0 ? o.surface_radius : 2 * agent_radius);
   if (o.refit_line_normals) {
-    for (Eigen::Index k = 0; k < lines.point.rows(); ++k) {
+    for (Eigen::Index k = 0; k < steps; ++k) {  // the steps followed
       // Seen from just above the agent, so that the fit's normal keeps the run's side.
       const Eigen::Vector3d above = (lines.point.row(k) + surface.reach * lines.normal.row(k).normalized()).transpose();
       Eigen::Vector3d foot, normal;
