@@ -21,10 +21,7 @@ print("| %s | %s | %s | %s | %s | %d | %d | %d | %.1f |" % (sys.argv[1], sys.arg
       s["samples_beyond_joint_limits"], s["samples_torque_clipped"], s["worst_axis_angle_deg"]))
 PY
 }
-"$T/tec-synth" --shape cylinder --radius 0.05 --height 0.12 -n 6000 --target x -o "$d/s.ply" -q
-"$T/tec-laplace" "$d/s.ply" -o "$d/l.h5" --eigs 100 -q
-"$T/tec-target" "$d/l.h5" --red-full -o "$d/t.h5" -q
-"$T/tec-cover" "$d/t.h5" --start 0.05,0,0.06 --radius 0.0075 --v-max 0.003 --a-max 0.003 --steps "$steps" -o "$d/c.h5" -q
+sh "$root/bench/cylinder_run.sh" "$d" 100 "$steps" 0.003 "$d/c.h5"
 "$T/tec-track" simulate --cover "$d/c.h5" --steps "$steps" -o "$d/log.h5" --summary "$d/s.json" -q
 row "tec-synth cylinder r 5 cm" "0.05,0,0.06" "$d/s.json"
 if [ ! -f "$data/cup_X.ply" ]; then

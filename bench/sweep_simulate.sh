@@ -13,13 +13,9 @@ if [ $# -ge 2 ]; then
   cover=$2
   fast=""
 else
-  "$T/tec-synth" --shape cylinder --radius 0.05 --height 0.12 -n 6000 --target x -o "$d/s.ply" -q
-  "$T/tec-laplace" "$d/s.ply" -o "$d/l.h5" --eigs 60 -q
-  "$T/tec-target" "$d/l.h5" --red-full -o "$d/t.h5" -q
-  "$T/tec-cover" "$d/t.h5" --start 0.05,0,0.06 --radius 0.0075 --v-max 0.003 --a-max 0.003 --steps "$steps" -o "$d/c.h5" -q
+  sh "$root/bench/cylinder_run.sh" "$d" 60 "$steps" 0.003 "$d/c.h5"
   for x in 5 20; do
-    v=$(awk -v x=$x 'BEGIN { print 0.003 * x }')
-    "$T/tec-cover" "$d/t.h5" --start 0.05,0,0.06 --radius 0.0075 --v-max "$v" --a-max "$v" --steps "$steps" -o "$d/fast$x.h5" -q
+    sh "$root/bench/cylinder_run.sh" "$d" 60 "$steps" "$(awk -v x=$x 'BEGIN { print 0.003 * x }')" "$d/fast$x.h5"
   done
   cover="$d/c.h5"
   fast=yes
