@@ -3,11 +3,10 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "tec/core/error.hpp"
 #include "tec/core/strings.hpp"
+#include "tec/io/bytes.hpp"
 
 namespace tec::eval {
 
@@ -36,14 +35,11 @@ std::string scalar_text(const nlohmann::json& v) {
 }
 
 Record read_one(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(Exit::no_input, path, "cannot read the file");
-  std::stringstream ss;
-  ss << in.rdbuf();
+  const std::string text = io::read_all(path);
   Record r;
   r.file = path;
   try {
-    r.summary = nlohmann::json::parse(ss.str());
+    r.summary = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     fail(Exit::data, path, std::string("not JSON: ") + e.what());
   }
