@@ -150,6 +150,20 @@ struct Frame {
 const Eigen::Vector3d kPalette[] = {{0.12, 0.47, 0.71}, {1.0, 0.5, 0.05}, {0.17, 0.63, 0.17}, {0.84, 0.15, 0.16},
                                     {0.58, 0.4, 0.74},  {0.55, 0.34, 0.29}, {0.89, 0.47, 0.76}, {0.5, 0.5, 0.5}};
 
+// A swatch of each line's palette colour at swatch_x and its label at text_x, one row each
+// from the top of the frame.
+void legend(cairo_t* cr, const Frame& f, double swatch_x, double text_x, const std::vector<std::string>& labels) {
+  for (std::size_t g = 0; g < labels.size(); ++g) {
+    const Eigen::Vector3d col = kPalette[g % 8];
+    const double ly = f.top + 14 + 18 * double(g);
+    cairo_set_source_rgb(cr, col[0], col[1], col[2]);
+    cairo_rectangle(cr, swatch_x, ly - 5, 18, 4);
+    cairo_fill(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    text(cr, text_x, ly - 3, labels[g], 0, 0.5);
+  }
+}
+
 }  // namespace
 
 Eigen::Vector3d colormap(const std::string& name, double t) {
@@ -226,16 +240,9 @@ void plot_metric(const std::string& path, const std::vector<LineSet>& sets, doub
     polyline(cr, f, s.mean, dt);
   }
   cairo_restore(cr);
-  for (std::size_t g = 0; g < sets.size(); ++g) {  // legend, outside the clip
-    const Eigen::Vector3d col = kPalette[g % 8];
-    const double ly = f.top + 14 + 18 * double(g);
-    cairo_set_source_rgb(cr, col[0], col[1], col[2]);
-    cairo_rectangle(cr, f.W - f.right - 230, ly - 5, 18, 4);
-    cairo_fill(cr);
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    const std::string n = sets[g].runs.empty() ? "" : " (n=" + std::to_string(sets[g].runs.size()) + ")";
-    text(cr, f.W - f.right - 205, ly - 3, sets[g].label + n, 0, 0.5);
-  }
+  std::vector<std::string> labels;  // legend, outside the clip
+  for (const LineSet& s : sets) labels.push_back(s.label + (s.runs.empty() ? "" : " (n=" + std::to_string(s.runs.size()) + ")"));
+  legend(cr, f, f.W - f.right - 230, f.W - f.right - 205, labels);
   f.axes(cr, "time (s)", ylabel, title);
   c.finish();
 }
@@ -405,15 +412,9 @@ void plot_xy(const std::string& path, const std::vector<XYLine>& lines, const XY
     }
   }
   cairo_restore(cr);
-  for (std::size_t g = 0; g < lines.size(); ++g) {  // legend, top left
-    const Eigen::Vector3d col = kPalette[g % 8];
-    const double ly = f.top + 14 + 18 * double(g);
-    cairo_set_source_rgb(cr, col[0], col[1], col[2]);
-    cairo_rectangle(cr, f.left + 12, ly - 5, 18, 4);
-    cairo_fill(cr);
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    text(cr, f.left + 36, ly - 3, lines[g].label, 0, 0.5);
-  }
+  std::vector<std::string> labels;  // legend, top left
+  for (const XYLine& l : lines) labels.push_back(l.label);
+  legend(cr, f, f.left + 12, f.left + 36, labels);
   f.axes(cr, ax.xlabel, ax.ylabel, ax.title);
   c.finish();
 }
