@@ -365,3 +365,30 @@ TEST(Baselines, GreedyAndRandomStayOnTheSurfaceWithinLimitsAndRandomIsSeeded) {
   for (std::size_t t = 0; t < a.size(); ++t) apart = std::max(apart, (a[t] - c[t]).norm());
   EXPECT_GT(apart, pr.h);  // another seed, another walk
 }
+
+TEST(Cover, EveryControllerStaysWithinAnOpenPlate) {
+  // A 20 cm plate, the target along one edge: the agents reach the rim often, and before the
+  // edge rule the fits extrapolated past it and agents wandered off (up to 80 r_a away).
+  const Surface s = surface(synth::Shape::square, 2000, 60);
+  const double half = 0.1;
+  Eigen::VectorXd p = Eigen::VectorXd::Constant(2000, 0.01);
+  for (Eigen::Index i = 0; i < 2000; ++i)
+    if (s.cloud.points(i, 0) > 0.07) p[i] = 1;
+  coverage::Problem pr = s.problem(p);
+  for (coverage::Controller c : {coverage::Controller::diffusion, coverage::Controller::smc, coverage::Controller::greedy,
+                                 coverage::Controller::random}) {
+    coverage::Options o;
+    o.controller = c;
+    o.steps = 1500;
+    o.radius = 3 * pr.h;
+    o.v_max = o.a_max = 0.5 * pr.h;
+    double worst_outside = 0;  // how far beyond the plate's square the agent's surface point went
+    const auto seen = [&](const coverage::StepRecord& r) {
+      const Eigen::Vector3d& x = (*r.agents)[0].projected;
+      worst_outside = std::max({worst_outside, std::abs(x.x()) - half, std::abs(x.y()) - half});
+    };
+    const coverage::Result r = coverage::run_coverage(pr, {Eigen::Vector3d(0.05, 0.02, 0)}, o, seen);
+    EXPECT_LT(worst_outside, pr.h) << int(c);
+    if (c == coverage::Controller::random) EXPECT_GT(r.edge_stops, 0);  // the walk meets the rim and is kept
+  }
+}

@@ -1,5 +1,6 @@
 #include "tec/coverage/cover.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -56,6 +57,44 @@ void locate(const Points& P, const Points* normals, const Local& nb, double radi
   a.normal = n;
   a.fit_radius = fit.radius;
   a.neighbors = int(nb.idx.size());
+}
+
+// The captured surface ends where the agent lies outside its neighbours' convex hull in the
+// tangent plane (a plate's rim, the side of a cup the camera did not see, a hole wider than
+// the footprint): there the fits would extrapolate and an agent that overshot would wander
+// off the cloud. The hull test: the neighbours' directions around the agent leave a gap wider
+// than half a turn. The agent is then put on the segment between the two neighbours that
+// bound the gap (inside the hull) and loses its velocity away from it. Returns whether it was
+// outside; the caller locates it anew at the corrected x.
+bool keep_on_cloud(const Points& P, const Local& nb, AgentState& a) {
+  if (nb.idx.size() < 3) return false;
+  const TangentFrame f = tangent_frame(a.projected, a.normal);
+  std::vector<std::pair<double, Eigen::Vector2d>> around;  // angle, tangent coordinates
+  around.reserve(nb.idx.size());
+  for (std::uint32_t i : nb.idx) {
+    const Eigen::Vector3d d = P.row(i).transpose() - a.projected;
+    const Eigen::Vector2d q(d.dot(f.e1), d.dot(f.e2));
+    if (q.squaredNorm() > 0) around.emplace_back(std::atan2(q.y(), q.x()), q);
+  }
+  if (around.size() < 3) return false;
+  std::sort(around.begin(), around.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
+  std::size_t widest = around.size() - 1;  // the gap from around[widest] to the next (cyclically)
+  double gap = around.front().first + 2 * M_PI - around.back().first;
+  for (std::size_t k = 0; k + 1 < around.size(); ++k) {
+    const double g = around[k + 1].first - around[k].first;
+    if (g > gap) gap = g, widest = k;
+  }
+  if (gap <= M_PI) return false;  // surrounded: inside
+  const Eigen::Vector2d q1 = around[widest].second, q2 = around[(widest + 1) % around.size()].second;
+  const Eigen::Vector2d edge = q2 - q1;
+  const double along = edge.squaredNorm() > 0 ? std::clamp(-q1.dot(edge) / edge.squaredNorm(), 0.0, 1.0) : 0.0;
+  const Eigen::Vector2d back = q1 + along * edge;  // the agent (the origin) onto the segment
+  if (!(back.norm() > 0)) return false;
+  const Eigen::Vector3d inward = (back.x() * f.e1 + back.y() * f.e2).normalized();
+  a.x = a.projected + back.norm() * inward;
+  const double out = a.v.dot(inward);
+  if (out < 0) a.v -= out * inward;
+  return true;
 }
 
 void footprint(const Points& P, const TangentFit& fit, const AgentState& a, const Options& o, double radius, Local& nb) {
@@ -289,6 +328,12 @@ Result run_coverage(const Problem& pr, const std::vector<Eigen::Vector3d>& start
       if (t > 0) {
         neighbours(tree, agents[a].x, radius, o.min_neighbors, local[a], scratch, d2);
         locate(P, pr.normals, local[a], radius, agents[a], false, fits[a]);
+      }
+      // At a corner one correction can leave the agent beyond the other edge: a few more.
+      for (int pass = 0; pass < 4 && keep_on_cloud(P, local[a], agents[a]); ++pass) {
+        neighbours(tree, agents[a].x, radius, o.min_neighbors, local[a], scratch, d2);
+        locate(P, pr.normals, local[a], radius, agents[a], t == 0, fits[a]);
+        if (pass == 0) ++res.edge_stops;
       }
       agents[a].v -= agents[a].v.dot(agents[a].normal) * agents[a].normal;  // stays tangent
       footprint(P, fits[a], agents[a], o, radius, local[a]);

@@ -97,6 +97,7 @@ struct Result {
   std::vector<std::string> warnings;
   long refreshes = 0, remeasures = 0;
   double max_incremental_drift = 0;  // largest |incremental − full| / |full| seen at refreshes
+  long edge_stops = 0;      // steps an agent was put back from beyond the cloud's edge
   double smc_metric = -1;  // SMC: Σ_k Λ_k (c_k − p_k)² at the end (−1: another controller)
   double setup_s = 0;      // before the first step: the k-d tree, the projected source, the starts
   double factorize_s = 0;  // --heat implicit: time spent factorizing M + τC (once per α)
