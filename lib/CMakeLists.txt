@@ -47,6 +47,7 @@ add_library(tec STATIC
   tec/eval/plot.cpp
   tec/eval/track.cpp
   tec/eval/collect.cpp
+  tec/eval/table.cpp
   tec/view/view.cpp
   tec/cga/cga.cpp
   tec/robot/robot.cpp

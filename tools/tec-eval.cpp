@@ -1,5 +1,6 @@
 // tec-eval: metrics of coverage runs, tables over groups of runs, and the figures of a paper.
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -10,6 +11,7 @@
 #include "tec/eval/aggregate.hpp"
 #include "tec/eval/metrics.hpp"
 #include "tec/eval/plot.hpp"
+#include "tec/eval/table.hpp"
 #include "tec/eval/track.hpp"
 #include "tec/io/atomic.hpp"
 #include "tec/target/build.hpp"
@@ -68,8 +70,14 @@ int main(int argc, char** argv) {
   app.add_option("--judge-radius", mo.judge_radius, "The judge's disk radius (m; default: each run's agent radius)")
       ->check(tec::cli::positive());
   app.add_option("--sobolev", mo.sobolev_s, "Exponent s of the spectral metric")->check(tec::cli::positive())->capture_default_str();
-  app.add_option("--epsilon-goal", mo.epsilon_goal, "Report the time each run takes to reach this epsilon (eq. 57)")
-      ->check(tec::cli::positive());
+  double goal = 0, epsilon_goal = 0;
+  std::string table;
+  app.add_option("--goal", goal, "Report the time each run takes for --metric to fall to this value")->check(tec::cli::positive());
+  app.add_option("--epsilon-goal", epsilon_goal, "The same for epsilon (eq. 57), whatever --metric is")
+      ->check(tec::cli::positive())
+      ->excludes("--goal");
+  app.add_option("--table", table, "One row per group: final metric, time to goal, path length, time on target (.md, .csv, .tsv; '-' = Markdown on stdout)")
+      ->type_name("FILE");
   app.add_option("--plot", plot, "Metric against time, one line per run, mean +- std per group (.png or .svg)")->type_name("FILE");
   app.add_option("--box", box, "Box plot of the final metric per value of --box-by (.png or .svg)")->type_name("FILE");
   app.add_option("--box-by", box_by, "The parameter of --box's x axis (n_M, alpha, ...)")->capture_default_str();
@@ -86,7 +94,7 @@ int main(int argc, char** argv) {
   app.add_option("--track-plot", track_plot, "--track: the normal contact force against f_d over time (.png or .svg)")->type_name("FILE");
   app.add_option("--track-axis-plot", track_axis_plot, "--track: the tool axis's angle to the surface normal over time")->type_name("FILE");
   app.add_option("--track-distance-plot", track_distance_plot, "--track: the contact's distance to the agent over time")->type_name("FILE");
-  for (std::string* out : {&csv, &plot, &box, &render, &track_plot, &track_axis_plot, &track_distance_plot}) tool.watch_output(*out);
+  for (std::string* out : {&csv, &table, &plot, &box, &render, &track_plot, &track_axis_plot, &track_distance_plot}) tool.watch_output(*out);
   return tool.run(argc, argv, [&] {
     const std::vector<std::string>& names = tec::eval::series_names();
     if (std::find(names.begin(), names.end(), metric) == names.end())
@@ -95,6 +103,14 @@ int main(int argc, char** argv) {
     if (color_by != "p" && color_by != "c" && color_by != "u" && color_by != "dirt")
       tec::fail(tec::Exit::usage, "", "--color-by must be p, c, u or dirt");
     mo.spectral = metric == "spectral";
+    mo.goal = goal > 0 ? goal : epsilon_goal;
+    mo.goal_metric = goal > 0 ? metric : "epsilon";
+    std::string table_format = "md";
+    if (!table.empty() && table != "-") {
+      const std::string ext = table.substr(table.find_last_of('.') + 1);
+      if (ext != "md" && ext != "csv" && ext != "tsv") tec::fail(tec::Exit::usage, "", "--table " + table + ": want a .md, .csv or .tsv file");
+      table_format = ext;
+    }
     std::vector<tec::eval::Run> runs;
     std::vector<tec::eval::Metrics> metrics;
     for (const std::string& in : inputs) {
@@ -123,6 +139,12 @@ int main(int argc, char** argv) {
     if (!csv.empty()) {
       tec::io::AtomicOutput out(csv);
       out.write(csv_table(groups, stats, keys));
+      out.commit();
+    }
+    const std::vector<tec::eval::GroupRow> rows = tec::eval::group_rows(groups, metrics, metric);
+    if (!table.empty()) {
+      tec::io::AtomicOutput out(table);
+      out.write(tec::eval::format_table(rows, keys, metric, mo.goal > 0 ? mo.goal : 0, table_format));
       out.commit();
     }
     const double dt = runs.front().dt();
@@ -230,11 +252,18 @@ int main(int argc, char** argv) {
         if (t > last) tec::fail(tec::Exit::usage, "", "--at " + std::to_string(t) + ": group " + groups[g].label() + " has " + std::to_string(last + 1) + " steps");
         j["at"][std::to_string(t)] = {{"mean", st.mean[t]}, {"std", st.std[t]}, {"median", st.median[t]}, {"q1", st.q1[t]}, {"q3", st.q3[t]}};
       }
+      // The run scalars over the group; an unreached goal's +inf is null in JSON.
+      const auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+      for (const auto& [name, q] : rows[g].scalars)
+        j["scalars"][name] = {{"median", number(q.median)}, {"q1", number(q.q1)}, {"q3", number(q.q3)}, {"mean", number(q.mean)}};
+      if (mo.goal > 0) j["goal_reached"] = rows[g].goal_reached;
       s["groups"].push_back(j);
     }
     if (!render_info.is_null()) s["render"] = render_info;
     if (!plot.empty()) s["plot"] = plot;
     if (!box.empty()) s["box"] = box;
     if (!csv.empty()) s["csv"] = csv;
+    if (!table.empty()) s["table"] = table;
+    if (mo.goal > 0) s["goal"] = {{"metric", mo.goal_metric}, {"value", mo.goal}};
   });
 }

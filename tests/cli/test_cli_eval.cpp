@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "../unit/test_util.hpp"
@@ -47,6 +48,46 @@ TEST(CliEval, ReplaysTheStoredMetricAndGroupsByWhatTheFilesSay) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 150);
   // Dirt only decreases.
   EXPECT_LT(j["runs"][0]["dirt_final"].get<double>(), 1.0);
+}
+
+TEST(CliEval, TableOfGroupsWithTheTimeToAGoal) {
+  TempDir d;
+  prepare(d, "sphere", "s");
+  std::filesystem::create_directories(d / "sphere");
+  for (const char* ctl : {"diffusion", "random"})
+    ASSERT_EQ(run_tool("tec-cover", {d / "s.h5", "--start", "0,0,0.05", "--controller", ctl, "--steps", "300", "-o", d / ("sphere/" + std::string(ctl) + ".h5")}).status, 0);
+  const std::vector<std::string> runs = {d / "sphere/diffusion.h5", d / "sphere/random.h5"};
+  std::vector<std::string> args = runs;
+  for (const char* a : {"--group-by", "dir,controller", "--goal", "0.7", "--json", "--table"}) args.push_back(a);
+  args.push_back(d / "t.md");
+  const RunResult r = run_tool("tec-eval", args);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["goal"]["metric"], "epsilon_p");
+  const std::string md = tec::io::read_all(d / "t.md");
+  std::istringstream lines(md);
+  std::string head, rule, first, second;
+  std::getline(lines, head), std::getline(lines, rule), std::getline(lines, first), std::getline(lines, second);
+  EXPECT_EQ(head.substr(0, 56), "| dir | controller | runs | epsilon_p final | time to ep");
+  EXPECT_EQ(first.substr(0, 26), "| sphere | diffusion | 1 |");
+  EXPECT_EQ(second.substr(0, 23), "| sphere | random | 1 |");
+  // The table's time to goal is the run's, as the summary reports it (-1 / null: never).
+  const double t = j["runs"][0]["time_to_goal_s"].get<double>();
+  ASSERT_GT(t, 0);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "| %.3g | 1/1 |", t);
+  EXPECT_NE(first.find(buf), std::string::npos) << first;
+  EXPECT_EQ(j["groups"][0]["scalars"]["time_to_goal_s"]["median"].get<double>(), t);
+  EXPECT_EQ(j["groups"][0]["goal_reached"], 1);
+  // The goal on epsilon (eq. 57) instead, whatever --metric is; both at once is a usage error.
+  const RunResult e = run_tool("tec-eval", {runs[0], "--epsilon-goal", "1e-9", "--json"});
+  ASSERT_EQ(e.status, 0) << e.err;
+  EXPECT_EQ(json::parse(e.out)["runs"][0]["time_to_goal_s"], -1);
+  EXPECT_EQ(run_tool("tec-eval", {runs[0], "--goal", "0.5", "--epsilon-goal", "0.5"}).status, 64);
+  const RunResult bad = run_tool("tec-eval", {runs[0], "--table", d / "t.xls"});
+  EXPECT_EQ(bad.status, 64);
+  EXPECT_NE(bad.err.find("want a .md, .csv or .tsv file"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(d / "t.xls"));
 }
 
 TEST(CliEval, FiguresAndTheirFiles) {

@@ -2,9 +2,13 @@
 
 #include <cairo.h>
 
+#include <cmath>
+#include <limits>
+
 #include "tec/eval/aggregate.hpp"
 #include "tec/eval/metrics.hpp"
 #include "tec/eval/plot.hpp"
+#include "tec/eval/table.hpp"
 #include "tec/io/bytes.hpp"
 #include "test_util.hpp"
 
@@ -39,7 +43,7 @@ eval::Run grid_run(long steps) {
 TEST(Eval, MetricsOfAHandComputedCase) {
   const eval::Run r = grid_run(3);
   eval::MetricOptions o;
-  o.epsilon_goal = 0.5;
+  o.goal = 0.5;
   const eval::Metrics m = eval::evaluate(r, o);
   // c = 1/9 on the block; p − c = 0.25 − 1/9 on two points, 0.25 on two.
   const double inside = 0.25 - 1.0 / 9, eps = std::sqrt(2 * inside * inside + 2 * 0.0625);
@@ -91,6 +95,71 @@ TEST(Eval, GroupsByParametersAndRefusesMixedClouds) {
   EXPECT_EQ(eval::group_runs(runs, {"alpha", "object"}).size(), 3u);
   expect_error([&] { eval::group_runs(runs, {"heat"}); }, Exit::data, "no /cover attribute 'heat'");
   expect_error([&] { eval::group_runs({}, {}); }, Exit::usage, "no runs");
+  runs[0].path = "results/compare/bowl/smc-s1.h5";
+  EXPECT_EQ(eval::parameter(runs[0], "dir"), "bowl");
+  runs[0].path = "smc-s1.h5";
+  EXPECT_EQ(eval::parameter(runs[0], "dir"), ".");
+}
+
+TEST(Eval, TheGoalIsOnTheChosenSeriesAndMayBeMissed) {
+  eval::MetricOptions o;
+  o.goal = 0.5;
+  o.goal_metric = "epsilon_p";  // 0.81 on every step: never reached
+  EXPECT_DOUBLE_EQ(eval::evaluate(grid_run(3), o).scalars.at("time_to_goal_s"), -1);
+  o.goal_metric = "untouched";  // 0.5 ≤ 0.5 from the first step
+  EXPECT_DOUBLE_EQ(eval::evaluate(grid_run(3), o).scalars.at("time_to_goal_s"), 0);
+  o.goal_metric = "dirt";  // a run without the dirt model has no such series
+  expect_error([&] { eval::evaluate(grid_run(3), o); }, Exit::data, "grid", "no 'dirt' series");
+  EXPECT_EQ(eval::evaluate(grid_run(3), {}).scalars.count("time_to_goal_s"), 0u);  // not asked
+  EXPECT_DOUBLE_EQ(eval::evaluate(grid_run(3), {}).scalars.at("on_target_share"), 1.0);
+}
+
+TEST(Eval, QuartilesTreatANeverReachedGoalAsInfinite) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const eval::Quartiles a = eval::quartiles({4, 1, 3, 2});
+  EXPECT_DOUBLE_EQ(a.median, 2.5);
+  EXPECT_DOUBLE_EQ(a.q1, 1.75);
+  EXPECT_DOUBLE_EQ(a.q3, 3.25);
+  EXPECT_DOUBLE_EQ(a.mean, 2.5);
+  const eval::Quartiles b = eval::quartiles({10, inf, 20});  // sorted 10, 20, inf
+  EXPECT_DOUBLE_EQ(b.median, 20);                             // on the finite value exactly: not NaN
+  EXPECT_DOUBLE_EQ(b.q1, 15);
+  EXPECT_TRUE(std::isinf(b.q3));
+  EXPECT_DOUBLE_EQ(b.mean, 15);  // of the finite values
+  const eval::Quartiles c = eval::quartiles({inf, 5});
+  EXPECT_TRUE(std::isinf(c.median));
+}
+
+TEST(Eval, TablesOfGroups) {
+  // Two groups: A with goal times 2 and never, B with 4 and 6; path lengths 1, 3 and 2, 2.
+  std::vector<eval::Metrics> m(4);
+  const double goal_time[] = {2, -1, 4, 6}, path[] = {1, 3, 2, 2};
+  for (int i = 0; i < 4; ++i) {
+    m[i].series.values["epsilon_p"] = Eigen::Vector2d(1.0, 0.1 * (i + 1));
+    m[i].scalars = {{"time_to_goal_s", goal_time[i]}, {"path_length_m", path[i]}, {"on_target_share", 0.5}, {"mean_speed_m_s", 0.002}};
+  }
+  const std::vector<eval::Group> groups = {{{{"controller", "A"}, {"start", "0,1,2"}}, {0, 1}}, {{{"controller", "B"}, {"start", "0,1,2"}}, {2, 3}}};
+  const std::vector<eval::GroupRow> rows = eval::group_rows(groups, m, "epsilon_p");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].goal_reached, 1);
+  EXPECT_TRUE(std::isinf(rows[0].scalars.at("time_to_goal_s").median));
+  EXPECT_DOUBLE_EQ(rows[1].scalars.at("time_to_goal_s").median, 5);
+  EXPECT_DOUBLE_EQ(rows[0].final_metric.median, 0.15);
+  const std::string md = eval::format_table(rows, {"controller"}, "epsilon_p", 0.3, "md");
+  EXPECT_EQ(md,
+            "| controller | runs | epsilon_p final | time to epsilon_p ≤ 0.3 (s) | reached | path length (m) | time on target (%) | mean speed (mm/s) |\n"
+            "|---|---:|---:|---:|---:|---:|---:|---:|\n"
+            "| A | 2 | 0.15 [0.125, 0.175] | never [never, never] | 1/2 | 2 [1.5, 2.5] | 50 [50, 50] | 2 [2, 2] |\n"
+            "| B | 2 | 0.35 [0.325, 0.375] | 5 [4.5, 5.5] | 2/2 | 2 [2, 2] | 50 [50, 50] | 2 [2, 2] |\n");
+  // CSV: a start's commas quoted, infinity spelt out, full precision.
+  const std::string csv = eval::format_table(rows, {"start", "controller"}, "epsilon_p", 0.3, "csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "start,controller,n,epsilon_p_final_median,epsilon_p_final_q1,epsilon_p_final_q3,time_to_goal_s_median,time_to_goal_s_q1,"
+            "time_to_goal_s_q3,path_length_m_median,path_length_m_q1,path_length_m_q3,on_target_share_median,on_target_share_q1,"
+            "on_target_share_q3,mean_speed_m_s_median,mean_speed_m_s_q1,mean_speed_m_s_q3,goal_reached");
+  EXPECT_NE(csv.find("\n\"0,1,2\",A,2,0.15000000000000002,0.125,0.17500000000000002,inf,inf,inf,2,1.5,2.5,"), std::string::npos) << csv;
+  EXPECT_EQ(eval::format_table(rows, {}, "epsilon_p", 0, "tsv").substr(0, 30), "n\tepsilon_p_final_median\tepsil");
+  expect_error([&] { eval::format_table(rows, {}, "epsilon_p", 0, "xls"); }, Exit::usage, "md, csv or tsv");
 }
 
 TEST(Eval, FiguresDecodeAndARedTargetRendersRed) {

@@ -59,7 +59,6 @@ Metrics evaluate(const Run& r, const MetricOptions& o) {
   double judge_norm = r.p.norm() / r.p.sum();  // ‖q‖/Σq for q = p (judge: ε relative to ‖p‖)
   std::vector<std::pair<std::uint32_t, double>> near;
   double on_target_steps = 0, peak = 0, speed_sum = 0, path = 0;
-  double time_to_goal = -1;
   for (long t = 0; t < T; ++t) {
     for (std::size_t a = 0; a < A; ++a) {
       const Eigen::Vector3d& x = r.x[std::size_t(t) * A + a];
@@ -98,7 +97,6 @@ Metrics evaluate(const Run& r, const MetricOptions& o) {
     covered[t] = target_points > 0 ? double(covered_points) / double(target_points) : 0.0;
     if (spectral) spec[t] = (weights.array() * (mc / field.total() - pk).array().square()).sum();
     dirt_s[t] = dirt.sum();
-    if (o.epsilon_goal > 0 && time_to_goal < 0 && eps[t] <= o.epsilon_goal) time_to_goal = double(t) * r.dt();
     if (pause > 0 && (t + 1) % pause == 0 && t + 1 < T && dirt.sum() > 0) {
       p = dirt / dirt.sum();  // the loop's re-measurement
       field.reset(p);
@@ -111,12 +109,21 @@ Metrics evaluate(const Run& r, const MetricOptions& o) {
   m.max_stored_difference = (eps - r.epsilon).cwiseAbs().maxCoeff();
   if (!spectral) m.series.values.erase("spectral");
   if (removal <= 0) m.series.values.erase("dirt");
+  if (o.goal > 0) {  // the step's time on the plots' axis: t dt
+    const auto it = m.series.values.find(o.goal_metric);
+    if (it == m.series.values.end()) fail(Exit::data, r.path, "has no '" + o.goal_metric + "' series for the goal");
+    const Eigen::VectorXd& g = it->second;
+    double when = -1;
+    for (long t = 0; t < T && when < 0; ++t)
+      if (g[t] <= o.goal) when = double(t) * r.dt();
+    m.scalars["time_to_goal_s"] = when;
+  }
   m.scalars["path_length_m"] = path;
   m.scalars["time_on_target_s"] = on_target_steps * r.dt();
+  m.scalars["on_target_share"] = on_target_steps / double(T * long(A));
   m.scalars["peak_speed_m_s"] = peak;
   m.scalars["mean_speed_m_s"] = speed_sum / double(T * long(A));
   m.scalars["steps"] = double(T);
-  if (o.epsilon_goal > 0) m.scalars["time_to_goal_s"] = time_to_goal;  // −1: never reached
   for (const auto& [name, v] : m.series.values) m.scalars[name + "_final"] = v[T - 1];
   return m;
 }

@@ -14,7 +14,8 @@ namespace tec::eval {
 struct MetricOptions {
   double judge_radius = 0;  // the neutral judge's disk; 0: the run's agent radius
   double sobolev_s = 1.5;   // exponent of the spectral metric ((d + 1)/2 for a surface)
-  double epsilon_goal = 0;  // time to reach this ε (paper's), 0: not asked
+  double goal = 0;                      // time for goal_metric to fall to this, 0: not asked
+  std::string goal_metric = "epsilon";  // one of series_names()
   bool spectral = false;    // needs the eigenbasis
 };
 
@@ -32,7 +33,7 @@ struct Metrics {
   // covered     fraction of the target's points touched
   // spectral    Σ_k (1 + λ_k)^(−s) (c_k − p_k)², c_k, p_k the M-projections on φ_k
   // dirt        total remaining dirt (runs with the dirt model)
-  std::map<std::string, double> scalars;  // path_length, time_on_target_s, peak/mean speed, time_to_goal_s, …
+  std::map<std::string, double> scalars;  // path_length_m, time_on_target_s, peak/mean speed, time_to_goal_s (−1: never), …
   double max_stored_difference = 0;       // |recomputed ε − stored ε|, the replay's check
 };
 

@@ -1,6 +1,7 @@
 #include "tec/eval/run.hpp"
 
 #include <cstring>
+#include <filesystem>
 #include <iomanip>
 #include <sstream>
 
@@ -85,6 +86,10 @@ std::string parameter(const Run& r, const std::string& key) {
     std::ostringstream s;
     s << std::hex << std::setw(16) << std::setfill('0') << r.cloud_id;
     return s.str();
+  }
+  if (key == "dir") {  // the folder holding the run: a study's layout names the object
+    const std::filesystem::path parent = std::filesystem::path(r.path).parent_path();
+    return parent.empty() ? std::string(".") : parent.filename().string();
   }
   if (key == "start") {
     const Eigen::Vector3d& x = r.x.front();

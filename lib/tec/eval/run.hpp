@@ -35,7 +35,8 @@ struct Run {
 Run load_run(const std::string& path, bool need_basis);
 
 // A parameter of the run by name, as text: n_M (modes), alpha, r_a (agent_radius), heat,
-// footprint, object (the cloud: its id), start (the first agent's start), or any /cover attribute.
+// footprint, object (the cloud: its id), dir (the name of the folder holding the file), start
+// (the first agent's start), or any /cover attribute.
 std::string parameter(const Run& r, const std::string& key);
 
 }  // namespace tec::eval
