@@ -66,6 +66,9 @@ int main(int argc, char** argv) {
   std::string controller = "diffusion";
   app.add_option("--controller", controller, "diffusion (the paper: the diffusion potential's gradient) | smc (spectral multiscale coverage on the eigenbasis) | greedy | random (baselines)")
       ->capture_default_str();
+  std::string tag;
+  app.add_option("--tag", tag, "A label stored with the run (/cover attribute tag): what a study groups by (tec-eval --group-by tag)")
+      ->type_name("TEXT");
   app.add_option("--lookahead", o.lookahead, "--controller greedy: radius searched for the largest source (m; default 5 r_a)")
       ->check(tec::cli::non_negative());
   tool.add_seed(1);
@@ -178,12 +181,14 @@ int main(int argc, char** argv) {
       if (!tool.quiet()) std::cerr << "tec-cover: warning: " << name << ": " << w << "\n";
     const double radius = o.radius > 0 ? o.radius : 5 * pr.h;
     const double alpha0 = o.alpha.empty() ? o.auto_kappa * (radius / pr.h) * (radius / pr.h) : alpha_at(o.alpha, 0);
-    writer.finish(r, {{"dt", o.dt}, {"agent_radius", radius}, {"alpha", alpha}, {"alpha_at_start", alpha0}, {"h", pr.h}, {"heat", heat},
-                      {"footprint", footprint}, {"agents", std::int64_t(starts.size())}, {"steps", std::int64_t(r.steps)},
-                      {"falloff", o.falloff}, {"min_neighbors", std::int64_t(o.min_neighbors)},
-                      {"modes", std::int64_t(o.modes > 0 ? o.modes : L->phi.cols())}, {"dirt_removal", o.dirt_removal},
-                      {"pause", std::int64_t(o.pause)}, {"preset", preset}, {"controller", controller},
-                      {"epsilon", "||max(p - c_t, 0)||_2 / sum(p)"}});
+    nlohmann::json attrs = {{"dt", o.dt}, {"agent_radius", radius}, {"alpha", alpha}, {"alpha_at_start", alpha0}, {"h", pr.h}, {"heat", heat},
+                            {"footprint", footprint}, {"agents", std::int64_t(starts.size())}, {"steps", std::int64_t(r.steps)},
+                            {"falloff", o.falloff}, {"min_neighbors", std::int64_t(o.min_neighbors)},
+                            {"modes", std::int64_t(o.modes > 0 ? o.modes : L->phi.cols())}, {"dirt_removal", o.dirt_removal},
+                            {"pause", std::int64_t(o.pause)}, {"preset", preset}, {"controller", controller},
+                            {"epsilon", "||max(p - c_t, 0)||_2 / sum(p)"}};
+    if (!tag.empty()) attrs["tag"] = tag;  // only when given: untagged runs keep their bytes
+    writer.finish(r, attrs);
     if (ply_out) {
       tec::Cloud v = derived.cloud();
       v.set_field("coverage", r.c);
@@ -200,6 +205,7 @@ int main(int argc, char** argv) {
     s["output"] = output;
     s["points"] = pr.p.size();
     s["controller"] = controller;
+    if (!tag.empty()) s["tag"] = tag;
     if (r.smc_metric >= 0) s["smc_metric"] = r.smc_metric;
     if (o.heat != Heat::implicit) s["modes"] = o.modes > 0 ? o.modes : L->phi.cols();  // eigenpairs used
     s["agents"] = starts.size();
@@ -212,6 +218,7 @@ int main(int argc, char** argv) {
     s["incremental"] = o.incremental && o.heat != Heat::implicit;
     s["max_incremental_drift"] = r.max_incremental_drift;
     s["remeasures"] = r.remeasures;
+    s["edge_stops"] = r.edge_stops;
     s["warnings"] = r.warnings;
     const double cover_s = tool.summary()["timings"].value("cover_s", 0.0);
     s["us_per_step"] = r.steps > 0 ? 1e6 * cover_s / double(r.steps) : 0.0;

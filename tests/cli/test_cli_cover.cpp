@@ -202,10 +202,19 @@ TEST(CliCover, SmcControllerRunsRepeatsByteForByteAndSaysSo) {
   EXPECT_GT(a["smc_metric"].get<double>(), 0);
   EXPECT_LT(a["epsilon"].get<double>(), a["epsilon0"].get<double>());
   EXPECT_EQ(tec::h5::File::open(d / "s.h5").attr("/cover", "controller"), "smc");
+  EXPECT_FALSE(tec::h5::File::open(d / "s.h5").has_attr("/cover", "tag"));  // untagged: no attribute
+  // A tag is stored with the run and named in the summary; it changes nothing else.
+  std::vector<std::string> tagged = args;
+  tagged.insert(tagged.end(), {d / "tagged.h5", "--tag", "smc-s1.5", "--json"});
+  const RunResult t = run_tool("tec-cover", tagged);
+  ASSERT_EQ(t.status, 0) << t.err;
+  EXPECT_EQ(json::parse(t.out)["tag"], "smc-s1.5");
+  EXPECT_EQ(tec::h5::File::open(d / "tagged.h5").attr("/cover", "tag"), "smc-s1.5");
+  EXPECT_EQ(tec::h5::File::open(d / "tagged.h5").read_vector("/cover/epsilon"), tec::h5::File::open(d / "s.h5").read_vector("/cover/epsilon"));
   const RunResult bad = run_tool("tec-cover", {in, "--start", "0.04,0,0.05", "--controller", "greedyish", "-o", d / "x.h5"});
   EXPECT_EQ(bad.status, 64);
   EXPECT_NE(bad.err.find("--controller"), std::string::npos) << bad.err;
   const RunResult imp = run_tool("tec-cover", {in, "--start", "0.04,0,0.05", "--controller", "smc", "--heat", "implicit", "-o", d / "x.h5"});
-  EXPECT_EQ(imp.status, 64);
+  EXPECT_EQ(imp.status, 64) << imp.err;
   EXPECT_FALSE(std::filesystem::exists(d / "x.h5"));
 }
