@@ -22,19 +22,19 @@ tiny) # the Slurm test's grid: 12 coverage runs on the bowl, one small timing ch
   TIMING_NP="1000" TIMING_NM="25" TIMING_STEPS=50 NAIVE_NP_MAX=1000 TIMING_VOXELS=""
   OBJECTS="bowl" COVER_NM="25 100" COVER_ALPHA="1 10" COVER_STARTS="0 1 2" COVER_STEPS=200
   CLOSED_PAUSE="" CLOSED_STARTS="" CLOSED_STEPS=0 CLOSED_ALPHA="" FIG9_NM=100 FIG9_ALPHA=10
-  COMPARE_STARTS="" ;;
+  COMPARE_STARTS="" COMPARE_GOAL=0 ;;
 quick) # minutes on a laptop: every study and figure on a reduced grid (CI runs it)
   TIMING_NP="1000 3000 10000" TIMING_NM="25 100" TIMING_STEPS=100 NAIVE_NP_MAX=10000 TIMING_VOXELS="0.003 0.005"
   OBJECTS="bowl cup plate" COVER_NM="25 100 200" COVER_ALPHA="1 10 100" COVER_STARTS="0 1 2" COVER_STEPS=1000
   CLOSED_PAUSE="none 100 500" CLOSED_STARTS="0 1 2" CLOSED_STEPS=1000 CLOSED_ALPHA="10 auto" FIG9_NM=200 FIG9_ALPHA=10
-  COMPARE_STARTS="0 1" ;;
+  COMPARE_STARTS="0 1" COMPARE_GOAL=0.6 ;;
 full) # the paper's grid: 3 objects x 4 n_M x 5 alpha x 10 starts, n_P to a million
   TIMING_NP="1000 3000 10000 30000 100000 300000 1000000" TIMING_NM="25 50 100 200" TIMING_STEPS=200
   NAIVE_NP_MAX=1000000 TIMING_VOXELS="0.0015 0.002 0.003 0.005"
   OBJECTS="bowl cup plate" COVER_NM="25 50 100 200" COVER_ALPHA="1 5 10 50 100" COVER_STARTS="0 1 2 3 4 5 6 7 8 9"
   COVER_STEPS=1000 CLOSED_PAUSE="none 100 200 500" CLOSED_STARTS="0 1 2 3 4 5 6 7 8 9" CLOSED_STEPS=2000
   CLOSED_ALPHA="10 auto"
-  FIG9_NM=200 FIG9_ALPHA=10 COMPARE_STARTS="0 1 2 3 4 5 6 7 8 9" ;;
+  FIG9_NM=200 FIG9_ALPHA=10 COMPARE_STARTS="0 1 2 3 4 5 6 7 8 9" COMPARE_GOAL=0.6 ;;
 *) echo "runs.sh: GRID must be tiny, quick or full, not '$GRID'" >&2; exit 64 ;;
 esac
 
@@ -56,7 +56,7 @@ P="$OUT/prep" F="$OUT/figures"
 
 # The objects: source, agent radius (the paper: 7.5 mm, the plate 15 mm), starts.
 radius() { case $1 in plate) echo 0.015 ;; *) echo 0.0075 ;; esac; }
-starts() { case $1 in cup) echo "$DATA/cup_X.starts.csv" ;; plate) echo "$DATA/plate_shapes.starts.csv" ;; bowl) echo "$SHARE/starts/bowl.starts.csv" ;; esac; }
+starts() { case $1 in cup) echo "$DATA/cup_X.starts.csv" ;; plate) echo "$DATA/plate_shapes.starts.csv" ;; *) echo "$SHARE/starts/$1.starts.csv" ;; esac; }
 for o in $OBJECTS; do
   case $o in
   bowl)
@@ -67,6 +67,21 @@ for o in $OBJECTS; do
   esac
   emit prep 2 "$P/$o.target.h5" "$P/$o.h5" "${BIN}tec-target $P/$o.h5 --red-full -o $P/$o.target.h5 --summary $P/$o.target.json -q"
 done
+
+# The comparison's own synthetic shapes: a sphere with two target caps at opposite poles
+# (the starts lie between them) and a 20 cm plate with stripes 18 mm wide, 18 mm apart (wider
+# than the 15 mm footprint: tec-synth --target stripes).
+COMPARE_OBJECTS=""
+if [ -n "$COMPARE_STARTS" ]; then
+  COMPARE_OBJECTS="$OBJECTS caps stripes"
+  emit prep 0 "$P/caps.ply" "" "${BIN}tec-synth --shape sphere -n 3000 --seed 1 -o $P/caps.ply --summary $P/caps.ply.json -q"
+  emit prep 0 "$P/stripes.ply" "" "${BIN}tec-synth --shape square -n 3000 --target stripes --target-size 0.09 --seed 1 -o $P/stripes.ply --summary $P/stripes.ply.json -q"
+  for o in caps stripes; do
+    emit prep 1 "$P/$o.h5" "$P/$o.ply" "${BIN}tec-laplace $P/$o.ply --eigs 200 $T -o $P/$o.h5 --summary $P/$o.json -q"
+  done
+  emit prep 2 "$P/caps.target.h5" "$P/caps.h5" "${BIN}tec-target $P/caps.h5 --disk 0.05,0,0,0.02 --disk -0.05,0,0,0.02 -o $P/caps.target.h5 --summary $P/caps.target.json -q"
+  emit prep 2 "$P/stripes.target.h5" "$P/stripes.h5" "${BIN}tec-target $P/stripes.h5 --red-full -o $P/stripes.target.h5 --summary $P/stripes.target.json -q"
+fi
 
 # Timing (Figs. 4-5): per cloud, the eigenbasis for each n_M against the factorization of
 # the implicit step, then the cost per step of spectral diffusion (incremental, and the
@@ -119,12 +134,20 @@ for o in $OBJECTS; do
   done; done; done
 done
 
-# Comparison of controllers (issue 12): the diffusion controller, SMC on the eigenbasis, and
-# the greedy and random baselines, n_M = 200, alpha = 10, the same starts and limits.
-for o in $OBJECTS; do
-  for ctl in diffusion smc greedy random; do for s in $COMPARE_STARTS; do
-    r="$OUT/compare/$o/$ctl-s$s"
-    emit compare 3 "$r.h5" "$P/$o.target.h5" "${BIN}tec-cover $P/$o.target.h5 --controller $ctl --modes 200 --alpha 10 --starts $(starts $o) --start-index $s --radius $(radius $o) --v-max 0.003 --a-max 0.003 --steps 1000 --seed $((s + 1)) --lean $T -o $r.h5 --summary $r.json -q"
+# Comparison of controllers (issue 12): the diffusion controller at the paper's alpha = 10
+# and at 100 (its advice for multimodal targets), SMC on the eigenbasis, and the greedy and
+# random baselines; n_M = 200, the same starts and limits. Each run is tagged with its variant.
+VARIANTS="diffusion diffusion-a100 smc greedy random"
+variant_options() {
+  case $1 in
+  diffusion-a100) echo "--controller diffusion --alpha 100" ;;
+  *) echo "--controller $1 --alpha 10" ;;
+  esac
+}
+for o in $COMPARE_OBJECTS; do
+  for v in $VARIANTS; do for s in $COMPARE_STARTS; do
+    r="$OUT/compare/$o/$v-s$s"
+    emit compare 3 "$r.h5" "$P/$o.target.h5" "${BIN}tec-cover $P/$o.target.h5 $(variant_options $v) --tag $v --modes 200 --starts $(starts $o) --start-index $s --radius $(radius $o) --v-max 0.003 --a-max 0.003 --steps 1000 --seed $((s + 1)) --lean $T -o $r.h5 --summary $r.json -q"
   done; done
 done
 
@@ -175,13 +198,26 @@ for o in $OBJECTS; do
     emit figures 9 "$F/closed-$o-a$a.png" "$cl" "${BIN}tec-eval $cl --metric dirt --group-by pause -q --plot $F/closed-$o-a$a.png --title 'Closed loop ($o, alpha $a): remaining dirt, re-measured every N steps (0: never)' --csv $F/closed-$o-a$a.csv --summary $F/closed-$o-a$a.json"
   done
 done
-for o in $OBJECTS; do
-  [ -n "$COMPARE_STARTS" ] || continue
+# The comparison: per object, epsilon_p over time and its final value per variant, and the
+# first start's path of each; over every object, the table of docs/comparison.md.
+all_compare=""
+for o in $COMPARE_OBJECTS; do
   cr=""
-  for ctl in diffusion smc greedy random; do for s in $COMPARE_STARTS; do cr="$cr $OUT/compare/$o/$ctl-s$s.h5"; done; done
+  for v in $VARIANTS; do for s in $COMPARE_STARTS; do cr="$cr $OUT/compare/$o/$v-s$s.h5"; done; done
   cr=${cr# }
-  emit figures 9 "$F/compare-$o.png" "$cr" "${BIN}tec-eval $cr --metric epsilon_p --group-by controller -q --plot $F/compare-$o.png --box $F/compare-box-$o.png --box-by controller --title 'Controllers ($o): epsilon_p, n_M = 200, alpha = 10' --csv $F/compare-$o.csv --summary $F/compare-$o.json"
+  all_compare="$all_compare $cr"
+  emit figures 9 "$F/compare-$o.png" "$cr" "${BIN}tec-eval $cr --metric epsilon_p --group-by tag -q --plot $F/compare-$o.png --box $F/compare-box-$o.png --box-by tag --title 'Controllers ($o): epsilon_p, n_M = 200, $(echo $COMPARE_STARTS | wc -w) starts' --csv $F/compare-$o.csv --summary $F/compare-$o.json"
+  s0=$(echo $COMPARE_STARTS | cut -d' ' -f1)
+  for v in $VARIANTS; do
+    r="$OUT/compare/$o/$v-s$s0.h5"
+    emit figures 9 "$F/compare-path-$o-$v.png" "$r" "${BIN}tec-eval $r -q --render $F/compare-path-$o-$v.png --color-by p --title '$v ($o, start $s0)'"
+  done
 done
+if [ -n "$all_compare" ]; then
+  all_compare=${all_compare# }
+  emit figures 9 "$F/compare.md" "$all_compare" "${BIN}tec-eval $all_compare --metric epsilon_p --group-by dir,tag --goal $COMPARE_GOAL -q --table $F/compare.md --summary $F/compare.json"
+  emit figures 9 "$F/compare.csv" "$all_compare" "${BIN}tec-eval $all_compare --metric epsilon_p --group-by dir,tag --goal $COMPARE_GOAL -q --table $F/compare.csv"
+fi
 # The results index: every run's summary.
 dirs="$P $OUT/timing $OUT/coverage"
 [ -n "$CLOSED_PAUSE" ] && dirs="$dirs $OUT/closed"
