@@ -66,17 +66,27 @@ void locate(const Points& P, const Points* normals, const Local& nb, double radi
 // than half a turn. The agent is then put on the segment between the two neighbours that
 // bound the gap (inside the hull) and loses its velocity away from it. Returns whether it was
 // outside; the caller locates it anew at the corrected x.
-bool keep_on_cloud(const Points& P, const Local& nb, AgentState& a) {
-  if (nb.idx.size() < 3) return false;
+bool keep_on_cloud(const Points& P, const Local& nb, double radius, AgentState& a) {
+  if (nb.idx.empty()) return false;
   const TangentFrame f = tangent_frame(a.projected, a.normal);
   std::vector<std::pair<double, Eigen::Vector2d>> around;  // angle, tangent coordinates
   around.reserve(nb.idx.size());
+  // Only neighbours within 2 r_a: the k-nearest fallback off the cloud reaches far, and stray
+  // points of a capture must not make a hull that bridges to them.
   for (std::uint32_t i : nb.idx) {
     const Eigen::Vector3d d = P.row(i).transpose() - a.projected;
     const Eigen::Vector2d q(d.dot(f.e1), d.dot(f.e2));
-    if (q.squaredNorm() > 0) around.emplace_back(std::atan2(q.y(), q.x()), q);
+    if (q.squaredNorm() > 0 && d.squaredNorm() <= 4 * radius * radius) around.emplace_back(std::atan2(q.y(), q.x()), q);
   }
-  if (around.size() < 3) return false;
+  if (around.size() < 3) {  // nothing near: back to the nearest point (the list is nearest first)
+    const Eigen::Vector3d d = P.row(nb.idx[0]).transpose() - a.projected;
+    const Eigen::Vector3d back = d - d.dot(f.normal) * f.normal;
+    if (!(back.norm() > 0)) return false;
+    a.x = a.projected + back;
+    const double out = a.v.dot(back.normalized());
+    if (out < 0) a.v -= out * back.normalized();
+    return true;
+  }
   std::sort(around.begin(), around.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
   std::size_t widest = around.size() - 1;  // the gap from around[widest] to the next (cyclically)
   double gap = around.front().first + 2 * M_PI - around.back().first;
@@ -330,7 +340,7 @@ Result run_coverage(const Problem& pr, const std::vector<Eigen::Vector3d>& start
         locate(P, pr.normals, local[a], radius, agents[a], false, fits[a]);
       }
       // At a corner one correction can leave the agent beyond the other edge: a few more.
-      for (int pass = 0; pass < 4 && keep_on_cloud(P, local[a], agents[a]); ++pass) {
+      for (int pass = 0; pass < 4 && keep_on_cloud(P, local[a], radius, agents[a]); ++pass) {
         neighbours(tree, agents[a].x, radius, o.min_neighbors, local[a], scratch, d2);
         locate(P, pr.normals, local[a], radius, agents[a], t == 0, fits[a]);
         if (pass == 0) ++res.edge_stops;
