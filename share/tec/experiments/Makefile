@@ -4,6 +4,7 @@
 #   make -C share/tec/experiments full -j2      the paper's grid (hours; see docs/reproduction.md)
 #   make -C share/tec/experiments tiny          12 coverage runs (the Slurm test's grid)
 #   make ... GRID=full timing                   one study: prep timing coverage closed compare figures
+#   make ... GRID=full compare-figures          the controller comparison (docs/comparison.md) alone
 #   make ... GRID=full table                    print the runs as TSV (what share/tec/slurm runs)
 #
 # Variables: OUT (default results/GRID here), BIN (the tools' folder; default the build
@@ -26,7 +27,7 @@ DATA ?= $(abspath $(ROOT)/../shared/data)
 THREADS ?= 1
 
 GRIDS := tiny quick full
-.PHONY: all help table clean prep timing coverage closed compare figures $(GRIDS)
+.PHONY: all help table clean prep timing coverage closed compare compare-figures figures $(GRIDS)
 all: figures
 
 # `make quick` and friends: the whole sweep of that grid in a make of its own.
@@ -34,7 +35,7 @@ $(GRIDS):
 	@$(MAKE) --no-print-directory -f $(HERE)/Makefile GRID=$@ all
 
 help:
-	@sed -n '2,14p' $(HERE)/Makefile
+	@sed -n '2,15p' $(HERE)/Makefile
 
 # The rules, generated from runs.sh when the makefile is read (unless only a grid's name or
 # help was asked for: that make generates its own). runs.tsv changes only when a definition
@@ -57,6 +58,8 @@ coverage: $(STUDY_coverage)
 closed: $(STUDY_closed)
 compare: $(STUDY_compare)
 figures: $(STUDY_figures)
+# The comparison's figures and table alone (they need only the compare runs).
+compare-figures: $(filter $(OUT)/figures/compare%,$(STUDY_figures))
 
 table:
 	@cat '$(OUT)/runs.tsv'
