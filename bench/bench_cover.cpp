@@ -95,8 +95,34 @@ void BM_CoverStep(benchmark::State& s) {
   s.counters["incremental"] = double(o.incremental);
 }
 
+// Each controller on the same loop (incremental source), from 1.5k to 1M points: SMC's step
+// is O(n_M × neighbours) like diffusion's; greedy adds a radius query of 5 r_a (a fixed number
+// of points at a fixed r_a/h); random only the move.
+void BM_ControllerStep(benchmark::State& s) {
+  const Plate& pl = plate(std::size_t(s.range(0)), 200);
+  tec::coverage::Options o;
+  o.controller = tec::coverage::Controller(s.range(1));
+  o.radius = 5.8 * pl.h;
+  o.alpha = {{0, 10}};
+  o.steps = 2000;
+  double per_step = 0;
+  for (auto _ : s) {
+    per_step = per_step_seconds(pl, o, 200);
+    s.SetIterationTime(per_step);
+  }
+  s.counters["us_per_step"] = 1e6 * per_step;
+  s.counters["controller"] = double(s.range(1));
+}
+
 }  // namespace
 
+BENCHMARK(BM_ControllerStep)
+    ->ArgsProduct({{1500, 6000, 100000, 1000000},
+                   {int(tec::coverage::Controller::diffusion), int(tec::coverage::Controller::smc),
+                    int(tec::coverage::Controller::greedy), int(tec::coverage::Controller::random)}})
+    ->UseManualTime()
+    ->Iterations(1)
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CoverStep)
     ->ArgsProduct({{1500, 6000, 100000, 1000000}, {0, 1}})
     ->UseManualTime()
