@@ -1,6 +1,7 @@
 // tec-eval: metrics of coverage runs, tables over groups of runs, and the figures of a paper.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -72,7 +73,7 @@ int main(int argc, char** argv) {
   app.add_option("--sobolev", mo.sobolev_s, "Exponent s of the spectral metric")->check(tec::cli::positive())->capture_default_str();
   double goal = 0, epsilon_goal = 0;
   std::string table;
-  app.add_option("--goal", goal, "Report the time each run takes for --metric to fall to this value")->check(tec::cli::positive());
+  app.add_option("--goal", goal, "Report the time each run takes for --metric to fall to this value (covered: to rise to it)")->check(tec::cli::positive());
   app.add_option("--epsilon-goal", epsilon_goal, "The same for epsilon (eq. 57), whatever --metric is")
       ->check(tec::cli::positive())
       ->excludes("--goal");
@@ -107,9 +108,9 @@ int main(int argc, char** argv) {
     mo.goal_metric = goal > 0 ? metric : "epsilon";
     std::string table_format = "md";
     if (!table.empty() && table != "-") {
-      const std::string ext = table.substr(table.find_last_of('.') + 1);
-      if (ext != "md" && ext != "csv" && ext != "tsv") tec::fail(tec::Exit::usage, "", "--table " + table + ": want a .md, .csv or .tsv file");
-      table_format = ext;
+      const std::string ext = std::filesystem::path(table).extension().string();
+      if (ext != ".md" && ext != ".csv" && ext != ".tsv") tec::fail(tec::Exit::usage, "", "--table " + table + ": want a .md, .csv or .tsv file");
+      table_format = ext.substr(1);
     }
     std::vector<tec::eval::Run> runs;
     std::vector<tec::eval::Metrics> metrics;
@@ -144,7 +145,7 @@ int main(int argc, char** argv) {
     const std::vector<tec::eval::GroupRow> rows = tec::eval::group_rows(groups, metrics, metric);
     if (!table.empty()) {
       tec::io::AtomicOutput out(table);
-      out.write(tec::eval::format_table(rows, keys, metric, mo.goal > 0 ? mo.goal : 0, table_format));
+      out.write(tec::eval::format_table(rows, keys, metric, mo, table_format));
       out.commit();
     }
     const double dt = runs.front().dt();

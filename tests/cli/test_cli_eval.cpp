@@ -84,6 +84,11 @@ TEST(CliEval, TableOfGroupsWithTheTimeToAGoal) {
   ASSERT_EQ(e.status, 0) << e.err;
   EXPECT_EQ(json::parse(e.out)["runs"][0]["time_to_goal_s"], -1);
   EXPECT_EQ(run_tool("tec-eval", {runs[0], "--goal", "0.5", "--epsilon-goal", "0.5"}).status, 64);
+  // '-': Markdown on stdout, the column named by the goal's series.
+  const RunResult md_out = run_tool("tec-eval", {runs[0], "--epsilon-goal", "0.05", "--table", "-", "-q"});
+  ASSERT_EQ(md_out.status, 0) << md_out.err;
+  EXPECT_NE(md_out.out.find("| runs | epsilon_p final | time to epsilon ≤ 0.05 (s) | reached |"), std::string::npos) << md_out.out;
+  EXPECT_EQ(run_tool("tec-eval", {runs[0], "--table", d / "md"}).status, 64);  // no extension
   const RunResult bad = run_tool("tec-eval", {runs[0], "--table", d / "t.xls"});
   EXPECT_EQ(bad.status, 64);
   EXPECT_NE(bad.err.find("want a .md, .csv or .tsv file"), std::string::npos) << bad.err;

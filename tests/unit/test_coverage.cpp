@@ -322,6 +322,7 @@ TEST(Smc, OnASphereWithAUniformTargetTheMetricFallsAndTheAgentStaysOnTheSurface)
   const coverage::Result late = coverage::run_coverage(pr, {Eigen::Vector3d(0.05, 0, 0)}, o, seen);
   EXPECT_GT(early, 0);
   EXPECT_LT(late.smc_metric, 0.5 * early);
+  EXPECT_EQ(late.edge_stops, 0);  // a closed surface has no edge: the hull test never fires
   EXPECT_LT(late.epsilon, late.epsilon0);
   EXPECT_LT(worst_off, 0.05 * pr.h);
   EXPECT_LE(fastest, o.v_max * (1 + 1e-9));
@@ -350,6 +351,7 @@ TEST(Baselines, GreedyAndRandomStayOnTheSurfaceWithinLimitsAndRandomIsSeeded) {
     };
     const coverage::Result r = coverage::run_coverage(pr, {Eigen::Vector3d(R, 0, 0)}, o, seen);
     EXPECT_LT(worst_off, 0.05 * pr.h);
+    EXPECT_EQ(r.edge_stops, 0);  // closed
     EXPECT_LE(fastest, o.v_max * (1 + 1e-9));
     return r;
   };
@@ -384,11 +386,14 @@ TEST(Cover, EveryControllerStaysWithinAnOpenPlate) {
     o.v_max = o.a_max = 0.5 * pr.h;
     double worst_outside = 0;  // how far beyond the plate's square the agent's surface point went
     const auto seen = [&](const coverage::StepRecord& r) {
-      const Eigen::Vector3d& x = (*r.agents)[0].projected;
-      worst_outside = std::max({worst_outside, std::abs(x.x()) - half, std::abs(x.y()) - half});
+      for (const coverage::AgentState& a : *r.agents)
+        worst_outside = std::max({worst_outside, std::abs(a.projected.x()) - half, std::abs(a.projected.y()) - half});
     };
-    const coverage::Result r = coverage::run_coverage(pr, {Eigen::Vector3d(0.05, 0.02, 0)}, o, seen);
+    const coverage::Result r =
+        coverage::run_coverage(pr, {Eigen::Vector3d(0.05, 0.02, 0), Eigen::Vector3d(-0.09, -0.09, 0)}, o, seen);
     EXPECT_LT(worst_outside, pr.h) << int(c);
-    if (c == coverage::Controller::random) EXPECT_GT(r.edge_stops, 0);  // the walk meets the rim and is kept
+    if (c != coverage::Controller::diffusion) {
+      EXPECT_GT(r.edge_stops, 0) << int(c);  // they meet the rim and are kept
+    }
   }
 }

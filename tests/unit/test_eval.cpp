@@ -108,6 +108,11 @@ TEST(Eval, TheGoalIsOnTheChosenSeriesAndMayBeMissed) {
   EXPECT_DOUBLE_EQ(eval::evaluate(grid_run(3), o).scalars.at("time_to_goal_s"), -1);
   o.goal_metric = "untouched";  // 0.5 ≤ 0.5 from the first step
   EXPECT_DOUBLE_EQ(eval::evaluate(grid_run(3), o).scalars.at("time_to_goal_s"), 0);
+  o.goal_metric = "covered";  // rises: reached at ≥ (0.5 from the first step), not at ≤
+  o.goal = 0.6;
+  EXPECT_DOUBLE_EQ(eval::evaluate(grid_run(3), o).scalars.at("time_to_goal_s"), -1);
+  o.goal = 0.5;
+  EXPECT_DOUBLE_EQ(eval::evaluate(grid_run(3), o).scalars.at("time_to_goal_s"), 0);
   o.goal_metric = "dirt";  // a run without the dirt model has no such series
   expect_error([&] { eval::evaluate(grid_run(3), o); }, Exit::data, "grid", "no 'dirt' series");
   EXPECT_EQ(eval::evaluate(grid_run(3), {}).scalars.count("time_to_goal_s"), 0u);  // not asked
@@ -128,6 +133,12 @@ TEST(Eval, QuartilesTreatANeverReachedGoalAsInfinite) {
   EXPECT_DOUBLE_EQ(b.mean, 15);  // of the finite values
   const eval::Quartiles c = eval::quartiles({inf, 5});
   EXPECT_TRUE(std::isinf(c.median));
+  // Half the runs unreached (the plate's α = 100 row): the median is infinite, q1 is not.
+  const eval::Quartiles half = eval::quartiles({inf, 152, inf, 160, inf, 150, inf, 170, inf, 155});
+  EXPECT_TRUE(std::isinf(half.median));
+  EXPECT_DOUBLE_EQ(half.q1, 155 + 0.25 * (160 - 155));  // sorted 150 152 155 160 170 ∞…: position 2.25
+  const eval::Quartiles none = eval::quartiles({inf, inf});
+  EXPECT_TRUE(std::isinf(none.median) && std::isinf(none.mean));
 }
 
 TEST(Eval, TablesOfGroups) {
@@ -145,21 +156,34 @@ TEST(Eval, TablesOfGroups) {
   EXPECT_TRUE(std::isinf(rows[0].scalars.at("time_to_goal_s").median));
   EXPECT_DOUBLE_EQ(rows[1].scalars.at("time_to_goal_s").median, 5);
   EXPECT_DOUBLE_EQ(rows[0].final_metric.median, 0.15);
-  const std::string md = eval::format_table(rows, {"controller"}, "epsilon_p", 0.3, "md");
+  eval::MetricOptions goal;
+  goal.goal = 0.3;
+  goal.goal_metric = "epsilon_p";
+  const std::string md = eval::format_table(rows, {"controller"}, "epsilon_p", goal, "md");
   EXPECT_EQ(md,
             "| controller | runs | epsilon_p final | time to epsilon_p ≤ 0.3 (s) | reached | path length (m) | time on target (%) | mean speed (mm/s) |\n"
             "|---|---:|---:|---:|---:|---:|---:|---:|\n"
             "| A | 2 | 0.15 [0.125, 0.175] | never [never, never] | 1/2 | 2 [1.5, 2.5] | 50 [50, 50] | 2 [2, 2] |\n"
             "| B | 2 | 0.35 [0.325, 0.375] | 5 [4.5, 5.5] | 2/2 | 2 [2, 2] | 50 [50, 50] | 2 [2, 2] |\n");
   // CSV: a start's commas quoted, infinity spelt out, full precision.
-  const std::string csv = eval::format_table(rows, {"start", "controller"}, "epsilon_p", 0.3, "csv");
+  const std::string csv = eval::format_table(rows, {"start", "controller"}, "epsilon_p", goal, "csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "start,controller,n,epsilon_p_final_median,epsilon_p_final_q1,epsilon_p_final_q3,time_to_goal_s_median,time_to_goal_s_q1,"
             "time_to_goal_s_q3,path_length_m_median,path_length_m_q1,path_length_m_q3,on_target_share_median,on_target_share_q1,"
             "on_target_share_q3,mean_speed_m_s_median,mean_speed_m_s_q1,mean_speed_m_s_q3,goal_reached");
   EXPECT_NE(csv.find("\n\"0,1,2\",A,2,0.15000000000000002,0.125,0.17500000000000002,inf,inf,inf,2,1.5,2.5,"), std::string::npos) << csv;
-  EXPECT_EQ(eval::format_table(rows, {}, "epsilon_p", 0, "tsv").substr(0, 30), "n\tepsilon_p_final_median\tepsil");
-  expect_error([&] { eval::format_table(rows, {}, "epsilon_p", 0, "xls"); }, Exit::usage, "md, csv or tsv");
+  EXPECT_EQ(eval::format_table(rows, {}, "epsilon_p", {}, "tsv").substr(0, 30), "n\tepsilon_p_final_median\tepsil");
+  expect_error([&] { eval::format_table(rows, {}, "epsilon_p", {}, "xls"); }, Exit::usage, "md, csv or tsv");
+  // The goal's own series names the column (--epsilon-goal with --metric epsilon_p), a rising
+  // series reads ≥; a '|' in a key is escaped in Markdown, a tab quoted in TSV.
+  goal.goal_metric = "covered";
+  std::vector<eval::GroupRow> odd = rows;
+  odd[0].key["controller"] = "a|b\tc";
+  const std::string md2 = eval::format_table(odd, {"controller"}, "epsilon_p", goal, "md");
+  EXPECT_NE(md2.find("| time to covered ≥ 0.3 (s) |"), std::string::npos) << md2;
+  EXPECT_NE(md2.find("\n| a\\|b\tc | 2 |"), std::string::npos) << md2;
+  const std::string tsv = eval::format_table(odd, {"controller"}, "epsilon_p", goal, "tsv");
+  EXPECT_NE(tsv.find("\n\"a|b\tc\"\t2\t"), std::string::npos) << tsv;
 }
 
 TEST(Eval, FiguresDecodeAndARedTargetRendersRed) {

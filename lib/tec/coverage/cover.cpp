@@ -87,19 +87,24 @@ bool keep_on_cloud(const Points& P, const Local& nb, double radius, AgentState& 
     if (out < 0) a.v -= out * back.normalized();
     return true;
   }
-  std::sort(around.begin(), around.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
+  // Ties (points in one direction) by distance: the same order with any sort implementation.
+  std::sort(around.begin(), around.end(), [](const auto& l, const auto& r) {
+    return l.first != r.first ? l.first < r.first : l.second.squaredNorm() < r.second.squaredNorm();
+  });
   std::size_t widest = around.size() - 1;  // the gap from around[widest] to the next (cyclically)
   double gap = around.front().first + 2 * M_PI - around.back().first;
   for (std::size_t k = 0; k + 1 < around.size(); ++k) {
     const double g = around[k + 1].first - around[k].first;
     if (g > gap) gap = g, widest = k;
   }
-  if (gap <= M_PI) return false;  // surrounded: inside
+  // Surrounded: inside. The slack keeps an agent the last pass put on a straight edge (a gap
+  // of π to rounding) from being "corrected" along a direction that is rounding noise.
+  if (gap <= M_PI + 1e-9) return false;
   const Eigen::Vector2d q1 = around[widest].second, q2 = around[(widest + 1) % around.size()].second;
   const Eigen::Vector2d edge = q2 - q1;
   const double along = edge.squaredNorm() > 0 ? std::clamp(-q1.dot(edge) / edge.squaredNorm(), 0.0, 1.0) : 0.0;
   const Eigen::Vector2d back = q1 + along * edge;  // the agent (the origin) onto the segment
-  if (!(back.norm() > 0)) return false;
+  if (!(back.norm() > 1e-9 * radius)) return false;
   const Eigen::Vector3d inward = (back.x() * f.e1 + back.y() * f.e2).normalized();
   a.x = a.projected + back.norm() * inward;
   const double out = a.v.dot(inward);

@@ -13,6 +13,8 @@ const std::vector<std::string>& series_names() {
   return names;
 }
 
+bool rises(const std::string& series) { return series == "covered"; }
+
 Metrics evaluate(const Run& r, const MetricOptions& o) {
   const Eigen::Index n = r.points.rows();
   const long T = r.steps;
@@ -113,9 +115,10 @@ Metrics evaluate(const Run& r, const MetricOptions& o) {
     const auto it = m.series.values.find(o.goal_metric);
     if (it == m.series.values.end()) fail(Exit::data, r.path, "has no '" + o.goal_metric + "' series for the goal");
     const Eigen::VectorXd& g = it->second;
+    const bool up = rises(o.goal_metric);
     double when = -1;
     for (long t = 0; t < T && when < 0; ++t)
-      if (g[t] <= o.goal) when = double(t) * r.dt();
+      if (up ? g[t] >= o.goal : g[t] <= o.goal) when = double(t) * r.dt();
     m.scalars["time_to_goal_s"] = when;
   }
   m.scalars["path_length_m"] = path;

@@ -14,7 +14,7 @@ namespace tec::eval {
 struct MetricOptions {
   double judge_radius = 0;  // the neutral judge's disk; 0: the run's agent radius
   double sobolev_s = 1.5;   // exponent of the spectral metric ((d + 1)/2 for a surface)
-  double goal = 0;                      // time for goal_metric to fall to this, 0: not asked
+  double goal = 0;                      // time for goal_metric to reach this (fall to it, or rise: rises()), 0: not asked
   std::string goal_metric = "epsilon";  // one of series_names()
   bool spectral = false;    // needs the eigenbasis
 };
@@ -41,5 +41,9 @@ Metrics evaluate(const Run& r, const MetricOptions& o);
 
 // The names evaluate() produces as series, in a fixed order.
 const std::vector<std::string>& series_names();
+
+// Whether a series grows as coverage proceeds (covered), so that its goal is reached at ≥ the
+// value instead of ≤.
+bool rises(const std::string& series);
 
 }  // namespace tec::eval

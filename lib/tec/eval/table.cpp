@@ -52,12 +52,20 @@ std::string median_iqr(const Quartiles& q, double scale) {
   return short_number(q.median * scale) + " [" + short_number(q.q1 * scale) + ", " + short_number(q.q3 * scale) + "]";
 }
 
-// A CSV/TSV field, quoted when it holds the separator (a start's "x,y,z"), a quote or a newline.
+// A CSV/TSV field, quoted when it holds the separator (a start's "x,y,z"), a quote or a line
+// break (RFC 4180; TSV the same way).
 std::string field(const std::string& v, char sep) {
-  if (v.find_first_of(std::string(1, sep) + "\"\n") == std::string::npos) return v;
+  if (v.find_first_of(std::string(1, sep) + "\"\r\n") == std::string::npos) return v;
   std::string q = "\"";
   for (char ch : v) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
   return q + "\"";
+}
+
+// A Markdown table cell: '|' escaped, line breaks as spaces.
+std::string cell(const std::string& v) {
+  std::string out;
+  for (char ch : v) out += ch == '|' ? std::string("\\|") : (ch == '\n' || ch == '\r') ? std::string(" ") : std::string(1, ch);
+  return out;
 }
 
 std::string csv_number(double v) { return std::isinf(v) ? std::string("inf") : format_double(v); }
@@ -106,22 +114,24 @@ std::vector<GroupRow> group_rows(const std::vector<Group>& groups, const std::ve
 }
 
 std::string format_table(const std::vector<GroupRow>& rows, const std::vector<std::string>& keys,
-                         const std::string& metric, double goal, const std::string& format) {
+                         const std::string& metric, const MetricOptions& goal, const std::string& format) {
   if (format != "md" && format != "csv" && format != "tsv")
     fail(Exit::usage, "", "table format must be md, csv or tsv, not '" + format + "'");
-  const bool with_goal = goal > 0;
+  const bool with_goal = goal.goal > 0;
   std::ostringstream o;
   if (format == "md") {
     std::string head = "|", rule = "|";
-    for (const std::string& k : keys) head += " " + k + " |", rule += "---|";
+    for (const std::string& k : keys) head += " " + cell(k) + " |", rule += "---|";
     head += " runs | " + metric + " final |";
     rule += "---:|---:|";
-    if (with_goal) head += " time to " + metric + " ≤ " + short_number(goal) + " (s) | reached |", rule += "---:|---:|";
+    if (with_goal)
+      head += " time to " + goal.goal_metric + (rises(goal.goal_metric) ? " ≥ " : " ≤ ") + short_number(goal.goal) + " (s) | reached |",
+          rule += "---:|---:|";
     for (const Column& c : scalar_columns()) head += std::string(" ") + c.heading + " |", rule += "---:|";
     o << head << "\n" << rule << "\n";
     for (const GroupRow& r : rows) {
       o << "|";
-      for (const std::string& k : keys) o << " " << r.key.at(k) << " |";
+      for (const std::string& k : keys) o << " " << cell(r.key.at(k)) << " |";
       o << " " << r.n << " | " << median_iqr(r.final_metric, 1.0) << " |";
       if (with_goal)
         o << " " << median_iqr(r.scalars.at("time_to_goal_s"), 1.0) << " | " << r.goal_reached << "/" << r.n << " |";

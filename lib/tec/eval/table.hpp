@@ -33,8 +33,9 @@ std::vector<GroupRow> group_rows(const std::vector<Group>& groups, const std::ve
 
 // As a Markdown table (format "md": median [q1, q3], times in steps of dt) or a CSV/TSV with
 // one column per statistic ("csv", "tsv"). Columns: the group keys, n, the final metric, then
-// time to goal (when asked), path length, time on target, mean speed.
+// the time to goal.goal on goal.goal_metric (when goal.goal > 0), path length, time on target,
+// mean speed.
 std::string format_table(const std::vector<GroupRow>& rows, const std::vector<std::string>& keys,
-                         const std::string& metric, double goal, const std::string& format);
+                         const std::string& metric, const MetricOptions& goal, const std::string& format);
 
 }  // namespace tec::eval
