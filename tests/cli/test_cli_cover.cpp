@@ -218,3 +218,23 @@ TEST(CliCover, SmcControllerRunsRepeatsByteForByteAndSaysSo) {
   EXPECT_EQ(imp.status, 64) << imp.err;
   EXPECT_FALSE(std::filesystem::exists(d / "x.h5"));
 }
+
+TEST(CliCover, SeededBaselinesRepeatByteForByte) {
+  TempDir d;
+  const std::string in = prepared(d);
+  const auto run = [&](const std::string& ctl, const std::string& seed, const std::string& out) {
+    const RunResult r = run_tool("tec-cover", {in, "--start", "0.04,0,0.05", "--steps", "120", "--controller", ctl, "--seed", seed,
+                                               "--lean", "-o", d / out});
+    EXPECT_EQ(r.status, 0) << r.err;
+    return tec::io::read_all(d / out);
+  };
+  for (const char* ctl : {"greedy", "random"}) {
+    const std::string a = run(ctl, "5", "a.h5"), b = run(ctl, "5", "a.h5");  // one name: the history holds it
+    EXPECT_TRUE(a == b) << ctl << ": the same seed, other bytes";
+    EXPECT_EQ(tec::h5::File::open(d / "a.h5").attr("/cover", "controller"), ctl);
+  }
+  // Another seed moves the random walk elsewhere.
+  const Eigen::VectorXd x5 = tec::h5::File::open(d / "a.h5").read_vector("/cover/epsilon");
+  run("random", "6", "c.h5");
+  EXPECT_FALSE(x5 == tec::h5::File::open(d / "c.h5").read_vector("/cover/epsilon"));
+}
