@@ -39,7 +39,13 @@ double quantile(const std::vector<double>& sorted, double q) {
   const double pos = q * double(sorted.size() - 1);
   const auto lo = std::size_t(std::floor(pos));
   const std::size_t hi = std::min(lo + 1, sorted.size() - 1);
-  return sorted[lo] + (pos - double(lo)) * (sorted[hi] - sorted[lo]);
+  const double frac = pos - double(lo);
+  // Infinite values (a goal never reached) stay infinite instead of giving inf − inf = NaN,
+  // and a position on a finite value is that value even beside an infinite one.
+  if (frac == 0) return sorted[lo];
+  if (std::isinf(sorted[hi])) return sorted[hi];
+  if (std::isinf(sorted[lo])) return sorted[lo];
+  return sorted[lo] + frac * (sorted[hi] - sorted[lo]);
 }
 
 Stats statistics(const std::vector<const Eigen::VectorXd*>& series) {

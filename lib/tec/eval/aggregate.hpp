@@ -29,7 +29,7 @@ struct Stats {
 // deviation (n − 1; 0 for one run); quartiles by linear interpolation (as numpy's default).
 Stats statistics(const std::vector<const Eigen::VectorXd*>& series);
 
-// Quantile q of sorted values by linear interpolation.
+// Quantile q of sorted values by linear interpolation; +∞ values (never reached) stay +∞.
 double quantile(const std::vector<double>& sorted, double q);
 
 }  // namespace tec::eval

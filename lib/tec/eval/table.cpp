@@ -15,18 +15,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Linear interpolation as quantile(), but an infinite neighbour makes the result infinite
-// unless the position falls exactly on the finite one (inf − x would give NaN at 0 weight).
-double censored_quantile(const std::vector<double>& sorted, double q) {
-  const double pos = q * double(sorted.size() - 1);
-  const auto lo = std::size_t(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, sorted.size() - 1);
-  const double frac = pos - double(lo);
-  if (frac == 0) return sorted[lo];
-  if (std::isinf(sorted[hi])) return kInf;
-  return sorted[lo] + frac * (sorted[hi] - sorted[lo]);
-}
-
 // The scalars a table shows, in its column order: name, heading, scale to the unit shown.
 struct Column {
   const char* scalar;
@@ -77,9 +65,9 @@ Quartiles quartiles(std::vector<double> values) {
   q.n = int(values.size());
   if (values.empty()) return q;
   std::sort(values.begin(), values.end());
-  q.median = censored_quantile(values, 0.5);
-  q.q1 = censored_quantile(values, 0.25);
-  q.q3 = censored_quantile(values, 0.75);
+  q.median = quantile(values, 0.5);
+  q.q1 = quantile(values, 0.25);
+  q.q3 = quantile(values, 0.75);
   double sum = 0;
   int finite = 0;
   for (double v : values)
