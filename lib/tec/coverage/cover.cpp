@@ -78,14 +78,18 @@ bool keep_on_cloud(const Points& P, const Local& nb, double radius, AgentState& 
     const Eigen::Vector2d q(d.dot(f.e1), d.dot(f.e2));
     if (q.squaredNorm() > 0 && d.squaredNorm() <= 4 * radius * radius) around.emplace_back(std::atan2(q.y(), q.x()), q);
   }
+  // Moves the agent by the tangent vector `back` and drops its velocity away from it.
+  const auto put_back = [&](const Eigen::Vector3d& back) {
+    a.x = a.projected + back;
+    const Eigen::Vector3d inward = back.normalized();
+    const double out = a.v.dot(inward);
+    if (out < 0) a.v -= out * inward;
+    return true;
+  };
   if (around.size() < 3) {  // nothing near: back to the nearest point (the list is nearest first)
     const Eigen::Vector3d d = P.row(nb.idx[0]).transpose() - a.projected;
     const Eigen::Vector3d back = d - d.dot(f.normal) * f.normal;
-    if (!(back.norm() > 0)) return false;
-    a.x = a.projected + back;
-    const double out = a.v.dot(back.normalized());
-    if (out < 0) a.v -= out * back.normalized();
-    return true;
+    return back.norm() > 0 && put_back(back);
   }
   // Ties (points in one direction) by distance: the same order with any sort implementation.
   std::sort(around.begin(), around.end(), [](const auto& l, const auto& r) {
@@ -104,12 +108,7 @@ bool keep_on_cloud(const Points& P, const Local& nb, double radius, AgentState& 
   const Eigen::Vector2d edge = q2 - q1;
   const double along = edge.squaredNorm() > 0 ? std::clamp(-q1.dot(edge) / edge.squaredNorm(), 0.0, 1.0) : 0.0;
   const Eigen::Vector2d back = q1 + along * edge;  // the agent (the origin) onto the segment
-  if (!(back.norm() > 1e-9 * radius)) return false;
-  const Eigen::Vector3d inward = (back.x() * f.e1 + back.y() * f.e2).normalized();
-  a.x = a.projected + back.norm() * inward;
-  const double out = a.v.dot(inward);
-  if (out < 0) a.v -= out * inward;
-  return true;
+  return back.norm() > 1e-9 * radius && put_back(back.x() * f.e1 + back.y() * f.e2);
 }
 
 void footprint(const Points& P, const TangentFit& fit, const AgentState& a, const Options& o, double radius, Local& nb) {
@@ -340,14 +339,14 @@ Result run_coverage(const Problem& pr, const std::vector<Eigen::Vector3d>& start
     }
     // Where each agent is, and what it covers.
     for (std::size_t a = 0; a < agents.size(); ++a) {
-      if (t > 0) {
-        neighbours(tree, agents[a].x, radius, o.min_neighbors, local[a], scratch, d2);
-        locate(P, pr.normals, local[a], radius, agents[a], false, fits[a]);
-      }
-      // At a corner one correction can leave the agent beyond the other edge: a few more.
-      for (int pass = 0; pass < 4 && keep_on_cloud(P, local[a], radius, agents[a]); ++pass) {
+      const auto relocate = [&] {
         neighbours(tree, agents[a].x, radius, o.min_neighbors, local[a], scratch, d2);
         locate(P, pr.normals, local[a], radius, agents[a], t == 0, fits[a]);
+      };
+      if (t > 0) relocate();
+      // At a corner one correction can leave the agent beyond the other edge: a few more.
+      for (int pass = 0; pass < 4 && keep_on_cloud(P, local[a], radius, agents[a]); ++pass) {
+        relocate();
         if (pass == 0) ++res.edge_stops;
       }
       agents[a].v -= agents[a].v.dot(agents[a].normal) * agents[a].normal;  // stays tangent
