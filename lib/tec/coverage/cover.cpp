@@ -69,15 +69,24 @@ void locate(const Points& P, const Points* normals, const Local& nb, double radi
 bool keep_on_cloud(const Points& P, const Local& nb, double radius, AgentState& a) {
   if (nb.idx.empty()) return false;
   const TangentFrame f = tangent_frame(a.projected, a.normal);
-  std::vector<std::pair<double, Eigen::Vector2d>> around;  // angle, tangent coordinates
-  around.reserve(nb.idx.size());
   // Only neighbours within 2 r_a: the k-nearest fallback off the cloud reaches far, and stray
   // points of a capture must not make a hull that bridges to them.
-  for (std::uint32_t i : nb.idx) {
+  const auto tangent = [&](std::uint32_t i, Eigen::Vector2d& q) {
     const Eigen::Vector3d d = P.row(i).transpose() - a.projected;
-    const Eigen::Vector2d q(d.dot(f.e1), d.dot(f.e2));
-    if (q.squaredNorm() > 0 && d.squaredNorm() <= 4 * radius * radius) around.emplace_back(std::atan2(q.y(), q.x()), q);
-  }
+    q = Eigen::Vector2d(d.dot(f.e1), d.dot(f.e2));
+    return q.squaredNorm() > 0 && d.squaredNorm() <= 4 * radius * radius;
+  };
+  // The common case, inside, without angles or a sort: a neighbour in each open quadrant
+  // leaves no gap of half a turn.
+  unsigned quadrants = 0;
+  Eigen::Vector2d q;
+  for (std::uint32_t i : nb.idx)
+    if (tangent(i, q) && q.x() != 0 && q.y() != 0) quadrants |= 1u << ((q.x() > 0 ? 0 : 1) + (q.y() > 0 ? 0 : 2));
+  if (quadrants == 15) return false;
+  std::vector<std::pair<double, Eigen::Vector2d>> around;  // angle, tangent coordinates
+  around.reserve(nb.idx.size());
+  for (std::uint32_t i : nb.idx)
+    if (tangent(i, q)) around.emplace_back(std::atan2(q.y(), q.x()), q);
   // Moves the agent by the tangent vector `back` and drops its velocity away from it.
   const auto put_back = [&](const Eigen::Vector3d& back) {
     a.x = a.projected + back;
