@@ -41,6 +41,8 @@ add_library(tec STATIC
   tec/coverage/smc.cpp
   tec/coverage/cover.cpp
   tec/coverage/cover_h5.cpp
+  tec/coverage/steer.cpp
+  tec/coverage/cover_tool.cpp
   tec/eval/run.cpp
   tec/eval/metrics.cpp
   tec/eval/aggregate.cpp

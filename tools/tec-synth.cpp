@@ -20,12 +20,13 @@ int main(int argc, char** argv) {
   auto& app = tool.app();
   tool.add_output(output, "Output cloud (.ply, .h5, .pcd, .xyz, .csv; '-' = PLY on stdout)");
   tool.add_seed(1);
-  app.add_option("-s,--shape", shape, "sphere | hemisphere (bowl) | cylinder (cup) | square (plate) | disk | torus")
+  app.add_option("-s,--shape", shape, "sphere | hemisphere (bowl) | cylinder (cup) | square (plate) | disk | torus | corner (inside a box corner) | saddle | strip")
       ->capture_default_str();
   app.add_option("-n,--points", o.n, "Number of surface points (regular square: nearest square number)")->capture_default_str();
-  app.add_option("--radius", o.radius, "Radius (m): sphere, hemisphere, cylinder, disk; torus: centre circle")->capture_default_str();
+  app.add_option("--radius", o.radius, "Radius (m): sphere, hemisphere, cylinder, disk; torus: centre circle; saddle: of curvature")->capture_default_str();
   app.add_option("--height", o.height, "Cylinder height (m)")->capture_default_str();
-  app.add_option("--size", o.size, "Square side (m)")->capture_default_str();
+  app.add_option("--size", o.size, "Side (m): square, saddle, corner faces; strip length")->capture_default_str();
+  app.add_option("--width", o.width, "Strip width (m)")->capture_default_str();
   app.add_option("--tube-radius", o.tube_radius, "Torus tube radius (m)")->capture_default_str();
   app.add_option("--sampling", sampling, "uniform | uneven (density gradient along x) | regular (lattice)")->capture_default_str();
   app.add_option("--uneven-ratio", o.uneven_ratio, "Density ratio across the cloud for --sampling uneven")->capture_default_str();
@@ -33,6 +34,8 @@ int main(int argc, char** argv) {
   app.add_option("--view", view, "Partial capture: keep points facing a camera looking along DX,DY,DZ")
       ->expected(3)->delimiter(',')->type_name("DX,DY,DZ");
   app.add_option("--outliers", o.outliers, "Outliers added, as a fraction of the points")->capture_default_str();
+  app.add_option("--holes", o.holes, "Holes cut into the surface (balls around seeded surface points)")->capture_default_str();
+  app.add_option("--hole-radius", o.hole_radius, "Radius of each hole (m)")->capture_default_str();
   app.add_option("--target", target, "Red target painted on the surface: none | x | disk | stripes")->capture_default_str();
   app.add_option("--target-at", target_at, "Target centre (projected onto the surface)")
       ->expected(3)->delimiter(',')->type_name("X,Y,Z");

@@ -62,13 +62,16 @@ Surface surface(synth::Shape shape, std::size_t n, int k) {
 }
 
 // How far a projected agent lies from a fresh local fit at it (0 when it is on the surface the
-// loop sees); −1 when fewer than 10 points are near.
+// loop sees): the loop's neighbours, those within r_a or, fewer than 20, the 20 nearest.
 double off_local_fit(const KdTree& tree, const Points& P, const Eigen::Vector3d& x, double radius) {
   std::vector<std::pair<std::uint32_t, double>> near;
   tree.radius(x, radius, near);
   std::vector<std::uint32_t> idx;
   for (const auto& q : near) idx.push_back(q.first);
-  if (idx.size() < 10) return -1;
+  if (idx.size() < 20) {
+    std::vector<double> d2;
+    tree.knn(x, 20, idx, d2);
+  }
   const coverage::TangentFit f = coverage::fit_tangent(P, idx, x, radius);
   return (coverage::project_onto(f, x).point - x).norm();
 }
@@ -275,14 +278,17 @@ TEST(Cover, AgentStaysOnACup) {
   o.radius = 4 * pr.h;
   const KdTree tree(s.cloud.points);
   double worst_off = 0;
+  long worst_t = -1;
+  int worst_edge = -1;
   const auto seen = [&](const coverage::StepRecord& r) {
     const coverage::AgentState& a = (*r.agents)[0];
-    worst_off = std::max(worst_off, off_local_fit(tree, s.cloud.points, a.projected, o.radius));
+    const double off = off_local_fit(tree, s.cloud.points, a.projected, o.radius);
+    if (off > worst_off) worst_off = off, worst_t = r.t, worst_edge = a.edge;
   };
   const Eigen::Vector3d start = s.cloud.points.row(0).transpose();
   const coverage::Result res = coverage::run_coverage(pr, {start}, o, seen);
   EXPECT_EQ(res.steps, 300);
-  EXPECT_LT(worst_off, 0.05 * pr.h);
+  EXPECT_LT(worst_off, 0.05 * pr.h) << "at step " << worst_t << ", edge state " << worst_edge;
   EXPECT_LT(res.epsilon, res.epsilon0);
 }
 
@@ -377,7 +383,7 @@ TEST(Cover, EveryControllerStaysWithinAnOpenPlate) {
   for (Eigen::Index i = 0; i < 2000; ++i)
     if (s.cloud.points(i, 0) > 0.07) p[i] = 1;
   coverage::Problem pr = s.problem(p);
-  for (coverage::Controller c : {coverage::Controller::diffusion, coverage::Controller::smc, coverage::Controller::greedy,
+  for (coverage::Controller c : {coverage::Controller::multiscale, coverage::Controller::diffusion, coverage::Controller::smc, coverage::Controller::greedy,
                                  coverage::Controller::random}) {
     coverage::Options o;
     o.controller = c;
@@ -393,7 +399,7 @@ TEST(Cover, EveryControllerStaysWithinAnOpenPlate) {
         coverage::run_coverage(pr, {Eigen::Vector3d(0.05, 0.02, 0), Eigen::Vector3d(-0.09, -0.09, 0)}, o, seen);
     EXPECT_LT(worst_outside, pr.h) << int(c);
     if (c != coverage::Controller::diffusion) {
-      EXPECT_GT(r.edge_stops, 0) << int(c);  // they meet the rim and are kept
+      EXPECT_GT(r.edge_contacts, 0) << int(c);  // they meet the rim and are kept
     }
   }
 }

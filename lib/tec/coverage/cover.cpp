@@ -7,21 +7,16 @@
 #include <memory>
 
 #include "tec/core/error.hpp"
-#include "tec/core/random.hpp"
 #include "tec/core/strings.hpp"
 #include "tec/coverage/cga.hpp"
 #include "tec/coverage/poly.hpp"
-#include "tec/coverage/smc.hpp"
+#include "tec/coverage/steer.hpp"
 #include "tec/geometry/kdtree.hpp"
-#include "tec/spectral/cholmod.hpp"
 
 namespace tec::coverage {
 namespace {
 
-struct Local {
-  std::vector<std::uint32_t> idx;
-  std::vector<double> weight;  // footprint value per neighbour
-};
+using Local = Neighbourhood;
 
 void neighbours(const KdTree& tree, const Eigen::Vector3d& x, double radius, int min_count, Local& out,
                 std::vector<std::pair<std::uint32_t, double>>& scratch, std::vector<double>& d2) {
@@ -59,15 +54,23 @@ void locate(const Points& P, const Points* normals, const Local& nb, double radi
   a.neighbors = int(nb.idx.size());
 }
 
+// Where the agent stands against the captured surface's open edges.
+struct EdgeCheck {
+  bool outside = false;  // beyond the hull: `back` (tangent) puts it on the hull
+  bool at_edge = false;  // on or just inside the hull's boundary (or outside)
+  Eigen::Vector3d back = Eigen::Vector3d::Zero(), inward = Eigen::Vector3d::Zero();  // inward: unit tangent
+};
+
 // The captured surface ends where the agent lies outside its neighbours' convex hull in the
 // tangent plane (a plate's rim, the side of a cup the camera did not see, a hole wider than
 // the footprint): there the fits would extrapolate and an agent that overshot would wander
 // off the cloud. The hull test: the neighbours' directions around the agent leave a gap wider
-// than half a turn. The agent is then put on the segment between the two neighbours that
-// bound the gap (inside the hull) and loses its velocity away from it. Returns whether it was
-// outside; the caller locates it anew at the corrected x.
-bool keep_on_cloud(const Points& P, const Local& nb, double radius, AgentState& a) {
-  if (nb.idx.empty()) return false;
+// than half a turn; then `back` puts it on the segment between the two neighbours that bound
+// the gap. A gap wider than 0.9 of a half turn marks an agent at the edge (on the boundary, or
+// within a sixth of r_a of a straight one), whose inward direction is away from the gap's middle.
+EdgeCheck check_edge(const Points& P, const Local& nb, double radius, const AgentState& a) {
+  EdgeCheck e;
+  if (nb.idx.empty()) return e;
   const TangentFrame f = tangent_frame(a.projected, a.normal);
   // Only neighbours within 2 r_a: the k-nearest fallback off the cloud reaches far, and stray
   // points of a capture must not make a hull that bridges to them.
@@ -82,23 +85,17 @@ bool keep_on_cloud(const Points& P, const Local& nb, double radius, AgentState& 
   Eigen::Vector2d q;
   for (std::uint32_t i : nb.idx)
     if (tangent(i, q) && q.x() != 0 && q.y() != 0) quadrants |= 1u << ((q.x() > 0 ? 0 : 1) + (q.y() > 0 ? 0 : 2));
-  if (quadrants == 15) return false;
+  if (quadrants == 15) return e;
   std::vector<std::pair<double, Eigen::Vector2d>> around;  // angle, tangent coordinates
   around.reserve(nb.idx.size());
   for (std::uint32_t i : nb.idx)
     if (tangent(i, q)) around.emplace_back(std::atan2(q.y(), q.x()), q);
-  // Moves the agent by the tangent vector `back` and drops its velocity away from it.
-  const auto put_back = [&](const Eigen::Vector3d& back) {
-    a.x = a.projected + back;
-    const Eigen::Vector3d inward = back.normalized();
-    const double out = a.v.dot(inward);
-    if (out < 0) a.v -= out * inward;
-    return true;
-  };
+  const auto to3 = [&](const Eigen::Vector2d& v) { return Eigen::Vector3d(v.x() * f.e1 + v.y() * f.e2); };
   if (around.size() < 3) {  // nothing near: back to the nearest point (the list is nearest first)
     const Eigen::Vector3d d = P.row(nb.idx[0]).transpose() - a.projected;
     const Eigen::Vector3d back = d - d.dot(f.normal) * f.normal;
-    return back.norm() > 0 && put_back(back);
+    if (back.norm() > 0) e.outside = e.at_edge = true, e.back = back, e.inward = back.normalized();
+    return e;
   }
   // Ties (points in one direction) by distance: the same order with any sort implementation.
   std::sort(around.begin(), around.end(), [](const auto& l, const auto& r) {
@@ -110,14 +107,27 @@ bool keep_on_cloud(const Points& P, const Local& nb, double radius, AgentState& 
     const double g = around[k + 1].first - around[k].first;
     if (g > gap) gap = g, widest = k;
   }
+  if (gap <= 0.9 * M_PI) return e;
+  e.at_edge = true;
+  const double middle = around[widest].first + gap / 2;  // the gap's middle direction
+  e.inward = -to3(Eigen::Vector2d(std::cos(middle), std::sin(middle)));
   // Surrounded: inside. The slack keeps an agent the last pass put on a straight edge (a gap
   // of π to rounding) from being "corrected" along a direction that is rounding noise.
-  if (gap <= M_PI + 1e-9) return false;
+  if (gap <= M_PI + 1e-9) return e;
   const Eigen::Vector2d q1 = around[widest].second, q2 = around[(widest + 1) % around.size()].second;
   const Eigen::Vector2d edge = q2 - q1;
   const double along = edge.squaredNorm() > 0 ? std::clamp(-q1.dot(edge) / edge.squaredNorm(), 0.0, 1.0) : 0.0;
   const Eigen::Vector2d back = q1 + along * edge;  // the agent (the origin) onto the segment
-  return back.norm() > 1e-9 * radius && put_back(back.x() * f.e1 + back.y() * f.e2);
+  if (back.norm() > 1e-9 * radius) e.outside = true, e.back = to3(back), e.inward = e.back.normalized();
+  return e;
+}
+
+// Moves the agent by the tangent vector `back` and drops its velocity away from it.
+void put_back(AgentState& a, const Eigen::Vector3d& back) {
+  a.x = a.projected + back;
+  const Eigen::Vector3d inward = back.normalized();
+  const double out = a.v.dot(inward);
+  if (out < 0) a.v -= out * inward;
 }
 
 void footprint(const Points& P, const TangentFit& fit, const AgentState& a, const Options& o, double radius, Local& nb) {
@@ -142,27 +152,17 @@ void footprint(const Points& P, const TangentFit& fit, const AgentState& a, cons
   }
 }
 
-Eigen::Vector3d gradient_at(const Points& P, const AgentState& a, const Local& nb, const Eigen::VectorXd& u_nb,
-                            const Options& o, double radius) {
-  const TangentFrame frame = tangent_frame(a.projected, a.normal);
-  const auto n = Eigen::Index(nb.idx.size());
-  Eigen::Matrix<double, Eigen::Dynamic, 2> uv(n, 2);
-  Eigen::Index nearest = 0;
-  double best = std::numeric_limits<double>::infinity();
-  for (Eigen::Index k = 0; k < n; ++k) {
-    const Eigen::Vector3d d = P.row(nb.idx[std::size_t(k)]).transpose() - a.projected;
-    uv(k, 0) = d.dot(frame.e1);
-    uv(k, 1) = d.dot(frame.e2);
-    if (d.squaredNorm() < best) best = d.squaredNorm(), nearest = k;
-  }
-  const Eigen::VectorXd w = Eigen::Map<const Eigen::VectorXd>(nb.weight.data(), n);
-  if (o.gradient == Gradient::agent) return cubic_gradient(frame, uv, u_nb, w, Eigen::Vector2d::Zero(), radius, o.degree);
-  // As the published code: the nearest min_neighbors (the neighbour list is nearest first), unweighted.
-  const Eigen::Index m = std::min<Eigen::Index>(n, o.min_neighbors);
-  const Eigen::Vector3d g = cubic_gradient(frame, uv.topRows(m), u_nb.head(m), Eigen::VectorXd::Ones(m),
-                                           uv.row(nearest).transpose(), radius, o.degree);
-  const double len = g.norm();
-  return len > 0 ? Eigen::Vector3d(g / len) : g;
+// At an open edge the slide rule keeps the pull's part along the edge: a pull straight across
+// it becomes a pull along it (the side it leans to, else the velocity's, else a fixed one), so
+// an agent pulled outward is never held in place.
+Eigen::Vector3d along_edge(const Eigen::Vector3d& pull, const AgentState& a) {
+  const double out = pull.dot(a.inward);
+  if (out >= 0) return pull;
+  Eigen::Vector3d slide = pull - out * a.inward;
+  if (slide.norm() > 0.1 * pull.norm()) return slide;
+  const Eigen::Vector3d tangent = a.normal.cross(a.inward).normalized();
+  const double side = slide.dot(tangent) != 0 ? slide.dot(tangent) : a.v.dot(tangent);
+  return (side < 0 ? -1.0 : 1.0) * pull.norm() * tangent;
 }
 
 void move(AgentState& a, const Eigen::Vector3d& grad, double u_nearest, const Options& o, double v_max, double a_max) {
@@ -184,6 +184,34 @@ void move(AgentState& a, const Eigen::Vector3d& grad, double u_nearest, const Op
   }
   if (a.v.norm() > v_max) a.v *= v_max / a.v.norm();
 }
+
+// The stall watch of one agent: no progress over a window — it moved less than `distance`
+// and its footprint touched no point with source left (p_i > c_i) — starts an escape of one
+// window. An agent covering a small target moves little but touches source; one dithering in
+// a flat potential or held at an edge touches none.
+class StallWatch {
+ public:
+  StallWatch(long window, double distance)
+      : window_(window), distance_(distance), x_(std::size_t(std::max(window, 0L) + 1)) {}
+  // Step t's position, and whether its footprint touched source; true when a stall is found.
+  bool observe(long t, const Eigen::Vector3d& x, bool touched_source) {
+    if (window_ <= 0) return false;
+    x_[std::size_t(t % (window_ + 1))] = x;
+    if (touched_source) last_touch_ = t;
+    if (++seen_ <= window_) return false;
+    if (last_touch_ > t - window_ || (x - x_[std::size_t((t - window_) % (window_ + 1))]).norm() >= distance_) return false;
+    escape_until_ = t + window_;
+    seen_ = 0;  // a new window before the next finding
+    return true;
+  }
+  bool escaping(long t) const { return t < escape_until_; }
+
+ private:
+  long window_;
+  double distance_;
+  std::vector<Eigen::Vector3d> x_;
+  long seen_ = 0, escape_until_ = -1, last_touch_ = -1;
+};
 
 }  // namespace
 
@@ -241,35 +269,6 @@ std::vector<AlphaStep> parse_alpha(const std::string& spec) {
   return out;
 }
 
-namespace {
-
-// Greedy: toward the point of largest remaining source within `lookahead` of the agent (the
-// whole cloud's when none is left there), along the surface's tangent.
-Eigen::Vector3d greedy_direction(const Points& P, const KdTree& tree, const CoverageField& field, const AgentState& a,
-                                 double lookahead, std::vector<std::pair<std::uint32_t, double>>& near) {
-  tree.radius(a.projected, lookahead, near);
-  double best = 0;
-  Eigen::Index at = -1;
-  for (const auto& e : near)
-    if (const double s = field.source(e.first); s > best) best = s, at = e.first;
-  if (at < 0)
-    for (Eigen::Index i = 0; i < P.rows(); ++i)
-      if (const double s = field.source(std::uint32_t(i)); s > best) best = s, at = i;
-  if (at < 0) return Eigen::Vector3d::Zero();  // nothing left anywhere
-  Eigen::Vector3d d = P.row(at).transpose() - a.projected;
-  d -= d.dot(a.normal) * a.normal;
-  return d;
-}
-
-// Random: a seeded direction in the tangent plane.
-Eigen::Vector3d random_tangent(Rng& rng, const Eigen::Vector3d& normal) {
-  Eigen::Vector3d d(rng.normal(), rng.normal(), rng.normal());
-  d -= d.dot(normal) * normal;
-  return d;
-}
-
-}  // namespace
-
 Result run_coverage(const Problem& pr, const std::vector<Eigen::Vector3d>& starts, const Options& o,
                     const std::function<void(const StepRecord&)>& on_step,
                     const std::function<void(long, const Eigen::VectorXd&, const Eigen::VectorXd&)>& on_snapshot,
@@ -284,6 +283,7 @@ Result run_coverage(const Problem& pr, const std::vector<Eigen::Vector3d>& start
   const double v_max = o.v_max > 0 ? o.v_max : pr.h, a_max = o.a_max > 0 ? o.a_max : pr.h;
   const double max_start = o.max_start_distance > 0 ? o.max_start_distance : 10 * radius;
   const long refresh_every = o.refresh_every > 0 ? o.refresh_every : std::max<long>(1000, long(n / 10));
+  const long stall_window = stall_window_of(o, radius, v_max);
   // The first n_M modes, rows contiguous.
   const Eigen::Index k = o.modes > 0 ? std::min<Eigen::Index>(o.modes, pr.phi->cols()) : pr.phi->cols();
   if (o.modes > pr.phi->cols())
@@ -303,10 +303,16 @@ Result run_coverage(const Problem& pr, const std::vector<Eigen::Vector3d>& start
   std::vector<AgentState> agents(starts.size());
   std::vector<Local> local(starts.size());
   std::vector<TangentFit> fits(starts.size());
+  std::vector<Eigen::Vector3d> from(starts.size());  // where each agent's last move started
+  std::vector<StallWatch> watch;
+  std::vector<long> agent_stalls(starts.size(), 0), first_stall(starts.size(), -1);
+  std::vector<bool> touched(starts.size(), false);  // this step's footprint touched source left
   for (std::size_t a = 0; a < starts.size(); ++a) {
     agents[a].x = starts[a];
     neighbours(tree, starts[a], radius, o.min_neighbors, local[a], scratch, d2);
     locate(P, pr.normals, local[a], radius, agents[a], true, fits[a]);
+    from[a] = agents[a].x;
+    watch.emplace_back(stall_window, radius);
     const double off = (starts[a] - agents[a].projected).norm();
     if (off > max_start)
       fail(Exit::data, "", "start " + std::to_string(a) + " lies " + format_double(off) + " m from the surface (more than " +
@@ -315,52 +321,48 @@ Result run_coverage(const Problem& pr, const std::vector<Eigen::Vector3d>& start
       res.warnings.push_back("start " + std::to_string(a) + " lies " + format_double(off) +
                              " m from the surface: projected onto it");
   }
-  double current_alpha = -1;
-  Eigen::VectorXd decay;
-  std::unique_ptr<spectral::CholmodFactor> implicit;
-  // Memory: the heat starts as the target itself (as the published code).
-  Eigen::VectorXd H = phi.transpose() * pr.M.cwiseProduct(pr.p), coef = Eigen::VectorXd::Zero(k), u_full;
   res.epsilon0 = std::sqrt(field.source_sum()) / field.target_sum();
-  const double lookahead = o.lookahead > 0 ? o.lookahead : 5 * radius;
-  Rng rng(o.seed);
-  std::unique_ptr<SmcState> smc;
-  if (o.controller == Controller::smc) {
-    if (o.heat != Heat::spectral) fail(Exit::usage, "", "--controller smc steers by the eigenbasis: it needs --heat spectral");
-    smc = std::make_unique<SmcState>(phi, lambda, field.target(), o.smc_s);
-  }
+  Options automatic = o;
+  automatic.stall_window = -1;
+  const SteerContext ctx{P, tree, phi, lambda, pr.M, pr.C, o, radius, pr.h,
+                         stall_window > 0 ? stall_window : stall_window_of(automatic, radius, v_max)};
+  const std::unique_ptr<Steering> steering = make_steering(ctx, field);
   res.setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - setup_start).count();
   for (long t = 0; t < o.steps; ++t) {
-    // No schedule: τ = κ r_a² (the diffusion length follows the agent's size), i.e. α = κ (r_a/h)².
-    const double alpha = o.alpha.empty() ? o.auto_kappa * (radius / pr.h) * (radius / pr.h) : alpha_at(o.alpha, t);
-    if (alpha != current_alpha) {
-      current_alpha = alpha;
-      const double tau = alpha * pr.h * pr.h;
-      decay = (-tau * lambda.array()).exp().matrix();
-      if (o.heat == Heat::implicit) {
-        if (!pr.C) fail(Exit::data, "", "--heat implicit needs /laplacian/C");
-        Eigen::SparseMatrix<double> A = tau * *pr.C;
-        for (Eigen::Index i = 0; i < n; ++i) A.coeffRef(i, i) += pr.M[i];
-        const auto t0 = std::chrono::steady_clock::now();
-        implicit = std::make_unique<spectral::CholmodFactor>(A);
-        res.factorize_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        ++res.factorizations;
-      }
-    }
     // Where each agent is, and what it covers.
     for (std::size_t a = 0; a < agents.size(); ++a) {
+      AgentState& ag = agents[a];
       const auto relocate = [&] {
-        neighbours(tree, agents[a].x, radius, o.min_neighbors, local[a], scratch, d2);
-        locate(P, pr.normals, local[a], radius, agents[a], t == 0, fits[a]);
+        neighbours(tree, ag.x, radius, o.min_neighbors, local[a], scratch, d2);
+        locate(P, pr.normals, local[a], radius, ag, t == 0, fits[a]);
       };
       if (t > 0) relocate();
-      // At a corner one correction can leave the agent beyond the other edge: a few more.
-      for (int pass = 0; pass < 4 && keep_on_cloud(P, local[a], radius, agents[a]); ++pass) {
-        relocate();
-        if (pass == 0) ++res.edge_stops;
+      ag.edge = 0;
+      ag.inward.setZero();
+      if (o.edge != Edge::none) {
+        // At a corner one correction can leave the agent beyond the other edge: a few more.
+        for (int pass = 0; pass < 5; ++pass) {
+          const EdgeCheck e = check_edge(P, local[a], radius, ag);
+          if (e.at_edge && ag.edge == 0) ag.edge = 1, ag.inward = e.inward;
+          if (!e.outside || pass == 4) break;
+          if (pass == 0) {
+            ++res.edge_contacts;
+            // Held: the edge took more than half of the step that brought the agent here.
+            const Eigen::Vector3d step = ag.x - from[a];
+            const double back = e.back.norm();
+            if (t > 0 && back > 0.05 * radius && back > 0.5 * (step - step.dot(ag.normal) * ag.normal).norm())
+              ag.edge = 2, ++res.edge_stops;
+          }
+          put_back(ag, e.back);
+          ag.inward = e.inward;
+          relocate();
+        }
       }
-      agents[a].v -= agents[a].v.dot(agents[a].normal) * agents[a].normal;  // stays tangent
-      footprint(P, fits[a], agents[a], o, radius, local[a]);
-      if (smc && !local[a].idx.empty()) smc->visit(phi.row(local[a].idx[0]));  // nearest first
+      ag.v -= ag.v.dot(ag.normal) * ag.normal;  // stays tangent
+      footprint(P, fits[a], ag, o, radius, local[a]);
+      steering->visited(local[a]);
+      touched[a] = false;
+      for (std::uint32_t i : local[a].idx) touched[a] = touched[a] || field.source(i) > 0;
       for (std::size_t j = 0; j < local[a].idx.size(); ++j) {
         field.add(local[a].idx[j], local[a].weight[j]);
         if (o.dirt_removal > 0) dirt[local[a].idx[j]] *= 1 - o.dirt_removal * local[a].weight[j];
@@ -375,72 +377,65 @@ Result run_coverage(const Problem& pr, const std::vector<Eigen::Vector3d>& start
       field.refresh();
       ++res.refreshes;
     }
-    const double ssum = field.source_sum();
-    const double eps = std::sqrt(ssum) / field.target_sum();
-    // The potential: its coefficients (spectral, memory) or the whole field (implicit).
-    Eigen::VectorXd s_full;
-    if (smc) {
-      coef = smc->field_coefficients();  // w = Σ Λ_k (p_k − c_k) φ_k: ∇w is SMC's feedback
-    } else if (o.heat == Heat::spectral) {
-      coef = decay.cwiseProduct(field.source_coefficients());
-    } else if (o.heat == Heat::memory) {
-      // u_t = Φ(e^(−λτ) ⊙ ΦᵀM u_{t−1}) + s_t/Σs_t: in coefficients H_t = e^(−λτ) ⊙ H_{t−1} + ΦᵀM s_t/Σs_t.
-      coef = decay.cwiseProduct(H);
-      const double norm = ssum > 0 ? 1.0 / ssum : 0.0;
-      H = coef + norm * field.source_coefficients();
-    } else {
-      s_full = field.source_vector();
-      u_full.resize(n);
-      const Eigen::VectorXd ms = pr.M.cwiseProduct(s_full);
-      implicit->solve(ms.data(), u_full.data());
+    const double eps = std::sqrt(field.source_sum()) / field.target_sum();
+    steering->prepare(t, field, res);
+    for (std::size_t a = 0; a < agents.size(); ++a) {
+      if (watch[a].observe(t, agents[a].projected, touched[a])) {
+        ++res.stalls;
+        ++agent_stalls[a];
+        if (first_stall[a] < 0) first_stall[a] = t;
+        if (res.stall_steps.size() < 100) res.stall_steps.push_back(t);
+      }
+      agents[a].escaping = steering->can_escape() && watch[a].escaping(t);
     }
-    const double memory_norm = o.heat == Heat::memory && ssum > 0 ? 1.0 / ssum : 0.0;
-    const auto u_at = [&](std::uint32_t i) {
-      if (o.heat == Heat::implicit) return u_full[i];
-      double u = phi.row(i).dot(coef);
-      if (o.heat == Heat::memory) u += memory_norm * field.source(i);
-      return u;
-    };
     StepRecord rec{t, eps, &agents};
     if (on_step) on_step(rec);
     if (on_snapshot && snapshot_every > 0 && t % snapshot_every == 0) {
       Eigen::VectorXd u(n);
-      for (Eigen::Index i = 0; i < n; ++i) u[i] = u_at(std::uint32_t(i));
+      for (Eigen::Index i = 0; i < n; ++i) u[i] = steering->potential(std::uint32_t(i));
       on_snapshot(t, field.coverage_vector(), u);
     }
     res.steps = t + 1;
     res.epsilon = eps;
     if (o.until_epsilon > 0 && eps <= o.until_epsilon) break;
     for (std::size_t a = 0; a < agents.size(); ++a) {
-      Eigen::VectorXd u_nb(Eigen::Index(local[a].idx.size()));
-      for (std::size_t j = 0; j < local[a].idx.size(); ++j) u_nb[Eigen::Index(j)] = u_at(local[a].idx[j]);
-      // The neighbour list is nearest first (radius queries and kNN both).
-      Eigen::Vector3d steer;
-      if (o.controller == Controller::greedy) steer = greedy_direction(P, tree, field, agents[a], lookahead, scratch);
-      else if (o.controller == Controller::random) steer = random_tangent(rng, agents[a].normal);
-      else steer = gradient_at(P, agents[a], local[a], u_nb, o, radius);
-      move(agents[a], steer, u_nb.size() > 0 ? u_nb[0] : 0.0, o, v_max, a_max);
+      AgentState& ag = agents[a];
+      const Steer st = steering->steer(a, ag, local[a], ag.escaping);
+      ag.level = st.level;
+      ag.goal = st.goal;
+      const Eigen::Vector3d pull = o.edge == Edge::slide && ag.edge > 0 ? along_edge(st.direction, ag) : st.direction;
+      from[a] = ag.projected;
+      move(ag, pull, st.u_nearest, o, v_max, a_max);
     }
     if (o.pause > 0 && (t + 1) % o.pause == 0 && t + 1 < o.steps) {
       // Re-measure: what dirt is left becomes the target, coverage starts over.
       const double left = dirt.sum();
       if (!(left > 0)) break;
       field.reset(dirt / left);
-      if (smc) *smc = SmcState(phi, lambda, field.target(), o.smc_s);  // the new target, c_k anew
-      H = phi.transpose() * pr.M.cwiseProduct(field.target());
+      steering->remeasured(field);
       ++res.remeasures;
     }
   }
-  if (smc) res.smc_metric = smc->metric();
+  steering->finish(res);
+  for (std::size_t a = 0; a < agents.size(); ++a)
+    if (agent_stalls[a] > 0)
+      res.warnings.push_back("agent " + std::to_string(a) + " stalled " + std::to_string(agent_stalls[a]) +
+                             (agent_stalls[a] == 1 ? " time" : " times") + " (moved less than r_a in " +
+                             std::to_string(stall_window) + " steps without touching source left; first at step " +
+                             std::to_string(first_stall[a]) + ")" +
+                             (steering->can_escape() ? ": escaped along the coarsest diffusion scale"
+                                                     : ": this controller has no escape (--controller multiscale has)"));
   res.c = field.coverage_vector();
   res.s = field.source_vector();
   res.u.resize(n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    if (o.heat == Heat::implicit) res.u[i] = u_full.size() == n ? u_full[i] : 0.0;
-    else res.u[i] = phi.row(i).dot(coef) + (o.heat == Heat::memory && field.source_sum() > 0 ? field.source(std::uint32_t(i)) / field.source_sum() : 0.0);
-  }
+  for (Eigen::Index i = 0; i < n; ++i) res.u[i] = steering->potential(std::uint32_t(i));
   res.remaining = o.dirt_removal > 0 ? dirt : (field.target() - res.c).cwiseMax(0.0);
   return res;
+}
+
+long stall_window_of(const Options& o, double radius, double v_max) {
+  if (o.stall_window >= 0) return o.stall_window;
+  return std::max(50L, long(std::ceil(10 * radius / v_max)));
 }
 
 }  // namespace tec::coverage

@@ -25,11 +25,20 @@ enum class Heat { spectral, implicit, memory };
 enum class Gradient { agent, nearest_unit };
 // heat: the published code — unit gradient times the potential at the nearest neighbour.
 enum class Drive { unit, gain, heat };
-// What steers the agent: the diffusion potential's gradient (the paper); spectral multiscale
-// coverage (SMC) on the eigenbasis, −Σ_k Λ_k (c_k − p_k) ∇φ_k (Mathew & Mezić; smc.hpp); or a
-// baseline: greedy (toward the largest remaining source within a look-ahead radius) or random
-// (a seeded random walk). All share the agent dynamics, limits and surface projection.
-enum class Controller { diffusion, smc, greedy, random };
+// What steers the agent (steer.hpp): multiscale (the default) — the diffusion potential's
+// gradient at the finest of a ladder of diffusion times τ₀·4^l whose gradient at the agent is
+// signal rather than the basis's truncation ringing, so the agent is guided from anywhere on
+// the surface and locally once near the source; diffusion — the paper's single τ; spectral
+// multiscale coverage (SMC) on the eigenbasis, −Σ_k Λ_k (c_k − p_k) ∇φ_k (Mathew & Mezić;
+// smc.hpp); or a baseline: greedy (toward the largest remaining source within a look-ahead
+// radius) or random (a seeded random walk). All share the agent dynamics, limits, surface
+// projection, open-edge rule and stall watch.
+enum class Controller { diffusion, smc, greedy, random, multiscale };
+// At an open edge (the agent outside its neighbours' hull): slide — put back on the hull,
+// without its outward velocity, and the pull's outward part removed while it is at the edge,
+// so it moves along the edge; stop — put back without its outward velocity only (tec 0.1:
+// an agent pulled across the edge is held there); none — no rule (the published code).
+enum class Edge { slide, stop, none };
 
 struct AlphaStep {
   long from_step = 0;
@@ -43,13 +52,26 @@ struct Options {
   double falloff = 1;       // ε of eq. 37
   Heat heat = Heat::spectral;
   std::vector<AlphaStep> alpha;  // τ = α h², piecewise in time; empty: α = auto_kappa (r_a/h)²
-  double auto_kappa = 0.6;
+  double auto_kappa = 0.5;  // tec 0.1: 0.6 (the best single τ for the diffusion controller alone)
   int modes = 0;            // n_M used: 0 = all the file has
   Gradient gradient = Gradient::agent;
   int degree = 3;           // of the polynomial the gradient comes from (eq. 41: 3)
   bool second_order = true;
   Drive drive = Drive::unit;
-  Controller controller = Controller::diffusion;
+  Controller controller = Controller::multiscale;
+  Edge edge = Edge::slide;
+  // Multiscale: τ_{l+1} = scale_ratio τ_l from τ₀ (the α rule) until λ₁ τ ≥ 1 (scale_levels
+  // > 0: at most that many); a level is trusted where its highest quarter of modes carries at
+  // most noise_ratio of its gradient at the agent, and the finest trusted level steers.
+  double scale_ratio = 4;
+  int scale_levels = 0;
+  double noise_ratio = 0.5;
+  double depletion = 0.3;
+  int global_guide = 0;  // 0 the coarsest level, 1 SMC  // a level whose reach keeps less than this share of its first source defers to a coarser one
+  // Stall watch: an agent that moved less than r_a in stall_window steps and touched no point
+  // with source left is stalled (reported; multiscale then steers by its coarsest level for a
+  // window). 0: off; −1: max(50, ⌈10 r_a / v_max⌉).
+  long stall_window = -1;
   double smc_s = 1.5;  // SMC: Λ_k = (1 + λ_k)^(−s); 3/2 for surfaces (Sobolev H^(−3/2))
   double lookahead = 0;  // greedy: the radius searched for the largest source (0: 5 r_a)
   std::uint64_t seed = 1;  // random: the walk's seed
@@ -82,6 +104,14 @@ struct AgentState {
   Eigen::Vector3d projected, normal;              // P'_a and the surface normal there
   double fit_radius = 0;                          // +inf for a plane
   int neighbors = 0;
+  // This step: 0 inside, 1 at or put back onto an open edge and moving along it, 2 held by
+  // the edge (put back by more than half its step, and by 5 % of r_a or more); the edge's
+  // inward tangent when ≥ 1.
+  int edge = 0;
+  Eigen::Vector3d inward = Eigen::Vector3d::Zero();
+  int level = -1;         // multiscale: the scale that steered the last move
+  int goal = -1;          // multiscale: the region the last move travelled to (−1: covering locally)
+  bool escaping = false;  // the stall watch's escape is on
 };
 
 struct StepRecord {
@@ -97,7 +127,13 @@ struct Result {
   std::vector<std::string> warnings;
   long refreshes = 0, remeasures = 0;
   double max_incremental_drift = 0;  // largest |incremental − full| / |full| seen at refreshes
-  long edge_stops = 0;      // steps an agent was put back from beyond the cloud's edge
+  long edge_stops = 0;      // agent-steps held by an open edge (put back by more than half the step and ≥ 5 % r_a)
+  long edge_contacts = 0;   // agent-steps put back from beyond an open edge at all (tec 0.1's "edge_stops")
+  long stalls = 0;          // stalls the stall watch found (agent-windows without progress)
+  std::vector<long> stall_steps;  // the step of each, in order (at most 100 kept)
+  std::vector<double> scale_taus;  // multiscale: τ of each level
+  std::vector<long> scale_steps;   // multiscale: agent-steps steered by each level
+  long goal_steps = 0;             // multiscale: agent-steps travelling to a goal region
   double smc_metric = -1;  // SMC: Σ_k Λ_k (c_k − p_k)² at the end (−1: another controller)
   double setup_s = 0;      // before the first step: the k-d tree, the projected source, the starts
   double factorize_s = 0;  // --heat implicit: time spent factorizing M + τC (once per α)
@@ -119,6 +155,9 @@ struct Touch {
   Eigen::Vector3d projected;
 };
 Touch touch_at(const Points& P, const KdTree& tree, const Eigen::Vector3d& x, const Options& o, double radius);
+
+// The stall watch's window in steps for these options (resolving −1, the automatic one).
+long stall_window_of(const Options& o, double radius, double v_max);
 
 // The alpha in force at step t.
 double alpha_at(const std::vector<AlphaStep>& schedule, long t);

@@ -41,7 +41,7 @@ std::unique_ptr<Loaded> load_problem(const h5::File& f, const h5::File* target, 
   return L;
 }
 
-CoverWriter::CoverWriter(h5::File& f, std::size_t agents, std::size_t points, bool snapshots)
+CoverWriter::CoverWriter(h5::File& f, std::size_t agents, std::size_t points, bool snapshots, bool levels)
     : f_(f),
       agents_(agents),
       t_(f, "/cover/t", {}),
@@ -50,12 +50,17 @@ CoverWriter::CoverWriter(h5::File& f, std::size_t agents, std::size_t points, bo
       projected_(f, "/cover/projected", {agents, 3}),
       normal_(f, "/cover/normal", {agents, 3}),
       radius_(f, "/cover/fit_radius", {agents}),
+      edge_(f, "/cover/edge", {agents}, h5::Store::f4),
       eps_(f, "/cover/epsilon", {}),
       eps_norm_(f, "/cover/epsilon_normalized", {}) {
   if (snapshots) {
     snap_t_ = std::make_unique<h5::Series>(f, "/cover/snapshots/t", std::vector<std::uint64_t>{}, h5::Store::f8, 16);
     snap_c_ = std::make_unique<h5::Series>(f, "/cover/snapshots/c", std::vector<std::uint64_t>{points}, h5::Store::f8, 1);
     snap_u_ = std::make_unique<h5::Series>(f, "/cover/snapshots/u", std::vector<std::uint64_t>{points}, h5::Store::f8, 1);
+  }
+  if (levels) {
+    level_ = std::make_unique<h5::Series>(f, "/cover/scale", std::vector<std::uint64_t>{agents}, h5::Store::f4);
+    goal_ = std::make_unique<h5::Series>(f, "/cover/goal", std::vector<std::uint64_t>{agents}, h5::Store::f4);
   }
   row_.resize(agents * 3);
 }
@@ -76,6 +81,14 @@ void CoverWriter::step(const StepRecord& r, double epsilon0) {
   put(normal_, [](const AgentState& a) { return a.normal; });
   for (std::size_t a = 0; a < agents_; ++a) row_[a] = (*r.agents)[a].fit_radius;
   radius_.append(row_.data());
+  for (std::size_t a = 0; a < agents_; ++a) row_[a] = double((*r.agents)[a].edge);
+  edge_.append(row_.data());
+  if (level_) {
+    for (std::size_t a = 0; a < agents_; ++a) row_[a] = double((*r.agents)[a].level);
+    level_->append(row_.data());
+    for (std::size_t a = 0; a < agents_; ++a) row_[a] = double((*r.agents)[a].goal);
+    goal_->append(row_.data());
+  }
   eps_.append(&r.epsilon);
   const double en = epsilon0 > 0 ? r.epsilon / epsilon0 : 0.0;
   eps_norm_.append(&en);
@@ -89,8 +102,8 @@ void CoverWriter::snapshot(long t, const Eigen::VectorXd& c, const Eigen::Vector
 }
 
 void CoverWriter::finish(const Result& r, const nlohmann::json& attrs) {
-  for (h5::Series* s : {&t_, &x_, &v_, &projected_, &normal_, &radius_, &eps_, &eps_norm_}) s->flush();
-  for (auto* s : {snap_t_.get(), snap_c_.get(), snap_u_.get()})
+  for (h5::Series* s : {&t_, &x_, &v_, &projected_, &normal_, &radius_, &edge_, &eps_, &eps_norm_}) s->flush();
+  for (auto* s : {snap_t_.get(), snap_c_.get(), snap_u_.get(), level_.get(), goal_.get()})
     if (s) s->flush();
   f_.write_vector("/cover/c", r.c);
   f_.write_vector("/cover/u", r.u);

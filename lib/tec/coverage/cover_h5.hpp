@@ -23,7 +23,9 @@ std::unique_ptr<Loaded> load_problem(const h5::File& f, const h5::File* target, 
 // Streams per-step records into /cover (chunked, extended as steps come).
 class CoverWriter {
  public:
-  CoverWriter(h5::File& f, std::size_t agents, std::size_t points, bool snapshots);
+  // `levels`: also /cover/scale and /cover/goal, the multiscale level that steered each agent's
+  // move to its position and the region it was travelling to (−1: none).
+  CoverWriter(h5::File& f, std::size_t agents, std::size_t points, bool snapshots, bool levels = false);
   void step(const StepRecord& r, double epsilon0);
   void snapshot(long t, const Eigen::VectorXd& c, const Eigen::VectorXd& u);
   // Final fields and attributes; flushes every series.
@@ -32,8 +34,8 @@ class CoverWriter {
  private:
   h5::File& f_;
   std::size_t agents_;
-  h5::Series t_, x_, v_, projected_, normal_, radius_, eps_, eps_norm_;
-  std::unique_ptr<h5::Series> snap_t_, snap_c_, snap_u_;
+  h5::Series t_, x_, v_, projected_, normal_, radius_, edge_, eps_, eps_norm_;
+  std::unique_ptr<h5::Series> snap_t_, snap_c_, snap_u_, level_, goal_;
   std::vector<double> row_;
 };
 

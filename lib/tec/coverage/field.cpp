@@ -61,6 +61,9 @@ void CoverageField::refresh() {
   if (!incremental_) return;
   a0_ = a1_ = a2_ = Eigen::VectorXd::Zero(phi_.cols());
   b0_ = b1_ = b2_ = 0;
+  std::fill(r0_.begin(), r0_.end(), 0.0);
+  std::fill(r1_.begin(), r1_.end(), 0.0);
+  std::fill(r2_.begin(), r2_.end(), 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     const auto k = std::uint32_t(i);
     if (should_be_active(k)) enter(k);
@@ -79,6 +82,32 @@ void CoverageField::contribute(std::uint32_t i, double sign) {
   b0_ += sign * p * p;
   b1_ += sign * p * c;
   b2_ += sign * c * c;
+  if (!region_.empty() && region_[i] >= 0) {
+    const auto r = std::size_t(region_[i]);
+    r0_[r] += sign * p * p;
+    r1_[r] += sign * p * c;
+    r2_[r] += sign * c * c;
+  }
+}
+
+void CoverageField::track_regions(std::vector<std::int32_t> cell, int count) {
+  region_ = std::move(cell);
+  r0_.assign(std::size_t(count), 0.0);
+  r1_.assign(std::size_t(count), 0.0);
+  r2_.assign(std::size_t(count), 0.0);
+  refresh();
+}
+
+double CoverageField::region_source(int r) const {
+  const auto k = std::size_t(r);
+  if (!incremental_) {  // from scratch: the region's points
+    double sum = 0;
+    for (std::size_t i = 0; i < region_.size(); ++i)
+      if (region_[i] == r) sum += source(std::uint32_t(i));
+    return sum;
+  }
+  if (Z_ <= 0) return r0_[k];
+  return std::max(0.0, r0_[k] - (2 / Z_) * r1_[k] + (1 / (Z_ * Z_)) * r2_[k]);
 }
 
 void CoverageField::enter(std::uint32_t i) {

@@ -42,6 +42,13 @@ class CoverageField {
   Eigen::VectorXd source_vector() const;
   bool incremental() const { return incremental_; }
 
+  // Regions of the surface whose remaining source Σ s is kept too (incrementally, as the
+  // whole field's): cell[i] the region of point i, −1 for none. The multiscale controller's
+  // ledger of where source is left.
+  void track_regions(std::vector<std::int32_t> cell, int count);
+  double region_source(int r) const;
+  int regions() const { return int(r0_.size()); }
+
  private:
   void enter(std::uint32_t i);
   void leave(std::uint32_t i);
@@ -61,6 +68,8 @@ class CoverageField {
   std::vector<std::uint8_t> is_touched_;
   Eigen::VectorXd a0_, a1_, a2_;  // Σ_A m φ p², Σ_A m φ p c̃, Σ_A m φ c̃²
   double b0_ = 0, b1_ = 0, b2_ = 0;  // Σ_A p², Σ_A p c̃, Σ_A c̃²
+  std::vector<std::int32_t> region_;  // per point, −1 for none
+  std::vector<double> r0_, r1_, r2_;  // b0, b1, b2 per region
   using Entry = std::pair<double, std::uint32_t>;  // threshold c̃_i / p_i of an inactive point
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap_;
 };

@@ -19,22 +19,42 @@ TangentFrame tangent_frame(const Eigen::Vector3d& origin, const Eigen::Vector3d&
   return f;
 }
 
-Eigen::Vector3d cubic_gradient(const TangentFrame& frame, const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv,
-                               const Eigen::VectorXd& value, const Eigen::VectorXd& weight, const Eigen::Vector2d& at,
-                               double scale, int degree) {
+namespace {
+
+// The weighted design matrix in scaled coordinates (conditioning): rows √wᵢ (1, a, b, a², ab,
+// b², a³, a²b, ab², b³) up to the terms the degree and the number of points allow.
+Eigen::MatrixXd design(const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv, const Eigen::VectorXd& weight, double scale,
+                       int degree) {
   const Eigen::Index n = uv.rows();
   const int wanted = degree >= 3 ? 10 : degree == 2 ? 6 : 3;
   const int terms = std::min(wanted, n >= 10 ? 10 : n >= 6 ? 6 : 3);
-  // Monomials in scaled coordinates (conditioning): 1, a, b, a², ab, b², a³, a²b, ab², b³.
   Eigen::MatrixXd X(n, terms);
-  Eigen::VectorXd y(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     const double a = uv(i, 0) / scale, b = uv(i, 1) / scale, s = std::sqrt(weight[i]);
     const double m[10] = {1, a, b, a * a, a * b, b * b, a * a * a, a * a * b, a * b * b, b * b * b};
     for (int k = 0; k < terms; ++k) X(i, k) = s * m[k];
-    y[i] = s * value[i];
   }
+  return X;
+}
+
+// ∂/∂a and ∂/∂b of each monomial at `at` (scaled): the gradient is (da·c, db·c).
+void monomial_derivatives(int terms, const Eigen::Vector2d& at, double scale, Eigen::VectorXd& da, Eigen::VectorXd& db) {
+  const double a = at[0] / scale, b = at[1] / scale;
+  const double dA[10] = {0, 1, 0, 2 * a, b, 0, 3 * a * a, 2 * a * b, b * b, 0};
+  const double dB[10] = {0, 0, 1, 0, a, 2 * b, 0, a * a, 2 * a * b, 3 * b * b};
+  da = Eigen::Map<const Eigen::VectorXd>(dA, terms);
+  db = Eigen::Map<const Eigen::VectorXd>(dB, terms);
+}
+
+}  // namespace
+
+Eigen::Vector3d cubic_gradient(const TangentFrame& frame, const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv,
+                               const Eigen::VectorXd& value, const Eigen::VectorXd& weight, const Eigen::Vector2d& at,
+                               double scale, int degree) {
+  const Eigen::MatrixXd X = design(uv, weight, scale, degree);
+  const Eigen::VectorXd y = weight.cwiseSqrt().cwiseProduct(value);
   const Eigen::VectorXd c = X.colPivHouseholderQr().solve(y);
+  const Eigen::Index terms = X.cols();
   const double a = at[0] / scale, b = at[1] / scale;
   double ga = c[1], gb = c[2];
   if (terms >= 6) {
@@ -46,6 +66,32 @@ Eigen::Vector3d cubic_gradient(const TangentFrame& frame, const Eigen::Matrix<do
     gb += c[7] * a * a + 2 * c[8] * a * b + 3 * c[9] * b * b;
   }
   return (ga * frame.e1 + gb * frame.e2) / scale;
+}
+
+Eigen::Matrix<double, 2, Eigen::Dynamic> gradient_operator(const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv,
+                                                           const Eigen::VectorXd& weight, const Eigen::Vector2d& at,
+                                                           double scale, int degree) {
+  const Eigen::MatrixXd X = design(uv, weight, scale, degree);
+  const Eigen::Index n = X.rows(), terms = X.cols();
+  Eigen::Matrix<double, 2, Eigen::Dynamic> G = Eigen::Matrix<double, 2, Eigen::Dynamic>::Zero(2, n);
+  if (n == 0) return G;
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(X);
+  // Eigen's solve keeps the first r = nonzeroPivots() pivoted columns: c = P [R₁₁⁻¹ Q₁ᵀ y; 0],
+  // so the functional d·c is (Q₁ R₁₁⁻ᵀ (Pᵀd)₁..r)ᵀ y: one triangular solve and one Q per derivative.
+  const Eigen::Index r = qr.nonzeroPivots();
+  if (r == 0) return G;
+  Eigen::VectorXd da, db;
+  monomial_derivatives(int(terms), at, scale, da, db);
+  const Eigen::VectorXd sw = weight.cwiseSqrt();
+  const auto R = qr.matrixQR().topLeftCorner(r, r).triangularView<Eigen::Upper>();
+  for (int k = 0; k < 2; ++k) {
+    const Eigen::VectorXd pd = qr.colsPermutation().transpose() * (k == 0 ? da : db);
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
+    q.head(r) = R.transpose().solve(pd.head(r));
+    q = qr.householderQ() * q;
+    G.row(k) = sw.cwiseProduct(q).transpose() / scale;
+  }
+  return G;
 }
 
 }  // namespace tec::coverage

@@ -20,4 +20,12 @@ Eigen::Vector3d cubic_gradient(const TangentFrame& frame, const Eigen::Matrix<do
                                const Eigen::VectorXd& value, const Eigen::VectorXd& weight, const Eigen::Vector2d& at,
                                double scale, int degree = 3);
 
+// The same fit as a linear map: the 2 × n matrix G with (G · value) the gradient's components
+// on the frame's e1, e2 — G · value = cubic_gradient(…, value, …) for every value vector (the
+// fit depends on the values only linearly, to rounding). Several fields on one neighbourhood
+// then cost one fit: the multiscale controller's ladder of potentials.
+Eigen::Matrix<double, 2, Eigen::Dynamic> gradient_operator(const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv,
+                                                           const Eigen::VectorXd& weight, const Eigen::Vector2d& at,
+                                                           double scale, int degree = 3);
+
 }  // namespace tec::coverage

@@ -25,7 +25,10 @@ double wrap(double a) {  // to (-π, π]
 
 double scale_of(const Options& o) {
   switch (o.shape) {
-    case Shape::square: return o.size / 2;
+    case Shape::square:
+    case Shape::corner:
+    case Shape::saddle:
+    case Shape::strip: return o.size / 2;
     case Shape::torus: return 2 * o.tube_radius;
     default: return o.radius;
   }
@@ -33,7 +36,10 @@ double scale_of(const Options& o) {
 
 double x_extent(const Options& o) {
   switch (o.shape) {
-    case Shape::square: return o.size / 2;
+    case Shape::square:
+    case Shape::saddle:
+    case Shape::strip: return o.size / 2;
+    case Shape::corner: return o.size;  // x from 0 to size: the density ramp spans [−size, size]
     case Shape::torus: return o.radius + o.tube_radius;
     default: return o.radius;
   }
@@ -52,6 +58,20 @@ Sample torus_at(const Options& o, double phi, double theta) {
           Eigen::Vector3d(std::cos(theta) * std::cos(phi), std::cos(theta) * std::sin(phi), std::sin(theta))};
 }
 const Eigen::Vector3d kUp(0, 0, 1);
+// The corner's faces: 0 the floor z = 0, 1 the wall x = 0, 2 the wall y = 0; (a, b) in [0, size]².
+Sample corner_at(int face, double a, double b) {
+  switch (face) {
+    case 0: return {Eigen::Vector3d(a, b, 0), kUp};
+    case 1: return {Eigen::Vector3d(0, a, b), Eigen::Vector3d(1, 0, 0)};
+    default: return {Eigen::Vector3d(a, 0, b), Eigen::Vector3d(0, 1, 0)};
+  }
+}
+Sample saddle_at(const Options& o, double x, double y) {
+  const double R = o.radius;
+  return {Eigen::Vector3d(x, y, (x * x - y * y) / (2 * R)), Eigen::Vector3d(-x / R, y / R, 1).normalized()};
+}
+// The saddle's area element √(1 + |∇z|²), largest at the square's corners.
+double saddle_area_element(const Options& o, double x, double y) { return std::sqrt(1 + (x * x + y * y) / (o.radius * o.radius)); }
 
 Sample random_sample(const Options& o, Rng& rng) {
   switch (o.shape) {
@@ -71,6 +91,20 @@ Sample random_sample(const Options& o, Rng& rng) {
       const double r = o.radius * std::sqrt(rng.uniform()), phi = rng.uniform(0, 2 * kPi);
       return {Eigen::Vector3d(r * std::cos(phi), r * std::sin(phi), 0), kUp};
     }
+    case Shape::corner: {
+      const int face = std::min(2, int(rng.uniform() * 3));
+      const double a = rng.uniform(0, o.size), b = rng.uniform(0, o.size);
+      return corner_at(face, a, b);
+    }
+    case Shape::saddle: {
+      const double top = saddle_area_element(o, o.size / 2, o.size / 2);
+      for (;;) {  // rejection on the area element: uniform on the surface, not in (x, y)
+        const double x = rng.uniform(-o.size / 2, o.size / 2), y = rng.uniform(-o.size / 2, o.size / 2);
+        if (rng.uniform() * top <= saddle_area_element(o, x, y)) return saddle_at(o, x, y);
+      }
+    }
+    case Shape::strip:
+      return {Eigen::Vector3d(rng.uniform(-o.size / 2, o.size / 2), rng.uniform(-o.width / 2, o.width / 2), 0), kUp};
     case Shape::torus: {
       const double phi = rng.uniform(0, 2 * kPi);
       // Area element ∝ R + r cos θ: rejection keeps the density uniform.
@@ -110,6 +144,29 @@ std::vector<Sample> regular_samples(const Options& o) {
                          kUp});
       break;
     }
+    case Shape::corner: {
+      const auto m = std::size_t(std::max(2.0, std::round(std::sqrt(double(n) / 3))));
+      for (int face = 0; face < 3; ++face)
+        for (std::size_t i = 0; i < m; ++i)
+          for (std::size_t j = 0; j < m; ++j)
+            out.push_back(corner_at(face, o.size * (double(j) + 0.5) / double(m), o.size * (double(i) + 0.5) / double(m)));
+      break;
+    }
+    case Shape::saddle: {  // a lattice in (x, y): denser in area where the saddle is flat
+      const auto m = std::size_t(std::max(2.0, std::round(std::sqrt(double(n)))));
+      for (std::size_t i = 0; i < m; ++i)
+        for (std::size_t j = 0; j < m; ++j)
+          out.push_back(saddle_at(o, o.size * ((double(j) + 0.5) / double(m) - 0.5), o.size * ((double(i) + 0.5) / double(m) - 0.5)));
+      break;
+    }
+    case Shape::strip: {
+      const double spacing = std::sqrt(o.size * o.width / double(n));
+      const auto mx = std::size_t(std::max(2.0, std::round(o.size / spacing))), my = std::size_t(std::max(1.0, std::round(o.width / spacing)));
+      for (std::size_t i = 0; i < my; ++i)
+        for (std::size_t j = 0; j < mx; ++j)
+          out.push_back({Eigen::Vector3d(o.size * ((double(j) + 0.5) / double(mx) - 0.5), o.width * ((double(i) + 0.5) / double(my) - 0.5), 0), kUp});
+      break;
+    }
     case Shape::disk:
       for (std::size_t i = 0; i < n; ++i) {  // Vogel's sunflower spiral
         const double r = o.radius * std::sqrt((double(i) + 0.5) / double(n)), phi = double(i) * kGoldenAngle;
@@ -126,6 +183,15 @@ std::vector<Sample> regular_samples(const Options& o) {
     }
   }
   return out;
+}
+
+// The corner's faces unfolded into the plane around the floor: the wall x = 0 to x < 0, the
+// wall y = 0 to y < 0 (lengths kept within each face). A point belongs to the face it is
+// nearest (the smallest coordinate is the one that is 0 on its face).
+Eigen::Vector2d corner_unfold(const Eigen::Vector3d& p) {
+  if (p.x() <= p.y() && p.x() < p.z()) return {-p.z(), p.y()};
+  if (p.y() < p.x() && p.y() < p.z()) return {p.x(), -p.z()};
+  return {p.x(), p.y()};
 }
 
 // Where the target is centred, as the shape's own coordinates.
@@ -160,6 +226,7 @@ Centre centre_of(const Options& o) {
       case Shape::hemisphere: q = Eigen::Vector3d(0, 0, -R); break;
       case Shape::cylinder: q = Eigen::Vector3d(R, 0, o.height / 2); break;
       case Shape::torus: q = Eigen::Vector3d(R + o.tube_radius, 0, 0); break;
+      case Shape::corner: q = Eigen::Vector3d(o.size / 2, o.size / 2, 0); break;
       default: q = Eigen::Vector3d::Zero();
     }
   }
@@ -177,9 +244,17 @@ Centre centre_of(const Options& o) {
       break;
     case Shape::square:
     case Shape::disk:
+    case Shape::saddle:
+    case Shape::strip:
       c.a = q.x();
       c.b = q.y();
       break;
+    case Shape::corner: {  // the centre in the corner's unfolding
+      const Eigen::Vector2d f = corner_unfold(q);
+      c.a = f.x();
+      c.b = f.y();
+      break;
+    }
     case Shape::torus:
       c.a = std::atan2(q.y(), q.x());
       c.b = std::atan2(q.z(), std::hypot(q.x(), q.y()) - R);
@@ -203,7 +278,13 @@ Eigen::Vector2d chart(const Options& o, const Centre& c, const Eigen::Vector3d& 
     }
     case Shape::cylinder: return {o.radius * wrap(std::atan2(p.y(), p.x()) - c.a), p.z() - c.b};
     case Shape::square:
-    case Shape::disk: return {p.x() - c.a, p.y() - c.b};
+    case Shape::disk:
+    case Shape::strip: return {p.x() - c.a, p.y() - c.b};
+    case Shape::saddle: return {p.x() - c.a, p.y() - c.b};  // the plan view: lengths within the slope's stretch
+    case Shape::corner: {
+      const Eigen::Vector2d f = corner_unfold(p);
+      return {f.x() - c.a, f.y() - c.b};
+    }
     case Shape::torus: {
       const double phi = std::atan2(p.y(), p.x()), th = std::atan2(p.z(), std::hypot(p.x(), p.y()) - o.radius);
       return {(o.radius + o.tube_radius * std::cos(c.b)) * wrap(phi - c.a), o.tube_radius * wrap(th - c.b)};
@@ -234,9 +315,15 @@ bool painted(Target t, const Eigen::Vector2d& uv, double L) {
 void check_options(const Options& o) {
   auto bad = [](const std::string& what) { fail(Exit::usage, "", what); };
   if (o.n < 1) bad("--points must be at least 1");
-  if (o.shape != Shape::square && !(o.radius > 0)) bad("--radius must be positive");
+  if (o.shape != Shape::square && o.shape != Shape::corner && o.shape != Shape::strip && !(o.radius > 0))
+    bad("--radius must be positive");
   if (o.shape == Shape::cylinder && !(o.height > 0)) bad("--height must be positive");
-  if (o.shape == Shape::square && !(o.size > 0)) bad("--size must be positive");
+  if ((o.shape == Shape::square || o.shape == Shape::corner || o.shape == Shape::saddle || o.shape == Shape::strip) &&
+      !(o.size > 0))
+    bad("--size must be positive");
+  if (o.shape == Shape::strip && !(o.width > 0)) bad("--width must be positive");
+  if (o.holes < 0 || o.holes > 1000) bad("--holes must be between 0 and 1000");
+  if (o.holes > 0 && !(o.hole_radius > 0)) bad("--hole-radius must be positive");
   if (o.shape == Shape::torus && !(o.tube_radius > 0)) bad("--tube-radius must be positive");
   if (o.shape == Shape::torus && !(o.tube_radius < o.radius)) bad("torus: --tube-radius must be smaller than --radius");
   if (!(o.noise >= 0)) bad("--noise must be non-negative");
@@ -255,6 +342,9 @@ std::optional<Shape> parse_shape(const std::string& s) {
   if (s == "square" || s == "plate") return Shape::square;
   if (s == "disk") return Shape::disk;
   if (s == "torus") return Shape::torus;
+  if (s == "corner") return Shape::corner;
+  if (s == "saddle") return Shape::saddle;
+  if (s == "strip") return Shape::strip;
   return std::nullopt;
 }
 std::optional<Sampling> parse_sampling(const std::string& s) {
@@ -278,6 +368,9 @@ const char* shape_name(Shape s) {
     case Shape::square: return "square";
     case Shape::disk: return "disk";
     case Shape::torus: return "torus";
+    case Shape::corner: return "corner";
+    case Shape::saddle: return "saddle";
+    case Shape::strip: return "strip";
   }
   return "?";
 }
@@ -305,7 +398,22 @@ Cloud generate(const Options& o) {
       if (visible(s)) surface.push_back(s);
     }
   }
-  if (surface.empty()) fail(Exit::usage, "", "no surface point is visible from --view");
+  if (o.holes > 0) {
+    // Hole centres are surface samples of their own stream, so the points that remain are
+    // those of the same capture without holes.
+    Rng hole_rng(o.seed ^ 0x9e3779b97f4a7c15ull);
+    std::vector<Eigen::Vector3d> centres;
+    for (int k = 0; k < o.holes; ++k) centres.push_back(random_sample(o, hole_rng).p);
+    const double r2 = o.hole_radius * o.hole_radius;
+    surface.erase(std::remove_if(surface.begin(), surface.end(),
+                                 [&](const Sample& s) {
+                                   for (const Eigen::Vector3d& c : centres)
+                                     if ((s.p - c).squaredNorm() < r2) return true;
+                                   return false;
+                                 }),
+                  surface.end());
+  }
+  if (surface.empty()) fail(Exit::usage, "", "no surface point is visible from --view (or the holes took them all)");
   const Centre centre = centre_of(o);
   const double L = o.target_size > 0 ? o.target_size : 0.5 * scale_of(o);
   const auto ns = Eigen::Index(surface.size());
@@ -347,6 +455,16 @@ double area(const Options& o) {
     case Shape::square: return o.size * o.size;
     case Shape::disk: return kPi * o.radius * o.radius;
     case Shape::torus: return 4 * kPi * kPi * o.radius * o.tube_radius;
+    case Shape::corner: return 3 * o.size * o.size;
+    case Shape::strip: return o.size * o.width;
+    case Shape::saddle: {  // ∫∫ √(1 + (x² + y²)/R²) over the square: midpoint rule, 400² cells
+      const int m = 400;
+      double sum = 0;
+      for (int i = 0; i < m; ++i)
+        for (int j = 0; j < m; ++j)
+          sum += saddle_area_element(o, o.size * ((j + 0.5) / m - 0.5), o.size * ((i + 0.5) / m - 0.5));
+      return sum * o.size * o.size / (double(m) * m);
+    }
   }
   return 0;
 }
@@ -379,7 +497,8 @@ std::vector<double> bessel_derivative_zeros(int m, int count) {
 }  // namespace
 
 std::vector<double> analytic_eigenvalues(const Options& o, int k) {
-  if (o.view || o.shape == Shape::torus || k <= 0) return {};
+  if (o.view || o.holes > 0 || o.shape == Shape::torus || o.shape == Shape::corner || o.shape == Shape::saddle || k <= 0)
+    return {};
   std::vector<double> ev;
   const double R = o.radius;
   auto push = [&](double v, int mult) {
@@ -406,7 +525,13 @@ std::vector<double> analytic_eigenvalues(const Options& o, int k) {
       for (int m = 0; m < range / 2 + 2; ++m)
         for (double j : bessel_derivative_zeros(m, range / 2 + 2)) push(j * j / (R * R), m == 0 ? 1 : 2);
       break;
-    case Shape::torus: break;
+    case Shape::strip:
+      for (int a = 0; a < range; ++a)
+        for (int b = 0; b < range; ++b) push(kPi * kPi * (a * a / (o.size * o.size) + b * b / (o.width * o.width)), 1);
+      break;
+    case Shape::torus:
+    case Shape::corner:
+    case Shape::saddle: break;
   }
   std::sort(ev.begin(), ev.end());
   ev.resize(std::min<std::size_t>(ev.size(), std::size_t(k)));
@@ -416,7 +541,7 @@ std::vector<double> analytic_eigenvalues(const Options& o, int k) {
 nlohmann::json analytic(const Options& o, int k) {
   nlohmann::json j;
   j["shape"] = shape_name(o.shape);
-  j["area"] = o.view ? nlohmann::json(nullptr) : nlohmann::json(area(o));
+  j["area"] = o.view || o.holes > 0 ? nlohmann::json(nullptr) : nlohmann::json(area(o));
   const auto ev = analytic_eigenvalues(o, k);
   j["eigenvalues"] = ev.empty() ? nlohmann::json(nullptr) : nlohmann::json(ev);
   return j;

@@ -16,7 +16,10 @@
 
 namespace tec::synth {
 
-enum class Shape { sphere, hemisphere, cylinder, square, disk, torus };
+// corner: the inside of a box's corner (three square faces of side `size` meeting at the
+// origin); saddle: z = (x² − y²) / (2 radius) over a square of side `size`; strip: a `size` ×
+// `width` rectangle.
+enum class Shape { sphere, hemisphere, cylinder, square, disk, torus, corner, saddle, strip };
 enum class Sampling { uniform, uneven, regular };
 enum class Target { none, x, disk, stripes };
 
@@ -27,11 +30,14 @@ struct Options {
   double height = 0.1;         // cylinder
   double size = 0.2;           // square side
   double tube_radius = 0.02;   // torus
+  double width = 0.03;         // strip
   Sampling sampling = Sampling::uniform;
   double uneven_ratio = 4.0;   // uneven: density ratio between the two ends along x
   double noise = 0.0;          // std of the offset along the normal (m)
   std::optional<Eigen::Vector3d> view;  // partial capture: keep points facing a camera looking along view
   double outliers = 0.0;       // outliers added, as a fraction of n, uniform in the enlarged bounding box
+  int holes = 0;               // holes cut into the surface: balls of hole_radius around seeded surface points
+  double hole_radius = 0.01;
   Target target = Target::none;
   std::optional<Eigen::Vector3d> target_at;  // centre of the target (projected onto the surface)
   double target_size = 0.0;    // half-extent of the target (m); 0: half the shape's scale

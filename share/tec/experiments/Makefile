@@ -5,6 +5,7 @@
 #   make -C share/tec/experiments tiny          12 coverage runs (the Slurm test's grid)
 #   make ... GRID=full timing                   one study: prep timing coverage closed compare figures
 #   make ... GRID=full compare-figures          the controller comparison (docs/comparison.md) alone
+#   make ... GRID=full robust robust-figures    the robustness corpus (issue 18; docs/comparison.md)
 #   make ... GRID=full table                    print the runs as TSV (what share/tec/slurm runs)
 #
 # Variables: OUT (default results/GRID here), BIN (the tools' folder; default the build
@@ -27,7 +28,7 @@ DATA ?= $(abspath $(ROOT)/../shared/data)
 THREADS ?= 1
 
 GRIDS := tiny quick full
-.PHONY: all help table clean prep timing coverage closed compare compare-figures figures $(GRIDS)
+.PHONY: all help table clean prep timing coverage closed compare compare-figures robust robust-figures figures $(GRIDS)
 all: figures
 
 # `make quick` and friends: the whole sweep of that grid in a make of its own.
@@ -57,9 +58,12 @@ timing: $(STUDY_timing)
 coverage: $(STUDY_coverage)
 closed: $(STUDY_closed)
 compare: $(STUDY_compare)
+robust: $(STUDY_robust)
 figures: $(STUDY_figures)
 # The comparison's figures and table alone (they need only the compare runs).
 compare-figures: $(filter $(OUT)/figures/compare%,$(STUDY_figures))
+# The robustness study's figures and tables alone (docs/comparison.md).
+robust-figures: $(filter $(OUT)/figures/robust%,$(STUDY_figures))
 
 table:
 	@cat '$(OUT)/runs.tsv'

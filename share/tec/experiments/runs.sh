@@ -22,19 +22,20 @@ tiny) # the Slurm test's grid: 12 coverage runs on the bowl, one small timing ch
   TIMING_NP="1000" TIMING_NM="25" TIMING_STEPS=50 NAIVE_NP_MAX=1000 TIMING_VOXELS=""
   OBJECTS="bowl" COVER_NM="25 100" COVER_ALPHA="1 10" COVER_STARTS="0 1 2" COVER_STEPS=200
   CLOSED_PAUSE="" CLOSED_STARTS="" CLOSED_STEPS=0 CLOSED_ALPHA="" FIG9_NM=100 FIG9_ALPHA=10
-  COMPARE_STARTS="" COMPARE_GOAL=0 ;;
+  COMPARE_STARTS="" COMPARE_GOAL=0 ROBUST_STARTS="" ROBUST_VARIANTS="" ;;
 quick) # minutes on a laptop: every study and figure on a reduced grid (CI runs it)
   TIMING_NP="1000 3000 10000" TIMING_NM="25 100" TIMING_STEPS=100 NAIVE_NP_MAX=10000 TIMING_VOXELS="0.003 0.005"
   OBJECTS="bowl cup plate" COVER_NM="25 100 200" COVER_ALPHA="1 10 100" COVER_STARTS="0 1 2" COVER_STEPS=1000
   CLOSED_PAUSE="none 100 500" CLOSED_STARTS="0 1 2" CLOSED_STEPS=1000 CLOSED_ALPHA="10 auto" FIG9_NM=200 FIG9_ALPHA=10
-  COMPARE_STARTS="0 1" COMPARE_GOAL=0.6 ;;
+  COMPARE_STARTS="0 1" COMPARE_GOAL=0.6 ROBUST_STARTS="0 1" ROBUST_VARIANTS="default tec-0.1" ;;
 full) # the paper's grid: 3 objects x 4 n_M x 5 alpha x 10 starts, n_P to a million
   TIMING_NP="1000 3000 10000 30000 100000 300000 1000000" TIMING_NM="25 50 100 200" TIMING_STEPS=200
   NAIVE_NP_MAX=1000000 TIMING_VOXELS="0.0015 0.002 0.003 0.005"
   OBJECTS="bowl cup plate" COVER_NM="25 50 100 200" COVER_ALPHA="1 5 10 50 100" COVER_STARTS="0 1 2 3 4 5 6 7 8 9"
   COVER_STEPS=1000 CLOSED_PAUSE="none 100 200 500" CLOSED_STARTS="0 1 2 3 4 5 6 7 8 9" CLOSED_STEPS=2000
   CLOSED_ALPHA="10 auto"
-  FIG9_NM=200 FIG9_ALPHA=10 COMPARE_STARTS="0 1 2 3 4 5 6 7 8 9" COMPARE_GOAL=0.6 ;;
+  FIG9_NM=200 FIG9_ALPHA=10 COMPARE_STARTS="0 1 2 3 4 5 6 7 8 9" COMPARE_GOAL=0.6
+  ROBUST_STARTS="0 1 2 3 4 5 6 7 8 9" ROBUST_VARIANTS="default tec-0.1 diffusion-a10 smc greedy" ;;
 *) echo "runs.sh: GRID must be tiny, quick or full, not '$GRID'" >&2; exit 64 ;;
 esac
 
@@ -151,6 +152,64 @@ for o in $COMPARE_OBJECTS; do
   done; done
 done
 
+# Robustness (issue 18): the coverage corpus, fourteen surfaces tec-synth makes (partial
+# captures with open rims, holes, a box corner, a saddle, thin strips, closed surfaces, uneven
+# density, outliers, a 10x scale) with targets small and far, in several patches, large and
+# diffuse, and agent radii of 3 to 8 mean spacings; ten starts each, drawn on the same visible
+# surface by tec-synth with their own seed. Split before any parameter was chosen: the `dev`
+# half is what the defaults were tuned on, the `held` half only reported (docs/comparison.md).
+# Limits: v_max = a_max = 0.4 r_a per step (the paper's 3 mm with r_a = 7.5 mm), 1000 steps.
+#   robust_surface NAME -> half | tec-synth shape options | tec-target options | radius
+robust_surface() {
+  case $1 in
+  cup-rim) echo "dev|--shape cylinder --radius 0.04 --height 0.1 --view -1,0,0 --noise 0.0005|--disk 0.028,0.028,0.092,0.01|5h" ;;
+  bowl-rim) echo "dev|--shape hemisphere --radius 0.05 --noise 0.0003|--disk 0.045,0,-0.02,0.01|4h" ;;
+  sphere-three) echo "dev|--shape sphere --radius 0.05|--disk 0,0,0.05,0.012 --disk 0.0433,0,-0.025,0.012 --disk -0.0217,-0.0375,-0.025,0.012|6h" ;;
+  corner-two) echo "dev|--shape corner --size 0.1 --noise 0.0003|--disk 0,0.07,0.07,0.015 --disk 0.07,0,0.07,0.015|5h" ;;
+  strip-ends) echo "dev|--shape strip --size 0.3 --width 0.04 -n 2500|--disk -0.13,0,0,0.02 --disk 0.13,0,0,0.02|3h" ;;
+  plate-holes) echo "dev|--shape square --size 0.2 -n 3500 --sampling uneven --uneven-ratio 4 --holes 4 --hole-radius 0.015|--gaussian 0.04,0.03,0,0.03|8h" ;;
+  torus-small) echo "dev|--shape torus --radius 0.02 --tube-radius 0.007|--disk 0.013,0,0,0.004|4h" ;;
+  cylinder-outliers) echo "held|--shape cylinder --radius 0.05 --height 0.12 --view 0,-1,0 --noise 0.001 --outliers 0.02|--disk 0,0.05,0.02,0.01 --disk 0.035,0.035,0.1,0.01 --disk -0.045,0.02,0.06,0.01|5h" ;;
+  saddle-corner) echo "held|--shape saddle --size 0.16 --radius 0.1|--disk 0.07,0.07,0,0.012|6h" ;;
+  sphere-big) echo "held|--shape sphere --radius 0.5 --view 0,0,-1 --noise 0.005|--disk 0.354,0,0.354,0.1|5h" ;;
+  bowl-holes) echo "held|--shape hemisphere --radius 0.06 --holes 3 --hole-radius 0.01 --target stripes --target-size 0.04 -n 3500|--red-full|3h" ;;
+  torus-top) echo "held|--shape torus --radius 0.05 --tube-radius 0.025 --view 0,0,-1 -n 3500|--disk 0.05,0,0.025,0.012 --disk -0.05,0,0.025,0.012|7h" ;;
+  disk-uneven) echo "held|--shape disk --radius 0.08 --sampling uneven --uneven-ratio 6|--gaussian -0.04,0,0,0.03 --disk 0.05,0.03,0,0.01|4h" ;;
+  band) echo "held|--shape cylinder --radius 0.06 --height 0.03|--disk 0.06,0,0.015,0.012 --disk -0.06,0,0.015,0.012|3h" ;;
+  esac
+}
+ROBUST_SURFACES="cup-rim bowl-rim sphere-three corner-two strip-ends plate-holes torus-small cylinder-outliers saddle-corner sphere-big bowl-holes torus-top disk-uneven band"
+robust_options() {
+  case $1 in
+  default) echo "" ;;
+  tec-0.1) echo "--preset tec-0.1" ;;
+  diffusion-a10) echo "--controller diffusion --alpha 10" ;;
+  *) echo "--controller $1" ;;
+  esac
+}
+field() { echo "$1" | cut -d'|' -f"$2"; }
+if [ -n "$ROBUST_STARTS" ]; then
+  k=0
+  for o in $ROBUST_SURFACES; do
+    k=$((k + 1))
+    d=$(robust_surface $o)
+    half=$(field "$d" 1) shape=$(field "$d" 2) tgt=$(field "$d" 3) rad=$(field "$d" 4)
+    q="$P/robust/$o"
+    n="-n 3000"
+    case $shape in *" -n "*) n="" ;; esac
+    emit prep 0 "$q.ply" "" "${BIN}tec-synth $shape $n --seed $((40 + k)) -o $q.ply --summary $q.ply.json -q"
+    # The starts: ten points of the same (clean, visible) surface, a seed of their own.
+    starts_shape=$(echo "$shape" | sed -e 's/--noise [^ ]*//' -e 's/--outliers [^ ]*//' -e 's/--holes [^ ]*//' -e 's/--hole-radius [^ ]*//' -e 's/--sampling [^ ]*//' -e 's/--uneven-ratio [^ ]*//' -e 's/--target [^ ]*//' -e 's/--target-size [^ ]*//' -e 's/-n [0-9]*//')
+    emit prep 0 "$q.starts.csv" "" "${BIN}tec-synth $starts_shape -n 10 --seed $((140 + k)) -o $q.starts.csv -q"
+    emit prep 1 "$q.h5" "$q.ply" "${BIN}tec-laplace $q.ply --eigs 200 $T -o $q.h5 --summary $q.json -q"
+    emit prep 2 "$q.target.h5" "$q.h5" "${BIN}tec-target $q.h5 $tgt -o $q.target.h5 --summary $q.target.json -q"
+    for v in $ROBUST_VARIANTS; do for s in $ROBUST_STARTS; do
+      r="$OUT/robust/$half/$o/$v-s$s"
+      emit robust 3 "$r.h5" "$q.target.h5 $q.starts.csv" "${BIN}tec-cover $q.target.h5 $(robust_options $v) --tag $v --modes 200 --starts $q.starts.csv --start-index $s --radius $rad --v-max 0.4r --a-max 0.4r --steps 1000 --seed $((s + 1)) --lean $T -o $r.h5 --summary $r.json -q"
+    done; done
+  done
+fi
+
 # Figures and tables (level 9: after every run).
 timing_targets() { # family
   fam=$1
@@ -218,8 +277,33 @@ if [ -n "$all_compare" ]; then
   emit figures 9 "$F/compare.md" "$all_compare" "${BIN}tec-eval $all_compare --metric epsilon_p --group-by dir,tag --goal $COMPARE_GOAL -q --table $F/compare.md --summary $F/compare.json"
   emit figures 9 "$F/compare.csv" "$all_compare" "${BIN}tec-eval $all_compare --metric epsilon_p --group-by dir,tag --goal $COMPARE_GOAL -q --table $F/compare.csv"
 fi
+# Robustness: per half, the table over surfaces and variants (success = epsilon_p <= 0.6
+# within the 1000 steps), the same per variant over the whole half, and per surface the
+# epsilon_p curves and the first start's path of each variant.
+if [ -n "$ROBUST_STARTS" ]; then
+  for half in dev held; do
+    hr=""
+    for o in $ROBUST_SURFACES; do
+      [ "$(field "$(robust_surface $o)" 1)" = $half ] || continue
+      sr=""
+      for v in $ROBUST_VARIANTS; do for s in $ROBUST_STARTS; do sr="$sr $OUT/robust/$half/$o/$v-s$s.h5"; done; done
+      sr=${sr# }
+      hr="$hr $sr"
+      emit figures 9 "$F/robust-$o.png" "$sr" "${BIN}tec-eval $sr --metric epsilon_p --group-by tag -q --plot $F/robust-$o.png --title 'Robustness ($half: $o): epsilon_p, $(echo $ROBUST_STARTS | wc -w) starts' --csv $F/robust-$o.csv"
+      s0=$(echo $ROBUST_STARTS | cut -d' ' -f1)
+      for v in $ROBUST_VARIANTS; do
+        emit figures 9 "$F/robust-path-$o-$v.png" "$OUT/robust/$half/$o/$v-s$s0.h5" "${BIN}tec-eval $OUT/robust/$half/$o/$v-s$s0.h5 -q --render $F/robust-path-$o-$v.png --color-by p --title '$v ($o, start $s0)'"
+      done
+    done
+    hr=${hr# }
+    emit figures 9 "$F/robust-$half.md" "$hr" "${BIN}tec-eval $hr --metric epsilon_p --group-by dir,tag --goal 0.6 -q --table $F/robust-$half.md --summary $F/robust-$half.json"
+    emit figures 9 "$F/robust-$half.csv" "$hr" "${BIN}tec-eval $hr --metric epsilon_p --group-by dir,tag --goal 0.6 -q --table $F/robust-$half.csv"
+    emit figures 9 "$F/robust-$half-variants.md" "$hr" "${BIN}tec-eval $hr --metric epsilon_p --group-by tag --goal 0.6 -q --table $F/robust-$half-variants.md"
+  done
+fi
 # The results index: every run's summary.
 dirs="$P $OUT/timing $OUT/coverage"
 [ -n "$CLOSED_PAUSE" ] && dirs="$dirs $OUT/closed"
 [ -n "$COMPARE_STARTS" ] && dirs="$dirs $OUT/compare"
+[ -n "$ROBUST_STARTS" ] && dirs="$dirs $OUT/robust"
 emit figures 9 "$OUT/index.json" "${ALL_RUNS# }" "${BIN}tec-collect $dirs --index $OUT/index.json --table $OUT/index.csv --columns dir,file,tool,points,steps,epsilon,timings.total_s -q"

@@ -1,0 +1,57 @@
+#pragma once
+// tec-cover as a library function: tools/tec-cover.cpp declares the options into a
+// CoverCommand and calls run_cover_command. The presets, the derived defaults and the JSON
+// summary live here, next to the Options they resolve, so the summary reports the values in
+// effect (a preset's included).
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "tec/coverage/cover.hpp"
+
+namespace tec::cli {
+class Tool;
+}
+
+namespace tec::coverage {
+
+// The command line as given: names (strings) and numbers, before presets and defaults.
+struct CoverCommand {
+  std::string input, output, target_file, starts_file, start_index = "0", ply, tag;
+  std::string preset = "default", controller = "multiscale", edge = "slide";
+  std::string footprint = "cga", heat = "spectral", gradient = "agent", dynamics = "second", drive = "unit", alpha = "auto";
+  std::vector<std::string> start;
+  // Lengths as given: metres ("0.0075"), mean spacings ("4h"), agent radii ("0.4r", limits only).
+  std::string radius, v_max, a_max;
+  Options o;
+  double voxel = 0;  // the notebook preset's length unit (0: h)
+  long snapshot_every = 0;
+  bool naive = false, ascii = false, lean = false;
+};
+
+// What the presets are: default (tec's), tec-0.1 (the defaults before the multiscale
+// controller: diffusion at τ = 0.6 r_a², edge stop), notebook (the authors' published loop).
+// `paper` is the name tec 0.1 gave its defaults: taken as default, with a warning.
+const std::vector<std::string>& preset_names();
+
+// Applies the preset (command-line values win: `given` tells which options were set) and the
+// names to `c.o`; Exit::usage for an unknown name. Lengths the preset sets in voxels are
+// resolved later (they need h): see resolve_lengths. Returns warnings.
+std::vector<std::string> apply_preset(CoverCommand& c, const std::function<bool(const std::string&)>& given);
+// The lengths in metres once h is known: --radius, --v-max and --a-max as given (h and r
+// suffixes), else the preset's (the notebook's in voxels: radius 2.5, v_max 1, a_max 2), else
+// the defaults (r_a = 5 h, limits h). Exit::usage for a malformed or non-positive length.
+void resolve_lengths(CoverCommand& c, double h);
+// "0.0075" (metres), "4h" (× h), "0.4r" (× r, when r > 0 is given): the length in metres.
+double parse_length(const std::string& spec, const std::string& option, double h, double r = 0);
+
+// The options in effect, with every derived default resolved (r_a, limits, α at the start,
+// the multiscale ladder, the stall window): the summary's "settings".
+nlohmann::json settings_json(const CoverCommand& c, const Problem& pr, const Result& r);
+
+// The whole tool: reads, runs, writes the outputs and fills tool.summary().
+void run_cover_command(CoverCommand& c, cli::Tool& tool, const std::function<bool(const std::string&)>& given);
+
+}  // namespace tec::coverage

@@ -1,0 +1,483 @@
+#include "tec/coverage/steer.hpp"
+
+#include <algorithm>
+#include <array>
+#include <map>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "tec/core/error.hpp"
+#include "tec/core/random.hpp"
+#include "tec/coverage/poly.hpp"
+#include "tec/coverage/smc.hpp"
+#include "tec/geometry/kdtree.hpp"
+#include "tec/spectral/cholmod.hpp"
+
+namespace tec::coverage {
+namespace {
+
+// The agent's neighbours in its tangent plane (u, v), and which of them is nearest.
+struct TangentPatch {
+  TangentFrame frame;
+  Eigen::Matrix<double, Eigen::Dynamic, 2> uv;
+  Eigen::Index nearest = 0;
+};
+
+TangentPatch tangent_patch(const Points& P, const AgentState& a, const Neighbourhood& nb) {
+  TangentPatch t;
+  t.frame = tangent_frame(a.projected, a.normal);
+  const auto n = Eigen::Index(nb.idx.size());
+  t.uv.resize(n, 2);
+  double best = std::numeric_limits<double>::infinity();
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const Eigen::Vector3d d = P.row(nb.idx[std::size_t(k)]).transpose() - a.projected;
+    t.uv(k, 0) = d.dot(t.frame.e1);
+    t.uv(k, 1) = d.dot(t.frame.e2);
+    if (d.squaredNorm() < best) best = d.squaredNorm(), t.nearest = k;
+  }
+  return t;
+}
+
+// The gradient of the values u_nb at the agent (eq. 38–42): the weighted cubic fit at the
+// agent, or (--gradient nearest-unit) as the published code, the unit gradient of an
+// unweighted fit of the nearest min_neighbors at the nearest point.
+Eigen::Vector3d gradient_at(const Points& P, const AgentState& a, const Neighbourhood& nb, const Eigen::VectorXd& u_nb,
+                            const Options& o, double radius) {
+  const TangentPatch t = tangent_patch(P, a, nb);
+  const auto n = Eigen::Index(nb.idx.size());
+  const Eigen::VectorXd w = Eigen::Map<const Eigen::VectorXd>(nb.weight.data(), n);
+  if (o.gradient == Gradient::agent) return cubic_gradient(t.frame, t.uv, u_nb, w, Eigen::Vector2d::Zero(), radius, o.degree);
+  const Eigen::Index m = std::min<Eigen::Index>(n, o.min_neighbors);  // the list is nearest first
+  const Eigen::Vector3d g = cubic_gradient(t.frame, t.uv.topRows(m), u_nb.head(m), Eigen::VectorXd::Ones(m),
+                                           t.uv.row(t.nearest).transpose(), radius, o.degree);
+  const double len = g.norm();
+  return len > 0 ? Eigen::Vector3d(g / len) : g;
+}
+
+// The paper's diffusion potential u = Φ e^(−λτ) Φᵀ M s (eq. 28), or the published code's heat
+// with memory, or the implicit (backward Euler) step; τ = α h² from the α schedule in force.
+class HeatPotential {
+ public:
+  HeatPotential(const SteerContext& c, const CoverageField& field)
+      : c_(c), H_(c.phi.transpose() * c.M.cwiseProduct(field.target())), coef_(Eigen::VectorXd::Zero(c.phi.cols())) {
+    if (c.o.heat == Heat::implicit && !c.C) fail(Exit::data, "", "--heat implicit needs /laplacian/C");
+  }
+
+  void prepare(long t, const CoverageField& field, Result& res) {
+    const Options& o = c_.o;
+    // No schedule: τ = κ r_a² (the diffusion length follows the agent's size), i.e. α = κ (r_a/h)².
+    const double alpha = o.alpha.empty() ? o.auto_kappa * (c_.radius / c_.h) * (c_.radius / c_.h) : alpha_at(o.alpha, t);
+    if (alpha != alpha_) {
+      alpha_ = alpha;
+      const double tau = alpha * c_.h * c_.h;
+      decay_ = (-tau * c_.lambda.array()).exp().matrix();
+      if (o.heat == Heat::implicit) {
+        const Eigen::Index n = c_.P.rows();
+        Eigen::SparseMatrix<double> A = tau * *c_.C;
+        for (Eigen::Index i = 0; i < n; ++i) A.coeffRef(i, i) += c_.M[i];
+        const auto t0 = std::chrono::steady_clock::now();
+        implicit_ = std::make_unique<spectral::CholmodFactor>(A);
+        res.factorize_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        ++res.factorizations;
+      }
+    }
+    field_ = &field;
+    const double ssum = field.source_sum();
+    if (o.heat == Heat::spectral) {
+      coef_ = decay_.cwiseProduct(field.source_coefficients());
+    } else if (o.heat == Heat::memory) {
+      // u_t = Φ(e^(−λτ) ⊙ ΦᵀM u_{t−1}) + s_t/Σs_t: in coefficients H_t = e^(−λτ) ⊙ H_{t−1} + ΦᵀM s_t/Σs_t.
+      coef_ = decay_.cwiseProduct(H_);
+      memory_norm_ = ssum > 0 ? 1.0 / ssum : 0.0;
+      H_ = coef_ + memory_norm_ * field.source_coefficients();
+    } else {
+      const Eigen::VectorXd ms = c_.M.cwiseProduct(field.source_vector());
+      u_full_.resize(c_.P.rows());
+      implicit_->solve(ms.data(), u_full_.data());
+    }
+  }
+
+  double at(std::uint32_t i) const {
+    if (c_.o.heat == Heat::implicit) return u_full_.size() > 0 ? u_full_[i] : 0.0;
+    double u = c_.phi.row(i).dot(coef_);
+    if (c_.o.heat == Heat::memory) u += memory_norm_ * field_->source(i);
+    return u;
+  }
+
+  Eigen::VectorXd at(const Neighbourhood& nb) const {
+    Eigen::VectorXd u(Eigen::Index(nb.idx.size()));
+    for (std::size_t j = 0; j < nb.idx.size(); ++j) u[Eigen::Index(j)] = at(nb.idx[j]);
+    return u;
+  }
+
+  // Memory: the heat starts as the target itself (as the published code).
+  void remeasured(const CoverageField& field) { H_ = c_.phi.transpose() * c_.M.cwiseProduct(field.target()); }
+
+ private:
+  const SteerContext& c_;
+  double alpha_ = -1;
+  Eigen::VectorXd decay_, H_, coef_, u_full_;
+  double memory_norm_ = 0;
+  const CoverageField* field_ = nullptr;
+  std::unique_ptr<spectral::CholmodFactor> implicit_;
+};
+
+// The paper's controller: the gradient of the diffusion potential at the agent.
+class Diffusion final : public Steering {
+ public:
+  Diffusion(const SteerContext& c, const CoverageField& field) : c_(c), heat_(c, field) {}
+  void prepare(long t, const CoverageField& field, Result& res) override { heat_.prepare(t, field, res); }
+  Steer steer(std::size_t, const AgentState& a, const Neighbourhood& nb, bool) override {
+    const Eigen::VectorXd u = heat_.at(nb);
+    return {gradient_at(c_.P, a, nb, u, c_.o, c_.radius), u.size() > 0 ? u[0] : 0.0};
+  }
+  double potential(std::uint32_t i) const override { return heat_.at(i); }
+  void remeasured(const CoverageField& field) override { heat_.remeasured(field); }
+
+ private:
+  const SteerContext& c_;
+  HeatPotential heat_;
+};
+
+// Spectral multiscale coverage: the gradient of w = Σ Λ_k (p_k − c_k) φ_k.
+class Smc final : public Steering {
+ public:
+  Smc(const SteerContext& c, const CoverageField& field)
+      : c_(c), smc_(c.phi, c.lambda, field.target(), c.o.smc_s), coef_(Eigen::VectorXd::Zero(c.phi.cols())) {}
+  void visited(const Neighbourhood& nb) override {
+    if (!nb.idx.empty()) smc_.visit(c_.phi.row(nb.idx[0]));  // nearest first
+  }
+  void prepare(long, const CoverageField&, Result&) override { coef_ = smc_.field_coefficients(); }
+  Steer steer(std::size_t, const AgentState& a, const Neighbourhood& nb, bool) override {
+    Eigen::VectorXd u(Eigen::Index(nb.idx.size()));
+    for (std::size_t j = 0; j < nb.idx.size(); ++j) u[Eigen::Index(j)] = potential(nb.idx[j]);
+    return {gradient_at(c_.P, a, nb, u, c_.o, c_.radius), u.size() > 0 ? u[0] : 0.0};
+  }
+  double potential(std::uint32_t i) const override { return c_.phi.row(i).dot(coef_); }
+  void remeasured(const CoverageField& field) override { smc_ = SmcState(c_.phi, c_.lambda, field.target(), c_.o.smc_s); }
+  void finish(Result& res) const override { res.smc_metric = smc_.metric(); }
+
+ private:
+  const SteerContext& c_;
+  SmcState smc_;
+  Eigen::VectorXd coef_;
+};
+
+// Greedy: toward the point of largest remaining source within the look-ahead of the agent
+// (the whole cloud's when none is left there), along the surface's tangent. Its potential (for
+// the files and --drive heat) is the paper's diffusion.
+class Greedy final : public Steering {
+ public:
+  Greedy(const SteerContext& c, const CoverageField& field)
+      : c_(c), heat_(c, field), lookahead_(c.o.lookahead > 0 ? c.o.lookahead : 5 * c.radius) {}
+  void prepare(long t, const CoverageField& field, Result& res) override {
+    heat_.prepare(t, field, res);
+    field_ = &field;
+  }
+  Steer steer(std::size_t, const AgentState& a, const Neighbourhood& nb, bool) override {
+    c_.tree.radius(a.projected, lookahead_, near_);
+    double best = 0;
+    Eigen::Index at = -1;
+    for (const auto& e : near_)
+      if (const double s = field_->source(e.first); s > best) best = s, at = e.first;
+    if (at < 0)
+      for (Eigen::Index i = 0; i < c_.P.rows(); ++i)
+        if (const double s = field_->source(std::uint32_t(i)); s > best) best = s, at = i;
+    Eigen::Vector3d d = Eigen::Vector3d::Zero();  // nothing left anywhere: no pull
+    if (at >= 0) {
+      d = c_.P.row(at).transpose() - a.projected;
+      d -= d.dot(a.normal) * a.normal;
+    }
+    return {d, nb.idx.empty() ? 0.0 : heat_.at(nb.idx[0])};
+  }
+  double potential(std::uint32_t i) const override { return heat_.at(i); }
+  void remeasured(const CoverageField& field) override { heat_.remeasured(field); }
+
+ private:
+  const SteerContext& c_;
+  HeatPotential heat_;
+  double lookahead_;
+  const CoverageField* field_ = nullptr;
+  std::vector<std::pair<std::uint32_t, double>> near_;
+};
+
+// Random: a seeded direction in the tangent plane each step.
+class RandomWalk final : public Steering {
+ public:
+  RandomWalk(const SteerContext& c, const CoverageField& field) : heat_(c, field), rng_(c.o.seed) {}
+  void prepare(long t, const CoverageField& field, Result& res) override { heat_.prepare(t, field, res); }
+  Steer steer(std::size_t, const AgentState& a, const Neighbourhood& nb, bool) override {
+    Eigen::Vector3d d(rng_.normal(), rng_.normal(), rng_.normal());
+    d -= d.dot(a.normal) * a.normal;
+    return {d, nb.idx.empty() ? 0.0 : heat_.at(nb.idx[0])};
+  }
+  double potential(std::uint32_t i) const override { return heat_.at(i); }
+  void remeasured(const CoverageField& field) override { heat_.remeasured(field); }
+
+ private:
+  HeatPotential heat_;
+  Rng rng_;
+};
+
+// Multiscale diffusion: the paper's controller where it works, and what it lacks elsewhere.
+//
+// Reach. The paper's potential at τ₀ has a reach of a few √τ₀: farther from the source it is
+// smaller than the truncated basis's ringing, and its gradient there is noise the agent
+// dithers on. A ladder of longer times τ_l = τ₀ 4^l (up to λ₁ τ ≥ 1) reaches farther and needs
+// fewer modes (the filter e^(−λτ) damps the truncated ones). Each step the agent follows the
+// finest level whose field is signal at the agent: positive, and with the highest quarter of
+// the modes carrying at most noise_ratio of its value and of its gradient (the truncation
+// error of a series is of the order of its last terms). Near the source that is τ₀, the
+// paper's controller; elsewhere the first scale that sees the source. All levels share one
+// fit: with G the fit's linear map from values to the gradient and Φ_nb the neighbours' rows,
+// D = G Φ_nb once, then each level's gradient is D (e^(−λτ_l) ⊙ ŝ): O(n_M × neighbours).
+//
+// Balance. A diffused potential sees a small far patch diluted below a thin residue near, so
+// once a patch is covered the agent would circle its residue while whole patches elsewhere
+// wait. Within reach of the steering level, the share of the first source p² that is left is
+// u_l / (e^(−λτ_l) ⊙ Φᵀ M p²) at the agent; where it has stayed below `depletion` times the
+// share left overall for a window of steps (the stall watch's), the agent picks a goal from a
+// ledger of regions — cells of 2 r_a over the target, whose remaining Σ s the field keeps
+// incrementally — among those fresher than the surface overall, the one with the most source
+// left per distance, S_r / (d_r + 2 r_a), and goes straight for it in the tangent plane (the
+// edge rule slides it around rims and holes) until the source around it is fresher than
+// overall or it is there. A stall found by the loop's watch also starts such a journey, to
+// another region than its own and than the goal it stalled on the way to.
+class Multiscale final : public Steering {
+ public:
+  Multiscale(const SteerContext& c, CoverageField& field) : c_(c), coef_(c.phi.cols(), 1) {
+    const Eigen::Index k = c.phi.cols();
+    tail_ = std::max<Eigen::Index>(1, k / 4);
+    build_regions(field);
+    remeasured(field);
+  }
+
+  void remeasured(const CoverageField& field) override {
+    q_hat_ = c_.phi.transpose() * c_.M.cwiseProduct(field.target().cwiseAbs2());
+    p2_sum_ = field.target().squaredNorm();
+    goal_.clear();
+  }
+
+  void prepare(long t, const CoverageField& field, Result& res) override {
+    const Options& o = c_.o;
+    const double alpha = o.alpha.empty() ? o.auto_kappa * (c_.radius / c_.h) * (c_.radius / c_.h) : alpha_at(o.alpha, t);
+    if (alpha != alpha_) {
+      alpha_ = alpha;
+      taus_ = scale_ladder(alpha * c_.h * c_.h, c_.lambda, o.scale_ratio, o.scale_levels);
+      decay_.resize(c_.lambda.size(), Eigen::Index(taus_.size()));
+      for (std::size_t l = 0; l < taus_.size(); ++l) decay_.col(Eigen::Index(l)) = (-taus_[l] * c_.lambda.array()).exp().matrix();
+      if (res.scale_taus.empty()) res.scale_taus = taus_;  // the first ladder (an α schedule may change it)
+      res.scale_steps.resize(std::max(res.scale_steps.size(), taus_.size()), 0);
+    }
+    coef_ = decay_.array().colwise() * field.source_coefficients().array();
+    left_ = p2_sum_ > 0 ? field.source_sum() / p2_sum_ : 0.0;  // the share of the first source left, overall
+    field_ = &field;
+    res_ = &res;
+  }
+
+  Steer steer(std::size_t agent, const AgentState& a, const Neighbourhood& nb, bool escaping) override {
+    Steer out;
+    if (nb.idx.empty()) return out;
+    if (goal_.size() <= agent) goal_.resize(agent + 1, -1), escaping_.resize(agent + 1, false), depleted_for_.resize(agent + 1, 0);
+    int& goal = goal_[agent];
+    fit_operator(a, nb);
+    const auto row = c_.phi.row(nb.idx[0]);
+    const Eigen::Index levels = coef_.cols();
+    // Within reach of level l the share of the first source p² left is u_l / q_l at the agent.
+    const auto share = [&](Eigen::Index l) {
+      const double q = row.dot(decay_.col(l).cwiseProduct(q_hat_));
+      return q > 0 ? row.dot(coef_.col(l)) / q : 0.0;
+    };
+    const auto source = [&](Eigen::Index l) { return coef_.col(l); };
+    const Eigen::Index level = finest_trusted(source, row);
+    // Hysteresis: it leaves where less than `depletion` of the share left overall is left, a
+    // journey ends where more than the overall share is (or at the goal).
+    const bool keep = share(level) >= c_.o.depletion * left_;
+    if (goal >= 0 && (share(level) >= left_ || (a.projected - regions_[std::size_t(goal)].centroid).norm() < c_.radius)) goal = -1;
+    if (goal >= 0 || keep) depleted_for_[agent] = 0;
+    else ++depleted_for_[agent];
+    if (goal < 0 && !keep && depleted_for_[agent] > c_.window) goal = pick_goal(a, -1, -1);
+    // A stall (the loop's watch) starts a journey elsewhere: a goal other than its own region
+    // and than the goal it was stalled on the way to.
+    if (escaping && !escaping_[agent]) goal = pick_goal(a, region_at(nb), goal);
+    escaping_[agent] = escaping;
+    if (goal >= 0) {
+      // Straight for the goal in the tangent plane (the open-edge rule slides it around rims
+      // and holes). Not the goal's heat kernel: with a reflecting (Neumann) rim nearer the goal
+      // than √(2τ) the kernel's maximum lies at the rim, and at coarse τ its gradient leads
+      // there instead.
+      Eigen::Vector3d d = c_.P.row(regions_[std::size_t(goal)].goal).transpose() - a.projected;
+      d -= d.dot(a.normal) * a.normal;
+      out.direction = d;
+      out.level = int(levels);
+    } else {
+      const Eigen::Vector2d grad = D_ * coef_.col(level);
+      out.direction = grad.x() * frame_.e1 + grad.y() * frame_.e2;
+      if (c_.o.gradient == Gradient::nearest_unit && out.direction.norm() > 0) out.direction.normalize();
+      out.level = int(level);
+      ++res_->scale_steps[std::size_t(level)];
+    }
+    out.u_nearest = row.dot(coef_.col(level));
+    out.goal = goal;
+    if (goal >= 0) ++res_->goal_steps;
+    return out;
+  }
+
+  // The finest level: the paper's potential at τ₀.
+  double potential(std::uint32_t i) const override { return c_.phi.row(i).dot(coef_.col(0)); }
+  bool can_escape() const override { return true; }
+  std::vector<double> scale_taus() const override { return taus_; }
+
+ private:
+  struct Region {
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    std::uint32_t goal = 0;  // the region's target point nearest its centroid
+    double first_source = 0;  // Σ p² over its points
+  };
+
+  // Cells of 2 r_a over the target's points, numbered in the order of their grid keys.
+  void build_regions(CoverageField& field) {
+    const double cell = 2 * c_.radius;
+    std::map<std::array<long, 3>, std::vector<std::uint32_t>> cells;
+    for (Eigen::Index i = 0; i < c_.P.rows(); ++i) {
+      if (!(field.target()[i] > 0)) continue;
+      std::array<long, 3> key;
+      for (int d = 0; d < 3; ++d) key[std::size_t(d)] = long(std::floor(c_.P(i, d) / cell));
+      cells[key].push_back(std::uint32_t(i));
+    }
+    std::vector<std::int32_t> region(std::size_t(c_.P.rows()), -1);
+    for (const auto& [key, members] : cells) {
+      Region r;
+      for (std::uint32_t i : members) r.centroid += c_.P.row(i).transpose(), r.first_source += field.target()[i] * field.target()[i];
+      r.centroid /= double(members.size());
+      double best = std::numeric_limits<double>::infinity();
+      for (std::uint32_t i : members) {
+        region[i] = std::int32_t(regions_.size());
+        if (const double d = (c_.P.row(i).transpose() - r.centroid).squaredNorm(); d < best) best = d, r.goal = i;
+      }
+      regions_.push_back(r);
+    }
+    field.track_regions(std::move(region), int(regions_.size()));
+    region_of_ = &field;
+  }
+
+  int region_at(const Neighbourhood& nb) const {
+    const Eigen::Vector3d x = c_.P.row(nb.idx[0]).transpose();
+    const double cell = 2 * c_.radius;
+    int best = -1;
+    double d2 = std::numeric_limits<double>::infinity();
+    for (std::size_t r = 0; r < regions_.size(); ++r)
+      if (const double d = (regions_[r].centroid - x).squaredNorm(); d < d2 && d < cell * cell) d2 = d, best = int(r);
+    return best;
+  }
+
+  // Of the regions fresher than the surface overall (their share of the first source left at
+  // least the overall share), the one with the most source left per distance (not `skip` or
+  // `skip_too`); −1 when none has any.
+  int pick_goal(const AgentState& a, int skip, int skip_too) const {
+    int best = -1;
+    double score = 0;
+    for (std::size_t r = 0; r < regions_.size(); ++r) {
+      if (int(r) == skip || int(r) == skip_too) continue;
+      const double left = field_->region_source(int(r));
+      if (!(left > 0) || left < left_ * regions_[r].first_source) continue;
+      const double s = left / ((regions_[r].centroid - a.projected).norm() + 2 * c_.radius);
+      if (s > score) score = s, best = int(r);
+    }
+    return best;
+  }
+
+  // G (the fit's values-to-gradient map) and D = G Φ_nb for this agent's neighbourhood.
+  void fit_operator(const AgentState& a, const Neighbourhood& nb) {
+    const TangentPatch t = tangent_patch(c_.P, a, nb);
+    frame_ = t.frame;
+    const auto n = Eigen::Index(nb.idx.size());
+    Eigen::Matrix<double, 2, Eigen::Dynamic> G;
+    if (c_.o.gradient == Gradient::agent) {
+      G = gradient_operator(t.uv, Eigen::Map<const Eigen::VectorXd>(nb.weight.data(), n), Eigen::Vector2d::Zero(), c_.radius,
+                            c_.o.degree);
+    } else {
+      const Eigen::Index m = std::min<Eigen::Index>(n, c_.o.min_neighbors);
+      G = Eigen::Matrix<double, 2, Eigen::Dynamic>::Zero(2, n);
+      G.leftCols(m) = gradient_operator(t.uv.topRows(m), Eigen::VectorXd::Ones(m), t.uv.row(t.nearest).transpose(), c_.radius,
+                                        c_.o.degree);
+    }
+    D_.setZero(2, c_.phi.cols());
+    for (Eigen::Index j = 0; j < n; ++j) D_.noalias() += G.col(j) * c_.phi.row(nb.idx[std::size_t(j)]);
+  }
+
+  // The finest level from `from` on whose field (coefficients coefs(l)) is signal at the agent:
+  // positive there, as heat from a positive source is, and with the highest quarter of the
+  // modes carrying at most noise_ratio of both its value and its gradient. The coarsest is
+  // trusted always.
+  template <class Coefficients>
+  Eigen::Index finest_trusted(const Coefficients& coefs, const Eigen::Ref<const Eigen::RowVectorXd>& row,
+                              Eigen::Index from = 0) const {
+    const Eigen::Index levels = coef_.cols();
+    for (Eigen::Index l = from; l + 1 < levels; ++l)
+      if (trusted(coefs(l), row)) return l;
+    return levels - 1;
+  }
+  bool trusted(const Eigen::Ref<const Eigen::VectorXd>& c, const Eigen::Ref<const Eigen::RowVectorXd>& row) const {
+    const double rho = c_.o.noise_ratio;
+    const double value = row.dot(c), value_tail = row.tail(tail_).dot(c.tail(tail_));
+    if (!(value > 0) || std::abs(value_tail) > rho * value) return false;
+    const Eigen::Vector2d full = D_ * c, tail = D_.rightCols(tail_) * c.tail(tail_);
+    return full.squaredNorm() > 0 && tail.norm() <= rho * full.norm();
+  }
+
+  const SteerContext& c_;
+  double alpha_ = -1;
+  std::vector<double> taus_;
+  Eigen::MatrixXd decay_, coef_;  // n_M × levels
+  Eigen::VectorXd q_hat_;          // Φᵀ M p²
+  double p2_sum_ = 0, left_ = 1;
+  Eigen::Index tail_ = 1;
+  TangentFrame frame_;
+  Eigen::Matrix<double, 2, Eigen::Dynamic> D_;
+  std::vector<Region> regions_;
+  std::vector<int> goal_;        // per agent
+  std::vector<bool> escaping_;   // per agent: escaping at its last step
+  std::vector<long> depleted_for_;  // per agent: steps in a row it has been where the source is used up
+  const CoverageField* field_ = nullptr;
+  const CoverageField* region_of_ = nullptr;
+  Result* res_ = nullptr;
+};
+
+}  // namespace
+
+std::vector<double> scale_ladder(double tau0, const Eigen::VectorXd& lambda, double ratio, int levels) {
+  // λ₁: the first eigenvalue clearly above the constant modes' (a cloud in several pieces has
+  // one near-zero eigenvalue per piece).
+  const double top = lambda.size() > 0 ? lambda.maxCoeff() : 0.0;
+  double lambda1 = 0;
+  for (Eigen::Index k = 0; k < lambda.size(); ++k)
+    if (lambda[k] > 1e-6 * top) {
+      lambda1 = lambda[k];
+      break;
+    }
+  std::vector<double> taus{tau0};
+  const int cap = levels > 0 ? levels : 12;
+  while (int(taus.size()) < cap && lambda1 > 0 && taus.back() * lambda1 < 1 && ratio > 1) taus.push_back(taus.back() * ratio);
+  return taus;
+}
+
+std::unique_ptr<Steering> make_steering(const SteerContext& ctx, CoverageField& field) {
+  const Options& o = ctx.o;
+  switch (o.controller) {
+    case Controller::diffusion: return std::make_unique<Diffusion>(ctx, field);
+    case Controller::smc:
+      if (o.heat != Heat::spectral) fail(Exit::usage, "", "--controller smc steers by the eigenbasis: it needs --heat spectral");
+      return std::make_unique<Smc>(ctx, field);
+    case Controller::greedy: return std::make_unique<Greedy>(ctx, field);
+    case Controller::random: return std::make_unique<RandomWalk>(ctx, field);
+    case Controller::multiscale:
+      if (o.heat != Heat::spectral)
+        fail(Exit::usage, "", "--controller multiscale diffuses in the eigenbasis: it needs --heat spectral");
+      return std::make_unique<Multiscale>(ctx, field);
+  }
+  fail(Exit::internal, "", "unknown controller");
+}
+
+}  // namespace tec::coverage

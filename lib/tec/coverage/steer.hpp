@@ -1,0 +1,76 @@
+#pragma once
+// What steers a coverage agent: one small type per controller behind one interface, so the
+// loop (cover.cpp) is the same for all of them — the footprint, the coverage, the dynamics,
+// the open-edge rule and the stall watch are the loop's; the direction is the controller's.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include "tec/coverage/cover.hpp"
+#include "tec/coverage/field.hpp"
+
+namespace tec {
+class KdTree;
+}
+
+namespace tec::coverage {
+
+// What an agent touches this step: its neighbours (nearest first) and their footprint weights.
+struct Neighbourhood {
+  std::vector<std::uint32_t> idx;
+  std::vector<double> weight;
+};
+
+// What every controller may read: the surface, the basis in use, the options in effect.
+struct SteerContext {
+  const Points& P;
+  const KdTree& tree;
+  const RowMatrixXd& phi;        // N × n_M, the modes in use
+  const Eigen::VectorXd& lambda;  // n_M
+  const Eigen::VectorXd& M;
+  const Eigen::SparseMatrix<double>* C;
+  const Options& o;
+  double radius = 0, h = 0;
+  long window = 50;  // steps that make "no progress for a while" (the stall watch's window, or its automatic one)
+};
+
+struct Steer {
+  Eigen::Vector3d direction = Eigen::Vector3d::Zero();  // in the tangent plane; the drive sets the length
+  double u_nearest = 0;  // the followed potential at the nearest neighbour (--drive heat)
+  int level = -1;        // multiscale: the diffusion scale that steered (0 the finest); −1 otherwise
+  int goal = -1;         // multiscale: the region it travels to, −1 when covering where it is
+};
+
+class Steering {
+ public:
+  virtual ~Steering() = default;
+  // An agent's footprint of this step (SMC's visit statistics).
+  virtual void visited(const Neighbourhood&) {}
+  // Once per step, after every footprint of step t is in `field`: this step's potential.
+  virtual void prepare(long t, const CoverageField& field, Result& res) = 0;
+  // The direction for agent number `agent`. `escaping`: the stall watch asks the controller
+  // to lead the agent elsewhere (only controllers with can_escape() act on it).
+  virtual Steer steer(std::size_t agent, const AgentState& a, const Neighbourhood& nb, bool escaping) = 0;
+  // The potential followed, at point i (snapshots and /cover/u).
+  virtual double potential(std::uint32_t i) const = 0;
+  // The target was re-measured (the closed loop's pause): statistics start over.
+  virtual void remeasured(const CoverageField&) {}
+  virtual bool can_escape() const { return false; }
+  // What the controller adds to the result at the end (SMC: its own metric).
+  virtual void finish(Result&) const {}
+  // Multiscale: τ of each level (empty for the others).
+  virtual std::vector<double> scale_taus() const { return {}; }
+};
+
+// The controller of o.controller, on the field's target.
+// The multiscale controller keeps a ledger of regions in the field (track_regions).
+std::unique_ptr<Steering> make_steering(const SteerContext& ctx, CoverageField& field);
+
+// The multiscale ladder for a basis: τ_l = τ₀ ratio^l from τ₀ until λ₁ τ ≥ 1 (λ₁ the first
+// eigenvalue above the constant modes'), at most `levels` when levels > 0; at least τ₀ alone.
+std::vector<double> scale_ladder(double tau0, const Eigen::VectorXd& lambda, double ratio, int levels);
+
+}  // namespace tec::coverage
