@@ -176,9 +176,18 @@ robust_surface() {
   torus-top) echo "held|--shape torus --radius 0.05 --tube-radius 0.025 --view 0,0,-1 -n 3500|--disk 0.05,0,0.025,0.012 --disk -0.05,0,0.025,0.012|7h" ;;
   disk-uneven) echo "held|--shape disk --radius 0.08 --sampling uneven --uneven-ratio 6|--gaussian -0.04,0,0,0.03 --disk 0.05,0.03,0,0.01|4h" ;;
   band) echo "held|--shape cylinder --radius 0.06 --height 0.03|--disk 0.06,0,0.015,0.012 --disk -0.06,0,0.015,0.012|3h" ;;
+  # A second held-out half, chosen after the first was reported once (two of its surfaces
+  # failed) and before the change that answered it: blind to that change (docs/comparison.md).
+  bowl-two) echo "held2|--shape hemisphere --radius 0.07|--disk 0.065,0,-0.02,0.012 --disk -0.065,0,-0.02,0.012|4h" ;;
+  tube-three) echo "held2|--shape cylinder --radius 0.04 --height 0.04|--disk 0.04,0,0.02,0.008 --disk -0.02,0.0346,0.02,0.008 --disk -0.02,-0.0346,0.02,0.008|4h" ;;
+  plate-corners) echo "held2|--shape square --size 0.25 --sampling uneven --uneven-ratio 3|--disk 0.1,0.1,0,0.018 --disk -0.1,0.1,0,0.018 --disk 0.1,-0.1,0,0.018 --disk -0.1,-0.1,0,0.018|5h" ;;
+  torus-mixed) echo "held2|--shape torus --radius 0.06 --tube-radius 0.02|--gaussian 0.08,0,0,0.02 --disk -0.08,0,0,0.015|5h" ;;
+  saddle-outliers) echo "held2|--shape saddle --size 0.2 --radius 0.15 --outliers 0.01 --noise 0.0005|--disk 0.08,0.08,0,0.015 --disk -0.08,-0.08,0,0.015|5h" ;;
+  strip-three) echo "held2|--shape strip --size 0.4 --width 0.05|--disk -0.17,0,0,0.015 --disk 0,0,0,0.015 --disk 0.17,0,0,0.015|4h" ;;
+  sphere-small) echo "held2|--shape sphere --radius 0.02 --view 1,0,0 --noise 0.0002|--disk -0.02,0,0,0.005 --disk -0.0141,0.0141,0,0.005|5h" ;;
   esac
 }
-ROBUST_SURFACES="cup-rim bowl-rim sphere-three corner-two strip-ends plate-holes torus-small cylinder-outliers saddle-corner sphere-big bowl-holes torus-top disk-uneven band"
+ROBUST_SURFACES="cup-rim bowl-rim sphere-three corner-two strip-ends plate-holes torus-small cylinder-outliers saddle-corner sphere-big bowl-holes torus-top disk-uneven band bowl-two tube-three plate-corners torus-mixed saddle-outliers strip-three sphere-small"
 robust_options() {
   case $1 in
   default) echo "" ;;
@@ -281,7 +290,7 @@ fi
 # within the 1000 steps), the same per variant over the whole half, and per surface the
 # epsilon_p curves and the first start's path of each variant.
 if [ -n "$ROBUST_STARTS" ]; then
-  for half in dev held; do
+  for half in dev held held2; do
     hr=""
     for o in $ROBUST_SURFACES; do
       [ "$(field "$(robust_surface $o)" 1)" = $half ] || continue
