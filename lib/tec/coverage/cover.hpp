@@ -134,6 +134,7 @@ struct Result {
   std::vector<double> scale_taus;  // multiscale: τ of each level
   std::vector<long> scale_steps;   // multiscale: agent-steps steered by each level
   long goal_steps = 0;             // multiscale: agent-steps travelling to a goal region
+  long exact_steps = 0;            // multiscale: agent-steps steered by the heat at τ₀ summed over the points near
   double smc_metric = -1;  // SMC: Σ_k Λ_k (c_k − p_k)² at the end (−1: another controller)
   double setup_s = 0;      // before the first step: the k-d tree, the projected source, the starts
   double factorize_s = 0;  // --heat implicit: time spent factorizing M + τC (once per α)

@@ -268,6 +268,7 @@ void run_cover_command(CoverCommand& c, cli::Tool& tool, const std::function<boo
     for (long k : r.scale_steps) share.push_back(agent_steps > 0 ? double(k) / agent_steps : 0.0);
     s["scale_share"] = share;  // of agent-steps steered by each level, finest first
     s["goal_share"] = agent_steps > 0 ? double(r.goal_steps) / agent_steps : 0.0;
+    s["exact_share"] = agent_steps > 0 ? double(r.exact_steps) / agent_steps : 0.0;
   }
   s["warnings"] = notes;
   const double cover_s = tool.summary()["timings"].value("cover_s", 0.0);

@@ -233,17 +233,22 @@ class RandomWalk final : public Steering {
 // fit: with G the fit's linear map from values to the gradient and Φ_nb the neighbours' rows,
 // D = G Φ_nb once, then each level's gradient is D (e^(−λτ_l) ⊙ ŝ): O(n_M × neighbours).
 //
+// Resolution. Where target lies within 3√τ₀ but τ₀ is below what the n_M modes resolve (a
+// small agent on a large cloud), the heat at τ₀ is summed exactly over the points near
+// instead (the flat kernel m_j e^(−d²/4τ₀)): a coarser level would blur a ring of residue
+// around a covered spot into a peak at its middle, and hold the agent there.
+//
 // Balance. A diffused potential sees a small far patch diluted below a thin residue near, so
 // once a patch is covered the agent would circle its residue while whole patches elsewhere
-// wait. Within reach of the steering level, the share of the first source p² that is left is
-// u_l / (e^(−λτ_l) ⊙ Φᵀ M p²) at the agent; where it has stayed below `depletion` times the
-// share left overall for a window of steps (the stall watch's), the agent picks a goal from a
-// ledger of regions — cells of 2 r_a over the target, whose remaining Σ s the field keeps
+// wait. The share of the first source p² left within the steering level's reach is u / q at
+// the agent (q the same heat of p²); where it has stayed below `depletion` times a reference
+// share for a window of steps (the stall watch's), the agent picks a goal from a ledger of
+// regions — cells of 2 r_a over the target, whose remaining Σ s the field keeps
 // incrementally — among those fresher than the surface overall, the one with the most source
 // left per distance, S_r / (d_r + 2 r_a), and goes straight for it in the tangent plane (the
-// edge rule slides it around rims and holes) until the source around it is fresher than
-// overall or it is there. A stall found by the loop's watch also starts such a journey, to
-// another region than its own and than the goal it stalled on the way to.
+// edge rule slides it around rims and holes) until it is on source fresher than overall or at
+// the goal. A stall found by the loop's watch also starts such a journey, to another region
+// than its own and than the goal it stalled on the way to.
 class Multiscale final : public Steering {
  public:
   Multiscale(const SteerContext& c, CoverageField& field) : c_(c), coef_(c.phi.cols(), 1) {
@@ -272,6 +277,12 @@ class Multiscale final : public Steering {
     }
     coef_ = decay_.array().colwise() * field.source_coefficients().array();
     left_ = p2_sum_ > 0 ? field.source_sum() / p2_sum_ : 0.0;  // the share of the first source left, overall
+    // The freshest region's share left (of the regions holding at least half the mean first
+    // source: a sliver of a cell at a patch's edge says little).
+    freshest_ = left_;
+    for (std::size_t r = 0; r < regions_.size(); ++r)
+      if (regions_[r].first_source >= 0.5 * mean_first_)
+        freshest_ = std::max(freshest_, field.region_source(int(r)) / regions_[r].first_source);
     field_ = &field;
     res_ = &res;
   }
@@ -291,10 +302,20 @@ class Multiscale final : public Steering {
     };
     const auto source = [&](Eigen::Index l) { return coef_.col(l); };
     const Eigen::Index level = finest_trusted(source, row);
-    // Hysteresis: it leaves where less than `depletion` of the share left overall is left, a
-    // journey ends where more than the overall share is (or at the goal).
-    const bool keep = share(level) >= c_.o.depletion * left_;
-    if (goal >= 0 && (share(level) >= left_ || (a.projected - regions_[std::size_t(goal)].centroid).norm() < c_.radius)) goal = -1;
+    // Where the basis does not resolve the finest level (the agent's scale below what n_M
+    // modes carry) but target lies within its reach, the same heat at τ₀ summed exactly over
+    // the points near: coarser levels would blur a ring of residue into a peak at its middle.
+    const Exact near = level > 0 ? exact_heat(a) : Exact{};
+    const bool exact = near.q > 0 && near.u > 0;
+    const double here = exact ? near.u / near.q : share(level);
+    // It leaves where less than `depletion` of a reference share is left — the geometric mean
+    // of the share left overall and in the freshest region: with one fresh patch among many
+    // covered ones the overall share alone hides it, and the freshest alone sends the agent
+    // off a target that is merely uneven. Hysteresis: a journey ends on source (the finest
+    // level) fresher than overall, or at the goal.
+    const bool keep = here >= c_.o.depletion * std::sqrt(left_ * freshest_);
+    if (goal >= 0 && (((level == 0 || exact) && here >= left_) || (a.projected - regions_[std::size_t(goal)].centroid).norm() < c_.radius))
+      goal = -1;
     if (goal >= 0 || keep) depleted_for_[agent] = 0;
     else ++depleted_for_[agent];
     if (goal < 0 && !keep && depleted_for_[agent] > c_.window) goal = pick_goal(a, -1, -1);
@@ -310,17 +331,21 @@ class Multiscale final : public Steering {
       Eigen::Vector3d d = c_.P.row(regions_[std::size_t(goal)].goal).transpose() - a.projected;
       d -= d.dot(a.normal) * a.normal;
       out.direction = d;
+      out.level = int(levels) + 1;
+      ++res_->goal_steps;
+    } else if (exact) {
+      out.direction = near.gradient - near.gradient.dot(a.normal) * a.normal;
       out.level = int(levels);
+      ++res_->exact_steps;
     } else {
       const Eigen::Vector2d grad = D_ * coef_.col(level);
       out.direction = grad.x() * frame_.e1 + grad.y() * frame_.e2;
-      if (c_.o.gradient == Gradient::nearest_unit && out.direction.norm() > 0) out.direction.normalize();
       out.level = int(level);
       ++res_->scale_steps[std::size_t(level)];
     }
+    if (c_.o.gradient == Gradient::nearest_unit && out.direction.norm() > 0) out.direction.normalize();
     out.u_nearest = row.dot(coef_.col(level));
     out.goal = goal;
-    if (goal >= 0) ++res_->goal_steps;
     return out;
   }
 
@@ -330,6 +355,25 @@ class Multiscale final : public Steering {
   std::vector<double> scale_taus() const override { return taus_; }
 
  private:
+  // The heat at τ₀ of the source (u) and of the first source p² (q) at the agent, and u's
+  // gradient, summed over the points within 3√τ₀ with the flat kernel m_j e^(−d²/4τ₀).
+  struct Exact {
+    double u = 0, q = 0;
+    Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
+  };
+  Exact exact_heat(const AgentState& a) {
+    Exact e;
+    const double tau = taus_[0];
+    c_.tree.radius(a.projected, 3 * std::sqrt(tau), near_);
+    for (const auto& [j, d2] : near_) {
+      const double w = c_.M[j] * std::exp(-d2 / (4 * tau)), p = field_->target()[j], s = field_->source(j);
+      e.u += w * s;
+      e.q += w * p * p;
+      e.gradient += (w * s / (2 * tau)) * (c_.P.row(j).transpose() - a.projected);
+    }
+    return e;
+  }
+
   struct Region {
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
     std::uint32_t goal = 0;  // the region's target point nearest its centroid
@@ -359,6 +403,7 @@ class Multiscale final : public Steering {
       regions_.push_back(r);
     }
     field.track_regions(std::move(region), int(regions_.size()));
+    for (const Region& r : regions_) mean_first_ += r.first_source / double(regions_.size());
     region_of_ = &field;
   }
 
@@ -432,7 +477,7 @@ class Multiscale final : public Steering {
   std::vector<double> taus_;
   Eigen::MatrixXd decay_, coef_;  // n_M × levels
   Eigen::VectorXd q_hat_;          // Φᵀ M p²
-  double p2_sum_ = 0, left_ = 1;
+  double p2_sum_ = 0, left_ = 1, freshest_ = 1, mean_first_ = 0;
   Eigen::Index tail_ = 1;
   TangentFrame frame_;
   Eigen::Matrix<double, 2, Eigen::Dynamic> D_;
@@ -443,6 +488,7 @@ class Multiscale final : public Steering {
   const CoverageField* field_ = nullptr;
   const CoverageField* region_of_ = nullptr;
   Result* res_ = nullptr;
+  std::vector<std::pair<std::uint32_t, double>> near_;
 };
 
 }  // namespace
