@@ -59,6 +59,10 @@ struct EdgeCheck {
   bool outside = false;  // beyond the hull: `back` (tangent) puts it on the hull
   bool at_edge = false;  // on or just inside the hull's boundary (or outside)
   Eigen::Vector3d back = Eigen::Vector3d::Zero(), inward = Eigen::Vector3d::Zero();  // inward: unit tangent
+  // The gap without neighbours, counterclockwise about the normal from ray1 to ray2 (unit
+  // tangents toward the neighbours that bound it), `gap` wide.
+  Eigen::Vector3d ray1 = Eigen::Vector3d::Zero(), ray2 = Eigen::Vector3d::Zero();
+  double gap = 0;
 };
 
 // The captured surface ends where the agent lies outside its neighbours' convex hull in the
@@ -68,7 +72,38 @@ struct EdgeCheck {
 // than half a turn; then `back` puts it on the segment between the two neighbours that bound
 // the gap. A gap wider than 0.9 of a half turn marks an agent at the edge (on the boundary, or
 // within a sixth of r_a of a straight one), whose inward direction is away from the gap's middle.
-EdgeCheck check_edge(const Points& P, const Local& nb, double radius, const AgentState& a) {
+// The point of the convex hull of `q` (tangent coordinates around the agent, the origin)
+// nearest the origin, for an origin outside it (Andrew's monotone chain, then each edge).
+Eigen::Vector2d nearest_on_hull(std::vector<Eigen::Vector2d> q) {
+  std::sort(q.begin(), q.end(), [](const auto& l, const auto& r) { return l.x() != r.x() ? l.x() < r.x() : l.y() < r.y(); });
+  const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  std::vector<Eigen::Vector2d> hull(2 * q.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], q[i]) <= 0) --k;
+    hull[k++] = q[i];
+  }
+  for (std::size_t i = q.size() - 1, lower = k + 1; i-- > 0;) {
+    while (k >= lower && cross(hull[k - 2], hull[k - 1], q[i]) <= 0) --k;
+    hull[k++] = q[i];
+  }
+  hull.resize(k > 1 ? k - 1 : k);
+  Eigen::Vector2d best = hull.front();
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Eigen::Vector2d a = hull[i], b = hull[(i + 1) % hull.size()], e = b - a;
+    const double t = e.squaredNorm() > 0 ? std::clamp(-a.dot(e) / e.squaredNorm(), 0.0, 1.0) : 0.0;
+    const Eigen::Vector2d c = a + t * e;
+    if (c.squaredNorm() < best.squaredNorm()) best = c;
+  }
+  return best;
+}
+
+// `hull`: put back onto the nearest point of the neighbours' hull (the slide rule); else onto
+// the segment between the two neighbours that bound the gap (tec 0.1's rule, which at a corner
+// cuts the corner off).
+EdgeCheck check_edge(const Points& P, const Local& nb, double radius, const AgentState& a, bool hull) {
   EdgeCheck e;
   if (nb.idx.empty()) return e;
   const TangentFrame f = tangent_frame(a.projected, a.normal);
@@ -94,7 +129,11 @@ EdgeCheck check_edge(const Points& P, const Local& nb, double radius, const Agen
   if (around.size() < 3) {  // nothing near: back to the nearest point (the list is nearest first)
     const Eigen::Vector3d d = P.row(nb.idx[0]).transpose() - a.projected;
     const Eigen::Vector3d back = d - d.dot(f.normal) * f.normal;
-    if (back.norm() > 0) e.outside = e.at_edge = true, e.back = back, e.inward = back.normalized();
+    if (back.norm() > 0) {
+      e.outside = e.at_edge = true, e.back = back, e.inward = back.normalized();
+      // A straight edge across the way back.
+      e.ray1 = f.normal.cross(e.inward).normalized(), e.ray2 = -e.ray1, e.gap = M_PI;
+    }
     return e;
   }
   // Ties (points in one direction) by distance: the same order with any sort implementation.
@@ -111,16 +150,33 @@ EdgeCheck check_edge(const Points& P, const Local& nb, double radius, const Agen
   e.at_edge = true;
   const double middle = around[widest].first + gap / 2;  // the gap's middle direction
   e.inward = -to3(Eigen::Vector2d(std::cos(middle), std::sin(middle)));
+  e.ray1 = to3(around[widest].second.normalized());
+  e.ray2 = to3(around[(widest + 1) % around.size()].second.normalized());
+  e.gap = gap;
   // Surrounded: inside. The slack keeps an agent the last pass put on a straight edge (a gap
   // of π to rounding) from being "corrected" along a direction that is rounding noise.
   if (gap <= M_PI + 1e-9) return e;
   const Eigen::Vector2d q1 = around[widest].second, q2 = around[(widest + 1) % around.size()].second;
   const Eigen::Vector2d edge = q2 - q1;
   const double along = edge.squaredNorm() > 0 ? std::clamp(-q1.dot(edge) / edge.squaredNorm(), 0.0, 1.0) : 0.0;
-  const Eigen::Vector2d back = q1 + along * edge;  // the agent (the origin) onto the segment
+  Eigen::Vector2d back = q1 + along * edge;  // the agent (the origin) onto the segment
+  if (hull) {
+    std::vector<Eigen::Vector2d> pts;
+    pts.reserve(around.size());
+    for (const auto& [angle, p] : around) pts.push_back(p);
+    back = nearest_on_hull(std::move(pts));
+  }
   if (back.norm() > 1e-9 * radius) e.outside = true, e.back = to3(back), e.inward = e.back.normalized();
   return e;
 }
+
+// The last open edge an agent met: where, and its gap (as EdgeCheck).
+struct EdgeMemory {
+  bool valid = false;
+  Eigen::Vector3d anchor = Eigen::Vector3d::Zero(), inward = Eigen::Vector3d::Zero(), ray1 = Eigen::Vector3d::Zero(),
+                  ray2 = Eigen::Vector3d::Zero();
+  double gap = 0;
+};
 
 // Moves the agent by the tangent vector `back` and drops its velocity away from it.
 void put_back(AgentState& a, const Eigen::Vector3d& back) {
@@ -152,17 +208,25 @@ void footprint(const Points& P, const TangentFit& fit, const AgentState& a, cons
   }
 }
 
-// At an open edge the slide rule keeps the pull's part along the edge: a pull straight across
-// it becomes a pull along it (the side it leans to, else the velocity's, else a fixed one), so
-// an agent pulled outward is never held in place.
-Eigen::Vector3d along_edge(const Eigen::Vector3d& pull, const AgentState& a) {
-  const double out = pull.dot(a.inward);
-  if (out >= 0) return pull;
-  Eigen::Vector3d slide = pull - out * a.inward;
-  if (slide.norm() > 0.1 * pull.norm()) return slide;
-  const Eigen::Vector3d tangent = a.normal.cross(a.inward).normalized();
-  const double side = slide.dot(tangent) != 0 ? slide.dot(tangent) : a.v.dot(tangent);
-  return (side < 0 ? -1.0 : 1.0) * pull.norm() * tangent;
+// At an open edge the slide rule keeps the pull within the directions the cloud continues in
+// (outside the gap of the agent's neighbours): a pull into the gap becomes its part along the
+// nearer boundary of the gap — along a straight edge, or along one side of a corner — so an
+// agent pulled across an edge slides along it instead of being held. A pull straight across a
+// straight edge slides to the side of the agent's velocity (else a fixed side); one straight
+// into a corner is no pull.
+Eigen::Vector3d along_edge(const Eigen::Vector3d& pull, const AgentState& a, bool straight_across_slides = true) {
+  if (!(pull.squaredNorm() > 0)) return pull;
+  double from_ray1 = std::atan2(a.gap_ray1.cross(pull).dot(a.normal), a.gap_ray1.dot(pull));
+  if (from_ray1 < 0) from_ray1 += 2 * M_PI;
+  if (!(from_ray1 > 0 && from_ray1 < a.gap)) return pull;  // not into the gap
+  const double along1 = pull.dot(a.gap_ray1), along2 = pull.dot(a.gap_ray2);
+  const double best = std::max(along1, along2);
+  if (best > 0.1 * pull.norm()) return best * (along1 >= along2 ? a.gap_ray1 : a.gap_ray2);
+  if (straight_across_slides && a.gap < 1.1 * M_PI) {  // a straight edge, pulled straight across it
+    const double side = a.v.dot(a.gap_ray1) - a.v.dot(a.gap_ray2);
+    return pull.norm() * (side < 0 ? a.gap_ray2 : a.gap_ray1);
+  }
+  return Eigen::Vector3d::Zero();
 }
 
 void move(AgentState& a, const Eigen::Vector3d& grad, double u_nearest, const Options& o, double v_max, double a_max) {
@@ -307,6 +371,7 @@ Result run_coverage(const Problem& pr, const std::vector<Eigen::Vector3d>& start
   std::vector<StallWatch> watch;
   std::vector<long> agent_stalls(starts.size(), 0), first_stall(starts.size(), -1);
   std::vector<bool> touched(starts.size(), false);  // this step's footprint touched source left
+  std::vector<EdgeMemory> memory(starts.size());
   for (std::size_t a = 0; a < starts.size(); ++a) {
     agents[a].x = starts[a];
     neighbours(tree, starts[a], radius, o.min_neighbors, local[a], scratch, d2);
@@ -340,25 +405,40 @@ Result run_coverage(const Problem& pr, const std::vector<Eigen::Vector3d>& start
       ag.edge = 0;
       ag.inward.setZero();
       if (o.edge != Edge::none) {
+        const long contacts_before = res.edge_contacts;
+        double intended = 0;  // how far the last move took the agent before it was put back
         // At a corner one correction can leave the agent beyond the other edge: a few more.
         for (int pass = 0; pass < 5; ++pass) {
-          const EdgeCheck e = check_edge(P, local[a], radius, ag);
-          if (e.at_edge && ag.edge == 0) ag.edge = 1, ag.inward = e.inward;
-          if (!e.outside || pass == 4) break;
-          if (pass == 0) {
-            ++res.edge_contacts;
-            // Held: the edge took more than half of the step that brought the agent here.
-            const Eigen::Vector3d step = ag.x - from[a];
-            const double back = e.back.norm();
-            if (t > 0 && back > 0.05 * radius && back > 0.5 * (step - step.dot(ag.normal) * ag.normal).norm())
-              ag.edge = 2, ++res.edge_stops;
+          const EdgeCheck e = check_edge(P, local[a], radius, ag, o.edge == Edge::slide);
+          if (e.at_edge) {  // where the agent ends up: the last pass's
+            ag.edge = std::max(ag.edge, 1);
+            ag.inward = e.inward, ag.gap_ray1 = e.ray1, ag.gap_ray2 = e.ray2, ag.gap = e.gap;
           }
+          if (!e.outside || pass == 4) break;
+          if (pass == 0) ++res.edge_contacts, intended = (ag.x - from[a]).norm();
           put_back(ag, e.back);
-          ag.inward = e.inward;
           relocate();
+        }
+        // Held in place: put back, the step took the agent less than half as far as it went.
+        if (t > 0 && res.edge_contacts > contacts_before && intended > 0 && (ag.projected - from[a]).norm() < 0.5 * intended)
+          ag.edge = 2, ++res.edge_stops;
+        // The slide rule remembers an edge while the agent stays within a quarter r_a of where
+        // it met it: just inside, the hull test no longer sees it, and a pull into a corner
+        // would carry the agent out and back every other step.
+        EdgeMemory& m = memory[a];
+        if (ag.edge > 0) {
+          m = {true, ag.projected, ag.inward, ag.gap_ray1, ag.gap_ray2, ag.gap};
+        } else if (o.edge == Edge::slide && m.valid && (ag.projected - m.anchor).norm() < 0.25 * radius) {
+          ag.edge = 1;
+          ag.inward = m.inward, ag.gap_ray1 = m.ray1, ag.gap_ray2 = m.ray2, ag.gap = m.gap;
+        } else {
+          m.valid = false;
         }
       }
       ag.v -= ag.v.dot(ag.normal) * ag.normal;  // stays tangent
+      // Sliding: no velocity into the gap either (at a corner, put back, it would carry the
+      // agent across the other edge next step).
+      if (o.edge == Edge::slide && ag.edge > 0) ag.v = along_edge(ag.v, ag, false);
       footprint(P, fits[a], ag, o, radius, local[a]);
       steering->visited(local[a]);
       touched[a] = false;

@@ -104,11 +104,15 @@ struct AgentState {
   Eigen::Vector3d projected, normal;              // P'_a and the surface normal there
   double fit_radius = 0;                          // +inf for a plane
   int neighbors = 0;
-  // This step: 0 inside, 1 at or put back onto an open edge and moving along it, 2 held by
-  // the edge (put back by more than half its step, and by 5 % of r_a or more); the edge's
-  // inward tangent when ≥ 1.
+  // This step: 0 inside, 1 at an open edge (put back onto it, or just inside it), 2 held in
+  // place by the edge (put back, and its last move took it less than half as far as it went);
+  // the edge's inward tangent when ≥ 1.
   int edge = 0;
   Eigen::Vector3d inward = Eigen::Vector3d::Zero();
+  // When at an edge: the gap without neighbours, counterclockwise about the normal from
+  // gap_ray1 to gap_ray2 (unit tangents), gap wide (π on a straight edge, more at a corner).
+  Eigen::Vector3d gap_ray1 = Eigen::Vector3d::Zero(), gap_ray2 = Eigen::Vector3d::Zero();
+  double gap = 0;
   int level = -1;         // multiscale: the scale that steered the last move
   int goal = -1;          // multiscale: the region the last move travelled to (−1: covering locally)
   bool escaping = false;  // the stall watch's escape is on
@@ -127,7 +131,7 @@ struct Result {
   std::vector<std::string> warnings;
   long refreshes = 0, remeasures = 0;
   double max_incremental_drift = 0;  // largest |incremental − full| / |full| seen at refreshes
-  long edge_stops = 0;      // agent-steps held by an open edge (put back by more than half the step and ≥ 5 % r_a)
+  long edge_stops = 0;      // agent-steps held in place by an open edge (put back, and moved less than half as far as it went)
   long edge_contacts = 0;   // agent-steps put back from beyond an open edge at all (tec 0.1's "edge_stops")
   long stalls = 0;          // stalls the stall watch found (agent-windows without progress)
   std::vector<long> stall_steps;  // the step of each, in order (at most 100 kept)
