@@ -12,19 +12,24 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 
-def judge(path, step, radius):
-    with h5py.File(path, "r") as f:
-        pts = f["/points"][...]
-        p = f["/target/p"][...]
-        x = f["/cover/x"][:step]  # (T, A, 3): agent positions
+def judge_positions(pts, p, x, radius):
+    """The judge of agent positions x (n, 3) on points pts with target p."""
     tree = cKDTree(pts)
     count = np.zeros(len(pts))
-    for row in x.reshape(-1, 3):
+    for row in x:
         for i in tree.query_ball_point(row, radius):
             count[i] += 1
     c = count / count.sum()
     q = p / p.sum()
     return np.linalg.norm(np.maximum(q - c, 0)) / np.linalg.norm(q)
+
+
+def judge(path, step, radius):
+    with h5py.File(path, "r") as f:
+        pts = f["/points"][...]
+        p = f["/target/p"][...]
+        x = f["/cover/x"][:step]  # (T, A, 3): agent positions
+    return judge_positions(pts, p, x.reshape(-1, 3), radius)
 
 
 def main():
