@@ -82,6 +82,7 @@ double per_step_seconds(const Plate& pl, const tec::coverage::Options& o, long f
 void BM_CoverStep(benchmark::State& s) {
   const Plate& pl = plate(std::size_t(s.range(0)), 200);
   tec::coverage::Options o;
+  o.controller = tec::coverage::Controller::diffusion;  // the paper's step, naive against incremental
   o.incremental = s.range(1) == 1;
   o.radius = 5.8 * pl.h;
   o.alpha = {{0, 10}};
@@ -96,8 +97,10 @@ void BM_CoverStep(benchmark::State& s) {
 }
 
 // Each controller on the same loop (incremental source), from 1.5k to 1M points: SMC's step
-// is O(n_M × neighbours) like diffusion's; greedy adds a radius query of 5 r_a (a fixed number
-// of points at a fixed r_a/h); random only the move.
+// is O(n_M × neighbours) like diffusion's; multiscale's too (one fit for every level, D = G Φ_nb,
+// plus the exact heat over the points within 3√τ₀ where the basis does not resolve τ₀, and a
+// pass over the regions of the target); greedy adds a radius query of 5 r_a (a fixed number of
+// points at a fixed r_a/h); random only the move.
 void BM_ControllerStep(benchmark::State& s) {
   const Plate& pl = plate(std::size_t(s.range(0)), 200);
   tec::coverage::Options o;
@@ -118,8 +121,9 @@ void BM_ControllerStep(benchmark::State& s) {
 
 BENCHMARK(BM_ControllerStep)
     ->ArgsProduct({{1500, 6000, 100000, 1000000},
-                   {int(tec::coverage::Controller::diffusion), int(tec::coverage::Controller::smc),
-                    int(tec::coverage::Controller::greedy), int(tec::coverage::Controller::random)}})
+                   {int(tec::coverage::Controller::multiscale), int(tec::coverage::Controller::diffusion),
+                    int(tec::coverage::Controller::smc), int(tec::coverage::Controller::greedy),
+                    int(tec::coverage::Controller::random)}})
     ->UseManualTime()
     ->Iterations(1)
     ->Unit(benchmark::kMicrosecond);

@@ -50,7 +50,11 @@ int main(int argc, char** argv) {
   app.add_option("--alpha", c.alpha, "tau = alpha h^2: a number, a schedule STEP:ALPHA,... (e.g. 0:100,300:10), or auto (alpha = KAPPA (r_a/h)^2)")->capture_default_str();
   app.add_option("--kappa", o.auto_kappa, "--alpha auto: tau = KAPPA r_a^2")->check(tec::cli::positive())->capture_default_str();
   app.add_option("--modes", o.modes, "Eigenpairs used (0 = all the file has)")->check(tec::cli::non_negative())->capture_default_str();
-  app.add_option("--gradient", c.gradient, "agent (cubic fit at the agent) | nearest-unit (the published code)")->capture_default_str();
+  app.add_option("--gradient", c.gradient,
+                 "agent (cubic fit at the agent) | nearest-unit (unit, of a fit at the nearest point) | published (the authors' loop: pseudo-inverse cubic)")
+      ->capture_default_str();
+  app.add_option("--tangent", c.tangent, "cga (the tangent sphere, eq. 31-36) | published (the authors' loop: a plane z = ax + by + c)")
+      ->capture_default_str();
   app.add_option("--degree", o.degree, "Degree of the polynomial fit for the gradient (eq. 41: 3)")
       ->check(CLI::Range(1, 3))->capture_default_str();
   app.add_option("--dynamics", c.dynamics, "second (acceleration) | first (velocity) order agent")->capture_default_str();

@@ -18,11 +18,13 @@ namespace {
 
 using Local = Neighbourhood;
 
+// Those within r_a (nearest first), or the min_count nearest when fewer (published: when no
+// more than min_count, as the authors' `if k <= 20`).
 void neighbours(const KdTree& tree, const Eigen::Vector3d& x, double radius, int min_count, Local& out,
-                std::vector<std::pair<std::uint32_t, double>>& scratch, std::vector<double>& d2) {
+                std::vector<std::pair<std::uint32_t, double>>& scratch, std::vector<double>& d2, bool published = false) {
   tree.radius(x, radius, scratch);
   out.idx.clear();
-  if (int(scratch.size()) >= min_count) {
+  if (int(scratch.size()) > min_count - (published ? 0 : 1)) {
     for (const auto& [i, d] : scratch) out.idx.push_back(i);
   } else {
     tree.knn(x, std::size_t(min_count), out.idx, d2);
@@ -31,6 +33,34 @@ void neighbours(const KdTree& tree, const Eigen::Vector3d& x, double radius, int
 
 // Tangent fit at x, the projection, the normal oriented consistently: with the cloud's
 // normals where it has them, else with the agent's previous normal.
+// The authors' tangent: the plane z = ax + by + c through the first `count` neighbours.
+void locate_published(const Points& P, const Local& nb, int count, AgentState& a, TangentFit& fit) {
+  const auto m = Eigen::Index(std::min<std::size_t>(nb.idx.size(), std::size_t(count)));
+  Eigen::MatrixXd A(m, 3);
+  Eigen::VectorXd z(m);
+  for (Eigen::Index k = 0; k < m; ++k) {
+    const auto p = P.row(nb.idx[std::size_t(k)]);
+    A.row(k) << p(0), p(1), 1.0;
+    z[k] = p(2);
+  }
+  const Eigen::Vector3d co = A.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(z);
+  const Eigen::Vector3d n = Eigen::Vector3d(co[0], co[1], -1.0).normalized();
+  const Eigen::Vector3d t1 = Eigen::Vector3d(-co[1], co[0], 0.0).normalized();
+  const Eigen::Vector3d t2 = Eigen::Vector3d(co[0], co[1], -1.0).cross(Eigen::Vector3d(-co[1], co[0], 0.0)).normalized();
+  const Eigen::Vector3d p0(0, 0, co[2]);
+  a.projected = a.x - (a.x - p0).dot(n) * n;
+  a.normal = n;
+  a.own_frame = true;
+  a.e1 = t1;
+  a.e2 = t2;
+  a.fit_radius = std::numeric_limits<double>::infinity();
+  a.neighbors = int(nb.idx.size());
+  fit.plane = true;
+  fit.normal = n;
+  fit.offset = n.dot(p0);
+  fit.radius = std::numeric_limits<double>::infinity();
+}
+
 void locate(const Points& P, const Points* normals, const Local& nb, double radius, AgentState& a, bool first,
             TangentFit& fit) {
   // Centred on the neighbours, not the agent: an agent far off the surface must not spoil the
@@ -52,6 +82,7 @@ void locate(const Points& P, const Points* normals, const Local& nb, double radi
   a.normal = n;
   a.fit_radius = fit.radius;
   a.neighbors = int(nb.idx.size());
+  a.own_frame = false;
 }
 
 // Where the agent stands against the captured surface's open edges.
@@ -190,8 +221,10 @@ void footprint(const Points& P, const TangentFit& fit, const AgentState& a, cons
   nb.weight.assign(nb.idx.size(), 1.0);
   if (o.footprint == Footprint::disk) return;
   if (o.footprint == Footprint::rbf) {
-    for (std::size_t k = 0; k < nb.idx.size(); ++k)
-      nb.weight[k] = std::exp(-(P.row(nb.idx[k]).transpose() - a.x).squaredNorm() / radius);
+    for (std::size_t k = 0; k < nb.idx.size(); ++k) {
+      const double d2 = (P.row(nb.idx[k]).transpose() - a.x).squaredNorm();
+      nb.weight[k] = std::exp(-d2 * d2 / radius);
+    }
     return;
   }
   if (o.footprint == Footprint::gaussian) {
@@ -348,6 +381,7 @@ Result run_coverage(const Problem& pr, const std::vector<Eigen::Vector3d>& start
   const double max_start = o.max_start_distance > 0 ? o.max_start_distance : 10 * radius;
   const long refresh_every = o.refresh_every > 0 ? o.refresh_every : std::max<long>(1000, long(n / 10));
   const long stall_window = stall_window_of(o, radius, v_max);
+  const bool published = o.tangent == Tangent::published;
   // The first n_M modes, rows contiguous.
   const Eigen::Index k = o.modes > 0 ? std::min<Eigen::Index>(o.modes, pr.phi->cols()) : pr.phi->cols();
   if (o.modes > pr.phi->cols())
@@ -374,8 +408,9 @@ Result run_coverage(const Problem& pr, const std::vector<Eigen::Vector3d>& start
   std::vector<EdgeMemory> memory(starts.size());
   for (std::size_t a = 0; a < starts.size(); ++a) {
     agents[a].x = starts[a];
-    neighbours(tree, starts[a], radius, o.min_neighbors, local[a], scratch, d2);
-    locate(P, pr.normals, local[a], radius, agents[a], true, fits[a]);
+    neighbours(tree, starts[a], radius, o.min_neighbors, local[a], scratch, d2, published);
+    if (published) locate_published(P, local[a], o.min_neighbors, agents[a], fits[a]);
+    else locate(P, pr.normals, local[a], radius, agents[a], true, fits[a]);
     from[a] = agents[a].x;
     watch.emplace_back(stall_window, radius);
     const double off = (starts[a] - agents[a].projected).norm();
@@ -398,8 +433,9 @@ Result run_coverage(const Problem& pr, const std::vector<Eigen::Vector3d>& start
     for (std::size_t a = 0; a < agents.size(); ++a) {
       AgentState& ag = agents[a];
       const auto relocate = [&] {
-        neighbours(tree, ag.x, radius, o.min_neighbors, local[a], scratch, d2);
-        locate(P, pr.normals, local[a], radius, ag, t == 0, fits[a]);
+        neighbours(tree, ag.x, radius, o.min_neighbors, local[a], scratch, d2, published);
+        if (published) locate_published(P, local[a], o.min_neighbors, ag, fits[a]);
+        else locate(P, pr.normals, local[a], radius, ag, t == 0, fits[a]);
       };
       if (t > 0) relocate();
       ag.edge = 0;
@@ -435,7 +471,7 @@ Result run_coverage(const Problem& pr, const std::vector<Eigen::Vector3d>& start
           m.valid = false;
         }
       }
-      ag.v -= ag.v.dot(ag.normal) * ag.normal;  // stays tangent
+      if (!published) ag.v -= ag.v.dot(ag.normal) * ag.normal;  // stays tangent (the authors' loop does not)
       // Sliding: no velocity into the gap either (at a corner, put back, it would carry the
       // agent across the other edge next step).
       if (o.edge == Edge::slide && ag.edge > 0) ag.v = along_edge(ag.v, ag, false);

@@ -19,10 +19,19 @@ class KdTree;
 
 namespace tec::coverage {
 
-// rbf: the published code's kernel exp(−d²/r_a), d in metres (nearly 1 over the whole disk).
+// rbf: the published code's kernel exp(−(d²)²/r_a), d in metres — Open3D's hybrid search
+// returns squared distances, which the code squares again (nearly 1 over the whole disk).
 enum class Footprint { cga, disk, gaussian, rbf };
 enum class Heat { spectral, implicit, memory };
-enum class Gradient { agent, nearest_unit };
+// published: as the authors' loop — the cubic in the published frame's (u, v) over the 20
+// nearest, weights exp(−r²/max r), normal equations through a pseudo-inverse that drops
+// singular values below 1e-15 of the largest (in metres: the cubic and some quadratic
+// directions), evaluated at the nearest neighbour, unit length.
+enum class Gradient { agent, nearest_unit, published };
+// The local tangent space: cga — the tangent sphere of the neighbours (eq. 31–36); published —
+// the authors' loop, a plane z = ax + by + c through the 20 nearest by least squares, its
+// frame t₁ = (−b, a, 0), t₂ = n × t₁, the agent projected onto it, no velocity projection.
+enum class Tangent { cga, published };
 // heat: the published code — unit gradient times the potential at the nearest neighbour.
 enum class Drive { unit, gain, heat };
 // What steers the agent (steer.hpp): multiscale (the default) — the diffusion potential's
@@ -55,6 +64,7 @@ struct Options {
   double auto_kappa = 0.5;  // tec 0.1: 0.6 (the best single τ for the diffusion controller alone)
   int modes = 0;            // n_M used: 0 = all the file has
   Gradient gradient = Gradient::agent;
+  Tangent tangent = Tangent::cga;
   int degree = 3;           // of the polynomial the gradient comes from (eq. 41: 3)
   bool second_order = true;
   Drive drive = Drive::unit;
@@ -113,6 +123,10 @@ struct AgentState {
   // gap_ray1 to gap_ray2 (unit tangents), gap wide (π on a straight edge, more at a corner).
   Eigen::Vector3d gap_ray1 = Eigen::Vector3d::Zero(), gap_ray2 = Eigen::Vector3d::Zero();
   double gap = 0;
+  // The tangent frame the gradient is taken in: the published one (Tangent::published), else
+  // tangent_frame(projected, normal).
+  bool own_frame = false;
+  Eigen::Vector3d e1 = Eigen::Vector3d::Zero(), e2 = Eigen::Vector3d::Zero();
   int level = -1;         // multiscale: the scale that steered the last move
   int goal = -1;          // multiscale: the region the last move travelled to (−1: covering locally)
   bool escaping = false;  // the stall watch's escape is on

@@ -81,14 +81,12 @@ std::vector<std::string> apply_preset(CoverCommand& c, const std::function<bool(
     set("--edge", c.edge, "none");  // the published loop has no edge rule
     set("--alpha", c.alpha, "100");
     set("--heat", c.heat, "memory");
-    set("--gradient", c.gradient, "nearest-unit");
+    set("--gradient", c.gradient, "published");
+    set("--tangent", c.tangent, "published");
     set("--footprint", c.footprint, "rbf");
-    set("--drive", c.drive, "heat");
+    set("--drive", c.drive, "unit");
     if (!given("--modes")) c.o.modes = 200;
     if (!given("--steps")) c.o.steps = 500;
-    // The published fit is cubic in name, but in unscaled metres the pseudo-inverse's cutoff
-    // drops its higher terms: in effect a plane through the values.
-    if (!given("--degree")) c.o.degree = 1;
   } else if (c.preset != "default") {
     fail(Exit::usage, "", "--preset must be default, tec-0.1 or notebook, not '" + c.preset + "'");
   }
@@ -100,7 +98,8 @@ std::vector<std::string> apply_preset(CoverCommand& c, const std::function<bool(
   o.heat = Heat(choose(c.heat, "--heat", {"spectral", "implicit", "memory"}));
   o.controller = Controller(choose(c.controller, "--controller", {kControllers[0], kControllers[1], kControllers[2], kControllers[3], kControllers[4]}));
   o.edge = Edge(choose(c.edge, "--edge", {kEdges[0], kEdges[1], kEdges[2]}));
-  o.gradient = Gradient(choose(c.gradient, "--gradient", {"agent", "nearest-unit"}));
+  o.gradient = Gradient(choose(c.gradient, "--gradient", {"agent", "nearest-unit", "published"}));
+  o.tangent = Tangent(choose(c.tangent, "--tangent", {"cga", "published"}));
   o.second_order = choose(c.dynamics, "--dynamics", {"second", "first"}) == 0;
   o.drive = Drive(choose(c.drive, "--drive", {"unit", "gain", "heat"}));
   o.alpha = parse_alpha(c.alpha);
@@ -147,6 +146,7 @@ nlohmann::json settings_json(const CoverCommand& c, const Problem& pr, const Res
                       {"footprint", c.footprint},
                       {"falloff", o.falloff},
                       {"gradient", c.gradient},
+                      {"tangent", c.tangent},
                       {"degree", o.degree},
                       {"dynamics", c.dynamics},
                       {"drive", c.drive},

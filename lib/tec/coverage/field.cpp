@@ -22,10 +22,11 @@ void CoverageField::reset(const Eigen::VectorXd& p) {
 
 void CoverageField::add(std::uint32_t i, double amount) {
   if (amount <= 0) return;
-  if (incremental_ && active_[i]) contribute(i, -1);  // out with the old c̃_i
+  // An active point's terms change by Δa1 = m p Δ φ, Δa2 = m (2 c̃ Δ + Δ²) φ (a0 is p's alone):
+  // two axpys instead of taking the old terms out and putting the new ones in.
+  if (incremental_ && active_[i]) shift(i, amount);
   ctilde_[i] += amount;
   Z_ += amount;
-  if (incremental_ && active_[i]) contribute(i, +1);
   if (!is_touched_[i]) {
     is_touched_[i] = 1;
     touched_.push_back(i);
@@ -90,12 +91,37 @@ void CoverageField::contribute(std::uint32_t i, double sign) {
   }
 }
 
+void CoverageField::shift(std::uint32_t i, double delta) {
+  const double m = M_[i], p = p_[i], c = ctilde_[i], d2 = (2 * c + delta) * delta;
+  const auto row = phi_.row(i);
+  a1_.noalias() += (m * p * delta) * row.transpose();
+  a2_.noalias() += (m * d2) * row.transpose();
+  b1_ += p * delta;
+  b2_ += d2;
+  if (!region_.empty() && region_[i] >= 0) {
+    const auto r = std::size_t(region_[i]);
+    r1_[r] += p * delta;
+    r2_[r] += d2;
+  }
+}
+
 void CoverageField::track_regions(std::vector<std::int32_t> cell, int count) {
   region_ = std::move(cell);
   r0_.assign(std::size_t(count), 0.0);
   r1_.assign(std::size_t(count), 0.0);
   r2_.assign(std::size_t(count), 0.0);
   refresh();
+}
+
+std::vector<double> CoverageField::region_sources() const {
+  std::vector<double> out(r0_.size(), 0.0);
+  if (!incremental_) {
+    for (std::size_t i = 0; i < region_.size(); ++i)
+      if (region_[i] >= 0) out[std::size_t(region_[i])] += source(std::uint32_t(i));
+    return out;
+  }
+  for (std::size_t r = 0; r < out.size(); ++r) out[r] = region_source(int(r));
+  return out;
 }
 
 double CoverageField::region_source(int r) const {

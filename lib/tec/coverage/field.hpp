@@ -47,12 +47,14 @@ class CoverageField {
   // ledger of where source is left.
   void track_regions(std::vector<std::int32_t> cell, int count);
   double region_source(int r) const;
+  std::vector<double> region_sources() const;  // all of them: O(regions), from scratch O(N)
   int regions() const { return int(r0_.size()); }
 
  private:
   void enter(std::uint32_t i);
   void leave(std::uint32_t i);
   void contribute(std::uint32_t i, double sign);
+  void shift(std::uint32_t i, double delta);  // an active point's c̃_i grows by delta
   // In A: p_i > c_i (with no coverage yet, c = 0: every point of the target).
   bool should_be_active(std::uint32_t i) const { return p_[i] > 0 && (Z_ <= 0 || ctilde_[i] < p_[i] * Z_); }
   void push_threshold(std::uint32_t i);

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/QR>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 
@@ -66,6 +67,42 @@ Eigen::Vector3d cubic_gradient(const TangentFrame& frame, const Eigen::Matrix<do
     gb += c[7] * a * a + 2 * c[8] * a * b + 3 * c[9] * b * b;
   }
   return (ga * frame.e1 + gb * frame.e2) / scale;
+}
+
+Eigen::Vector3d published_gradient(const TangentFrame& frame, const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv,
+                                   const Eigen::VectorXd& value) {
+  const Eigen::Index n = uv.rows();
+  if (n == 0) return Eigen::Vector3d::Zero();
+  // The monomials uⁱvʲ in the published order: i = 0..3, j = 0..3−i.
+  int powers[10][2], terms = 0;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4 - i; ++j) powers[terms][0] = i, powers[terms][1] = j, ++terms;
+  const double rmax = uv.rowwise().norm().maxCoeff();
+  Eigen::MatrixXd F(n, terms);
+  Eigen::VectorXd w(n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double r = uv.row(k).norm();
+    w[k] = rmax > 0 ? std::exp(-(1 / rmax) * r * r) : 1.0;
+    for (int m = 0; m < terms; ++m) F(k, m) = std::pow(uv(k, 0), powers[m][0]) * std::pow(uv(k, 1), powers[m][1]);
+  }
+  const Eigen::MatrixXd A = F.transpose() * w.asDiagonal() * F;
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::VectorXd sv = svd.singularValues();
+  Eigen::VectorXd inv = Eigen::VectorXd::Zero(sv.size());
+  for (Eigen::Index k = 0; k < sv.size(); ++k)
+    if (sv[k] > 1e-15 * sv[0]) inv[k] = 1 / sv[k];
+  const Eigen::MatrixXd pinv = svd.matrixV() * inv.asDiagonal() * svd.matrixU().transpose();
+  const Eigen::VectorXd c = (pinv * F.transpose()) * w.cwiseProduct(value);
+  const double u0 = uv(0, 0), v0 = uv(0, 1);
+  double gu = 0, gv = 0;
+  for (int m = 0; m < terms; ++m) {
+    const int i = powers[m][0], j = powers[m][1];
+    if (i > 0) gu += c[m] * i * std::pow(u0, i - 1) * std::pow(v0, j);
+    if (j > 0) gv += c[m] * j * std::pow(u0, i) * std::pow(v0, j - 1);
+  }
+  const Eigen::Vector3d g = gu * frame.e1 + gv * frame.e2;
+  const double len = g.norm();
+  return len > 0 ? Eigen::Vector3d(g / len) : g;
 }
 
 Eigen::Matrix<double, 2, Eigen::Dynamic> gradient_operator(const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv,

@@ -20,6 +20,13 @@ Eigen::Vector3d cubic_gradient(const TangentFrame& frame, const Eigen::Matrix<do
                                const Eigen::VectorXd& value, const Eigen::VectorXd& weight, const Eigen::Vector2d& at,
                                double scale, int degree = 3);
 
+// The authors' gradient (the published loop): the full cubic in (u, v) over the rows of uv
+// (the 20 nearest, nearest first), weights exp(−r²/max r) with r = |(u, v)|, the normal
+// equations solved through a pseudo-inverse that zeroes singular values below 1e-15 of the
+// largest (numpy's pinv), evaluated at the first row; unit length (zero if it vanishes).
+Eigen::Vector3d published_gradient(const TangentFrame& frame, const Eigen::Matrix<double, Eigen::Dynamic, 2>& uv,
+                                   const Eigen::VectorXd& value);
+
 // The same fit as a linear map: the 2 × n matrix G with (G · value) the gradient's components
 // on the frame's e1, e2 — G · value = cubic_gradient(…, value, …) for every value vector (the
 // fit depends on the values only linearly, to rounding). Several fields on one neighbourhood

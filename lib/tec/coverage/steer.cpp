@@ -27,6 +27,7 @@ struct TangentPatch {
 TangentPatch tangent_patch(const Points& P, const AgentState& a, const Neighbourhood& nb) {
   TangentPatch t;
   t.frame = tangent_frame(a.projected, a.normal);
+  if (a.own_frame) t.frame.e1 = a.e1, t.frame.e2 = a.e2;
   const auto n = Eigen::Index(nb.idx.size());
   t.uv.resize(n, 2);
   double best = std::numeric_limits<double>::infinity();
@@ -49,6 +50,7 @@ Eigen::Vector3d gradient_at(const Points& P, const AgentState& a, const Neighbou
   const Eigen::VectorXd w = Eigen::Map<const Eigen::VectorXd>(nb.weight.data(), n);
   if (o.gradient == Gradient::agent) return cubic_gradient(t.frame, t.uv, u_nb, w, Eigen::Vector2d::Zero(), radius, o.degree);
   const Eigen::Index m = std::min<Eigen::Index>(n, o.min_neighbors);  // the list is nearest first
+  if (o.gradient == Gradient::published) return published_gradient(t.frame, t.uv.topRows(m), u_nb.head(m));
   const Eigen::Vector3d g = cubic_gradient(t.frame, t.uv.topRows(m), u_nb.head(m), Eigen::VectorXd::Ones(m),
                                            t.uv.row(t.nearest).transpose(), radius, o.degree);
   const double len = g.norm();
@@ -279,10 +281,15 @@ class Multiscale final : public Steering {
     left_ = p2_sum_ > 0 ? field.source_sum() / p2_sum_ : 0.0;  // the share of the first source left, overall
     // The freshest region's share left (of the regions holding at least half the mean first
     // source: a sliver of a cell at a patch's edge says little).
-    freshest_ = left_;
-    for (std::size_t r = 0; r < regions_.size(); ++r)
-      if (regions_[r].first_source >= 0.5 * mean_first_)
-        freshest_ = std::max(freshest_, field.region_source(int(r)) / regions_[r].first_source);
+    // The ledger read every step, or every R/256 steps for R regions (a million-point target
+    // has thousands of cells): the cost per step stays independent of the cloud's size.
+    if (region_left_.size() != regions_.size() || t % long(std::max<std::size_t>(1, regions_.size() / 256)) == 0) {
+      region_left_ = field.region_sources();
+      freshest_ = 0;
+      for (std::size_t r = 0; r < regions_.size(); ++r)
+        if (regions_[r].first_source >= 0.5 * mean_first_) freshest_ = std::max(freshest_, region_left_[r] / regions_[r].first_source);
+    }
+    freshest_ = std::max(freshest_, left_);
     field_ = &field;
     res_ = &res;
   }
@@ -300,8 +307,7 @@ class Multiscale final : public Steering {
       const double q = row.dot(decay_.col(l).cwiseProduct(q_hat_));
       return q > 0 ? row.dot(coef_.col(l)) / q : 0.0;
     };
-    const auto source = [&](Eigen::Index l) { return coef_.col(l); };
-    const Eigen::Index level = finest_trusted(source, row);
+    const Eigen::Index level = finest_trusted(nb);
     // Where the basis does not resolve the finest level (the agent's scale below what n_M
     // modes carry) but target lies within its reach, the same heat at τ₀ summed exactly over
     // the points near: coarser levels would blur a ring of residue into a peak at its middle.
@@ -338,7 +344,7 @@ class Multiscale final : public Steering {
       out.level = int(levels);
       ++res_->exact_steps;
     } else {
-      const Eigen::Vector2d grad = D_ * coef_.col(level);
+      const Eigen::Vector2d grad = G_ * level_field(nb, level).u;
       out.direction = grad.x() * frame_.e1 + grad.y() * frame_.e2;
       out.level = int(level);
       ++res_->scale_steps[std::size_t(level)];
@@ -425,7 +431,7 @@ class Multiscale final : public Steering {
     double score = 0;
     for (std::size_t r = 0; r < regions_.size(); ++r) {
       if (int(r) == skip || int(r) == skip_too) continue;
-      const double left = field_->region_source(int(r));
+      const double left = region_left_[r];
       if (!(left > 0) || left < left_ * regions_[r].first_source) continue;
       const double s = left / ((regions_[r].centroid - a.projected).norm() + 2 * c_.radius);
       if (s > score) score = s, best = int(r);
@@ -433,42 +439,62 @@ class Multiscale final : public Steering {
     return best;
   }
 
-  // G (the fit's values-to-gradient map) and D = G Φ_nb for this agent's neighbourhood.
+  // G, the fit's values-to-gradient map for this agent's neighbourhood; the levels' fields
+  // there are computed when first asked for.
   void fit_operator(const AgentState& a, const Neighbourhood& nb) {
     const TangentPatch t = tangent_patch(c_.P, a, nb);
     frame_ = t.frame;
     const auto n = Eigen::Index(nb.idx.size());
-    Eigen::Matrix<double, 2, Eigen::Dynamic> G;
     if (c_.o.gradient == Gradient::agent) {
-      G = gradient_operator(t.uv, Eigen::Map<const Eigen::VectorXd>(nb.weight.data(), n), Eigen::Vector2d::Zero(), c_.radius,
-                            c_.o.degree);
+      G_ = gradient_operator(t.uv, Eigen::Map<const Eigen::VectorXd>(nb.weight.data(), n), Eigen::Vector2d::Zero(), c_.radius,
+                             c_.o.degree);
     } else {
       const Eigen::Index m = std::min<Eigen::Index>(n, c_.o.min_neighbors);
-      G = Eigen::Matrix<double, 2, Eigen::Dynamic>::Zero(2, n);
-      G.leftCols(m) = gradient_operator(t.uv.topRows(m), Eigen::VectorXd::Ones(m), t.uv.row(t.nearest).transpose(), c_.radius,
-                                        c_.o.degree);
+      G_ = Eigen::Matrix<double, 2, Eigen::Dynamic>::Zero(2, n);
+      G_.leftCols(m) = gradient_operator(t.uv.topRows(m), Eigen::VectorXd::Ones(m), t.uv.row(t.nearest).transpose(),
+                                         c_.radius, c_.o.degree);
     }
-    D_.setZero(2, c_.phi.cols());
-    for (Eigen::Index j = 0; j < n; ++j) D_.noalias() += G.col(j) * c_.phi.row(nb.idx[std::size_t(j)]);
+    fields_.assign(std::size_t(coef_.cols()), LevelField{});
   }
 
-  // The finest level from `from` on whose field (coefficients coefs(l)) is signal at the agent:
-  // positive there, as heat from a positive source is, and with the highest quarter of the
-  // modes carrying at most noise_ratio of both its value and its gradient. The coarsest is
-  // trusted always.
-  template <class Coefficients>
-  Eigen::Index finest_trusted(const Coefficients& coefs, const Eigen::Ref<const Eigen::RowVectorXd>& row,
-                              Eigen::Index from = 0) const {
+  // Level l's potential at the neighbours (nearest first) and the part of it its highest
+  // quarter of modes carries: Φ_nb c_l, O(n_M × neighbours) for the first level asked, as the
+  // paper's step.
+  struct LevelField {
+    bool ready = false;
+    Eigen::VectorXd u, tail;
+  };
+  const LevelField& level_field(const Neighbourhood& nb, Eigen::Index l) {
+    LevelField& f = fields_[std::size_t(l)];
+    if (f.ready) return f;
+    const auto n = Eigen::Index(nb.idx.size());
+    const auto c = coef_.col(l);
+    const auto k = c.size();
+    f.u.resize(n);
+    f.tail.resize(n);
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const auto row = c_.phi.row(nb.idx[std::size_t(j)]);
+      const double tail = row.tail(tail_).dot(c.tail(tail_));
+      f.tail[j] = tail;
+      f.u[j] = row.head(k - tail_).dot(c.head(k - tail_)) + tail;
+    }
+    f.ready = true;
+    return f;
+  }
+
+  // The finest level whose field is signal at the agent: positive at the nearest point, as heat
+  // from a positive source is, and with the highest quarter of the modes carrying at most
+  // noise_ratio of both its value and its gradient. The coarsest is trusted always.
+  Eigen::Index finest_trusted(const Neighbourhood& nb) {
     const Eigen::Index levels = coef_.cols();
-    for (Eigen::Index l = from; l + 1 < levels; ++l)
-      if (trusted(coefs(l), row)) return l;
+    for (Eigen::Index l = 0; l + 1 < levels; ++l)
+      if (trusted(level_field(nb, l))) return l;
     return levels - 1;
   }
-  bool trusted(const Eigen::Ref<const Eigen::VectorXd>& c, const Eigen::Ref<const Eigen::RowVectorXd>& row) const {
+  bool trusted(const LevelField& f) const {
     const double rho = c_.o.noise_ratio;
-    const double value = row.dot(c), value_tail = row.tail(tail_).dot(c.tail(tail_));
-    if (!(value > 0) || std::abs(value_tail) > rho * value) return false;
-    const Eigen::Vector2d full = D_ * c, tail = D_.rightCols(tail_) * c.tail(tail_);
+    if (!(f.u[0] > 0) || std::abs(f.tail[0]) > rho * f.u[0]) return false;
+    const Eigen::Vector2d full = G_ * f.u, tail = G_ * f.tail;
     return full.squaredNorm() > 0 && tail.norm() <= rho * full.norm();
   }
 
@@ -480,8 +506,10 @@ class Multiscale final : public Steering {
   double p2_sum_ = 0, left_ = 1, freshest_ = 1, mean_first_ = 0;
   Eigen::Index tail_ = 1;
   TangentFrame frame_;
-  Eigen::Matrix<double, 2, Eigen::Dynamic> D_;
+  Eigen::Matrix<double, 2, Eigen::Dynamic> G_;
+  std::vector<LevelField> fields_;  // this agent's, this step
   std::vector<Region> regions_;
+  std::vector<double> region_left_;  // this step's Σ s per region
   std::vector<int> goal_;        // per agent
   std::vector<bool> escaping_;   // per agent: escaping at its last step
   std::vector<long> depleted_for_;  // per agent: steps in a row it has been where the source is used up

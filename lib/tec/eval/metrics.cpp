@@ -1,5 +1,6 @@
 #include "tec/eval/metrics.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "tec/core/error.hpp"
@@ -127,6 +128,13 @@ Metrics evaluate(const Run& r, const MetricOptions& o) {
   m.scalars["peak_speed_m_s"] = peak;
   m.scalars["mean_speed_m_s"] = speed_sum / double(T * long(A));
   m.scalars["steps"] = double(T);
+  // Held in place by an open edge (tec-cover's /cover/edge = 2), as a share of agent-steps;
+  // files without the series: the count tec-cover stored, if any.
+  if (!r.edge.empty()) {
+    m.scalars["edge_stop_share"] = double(std::count(r.edge.begin(), r.edge.end(), 2.0)) / double(T * long(A));
+  } else if (r.attrs.contains("edge_stops") && r.attrs["edge_stops"].is_number()) {
+    m.scalars["edge_stop_share"] = r.attrs["edge_stops"].get<double>() / double(T * long(A));
+  }
   for (const auto& [name, v] : m.series.values) m.scalars[name + "_final"] = v[T - 1];
   return m;
 }

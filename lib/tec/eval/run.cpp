@@ -61,6 +61,12 @@ Run load_run(const std::string& path, bool need_basis) {
   r.projected = triples(f, "/cover/projected", r.steps, r.agents);
   r.v = triples(f, "/cover/v", r.steps, r.agents);
   r.epsilon = f.read_vector("/cover/epsilon", hint);
+  if (f.has("/cover/edge")) {
+    const h5::RowMatrixXd e = f.read_matrix("/cover/edge");
+    if (e.rows() != r.steps || e.cols() != Eigen::Index(r.agents)) fail(Exit::data, path, "/cover/edge is not (T, A) as /cover/x");
+    for (long t = 0; t < r.steps; ++t)
+      for (std::size_t a = 0; a < r.agents; ++a) r.edge.push_back(e(t, Eigen::Index(a)));
+  }
   if (r.epsilon.size() != r.steps) fail(Exit::data, path, "/cover/epsilon and /cover/x differ in steps");
   r.c = f.read_vector("/cover/c", hint);
   r.u = f.read_vector("/cover/u", hint);

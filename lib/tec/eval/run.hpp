@@ -24,6 +24,7 @@ struct Run {
   std::size_t agents = 0;
   std::vector<Eigen::Vector3d> x, projected, v;  // [t * agents + a]
   Eigen::VectorXd epsilon;                       // as tec-cover stored it
+  std::vector<double> edge;                      // /cover/edge [t * agents + a] (empty in files before it)
   Eigen::VectorXd c, u, remaining;               // final fields
   nlohmann::json attrs;                          // /cover attributes
   std::uint64_t cloud_id = 0;                    // a hash of the points: the same cloud, the same id

@@ -24,7 +24,8 @@ struct Column {
 const std::vector<Column>& scalar_columns() {
   static const std::vector<Column> c = {{"path_length_m", "path length (m)", 1.0},
                                         {"on_target_share", "time on target (%)", 100.0},
-                                        {"mean_speed_m_s", "mean speed (mm/s)", 1000.0}};
+                                        {"mean_speed_m_s", "mean speed (mm/s)", 1000.0},
+                                        {"edge_stop_share", "held at an edge (%)", 100.0}};
   return c;
 }
 
@@ -123,7 +124,10 @@ std::string format_table(const std::vector<GroupRow>& rows, const std::vector<st
       o << " " << r.n << " | " << median_iqr(r.final_metric, 1.0) << " |";
       if (with_goal)
         o << " " << median_iqr(r.scalars.at("time_to_goal_s"), 1.0) << " | " << r.goal_reached << "/" << r.n << " |";
-      for (const Column& c : scalar_columns()) o << " " << median_iqr(r.scalars.at(c.scalar), c.scale) << " |";
+      for (const Column& c : scalar_columns()) {
+        const auto it = r.scalars.find(c.scalar);
+        o << " " << (it != r.scalars.end() && it->second.n == r.n ? median_iqr(it->second, c.scale) : std::string("n/a")) << " |";
+      }
       o << "\n";
     }
     return o.str();
@@ -143,7 +147,12 @@ std::string format_table(const std::vector<GroupRow>& rows, const std::vector<st
     for (const std::string& k : keys) o << field(r.key.at(k), sep) << sep;
     o << r.n;
     for (const std::string& s : stats) {
-      const Quartiles& q = s == metric + "_final" ? r.final_metric : r.scalars.at(s);
+      const auto it = r.scalars.find(s);
+      if (s != metric + "_final" && (it == r.scalars.end() || it->second.n != r.n)) {  // not in every run of the group
+        o << sep << sep << sep;
+        continue;
+      }
+      const Quartiles& q = s == metric + "_final" ? r.final_metric : it->second;
       o << sep << csv_number(q.median) << sep << csv_number(q.q1) << sep << csv_number(q.q3);
     }
     if (with_goal) o << sep << r.goal_reached;
