@@ -6,6 +6,7 @@
 #include "tec/coverage/cga.hpp"
 #include "tec/coverage/cover.hpp"
 #include "tec/coverage/smc.hpp"
+#include "tec/coverage/steer.hpp"
 #include "tec/coverage/field.hpp"
 #include "tec/coverage/poly.hpp"
 #include "tec/geometry/kdtree.hpp"
@@ -402,4 +403,230 @@ TEST(Cover, EveryControllerStaysWithinAnOpenPlate) {
       EXPECT_GT(r.edge_contacts, 0) << int(c);  // they meet the rim and are kept
     }
   }
+}
+
+TEST(Poly, GradientOperatorIsTheFitAsALinearMap) {
+  Rng rng(7);
+  const coverage::TangentFrame f = coverage::tangent_frame(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.3, -0.2, 1));
+  for (int degree : {1, 2, 3}) {
+    for (int n : {4, 8, 30}) {  // fewer points than terms: a lower degree, as the fit itself
+      Eigen::Matrix<double, Eigen::Dynamic, 2> uv(n, 2);
+      Eigen::VectorXd w(n), values(n);
+      for (int k = 0; k < n; ++k) uv(k, 0) = rng.uniform(-0.01, 0.01), uv(k, 1) = rng.uniform(-0.01, 0.01), w[k] = rng.uniform(0.2, 1);
+      const Eigen::Matrix<double, 2, Eigen::Dynamic> G = coverage::gradient_operator(uv, w, Eigen::Vector2d::Zero(), 0.01, degree);
+      for (int trial = 0; trial < 3; ++trial) {
+        for (int k = 0; k < n; ++k) values[k] = rng.normal();
+        const Eigen::Vector3d fit = coverage::cubic_gradient(f, uv, values, w, Eigen::Vector2d::Zero(), 0.01, degree);
+        const Eigen::Vector2d mapped = G * values;
+        EXPECT_NEAR((mapped.x() * f.e1 + mapped.y() * f.e2 - fit).norm(), 0, 1e-9 * fit.norm()) << degree << " " << n;
+      }
+    }
+  }
+  // Collinear points: the fit's rank-deficient solve, and the map agrees with it there too.
+  Eigen::Matrix<double, Eigen::Dynamic, 2> line(12, 2);
+  Eigen::VectorXd ones = Eigen::VectorXd::Ones(12), v(12);
+  for (int k = 0; k < 12; ++k) line(k, 0) = 0.001 * k - 0.005, line(k, 1) = 0, v[k] = std::sin(100.0 * k);
+  const Eigen::Vector2d g = coverage::gradient_operator(line, ones, Eigen::Vector2d::Zero(), 0.01, 3) * v;
+  EXPECT_NEAR((g.x() * f.e1 + g.y() * f.e2 - coverage::cubic_gradient(f, line, v, ones, Eigen::Vector2d::Zero(), 0.01, 3)).norm(), 0, 1e-9);
+}
+
+TEST(Poly, PublishedGradientIsTheCubicWhereTheNormalEquationsAreWellPosed) {
+  // In unit-scale coordinates the pseudo-inverse is the inverse: the published fit is the
+  // weighted cubic, evaluated at the first point, unit length. (In metres, as the authors use
+  // it, the pseudo-inverse drops the smallest singular directions: then it is not the cubic.)
+  Rng rng(3);
+  const coverage::TangentFrame f = coverage::tangent_frame(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ());
+  const int n = 20;
+  Eigen::Matrix<double, Eigen::Dynamic, 2> uv(n, 2);
+  Eigen::VectorXd value(n), w(n);
+  for (int k = 0; k < n; ++k) uv(k, 0) = rng.uniform(-1, 1), uv(k, 1) = rng.uniform(-1, 1);
+  const double rmax = uv.rowwise().norm().maxCoeff();
+  for (int k = 0; k < n; ++k) {
+    const double a = uv(k, 0), b = uv(k, 1);
+    value[k] = 1 + 2 * a - b + 0.5 * a * b + a * a * a;  // a cubic: every fit of degree 3 recovers it
+    w[k] = std::exp(-uv.row(k).squaredNorm() / rmax);
+  }
+  const Eigen::Vector3d got = coverage::published_gradient(f, uv, value);
+  const double a = uv(0, 0), b = uv(0, 1);
+  const Eigen::Vector3d want = Eigen::Vector3d(2 + 0.5 * b + 3 * a * a, -1 + 0.5 * a, 0).normalized();
+  EXPECT_NEAR((got.x() * f.e1 + got.y() * f.e2 - (want.x() * f.e1 + want.y() * f.e2)).norm(), 0, 1e-9);
+  EXPECT_NEAR(got.norm(), 1, 1e-12);
+}
+
+TEST(Field, RegionLedgerMatchesAFullCount) {
+  const Surface s = surface(synth::Shape::hemisphere, 800, 20);
+  Eigen::VectorXd p = Eigen::VectorXd::Zero(800);
+  for (Eigen::Index i = 0; i < 800; ++i) p[i] = s.cloud.points(i, 0) > 0 ? 1 + s.cloud.points(i, 1) * 10 : 0;
+  p /= p.sum();
+  std::vector<std::int32_t> region(800, -1);
+  for (Eigen::Index i = 0; i < 800; ++i)
+    if (p[i] > 0) region[std::size_t(i)] = s.cloud.points(i, 2) < -0.025 ? 0 : s.cloud.points(i, 1) < 0 ? 1 : 2;
+  for (bool incremental : {true, false}) {
+    coverage::CoverageField field(s.phi, s.lap.op.M, p, incremental);
+    field.track_regions(region, 3);
+    Rng rng(5);
+    for (int step = 0; step < 300; ++step) {
+      for (int k = 0; k < 12; ++k) field.add(std::uint32_t(rng.uniform() * 800), rng.uniform(0, 1));
+      field.settle();
+      if (step % 50 != 49) continue;
+      double want[3] = {0, 0, 0};
+      for (Eigen::Index i = 0; i < 800; ++i)
+        if (region[std::size_t(i)] >= 0) want[region[std::size_t(i)]] += field.source(std::uint32_t(i));
+      const std::vector<double> got = field.region_sources();
+      for (int r = 0; r < 3; ++r) {
+        EXPECT_NEAR(got[std::size_t(r)], want[r], 1e-12 * field.source_sum() + 1e-18) << incremental << " " << r;
+        EXPECT_NEAR(field.region_source(r), want[r], 1e-12 * field.source_sum() + 1e-18);
+      }
+    }
+  }
+}
+
+TEST(Multiscale, TheLadderRunsFromTauZeroUntilLambdaOneTauReachesOne) {
+  Eigen::VectorXd lambda(5);
+  lambda << 1e-12, 2e-12, 400, 900, 5000;  // two pieces: two near-zero eigenvalues, then λ₁ = 400
+  const std::vector<double> t = coverage::scale_ladder(1e-4, lambda, 4, 0);
+  ASSERT_EQ(t.size(), 4u);  // 1e-4 · 4^k until 400 τ ≥ 1: 1e-4, 4e-4, 1.6e-3, 6.4e-3 (400 τ = 2.56), no more
+  EXPECT_DOUBLE_EQ(t[0], 1e-4);
+  EXPECT_DOUBLE_EQ(t[3], 1e-4 * 64);
+  EXPECT_LT(t[2] * 400, 1);
+  EXPECT_GE(t[3] * 400, 1);
+  EXPECT_EQ(coverage::scale_ladder(1e-4, lambda, 4, 2).size(), 2u);  // at most two levels
+  EXPECT_EQ(coverage::scale_ladder(1e-1, lambda, 4, 0).size(), 1u);  // τ₀ already global: one level
+}
+
+namespace {
+
+// A 20 cm square plate of 3000 points with a 60-mode basis: the corpus's kind of capture, small.
+const Surface& plate3000() {
+  static const Surface s = surface(synth::Shape::square, 3000, 120);
+  return s;
+}
+
+Eigen::VectorXd disk_target(const Points& P, const Eigen::Vector3d& c, double r) {
+  Eigen::VectorXd p = Eigen::VectorXd::Zero(P.rows());
+  for (Eigen::Index i = 0; i < P.rows(); ++i)
+    if ((P.row(i).transpose() - c).norm() <= r) p[i] = 1;
+  return p;
+}
+
+}  // namespace
+
+TEST(Multiscale, AStartTenRadiiFromASmallTargetReachesIt) {
+  const Surface& s = plate3000();
+  coverage::Problem pr0 = s.problem(Eigen::VectorXd::Ones(3000));
+  const double ra = 4 * pr0.h;
+  const Eigen::Vector3d target(0.05, 0.05, 0), start = target + Eigen::Vector3d(-10 * ra / std::sqrt(2.0), -10 * ra / std::sqrt(2.0), 0);
+  coverage::Problem pr = s.problem(disk_target(s.cloud.points, target, 1.5 * ra));
+  const auto reached = [&](coverage::Controller c, double kappa) {
+    coverage::Options o;
+    o.controller = c;
+    o.auto_kappa = kappa;
+    o.radius = ra;
+    o.v_max = o.a_max = 0.4 * ra;
+    o.steps = 400;
+    long first = -1;
+    const auto seen = [&](const coverage::StepRecord& r) {
+      if (first < 0 && ((*r.agents)[0].projected - target).norm() < 1.5 * ra) first = r.t;
+    };
+    coverage::run_coverage(pr, {start}, o, seen);
+    return first;
+  };
+  const long multiscale = reached(coverage::Controller::multiscale, 0.5);
+  EXPECT_GE(multiscale, 0) << "the default never reached a target 10 r_a away";
+  EXPECT_LT(multiscale, 200);  // 10 r_a at 0.4 r_a per step: 25 steps straight, a few times that at most
+  EXPECT_LT(reached(coverage::Controller::diffusion, 0.6), 0) << "tec 0.1's single diffusion time reaches it too: not a test";
+}
+
+TEST(Multiscale, AfterOnePatchItGoesToTheOther) {
+  const Surface& s = plate3000();
+  coverage::Problem pr0 = s.problem(Eigen::VectorXd::Ones(3000));
+  const double ra = 4 * pr0.h;
+  const Eigen::Vector3d a(-0.07, -0.07, 0), b(0.07, 0.07, 0);
+  coverage::Problem pr = s.problem(disk_target(s.cloud.points, a, 2 * ra) + disk_target(s.cloud.points, b, 2 * ra));
+  coverage::Options o;
+  o.radius = ra;
+  o.v_max = o.a_max = 0.4 * ra;
+  o.steps = 1000;
+  long at_a = 0, at_b = 0, switches = 0;
+  int last = 0;
+  const auto seen = [&](const coverage::StepRecord& r) {
+    const Eigen::Vector3d x = (*r.agents)[0].projected;
+    const int here = (x - a).norm() < 2 * ra ? 1 : (x - b).norm() < 2 * ra ? 2 : 0;
+    at_a += here == 1, at_b += here == 2;
+    if (here && last && here != last) ++switches;
+    if (here) last = here;
+  };
+  const coverage::Result r = coverage::run_coverage(pr, {a + Eigen::Vector3d(0.01, 0, 0)}, o, seen);
+  EXPECT_GT(at_b, 100) << "the other patch, 28 r_a away, was never covered";
+  EXPECT_GT(at_a, 100);
+  EXPECT_GE(switches, 1);
+  EXPECT_GT(r.goal_steps, 0);  // it got there by a journey
+}
+
+TEST(Edge, PulledStraightAcrossAnOpenEdgeTheAgentSlidesAlongIt) {
+  // The target is the plate's rim band x > 9.5 cm: the potential pulls the agent straight at
+  // the edge x = 10 cm. The slide rule moves it along the rim; tec 0.1's rule held it there.
+  const Surface& s = plate3000();
+  Eigen::VectorXd p = Eigen::VectorXd::Zero(3000);
+  for (Eigen::Index i = 0; i < 3000; ++i) p[i] = s.cloud.points(i, 0) > 0.095 ? 1 : 0;
+  coverage::Problem pr = s.problem(p);
+  const auto run = [&](coverage::Edge edge, double& along) {
+    coverage::Options o;
+    o.controller = coverage::Controller::diffusion;
+    o.edge = edge;
+    o.stall_window = 0;
+    o.radius = 4 * pr.h;
+    o.v_max = o.a_max = 0.4 * o.radius;
+    o.steps = 400;
+    along = 0;
+    double last_y = 0;
+    bool was_at_edge = false;
+    const auto seen = [&](const coverage::StepRecord& r) {
+      const coverage::AgentState& ag = (*r.agents)[0];
+      if (ag.edge > 0 && was_at_edge) along += std::abs(ag.projected.y() - last_y);  // while at the edge
+      was_at_edge = ag.edge > 0;
+      last_y = ag.projected.y();
+    };
+    return coverage::run_coverage(pr, {Eigen::Vector3d(0.085, 0.0, 0)}, o, seen);
+  };
+  double slide_along = 0, stop_along = 0;
+  const coverage::Result slide = run(coverage::Edge::slide, slide_along), stop = run(coverage::Edge::stop, stop_along);
+  EXPECT_GT(slide.edge_contacts, 0);  // it does meet the edge
+  EXPECT_GT(slide_along, 10 * 4 * pr.h) << "no motion along the edge";  // ten footprints along the rim
+  EXPECT_LT(double(slide.edge_stops), 0.05 * double(slide.steps));  // and it is not held there
+  EXPECT_GT(stop.edge_stops, 2 * slide.edge_stops) << "tec 0.1's rule holds it more";
+}
+
+TEST(Stall, AStalledRunIsReportedAndTheMultiscaleControllerEscapes) {
+  // Far from a small target, tec 0.1's controller (one diffusion time) dithers on noise: the
+  // watch reports it. The multiscale controller's own watch rarely fires, and when it does the
+  // agent escapes; here it reaches the target.
+  const Surface& s = plate3000();
+  coverage::Problem pr0 = s.problem(Eigen::VectorXd::Ones(3000));
+  const double ra = 4 * pr0.h;
+  coverage::Problem pr = s.problem(disk_target(s.cloud.points, Eigen::Vector3d(0.07, 0.07, 0), 1.5 * ra));
+  coverage::Options o;
+  o.controller = coverage::Controller::diffusion;
+  o.auto_kappa = 0.6;
+  o.radius = ra;
+  o.v_max = o.a_max = 0.4 * ra;
+  o.steps = 600;
+  const coverage::Result r = coverage::run_coverage(pr, {Eigen::Vector3d(-0.06, -0.06, 0)}, o, {});
+  ASSERT_GT(r.stalls, 0);
+  ASSERT_FALSE(r.stall_steps.empty());
+  EXPECT_GE(r.stall_steps[0], coverage::stall_window_of(o, ra, o.v_max));  // a whole window first
+  bool said = false;
+  for (const std::string& w : r.warnings) said = said || (w.find("stalled") != std::string::npos && w.find("no escape") != std::string::npos);
+  EXPECT_TRUE(said);
+  o.stall_window = 0;  // off: nothing found
+  EXPECT_EQ(coverage::run_coverage(pr, {Eigen::Vector3d(-0.06, -0.06, 0)}, o, {}).stalls, 0);
+  o.stall_window = -1;
+  o.controller = coverage::Controller::multiscale;
+  o.auto_kappa = 0.5;
+  double closest = 1;
+  const coverage::Result m = coverage::run_coverage(pr, {Eigen::Vector3d(-0.06, -0.06, 0)}, o, [&](const coverage::StepRecord& st) {
+    closest = std::min(closest, ((*st.agents)[0].projected - Eigen::Vector3d(0.07, 0.07, 0)).norm());
+  });
+  EXPECT_LT(closest, ra) << "the multiscale controller did not reach the target";
+  EXPECT_LT(m.epsilon, m.epsilon0);
 }

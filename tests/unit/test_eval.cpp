@@ -149,6 +149,10 @@ TEST(Eval, TablesOfGroups) {
     m[i].series.values["epsilon_p"] = Eigen::Vector2d(1.0, 0.1 * (i + 1));
     m[i].scalars = {{"time_to_goal_s", goal_time[i]}, {"path_length_m", path[i]}, {"on_target_share", 0.5}, {"mean_speed_m_s", 0.002}};
   }
+  // Held at an edge: known for A's runs (1 % and 3 %), not for one of B's (a file before /cover/edge).
+  m[0].scalars["edge_stop_share"] = 0.01;
+  m[1].scalars["edge_stop_share"] = 0.03;
+  m[2].scalars["edge_stop_share"] = 0.0;
   const std::vector<eval::Group> groups = {{{{"controller", "A"}, {"start", "0,1,2"}}, {0, 1}}, {{{"controller", "B"}, {"start", "0,1,2"}}, {2, 3}}};
   const std::vector<eval::GroupRow> rows = eval::group_rows(groups, m, "epsilon_p");
   ASSERT_EQ(rows.size(), 2u);
@@ -161,16 +165,18 @@ TEST(Eval, TablesOfGroups) {
   goal.goal_metric = "epsilon_p";
   const std::string md = eval::format_table(rows, {"controller"}, "epsilon_p", goal, "md");
   EXPECT_EQ(md,
-            "| controller | runs | epsilon_p final | time to epsilon_p ≤ 0.3 (s) | reached | path length (m) | time on target (%) | mean speed (mm/s) |\n"
-            "|---|---:|---:|---:|---:|---:|---:|---:|\n"
-            "| A | 2 | 0.15 [0.125, 0.175] | never [never, never] | 1/2 | 2 [1.5, 2.5] | 50 [50, 50] | 2 [2, 2] |\n"
-            "| B | 2 | 0.35 [0.325, 0.375] | 5 [4.5, 5.5] | 2/2 | 2 [2, 2] | 50 [50, 50] | 2 [2, 2] |\n");
+            "| controller | runs | epsilon_p final | time to epsilon_p ≤ 0.3 (s) | reached | path length (m) | time on target (%) | mean speed (mm/s) | held at an edge (%) |\n"
+            "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n"
+            "| A | 2 | 0.15 [0.125, 0.175] | never [never, never] | 1/2 | 2 [1.5, 2.5] | 50 [50, 50] | 2 [2, 2] | 2 [1.5, 2.5] |\n"
+            "| B | 2 | 0.35 [0.325, 0.375] | 5 [4.5, 5.5] | 2/2 | 2 [2, 2] | 50 [50, 50] | 2 [2, 2] | n/a |\n");
   // CSV: a start's commas quoted, infinity spelt out, full precision.
   const std::string csv = eval::format_table(rows, {"start", "controller"}, "epsilon_p", goal, "csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "start,controller,n,epsilon_p_final_median,epsilon_p_final_q1,epsilon_p_final_q3,time_to_goal_s_median,time_to_goal_s_q1,"
             "time_to_goal_s_q3,path_length_m_median,path_length_m_q1,path_length_m_q3,on_target_share_median,on_target_share_q1,"
-            "on_target_share_q3,mean_speed_m_s_median,mean_speed_m_s_q1,mean_speed_m_s_q3,goal_reached");
+            "on_target_share_q3,mean_speed_m_s_median,mean_speed_m_s_q1,mean_speed_m_s_q3,edge_stop_share_median,edge_stop_share_q1,"
+            "edge_stop_share_q3,goal_reached");
+  EXPECT_NE(csv.find(",,,2\n"), std::string::npos) << csv;  // B's unknown share: empty cells, then goal_reached
   EXPECT_NE(csv.find("\n\"0,1,2\",A,2,0.15000000000000002,0.125,0.17500000000000002,inf,inf,inf,2,1.5,2.5,"), std::string::npos) << csv;
   EXPECT_EQ(eval::format_table(rows, {}, "epsilon_p", {}, "tsv").substr(0, 30), "n\tepsilon_p_final_median\tepsil");
   expect_error([&] { eval::format_table(rows, {}, "epsilon_p", {}, "xls"); }, Exit::usage, "md, csv or tsv");

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "tec/io/ply.hpp"
 #include "tec/synth/synth.hpp"
@@ -175,4 +177,86 @@ TEST(Synth, RejectsImpossibleOptions) {
   synth::Options v = opts(Shape::square);
   v.view = Eigen::Vector3d(0, 0, 1);  // looking at the back of the plate
   expect_error([&] { synth::generate(v); }, Exit::usage, "no");
+}
+
+TEST(Synth, CornerSaddleAndStripLieOnTheirSurfaces) {
+  synth::Options k = opts(Shape::corner, 3000);
+  k.size = 0.1;
+  const Cloud corner = synth::generate(k);
+  int faces[3] = {0, 0, 0};
+  for (Eigen::Index i = 0; i < corner.size(); ++i) {
+    const Eigen::Vector3d p = corner.points.row(i), n = corner.normals.row(i);
+    ASSERT_GE(p.minCoeff(), 0);
+    ASSERT_LE(p.maxCoeff(), k.size);
+    // On a face: the coordinate along its normal is 0; the normal points into the corner's inside.
+    int f = -1;
+    for (int d = 0; d < 3; ++d)
+      if (n[d] == 1) f = d;
+    ASSERT_GE(f, 0) << i;
+    ASSERT_EQ(p[f], 0) << i;
+    ++faces[f];
+  }
+  for (int f = 0; f < 3; ++f) EXPECT_NEAR(faces[f], 1000, 4 * std::sqrt(1000 * 2.0 / 3)) << f;  // a third of the area each
+  EXPECT_NEAR(synth::area(k), 0.03, 1e-15);
+
+  synth::Options s = opts(Shape::saddle, 3000);
+  s.size = 0.2;
+  s.radius = 0.1;
+  const Cloud saddle = synth::generate(s);
+  for (Eigen::Index i = 0; i < saddle.size(); ++i) {
+    const Eigen::Vector3d p = saddle.points.row(i), n = saddle.normals.row(i);
+    ASSERT_NEAR(p.z(), (p.x() * p.x() - p.y() * p.y()) / (2 * s.radius), 1e-15);
+    ASSERT_NEAR(n.dot(Eigen::Vector3d(1, 0, p.x() / s.radius)), 0, 1e-12);  // normal to both tangents
+    ASSERT_NEAR(n.dot(Eigen::Vector3d(0, 1, -p.y() / s.radius)), 0, 1e-12);
+  }
+  // Area-uniform, not uniform in (x, y): the steep corners (|x|, |y| > 5 cm) hold more than a quarter.
+  int steep = 0;
+  for (Eigen::Index i = 0; i < saddle.size(); ++i) steep += std::min(std::abs(saddle.points(i, 0)), std::abs(saddle.points(i, 1))) > 0.05;
+  EXPECT_GT(double(steep) / saddle.size(), 0.27);
+  EXPECT_GT(synth::area(s), s.size * s.size);  // the saddle's area exceeds its plan's
+  EXPECT_LT(synth::area(s), 1.3 * s.size * s.size);
+
+  synth::Options t = opts(Shape::strip, 2000);
+  t.size = 0.3;
+  t.width = 0.04;
+  const Cloud strip = synth::generate(t);
+  EXPECT_LE(strip.points.col(0).cwiseAbs().maxCoeff(), 0.15);
+  EXPECT_LE(strip.points.col(1).cwiseAbs().maxCoeff(), 0.02);
+  EXPECT_EQ(strip.points.col(2).cwiseAbs().maxCoeff(), 0);
+  // Neumann modes of a rectangle: π²(a²/L² + b²/W²); a 30 × 4 cm strip's first seven are along its length.
+  const auto ev = synth::analytic_eigenvalues(t, 8);
+  EXPECT_NEAR(ev[1], M_PI * M_PI / (0.3 * 0.3), 1e-9);
+  EXPECT_NEAR(ev[7], 49 * M_PI * M_PI / (0.3 * 0.3), 1e-9);
+}
+
+TEST(Synth, HolesRemoveEveryPointWithinTheirRadiusAndNothingElse) {
+  synth::Options o = opts(Shape::square, 4000);
+  const Cloud whole = synth::generate(o);
+  o.holes = 3;
+  o.hole_radius = 0.015;
+  const Cloud holed = synth::generate(o);
+  // The same capture, less the points within 1.5 cm of three centres: a subsequence of it.
+  ASSERT_LT(holed.size(), whole.size());
+  Eigen::Index j = 0;
+  std::vector<Eigen::Vector3d> removed;
+  for (Eigen::Index i = 0; i < whole.size(); ++i) {
+    if (j < holed.size() && whole.points.row(i) == holed.points.row(j)) ++j;
+    else removed.push_back(whole.points.row(i).transpose());
+  }
+  ASSERT_EQ(j, holed.size());
+  EXPECT_NEAR(double(removed.size()), 3 * M_PI * 0.015 * 0.015 / (0.2 * 0.2) * 4000, 0.5 * 3 * M_PI * 0.015 * 0.015 / 0.04 * 4000);
+  // Removed points form at most three discs of radius 1.5 cm: linked within 3 cm, at most three groups.
+  std::vector<int> group(removed.size());
+  for (std::size_t k = 0; k < removed.size(); ++k) group[k] = int(k);
+  const std::function<int(int)> root = [&](int k) { return group[std::size_t(k)] == k ? k : group[std::size_t(k)] = root(group[std::size_t(k)]); };
+  for (std::size_t a = 0; a < removed.size(); ++a)
+    for (std::size_t b = a + 1; b < removed.size(); ++b)
+      if ((removed[a] - removed[b]).norm() <= 2 * o.hole_radius) group[std::size_t(root(int(a)))] = root(int(b));
+  std::set<int> groups;
+  for (std::size_t k = 0; k < removed.size(); ++k) groups.insert(root(int(k)));
+  EXPECT_LE(groups.size(), 3u);
+  EXPECT_TRUE(synth::analytic(o, 4)["area"].is_null());  // holes: no closed form claimed
+  EXPECT_TRUE(synth::analytic_eigenvalues(o, 4).empty());
+  o.holes = -1;
+  expect_error([&] { synth::generate(o); }, Exit::usage, "--holes");
 }

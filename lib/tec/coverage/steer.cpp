@@ -274,6 +274,10 @@ class Multiscale final : public Steering {
       taus_ = scale_ladder(alpha * c_.h * c_.h, c_.lambda, o.scale_ratio, o.scale_levels);
       decay_.resize(c_.lambda.size(), Eigen::Index(taus_.size()));
       for (std::size_t l = 0; l < taus_.size(); ++l) decay_.col(Eigen::Index(l)) = (-taus_[l] * c_.lambda.array()).exp().matrix();
+      // A level the basis does not resolve — its filter still ≥ 5 % at the last mode — is
+      // truncation error everywhere, whatever the local test says: never trusted.
+      resolved_.assign(taus_.size(), false);
+      for (std::size_t l = 0; l < taus_.size(); ++l) resolved_[l] = std::exp(-taus_[l] * c_.lambda.maxCoeff()) <= 0.05;
       if (res.scale_taus.empty()) res.scale_taus = taus_;  // the first ladder (an α schedule may change it)
       res.scale_steps.resize(std::max(res.scale_steps.size(), taus_.size()), 0);
     }
@@ -432,7 +436,7 @@ class Multiscale final : public Steering {
     for (std::size_t r = 0; r < regions_.size(); ++r) {
       if (int(r) == skip || int(r) == skip_too) continue;
       const double left = region_left_[r];
-      if (!(left > 0) || left < left_ * regions_[r].first_source) continue;
+      if (!(left > 0) || left < (1 - 1e-9) * left_ * regions_[r].first_source) continue;  // (untouched: equal, to rounding)
       const double s = left / ((regions_[r].centroid - a.projected).norm() + 2 * c_.radius);
       if (s > score) score = s, best = int(r);
     }
@@ -483,17 +487,23 @@ class Multiscale final : public Steering {
   }
 
   // The finest level whose field is signal at the agent: positive at the nearest point, as heat
-  // from a positive source is, and with the highest quarter of the modes carrying at most
-  // noise_ratio of both its value and its gradient. The coarsest is trusted always.
+  // from a positive source is, with the highest quarter of the modes carrying at most
+  // noise_ratio of its value and of its gradient, and the same for the heat of p². The
+  // coarsest is trusted always.
   Eigen::Index finest_trusted(const Neighbourhood& nb) {
     const Eigen::Index levels = coef_.cols();
     for (Eigen::Index l = 0; l + 1 < levels; ++l)
-      if (trusted(level_field(nb, l))) return l;
+      if (resolved_[std::size_t(l)] && trusted(level_field(nb, l), c_.phi.row(nb.idx[0]), l)) return l;
     return levels - 1;
   }
-  bool trusted(const LevelField& f) const {
+  bool trusted(const LevelField& f, const Eigen::Ref<const Eigen::RowVectorXd>& row, Eigen::Index l) const {
     const double rho = c_.o.noise_ratio;
     if (!(f.u[0] > 0) || std::abs(f.tail[0]) > rho * f.u[0]) return false;
+    // The heat of the first source, p², must be signal there too: far from any target both are
+    // ringing, and their ratio (the share left) would be noise.
+    const auto q = decay_.col(l).cwiseProduct(q_hat_);
+    const double qv = row.dot(q), qt = row.tail(tail_).dot(q.tail(tail_));
+    if (!(qv > 0) || std::abs(qt) > rho * qv) return false;
     const Eigen::Vector2d full = G_ * f.u, tail = G_ * f.tail;
     return full.squaredNorm() > 0 && tail.norm() <= rho * full.norm();
   }
@@ -501,6 +511,7 @@ class Multiscale final : public Steering {
   const SteerContext& c_;
   double alpha_ = -1;
   std::vector<double> taus_;
+  std::vector<bool> resolved_;    // per level: the basis resolves it
   Eigen::MatrixXd decay_, coef_;  // n_M × levels
   Eigen::VectorXd q_hat_;          // Φᵀ M p²
   double p2_sum_ = 0, left_ = 1, freshest_ = 1, mean_first_ = 0;
