@@ -264,6 +264,13 @@ class Multiscale final : public Steering {
     q_hat_ = c_.phi.transpose() * c_.M.cwiseProduct(field.target().cwiseAbs2());
     p2_sum_ = field.target().squaredNorm();
     goal_.clear();
+    // The regions' first source is the new target's (its support lies within the first's).
+    std::vector<double> first(regions_.size(), 0.0);
+    for (Eigen::Index i = 0; i < c_.P.rows(); ++i)
+      if (region_of_point_[std::size_t(i)] >= 0) first[std::size_t(region_of_point_[std::size_t(i)])] += field.target()[i] * field.target()[i];
+    mean_first_ = 0;
+    for (std::size_t r = 0; r < regions_.size(); ++r) regions_[r].first_source = first[r], mean_first_ += first[r] / double(regions_.size());
+    region_left_.clear();
   }
 
   void prepare(long t, const CoverageField& field, Result& res) override {
@@ -403,7 +410,7 @@ class Multiscale final : public Steering {
     std::vector<std::int32_t> region(std::size_t(c_.P.rows()), -1);
     for (const auto& [key, members] : cells) {
       Region r;
-      for (std::uint32_t i : members) r.centroid += c_.P.row(i).transpose(), r.first_source += field.target()[i] * field.target()[i];
+      for (std::uint32_t i : members) r.centroid += c_.P.row(i).transpose();
       r.centroid /= double(members.size());
       double best = std::numeric_limits<double>::infinity();
       for (std::uint32_t i : members) {
@@ -412,9 +419,8 @@ class Multiscale final : public Steering {
       }
       regions_.push_back(r);
     }
+    region_of_point_ = region;
     field.track_regions(std::move(region), int(regions_.size()));
-    for (const Region& r : regions_) mean_first_ += r.first_source / double(regions_.size());
-    region_of_ = &field;
   }
 
   int region_at(const Neighbourhood& nb) const {
@@ -525,7 +531,7 @@ class Multiscale final : public Steering {
   std::vector<bool> escaping_;   // per agent: escaping at its last step
   std::vector<long> depleted_for_;  // per agent: steps in a row it has been where the source is used up
   const CoverageField* field_ = nullptr;
-  const CoverageField* region_of_ = nullptr;
+  std::vector<std::int32_t> region_of_point_;  // per point, −1 off the target
   Result* res_ = nullptr;
   std::vector<std::pair<std::uint32_t, double>> near_;
 };

@@ -95,7 +95,7 @@ timing_chain() { # cloud-stem start-options n_P
     emit timing 2 "$c.eigs$nm.h5" "$c.h5" "${BIN}tec-eigs $c.h5 -k $nm $T -o $c.eigs$nm.h5 --summary $c.eigs$nm.json -q"
   done
   emit timing 3 "$c.target.h5" "$c.eigs$nm_max.h5" "${BIN}tec-target $c.eigs$nm_max.h5 --red-full -o $c.target.h5 --summary $c.target.json -q"
-  run="${BIN}tec-cover $c.target.h5 $2 --alpha 10 --steps $TIMING_STEPS --lean $T"
+  run="${BIN}tec-cover $c.target.h5 $2 --controller diffusion --alpha 10 --steps $TIMING_STEPS --lean $T"
   emit timing 4 "$c.implicit.h5" "$c.target.h5" "$run --heat implicit -o $c.implicit.h5 --summary $c.implicit.json -q"
   for nm in $TIMING_NM; do
     emit timing 4 "$c.spectral$nm.h5" "$c.target.h5" "$run --modes $nm -o $c.spectral$nm.h5 --summary $c.spectral$nm.json -q"
@@ -120,17 +120,19 @@ done
 for o in $OBJECTS; do
   for nm in $COVER_NM; do for a in $COVER_ALPHA; do for s in $COVER_STARTS; do
     r="$OUT/coverage/$o/nm$nm-a$a-s$s"
-    emit coverage 3 "$r.h5" "$P/$o.target.h5" "${BIN}tec-cover $P/$o.target.h5 --modes $nm --alpha $a --starts $(starts $o) --start-index $s --radius $(radius $o) --v-max 0.003 --a-max 0.003 --steps $COVER_STEPS --lean $T -o $r.h5 --summary $r.json -q"
+    emit coverage 3 "$r.h5" "$P/$o.target.h5" "${BIN}tec-cover $P/$o.target.h5 --controller diffusion --modes $nm --alpha $a --starts $(starts $o) --start-index $s --radius $(radius $o) --v-max 0.003 --a-max 0.003 --steps $COVER_STEPS --lean $T -o $r.h5 --summary $r.json -q"
   done; done; done
 done
 
 # Closed loop: the dirt model (half the dirt under the footprint removed per step),
-# re-measured every 100, 200, 500 steps or never; the paper's alpha = 10 and tec's auto.
+# re-measured every 100, 200, 500 steps or never; the paper's controller at alpha = 10, and
+# tec's default controller (multiscale, alpha auto: "auto").
 for o in $OBJECTS; do
   for a in $CLOSED_ALPHA; do for pause in $CLOSED_PAUSE; do for s in $CLOSED_STARTS; do
     r="$OUT/closed/$o/a$a-pause$pause-s$s"
     opt=""
     [ "$pause" = none ] || opt="--pause $pause"
+    [ "$a" = auto ] || opt="$opt --controller diffusion"
     emit closed 3 "$r.h5" "$P/$o.target.h5" "${BIN}tec-cover $P/$o.target.h5 --modes 200 --alpha $a --starts $(starts $o) --start-index $s --radius $(radius $o) --v-max 0.003 --a-max 0.003 --steps $CLOSED_STEPS --dirt-removal 0.5 $opt --lean $T -o $r.h5 --summary $r.json -q"
   done; done; done
 done
@@ -138,9 +140,10 @@ done
 # Comparison of controllers (issue 12): the diffusion controller at the paper's alpha = 10
 # and at 100 (its advice for multimodal targets), SMC on the eigenbasis, and the greedy and
 # random baselines; n_M = 200, the same starts and limits. Each run is tagged with its variant.
-VARIANTS="diffusion diffusion-a100 smc greedy random"
+VARIANTS="default diffusion diffusion-a100 smc greedy random"
 variant_options() {
   case $1 in
+  default) echo "" ;;  # tec's default: multiscale, alpha auto
   diffusion-a100) echo "--controller diffusion --alpha 100" ;;
   *) echo "--controller $1 --alpha 10" ;;
   esac
