@@ -11,6 +11,7 @@
 #include "tec/io/bytes.hpp"
 #include "tec/io/cloud_io.hpp"
 #include "tec/io/h5.hpp"
+#include "tec/core/strings.hpp"
 
 using nlohmann::json;
 
@@ -237,4 +238,83 @@ TEST(CliCover, SeededBaselinesRepeatByteForByte) {
   const Eigen::VectorXd x5 = tec::h5::File::open(d / "a.h5").read_vector("/cover/epsilon");
   run("random", "6", "c.h5");
   EXPECT_FALSE(x5 == tec::h5::File::open(d / "c.h5").read_vector("/cover/epsilon"));
+}
+
+TEST(CliCover, PresetsLengthsAndTheSettingsInEffect) {
+  TempDir d;
+  const std::string in = prepared(d);
+  auto run = [&](std::vector<std::string> extra, const std::string& out) {
+    std::vector<std::string> v = {in, "--start", "0.04,0,0.05", "--steps", "150", "--json", "-o", d / out};
+    v.insert(v.end(), extra.begin(), extra.end());
+    return run_tool("tec-cover", v);
+  };
+  // The default: the multiscale controller, its ladder and shares in the summary, its datasets.
+  const RunResult def = run({}, "def.h5");
+  ASSERT_EQ(def.status, 0) << def.err;
+  const json j = json::parse(def.out);
+  EXPECT_EQ(j["controller"], "multiscale");
+  EXPECT_EQ(j["settings"]["edge"], "slide");
+  EXPECT_EQ(j["settings"]["preset"], "default");
+  ASSERT_TRUE(j["settings"]["scale_taus"].is_array());
+  EXPECT_GE(j["settings"]["scale_taus"].size(), 2u);
+  EXPECT_DOUBLE_EQ(j["settings"]["scale_taus"][0].get<double>(), j["settings"]["tau_at_start"].get<double>());
+  double shares = j["goal_share"].get<double>() + j["exact_share"].get<double>();
+  for (const auto& v : j["scale_share"]) shares += v.get<double>();
+  EXPECT_NEAR(shares, 1.0, 1e-12);  // every agent-step steered by exactly one of them
+  for (const char* key : {"edge_stops", "edge_contacts", "edge_stop_share", "stalls", "stall_steps"}) EXPECT_TRUE(j.contains(key)) << key;
+  const tec::h5::File f = tec::h5::File::open(d / "def.h5");
+  for (const char* path : {"/cover/edge", "/cover/scale", "/cover/goal"})
+    EXPECT_EQ(f.info(path).shape, (std::vector<std::uint64_t>{150, 1})) << path;
+  // tec 0.1's defaults, by preset and by hand: the same run; no multiscale datasets.
+  const RunResult old = run({"--preset", "tec-0.1"}, "old.h5"),
+                  hand = run({"--controller", "diffusion", "--edge", "stop", "--kappa", "0.6"}, "hand.h5");
+  ASSERT_EQ(old.status, 0) << old.err;
+  ASSERT_EQ(hand.status, 0) << hand.err;
+  std::vector<std::uint64_t> shape;
+  EXPECT_EQ(tec::h5::File::open(d / "old.h5").read_flat("/cover/x", shape), tec::h5::File::open(d / "hand.h5").read_flat("/cover/x", shape));
+  EXPECT_FALSE(tec::h5::File::open(d / "old.h5").has("/cover/scale"));
+  EXPECT_EQ(json::parse(old.out)["settings"]["kappa"], 0.6);
+  // Lengths in spacings and agent radii are the metres they stand for.
+  const double h = j["h"].get<double>();
+  const RunResult units = run({"--radius", "4h", "--v-max", "0.4r", "--a-max", "0.4r"}, "u.h5");
+  ASSERT_EQ(units.status, 0) << units.err;
+  const json ju = json::parse(units.out);
+  EXPECT_DOUBLE_EQ(ju["settings"]["agent_radius"].get<double>(), 4 * h);
+  EXPECT_DOUBLE_EQ(ju["settings"]["v_max"].get<double>(), 0.4 * (4 * h));
+  const RunResult metres = run({"--radius", tec::format_double(4 * h), "--v-max", tec::format_double(0.4 * (4 * h)), "--a-max",
+                                tec::format_double(0.4 * (4 * h))}, "m.h5");
+  ASSERT_EQ(metres.status, 0) << metres.err;
+  EXPECT_EQ(tec::h5::File::open(d / "u.h5").read_flat("/cover/x", shape), tec::h5::File::open(d / "m.h5").read_flat("/cover/x", shape));
+  for (const std::vector<std::string>& bad : {std::vector<std::string>{"--radius", "7.5x"}, {"--radius", "-1"}, {"--v-max", "h"},
+                                              {"--radius", "0.4r"}}) {
+    const RunResult r = run(bad, "bad.h5");
+    EXPECT_EQ(r.status, 64) << bad[0] << " " << bad[1];
+    EXPECT_NE(r.err.find("want a positive length"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(d / "bad.h5"));
+  }
+  // The notebook preset's settings are the published loop's, in metres; the summary says so.
+  const RunResult nb = run({"--preset", "notebook", "--voxel", "0.003", "--modes", "0"}, "nb.h5");
+  ASSERT_EQ(nb.status, 0) << nb.err;
+  const json jn = json::parse(nb.out)["settings"];
+  EXPECT_EQ(jn["edge"], "none");
+  EXPECT_EQ(jn["tangent"], "published");
+  EXPECT_EQ(jn["gradient"], "published");
+  EXPECT_EQ(jn["heat"], "memory");
+  EXPECT_EQ(jn["drive"], "unit");
+  EXPECT_DOUBLE_EQ(jn["agent_radius"].get<double>(), 0.0075);
+  EXPECT_DOUBLE_EQ(jn["a_max"].get<double>(), 0.006);
+  EXPECT_DOUBLE_EQ(jn["alpha_at_start"].get<double>(), 100);
+  // tec 0.1's name for the defaults still runs them, and says so.
+  const RunResult paper = run({"--preset", "paper"}, "p.h5");
+  ASSERT_EQ(paper.status, 0) << paper.err;
+  EXPECT_NE(paper.err.find("--preset paper is tec 0.1's name"), std::string::npos) << paper.err;
+  EXPECT_EQ(json::parse(paper.out)["settings"]["preset"], "default");
+  const RunResult unknown = run({"--controller", "magic"}, "bad.h5");
+  EXPECT_EQ(unknown.status, 64);
+  EXPECT_NE(unknown.err.find("want diffusion, smc, greedy, random, multiscale"), std::string::npos) << unknown.err;
+  // A heat other than spectral: the default controller is the paper's.
+  const RunResult implicit = run({"--heat", "implicit"}, "i.h5");
+  ASSERT_EQ(implicit.status, 0) << implicit.err;
+  EXPECT_EQ(json::parse(implicit.out)["controller"], "diffusion");
+  EXPECT_EQ(run({"--heat", "implicit", "--controller", "multiscale"}, "bad.h5").status, 64);
 }
