@@ -290,8 +290,8 @@ if [ -n "$all_compare" ]; then
   emit figures 9 "$F/compare.csv" "$all_compare" "${BIN}tec-eval $all_compare --metric epsilon_p --group-by dir,tag --goal $COMPARE_GOAL -q --table $F/compare.csv"
 fi
 # Robustness: per half, the table over surfaces and variants (success = epsilon_p <= 0.6
-# within the 1000 steps), the same per variant over the whole half, and per surface the
-# epsilon_p curves and the first start's path of each variant.
+# within the 1000 steps, "reached"), and per surface the epsilon_p curves and the first
+# start's path of each variant.
 if [ -n "$ROBUST_STARTS" ]; then
   for half in dev held held2; do
     hr=""
@@ -310,7 +310,6 @@ if [ -n "$ROBUST_STARTS" ]; then
     hr=${hr# }
     emit figures 9 "$F/robust-$half.md" "$hr" "${BIN}tec-eval $hr --metric epsilon_p --group-by dir,tag --goal 0.6 -q --table $F/robust-$half.md --summary $F/robust-$half.json"
     emit figures 9 "$F/robust-$half.csv" "$hr" "${BIN}tec-eval $hr --metric epsilon_p --group-by dir,tag --goal 0.6 -q --table $F/robust-$half.csv"
-    emit figures 9 "$F/robust-$half-variants.md" "$hr" "${BIN}tec-eval $hr --metric epsilon_p --group-by tag --goal 0.6 -q --table $F/robust-$half-variants.md"
   done
 fi
 # The results index: every run's summary.
