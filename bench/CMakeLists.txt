@@ -27,3 +27,12 @@ add_test(NAME bench.eigs_smoke COMMAND bench_eigs --benchmark_filter=/3000/ --be
 add_executable(bench_cover bench_cover.cpp)
 target_link_libraries(bench_cover PRIVATE tec tec_warnings benchmark::benchmark)
 add_test(NAME bench.cover_smoke COMMAND bench_cover --benchmark_filter=/1500/ --benchmark_min_time=0.01)
+# The notebook preset against the authors' loop, one start of the cup for 100 steps (the full
+# figures: bench/notebook_agreement.py, docs/benchmarks.md); skips without Open3D or the peer.
+find_program(TEC_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(TEC_SYSTEM_PYTHON)
+  add_test(NAME bench.notebook_agreement_smoke
+           COMMAND ${TEC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/notebook_agreement.py $<TARGET_FILE_DIR:tec-cover>
+                   --data ${CMAKE_SOURCE_DIR}/../shared/data --peer ${CMAKE_SOURCE_DIR}/../shared/peer --objects cup
+                   --starts 0 --steps 100 --tolerance 0.05 --work ${CMAKE_CURRENT_BINARY_DIR}/notebook_agreement)
+endif()

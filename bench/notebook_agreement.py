@@ -78,7 +78,7 @@ def main():
             continue
         ply = os.path.join(a.data, cloud + ".ply")
         starts = os.path.join(a.data, cloud + ".starts.csv")
-        prep = os.path.join(work, obj + (".own" if a.own else "") + ".h5")
+        prep = os.path.join(work, obj + (".own" if a.own else ".peer-operator") + ".h5")  # never a stale file of the other mode
         if not os.path.exists(prep):
             if a.own:  # tec's own preprocessing, as a user runs it
                 subprocess.run([tool("tec-laplace"), ply, "--voxel", "0.003", "-k", "40", "--eigs", "200", "-o", prep + ".l.h5", "-q"],
