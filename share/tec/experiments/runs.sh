@@ -271,18 +271,24 @@ for o in $OBJECTS; do
 done
 # The comparison: per object, epsilon_p over time and its final value per variant, and the
 # first start's path of each; over every object, the table of docs/comparison.md.
+# One object of a study: epsilon_p over time per variant (with its CSV; EXTRA: more tec-eval
+# options) and each variant's path from the first start. Sets object_runs.
+#   object_figures STUDY OBJECT RUN-DIR TITLE VARIANTS STARTS [EXTRA]
+object_figures() {
+  object_runs=""
+  for v in $5; do for s in $6; do object_runs="$object_runs $3/$v-s$s.h5"; done; done
+  object_runs=${object_runs# }
+  emit figures 9 "$F/$1-$2.png" "$object_runs" "${BIN}tec-eval $object_runs --metric epsilon_p --group-by tag -q --plot $F/$1-$2.png ${7:-}--title '$4, $(echo $6 | wc -w) starts' --csv $F/$1-$2.csv"
+  s0=$(echo $6 | cut -d' ' -f1)
+  for v in $5; do
+    emit figures 9 "$F/$1-path-$2-$v.png" "$3/$v-s$s0.h5" "${BIN}tec-eval $3/$v-s$s0.h5 -q --render $F/$1-path-$2-$v.png --color-by p --title '$v ($2, start $s0)'"
+  done
+}
 all_compare=""
 for o in $COMPARE_OBJECTS; do
-  cr=""
-  for v in $VARIANTS; do for s in $COMPARE_STARTS; do cr="$cr $OUT/compare/$o/$v-s$s.h5"; done; done
-  cr=${cr# }
-  all_compare="$all_compare $cr"
-  emit figures 9 "$F/compare-$o.png" "$cr" "${BIN}tec-eval $cr --metric epsilon_p --group-by tag -q --plot $F/compare-$o.png --box $F/compare-box-$o.png --box-by tag --title 'Controllers ($o): epsilon_p, n_M = 200, $(echo $COMPARE_STARTS | wc -w) starts' --csv $F/compare-$o.csv --summary $F/compare-$o.json"
-  s0=$(echo $COMPARE_STARTS | cut -d' ' -f1)
-  for v in $VARIANTS; do
-    r="$OUT/compare/$o/$v-s$s0.h5"
-    emit figures 9 "$F/compare-path-$o-$v.png" "$r" "${BIN}tec-eval $r -q --render $F/compare-path-$o-$v.png --color-by p --title '$v ($o, start $s0)'"
-  done
+  object_figures compare "$o" "$OUT/compare/$o" "Controllers ($o): epsilon_p, n_M = 200" "$VARIANTS" "$COMPARE_STARTS" \
+    "--box $F/compare-box-$o.png --box-by tag --summary $F/compare-$o.json "
+  all_compare="$all_compare $object_runs"
 done
 if [ -n "$all_compare" ]; then
   all_compare=${all_compare# }
@@ -297,15 +303,8 @@ if [ -n "$ROBUST_STARTS" ]; then
     hr=""
     for o in $ROBUST_SURFACES; do
       [ "$(field "$(robust_surface $o)" 1)" = $half ] || continue
-      sr=""
-      for v in $ROBUST_VARIANTS; do for s in $ROBUST_STARTS; do sr="$sr $OUT/robust/$half/$o/$v-s$s.h5"; done; done
-      sr=${sr# }
-      hr="$hr $sr"
-      emit figures 9 "$F/robust-$o.png" "$sr" "${BIN}tec-eval $sr --metric epsilon_p --group-by tag -q --plot $F/robust-$o.png --title 'Robustness ($half: $o): epsilon_p, $(echo $ROBUST_STARTS | wc -w) starts' --csv $F/robust-$o.csv"
-      s0=$(echo $ROBUST_STARTS | cut -d' ' -f1)
-      for v in $ROBUST_VARIANTS; do
-        emit figures 9 "$F/robust-path-$o-$v.png" "$OUT/robust/$half/$o/$v-s$s0.h5" "${BIN}tec-eval $OUT/robust/$half/$o/$v-s$s0.h5 -q --render $F/robust-path-$o-$v.png --color-by p --title '$v ($o, start $s0)'"
-      done
+      object_figures robust "$o" "$OUT/robust/$half/$o" "Robustness ($half: $o): epsilon_p" "$ROBUST_VARIANTS" "$ROBUST_STARTS"
+      hr="$hr $object_runs"
     done
     hr=${hr# }
     emit figures 9 "$F/robust-$half.md" "$hr" "${BIN}tec-eval $hr --metric epsilon_p --group-by dir,tag --goal 0.6 -q --table $F/robust-$half.md --summary $F/robust-$half.json"
