@@ -212,7 +212,7 @@ if [ -n "$ROBUST_STARTS" ]; then
     emit prep 0 "$q.ply" "" "${BIN}tec-synth $shape $n --seed $((40 + k)) -o $q.ply --summary $q.ply.json -q"
     # The starts: ten points of the same (clean, visible) surface, a seed of their own.
     starts_shape=$(echo "$shape" | sed -e 's/--noise [^ ]*//' -e 's/--outliers [^ ]*//' -e 's/--holes [^ ]*//' -e 's/--hole-radius [^ ]*//' -e 's/--sampling [^ ]*//' -e 's/--uneven-ratio [^ ]*//' -e 's/--target [^ ]*//' -e 's/--target-size [^ ]*//' -e 's/-n [0-9]*//')
-    emit prep 0 "$q.starts.csv" "" "${BIN}tec-synth $starts_shape -n 10 --seed $((140 + k)) -o $q.starts.csv -q"
+    emit prep 0 "$q.starts.csv" "" "${BIN}tec-synth $starts_shape -n 10 --seed $((140 + k)) -o $q.starts.csv --summary $q.starts.json -q"
     emit prep 1 "$q.h5" "$q.ply" "${BIN}tec-laplace $q.ply --eigs 200 $T -o $q.h5 --summary $q.json -q"
     emit prep 2 "$q.target.h5" "$q.h5" "${BIN}tec-target $q.h5 $tgt -o $q.target.h5 --summary $q.target.json -q"
     for v in $ROBUST_VARIANTS; do for s in $ROBUST_STARTS; do
