@@ -4,7 +4,8 @@
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 sh "$root/scripts/install-deps.sh"
-sh "$root/scripts/build.sh" --target tec-synth tec-info tec-convert tec-diff tec-laplace tec-eigs tec-target tec-cover tec-eval tec-track
+# Every tool: the tec-tools target lists them all (tec-view is the last step below).
+sh "$root/scripts/build.sh" --target tec-tools
 PATH="$root/build/tools:$PATH"
 out="$root/testdata/demo"
 mkdir -p "$out"

@@ -43,3 +43,7 @@ if(TEC_NPM AND TEC_NODE)
 else()
   message(WARNING "npm and node not found: tec-view is not built (scripts/install-deps.sh installs them)")
 endif()
+
+# Every tool in one target: what scripts/demo.sh builds (a new tool cannot be left out of it).
+add_custom_target(tec-tools)
+add_dependencies(tec-tools ${TEC_TOOLS})

@@ -15,6 +15,16 @@ trap 'rm -rf "$d"' EXIT
 fail() { echo "test_make: FAIL: $*" >&2; exit 1; }
 m() { make --no-print-directory -C "$exp" BIN="$tools/" DATA="$data" OUT="$d/out" "$@"; }
 
+# A DATA that is not there stops the sweep, saying so (it used to drop the cup and the plate
+# silently); BIN works without its trailing slash.
+if make --no-print-directory -C "$exp" BIN="$tools/" DATA=/nonexistent OUT="$d/bad" -n GRID=quick all > "$d/bad.log" 2>&1; then
+  fail "DATA=/nonexistent did not stop make"
+fi
+grep -q 'DATA=/nonexistent: no cup_X.ply and plate_shapes.ply there' "$d/bad.log" || fail "no word on the missing DATA: $(cat "$d/bad.log")"
+make --no-print-directory -C "$exp" BIN="$tools" DATA="$data" OUT="$d/slash" -n GRID=tiny all > "$d/slash.log" 2>&1 || fail "BIN without a slash: make -n failed"
+grep -q "^$tools/tec-synth " "$d/slash.log" || fail "BIN without a trailing slash: $(grep -m1 tec-synth "$d/slash.log")"
+rm -rf "$d/bad" "$d/slash"
+
 m -j2 quick > "$d/make.log" 2>&1 || { tail -n 30 "$d/make.log" >&2; fail "make quick failed"; }
 runs=0
 while IFS="$(printf '\t')" read -r study level target prereq command; do

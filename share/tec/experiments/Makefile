@@ -8,9 +8,10 @@
 #   make ... GRID=full robust robust-figures    the robustness corpus (issue 18; docs/comparison.md)
 #   make ... GRID=full table                    print the runs as TSV (what share/tec/slurm runs)
 #
-# Variables: OUT (default results/GRID here), BIN (the tools' folder; default the build
-# tree's, else the PATH's), DATA (the authors' clouds; default ../shared beside the
-# checkout), THREADS per run (default 1: make -j runs N at once). The runs are defined once,
+# Variables: OUT (default results/GRID here), BIN (the tools' folder, with or without a
+# trailing slash; default the build tree's, else the PATH's), DATA (the authors' clouds;
+# default ../shared/data beside the checkout, left out with a warning when absent; given, it
+# must hold cup_X.ply and plate_shapes.ply), THREADS per run (default 1: make -j runs N at once). The runs are defined once,
 # in runs.sh; only missing outputs are recomputed, and every tool writes atomically, so an
 # interrupted sweep resumes where it stopped. $(OUT)/index.json lists every run.
 SHELL := /bin/sh
@@ -24,7 +25,12 @@ GRID ?= quick
 OUT ?= $(HERE)/results/$(GRID)
 override OUT := $(abspath $(OUT))
 BIN ?= $(if $(wildcard $(ROOT)/build/tools/tec-cover),$(ROOT)/build/tools/,)
+# The tools' folder with or without its trailing slash.
+override BIN := $(if $(strip $(BIN)),$(patsubst %//,%/,$(strip $(BIN))/),)
 DATA ?= $(abspath $(ROOT)/../shared/data)
+# DATA given (command line or environment, not empty) must hold the authors' captures: runs.sh stops
+# otherwise; the default may be absent (a clone without ../shared), and then it says so.
+DATA_REQUIRED := $(if $(and $(strip $(DATA)),$(filter command line environment environment override,$(origin DATA))),yes,no)
 THREADS ?= 1
 
 GRIDS := tiny quick full
@@ -43,7 +49,7 @@ help:
 # does; the figures depend on it, so a changed figure command redraws them (runs are not
 # redone: delete a run's output to redo it).
 ifneq ($(filter-out $(GRIDS) help,$(or $(MAKECMDGOALS),all)),)
-generated := $(shell mkdir -p '$(OUT)' && GRID='$(GRID)' OUT='$(OUT)' BIN='$(BIN)' DATA='$(DATA)' THREADS='$(THREADS)' \
+generated := $(shell mkdir -p '$(OUT)' && GRID='$(GRID)' OUT='$(OUT)' BIN='$(BIN)' DATA='$(DATA)' DATA_REQUIRED='$(DATA_REQUIRED)' THREADS='$(THREADS)' \
   sh '$(HERE)/runs.sh' > '$(OUT)/runs.tsv.tmp' && awk -v table='$(OUT)/runs.tsv' -f '$(HERE)/rules.awk' '$(OUT)/runs.tsv.tmp' > '$(OUT)/runs.mk.tmp' && \
   { cmp -s '$(OUT)/runs.tsv.tmp' '$(OUT)/runs.tsv' && rm -f '$(OUT)/runs.tsv.tmp' || mv '$(OUT)/runs.tsv.tmp' '$(OUT)/runs.tsv'; } && \
   mv '$(OUT)/runs.mk.tmp' '$(OUT)/runs.mk' && echo ok)

@@ -10,9 +10,10 @@
 # them), so an interrupted sweep resumes from what is there.
 #
 # Environment: GRID (tiny | quick | full), OUT (absolute folder of the results), BIN (the
-# tools' folder with a trailing /, or empty for the PATH's), DATA (the authors' clouds: cup_X
-# and plate_shapes; when absent, only tec-synth shapes), THREADS (a number, or the
-# placeholder @THREADS@ that the Slurm script replaces with SLURM_CPUS_PER_TASK).
+# tools' folder, or empty for the PATH's), DATA (the authors' clouds: cup_X and plate_shapes;
+# when absent, only tec-synth shapes, with a warning; DATA_REQUIRED=yes: an error instead),
+# THREADS (a number, or the placeholder @THREADS@ that the Slurm script replaces with
+# SLURM_CPUS_PER_TASK).
 set -eu
 : "${GRID:=quick}" "${OUT:?OUT must be set}" "${BIN=}" "${DATA=}" "${THREADS:=1}"
 SHARE=$(cd "$(dirname "$0")" && pwd)
@@ -39,9 +40,16 @@ full) # the paper's grid: 3 objects x 4 n_M x 5 alpha x 10 starts, n_P to a mill
 *) echo "runs.sh: GRID must be tiny, quick or full, not '$GRID'" >&2; exit 64 ;;
 esac
 
+# BIN: the tools' folder, with or without its trailing slash.
+case $BIN in ''|*/) ;; *) BIN="$BIN/" ;; esac
 have_data=no
 [ -n "$DATA" ] && [ -f "$DATA/cup_X.ply" ] && [ -f "$DATA/plate_shapes.ply" ] && have_data=yes
+if [ $have_data = no ] && [ "${DATA_REQUIRED:-no}" = yes ]; then
+  echo "runs.sh: DATA=$DATA: no cup_X.ply and plate_shapes.ply there (the authors' captures); give their folder, or leave DATA unset to run without them" >&2
+  exit 66
+fi
 if [ $have_data = no ]; then
+  [ "$GRID" = tiny ] || echo "runs.sh: warning: no authors' captures at DATA=${DATA:-(unset)}: the cup and the plate are left out of every study" >&2
   OBJECTS=$(echo "$OBJECTS" | tr ' ' '\n' | grep -v -e '^cup$' -e '^plate$' | tr '\n' ' ')
   TIMING_VOXELS=""
 fi
