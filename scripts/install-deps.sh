@@ -1,7 +1,7 @@
 #!/bin/sh
 # Installs every Debian 12 package tec needs to build, test and fuzz. Uses sudo only when not root.
 set -eu
-PACKAGES="build-essential cmake pkg-config git
+PACKAGES="build-essential cmake pkg-config git ca-certificates
   libeigen3-dev libsuitesparse-dev libpcl-dev libassimp-dev libcli11-dev nlohmann-json3-dev
   libhdf5-dev libnanoflann-dev libstb-dev libcairo2-dev liburdfdom-dev liborocos-kdl-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev libomp-14-dev
