@@ -24,7 +24,7 @@ add_library(tec STATIC
   tec/geometry/filters.cpp
   tec/synth/synth.cpp
   tec/info/info.cpp
-  tec/compare/compare.cpp
+  tec/diff/diff.cpp
   tec/laplace/fans.cpp
   tec/laplace/tufted.cpp
   tec/laplace/laplace.cpp

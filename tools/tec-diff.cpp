@@ -2,17 +2,17 @@
 #include <iostream>
 
 #include "tec/cli/tool.hpp"
-#include "tec/compare/compare.hpp"
+#include "tec/diff/diff.hpp"
 #include "tec/core/error.hpp"
 #include "tec/core/strings.hpp"
 
 namespace {
 
 // "PATH=RTOL[,ATOL]"; ATOL defaults to the global --atol.
-std::pair<std::string, tec::compare::Tolerance> parse_tolerance(const std::string& s, double default_atol) {
+std::pair<std::string, tec::diff::Tolerance> parse_tolerance(const std::string& s, double default_atol) {
   const auto eq = s.rfind('=');
   if (eq == std::string::npos) tec::fail(tec::Exit::usage, "", "--tolerance expects PATH=RTOL[,ATOL], got '" + s + "'");
-  tec::compare::Tolerance t;
+  tec::diff::Tolerance t;
   const auto parts = tec::split_tokens(std::string_view(s).substr(eq + 1), ",");
   auto r = parts.empty() ? std::nullopt : tec::parse_double(parts[0]);
   auto a = parts.size() > 1 ? tec::parse_double(parts[1]) : std::optional<double>(default_atol);
@@ -27,7 +27,7 @@ std::pair<std::string, tec::compare::Tolerance> parse_tolerance(const std::strin
 int main(int argc, char** argv) {
   tec::cli::Tool tool("tec-diff", "Compare a file with its expected (golden) version, within tolerances");
   std::string actual, expected;
-  tec::compare::Options opt;
+  tec::diff::Options opt;
   std::vector<std::string> tolerances, ignore;
   bool no_default_ignore = false;
   int max_lines = 20;
@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
     for (const auto& t : tolerances) opt.per_path.push_back(parse_tolerance(t, opt.tol.atol));
     if (no_default_ignore) opt.ignore.clear();
     opt.ignore.insert(opt.ignore.end(), ignore.begin(), ignore.end());
-    const auto diffs = tec::compare::compare_files(actual, expected, opt);
+    const auto diffs = tec::diff::compare_files(actual, expected, opt);
     nlohmann::json list = nlohmann::json::array();
     for (std::size_t i = 0; i < diffs.size(); ++i) {
       list.push_back({{"where", diffs[i].where}, {"what", diffs[i].what}});

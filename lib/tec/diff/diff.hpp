@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-namespace tec::compare {
+namespace tec::diff {
 
 struct Tolerance {
   double rtol = 1e-9;
@@ -29,4 +29,4 @@ struct Difference {
 
 std::vector<Difference> compare_files(const std::string& actual, const std::string& expected, const Options& opt);
 
-}  // namespace tec::compare
+}  // namespace tec::diff

@@ -1,4 +1,4 @@
-#include "tec/compare/compare.hpp"
+#include "tec/diff/diff.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +11,7 @@
 #include "tec/io/cloud_io.hpp"
 #include "tec/io/ply.hpp"
 
-namespace tec::compare {
+namespace tec::diff {
 namespace {
 
 using nlohmann::json;
@@ -271,4 +271,4 @@ std::vector<Difference> compare_files(const std::string& actual, const std::stri
   return c.result();
 }
 
-}  // namespace tec::compare
+}  // namespace tec::diff
