@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
       ->type_name("FILE");
   app.add_flag("--ascii", c.ascii, "Text PLY for --ply");
   tool.watch_output(c.ply);
-  return tool.run(argc, argv, [&] {
-    tec::coverage::run_cover_command(c, tool, [&](const std::string& name) { return app.count(name) > 0; });
-  });
+  const auto given = [&](const std::string& name) { return app.count(name) > 0; };
+  tool.resolve_parameters([&] { return tec::coverage::effective_parameters(c, given); });
+  return tool.run(argc, argv, [&] { tec::coverage::run_cover_command(c, tool, given); });
 }

@@ -318,3 +318,34 @@ TEST(CliCover, PresetsLengthsAndTheSettingsInEffect) {
   EXPECT_EQ(json::parse(implicit.out)["controller"], "diffusion");
   EXPECT_EQ(run({"--heat", "implicit", "--controller", "multiscale"}, "bad.h5").status, 64);
 }
+
+TEST(CliCover, PrintConfigAndTheSummaryGiveThePresetsValuesSoARunReplays) {
+  TempDir d;
+  const std::string in = prepared(d);
+  const std::vector<std::string> args = {in, "--start", "0.04,0,0.05", "--preset", "notebook", "--modes", "0", "--steps", "80"};
+  std::vector<std::string> a = args;
+  a.insert(a.end(), {"-o", d / "unused.h5", "--print-config"});
+  const RunResult cfg = run_tool("tec-cover", a);
+  ASSERT_EQ(cfg.status, 0) << cfg.err;
+  // tec 0.1 printed the defaults here (heat spectral, footprint cga) though the preset ran others.
+  for (const char* line : {"heat=\"memory\"", "footprint=\"rbf\"", "edge=\"none\"", "gradient=\"published\"", "radius=\"2.5h\"",
+                           "a-max=\"2h\"", "alpha=\"100\""})
+    EXPECT_NE(cfg.out.find(std::string("\n") + line + "\n"), std::string::npos) << line << " in\n" << cfg.out;
+  std::ofstream(d / "run.toml") << cfg.out;
+  std::vector<std::string> first = args;
+  first.insert(first.end(), {"-o", d / "a.h5", "--json"});
+  const RunResult ra = run_tool("tec-cover", first);
+  ASSERT_EQ(ra.status, 0) << ra.err;
+  const json params = json::parse(ra.out)["parameters"];
+  EXPECT_EQ(params["heat"], "memory");
+  EXPECT_EQ(params["drive"], "unit");
+  // The recorded values alone, without the preset's name doing the work, replay the run.
+  std::string replay = cfg.out;
+  replay.replace(replay.find("preset=\"notebook\""), 17, "preset=\"default\"");
+  std::ofstream(d / "replay.toml") << replay;
+  const RunResult rb = run_tool("tec-cover", {in, "--config", d / "replay.toml", "-o", d / "b.h5"});
+  ASSERT_EQ(rb.status, 0) << rb.err;
+  EXPECT_EQ(rb.err, "");  // not a word: the recorded values are all in effect
+  std::vector<std::uint64_t> shape;
+  EXPECT_EQ(tec::h5::File::open(d / "a.h5").read_flat("/cover/x", shape), tec::h5::File::open(d / "b.h5").read_flat("/cover/x", shape));
+}

@@ -135,6 +135,7 @@ nlohmann::json Tool::parameters() const {
       p[key] = arr;
     }
   }
+  for (const auto& [key, value] : resolved_.items()) p[key] = value;
   return p;
 }
 
@@ -180,6 +181,13 @@ int Tool::run(int argc, char** argv, const std::function<void()>& body) {
     return 0;
   } catch (const CLI::ParseError& e) {
     return error(std::string(e.what()) + " (try --help)", Exit::usage);
+  }
+  if (resolve_) {
+    try {
+      resolved_ = resolve_();
+    } catch (const Error& e) {
+      return error(e.message(), e.code());
+    }
   }
   if (print_config_) {
     // parameters() as TOML: JSON scalars and arrays of numbers are valid TOML values.

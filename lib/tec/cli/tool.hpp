@@ -47,8 +47,13 @@ class Tool {
 
   // "<tool> <version> <args…>", the provenance line appended to a file's history.
   std::string history_line() const { return history_line_; }
-  // Options actually used (defaults included), without output paths and plumbing options.
+  // Options actually used (defaults included), without output paths and plumbing options;
+  // with the values a tool resolves itself (presets) in place of the given ones, so that a
+  // summary, --print-config and a file's provenance replay the run.
   nlohmann::json parameters() const;
+  // Sets how the tool resolves its options (called after parsing, for --print-config too):
+  // a JSON object of option names (as in parameters()) and the values in effect.
+  void resolve_parameters(std::function<nlohmann::json()> resolve) { resolve_ = std::move(resolve); }
   // The JSON a file's "parameters" attribute holds: {"tool": name, "parameters": parameters()}.
   std::string provenance() const;
   // Appends history_line() and sets parameters() on a cloud that is about to be written.
@@ -68,6 +73,8 @@ class Tool {
   bool quiet_ = false, json_ = false, print_config_ = false;
   std::string summary_path_;
   nlohmann::json summary_ = nlohmann::json::object();
+  std::function<nlohmann::json()> resolve_;
+  nlohmann::json resolved_;  // resolve_'s answer, once parsed
   std::string history_line_;
   std::chrono::steady_clock::time_point start_, last_mark_;
 };

@@ -7,6 +7,7 @@
 #include "tec/cli/progress.hpp"
 #include "tec/cli/tool.hpp"
 #include "tec/core/error.hpp"
+#include "tec/core/strings.hpp"
 #include "tec/coverage/cover_h5.hpp"
 #include "tec/io/atomic.hpp"
 #include "tec/io/cloud_io.hpp"
@@ -64,7 +65,8 @@ const std::vector<std::string>& preset_names() {
 }
 
 std::vector<std::string> apply_preset(CoverCommand& c, const std::function<bool(const std::string&)>& given) {
-  std::vector<std::string> warnings;
+  if (c.resolved) return c.notes;
+  std::vector<std::string>& warnings = c.notes;
   if (c.preset == "paper") {
     warnings.push_back("--preset paper is tec 0.1's name for the defaults: use --preset default (or tec-0.1 for tec 0.1's)");
     c.preset = "default";
@@ -87,6 +89,11 @@ std::vector<std::string> apply_preset(CoverCommand& c, const std::function<bool(
     set("--drive", c.drive, "unit");
     if (!given("--modes")) c.o.modes = 200;
     if (!given("--steps")) c.o.steps = 500;
+    // Their lengths in voxels (2.5 voxels, 1 voxel/step, 2 voxels/step²); the voxel is h unless given.
+    const auto voxels = [&](double n) { return c.voxel > 0 ? format_double(n * c.voxel) : format_double(n) + "h"; };
+    if (c.radius.empty()) c.radius = voxels(2.5);
+    if (c.v_max.empty()) c.v_max = voxels(1);
+    if (c.a_max.empty()) c.a_max = voxels(2);
   } else if (c.preset != "default") {
     fail(Exit::usage, "", "--preset must be default, tec-0.1 or notebook, not '" + c.preset + "'");
   }
@@ -104,9 +111,25 @@ std::vector<std::string> apply_preset(CoverCommand& c, const std::function<bool(
   o.drive = Drive(choose(c.drive, "--drive", {"unit", "gain", "heat"}));
   o.alpha = parse_alpha(c.alpha);
   o.incremental = !c.naive;
-  if (o.controller != Controller::multiscale && (given("--scale-ratio") || given("--scale-levels") || given("--noise-ratio")))
-    warnings.push_back("--scale-ratio, --scale-levels and --noise-ratio steer --controller multiscale only: ignored");
+  const Options defaults;
+  if (o.controller != Controller::multiscale &&
+      (o.scale_ratio != defaults.scale_ratio || o.scale_levels != defaults.scale_levels || o.noise_ratio != defaults.noise_ratio ||
+       o.depletion != defaults.depletion))
+    warnings.push_back("--scale-ratio, --scale-levels, --noise-ratio and --depletion steer --controller multiscale only: ignored");
+  if (c.radius.empty()) c.radius = "5h";
+  if (c.v_max.empty()) c.v_max = "1h";
+  if (c.a_max.empty()) c.a_max = "1h";
+  c.resolved = true;
   return warnings;
+}
+
+nlohmann::json effective_parameters(CoverCommand& c, const std::function<bool(const std::string&)>& given) {
+  apply_preset(c, given);
+  return {{"preset", c.preset}, {"controller", c.controller}, {"edge", c.edge},        {"heat", c.heat},
+          {"footprint", c.footprint}, {"gradient", c.gradient}, {"tangent", c.tangent}, {"dynamics", c.dynamics},
+          {"drive", c.drive},         {"alpha", c.alpha},       {"kappa", c.o.auto_kappa}, {"modes", c.o.modes},
+          {"steps", c.o.steps},       {"degree", c.o.degree},   {"radius", c.radius},    {"v-max", c.v_max},
+          {"a-max", c.a_max}};
 }
 
 double parse_length(const std::string& spec, const std::string& option, double h, double r) {
@@ -126,12 +149,10 @@ double parse_length(const std::string& spec, const std::string& option, double h
 }
 
 void resolve_lengths(CoverCommand& c, double h) {
-  const double vox = c.voxel > 0 ? c.voxel : h;
-  const bool notebook = c.preset == "notebook";
   Options& o = c.o;
-  o.radius = !c.radius.empty() ? parse_length(c.radius, "--radius", h) : notebook ? 2.5 * vox : 5 * h;
-  o.v_max = !c.v_max.empty() ? parse_length(c.v_max, "--v-max", h, o.radius) : notebook ? vox : h;
-  o.a_max = !c.a_max.empty() ? parse_length(c.a_max, "--a-max", h, o.radius) : notebook ? 2 * vox : h;
+  o.radius = parse_length(c.radius, "--radius", h);
+  o.v_max = parse_length(c.v_max, "--v-max", h, o.radius);
+  o.a_max = parse_length(c.a_max, "--a-max", h, o.radius);
 }
 
 nlohmann::json settings_json(const CoverCommand& c, const Problem& pr, const Result& r) {
@@ -174,7 +195,7 @@ nlohmann::json settings_json(const CoverCommand& c, const Problem& pr, const Res
 }
 
 void run_cover_command(CoverCommand& c, cli::Tool& tool, const std::function<bool(const std::string&)>& given) {
-  std::vector<std::string> notes = apply_preset(c, given);
+  std::vector<std::string> notes = apply_preset(c, given);  // (once: the tool may have resolved them for --print-config)
   Options& o = c.o;
   o.seed = tool.seed();
   if (c.start.empty() == c.starts_file.empty()) fail(Exit::usage, "", "give the start(s): --start X,Y,Z (repeatable) or --starts FILE");

@@ -30,6 +30,8 @@ struct CoverCommand {
   double voxel = 0;  // the notebook preset's length unit (0: h)
   long snapshot_every = 0;
   bool naive = false, ascii = false, lean = false;
+  bool resolved = false;           // apply_preset has run
+  std::vector<std::string> notes;  // what it had to say
 };
 
 // What the presets are: default (tec's), tec-0.1 (the defaults before the multiscale
@@ -38,12 +40,16 @@ struct CoverCommand {
 const std::vector<std::string>& preset_names();
 
 // Applies the preset (command-line values win: `given` tells which options were set) and the
-// names to `c.o`; Exit::usage for an unknown name. Lengths the preset sets in voxels are
-// resolved later (they need h): see resolve_lengths. Returns warnings.
+// names to `c.o`, once; Exit::usage for an unknown name. Lengths not given become the preset's
+// specs (the notebook's in voxels: 2.5, 1, 2; the defaults 5h, 1h, 1h), resolved once h is
+// known (resolve_lengths). Returns warnings.
 std::vector<std::string> apply_preset(CoverCommand& c, const std::function<bool(const std::string&)>& given);
-// The lengths in metres once h is known: --radius, --v-max and --a-max as given (h and r
-// suffixes), else the preset's (the notebook's in voxels: radius 2.5, v_max 1, a_max 2), else
-// the defaults (r_a = 5 h, limits h). Exit::usage for a malformed or non-positive length.
+// The options in effect after the preset, by option name: what the summary's parameters,
+// --print-config and a file's provenance report (cli::Tool::resolve_parameters), so a
+// recorded run replays.
+nlohmann::json effective_parameters(CoverCommand& c, const std::function<bool(const std::string&)>& given);
+// The lengths in metres once h is known: --radius, --v-max and --a-max (h and r suffixes).
+// Exit::usage for a malformed or non-positive length.
 void resolve_lengths(CoverCommand& c, double h);
 // "0.0075" (metres), "4h" (× h), "0.4r" (× r, when r > 0 is given): the length in metres.
 double parse_length(const std::string& spec, const std::string& option, double h, double r = 0);
