@@ -40,6 +40,10 @@ TEST(Cli, HelpAndVersionOnStdoutExitZero) {
     EXPECT_NE(h.out.find("Usage: " + t), std::string::npos) << t;
     EXPECT_NE(h.out.find("Exit status: 0 ok, 64 usage"), std::string::npos) << t;
     EXPECT_EQ(h.err, "") << t;
+    // Types and defaults, not CLI11's check descriptions ("INT:a thread count from 1 to 4096=2").
+    for (const char* noise : {"INT:", "FLOAT:", "UINT:", "TEXT:", ":NUMBER", "thread count from"})
+      EXPECT_EQ(h.out.find(noise), std::string::npos) << t << ": " << noise;
+    EXPECT_NE(h.out.find("--threads INT (default "), std::string::npos) << t;
     const RunResult v = run_tool(t, {"--version"});
     EXPECT_EQ(v.status, 0);
     EXPECT_EQ(v.out, t + " (tec) 0.1.0\n");

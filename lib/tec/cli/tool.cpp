@@ -50,6 +50,24 @@ std::string shell_quote(const std::string& s) {
   return out + "'";
 }
 
+// CLI11 writes each check's description into an option's type in --help
+// ("INT:a thread count from 1 to 4096=2"); the help shows the type and the default, and the
+// descriptions say the ranges where they matter (a value out of range is refused with them).
+class Formatter : public CLI::Formatter {
+ public:
+  std::string make_option_opts(const CLI::Option* opt) const override {
+    if (!opt->get_option_text().empty() || opt->get_type_size() == 0) return CLI::Formatter::make_option_opts(opt);
+    std::string type = opt->get_type_name();
+    type = type.substr(0, type.find(':'));
+    std::string out;
+    if (!type.empty()) out += " " + type;
+    if (!opt->get_default_str().empty()) out += " (default " + opt->get_default_str() + ")";
+    if (opt->get_expected_max() == CLI::detail::expected_max_vector_size) out += " ...";
+    if (opt->get_required()) out += " REQUIRED";
+    return out;
+  }
+};
+
 }  // namespace
 
 CLI::Validator non_negative() {
@@ -88,6 +106,7 @@ Tool::Tool(std::string name, std::string description) : name_(std::move(name)), 
       ->check(CLI::Range(1, 4096, "a thread count from 1 to 4096"))
       ->capture_default_str();
   app_.add_flag("-q,--quiet", quiet_, "No progress or notes on stderr");
+  app_.formatter(std::make_shared<Formatter>());
   app_.get_formatter()->column_width(30);
   app_.footer("Exit status: 0 ok, 64 usage, 65 bad input data, 66 input missing, 70 internal error,\n"
               "73 cannot create output, 74 I/O error. See " + name_ + "(1) and tec-formats(5).");
