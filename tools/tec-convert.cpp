@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
     if (!in_format.empty()) ro.format = format(in_format, "--from");
     tec::Cloud c = tec::io::read_cloud(input, ro);
     tool.mark("read");
-    tool.stamp(c);
+    tool.stamp(c, true);  // a conversion: the file's comments stay
     tec::io::WriteOptions wo;
     wo.ascii = ascii;
     wo.double_fields = double_fields;

@@ -507,3 +507,19 @@ TEST(CliEigs, ClearErrors) {
   const auto perms = std::filesystem::status(d / "e.h5").permissions();
   EXPECT_NE(perms & std::filesystem::perms::owner_write, std::filesystem::perms::none);
 }
+
+TEST(Cli, AnInputFilesCommentsStayWithItsConversionNotWithDerivedOutputs) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "-n", "400", "--ascii"}).status, 0);
+  std::string ply = tec::io::read_all(d / "s.ply");
+  ply.insert(ply.find("element vertex"), "comment Created by Open3D\n");
+  std::ofstream(d / "open3d.ply", std::ios::binary) << ply;
+  // tec 0.1 carried the capture's comment into every output: the operator's file, its PLY, the next tool's.
+  ASSERT_EQ(run_tool("tec-laplace", {d / "open3d.ply", "-o", d / "l.h5", "--ply", d / "l.ply"}).status, 0);
+  EXPECT_FALSE(tec::h5::File::open(d / "l.h5").has_attr("/", "comments"));
+  EXPECT_EQ(tec::io::read_all(d / "l.ply").find("Open3D"), std::string::npos);
+  ASSERT_EQ(run_tool("tec-convert", {d / "open3d.ply", "-o", d / "c.h5"}).status, 0);  // the same file: kept
+  EXPECT_NE(tec::h5::File::open(d / "c.h5").attr_string("/", "comments").value_or("").find("Created by Open3D"), std::string::npos);
+  ASSERT_EQ(run_tool("tec-laplace", {d / "c.h5", "-o", d / "e.h5"}).status, 0);  // derived from it: dropped
+  EXPECT_FALSE(tec::h5::File::open(d / "e.h5").has_attr("/", "comments"));
+}

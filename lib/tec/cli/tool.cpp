@@ -160,7 +160,8 @@ nlohmann::json Tool::parameters() const {
 
 std::string Tool::provenance() const { return nlohmann::json{{"tool", name_}, {"parameters", parameters()}}.dump(); }
 
-void Tool::stamp(Cloud& c) const {
+void Tool::stamp(Cloud& c, bool keep_comments) const {
+  if (!keep_comments) c.comments.clear();
   c.history.push_back(history_line_);
   c.parameters = provenance();
 }

@@ -56,8 +56,10 @@ class Tool {
   void resolve_parameters(std::function<nlohmann::json()> resolve) { resolve_ = std::move(resolve); }
   // The JSON a file's "parameters" attribute holds: {"tool": name, "parameters": parameters()}.
   std::string provenance() const;
-  // Appends history_line() and sets parameters() on a cloud that is about to be written.
-  void stamp(Cloud& c) const;
+  // Appends history_line() and sets parameters() on a cloud that is about to be written, and
+  // drops the comments its input file had ("Created by Open3D"): they described that file.
+  // tec-convert, whose output is that file in another format, keeps them.
+  void stamp(Cloud& c, bool keep_comments = false) const;
 
   // Parses argv, runs body, maps every failure to a message and an exit code.
   int run(int argc, char** argv, const std::function<void()>& body);

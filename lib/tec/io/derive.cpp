@@ -21,6 +21,7 @@ DerivedH5::DerivedH5(const std::string& input, AtomicOutput& out, bool hdf5_only
   in_memory_ = input == "-" || out.is_stdout();
   if (!from_hdf5_) {
     cloud_ = input == "-" ? parse_cloud(bytes, input) : read_cloud(input);
+    cloud_.comments.clear();  // the input file's own comments ("Created by Open3D"): not this output's
     have_cloud_ = true;
     file_ = std::make_unique<h5::File>(in_memory_ ? h5::File::in_memory() : h5::File::create(out.temp_path()));
     write_cloud_h5(*file_, cloud_);
@@ -32,7 +33,6 @@ DerivedH5::DerivedH5(const std::string& input, AtomicOutput& out, bool hdf5_only
     file_ = std::make_unique<h5::File>(in_memory_ ? h5::File::in_memory() : h5::File::create(out.temp_path()));
     for (const std::string& child : source_->children("/"))
       if (std::find(drop.begin(), drop.end(), "/" + child) == drop.end()) file_->copy_from(*source_, "/" + child);
-    if (const auto comments = source_->attr_string("/", "comments")) file_->set_attr("/", "comments", *comments);
     history_ = read_history(*source_);
     return;
   }
@@ -60,6 +60,7 @@ DerivedH5::~DerivedH5() = default;
 void DerivedH5::commit(const std::string& history_line, const std::string& parameters) {
   std::vector<std::string> history = source_ ? history_ : read_history(*file_);
   history.push_back(history_line);
+  file_->remove_attr("/", "comments");  // a converted file's comments described that file, not this one
   write_root_attrs(*file_, history, parameters);
   if (in_memory_) out_.write(file_->image());
   file_->close();

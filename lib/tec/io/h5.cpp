@@ -468,6 +468,11 @@ void write_attr(hid_t file, const std::string& file_name, const std::string& obj
 
 }  // namespace
 
+void File::remove_attr(const std::string& obj, const std::string& attr) {
+  if (has_attr(obj, attr) && H5Adelete_by_name(id_, obj.c_str(), attr.c_str(), H5P_DEFAULT) < 0)
+    h5fail(name_, "cannot remove attribute '" + attr + "' of '" + obj + "'");
+}
+
 void File::set_attr(const std::string& obj, const std::string& attr, const std::string& value) {
   Handle t = string_type();
   const char* p = value.c_str();

@@ -83,6 +83,7 @@ class File {
   void set_attr(const std::string& obj, const std::string& attr, const std::vector<double>& value);
   std::vector<std::string> attr_names(const std::string& obj) const;
   bool has_attr(const std::string& obj, const std::string& attr) const;
+  void remove_attr(const std::string& obj, const std::string& attr);  // if there
   // Any attribute as JSON: strings, numbers, arrays of numbers; null for other types.
   nlohmann::json attr(const std::string& obj, const std::string& attr) const;
   std::optional<std::string> attr_string(const std::string& obj, const std::string& attr) const;
