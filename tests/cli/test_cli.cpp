@@ -523,3 +523,17 @@ TEST(Cli, AnInputFilesCommentsStayWithItsConversionNotWithDerivedOutputs) {
   ASSERT_EQ(run_tool("tec-laplace", {d / "c.h5", "-o", d / "e.h5"}).status, 0);  // derived from it: dropped
   EXPECT_FALSE(tec::h5::File::open(d / "e.h5").has_attr("/", "comments"));
 }
+
+TEST(Cli, InfoNamesItsTwoSpacingsApartAndHIsTheLaplaciansH) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "-n", "1500", "--shape", "hemisphere"}).status, 0);
+  ASSERT_EQ(run_tool("tec-laplace", {d / "s.ply", "-o", d / "l.h5"}).status, 0);
+  const json j = info_json(d / "s.ply");
+  const double h = tec::h5::File::open(d / "l.h5").attr("/laplacian", "h").get<double>();
+  EXPECT_DOUBLE_EQ(j["h"].get<double>(), h);  // what every default scales with
+  EXPECT_LT(j["mean_spacing"].get<double>(), 0.9 * h);  // the nearest point's distance: another, smaller length
+  const RunResult text = run_tool("tec-info", {d / "s.ply"});
+  EXPECT_NE(text.out.find("  nearest      "), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("  h            "), std::string::npos) << text.out;
+  EXPECT_EQ(text.out.find("spacing      "), std::string::npos) << text.out;  // not one word for both
+}

@@ -5,6 +5,7 @@
 #include "tec/core/error.hpp"
 #include "tec/geometry/kdtree.hpp"
 #include "tec/io/cloud_io.hpp"
+#include "tec/laplace/laplace.hpp"
 #include "tec/laplace/laplace_h5.hpp"
 #include "tec/spectral/eigs_h5.hpp"
 #include "tec/target/target_h5.hpp"
@@ -37,7 +38,7 @@ std::unique_ptr<Loaded> load_problem(const h5::File& f, const h5::File* target, 
   pr.C = need_C ? &L->C : nullptr;
   pr.p = p / p.sum();
   pr.dirt = raw.size() == n && (raw.array() >= 0).all() ? raw : pr.p;
-  pr.h = lap.h > 0 ? lap.h : mean_spacing(L->points);
+  pr.h = lap.h > 0 ? lap.h : laplace::neighbor_spacing(L->points);  // tec-laplace's h when a file lacks it
   return L;
 }
 

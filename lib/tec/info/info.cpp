@@ -9,6 +9,7 @@
 #include "tec/geometry/kdtree.hpp"
 #include "tec/io/bytes.hpp"
 #include "tec/io/cloud_io.hpp"
+#include "tec/laplace/laplace.hpp"
 
 namespace tec::info {
 namespace {
@@ -32,7 +33,10 @@ json cloud_report(const Cloud& c, const Options& opt) {
   r["faces"] = c.faces.rows();
   const Eigen::Vector3d lo = c.points.colwise().minCoeff(), hi = c.points.colwise().maxCoeff();
   r["bbox"] = {{"min", {lo.x(), lo.y(), lo.z()}}, {"max", {hi.x(), hi.y(), hi.z()}}};
+  // Two lengths, two names: the mean distance to the nearest point, and h, the mean distance to
+  // the 3 nearest — what tec-laplace stores as /laplacian/h and every default scales with.
   r["mean_spacing"] = opt.spacing ? json(mean_spacing(c.points)) : json(nullptr);
+  r["h"] = opt.spacing ? json(laplace::neighbor_spacing(c.points)) : json(nullptr);
   r["normals"] = c.has_normals();
   r["colors"] = c.has_colors();
   if (c.has_normals()) r["normal_length"] = range_of(c.normals.rowwise().norm());
@@ -172,7 +176,8 @@ std::string to_text(const json& r) {
     const auto& b = r["bbox"];
     s << "  bbox         [" << num(b["min"][0]) << ", " << num(b["min"][1]) << ", " << num(b["min"][2]) << "] .. ["
       << num(b["max"][0]) << ", " << num(b["max"][1]) << ", " << num(b["max"][2]) << "]\n";
-    s << "  spacing      " << num(r["mean_spacing"]) << " (mean nearest-neighbour distance)\n";
+    s << "  nearest      " << num(r["mean_spacing"]) << " (mean distance to the nearest point)\n";
+    s << "  h            " << num(r["h"]) << " (mean distance to the 3 nearest: /laplacian/h, what the tools' defaults scale with)\n";
     s << "  normals      " << (r["normals"].get<bool>() ? "yes" : "no") << "\n";
     s << "  colors       " << (r["colors"].get<bool>() ? "yes" : "no");
     if (r.contains("color_channels")) s << " (" << r["color_channels"]["full_red"].dump() << " with full red)";

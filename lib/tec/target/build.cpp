@@ -7,6 +7,7 @@
 #include "tec/geometry/filters.hpp"
 #include "tec/geometry/kdtree.hpp"
 #include "tec/io/cloud_io.hpp"
+#include "tec/laplace/laplace.hpp"
 #include "tec/spectral/eigs_h5.hpp"
 #include "tec/target/target_h5.hpp"
 
@@ -62,7 +63,7 @@ Built build_target(const Cloud& c, const h5::File* file, const BuildOptions& o, 
   Built b;
   const Eigen::Index n = c.size();
   if (n == 0) fail(Exit::data, name, "has no points");
-  b.h = file && file->has_attr("/laplacian", "h") ? file->attr("/laplacian", "h").get<double>() : mean_spacing(c.points);
+  b.h = file && file->has_attr("/laplacian", "h") ? file->attr("/laplacian", "h").get<double>() : laplace::neighbor_spacing(c.points);
   const bool closed_loop = std::any_of(o.sources.begin(), o.sources.end(), [](const Source& s) { return s.kind == "measured"; });
   std::vector<Eigen::VectorXd> terms;
   std::vector<Source> rules;  // colour rules applied to the capture in the closed loop
