@@ -11,8 +11,12 @@ target_compile_options(tec_core PRIVATE -fsanitize=fuzzer-no-link,address,undefi
 target_link_libraries(fuzz_ply PRIVATE tec_core)
 enable_testing()
 # Bounded memory and time: a header that lies about its counts must not make us allocate.
+# libFuzzer adds what it finds to its first corpus folder: one in the build tree, so the
+# source tree's seed corpus (the second) stays as committed.
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/corpus-ply)
 add_test(NAME fuzz.ply
          COMMAND fuzz_ply -max_total_time=${TEC_FUZZ_SECONDS} -rss_limit_mb=1024 -malloc_limit_mb=256
-                 -max_len=65536 -timeout=10 -print_final_stats=1 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/ply)
+                 -max_len=65536 -timeout=10 -print_final_stats=1 ${CMAKE_CURRENT_BINARY_DIR}/corpus-ply
+                 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/ply)
 math(EXPR TEC_FUZZ_TIMEOUT "${TEC_FUZZ_SECONDS} * 2 + 60")
 set_tests_properties(fuzz.ply PROPERTIES TIMEOUT ${TEC_FUZZ_TIMEOUT})

@@ -13,3 +13,14 @@ CC=clang CXX=clang++ cmake -S "$root" -B "$root/build-fuzz" -DCMAKE_BUILD_TYPE=R
   || { cat "$root/build-fuzz.log" >&2; exit 1; }
 cmake --build "$root/build-fuzz" --target fuzz_ply -j "$(nproc)"
 (cd "$root/build-fuzz" && ctest --output-on-failure)
+# The tests write in the build trees only: a checkout stays as it was (no new corpus files,
+# no outputs left beside the sources).
+if command -v git >/dev/null 2>&1 && git -C "$root" rev-parse --git-dir >/dev/null 2>&1; then
+  left=$(git -C "$root" status --porcelain --untracked-files=all -- . ':!build' ':!build-fuzz' ':!build.log' ':!build-fuzz.log' \
+    ':!testdata/demo' | head -n 5)
+  if [ -n "$left" ]; then
+    echo "test.sh: the tests left files in the source tree:" >&2
+    echo "$left" >&2
+    exit 1
+  fi
+fi
