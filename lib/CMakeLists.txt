@@ -29,6 +29,7 @@ add_library(tec STATIC
   tec/laplace/tufted.cpp
   tec/laplace/laplace.cpp
   tec/laplace/laplace_h5.cpp
+  tec/laplace/laplace_tool.cpp
   tec/spectral/cholmod.cpp
   tec/spectral/eigs.cpp
   tec/spectral/lanczos.cpp
@@ -60,6 +61,7 @@ add_library(tec STATIC
   tec/spectral/eigs_h5.cpp
   tec/cli/tool.cpp
   tec/cli/progress.cpp
+  tec/cli/units.cpp
 
 )
 if(TEC_WITH_PCL)

@@ -537,3 +537,20 @@ TEST(Cli, InfoNamesItsTwoSpacingsApartAndHIsTheLaplaciansH) {
   EXPECT_NE(text.out.find("  h            "), std::string::npos) << text.out;
   EXPECT_EQ(text.out.find("spacing      "), std::string::npos) << text.out;  // not one word for both
 }
+
+TEST(Cli, AVoxelInMillimetresGetsAnErrorThatSaysMetres) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "-n", "1500", "--shape", "hemisphere"}).status, 0);  // 15 cm across
+  const RunResult mm = run_tool("tec-laplace", {d / "s.ply", "-o", d / "l.h5", "--voxel", "3"});
+  EXPECT_EQ(mm.status, 65);
+  EXPECT_EQ(mm.err, "tec-laplace: error: " + (d / "s.ply") +
+                        ": 1500 points became 1 after preprocessing, too few for -k 30 (need 31): --voxel 3 m is more than a tenth of "
+                        "the cloud (0.15 m across); lengths are in metres: 3 mm is --voxel 0.003\n");
+  EXPECT_EQ(d.files(), (std::vector<std::string>{"s.ply"}));
+  // Coarse but workable: it runs, and says what the voxel is next to the cloud.
+  const RunResult coarse = run_tool("tec-laplace", {d / "s.ply", "-o", d / "l.h5", "--voxel", "0.03", "-k", "10", "--json"});
+  ASSERT_EQ(coarse.status, 0) << coarse.err;
+  EXPECT_NE(coarse.err.find("warning: " + (d / "s.ply") + ": --voxel 0.03 m is more than a tenth of the cloud"), std::string::npos);
+  EXPECT_EQ(json::parse(coarse.out)["warnings"].size(), 1u);
+  EXPECT_EQ(run_tool("tec-laplace", {d / "s.ply", "-o", d / "m.h5", "--voxel", "0.003"}).err, "");
+}

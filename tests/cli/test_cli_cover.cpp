@@ -349,3 +349,17 @@ TEST(CliCover, PrintConfigAndTheSummaryGiveThePresetsValuesSoARunReplays) {
   std::vector<std::uint64_t> shape;
   EXPECT_EQ(tec::h5::File::open(d / "a.h5").read_flat("/cover/x", shape), tec::h5::File::open(d / "b.h5").read_flat("/cover/x", shape));
 }
+
+TEST(CliCover, ALengthInMillimetresIsCalledOutBeforeTheRun) {
+  TempDir d;
+  const std::string in = prepared(d);  // a cylinder 8 cm across, 10 cm tall
+  const RunResult mm = run_tool("tec-cover", {in, "--start", "0.04,0,0.05", "--radius", "7.5", "--steps", "5", "-o", d / "a.h5", "--json"});
+  ASSERT_EQ(mm.status, 0) << mm.err;  // a warning, not a refusal: a huge footprint is legal
+  EXPECT_NE(mm.err.find("warning: " + in + ": --radius 7.5 m is more than half the cloud"), std::string::npos) << mm.err;
+  EXPECT_NE(mm.err.find("7.5 mm is --radius 0.0075"), std::string::npos) << mm.err;
+  EXPECT_EQ(json::parse(mm.out)["warnings"].size(), 1u);
+  const RunResult fine = run_tool("tec-cover", {in, "--start", "0.04,0,0.05", "--radius", "0.0075", "--v-max", "0.5r", "--steps", "5",
+                                                "-o", d / "b.h5"});
+  ASSERT_EQ(fine.status, 0) << fine.err;
+  EXPECT_EQ(fine.err, "");
+}

@@ -6,6 +6,7 @@
 
 #include "tec/cli/progress.hpp"
 #include "tec/cli/tool.hpp"
+#include "tec/cli/units.hpp"
 #include "tec/core/error.hpp"
 #include "tec/core/strings.hpp"
 #include "tec/coverage/cover_h5.hpp"
@@ -217,6 +218,13 @@ void run_cover_command(CoverCommand& c, cli::Tool& tool, const std::function<boo
   const Problem& pr = L->problem;
   if (c.lean) derived.file().write_vector("/laplacian/M", pr.M);  // the metrics' mass weights
   resolve_lengths(c, pr.h);
+  // A length typed in millimetres (--radius 7.5) covers the cloud at once: worth a word.
+  const double span = cli::extent(*pr.points);
+  for (const auto& [option, value] : {std::pair<std::string, double>{"--radius", o.radius}, {"--v-max", o.v_max}})
+    if (std::string w = cli::scale_warning(option, value, span, 0.5); !w.empty()) notes.push_back(w);
+  // Before the run, which may be long: a mistyped option can be stopped.
+  for (const std::string& w : notes)
+    if (!tool.quiet()) std::cerr << "tec-cover: warning: " << name << ": " << w << "\n";
   tool.mark("read");
   cli::Progress progress(tool.interactive(), "tec-cover", std::size_t(o.steps));
   CoverWriter writer(derived.file(), starts.size(), std::size_t(pr.p.size()), c.snapshot_every > 0, o.controller == Controller::multiscale);
@@ -232,9 +240,9 @@ void run_cover_command(CoverCommand& c, cli::Tool& tool, const std::function<boo
         [&](long t, const Eigen::VectorXd& cv, const Eigen::VectorXd& u) { writer.snapshot(t, cv, u); }, c.snapshot_every);
   });
   tool.mark("cover");
-  notes.insert(notes.end(), r.warnings.begin(), r.warnings.end());
-  for (const std::string& w : notes)
+  for (const std::string& w : r.warnings)
     if (!tool.quiet()) std::cerr << "tec-cover: warning: " << name << ": " << w << "\n";
+  notes.insert(notes.end(), r.warnings.begin(), r.warnings.end());
   const double radius = radius_of(o, pr);
   const nlohmann::json settings = settings_json(c, pr, r);
   nlohmann::json attrs = {{"dt", o.dt}, {"agent_radius", radius}, {"alpha", c.alpha}, {"alpha_at_start", settings["alpha_at_start"]},
