@@ -21,6 +21,7 @@ if(TEC_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+include(GNUInstallDirs)
 include(cmake/Dependencies.cmake)
 
 # Warnings apply to our code only: the target below is linked by every tec target.
@@ -43,7 +44,4 @@ if(TEC_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
 
-include(GNUInstallDirs)
-install(DIRECTORY man/ DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 FILES_MATCHING PATTERN "*.1")
-install(DIRECTORY man/ DESTINATION ${CMAKE_INSTALL_MANDIR}/man5 FILES_MATCHING PATTERN "*.5")
-install(DIRECTORY share/tec DESTINATION ${CMAKE_INSTALL_DATADIR})
+include(cmake/Install.cmake)

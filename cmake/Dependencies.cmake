@@ -24,6 +24,12 @@ target_compile_definitions(tec_hdf5 INTERFACE ${HDF5_DEFINITIONS})
 if(TEC_WITH_PCL)
   # Only io: PCL pulls in VTK and Boost, so it stays confined to one source file.
   find_package(PCL 1.12 REQUIRED COMPONENTS common io filters kdtree)
+  # The two libraries by file: PCL's CMake targets drag VTK (and MPI's C targets) into every
+  # program that finds tec, which only calls into these two.
+  find_library(TEC_PCL_IO_LIBRARY pcl_io HINTS ${PCL_LIBRARY_DIRS} REQUIRED)
+  find_library(TEC_PCL_COMMON_LIBRARY pcl_common HINTS ${PCL_LIBRARY_DIRS} REQUIRED)
+  add_library(tec_pcl INTERFACE)
+  target_link_libraries(tec_pcl INTERFACE ${TEC_PCL_IO_LIBRARY} ${TEC_PCL_COMMON_LIBRARY})
 endif()
 
 # stb_image (Debian libstb-dev: the implementation is compiled into libstb) reads mask images.

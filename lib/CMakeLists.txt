@@ -4,11 +4,19 @@ configure_file(tec/core/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/tec
 add_library(tec_core STATIC
   tec/core/error.cpp
   tec/core/strings.cpp
+  tec/core/paths.cpp
   tec/io/ply.cpp
   tec/io/bytes.cpp
   tec/io/cloud.cpp
 )
-target_include_directories(tec_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(tec_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                                           $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
+                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# The shipped data relative to an installed executable, whatever the prefix, and the source
+# tree's for tools run from the build tree (lib/tec/core/paths).
+file(RELATIVE_PATH tec_bin_to_data /p/${CMAKE_INSTALL_BINDIR} /p/${CMAKE_INSTALL_DATADIR}/tec)
+set_source_files_properties(tec/core/paths.cpp PROPERTIES COMPILE_DEFINITIONS
+  "TEC_BIN_TO_DATA=\"${tec_bin_to_data}\";TEC_SOURCE_DATA=\"${PROJECT_SOURCE_DIR}/share/tec\"")
 target_link_libraries(tec_core PUBLIC Eigen3::Eigen PRIVATE tec_warnings)
 
 add_library(tec STATIC
@@ -68,10 +76,11 @@ if(TEC_WITH_PCL)
   target_sources(tec PRIVATE tec/io/pcd.cpp)
   target_compile_definitions(tec PRIVATE TEC_WITH_PCL=1)
   target_include_directories(tec SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-  target_link_libraries(tec PRIVATE ${PCL_IO_LIBRARIES} ${PCL_COMMON_LIBRARIES})
+  target_link_libraries(tec PRIVATE tec_pcl)
 endif()
 target_link_libraries(tec
   PUBLIC tec_core nlohmann_json::nlohmann_json CLI11::CLI11 OpenMP::OpenMP_CXX Threads::Threads
          tec_hdf5 tec_cholmod
   PRIVATE tec_warnings assimp::assimp tec_stb PkgConfig::CAIRO tec_urdfdom tec_kdl)
-target_include_directories(tec SYSTEM PUBLIC $<TARGET_PROPERTY:nanoflann::nanoflann,INTERFACE_INCLUDE_DIRECTORIES>)
+target_link_libraries(tec PUBLIC nanoflann::nanoflann)
+add_library(tec::tec ALIAS tec)

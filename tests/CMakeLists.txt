@@ -77,3 +77,10 @@ if(TARGET tec-view)
   add_test(NAME view.browser COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/view/run.sh $<TARGET_FILE_DIR:tec-info> ${CMAKE_CURRENT_BINARY_DIR}/view-test)
   set_tests_properties(view.browser PROPERTIES TIMEOUT 600)
 endif()
+
+# cmake --install to a prefix that is then moved: the tools find their data relative to
+# themselves, and a program outside tec builds with find_package(tec) and with pkg-config.
+add_test(NAME install.relocated
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/install-test)
+set_tests_properties(install.relocated PROPERTIES TIMEOUT 600)

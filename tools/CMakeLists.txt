@@ -2,11 +2,8 @@ set(TEC_TOOLS tec-info tec-synth tec-diff tec-convert tec-laplace tec-eigs tec-t
 foreach(t ${TEC_TOOLS})
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE tec tec_warnings)
-  install(TARGETS ${t} RUNTIME DESTINATION bin)
+  install(TARGETS ${t} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()
-include(GNUInstallDirs)
-target_compile_definitions(tec-track PRIVATE TEC_SHARE_SOURCE="${PROJECT_SOURCE_DIR}/share/tec"
-                                             TEC_SHARE_INSTALL="${CMAKE_INSTALL_FULL_DATADIR}/tec")
 set(TEC_TOOLS ${TEC_TOOLS} PARENT_SCOPE)
 
 # tec-view embeds a viewer bundled at build time from npm packages (three.js, esbuild), pinned
@@ -37,7 +34,7 @@ if(TEC_NPM AND TEC_NODE)
   add_dependencies(tec-view tec_view_bundle)
   target_include_directories(tec-view PRIVATE ${view_bin})
   target_link_libraries(tec-view PRIVATE tec tec_warnings)
-  install(TARGETS tec-view RUNTIME DESTINATION bin)
+  install(TARGETS tec-view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   list(APPEND TEC_TOOLS tec-view)
   set(TEC_TOOLS ${TEC_TOOLS} PARENT_SCOPE)
 else()

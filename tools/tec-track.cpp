@@ -4,6 +4,7 @@
 
 #include "tec/cli/tool.hpp"
 #include "tec/core/error.hpp"
+#include "tec/core/paths.hpp"
 #include "tec/io/atomic.hpp"
 #include "tec/io/bytes.hpp"
 #include "tec/io/cloud_io.hpp"
@@ -13,16 +14,8 @@
 
 namespace {
 
-// The shipped Panda: $TEC_SHARE, the installed share folder, or the source tree's.
-std::string default_robot() {
-  std::vector<std::string> dirs;
-  if (const char* env = std::getenv("TEC_SHARE")) dirs.emplace_back(env);
-  dirs.emplace_back(TEC_SHARE_INSTALL);
-  dirs.emplace_back(TEC_SHARE_SOURCE);
-  for (const std::string& d : dirs)
-    if (std::filesystem::exists(d + "/robots/panda.urdf")) return d + "/robots/panda.urdf";
-  return std::string(TEC_SHARE_INSTALL) + "/robots/panda.urdf";
-}
+// The shipped Panda, found relative to the executable (tec/core/paths).
+std::string default_robot() { return tec::data_file("robots/panda.urdf"); }
 
 tec::robot::Vector6 six(const std::string& spec, const char* option) {
   const std::vector<double> v = tec::target::parse_numbers(spec, 6, option);

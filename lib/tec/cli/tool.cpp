@@ -132,9 +132,13 @@ void Tool::mark(const std::string& phase) {
   last_mark_ = now;
 }
 
-nlohmann::json Tool::parameters() const {
+namespace {
+
+// The options of one (sub)command as given or defaulted; a parsed subcommand's own, nested
+// under its name (tec-track simulate: {"simulate": {...}}), as a config file's section holds them.
+nlohmann::json options_of(const CLI::App& app) {
   nlohmann::json p = nlohmann::json::object();
-  for (const CLI::Option* o : app_.get_options()) {
+  for (const CLI::Option* o : app.get_options()) {
     if (is_plumbing(o)) continue;
     std::string key = o->get_lnames().empty() ? o->get_name(true, false) : o->get_lnames().front();
     if (key.empty()) continue;
@@ -154,6 +158,14 @@ nlohmann::json Tool::parameters() const {
       p[key] = arr;
     }
   }
+  for (const CLI::App* sub : app.get_subcommands()) p[sub->get_name()] = options_of(*sub);
+  return p;
+}
+
+}  // namespace
+
+nlohmann::json Tool::parameters() const {
+  nlohmann::json p = options_of(app_);
   for (const auto& [key, value] : resolved_.items()) p[key] = value;
   return p;
 }
@@ -213,7 +225,13 @@ int Tool::run(int argc, char** argv, const std::function<void()>& body) {
     // parameters() as TOML: JSON scalars and arrays of numbers are valid TOML values.
     std::cout << "# " << history_line_ << "\n";
     const nlohmann::json params = parameters();
-    for (const auto& [key, value] : params.items()) std::cout << key << "=" << value.dump() << "\n";
+    for (const auto& [key, value] : params.items())
+      if (!value.is_object()) std::cout << key << "=" << value.dump() << "\n";
+    for (const auto& [section, values] : params.items()) {
+      if (!values.is_object()) continue;
+      std::cout << "[" << section << "]\n";
+      for (const auto& [key, value] : values.items()) std::cout << key << "=" << value.dump() << "\n";
+    }
     return 0;
   }
   int on_stdout = 0;

@@ -1,0 +1,6 @@
+cmake_minimum_required(VERSION 3.18)
+project(tec_consumer CXX)
+set(CMAKE_CXX_STANDARD 17)
+find_package(tec 0.1 REQUIRED)
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE tec::tec)

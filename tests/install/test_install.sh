@@ -1,0 +1,52 @@
+#!/bin/sh
+# cmake --install to a prefix, then the prefix moved elsewhere: the tools still find their
+# data (the robot model, relative to the executable), and a program outside tec builds against
+# the library with find_package(tec) and with pkg-config.
+# Usage: test_install.sh BUILD_DIR SOURCE_DIR WORK_DIR
+set -eu
+build=$1 src=$2 work=$3
+rm -rf "$work"
+mkdir -p "$work"
+cmake --install "$build" --prefix "$work/first" >/dev/null
+mv "$work/first" "$work/moved"
+p=$work/moved
+fail() { echo "test_install: $*" >&2; exit 1; }
+
+# Nothing but what a user runs: no viewer sources or npm manifests.
+[ ! -e "$p/share/tec/view" ] || fail "share/tec/view was installed"
+[ -f "$p/share/tec/robots/panda.urdf" ] || fail "no robots/panda.urdf"
+[ -f "$p/share/man/man1/tec-cover.1" ] || fail "no man page"
+
+# A run from the moved tree, with the build tree's share out of reach (TEC_SHARE unset).
+unset TEC_SHARE
+cd "$work"
+b=$p/bin
+"$b/tec-synth" -o s.ply -n 3000 --shape cylinder --radius 0.05 --height 0.12 --target x
+"$b/tec-laplace" s.ply -o l.h5 --eigs 30 -q
+"$b/tec-target" l.h5 -o t.h5 --red-full -q
+"$b/tec-cover" t.h5 --start 0.05,0,0.06 --radius 0.0075 --v-max 0.003 --a-max 0.003 --steps 4 -o c.h5 -q
+"$b/tec-track" simulate --cover c.h5 -o log.h5 --json > sim.json || fail "tec-track simulate failed from the moved prefix"
+grep -q "\"robot\": \"$p/share/tec/robots/panda.urdf\"" sim.json ||
+  fail "tec-track did not take the robot next to itself: $(grep '"robot"' sim.json)"
+if [ -x "$b/tec-view" ]; then
+  "$b/tec-view" c.h5 -o c.html
+  grep -q "three" c.html || fail "tec-view's page has no viewer"
+fi
+# The help names the installed robot, not the build machine's paths.
+"$b/tec-track" simulate --help | grep -q "$p/share/tec/robots/panda.urdf" || fail "--help does not show the moved robot path"
+
+# find_package(tec) from the moved prefix.
+cmake -S "$src/tests/install/consumer" -B cmake-consumer -DCMAKE_PREFIX_PATH="$p" -DCMAKE_BUILD_TYPE=Release >cmake-consumer.log 2>&1 ||
+  { cat cmake-consumer.log; fail "find_package(tec) failed"; }
+cmake --build cmake-consumer >>cmake-consumer.log 2>&1 || { cat cmake-consumer.log; fail "the find_package consumer did not build"; }
+./cmake-consumer/consumer || fail "the find_package consumer gave a wrong Laplacian"
+
+# pkg-config from the moved prefix.
+PKG_CONFIG_PATH=$p/lib/pkgconfig
+export PKG_CONFIG_PATH
+[ "$(pkg-config --modversion tec)" = "$("$b/tec-info" --version | awk '{print $NF}')" ] || fail "tec.pc's version is not the tools'"
+# shellcheck disable=SC2046
+c++ -std=c++17 -O1 -o pc-consumer "$src/tests/install/consumer/main.cpp" $(pkg-config --cflags --libs tec) ||
+  fail "the pkg-config consumer did not build"
+./pc-consumer || fail "the pkg-config consumer gave a wrong Laplacian"
+echo "test_install: ok"
