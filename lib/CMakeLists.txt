@@ -66,6 +66,7 @@ add_library(tec STATIC
   tec/robot/replay.cpp
   tec/robot/simulate.cpp
   tec/io/derive.cpp
+  tec/io/convert.cpp
   tec/spectral/eigs_h5.cpp
   tec/cli/tool.cpp
   tec/cli/progress.cpp

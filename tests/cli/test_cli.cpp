@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -268,7 +269,7 @@ TEST(Cli, ConvertSaysWhenFacesCannotBeKept) {
   TempDir d;
   const RunResult r = run_tool("tec-convert", {std::string(TEC_TESTDATA) + "/meshes/pyramid.obj", "-o", d / "p.xyz"});
   EXPECT_EQ(r.status, 0);
-  EXPECT_EQ(r.err, "tec-convert: note: " + (d / "p.xyz") + ": 4 faces dropped: the format holds points only\n");
+  EXPECT_EQ(r.err, "tec-convert: note: " + (d / "p.xyz") + ": 4 faces dropped: XYZ holds points only\n");
 }
 
 TEST(Cli, MeshWithExternalBufferFromAnotherFolder) {
@@ -553,4 +554,54 @@ TEST(Cli, AVoxelInMillimetresGetsAnErrorThatSaysMetres) {
   EXPECT_NE(coarse.err.find("warning: " + (d / "s.ply") + ": --voxel 0.03 m is more than a tenth of the cloud"), std::string::npos);
   EXPECT_EQ(json::parse(coarse.out)["warnings"].size(), 1u);
   EXPECT_EQ(run_tool("tec-laplace", {d / "s.ply", "-o", d / "m.h5", "--voxel", "0.003"}).err, "");
+}
+
+namespace {
+const Eigen::VectorXd* field_of(const tec::Cloud& c, const std::string& name) {
+  for (const auto& f : c.fields)
+    if (f.name == name) return &f.values;
+  return nullptr;
+}
+}  // namespace
+
+TEST(Cli, ConvertCarriesEveryPerPointResultAndNamesWhatACloudCannotHold) {
+  TempDir d;
+  ASSERT_EQ(cylinder_run(d.path().string(), 8), d / "c.h5");  // 5000 points, 40 eigenpairs, 8 steps
+  const tec::h5::File run = tec::h5::File::open(d / "c.h5");
+  const Eigen::VectorXd p = run.read_vector("/target/p"), cov = run.read_vector("/cover/c");
+  const tec::h5::RowMatrixXd phi = run.read_matrix("/eigs/vectors");
+  // tec 0.1 wrote x y z and colours: the target, the coverage and the eigenvectors were gone.
+  for (const char* out : {"c.ply", "c.csv", "c.pcd"}) {
+    const RunResult r = run_tool("tec-convert", {d / "c.h5", "-o", d / out, "--double-fields", "--json"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    const tec::Cloud back = tec::io::read_cloud(d / out);
+    ASSERT_NE(field_of(back, "target_p"), nullptr) << out;
+    ASSERT_NE(field_of(back, "cover_c"), nullptr) << out;
+    ASSERT_NE(field_of(back, "eigs_vectors_39"), nullptr) << out;
+    EXPECT_LT((*field_of(back, "target_p") - p).cwiseAbs().maxCoeff(), 1e-12 * p.cwiseAbs().maxCoeff()) << out;
+    EXPECT_LT((*field_of(back, "cover_c") - cov).cwiseAbs().maxCoeff(), 1e-12 * cov.cwiseAbs().maxCoeff()) << out;
+    EXPECT_LT((*field_of(back, "eigs_vectors_39") - phi.col(39)).cwiseAbs().maxCoeff(), 1e-12) << out;
+    EXPECT_NE(r.err.find("not per point, so not in the"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("/cover/x (8x1x3)"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("/laplacian/C (sparse matrix)"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("/eigs/values (40)"), std::string::npos) << r.err;
+    const json carried = json::parse(r.out)["carried_fields"];
+    EXPECT_EQ(std::count_if(carried.begin(), carried.end(), [](const json& n) { return n.get<std::string>().rfind("eigs_vectors_", 0) == 0; }), 40);
+  }
+  // --drop leaves a dataset out without a word; what is left is said.
+  const RunResult lean = run_tool("tec-convert", {d / "c.h5", "-o", d / "lean.ply", "--drop", "/eigs", "--drop", "/cover", "--drop",
+                                                  "/laplacian/C"});
+  ASSERT_EQ(lean.status, 0) << lean.err;
+  EXPECT_EQ(lean.err, "");
+  const tec::Cloud l = tec::io::read_cloud(d / "lean.ply");
+  EXPECT_EQ(field_of(l, "eigs_vectors_0"), nullptr);
+  EXPECT_NE(field_of(l, "target_p"), nullptr);
+  EXPECT_EQ(run_tool("tec-convert", {d / "c.h5", "-o", d / "x.ply", "--drop", "eigs"}).status, 64);  // not a path
+  // HDF5 to HDF5 keeps every group as it was.
+  ASSERT_EQ(run_tool("tec-convert", {d / "c.h5", "-o", d / "copy.h5", "--drop", "/eigs/vectors"}).status, 0);
+  const tec::h5::File copy = tec::h5::File::open(d / "copy.h5");
+  EXPECT_TRUE(copy.has("/cover/x"));
+  EXPECT_TRUE(copy.has("/laplacian/C"));
+  EXPECT_TRUE(copy.has("/eigs/values"));
+  EXPECT_FALSE(copy.has("/eigs/vectors"));
 }
