@@ -25,20 +25,21 @@ int main(int argc, char** argv) {
       ->check(tec::cli::non_negative())->capture_default_str();
   return tool.run(argc, argv, [&] {
     tec::io::require_h5_name(output, tool.name());
-    tec::cli::Progress progress(tool.interactive(), "tec-eigs", 2);
+    tec::cli::Progress progress = tool.progress();
+    progress.stage("read");
     tec::io::AtomicOutput out(output);
     // The output is the input plus /eigs.
     tec::io::DerivedH5 derived(input, out, true);
     const tec::laplace::Stored lap = tec::laplace::read_laplacian(derived.file());  // errors name the input
     tool.mark("read");
+    o.progress = progress.sink();
     const tec::spectral::Eigenpairs e =
         tec::with_file(tec::display_input(input), [&] { return tec::spectral::smallest_eigenpairs(lap.C, lap.M, o); });
     tool.mark("eigs");
-    progress.update(1);
+    progress.stage("write");
     tec::spectral::write_eigs(derived.file(), e, float32 ? tec::h5::Store::f4 : tec::h5::Store::f8);
     derived.commit(tool.history_line(), tool.provenance());
     tool.mark("write");
-    progress.update(2);
     auto& s = tool.summary();
     s["output"] = output;
     s["points"] = lap.M.size();

@@ -25,8 +25,9 @@ int main(int argc, char** argv) {
     }
     nlohmann::json reports = nlohmann::json::array();
     // With text reports on the same terminal the reports themselves show the progress.
-    const bool bar = tool.interactive() && files.size() > 1 && (tool.json() || !::isatty(STDOUT_FILENO));
-    tec::cli::Progress progress(bar, "tec-info", files.size());
+    const bool reports_shown = !tool.json() && ::isatty(STDOUT_FILENO) && tool.progress_interval() == 0;
+    tec::cli::Progress progress = tool.progress();
+    if (files.size() > 1 && !reports_shown) progress.stage("files", files.size());
     for (const auto& f : files) {
       nlohmann::json r = tec::info::inspect(f, opt);
       if (!tool.summary().contains("files") && files.size() == 1) tool.summary().update(r);

@@ -6,6 +6,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <regex>
+#include <sstream>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -348,8 +351,8 @@ TEST(Cli, ProgressOnlyOnATerminalAndNotWhenQuiet) {
   }
   const RunResult tty = run_tool_on_terminal("tec-info", files);
   EXPECT_EQ(tty.status, 0);
-  EXPECT_NE(tty.err.find("tec-info ["), std::string::npos) << tty.err;
-  EXPECT_NE(tty.err.find("100% 3/3"), std::string::npos) << tty.err;
+  EXPECT_NE(tty.err.find("tec-info: files"), std::string::npos) << tty.err;
+  EXPECT_NE(tty.err.find("100% (3/3)"), std::string::npos) << tty.err;
   std::vector<std::string> quiet = files;
   quiet.insert(quiet.begin(), "-q");
   EXPECT_EQ(run_tool_on_terminal("tec-info", quiet).err, "");
@@ -604,4 +607,43 @@ TEST(Cli, ConvertCarriesEveryPerPointResultAndNamesWhatACloudCannotHold) {
   EXPECT_TRUE(copy.has("/laplacian/C"));
   EXPECT_TRUE(copy.has("/eigs/values"));
   EXPECT_FALSE(copy.has("/eigs/vectors"));
+}
+
+TEST(Cli, ProgressForLogsIsLabelledLinesWithTimesAndEtas) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "-n", "20000", "--shape", "hemisphere"}).status, 0);
+  const std::regex line(R"(tec-laplace: [a-z]+(/[a-z]+)?(( +[0-9]+%( \([0-9]+/[0-9]+\))?)?, [0-9]+:[0-9][0-9](, ETA [0-9]+:[0-9][0-9])?| (done|stopped) in [0-9]+:[0-9][0-9]))");
+  auto check = [&](const RunResult& r, const char* how) {
+    ASSERT_EQ(r.status, 0) << how << r.err;
+    EXPECT_EQ(r.err.find('\r'), std::string::npos) << how;  // nothing redrawn in a log
+    std::istringstream in(r.err);
+    int lines = 0;
+    for (std::string l; std::getline(in, l); ++lines) EXPECT_TRUE(std::regex_match(l, line)) << how << ": '" << l << "'";
+    EXPECT_GT(lines, 0) << how;
+    EXPECT_NE(r.err.find("tec-laplace: eigs/lanczos"), std::string::npos) << how << r.err;
+    EXPECT_NE(r.err.find(" done in "), std::string::npos) << how << r.err;
+  };
+  // tec 0.1 printed nothing unless stderr was a terminal: a Slurm log stayed empty for minutes.
+  check(run_tool("tec-laplace", {d / "s.ply", "-o", d / "a.h5", "--eigs", "60", "--progress=0.1"}), "--progress=0.1");
+  check(run_tool("tec-laplace", {d / "s.ply", "-o", d / "b.h5", "--eigs", "60"}, "", "", {"TEC_PROGRESS=0.1"}), "TEC_PROGRESS");
+  EXPECT_EQ(run_tool("tec-laplace", {d / "s.ply", "-o", d / "c.h5", "--eigs", "60", "--progress=0.1", "-q"}).err, "");
+  EXPECT_EQ(run_tool("tec-laplace", {d / "s.ply", "-o", d / "c.h5"}).err, "");  // asked for by neither
+  const RunResult bad = run_tool("tec-laplace", {d / "s.ply", "-o", d / "c.h5"}, "", "", {"TEC_PROGRESS=often"});
+  EXPECT_EQ(bad.status, 64);
+  EXPECT_EQ(bad.err, "tec-laplace: error: TEC_PROGRESS: want seconds between progress lines (0: none), not 'often'\n");
+  // The run's bytes do not depend on being watched.
+  std::filesystem::rename(d / "b.h5", d / "watched.h5");
+  ASSERT_EQ(run_tool("tec-laplace", {d / "s.ply", "-o", d / "b.h5", "--eigs", "60"}).status, 0);
+  EXPECT_TRUE(tec::io::read_all(d / "b.h5") == tec::io::read_all(d / "watched.h5"));
+  EXPECT_EQ(run_tool("tec-laplace", {d / "s.ply", "-o", d / "c.h5", "--progress=soon"}).status, 64);
+}
+
+TEST(Cli, ProgressOnATerminalNamesEachStage) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "-n", "5000", "--shape", "hemisphere"}).status, 0);
+  const RunResult tty = run_tool_on_terminal("tec-laplace", {d / "s.ply", "-o", d / "a.h5", "--eigs", "30"});
+  ASSERT_EQ(tty.status, 0) << tty.err;
+  for (const char* stage : {"tec-laplace: read", "tec-laplace: laplacian/knn", "tec-laplace: laplacian/fans", "tec-laplace: eigs/lanczos",
+                            "tec-laplace: write"})
+    EXPECT_NE(tty.err.find(stage), std::string::npos) << stage << " in " << tty.err;
 }

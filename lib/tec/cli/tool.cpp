@@ -30,7 +30,7 @@ int positive_env(const char* name) {
 
 // Options that steer the tool rather than the computation stay out of parameters().
 bool is_plumbing(const CLI::Option* o) {
-  for (const char* n : {"help", "version", "config", "json", "summary", "threads", "quiet", "output", "print-config"})
+  for (const char* n : {"help", "version", "config", "json", "summary", "threads", "quiet", "progress", "output", "print-config"})
     if (o->check_lname(n)) return true;
   return false;
 }
@@ -106,6 +106,14 @@ Tool::Tool(std::string name, std::string description) : name_(std::move(name)), 
       ->check(CLI::Range(1, 4096, "a thread count from 1 to 4096"))
       ->capture_default_str();
   app_.add_flag("-q,--quiet", quiet_, "No progress or notes on stderr");
+  // A flag with an optional =SECONDS (CLI11 reads a flag's value as an integer: parsed here).
+  app_.add_flag("--progress{10}", progress_arg_,
+                "Progress as plain lines on stderr, every SECONDS (--progress=SECONDS; default 10) and per finished "
+                "stage, for logs (also TEC_PROGRESS=SECONDS); a terminal gets a redrawn line without it")
+      ->check([](const std::string& v) {
+        const auto d = parse_double(v);
+        return d && *d >= 0.1 && *d <= 86400 ? std::string() : "want seconds from 0.1 to 86400, not '" + v + "'";
+      });
   app_.formatter(std::make_shared<Formatter>());
   app_.get_formatter()->column_width(30);
   app_.footer("Exit status: 0 ok, 64 usage, 65 bad input data, 66 input missing, 70 internal error,\n"
@@ -125,6 +133,20 @@ CLI::Option* Tool::add_seed(std::uint64_t default_seed) {
 }
 
 bool Tool::interactive() const { return !quiet_ && ::isatty(STDERR_FILENO); }
+
+double Tool::progress_interval() const {
+  if (!progress_arg_.empty()) return parse_double(progress_arg_).value_or(10);
+  const char* v = std::getenv("TEC_PROGRESS");
+  if (!v || !*v) return 0;
+  const auto d = parse_double(v);
+  return d && *d > 0 ? *d : 0;  // (validated at parse time: run() refuses a malformed one)
+}
+
+Progress Tool::progress() const {
+  const double every = progress_interval();
+  const ProgressMode mode = quiet_ ? ProgressMode::off : every > 0 ? ProgressMode::lines : interactive() ? ProgressMode::bar : ProgressMode::off;
+  return Progress(mode, name_, every);
+}
 
 void Tool::mark(const std::string& phase) {
   const auto now = std::chrono::steady_clock::now();
@@ -220,6 +242,10 @@ int Tool::run(int argc, char** argv, const std::function<void()>& body) {
     } catch (const Error& e) {
       return error(e.message(), e.code());
     }
+  }
+  if (const char* v = std::getenv("TEC_PROGRESS"); v && *v && progress_arg_.empty()) {
+    const auto d = parse_double(v);
+    if (!d || !(*d >= 0) || *d > 86400) return error(std::string("TEC_PROGRESS: want seconds between progress lines (0: none), not '") + v + "'", Exit::usage);
   }
   if (print_config_) {
     // parameters() as TOML: JSON scalars and arrays of numbers are valid TOML values.

@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "tec/cli/progress.hpp"
 #include "tec/io/cloud.hpp"
 
 namespace tec::io {
@@ -39,6 +40,11 @@ class Tool {
   bool json() const { return json_; }
   // Progress bars and chatter: stderr is a terminal and --quiet was not given.
   bool interactive() const;
+  // The progress display the command line asks for (cli/progress.hpp): lines with --progress or
+  // TEC_PROGRESS, a bar on a terminal, nothing with --quiet or otherwise.
+  Progress progress() const;
+  // Seconds between progress lines (--progress, else TEC_PROGRESS), 0 for none.
+  double progress_interval() const;
 
   // The summary object printed by --json / written by --summary. Tools add their figures.
   nlohmann::json& summary() { return summary_; }
@@ -72,6 +78,7 @@ class Tool {
   std::vector<std::string*> outputs_;
   std::uint64_t seed_ = 1;
   int threads_ = 0;
+  std::string progress_arg_;  // --progress[=SECONDS] as given
   bool quiet_ = false, json_ = false, print_config_ = false;
   std::string summary_path_;
   nlohmann::json summary_ = nlohmann::json::object();

@@ -226,7 +226,8 @@ void run_cover_command(CoverCommand& c, cli::Tool& tool, const std::function<boo
   for (const std::string& w : notes)
     if (!tool.quiet()) std::cerr << "tec-cover: warning: " << name << ": " << w << "\n";
   tool.mark("read");
-  cli::Progress progress(tool.interactive(), "tec-cover", std::size_t(o.steps));
+  cli::Progress progress = tool.progress();
+  progress.stage("steps", std::uint64_t(o.steps));
   CoverWriter writer(derived.file(), starts.size(), std::size_t(pr.p.size()), c.snapshot_every > 0, o.controller == Controller::multiscale);
   double eps0 = -1;
   const Result r = with_file(name, [&] {
@@ -235,11 +236,13 @@ void run_cover_command(CoverCommand& c, cli::Tool& tool, const std::function<boo
         [&](const StepRecord& rec) {
           if (eps0 < 0) eps0 = rec.epsilon;
           writer.step(rec, eps0);
-          if (rec.t % 64 == 0) progress.update(std::size_t(rec.t));
+          if (rec.t % 64 == 0) progress.update(std::uint64_t(rec.t));
         },
         [&](long t, const Eigen::VectorXd& cv, const Eigen::VectorXd& u) { writer.snapshot(t, cv, u); }, c.snapshot_every);
   });
   tool.mark("cover");
+  progress.update(std::uint64_t(r.steps));
+  progress.stage("write");
   for (const std::string& w : r.warnings)
     if (!tool.quiet()) std::cerr << "tec-cover: warning: " << name << ": " << w << "\n";
   notes.insert(notes.end(), r.warnings.begin(), r.warnings.end());

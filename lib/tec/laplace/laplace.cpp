@@ -174,9 +174,11 @@ void canonical_soup(std::vector<Triangle>& soup, std::size_t n) {
 
 Result from_neighbors(const Points& p, const std::vector<std::uint32_t>& nbr, const Options& opt, Result r) {
   auto t = Clock::now();
+  report(opt.progress, "normals", -1);
   r.normals = neighbor_normals(p, nbr, opt.n_neighbors, opt.compat);
   r.seconds.normals = since(t);
   t = Clock::now();
+  report(opt.progress, "fans", -1);
   FanResult fans = delaunay_fans(p, r.normals, nbr, opt.n_neighbors, opt.compat);
   r.seconds.fans = since(t);
   r.boundary = std::move(fans.boundary);
@@ -186,6 +188,7 @@ Result from_neighbors(const Points& p, const std::vector<std::uint32_t>& nbr, co
   TuftedOptions to;
   to.mollify_factor = opt.mollify_factor;
   to.scale = 0.5 / 3.0;  // two sheets, and each triangle appears in about three fans
+  report(opt.progress, "operator", -1);
   r.op = tufted_laplacian(p, r.soup, to);
   finish(r);
   return r;
@@ -262,6 +265,7 @@ Result point_cloud_laplacian(const Points& p, const Options& opt) {
   check_points(p);
   Result r;
   auto t = Clock::now();
+  report(opt.progress, "knn", -1);
   if (opt.compat == Compat::none) {
     const std::vector<std::uint32_t> rep = coincident_representatives(p);
     for (std::size_t i = 0; i < rep.size(); ++i)

@@ -6,6 +6,7 @@
 
 #include "tec/laplace/fans.hpp"
 #include "tec/laplace/tufted.hpp"
+#include "tec/core/progress.hpp"
 
 namespace tec::laplace {
 
@@ -17,6 +18,7 @@ struct Options {
   // faster on large unordered clouds; off in compat mode, whose processing order is the
   // reference's so that ties resolve the same way.
   bool reorder = true;
+  ProgressFn progress;  // told each stage as it starts (knn, normals, fans, operator)
 };
 
 struct Timings {

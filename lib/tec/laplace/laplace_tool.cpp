@@ -55,7 +55,7 @@ void run_laplace_command(const LaplaceCommand& c, cli::Tool& tool) {
   if (!c.sor.empty() && !(c.sor[0] >= 1 && c.sor[1] > 0)) fail(Exit::usage, "", "--sor needs K >= 1 and STD > 0");
   // HDF5 out, PLY out: a name that says otherwise is a mistake worth stopping for.
   io::require_h5_name(c.output, tool.name());
-  cli::Progress progress(tool.interactive(), "tec-laplace", 3);
+  cli::Progress progress = tool.progress();
   // Outputs first: an unwritable destination fails before minutes of work.
   io::AtomicOutput out(c.output);
   io::PlySideOutput ply_out(c.ply);
@@ -63,6 +63,7 @@ void run_laplace_command(const LaplaceCommand& c, cli::Tool& tool) {
   ro.allow_nonfinite = c.drop_nonfinite;
   auto& s = tool.summary();
   const std::string name = display_input(c.input);
+  progress.stage("read");
   Cloud cloud = io::read_cloud(c.input, ro);
   const bool is_mesh = cloud.has_faces() && !c.as_cloud;
   if (is_mesh && (c.voxel > 0 || c.dedupe || !c.sor.empty() || c.drop_nonfinite))
@@ -74,6 +75,7 @@ void run_laplace_command(const LaplaceCommand& c, cli::Tool& tool) {
   const std::string voxel_warning = c.voxel > 0 ? cli::scale_warning("--voxel", c.voxel, span, 0.1) : "";
   if (!voxel_warning.empty()) warnings.push_back(voxel_warning);
   const auto input_points = cloud.size();
+  progress.stage("preprocess");
   cloud = preprocess(std::move(cloud), c, s);
   if (!is_mesh) cloud.faces.resize(0, 3);
   const Eigen::Index needed = is_mesh ? 3 : Eigen::Index(o.n_neighbors) + 1;
@@ -85,7 +87,8 @@ void run_laplace_command(const LaplaceCommand& c, cli::Tool& tool) {
   for (const std::string& w : warnings)
     if (!tool.quiet()) std::cerr << "tec-laplace: warning: " << name << ": " << w << "\n";
   tool.mark("preprocess");
-  progress.update(1);
+  progress.stage("laplacian");
+  o.progress = progress.sink("laplacian");
   const Result r = with_file(name, [&] {
     return !is_mesh            ? point_cloud_laplacian(cloud.points, o)
            : c.mesh == "cotan" ? cotan_laplacian(cloud.points, cloud.faces)
@@ -95,18 +98,20 @@ void run_laplace_command(const LaplaceCommand& c, cli::Tool& tool) {
   d.method = !is_mesh ? "robust_point_cloud" : c.mesh == "cotan" ? "cotan_mesh" : "tufted_mesh";
   d.options = o;
   tool.mark("laplacian");
+  progress.stage("spacing");
   d.h = neighbor_spacing(cloud.points);
   tool.mark("spacing");
   spectral::Eigenpairs e;
   if (c.eigs > 0) {
     spectral::EigsOptions eo;
     eo.k = c.eigs;
+    eo.progress = progress.sink("eigs");
     e = with_file(name, [&] { return spectral::smallest_eigenpairs(r.op.C, r.op.M, eo); });
     tool.mark("eigs");
     s["eigs"] = {{"k", e.values.size()}, {"zero_eigenvalues", e.zero_count}, {"max_residual", e.residuals.maxCoeff()},
                  {"method", e.method}};
   }
-  progress.update(2);
+  progress.stage("write");
   tool.stamp(cloud);
   io::write_h5(out, [&](h5::File& f) {
     io::write_cloud_h5(f, cloud);
@@ -127,7 +132,6 @@ void run_laplace_command(const LaplaceCommand& c, cli::Tool& tool) {
   out.commit();
   if (ply_out) ply_out.commit();
   tool.mark("write");
-  progress.update(3);
   s["output"] = c.output;
   s["points"] = cloud.size();
   s["extent"] = span;

@@ -68,6 +68,7 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen
   const double scale = ratio[std::size_t(n / 2)];
   Eigenpairs e;
   if (n <= opt.dense_below || opt.k >= n - 1) {
+    report(opt.progress, "dense", -1);
     // Dense: with M diagonal, C φ = λ M φ is the symmetric problem M^-½ C M^-½ ψ = λ ψ.
     const Eigen::VectorXd s = M.cwiseSqrt().cwiseInverse();
     const Eigen::MatrixXd a = s.asDiagonal() * Eigen::MatrixXd(C) * s.asDiagonal();
@@ -84,6 +85,7 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen
   std::unique_ptr<CholmodFactor> factor;
   {
     const auto t = Clock::now();
+    report(opt.progress, "factorize", -1);
     factor = std::make_unique<CholmodFactor>(shifted_by(C, M, e.sigma));
     e.seconds_factor = since(t);
   }
@@ -103,9 +105,11 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen
   lo.ncv = opt.ncv;
   lo.tolerance = opt.tolerance;
   lo.max_restarts = opt.max_restarts;
+  if (opt.progress) lo.on_cycle = [&](int converged, int wanted) { opt.progress("lanczos", double(converged) / wanted); };
   Eigen::MatrixXd found(n, 0);
   std::vector<double> lambda;
   for (int attempt = 0;; ++attempt) {
+    report(opt.progress, "lanczos", 0);
     const LanczosResult lr = thick_restart_lanczos(op, M, found, lo);
     e.restarts += lr.restarts;
     if (lr.converged < lo.nev)
@@ -137,6 +141,7 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen
     }
     const double mu = 0.5 * (sorted[j - 1] + sorted[j]);
     const auto t_inertia = Clock::now();
+    report(opt.progress, "inertia", -1);
     const Eigen::Index below = count_negative_eigenvalues(shifted_by(C, M, mu));
     e.seconds_inertia += since(t_inertia);
     e.inertia_checked = true;

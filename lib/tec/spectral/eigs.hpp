@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include "tec/core/progress.hpp"
 
 namespace tec::spectral {
 
@@ -19,6 +20,7 @@ struct EigsOptions {
   // N at or below this: dense solver. Lanczos wins early: 0.02 s against 0.09 s at 400 points
   // (k = 50), 0.5 s against 3.2 s at 1,400 (k = 200).
   Eigen::Index dense_below = 300;
+  ProgressFn progress;  // stages factorize, lanczos (the share of pairs converged), inertia
 };
 
 struct Eigenpairs {

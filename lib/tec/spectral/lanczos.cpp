@@ -154,6 +154,7 @@ LanczosResult thick_restart_lanczos(const Operator& op, const Eigen::VectorXd& w
       ++converged;
     }
     r.converged = converged;
+    if (opt.on_cycle) opt.on_cycle(converged, int(nev));
     if (converged == nev || r.restarts >= opt.max_restarts || m == free_dims) {
       const Eigen::MatrixXd top = Y.rightCols(nev).rowwise().reverse();
       r.values = theta.tail(nev).reverse();

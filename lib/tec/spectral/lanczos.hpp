@@ -15,6 +15,7 @@ struct LanczosOptions {
   double tolerance = 1e-10;  // ‖op x − θ x‖ ≤ tolerance × θ for each wanted pair
   int max_restarts = 1000;
   std::uint64_t seed = 1;  // the start vector
+  std::function<void(int converged, int wanted)> on_cycle;  // after each restart cycle
 };
 
 struct LanczosResult {

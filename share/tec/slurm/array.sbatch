@@ -1,7 +1,8 @@
 #!/bin/sh
 #SBATCH --job-name=tec-run
 # One line of a runs table (table.sh), the array task's: runs its command unless its target
-# is already there (a resubmitted sweep resumes), with --threads from SLURM_CPUS_PER_TASK.
+# is already there (a resubmitted sweep resumes), with --threads from SLURM_CPUS_PER_TASK and a
+# progress line a minute in the job's log (TEC_PROGRESS).
 # Usage: sbatch --array=1-N array.sbatch TABLE.tsv
 set -eu
 table=$1
@@ -15,5 +16,8 @@ if [ -e "$target" ]; then
   exit 0
 fi
 mkdir -p "$(dirname "$target")"
+# The job's log shows how far a long run is (a line a minute); TEC_PROGRESS=0 turns it off.
+TEC_PROGRESS=${TEC_PROGRESS-60}
+export TEC_PROGRESS
 echo "$command"
 exec sh -c "$command"
