@@ -12,9 +12,12 @@ find_package(Threads REQUIRED)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+# OpenBLAS (serial: tec runs its own threads) for the eigensolver's dense basis work; linked
+# directly, so its routines also serve CHOLMOD's supernodal kernels whatever libblas.so.3 is.
+find_library(TEC_OPENBLAS_LIBRARY openblas REQUIRED)
 add_library(tec_cholmod INTERFACE)
 target_include_directories(tec_cholmod SYSTEM INTERFACE ${CHOLMOD_INCLUDE_DIR})
-target_link_libraries(tec_cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
+target_link_libraries(tec_cholmod INTERFACE ${TEC_OPENBLAS_LIBRARY} ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
 
 add_library(tec_hdf5 INTERFACE)
 target_include_directories(tec_hdf5 SYSTEM INTERFACE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})

@@ -9,9 +9,6 @@ install(DIRECTORY share/tec DESTINATION ${CMAKE_INSTALL_DATADIR} PATTERN view EX
 install(DIRECTORY lib/tec DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
 install(FILES ${PROJECT_BINARY_DIR}/lib/generated/tec/core/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/tec/core)
 set(tec_exported tec tec_core tec_warnings tec_hdf5 tec_cholmod tec_stb tec_urdfdom tec_kdl)
-if(TEC_WITH_PCL)
-  list(APPEND tec_exported tec_pcl)
-endif()
 install(TARGETS ${tec_exported} EXPORT tecTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 set(tec_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/tec)
 install(EXPORT tecTargets NAMESPACE tec:: DESTINATION ${tec_cmake_dir})
@@ -23,8 +20,5 @@ install(FILES ${PROJECT_BINARY_DIR}/tecConfig.cmake ${PROJECT_BINARY_DIR}/tecCon
 # pkg-config: the prefix is found from the .pc file's own place (${pcfiledir}), so it moves too.
 file(RELATIVE_PATH tec_pc_to_prefix /p/${CMAKE_INSTALL_LIBDIR}/pkgconfig /p)
 set(tec_pc_requires "eigen3 nlohmann_json CLI11 nanoflann hdf5-serial urdfdom orocos-kdl stb assimp cairo")
-if(TEC_WITH_PCL)
-  set(tec_pc_pcl " ${TEC_PCL_IO_LIBRARY} ${TEC_PCL_COMMON_LIBRARY}")  # by file, as for CMake
-endif()
 configure_file(cmake/tec.pc.in ${PROJECT_BINARY_DIR}/tec.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/tec.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -5,6 +5,7 @@ add_library(tec_core STATIC
   tec/core/error.cpp
   tec/core/strings.cpp
   tec/core/paths.cpp
+  tec/core/pool.cpp
   tec/io/ply.cpp
   tec/io/bytes.cpp
   tec/io/cloud.cpp
@@ -17,7 +18,8 @@ target_include_directories(tec_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOU
 file(RELATIVE_PATH tec_bin_to_data /p/${CMAKE_INSTALL_BINDIR} /p/${CMAKE_INSTALL_DATADIR}/tec)
 set_source_files_properties(tec/core/paths.cpp PROPERTIES COMPILE_DEFINITIONS
   "TEC_BIN_TO_DATA=\"${tec_bin_to_data}\";TEC_SOURCE_DATA=\"${PROJECT_SOURCE_DIR}/share/tec\"")
-target_link_libraries(tec_core PUBLIC Eigen3::Eigen PRIVATE tec_warnings)
+target_link_libraries(tec_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE tec_warnings)
+set_target_properties(tec_core PROPERTIES POSITION_INDEPENDENT_CODE ON)  # also linked into tec-pcd.so
 
 add_library(tec STATIC
   tec/io/text.cpp
@@ -38,6 +40,7 @@ add_library(tec STATIC
   tec/laplace/laplace.cpp
   tec/laplace/laplace_h5.cpp
   tec/laplace/laplace_tool.cpp
+  tec/spectral/blas.cpp
   tec/spectral/cholmod.cpp
   tec/spectral/eigs.cpp
   tec/spectral/lanczos.cpp
@@ -73,11 +76,23 @@ add_library(tec STATIC
   tec/cli/units.cpp
 
 )
+# PCD: the module that links PCL, loaded by tec/io/pcd.cpp on first use (build tree:
+# build/lib/tec/tec-pcd.so; installed: <libdir>/tec/tec-pcd.so, found relative to the tools).
+target_sources(tec PRIVATE tec/io/pcd.cpp)
+target_link_libraries(tec PUBLIC ${CMAKE_DL_LIBS})
+file(RELATIVE_PATH tec_bin_to_plugins /p/${CMAKE_INSTALL_BINDIR} /p/${CMAKE_INSTALL_LIBDIR}/tec)
+set_source_files_properties(tec/io/pcd.cpp PROPERTIES COMPILE_DEFINITIONS
+  "TEC_BIN_TO_PLUGINS=\"${tec_bin_to_plugins}\";TEC_BUILD_PLUGINS=\"${PROJECT_BINARY_DIR}/lib/tec\"")
 if(TEC_WITH_PCL)
-  target_sources(tec PRIVATE tec/io/pcd.cpp)
   target_compile_definitions(tec PRIVATE TEC_WITH_PCL=1)
-  target_include_directories(tec SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-  target_link_libraries(tec PRIVATE tec_pcl)
+  add_library(tec_pcd MODULE tec/io/pcd_module.cpp)
+  set_target_properties(tec_pcd PROPERTIES PREFIX "" OUTPUT_NAME tec-pcd CXX_VISIBILITY_PRESET hidden
+                                           LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/tec)
+  target_include_directories(tec_pcd SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_link_libraries(tec_pcd PRIVATE tec_core tec_pcl tec_warnings)
+  install(TARGETS tec_pcd LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/tec)
+  # Tools that read PCD need the module built beside them.
+  add_dependencies(tec tec_pcd)
 endif()
 target_link_libraries(tec
   PUBLIC tec_core nlohmann_json::nlohmann_json CLI11::CLI11 OpenMP::OpenMP_CXX Threads::Threads

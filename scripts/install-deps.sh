@@ -2,7 +2,7 @@
 # Installs every Debian 12 package tec needs to build, test and fuzz. Uses sudo only when not root.
 set -eu
 PACKAGES="build-essential cmake pkg-config git ca-certificates
-  libeigen3-dev libsuitesparse-dev libpcl-dev libassimp-dev libcli11-dev nlohmann-json3-dev
+  libeigen3-dev libsuitesparse-dev libopenblas0-serial libopenblas-serial-dev libpcl-dev libassimp-dev libcli11-dev nlohmann-json3-dev
   libhdf5-dev libnanoflann-dev libstb-dev libcairo2-dev liburdfdom-dev liborocos-kdl-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev libomp-14-dev
   python3 python3-h5py python3-scipy python3-numpy

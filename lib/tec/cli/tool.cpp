@@ -1,6 +1,7 @@
 #include "tec/cli/tool.hpp"
 
 #include <omp.h>
+#include <sched.h>
 #include <unistd.h>
 
 #include <Eigen/Core>
@@ -88,12 +89,46 @@ CLI::Validator positive() {
       "NUMBER>0");
 }
 
-int default_threads() {
-  int n = positive_env("OMP_NUM_THREADS");
-  if (!n) n = positive_env("SLURM_CPUS_PER_TASK");
-  if (!n) n = int(std::thread::hardware_concurrency());
-  return std::clamp(n, 1, 4096);
+namespace {
+
+// Cores this process may run on (taskset, cgroup cpusets), not all the machine has.
+int usable_cores() {
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return std::max(1u, std::thread::hardware_concurrency());
 }
+
+// Cores other work keeps busy, in this process's share of the machine: the tasks running
+// right now (/proc/loadavg "0.32 1.55 1.84 3/345 1234": 3, less this process), but no more
+// than the last minute's load, so the other tools of a pipeline that start beside this one
+// do not count.
+int busy_cores(int usable) {
+  std::FILE* f = std::fopen("/proc/loadavg", "r");
+  if (!f) return 0;
+  double l1 = 0, l5 = 0, l15 = 0;
+  long running = 0, total = 0;
+  const bool ok = std::fscanf(f, "%lf %lf %lf %ld/%ld", &l1, &l5, &l15, &running, &total) == 5;
+  std::fclose(f);
+  if (!ok || running <= 1) return 0;
+  const double busy = std::min(double(running - 1), l1);
+  const long online = std::max(1L, sysconf(_SC_NPROCESSORS_ONLN));
+  return int(std::lround(busy * std::min<double>(usable, double(online)) / double(online)));
+}
+
+}  // namespace
+
+ThreadChoice default_thread_choice() {
+  if (const int n = positive_env("OMP_NUM_THREADS")) return {std::min(n, 4096), "OMP_NUM_THREADS"};
+  // A Slurm allocation's cores are this job's whatever else runs on the node.
+  if (const int n = positive_env("SLURM_CPUS_PER_TASK")) return {std::min(n, 4096), "SLURM_CPUS_PER_TASK"};
+  // Threads on cores that other work is using make every parallel loop wait for a thread the
+  // scheduler is not running: on a busy machine one thread is faster.
+  const int usable = usable_cores(), busy = busy_cores(usable);
+  if (busy > 0) return {std::max(1, usable - busy), "free cores (" + std::to_string(usable) + " usable, " + std::to_string(busy) + " busy)"};
+  return {usable, "all cores"};
+}
+
+int default_threads() { return default_thread_choice().threads; }
 
 Tool::Tool(std::string name, std::string description) : name_(std::move(name)), app_(std::move(description), name_) {
   app_.set_version_flag("--version", name_ + " (tec) " + kVersion, "Print the version and exit");
@@ -101,8 +136,11 @@ Tool::Tool(std::string name, std::string description) : name_(std::move(name)), 
   app_.add_flag("--print-config", print_config_, "Print the options in effect as a config file and exit");
   app_.add_flag("--json", json_, "Print a JSON summary of the run on stdout");
   app_.add_option("--summary", summary_path_, "Write the JSON summary to FILE ('-' = stdout)")->type_name("FILE");
-  threads_ = default_threads();
-  app_.add_option("--threads", threads_, "Worker threads (default: OMP_NUM_THREADS, SLURM_CPUS_PER_TASK, all cores)")
+  const ThreadChoice choice = default_thread_choice();
+  threads_ = choice.threads;
+  threads_source_ = choice.source;
+  app_.add_option("--threads", threads_,
+                  "Worker threads (default: OMP_NUM_THREADS, else SLURM_CPUS_PER_TASK, else the cores not busy at start)")
       ->check(CLI::Range(1, 4096, "a thread count from 1 to 4096"))
       ->capture_default_str();
   app_.add_flag("-q,--quiet", quiet_, "No progress or notes on stderr");
@@ -205,6 +243,7 @@ void Tool::emit_summary(io::AtomicOutput* file) {
   summary_["version"] = kVersion;
   summary_["parameters"] = parameters();
   summary_["threads"] = threads_;
+  summary_["threads_from"] = app_.count("--threads") ? std::string("--threads") : threads_source_;
   summary_["timings"]["total_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const std::string text = summary_.dump(2) + "\n";
   if (json_) std::cout << text << std::flush;

@@ -78,6 +78,7 @@ class Tool {
   std::vector<std::string*> outputs_;
   std::uint64_t seed_ = 1;
   int threads_ = 0;
+  std::string threads_source_;
   std::string progress_arg_;  // --progress[=SECONDS] as given
   bool quiet_ = false, json_ = false, print_config_ = false;
   std::string summary_path_;
@@ -92,7 +93,13 @@ class Tool {
 CLI::Validator non_negative();
 CLI::Validator positive();
 
-// Default thread count: OMP_NUM_THREADS, else SLURM_CPUS_PER_TASK, else all cores.
+// Default thread count: OMP_NUM_THREADS, else SLURM_CPUS_PER_TASK, else the usable cores
+// (affinity) less those other tasks are running on at start; `source` says which.
+struct ThreadChoice {
+  int threads = 1;
+  std::string source;
+};
+ThreadChoice default_thread_choice();
 int default_threads();
 
 }  // namespace tec::cli

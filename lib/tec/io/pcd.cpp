@@ -1,33 +1,65 @@
-// PCD through PCL: the generic PCLPointCloud2 keeps every field, whatever its type.
-#include <pcl/PCLPointCloud2.h>
-#include <pcl/console/print.h>
-#include <pcl/io/pcd_io.h>
+#include "tec/io/pcd.hpp"
+
+#include <dlfcn.h>
 #include <unistd.h>
 
-#include <cstring>
+#include <filesystem>
+#include <memory>
 
 #include "tec/core/error.hpp"
+#include "tec/core/paths.hpp"
 #include "tec/io/cloud_io.hpp"
 
 namespace tec::io {
 namespace {
 
-double field_value(const std::uint8_t* p, std::uint8_t type) {
-  auto get = [p](auto v) {
-    std::memcpy(&v, p, sizeof v);
-    return double(v);
-  };
-  switch (type) {
-    case pcl::PCLPointField::INT8: return get(std::int8_t{});
-    case pcl::PCLPointField::UINT8: return get(std::uint8_t{});
-    case pcl::PCLPointField::INT16: return get(std::int16_t{});
-    case pcl::PCLPointField::UINT16: return get(std::uint16_t{});
-    case pcl::PCLPointField::INT32: return get(std::int32_t{});
-    case pcl::PCLPointField::UINT32: return get(std::uint32_t{});
-    case pcl::PCLPointField::FLOAT32: return get(float{});
-    case pcl::PCLPointField::FLOAT64: return get(double{});
-    default: return 0;
+using ReadFn = int (*)(const std::string*, const std::string*, Cloud*, std::string*);
+using WriteFn = int (*)(const std::string*, const Cloud*, int, int, std::string*);
+
+struct Module {
+  ReadFn read = nullptr;
+  WriteFn write = nullptr;
+};
+
+const Module& module(const std::string& file) {
+  static const Module loaded = [] {
+    Module m;
+#ifdef TEC_WITH_PCL
+    std::string why;
+    for (const std::string& dir : pcd_module_dirs()) {
+      const std::string path = (std::filesystem::path(dir) / "tec-pcd.so").string();
+      std::error_code ec;
+      if (!std::filesystem::exists(path, ec)) continue;
+      void* h = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+      if (!h) {
+        const char* e = ::dlerror();
+        why = e ? e : path;
+        continue;
+      }
+      m.read = reinterpret_cast<ReadFn>(::dlsym(h, "tec_pcd_read_v1"));
+      m.write = reinterpret_cast<WriteFn>(::dlsym(h, "tec_pcd_write_v1"));
+      if (m.read && m.write) return m;
+      why = path + " is not tec's PCD module";
+      m = Module{};
+    }
+#endif
+    return m;
+  }();
+  if (!loaded.read) {
+#ifdef TEC_WITH_PCL
+    std::string dirs;
+    for (const std::string& d : pcd_module_dirs()) dirs += (dirs.empty() ? "" : ", ") + d;
+    fail(Exit::internal, file, "PCD needs tec's PCL module tec-pcd.so, not found or not loadable in " + dirs +
+                                   " (set TEC_PLUGIN_DIR to its folder)");
+#else
+    fail(Exit::usage, file, "this tec was built without PCD support (TEC_WITH_PCL=OFF); use PLY or HDF5");
+#endif
   }
+  return loaded;
+}
+
+void raise(int code, const std::string& message) {
+  if (code != 0) fail(Exit(code), "", message);
 }
 
 // PCL reads only named files: stdin goes through a private temporary.
@@ -50,122 +82,33 @@ class TempCopy {
 
 }  // namespace
 
+std::vector<std::string> pcd_module_dirs() {
+  std::vector<std::string> dirs;
+  if (const char* env = std::getenv("TEC_PLUGIN_DIR"); env && *env) dirs.emplace_back(env);
+  const std::string exe = executable_dir();
+  if (!exe.empty()) dirs.push_back((std::filesystem::path(exe) / TEC_BIN_TO_PLUGINS).lexically_normal().string());
+  dirs.emplace_back(TEC_BUILD_PLUGINS);
+  return dirs;
+}
+
 Cloud read_pcd(const std::string& path, const std::string& bytes, bool require_finite) {
-  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   const std::string name = display_input(path);
   if (bytes.empty()) fail(Exit::data, name, "empty file");
+  const Module& m = module(name);
   std::unique_ptr<TempCopy> tmp;
   if (path == "-") tmp = std::make_unique<TempCopy>(bytes);
-  pcl::PCLPointCloud2 pc;
-  if (pcl::io::loadPCDFile(tmp ? tmp->path() : path, pc) < 0) fail(Exit::data, name, "not a readable PCD file");
-  const std::size_t n = std::size_t(pc.width) * pc.height;
-  if (pc.data.size() < n * pc.point_step) fail(Exit::data, name, "PCD data shorter than its header says");
-  auto find = [&](const char* f) -> const pcl::PCLPointField* {
-    for (const auto& fl : pc.fields)
-      if (fl.name == f) return &fl;
-    return nullptr;
-  };
-  auto column = [&](const pcl::PCLPointField& f, Eigen::Index i) {
-    return field_value(pc.data.data() + std::size_t(i) * pc.point_step + f.offset, f.datatype);
-  };
-  const auto *fx = find("x"), *fy = find("y"), *fz = find("z");
-  if (!fx || !fy || !fz) fail(Exit::data, name, "PCD has no x y z fields");
+  const std::string file = tmp ? tmp->path() : path;
   Cloud c;
-  c.points.resize(Eigen::Index(n), 3);
-  for (Eigen::Index i = 0; i < Eigen::Index(n); ++i) c.points.row(i) << column(*fx, i), column(*fy, i), column(*fz, i);
-  const auto *nx = find("normal_x"), *ny = find("normal_y"), *nz = find("normal_z");
-  if (nx && ny && nz) {
-    c.normals.resize(Eigen::Index(n), 3);
-    for (Eigen::Index i = 0; i < Eigen::Index(n); ++i) c.normals.row(i) << column(*nx, i), column(*ny, i), column(*nz, i);
-  }
-  const pcl::PCLPointField* rgb = find("rgb");
-  if (!rgb) rgb = find("rgba");
-  if (rgb && pcl::getFieldSize(rgb->datatype) == 4) {
-    c.colors.resize(Eigen::Index(n), 3);
-    for (Eigen::Index i = 0; i < Eigen::Index(n); ++i) {
-      std::uint32_t v;
-      std::memcpy(&v, pc.data.data() + std::size_t(i) * pc.point_step + rgb->offset, 4);
-      c.colors.row(i) << std::uint8_t(v >> 16), std::uint8_t(v >> 8), std::uint8_t(v);
-    }
-  }
-  for (const auto& fl : pc.fields) {
-    const std::string& f = fl.name;
-    if (f == "x" || f == "y" || f == "z" || f == "normal_x" || f == "normal_y" || f == "normal_z" || &fl == rgb ||
-        f == "_" || fl.count != 1)
-      continue;
-    Eigen::VectorXd v(static_cast<Eigen::Index>(n));
-    for (Eigen::Index i = 0; i < Eigen::Index(n); ++i) v[i] = column(fl, i);
-    c.set_field(f, std::move(v));
-  }
-  if (!pc.is_dense) {
-    // Organised RGB-D clouds mark pixels without depth by NaN: those are absent points.
-    std::vector<Eigen::Index> keep;
-    for (Eigen::Index i = 0; i < c.size(); ++i)
-      if (c.points.row(i).allFinite()) keep.push_back(i);
-    if (keep.size() != std::size_t(c.size())) {
-      Cloud d;
-      d.points = c.points(keep, Eigen::all);
-      if (c.has_normals()) d.normals = c.normals(keep, Eigen::all);
-      if (c.has_colors()) d.colors = c.colors(keep, Eigen::all);
-      for (const Field& f : c.fields) d.set_field(f.name, f.values(keep));
-      d.comments.push_back("dropped " + std::to_string(c.size() - Eigen::Index(keep.size())) +
-                           " points without depth (non-finite x y z) of an organised PCD");
-      c = std::move(d);
-    }
-  }
+  std::string message;
+  raise(m.read(&file, &name, &c, &message), message);
   validate(c, name, require_finite);
   return c;
 }
 
 void write_pcd(const std::string& path, const Cloud& c, bool ascii, bool double_fields) {
-  pcl::PCLPointCloud2 pc;
-  pc.height = 1;
-  pc.width = std::uint32_t(c.size());
-  pc.is_dense = true;
-  std::uint32_t offset = 0;
-  auto add = [&](const std::string& name, std::uint8_t type) {
-    pcl::PCLPointField f;
-    f.name = name;
-    f.offset = offset;
-    f.datatype = type;
-    f.count = 1;
-    offset += std::uint32_t(pcl::getFieldSize(type));
-    pc.fields.push_back(f);
-  };
-  for (const char* n : {"x", "y", "z"}) add(n, pcl::PCLPointField::FLOAT64);
-  if (c.has_normals())
-    for (const char* n : {"normal_x", "normal_y", "normal_z"}) add(n, pcl::PCLPointField::FLOAT64);
-  if (c.has_colors()) add("rgb", pcl::PCLPointField::FLOAT32);  // PCL's packed 0x00RRGGBB
-  // As for PLY: a field that would overflow float is stored as double.
-  std::vector<bool> as_double;
-  for (const Field& f : c.fields) {
-    as_double.push_back(double_fields || !fits_float(f.values));
-    add(f.name, as_double.back() ? pcl::PCLPointField::FLOAT64 : pcl::PCLPointField::FLOAT32);
-  }
-  pc.point_step = offset;
-  pc.row_step = offset * pc.width;
-  pc.data.resize(std::size_t(pc.row_step));
-  for (Eigen::Index i = 0; i < c.size(); ++i) {
-    std::uint8_t* p = pc.data.data() + std::size_t(i) * offset;
-    auto put_d = [&p](double v) { std::memcpy(p, &v, 8); p += 8; };
-    auto put_f = [&p](float v) { std::memcpy(p, &v, 4); p += 4; };
-    for (int k = 0; k < 3; ++k) put_d(c.points(i, k));
-    if (c.has_normals())
-      for (int k = 0; k < 3; ++k) put_d(c.normals(i, k));
-    if (c.has_colors()) {
-      const std::uint32_t v = std::uint32_t(c.colors(i, 0)) << 16 | std::uint32_t(c.colors(i, 1)) << 8 | c.colors(i, 2);
-      std::memcpy(p, &v, 4);
-      p += 4;
-    }
-    for (std::size_t k = 0; k < c.fields.size(); ++k) {
-      if (as_double[k]) put_d(c.fields[k].values[i]);
-      else put_f(float(c.fields[k].values[i]));
-    }
-  }
-  pcl::PCDWriter w;
-  const int rc = ascii ? w.writeASCII(path, pc, Eigen::Vector4f::Zero(), Eigen::Quaternionf::Identity(), 17)
-                       : w.writeBinary(path, pc);
-  if (rc < 0) fail(Exit::io, path, "PCL could not write the PCD file");
+  const Module& m = module(path);
+  std::string message;
+  raise(m.write(&path, &c, ascii ? 1 : 0, double_fields ? 1 : 0, &message), message);
 }
 
 }  // namespace tec::io

@@ -23,6 +23,48 @@ Eigen::SparseMatrix<double> shifted_by(const Eigen::SparseMatrix<double>& C, con
   return a;
 }
 
+// The constant vector of each connected part of the cloud, M-normalized, when C maps it to
+// zero (a Laplacian: its rows sum to zero): exact null vectors, found directly rather than by
+// Lanczos, where their θ = 1/|σ| would dwarf every other by seven decades and cost the
+// projected eigenproblem its accuracy on the small ones. Empty when C's rows do not sum to
+// zero or the parts are too many to be worth it.
+Eigen::MatrixXd null_vectors(const Eigen::SparseMatrix<double>& C, const Eigen::VectorXd& M, Eigen::Index at_most) {
+  const Eigen::Index n = C.rows();
+  std::vector<Eigen::Index> parent(static_cast<std::size_t>(n));
+  std::iota(parent.begin(), parent.end(), 0);
+  const auto root = [&](Eigen::Index i) {
+    while (parent[std::size_t(i)] != i) i = parent[std::size_t(i)] = parent[std::size_t(parent[std::size_t(i)])];
+    return i;
+  };
+  double diagonal = 0;
+  for (Eigen::Index j = 0; j < C.outerSize(); ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(C, j); it; ++it) {
+      if (it.row() == j) diagonal = std::max(diagonal, std::abs(it.value()));
+      else if (it.value() != 0) {
+        const Eigen::Index a = root(it.row()), b = root(j);
+        if (a != b) parent[std::size_t(std::max(a, b))] = std::min(a, b);
+      }
+    }
+  std::vector<Eigen::Index> part(static_cast<std::size_t>(n), -1), first;  // parts numbered by first point
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Index r = root(i);
+    if (part[std::size_t(r)] < 0) {
+      part[std::size_t(r)] = Eigen::Index(first.size());
+      first.push_back(i);
+    }
+    part[std::size_t(i)] = part[std::size_t(r)];
+  }
+  const auto parts = Eigen::Index(first.size());
+  if (parts > at_most) return Eigen::MatrixXd(n, 0);
+  Eigen::MatrixXd v = Eigen::MatrixXd::Zero(n, parts);
+  for (Eigen::Index i = 0; i < n; ++i) v(i, part[std::size_t(i)]) = 1;
+  const Eigen::MatrixXd cv = C * v;
+  // Rounding of a row sum is a few ulps of its largest entry.
+  if (!(cv.cwiseAbs().maxCoeff() <= 1e-11 * diagonal)) return Eigen::MatrixXd(n, 0);
+  for (Eigen::Index c = 0; c < parts; ++c) v.col(c) /= std::sqrt(v.col(c).dot(M.cwiseProduct(v.col(c))));
+  return v;
+}
+
 void finish(const Eigen::SparseMatrix<double>& C, const Eigen::VectorXd& M, Eigenpairs& e, double scale) {
   const Eigen::Index k = e.values.size();
   std::vector<Eigen::Index> order(static_cast<std::size_t>(k));
@@ -106,8 +148,15 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen
   lo.tolerance = opt.tolerance;
   lo.max_restarts = opt.max_restarts;
   if (opt.progress) lo.on_cycle = [&](int converged, int wanted) { opt.progress("lanczos", double(converged) / wanted); };
-  Eigen::MatrixXd found(n, 0);
+  Eigen::MatrixXd found = null_vectors(C, M, want / 2);
   std::vector<double> lambda;
+  for (Eigen::Index c = 0; c < found.cols(); ++c) {
+    const auto v = found.col(c);
+    lambda.push_back(v.dot(C * v));  // the Rayleigh quotient (v is M-normalized): 0 up to rounding
+  }
+  lo.nev = int(want - found.cols());
+  // Without the zero modes the projected matrix is no longer graded over seven decades.
+  lo.graded = found.cols() == 0;
   for (int attempt = 0;; ++attempt) {
     report(opt.progress, "lanczos", 0);
     const LanczosResult lr = thick_restart_lanczos(op, M, found, lo);

@@ -4,7 +4,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include <omp.h>
+
+#include "tec/core/error.hpp"
+#include "tec/core/pool.hpp"
 #include "tec/core/random.hpp"
+#include "tec/spectral/blas.hpp"
 
 namespace tec::spectral {
 namespace {
@@ -15,17 +20,26 @@ constexpr Eigen::Index kChunk = 2048;
 
 Eigen::Index chunks(Eigen::Index n) { return (n + kChunk - 1) / kChunk; }
 
+// Threads for a kernel over `work` matrix entries: below about a millisecond of work, waking
+// a helper costs more than it saves, and on a shared machine much more (measured in
+// docs/benchmarks.md).
+constexpr double kParallelEntries = 4e6;
+int threads_for(double work) { return work >= kParallelEntries ? omp_get_max_threads() : 1; }
+
 // h = B(:, 0:cols)ᵀ g
 Eigen::VectorXd project(const Eigen::MatrixXd& B, Eigen::Index cols, const Eigen::VectorXd& g) {
   const Eigen::Index n = B.rows(), nc = chunks(n);
   if (cols == 0) return Eigen::VectorXd::Zero(0);
-  if (nc == 1) return B.leftCols(cols).transpose() * g;
-  Eigen::MatrixXd part(cols, nc);
-#pragma omp parallel for schedule(static) if (nc > 1 && n * cols > 100000)
-  for (Eigen::Index c = 0; c < nc; ++c) {
-    const Eigen::Index r0 = c * kChunk, len = std::min(kChunk, n - r0);
-    part.col(c).noalias() = B.block(r0, 0, len, cols).transpose() * g.segment(r0, len);
+  if (nc == 1) {
+    Eigen::VectorXd h(cols);
+    blas::gemv(true, n, cols, 1.0, B.data(), B.rows(), g.data(), 0.0, h.data());
+    return h;
   }
+  Eigen::MatrixXd part(cols, nc);
+  parallel_chunks(nc, threads_for(double(n) * double(cols)), [&](std::int64_t c) {
+    const Eigen::Index r0 = c * kChunk, len = std::min(kChunk, n - r0);
+    blas::gemv(true, len, cols, 1.0, B.data() + r0, B.rows(), g.data() + r0, 0.0, part.col(c).data());
+  });
   Eigen::VectorXd h = part.col(0);
   for (Eigen::Index c = 1; c < nc; ++c) h += part.col(c);
   return h;
@@ -35,22 +49,21 @@ Eigen::VectorXd project(const Eigen::MatrixXd& B, Eigen::Index cols, const Eigen
 void subtract(const Eigen::MatrixXd& B, Eigen::Index cols, const Eigen::VectorXd& h, Eigen::Ref<Eigen::VectorXd> x) {
   const Eigen::Index n = B.rows(), nc = chunks(n);
   if (cols == 0) return;
-#pragma omp parallel for schedule(static) if (nc > 1 && n * cols > 100000)
-  for (Eigen::Index c = 0; c < nc; ++c) {
+  parallel_chunks(nc, threads_for(double(n) * double(cols)), [&](std::int64_t c) {
     const Eigen::Index r0 = c * kChunk, len = std::min(kChunk, n - r0);
-    x.segment(r0, len).noalias() -= B.block(r0, 0, len, cols) * h;
-  }
+    blas::gemv(false, len, cols, -1.0, B.data() + r0, B.rows(), h.data(), 1.0, x.data() + r0);
+  });
 }
 
 // B(:, 0:out) = B(:, 0:in) Y, Y in × out with out ≤ in, in place by row chunks.
 void rotate(Eigen::MatrixXd& B, Eigen::Index in, const Eigen::MatrixXd& Y) {
   const Eigen::Index n = B.rows(), nc = chunks(n), out = Y.cols();
-#pragma omp parallel for schedule(static)
-  for (Eigen::Index c = 0; c < nc; ++c) {
+  parallel_chunks(nc, threads_for(double(n) * double(in) * double(out) / 64), [&](std::int64_t c) {
     const Eigen::Index r0 = c * kChunk, len = std::min(kChunk, n - r0);
-    const Eigen::MatrixXd rows = B.block(r0, 0, len, in) * Y;
+    Eigen::MatrixXd rows(len, out);
+    blas::gemm(len, out, in, 1.0, B.data() + r0, B.rows(), Y.data(), Y.rows(), 0.0, rows.data(), len);
     B.block(r0, 0, len, out) = rows;
-  }
+  });
 }
 
 double weighted_norm(const Eigen::VectorXd& x, const Eigen::VectorXd& w) {
@@ -141,9 +154,20 @@ LanczosResult thick_restart_lanczos(const Operator& op, const Eigen::VectorXd& w
       }
       if (j + 1 < m) T(j, j + 1) = T(j + 1, j) = beta[j];
     }
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(T);
-    const Eigen::VectorXd& theta = es.eigenvalues();  // ascending
-    const Eigen::MatrixXd& Y = es.eigenvectors();
+    // Graded (θ over seven decades, a zero mode at 1/|σ|): Eigen's QR iteration; LAPACK's
+    // divide and conquer, 3 times faster at 1.5k points, lost the small pairs' last
+    // components there (residuals 200 times larger).
+    Eigen::VectorXd theta(m);  // ascending
+    Eigen::MatrixXd Y;
+    if (opt.graded) {
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(T);
+      theta = es.eigenvalues();
+      Y = es.eigenvectors();
+    } else {
+      Y = T;
+      if (!blas::symmetric_eigen(m, Y.data(), theta.data()))
+        fail(Exit::internal, "", "the eigensolver of the Lanczos matrix did not converge");
+    }
     scale = std::max(scale, std::abs(theta[m - 1]));
     // Ritz residual of pair i: |β_m · y_{m,i}|; count leading converged pairs.
     int converged = 0;

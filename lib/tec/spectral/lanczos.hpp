@@ -15,6 +15,10 @@ struct LanczosOptions {
   double tolerance = 1e-10;  // ‖op x − θ x‖ ≤ tolerance × θ for each wanted pair
   int max_restarts = 1000;
   std::uint64_t seed = 1;  // the start vector
+  // The operator's eigenvalues span many decades (a zero mode not locked): the projected
+  // matrix is solved by QR iteration, whose small eigenpairs stay accurate, rather than by the
+  // faster divide and conquer.
+  bool graded = true;
   std::function<void(int converged, int wanted)> on_cycle;  // after each restart cycle
 };
 
