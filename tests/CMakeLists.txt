@@ -13,6 +13,7 @@ add_executable(tec_unit_tests
   unit/test_kdtree.cpp
   unit/test_diff.cpp
   unit/test_strings.cpp
+  unit/test_pool.cpp
   unit/test_laplace.cpp
   unit/test_filters.cpp
   unit/test_spectral.cpp

@@ -23,7 +23,14 @@ int main(int argc, char** argv) {
   app.add_option("--max-restarts", o.max_restarts, "Lanczos restarts before giving up")->check(tec::cli::positive())->capture_default_str();
   app.add_option("--dense-below", o.dense_below, "Use the dense solver at or below this many points")
       ->check(tec::cli::non_negative())->capture_default_str();
+  std::string reorth = "partial";
+  app.add_option("--reorthogonalize", reorth,
+                 "Lanczos reorthogonalization: partial (against the whole basis only when the estimated loss of "
+                 "orthogonality nears sqrt(eps)) or full (every step)")
+      ->check(CLI::IsMember({"partial", "full"}))
+      ->capture_default_str();
   return tool.run(argc, argv, [&] {
+    o.partial_reorthogonalization = reorth == "partial";
     tec::io::require_h5_name(output, tool.name());
     tec::cli::Progress progress = tool.progress();
     progress.stage("read");
@@ -50,6 +57,7 @@ int main(int argc, char** argv) {
     s["max_residual"] = e.residuals.maxCoeff();
     s["solves"] = e.solves;
     s["restarts"] = e.restarts;
+    s["full_reorthogonalizations"] = e.full_passes;
     s["stages_s"] = {{"factorization", e.seconds_factor}, {"solves", e.seconds_solve}, {"inertia", e.seconds_inertia},
                      {"lanczos_other", e.seconds_total - e.seconds_factor - e.seconds_solve - e.seconds_inertia}};
     s["first_eigenvalues"] = std::vector<double>(e.values.data(), e.values.data() + std::min<Eigen::Index>(e.values.size(), 10));

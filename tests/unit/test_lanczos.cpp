@@ -68,12 +68,14 @@ TEST(Lanczos, LockedDirectionsRevealTheMissingCopiesOfARepeatedValue) {
 }
 
 TEST(Lanczos, SameBitsWithOneThreadOrTwo) {
-  const Eigen::Index n = 50000;  // many row chunks: the basis kernels run in parallel
+  // Many row chunks and a basis wide enough (50,000 × 121 entries) that the basis kernels run
+  // on helper threads.
+  const Eigen::Index n = 50000;
   Diagonal a{Eigen::VectorXd(n)};
   for (Eigen::Index i = 0; i < n; ++i) a.d[i] = 1.0 / double(1 + (i * 7919) % n);
   const Eigen::VectorXd w = weights(n);
   spectral::LanczosOptions o;
-  o.nev = 12;
+  o.nev = 60;
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
   const spectral::LanczosResult one = spectral::thick_restart_lanczos(a.op(), w, Eigen::MatrixXd(n, 0), o);

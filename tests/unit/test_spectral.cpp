@@ -109,3 +109,49 @@ TEST(Spectral, InertiaCountsEigenvaluesBelowAShift) {
   a.insert(1, 0) = 0.1;
   EXPECT_EQ(spectral::count_negative_eigenvalues(a), 2);
 }
+
+TEST(Spectral, PartialReorthogonalizationSkipsFullPassesAndAgreesWithFull) {
+  const laplace::Result r = bowl(3000);
+  spectral::EigsOptions partial, full;
+  partial.k = full.k = 120;
+  full.partial_reorthogonalization = false;
+  const spectral::Eigenpairs a = spectral::smallest_eigenpairs(r.op.C, r.op.M, partial);
+  const spectral::Eigenpairs b = spectral::smallest_eigenpairs(r.op.C, r.op.M, full);
+  EXPECT_EQ(b.full_passes, b.solves);  // full: every step
+  EXPECT_LT(a.full_passes, 0.8 * a.solves);
+  EXPECT_EQ(a.solves, b.solves);  // the same Krylov spaces, to rounding
+  for (int j = 1; j < 120; ++j) EXPECT_NEAR(a.values[j], b.values[j], 1e-11 * b.values[j]) << j;
+  const Eigen::MatrixXd gram = a.vectors.transpose() * r.op.M.asDiagonal() * a.vectors;
+  EXPECT_LE((gram - Eigen::MatrixXd::Identity(120, 120)).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LE(a.residuals.maxCoeff(), 1e-8 * a.values.maxCoeff());
+}
+
+TEST(Spectral, EachConnectedPartHasItsConstantAsAnExactNullVector) {
+  // Two bowls far apart: two zero eigenvalues, each eigenvector constant on one bowl, zero on
+  // the other (any rotation of the two would also be a null basis; tec gives these).
+  synth::Options o;
+  o.shape = synth::Shape::hemisphere;
+  o.n = 800;
+  o.radius = 1;
+  Eigen::MatrixXd one = synth::generate(o).points, two(1600, 3);
+  two << one, one.rowwise() + Eigen::RowVector3d(10, 0, 0);
+  const laplace::Result r = laplace::point_cloud_laplacian(two);
+  spectral::EigsOptions opt;
+  opt.k = 12;
+  opt.dense_below = 0;
+  const spectral::Eigenpairs e = spectral::smallest_eigenpairs(r.op.C, r.op.M, opt);
+  EXPECT_EQ(e.zero_count, 2);
+  for (int j = 0; j < 2; ++j) {
+    EXPECT_LE(std::abs(e.values[j]), 1e-10 * e.values[2]);
+    const Eigen::VectorXd& v = e.vectors.col(j);
+    const double on_first = v.head(800).cwiseAbs().maxCoeff(), on_second = v.tail(800).cwiseAbs().maxCoeff();
+    EXPECT_EQ(std::min(on_first, on_second), 0) << j;
+    EXPECT_NEAR(v.maxCoeff(), v.cwiseAbs().maxCoeff(), 0) << j;  // positive constant
+    const double spread = v.head(800).maxCoeff() - v.head(800).minCoeff() + v.tail(800).maxCoeff() - v.tail(800).minCoeff();
+    EXPECT_LE(spread, 1e-12 * std::max(on_first, on_second)) << j;
+  }
+  // The next pairs are the bowls' own, each twice: λ ≈ 2 (the Neumann hemisphere's first).
+  EXPECT_NEAR(e.values[2], e.values[3], 1e-6 * e.values[2]);
+  EXPECT_GT(e.values[2], 1.5);
+  EXPECT_LT(e.values[2], 2.5);
+}

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -98,19 +99,34 @@ int usable_cores() {
   return std::max(1u, std::thread::hardware_concurrency());
 }
 
-// Cores other work keeps busy, in this process's share of the machine: the tasks running
-// right now (/proc/loadavg "0.32 1.55 1.84 3/345 1234": 3, less this process), but no more
-// than the last minute's load, so the other tools of a pipeline that start beside this one
-// do not count.
-int busy_cores(int usable) {
+// Tasks running right now (/proc/loadavg "0.32 1.55 1.84 3/345 1234": 3, this process
+// included) and the last minute's load average; false if unreadable.
+bool read_loadavg(long& running, double& minute) {
   std::FILE* f = std::fopen("/proc/loadavg", "r");
-  if (!f) return 0;
-  double l1 = 0, l5 = 0, l15 = 0;
-  long running = 0, total = 0;
-  const bool ok = std::fscanf(f, "%lf %lf %lf %ld/%ld", &l1, &l5, &l15, &running, &total) == 5;
+  if (!f) return false;
+  double l5 = 0, l15 = 0;
+  long total = 0;
+  const bool ok = std::fscanf(f, "%lf %lf %lf %ld/%ld", &minute, &l5, &l15, &running, &total) == 5;
   std::fclose(f);
-  if (!ok || running <= 1) return 0;
-  const double busy = std::min(double(running - 1), l1);
+  return ok;
+}
+
+// Cores other work keeps busy, in this process's share of the machine: the fewest other
+// tasks running over a few samples a millisecond apart (a process starting or exiting
+// beside this one is not load), and no more than the last minute's load, so that the other
+// tools of a pipeline starting alongside do not count.
+int busy_cores(int usable) {
+  long running = 0;
+  double minute = 0;
+  if (!read_loadavg(running, minute)) return 0;
+  for (int sample = 1; sample < 5 && running > 1; ++sample) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    long now = running;
+    double m = minute;
+    if (read_loadavg(now, m)) running = std::min(running, now);
+  }
+  if (running <= 1) return 0;
+  const double busy = std::min(double(running - 1), minute);
   const long online = std::max(1L, sysconf(_SC_NPROCESSORS_ONLN));
   return int(std::lround(busy * std::min<double>(usable, double(online)) / double(online)));
 }

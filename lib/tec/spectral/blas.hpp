@@ -11,6 +11,11 @@ void gemv(bool transpose, long rows, long cols, double alpha, const double* a, l
 void gemm(long m, long n, long k, double alpha, const double* a, long lda, const double* b, long ldb, double beta,
           double* c, long ldc);
 
+// G = Aᵀ B, A rows × m, B rows × n (column-major, leading dimension rows).
+void gram(long rows, long m, long n, const double* a, const double* b, double* g);
+// B = B L⁻ᵀ for B rows × n and L lower triangular n × n: B's columns orthonormalized when L is
+// the Cholesky factor of their Gram matrix.
+void solve_right_lower_transposed(long rows, long n, const double* l, double* b);
 // All eigenpairs of the symmetric n × n matrix a (column-major, overwritten by the
 // eigenvectors), eigenvalues ascending: LAPACK's divide and conquer (dsyevd); false if it did
 // not converge. Accurate relative to the largest eigenvalue only.

@@ -147,6 +147,7 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen
   lo.ncv = opt.ncv;
   lo.tolerance = opt.tolerance;
   lo.max_restarts = opt.max_restarts;
+  lo.partial = opt.partial_reorthogonalization;
   if (opt.progress) lo.on_cycle = [&](int converged, int wanted) { opt.progress("lanczos", double(converged) / wanted); };
   Eigen::MatrixXd found = null_vectors(C, M, want / 2);
   std::vector<double> lambda;
@@ -161,6 +162,7 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen
     report(opt.progress, "lanczos", 0);
     const LanczosResult lr = thick_restart_lanczos(op, M, found, lo);
     e.restarts += lr.restarts;
+    e.full_passes += lr.full_passes;
     if (lr.converged < lo.nev)
       fail(Exit::internal, "",
            "Lanczos converged for " + std::to_string(lr.converged) + " of " + std::to_string(lo.nev) +

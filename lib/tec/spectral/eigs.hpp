@@ -20,6 +20,7 @@ struct EigsOptions {
   // N at or below this: dense solver. Lanczos wins early: 0.02 s against 0.09 s at 400 points
   // (k = 50), 0.5 s against 3.2 s at 1,400 (k = 200).
   Eigen::Index dense_below = 300;
+  bool partial_reorthogonalization = true;  // false: every Lanczos step against the whole basis
   ProgressFn progress;  // stages factorize, lanczos (the share of pairs converged), inertia
 };
 
@@ -31,6 +32,7 @@ struct Eigenpairs {
   double sigma = 0;
   std::string method;         // "dense" or "shift-invert Lanczos"
   int restarts = 0, solves = 0;
+  int full_passes = 0;  // Lanczos steps orthogonalized against the whole basis (the rest: locally)
   bool inertia_checked = false;  // the count of eigenvalues below the k-th was confirmed
   // Where the time went: factorizing C − σM, solving with it, the inertia check, and the
   // rest (Lanczos orthogonalization, restarts, Ritz vectors).

@@ -1,5 +1,6 @@
 #include "tec/spectral/lanczos.hpp"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -17,6 +18,11 @@ namespace {
 // Rows per chunk of the basis kernels: the partial sums are added in chunk order, so the
 // result is the same with any number of threads.
 constexpr Eigen::Index kChunk = 2048;
+
+constexpr double kEps = 1.1102230246251565e-16;  // unit roundoff
+// The loss of orthogonality a new vector may carry before the full pass: semi-orthogonality
+// (√ε) keeps the projected matrix exact to rounding (Simon 1984).
+constexpr double kSemiOrthogonal = 1.0e-8;
 
 Eigen::Index chunks(Eigen::Index n) { return (n + kChunk - 1) / kChunk; }
 
@@ -66,6 +72,19 @@ void rotate(Eigen::MatrixXd& B, Eigen::Index in, const Eigen::MatrixXd& Y) {
   });
 }
 
+// X = X L⁻ᵀ with L L ᵀ = Xᵀ diag(w) X: columns orthonormal in the weighted product.
+void orthonormalize(Eigen::MatrixXd& X, const Eigen::VectorXd& w) {
+  const Eigen::Index n = X.rows(), k = X.cols();
+  if (k == 0) return;
+  const Eigen::MatrixXd wx = w.asDiagonal() * X;
+  Eigen::MatrixXd g(k, k);
+  blas::gram(n, k, k, X.data(), wx.data(), g.data());
+  Eigen::LLT<Eigen::MatrixXd> llt(g);
+  if (llt.info() != Eigen::Success) return;  // far from orthonormal: left as Lanczos made them
+  const Eigen::MatrixXd l = llt.matrixL();
+  blas::solve_right_lower_transposed(n, k, l.data(), X.data());
+}
+
 double weighted_norm(const Eigen::VectorXd& x, const Eigen::VectorXd& w) {
   return std::sqrt(x.cwiseProduct(w).dot(x));
 }
@@ -92,6 +111,13 @@ class Basis {
       before = after;
     }
     return total;
+  }
+  // Against the locked directions only (every step: they are the operator's largest, so
+  // rounding toward them grows fastest).
+  void orthogonalize_locked(Eigen::Ref<Eigen::VectorXd> x) const {
+    if (locked_.cols() == 0) return;
+    const Eigen::VectorXd g = x.cwiseProduct(w_);
+    subtract(locked_, locked_.cols(), project(locked_, locked_.cols(), g), x);
   }
 
  private:
@@ -127,7 +153,16 @@ LanczosResult thick_restart_lanczos(const Operator& op, const Eigen::VectorXd& w
   Eigen::Index kept = 0;  // leading basis vectors that are Ritz vectors from the last cycle
   Eigen::VectorXd w(n);
   double scale = 0;  // the largest Ritz value seen: breakdowns and tiny values are relative to it
+  Eigen::MatrixXd omega = Eigen::MatrixXd::Zero(m + 1, m + 1);
+  const double root_n = std::sqrt(double(n));
   for (;;) {
+    // ω(i, k): estimates of ⟨v_i, v_k⟩ (Simon's recurrence), for the vectors of this cycle.
+    // The kept Ritz vectors and the first two new ones are orthogonalized in full.
+    for (Eigen::Index i = 0; i <= kept; ++i) {
+      omega.row(i).head(kept + 1).setConstant(kEps * root_n);
+      omega(i, i) = 1;
+    }
+    bool force_next = false;
     for (Eigen::Index j = kept; j < m; ++j) {
       op(V.col(j).data(), w.data());
       ++r.steps;
@@ -140,23 +175,63 @@ LanczosResult thick_restart_lanczos(const Operator& op, const Eigen::VectorXd& w
       }
       double alpha = w.cwiseProduct(weight).dot(V.col(j));
       w -= alpha * V.col(j);
-      alpha += basis.orthogonalize(w, j + 1)[j];
+      bool full = !opt.partial || j <= kept + 1 || j == m - 1 || force_next;
+      force_next = false;
+      double b = 0;
+      if (!full) {
+        basis.orthogonalize_locked(w);
+        const double again = w.cwiseProduct(weight).dot(V.col(j));  // local: v_j once more
+        w -= again * V.col(j);
+        alpha += again;
+        b = weighted_norm(w, weight);
+        // β_j ω(j+1, k) = Σ_i T(i, k) ω(j, i) − α_j ω(j, k) − β_{j−1} ω(j−1, k), plus rounding.
+        double worst = 0;
+        for (Eigen::Index k = 0; k < j; ++k) {
+          double t = T(k, k) * omega(j, k);
+          if (k < kept) {
+            t += T(kept, k) * omega(j, kept);
+          } else {
+            if (k > kept) t += T(k - 1, k) * omega(j, k - 1);
+            else
+              for (Eigen::Index i = 0; i < kept; ++i) t += T(i, kept) * omega(j, i);
+            t += T(k + 1, k) * omega(j, k + 1);
+          }
+          t -= alpha * omega(j, k) + beta[j - 1] * omega(j - 1, k);
+          t += std::copysign(kEps * scale * 3, t);
+          const double o = b > 0 ? t / b : 1;
+          omega(j + 1, k) = omega(k, j + 1) = o;
+          worst = std::max(worst, std::abs(o));
+        }
+        if (worst > kSemiOrthogonal) {
+          full = true;
+          force_next = true;  // the next vector too: its recurrence carries this one's loss
+        }
+      }
+      if (full) {
+        alpha += basis.orthogonalize(w, j + 1)[j];
+        b = weighted_norm(w, weight);
+        omega.row(j + 1).head(j + 1).setConstant(kEps * root_n);
+        omega.col(j + 1).head(j + 1).setConstant(kEps * root_n);
+        ++r.full_passes;
+      } else {
+        omega(j + 1, j) = omega(j, j + 1) = kEps * root_n;
+      }
+      omega(j + 1, j + 1) = 1;
       T(j, j) = alpha;
       scale = std::max(scale, std::abs(alpha));
-      const double b = weighted_norm(w, weight);
       if (b <= 1e-13 * scale) {
         // An invariant subspace: the recurrence decouples and goes on from a fresh direction.
         beta[j] = 0;
         V.col(j + 1) = fresh_vector(j + 1);
+        omega.row(j + 1).head(j + 1).setConstant(kEps * root_n);
+        omega.col(j + 1).head(j + 1).setConstant(kEps * root_n);
+        force_next = true;
       } else {
         beta[j] = b;
         V.col(j + 1) = w / b;
       }
       if (j + 1 < m) T(j, j + 1) = T(j + 1, j) = beta[j];
     }
-    // Graded (θ over seven decades, a zero mode at 1/|σ|): Eigen's QR iteration; LAPACK's
-    // divide and conquer, 3 times faster at 1.5k points, lost the small pairs' last
-    // components there (residuals 200 times larger).
     Eigen::VectorXd theta(m);  // ascending
     Eigen::MatrixXd Y;
     if (opt.graded) {
@@ -184,6 +259,9 @@ LanczosResult thick_restart_lanczos(const Operator& op, const Eigen::VectorXd& w
       r.values = theta.tail(nev).reverse();
       rotate(V, m, top);
       r.vectors = V.leftCols(nev);
+      // A semi-orthogonal basis gives Ritz vectors orthogonal to about √ε: one Cholesky QR
+      // in the weighted product restores ε (the vectors move by that much).
+      if (opt.partial) orthonormalize(r.vectors, weight);
       if (m == free_dims) r.converged = int(nev);  // the whole space: exact up to rounding
       return r;
     }

@@ -19,6 +19,10 @@ struct LanczosOptions {
   // matrix is solved by QR iteration, whose small eigenpairs stay accurate, rather than by the
   // faster divide and conquer.
   bool graded = true;
+  // Partial reorthogonalization (Simon 1984): the loss of orthogonality of each new vector is
+  // estimated by the ω recurrence and the full Gram–Schmidt pass runs only when it nears
+  // √ε, and at the first steps of a cycle and its last; false: every step.
+  bool partial = true;
   std::function<void(int converged, int wanted)> on_cycle;  // after each restart cycle
 };
 
@@ -27,6 +31,7 @@ struct LanczosResult {
   Eigen::MatrixXd vectors;  // N × nev, orthonormal in the weighted product
   int converged = 0;        // leading pairs that met the tolerance
   int restarts = 0, steps = 0;
+  int full_passes = 0;  // steps orthogonalized against the whole basis
 };
 
 using Operator = std::function<void(const double* x, double* y)>;
