@@ -36,3 +36,12 @@ if(TEC_SYSTEM_PYTHON)
                    --data ${CMAKE_SOURCE_DIR}/../shared/data --peer ${CMAKE_SOURCE_DIR}/../shared/peer --objects cup
                    --starts 0 --steps 100 --tolerance 0.05 --work ${CMAKE_CURRENT_BINARY_DIR}/notebook_agreement)
 endif()
+# tec and the peer side by side, reduced to the cup's Laplacian and 50 eigenpairs once: the
+# eigenvalues of the same operator must agree (the figures: bench/side_by_side.py, in
+# docs/benchmarks.md); skips without the peer or Open3D.
+if(TEC_SYSTEM_PYTHON)
+  add_test(NAME bench.side_by_side_smoke
+           COMMAND ${TEC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/side_by_side.py --bin $<TARGET_FILE_DIR:tec-eigs>
+                   --data ${CMAKE_SOURCE_DIR}/../shared/data --peer ${CMAKE_SOURCE_DIR}/../shared/peer --clouds cup
+                   --work laplacian,eigs --repeats 1 --eigs 50 --max-eig-diff 1e-6)
+endif()

@@ -76,6 +76,7 @@ except ImportError as exc:  # the driver needs only numpy and h5py
     sys.exit(0)
 
 PEER_PYTHON = "/usr/bin/python3"
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # the checkout holding bench/
 CLOUDS = ("cup", "plate", "bunny3k", "sphere10k", "sphere100k")
 WORKS = ("laplacian", "eigs", "whole")
 VARIANTS = ("peer", "tec1", "tecN")
@@ -684,12 +685,12 @@ def parse_args(argv):
                     "table on stdout, progress on stderr. See the top of this file for what "
                     "each row measures.",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-    ap.add_argument("--bin", default="/work/main/build/tools",
+    ap.add_argument("--bin", default=os.path.join(REPO, "build", "tools"),
                     help="directory with tec-laplace, tec-eigs, tec-synth")
-    ap.add_argument("--peer", default="/work/shared/peer",
+    ap.add_argument("--peer", default=os.path.join(REPO, "..", "shared", "peer"),
                     help="peer directory (robust_laplacian, authors_pipeline.py), put on "
                          "PYTHONPATH of /usr/bin/python3")
-    ap.add_argument("--data", default="/work/shared/data",
+    ap.add_argument("--data", default=os.path.join(REPO, "..", "shared", "data"),
                     help="shared data with cup_X.ply, plate_shapes.ply and their .starts.csv")
     ap.add_argument("--clouds", default="cup,plate,bunny3k,sphere10k,sphere100k",
                     help="comma-separated subset of: " + ", ".join(CLOUDS))
@@ -711,6 +712,9 @@ def parse_args(argv):
     ap.add_argument("--timeout", type=float, default=1800,
                     help="kill a single command after this many seconds (0: never)")
     ap.add_argument("--json", metavar="FILE", help="write every raw timing to FILE")
+    ap.add_argument("--max-eig-diff", type=float, metavar="REL",
+                    help="exit 1 when tec's and the peer's eigenvalues of the same operator "
+                         "differ by more than REL (relative; the 'eigs' rows): a smoke test")
     a = ap.parse_args(argv)
     a.clouds = [c.strip() for c in a.clouds.split(",") if c.strip()]
     bad = [c for c in a.clouds if c not in CLOUDS]
@@ -880,6 +884,17 @@ def main(argv=None):
         with open(args.json, "w") as f:
             json.dump(payload, f, indent=1)
         log(f"raw timings written to {args.json}")
+    if args.max_eig_diff is not None:
+        worst = [r["eig_rel_diff"] for r in rows
+                 if r.get("work") == "eigs" and r.get("eig_rel_diff") is not None]
+        if any(not (d <= args.max_eig_diff) for d in worst):
+            print(f"side_by_side: eigenvalues differ from the peer's by {max(worst):.3g} "
+                  f"(> {args.max_eig_diff:g})", file=sys.stderr)
+            return 1
+        if not worst and not skipped:
+            print("side_by_side: --max-eig-diff given but no eigenvalues were compared",
+                  file=sys.stderr)
+            return 1
     return 0
 
 

@@ -37,11 +37,11 @@ Eigen::VectorXd project(const Eigen::MatrixXd& B, Eigen::Index cols, const Eigen
   const Eigen::Index n = B.rows(), nc = chunks(n);
   if (cols == 0) return Eigen::VectorXd::Zero(0);
   if (nc == 1) {
-    Eigen::VectorXd h(cols);
+    Eigen::VectorXd h = Eigen::VectorXd::Zero(cols);
     blas::gemv(true, n, cols, 1.0, B.data(), B.rows(), g.data(), 0.0, h.data());
     return h;
   }
-  Eigen::MatrixXd part(cols, nc);
+  Eigen::MatrixXd part = Eigen::MatrixXd::Zero(cols, nc);
   parallel_chunks(nc, threads_for(double(n) * double(cols)), [&](std::int64_t c) {
     const Eigen::Index r0 = c * kChunk, len = std::min(kChunk, n - r0);
     blas::gemv(true, len, cols, 1.0, B.data() + r0, B.rows(), g.data() + r0, 0.0, part.col(c).data());
@@ -66,7 +66,7 @@ void rotate(Eigen::MatrixXd& B, Eigen::Index in, const Eigen::MatrixXd& Y) {
   const Eigen::Index n = B.rows(), nc = chunks(n), out = Y.cols();
   parallel_chunks(nc, threads_for(double(n) * double(in) * double(out) / 64), [&](std::int64_t c) {
     const Eigen::Index r0 = c * kChunk, len = std::min(kChunk, n - r0);
-    Eigen::MatrixXd rows(len, out);
+    Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(len, out);
     blas::gemm(len, out, in, 1.0, B.data() + r0, B.rows(), Y.data(), Y.rows(), 0.0, rows.data(), len);
     B.block(r0, 0, len, out) = rows;
   });
@@ -77,7 +77,7 @@ void orthonormalize(Eigen::MatrixXd& X, const Eigen::VectorXd& w) {
   const Eigen::Index n = X.rows(), k = X.cols();
   if (k == 0) return;
   const Eigen::MatrixXd wx = w.asDiagonal() * X;
-  Eigen::MatrixXd g(k, k);
+  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(k, k);
   blas::gram(n, k, k, X.data(), wx.data(), g.data());
   Eigen::LLT<Eigen::MatrixXd> llt(g);
   if (llt.info() != Eigen::Success) return;  // far from orthonormal: left as Lanczos made them
@@ -243,13 +243,16 @@ LanczosResult thick_restart_lanczos(const Operator& op, const Eigen::VectorXd& w
       if (!blas::symmetric_eigen(m, Y.data(), theta.data()))
         fail(Exit::internal, "", "the eigensolver of the Lanczos matrix did not converge");
     }
+    if (!theta.allFinite() || !Y.allFinite())
+      fail(Exit::internal, "", "the Lanczos matrix became non-finite after " + std::to_string(r.steps) +
+                                   " steps (" + std::to_string(r.full_passes) + " fully orthogonalized); please report it");
     scale = std::max(scale, std::abs(theta[m - 1]));
     // Ritz residual of pair i: |β_m · y_{m,i}|; count leading converged pairs.
     int converged = 0;
     for (Eigen::Index i = 0; i < nev; ++i) {
       const Eigen::Index col = m - 1 - i;
       const double res = std::abs(beta[m - 1] * Y(m - 1, col));
-      if (res > opt.tolerance * std::max(std::abs(theta[col]), 1e-12 * scale)) break;
+      if (!(res <= opt.tolerance * std::max(std::abs(theta[col]), 1e-12 * scale))) break;  // NaN: not converged
       ++converged;
     }
     r.converged = converged;
