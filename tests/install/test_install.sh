@@ -32,6 +32,13 @@ if [ -x "$b/tec-view" ]; then
   "$b/tec-view" c.h5 -o c.html
   grep -q "three" c.html || fail "tec-view's page has no viewer"
 fi
+# PCD through the module installed beside the tools (lib/tec/tec-pcd.so), not the build tree's.
+if [ -f "$p/lib/tec/tec-pcd.so" ]; then
+  LD_DEBUG=files "$b/tec-convert" s.ply -o s.pcd 2>ld.log || fail "tec-convert to PCD failed from the moved prefix"
+  grep -q "file=$p/lib/tec/tec-pcd.so" ld.log || fail "the PCD module was not loaded from the moved prefix: $(grep tec-pcd ld.log | head -1)"
+  [ "$("$b/tec-info" --json s.pcd | grep '^  "points"')" = "$("$b/tec-info" --json s.ply | grep '^  "points"')" ] ||
+    fail "the PCD round trip lost points"
+fi
 # The help names the installed robot, not the build machine's paths.
 "$b/tec-track" simulate --help | grep -q "$p/share/tec/robots/panda.urdf" || fail "--help does not show the moved robot path"
 

@@ -1,5 +1,6 @@
 #include "tec/cli/tool.hpp"
 
+#include <malloc.h>
 #include <omp.h>
 #include <sched.h>
 #include <unistd.h>
@@ -271,6 +272,13 @@ void Tool::emit_summary(io::AtomicOutput* file) {
 
 int Tool::run(int argc, char** argv, const std::function<void()>& body) {
   start_ = last_mark_ = std::chrono::steady_clock::now();
+  // Buffers of a few MB (the eigensolver's basis blocks, Ritz rotations, LAPACK workspace) are
+  // allocated and freed many times: glibc's defaults map each afresh and return it at free,
+  // and the page faults of zeroing it again were a seventh of a 1,500-point eigensolve.
+  // Reused from the heap instead; buffers above 64 MB are still mapped and returned.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 128 << 20);
+  mallopt(M_TOP_PAD, 16 << 20);
   history_line_ = name_ + " " + kVersion;
   for (int i = 1; i < argc; ++i) history_line_ += " " + shell_quote(argv[i]);
   auto error = [&](const std::string& msg, Exit code) {

@@ -26,11 +26,15 @@ constexpr double kSemiOrthogonal = 1.0e-8;
 
 Eigen::Index chunks(Eigen::Index n) { return (n + kChunk - 1) / kChunk; }
 
-// Threads for a kernel over `work` matrix entries: below about a millisecond of work, waking
-// a helper costs more than it saves, and on a shared machine much more (measured in
-// docs/benchmarks.md).
+// Two kinds of kernel, chosen by the size of the work only, so that the result is the same
+// with any --threads: below about a millisecond of work, OpenBLAS on the calling thread;
+// above, Eigen's kernels on the helper threads too. Debian's serial OpenBLAS 0.3.21 is not
+// safe to call from two threads at once (at 100k points its dgemv calls returned garbage and
+// the Lanczos matrix went NaN), and work that size streams the basis from memory, where the
+// two kinds run alike.
 constexpr double kParallelEntries = 4e6;
-int threads_for(double work) { return work >= kParallelEntries ? omp_get_max_threads() : 1; }
+bool parallel_work(double entries) { return entries >= kParallelEntries; }
+int threads_for(bool parallel) { return parallel ? omp_get_max_threads() : 1; }
 
 // h = B(:, 0:cols)ᵀ g
 Eigen::VectorXd project(const Eigen::MatrixXd& B, Eigen::Index cols, const Eigen::VectorXd& g) {
@@ -42,9 +46,11 @@ Eigen::VectorXd project(const Eigen::MatrixXd& B, Eigen::Index cols, const Eigen
     return h;
   }
   Eigen::MatrixXd part = Eigen::MatrixXd::Zero(cols, nc);
-  parallel_chunks(nc, threads_for(double(n) * double(cols)), [&](std::int64_t c) {
+  const bool parallel = parallel_work(double(n) * double(cols));
+  parallel_chunks(nc, threads_for(parallel), [&](std::int64_t c) {
     const Eigen::Index r0 = c * kChunk, len = std::min(kChunk, n - r0);
-    blas::gemv(true, len, cols, 1.0, B.data() + r0, B.rows(), g.data() + r0, 0.0, part.col(c).data());
+    if (parallel) part.col(c).noalias() = B.block(r0, 0, len, cols).transpose() * g.segment(r0, len);
+    else blas::gemv(true, len, cols, 1.0, B.data() + r0, B.rows(), g.data() + r0, 0.0, part.col(c).data());
   });
   Eigen::VectorXd h = part.col(0);
   for (Eigen::Index c = 1; c < nc; ++c) h += part.col(c);
@@ -55,19 +61,25 @@ Eigen::VectorXd project(const Eigen::MatrixXd& B, Eigen::Index cols, const Eigen
 void subtract(const Eigen::MatrixXd& B, Eigen::Index cols, const Eigen::VectorXd& h, Eigen::Ref<Eigen::VectorXd> x) {
   const Eigen::Index n = B.rows(), nc = chunks(n);
   if (cols == 0) return;
-  parallel_chunks(nc, threads_for(double(n) * double(cols)), [&](std::int64_t c) {
+  const bool parallel = parallel_work(double(n) * double(cols));
+  parallel_chunks(nc, threads_for(parallel), [&](std::int64_t c) {
     const Eigen::Index r0 = c * kChunk, len = std::min(kChunk, n - r0);
-    blas::gemv(false, len, cols, -1.0, B.data() + r0, B.rows(), h.data(), 1.0, x.data() + r0);
+    if (parallel) x.segment(r0, len).noalias() -= B.block(r0, 0, len, cols) * h;
+    else blas::gemv(false, len, cols, -1.0, B.data() + r0, B.rows(), h.data(), 1.0, x.data() + r0);
   });
 }
 
 // B(:, 0:out) = B(:, 0:in) Y, Y in × out with out ≤ in, in place by row chunks.
 void rotate(Eigen::MatrixXd& B, Eigen::Index in, const Eigen::MatrixXd& Y) {
   const Eigen::Index n = B.rows(), nc = chunks(n), out = Y.cols();
-  parallel_chunks(nc, threads_for(double(n) * double(in) * double(out) / 64), [&](std::int64_t c) {
+  // A product is compute-bound, where OpenBLAS is 3 times Eigen's baseline kernels: on
+  // threads only from 4·10⁹ multiply-adds (30k points at the paper's k).
+  const bool parallel = parallel_work(double(n) * double(in) * double(out) / 1000);
+  parallel_chunks(nc, threads_for(parallel), [&](std::int64_t c) {
     const Eigen::Index r0 = c * kChunk, len = std::min(kChunk, n - r0);
     Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(len, out);
-    blas::gemm(len, out, in, 1.0, B.data() + r0, B.rows(), Y.data(), Y.rows(), 0.0, rows.data(), len);
+    if (parallel) rows.noalias() = B.block(r0, 0, len, in) * Y;
+    else blas::gemm(len, out, in, 1.0, B.data() + r0, B.rows(), Y.data(), Y.rows(), 0.0, rows.data(), len);
     B.block(r0, 0, len, out) = rows;
   });
 }
@@ -130,6 +142,13 @@ class Basis {
 
 LanczosResult thick_restart_lanczos(const Operator& op, const Eigen::VectorXd& weight, const Eigen::MatrixXd& locked,
                                     const LanczosOptions& opt) {
+  // Eigen's own products single-threaded here: they run inside the helper threads, and its
+  // blocking follows its thread count, which would make the sums depend on --threads.
+  struct EigenSerial {
+    int before = Eigen::nbThreads();
+    EigenSerial() { Eigen::setNbThreads(1); }
+    ~EigenSerial() { Eigen::setNbThreads(before); }
+  } eigen_serial;
   const Eigen::Index n = weight.size();
   const Eigen::Index free_dims = n - locked.cols();
   const Eigen::Index nev = std::min<Eigen::Index>(opt.nev, free_dims);
