@@ -112,19 +112,20 @@ bool read_loadavg(long& running, double& minute) {
   return ok;
 }
 
-// Cores other work keeps busy, in this process's share of the machine: the fewest other
-// tasks running over a few samples a millisecond apart (a process starting or exiting
-// beside this one is not load), and no more than the last minute's load, so that the other
-// tools of a pipeline starting alongside do not count.
+// Cores other work keeps busy, in this process's share of the machine: the most other tasks
+// seen running over five samples a millisecond apart (a twin job starting at the same moment
+// is often between time slices at any one of them), but no more than the last minute's load
+// average, so that on a quiet machine the other tools of a pipeline starting alongside do not
+// count (nor is any time spent sampling).
 int busy_cores(int usable) {
   long running = 0;
   double minute = 0;
-  if (!read_loadavg(running, minute)) return 0;
-  for (int sample = 1; sample < 5 && running > 1; ++sample) {
+  if (!read_loadavg(running, minute) || minute < 0.5) return 0;
+  for (int sample = 1; sample < 5; ++sample) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    long now = running;
-    double m = minute;
-    if (read_loadavg(now, m)) running = std::min(running, now);
+    long now = 0;
+    double m = 0;
+    if (read_loadavg(now, m)) running = std::max(running, now);
   }
   if (running <= 1) return 0;
   const double busy = std::min(double(running - 1), minute);
