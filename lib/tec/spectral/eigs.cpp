@@ -56,11 +56,12 @@ Eigen::MatrixXd null_vectors(const Eigen::SparseMatrix<double>& C, const Eigen::
   }
   const auto parts = Eigen::Index(first.size());
   if (parts > at_most) return Eigen::MatrixXd(n, 0);
+  // C couples points of one part only, so C·1_part is the row sums on the part's rows:
+  // rounding leaves a few ulps of the largest entry.
+  const Eigen::VectorXd row_sums = C * Eigen::VectorXd::Ones(n);
+  if (!(row_sums.cwiseAbs().maxCoeff() <= 1e-11 * diagonal)) return Eigen::MatrixXd(n, 0);
   Eigen::MatrixXd v = Eigen::MatrixXd::Zero(n, parts);
   for (Eigen::Index i = 0; i < n; ++i) v(i, part[std::size_t(i)]) = 1;
-  const Eigen::MatrixXd cv = C * v;
-  // Rounding of a row sum is a few ulps of its largest entry.
-  if (!(cv.cwiseAbs().maxCoeff() <= 1e-11 * diagonal)) return Eigen::MatrixXd(n, 0);
   for (Eigen::Index c = 0; c < parts; ++c) v.col(c) /= std::sqrt(v.col(c).dot(M.cwiseProduct(v.col(c))));
   return v;
 }
@@ -149,7 +150,9 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen
   lo.max_restarts = opt.max_restarts;
   lo.partial = opt.partial_reorthogonalization;
   if (opt.progress) lo.on_cycle = [&](int converged, int wanted) { opt.progress("lanczos", double(converged) / wanted); };
-  Eigen::MatrixXd found = null_vectors(C, M, want / 2);
+  // At most 16 parts: each is a dense column of the locked block (a scan in a hundred pieces
+  // would hold a hundred N-vectors); more are left to Lanczos, as before.
+  Eigen::MatrixXd found = null_vectors(C, M, std::min<Eigen::Index>(16, want / 2));
   std::vector<double> lambda;
   for (Eigen::Index c = 0; c < found.cols(); ++c) {
     const auto v = found.col(c);
