@@ -1,5 +1,7 @@
 #include "tec/laplace/laplace.hpp"
 
+#include <omp.h>
+
 #include <chrono>
 #include <numeric>
 
@@ -12,6 +14,15 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// omp_set_num_threads for one scope.
+struct ScopedThreads {
+  int before = omp_get_max_threads();
+  explicit ScopedThreads(int n) { omp_set_num_threads(n); }
+  ~ScopedThreads() { omp_set_num_threads(before); }
+  ScopedThreads(const ScopedThreads&) = delete;
+  ScopedThreads& operator=(const ScopedThreads&) = delete;
+};
 
 void check_points(const Points& p) {
   if (p.rows() == 0) fail(Exit::data, "", "no points");
@@ -261,8 +272,11 @@ Result with_duplicates(const Points& p, const std::vector<std::uint32_t>& rep, c
 
 }  // namespace
 
+int construction_threads(Eigen::Index n) { return n < kParallelPoints ? 1 : omp_get_max_threads(); }
+
 Result point_cloud_laplacian(const Points& p, const Options& opt) {
   check_points(p);
+  const ScopedThreads threads(construction_threads(p.rows()));
   Result r;
   auto t = Clock::now();
   report(opt.progress, "knn", -1);
@@ -318,6 +332,7 @@ void mesh_boundary(const std::vector<Triangle>& soup, std::size_t n, Result& r) 
 
 Result mesh_laplacian(const Points& p, const Faces& f, const Options& opt) {
   check_points(p);
+  const ScopedThreads threads(construction_threads(p.rows()));
   Result r;
   r.soup = mesh_triangles(p, f);
   mesh_boundary(r.soup, std::size_t(p.rows()), r);

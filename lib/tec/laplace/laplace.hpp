@@ -35,6 +35,14 @@ struct Result {
   Timings seconds;
 };
 
+// Below kParallelPoints points the operator is built on one thread whatever --threads says:
+// its loops then last a millisecond or less, and on a shared machine (or a VM whose other vCPU
+// the host has taken) every barrier can wait a whole time slice for the second thread: the
+// cup's 20 ms Laplacian took 30–45 ms with two threads in such runs, 23 ms with one.
+inline constexpr Eigen::Index kParallelPoints = 20000;
+// The threads point_cloud_laplacian and mesh_laplacian use for n points.
+int construction_threads(Eigen::Index n);
+
 // Default mode treats exact duplicates as unreferenced copies of the first (compat keeps them,
 // as the reference does).
 Result point_cloud_laplacian(const Points& points, const Options& opt = {});

@@ -147,6 +147,7 @@ void run_laplace_command(const LaplaceCommand& c, cli::Tool& tool) {
   s["unreferenced_points"] = r.op.unreferenced_count;
   s["duplicates_decoupled"] = r.duplicates;
   s["components"] = r.op.components;
+  if (d.method != "cotan_mesh") s["laplacian_threads"] = laplace::construction_threads(Eigen::Index(cloud.size()));
   s["warnings"] = warnings;
   s["stages_s"] = {{"reorder", r.seconds.reorder}, {"knn", r.seconds.knn},     {"normals", r.seconds.normals},
                    {"fans", r.seconds.fans},       {"cover", r.seconds.cover}, {"flips", r.seconds.flips},
