@@ -295,6 +295,11 @@ def read_ply_xyz(path):
     return np.ascontiguousarray(np.column_stack(cols), dtype=np.float64)
 
 
+def last_json(out):
+    """The JSON object on the last line a worker printed."""
+    return json.loads(out.strip().splitlines()[-1])
+
+
 def write_ply_xyz(path, X):
     header = ("ply\nformat binary_little_endian 1.0\ncomment side_by_side.py: xyz only\n"
               f"element vertex {len(X)}\nproperty double x\nproperty double y\n"
@@ -385,7 +390,7 @@ class Bench:
     def peer_laplacian(self, cloud):
         def make():
             def parse(out, wall):
-                j = json.loads(out.strip().splitlines()[-1])
+                j = last_json(out)
                 return {"t": j["laplacian_s"], "wall": wall, "points": j["points"],
                         "nnz_L": j["nnz_L"]}
             return self.peer_argv("laplacian", cloud["npy"], self.a.k), self.peer_env, parse
@@ -394,7 +399,7 @@ class Bench:
     def peer_eigs(self, cloud):
         def make():
             def parse(out, wall):
-                j = json.loads(out.strip().splitlines()[-1])
+                j = last_json(out)
                 return {"t": j["eigs_s"], "wall": wall, "points": j["points"],
                         "eigenvalues": j["eigenvalues"]}
             return self.peer_argv("eigs", cloud["lap_h5"], self.a.eigs), self.peer_env, parse
@@ -403,7 +408,7 @@ class Bench:
     def peer_whole(self, cloud):
         def make():
             def parse(out, wall):
-                j = json.loads(out.strip().splitlines()[-1])
+                j = last_json(out)
                 return {"t": j["load_s"] + j["laplacian_s"] + j["eigs_s"], "wall": wall,
                         "load_s": j["load_s"], "laplacian_s": j["laplacian_s"],
                         "eigs_s": j["eigs_s"], "points": j["points"],
@@ -740,7 +745,7 @@ def check_peer(args, peer_env, worker_path):
         return None, f"no peer at {args.peer}"
     try:
         out, _ = run_once([PEER_PYTHON, worker_path, "check"], peer_env, 300)
-        return json.loads(out.strip().splitlines()[-1]), None
+        return last_json(out), None
     except (RunError, ValueError, IndexError) as exc:
         return None, f"peer not importable ({exc})"
 

@@ -11,14 +11,16 @@ std::string executable_dir() {
   return ec ? std::string() : exe.parent_path().string();
 }
 
-std::vector<std::string> data_dirs() {
+std::vector<std::string> search_dirs(const char* env_var, const char* from_executable, const char* fallback) {
   std::vector<std::string> dirs;
-  if (const char* env = std::getenv("TEC_SHARE"); env && *env) dirs.emplace_back(env);
+  if (const char* env = std::getenv(env_var); env && *env) dirs.emplace_back(env);
   const std::string exe = executable_dir();
-  if (!exe.empty()) dirs.push_back((std::filesystem::path(exe) / TEC_BIN_TO_DATA).lexically_normal().string());
-  dirs.emplace_back(TEC_SOURCE_DATA);
+  if (!exe.empty()) dirs.push_back((std::filesystem::path(exe) / from_executable).lexically_normal().string());
+  dirs.emplace_back(fallback);
   return dirs;
 }
+
+std::vector<std::string> data_dirs() { return search_dirs("TEC_SHARE", TEC_BIN_TO_DATA, TEC_SOURCE_DATA); }
 
 std::string data_file(const std::string& relative) {
   const std::vector<std::string> dirs = data_dirs();

@@ -9,6 +9,9 @@ namespace tec {
 
 // The folder of the running executable (/proc/self/exe); empty if it cannot be read.
 std::string executable_dir();
+// Folders to look in, in order: $env_var when set and non-empty, the executable's folder
+// joined with `from_executable` (as installed), then `fallback` (the source or build tree).
+std::vector<std::string> search_dirs(const char* env_var, const char* from_executable, const char* fallback);
 // The candidate share/tec folders, in the order they are tried.
 std::vector<std::string> data_dirs();
 // The first candidate holding `relative` (robots/panda.urdf); when none does, the installed

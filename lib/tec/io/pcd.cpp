@@ -82,14 +82,7 @@ class TempCopy {
 
 }  // namespace
 
-std::vector<std::string> pcd_module_dirs() {
-  std::vector<std::string> dirs;
-  if (const char* env = std::getenv("TEC_PLUGIN_DIR"); env && *env) dirs.emplace_back(env);
-  const std::string exe = executable_dir();
-  if (!exe.empty()) dirs.push_back((std::filesystem::path(exe) / TEC_BIN_TO_PLUGINS).lexically_normal().string());
-  dirs.emplace_back(TEC_BUILD_PLUGINS);
-  return dirs;
-}
+std::vector<std::string> pcd_module_dirs() { return search_dirs("TEC_PLUGIN_DIR", TEC_BIN_TO_PLUGINS, TEC_BUILD_PLUGINS); }
 
 Cloud read_pcd(const std::string& path, const std::string& bytes, bool require_finite) {
   const std::string name = display_input(path);

@@ -6,6 +6,7 @@
 #include <deque>
 #include <numeric>
 
+#include "tec/core/disjoint_sets.hpp"
 #include "tec/core/error.hpp"
 
 namespace tec::laplace {
@@ -236,18 +237,10 @@ std::size_t flip_to_delaunay(Cover& c, const TuftedOptions& opt) {
 
 int count_components(std::size_t n, const std::vector<std::pair<std::uint32_t, std::uint32_t>>& edges,
                      const std::vector<std::uint8_t>& unreferenced) {
-  std::vector<std::uint32_t> parent(n);
-  std::iota(parent.begin(), parent.end(), 0u);
-  auto find = [&](std::uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  for (const auto& [u, v] : edges) {
-    const std::uint32_t a = find(u), b = find(v);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
+  DisjointSets sets(n);
+  for (const auto& [u, v] : edges) sets.unite(u, v);
   int k = 0;
-  for (std::size_t i = 0; i < n; ++i) k += !unreferenced[i] && find(std::uint32_t(i)) == i;
+  for (std::size_t i = 0; i < n; ++i) k += !unreferenced[i] && sets.find(i) == i;
   return k;
 }
 

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <numeric>
 
+#include "tec/core/disjoint_sets.hpp"
 #include "tec/core/error.hpp"
 #include "tec/core/strings.hpp"
 #include "tec/spectral/cholmod.hpp"
@@ -30,31 +31,20 @@ Eigen::SparseMatrix<double> shifted_by(const Eigen::SparseMatrix<double>& C, con
 // zero or the parts are too many to be worth it.
 Eigen::MatrixXd null_vectors(const Eigen::SparseMatrix<double>& C, const Eigen::VectorXd& M, Eigen::Index at_most) {
   const Eigen::Index n = C.rows();
-  std::vector<Eigen::Index> parent(static_cast<std::size_t>(n));
-  std::iota(parent.begin(), parent.end(), 0);
-  const auto root = [&](Eigen::Index i) {
-    while (parent[std::size_t(i)] != i) i = parent[std::size_t(i)] = parent[std::size_t(parent[std::size_t(i)])];
-    return i;
-  };
+  DisjointSets sets(static_cast<std::size_t>(n));
   double diagonal = 0;
   for (Eigen::Index j = 0; j < C.outerSize(); ++j)
     for (Eigen::SparseMatrix<double>::InnerIterator it(C, j); it; ++it) {
       if (it.row() == j) diagonal = std::max(diagonal, std::abs(it.value()));
-      else if (it.value() != 0) {
-        const Eigen::Index a = root(it.row()), b = root(j);
-        if (a != b) parent[std::size_t(std::max(a, b))] = std::min(a, b);
-      }
+      else if (it.value() != 0) sets.unite(std::size_t(it.row()), std::size_t(j));
     }
-  std::vector<Eigen::Index> part(static_cast<std::size_t>(n), -1), first;  // parts numbered by first point
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const Eigen::Index r = root(i);
-    if (part[std::size_t(r)] < 0) {
-      part[std::size_t(r)] = Eigen::Index(first.size());
-      first.push_back(i);
-    }
-    part[std::size_t(i)] = part[std::size_t(r)];
+  // Parts numbered in the order of their first (smallest, the root) point.
+  std::vector<Eigen::Index> part(static_cast<std::size_t>(n), -1);
+  Eigen::Index parts = 0;
+  for (std::size_t i = 0; i < std::size_t(n); ++i) {
+    const std::size_t r = sets.find(i);
+    part[i] = r == i ? parts++ : part[r];
   }
-  const auto parts = Eigen::Index(first.size());
   if (parts > at_most) return Eigen::MatrixXd(n, 0);
   // C couples points of one part only, so C·1_part is the row sums on the part's rows:
   // rounding leaves a few ulps of the largest entry.
@@ -144,7 +134,6 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen
   // cluster cut at k is not left incomplete.
   const int want = int(std::min<Eigen::Index>(n - 1, opt.k + std::max(5, opt.k / 10)));
   LanczosOptions lo;
-  lo.nev = want;
   lo.ncv = opt.ncv;
   lo.tolerance = opt.tolerance;
   lo.max_restarts = opt.max_restarts;

@@ -41,11 +41,11 @@ Eigen::VectorXd project(const Eigen::MatrixXd& B, Eigen::Index cols, const Eigen
   const Eigen::Index n = B.rows(), nc = chunks(n);
   if (cols == 0) return Eigen::VectorXd::Zero(0);
   if (nc == 1) {
-    Eigen::VectorXd h = Eigen::VectorXd::Zero(cols);
+    Eigen::VectorXd h(cols);
     blas::gemv(true, n, cols, 1.0, B.data(), B.rows(), g.data(), 0.0, h.data());
     return h;
   }
-  Eigen::MatrixXd part = Eigen::MatrixXd::Zero(cols, nc);
+  Eigen::MatrixXd part(cols, nc);
   const bool parallel = parallel_work(double(n) * double(cols));
   parallel_chunks(nc, threads_for(parallel), [&](std::int64_t c) {
     const Eigen::Index r0 = c * kChunk, len = std::min(kChunk, n - r0);
@@ -77,7 +77,7 @@ void rotate(Eigen::MatrixXd& B, Eigen::Index in, const Eigen::MatrixXd& Y) {
   const bool parallel = parallel_work(double(n) * double(in) * double(out) / 1000);
   parallel_chunks(nc, threads_for(parallel), [&](std::int64_t c) {
     const Eigen::Index r0 = c * kChunk, len = std::min(kChunk, n - r0);
-    Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(len, out);
+    Eigen::MatrixXd rows(len, out);  // beta = 0: BLAS does not read it
     if (parallel) rows.noalias() = B.block(r0, 0, len, in) * Y;
     else blas::gemm(len, out, in, 1.0, B.data() + r0, B.rows(), Y.data(), Y.rows(), 0.0, rows.data(), len);
     B.block(r0, 0, len, out) = rows;
@@ -89,7 +89,7 @@ void orthonormalize(Eigen::MatrixXd& X, const Eigen::VectorXd& w) {
   const Eigen::Index n = X.rows(), k = X.cols();
   if (k == 0) return;
   const Eigen::MatrixXd wx = w.asDiagonal() * X;
-  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(k, k);
+  Eigen::MatrixXd g(k, k);
   blas::gram(n, k, k, X.data(), wx.data(), g.data());
   Eigen::LLT<Eigen::MatrixXd> llt(g);
   if (llt.info() != Eigen::Success) return;  // far from orthonormal: left as Lanczos made them
@@ -174,6 +174,11 @@ LanczosResult thick_restart_lanczos(const Operator& op, const Eigen::VectorXd& w
   double scale = 0;  // the largest Ritz value seen: breakdowns and tiny values are relative to it
   Eigen::MatrixXd omega = Eigen::MatrixXd::Zero(m + 1, m + 1);
   const double root_n = std::sqrt(double(n));
+  // Vector i was just orthogonalized against all before it: its estimates drop to rounding.
+  const auto orthogonal_to_all = [&](Eigen::Index i) {
+    omega.row(i).head(i).setConstant(kEps * root_n);
+    omega.col(i).head(i).setConstant(kEps * root_n);
+  };
   for (;;) {
     // ω(i, k): estimates of ⟨v_i, v_k⟩ (Simon's recurrence), for the vectors of this cycle.
     // The kept Ritz vectors and the first two new ones are orthogonalized in full.
@@ -229,8 +234,7 @@ LanczosResult thick_restart_lanczos(const Operator& op, const Eigen::VectorXd& w
       if (full) {
         alpha += basis.orthogonalize(w, j + 1)[j];
         b = weighted_norm(w, weight);
-        omega.row(j + 1).head(j + 1).setConstant(kEps * root_n);
-        omega.col(j + 1).head(j + 1).setConstant(kEps * root_n);
+        orthogonal_to_all(j + 1);
         ++r.full_passes;
       } else {
         omega(j + 1, j) = omega(j, j + 1) = kEps * root_n;
@@ -242,8 +246,7 @@ LanczosResult thick_restart_lanczos(const Operator& op, const Eigen::VectorXd& w
         // An invariant subspace: the recurrence decouples and goes on from a fresh direction.
         beta[j] = 0;
         V.col(j + 1) = fresh_vector(j + 1);
-        omega.row(j + 1).head(j + 1).setConstant(kEps * root_n);
-        omega.col(j + 1).head(j + 1).setConstant(kEps * root_n);
+        orthogonal_to_all(j + 1);
         force_next = true;
       } else {
         beta[j] = b;
