@@ -342,6 +342,22 @@ TEST(Cli, ThreadsFromEnvironment) {
   EXPECT_EQ(threads({"OMP_NUM_THREADS=3"}, {"--threads", "1"}), 1);
 }
 
+TEST(Cli, ThreadsChosenAreReportedAndSmallLaplaciansUseOne) {
+  TempDir d;
+  auto laplace = [&](int n, const std::vector<std::string>& env) {
+    const std::string cloud = d / ("c" + std::to_string(n) + ".ply");
+    EXPECT_EQ(run_tool("tec-synth", {"-o", cloud, "-n", std::to_string(n), "--shape", "sphere"}).status, 0);
+    return json::parse(run_tool("tec-laplace", {cloud, "-o", d / "l.h5", "--json"}, "", "", env).out);
+  };
+  const json small = laplace(2000, {"OMP_NUM_THREADS=2"});
+  EXPECT_EQ(small["threads"], 2);
+  EXPECT_EQ(small["threads_from"], "OMP_NUM_THREADS");
+  EXPECT_EQ(small["laplacian_threads"], 1);  // below 20,000 points: one thread whatever --threads says
+  const json large = laplace(20000, {"OMP_NUM_THREADS=", "SLURM_CPUS_PER_TASK=2"});
+  EXPECT_EQ(large["threads_from"], "SLURM_CPUS_PER_TASK");
+  EXPECT_EQ(large["laplacian_threads"], 2);
+}
+
 TEST(Cli, ProgressOnlyOnATerminalAndNotWhenQuiet) {
   TempDir d;
   std::vector<std::string> files;
