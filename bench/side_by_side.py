@@ -77,7 +77,9 @@ except ImportError as exc:  # the driver needs only numpy and h5py
 
 PEER_PYTHON = "/usr/bin/python3"
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # the checkout holding bench/
-CLOUDS = ("cup", "plate", "bunny3k", "sphere10k", "sphere100k")
+CLOUDS = ("cup", "plate", "bunny3k", "sphere10k", "sphere100k",
+          # held out: never used to choose a threshold (threads, Laplacian size), only to check one
+          "saddle15k", "torus25k", "strip40k")
 WORKS = ("laplacian", "eigs", "whole")
 VARIANTS = ("peer", "tec1", "tecN")
 DATA_FILES = {"cup": "cup_X", "plate": "plate_shapes"}
@@ -86,6 +88,9 @@ SYNTH = {  # tec-synth arguments of the generated clouds (seeded: the same bytes
                 "--holes", "1", "--hole-radius", "0.012", "--seed", "11"],
     "sphere10k": ["-s", "sphere", "-n", "10000", "--seed", "1"],
     "sphere100k": ["-s", "sphere", "-n", "100000", "--seed", "1"],
+    "saddle15k": ["-s", "saddle", "-n", "15000", "--noise", "0.0003", "--seed", "21"],
+    "torus25k": ["-s", "torus", "-n", "25000", "--sampling", "uneven", "--seed", "22"],
+    "strip40k": ["-s", "strip", "-n", "40000", "--holes", "3", "--seed", "23"],
 }
 VOXEL = 0.003        # the authors' voxel edge (m)
 WHOLE_NEIGHBORS = 40  # the authors' n_neighbors, hard-coded in their pipeline
