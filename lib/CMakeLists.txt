@@ -6,6 +6,7 @@ add_library(tec_core STATIC
   tec/core/strings.cpp
   tec/core/paths.cpp
   tec/core/pool.cpp
+  tec/core/limits.cpp
   tec/io/ply.cpp
   tec/io/bytes.cpp
   tec/io/cloud.cpp
@@ -18,7 +19,7 @@ target_include_directories(tec_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOU
 file(RELATIVE_PATH tec_bin_to_data /p/${CMAKE_INSTALL_BINDIR} /p/${CMAKE_INSTALL_DATADIR}/tec)
 set_source_files_properties(tec/core/paths.cpp PROPERTIES COMPILE_DEFINITIONS
   "TEC_BIN_TO_DATA=\"${tec_bin_to_data}\";TEC_SOURCE_DATA=\"${PROJECT_SOURCE_DIR}/share/tec\"")
-target_link_libraries(tec_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE tec_warnings)
+target_link_libraries(tec_core PUBLIC Eigen3::Eigen Threads::Threads nlohmann_json::nlohmann_json PRIVATE tec_warnings)
 set_target_properties(tec_core PROPERTIES POSITION_INDEPENDENT_CODE ON)  # also linked into tec-pcd.so
 
 add_library(tec STATIC

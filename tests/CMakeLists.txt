@@ -35,7 +35,7 @@ target_compile_definitions(tec_unit_tests PRIVATE
 gtest_discover_tests(tec_unit_tests DISCOVERY_TIMEOUT 60)
 
 # CLI behaviour: runs the installed-to-be binaries as a user would.
-add_executable(tec_cli_tests cli/test_cli.cpp cli/test_cli_target.cpp cli/test_cli_cover.cpp cli/test_cli_eval.cpp cli/test_cli_track.cpp cli/test_cli_collect.cpp cli/test_cli_view.cpp cli/run.cpp)
+add_executable(tec_cli_tests cli/test_cli.cpp cli/test_cli_target.cpp cli/test_cli_cover.cpp cli/test_cli_eval.cpp cli/test_cli_track.cpp cli/test_cli_collect.cpp cli/test_cli_view.cpp cli/test_cli_hostile.cpp cli/run.cpp)
 target_link_libraries(tec_cli_tests PRIVATE tec tec_warnings GTest::gtest_main util)
 add_dependencies(tec_cli_tests ${TEC_TOOLS})
 target_compile_definitions(tec_cli_tests PRIVATE

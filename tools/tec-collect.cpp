@@ -5,6 +5,7 @@
 #include "tec/core/error.hpp"
 #include "tec/core/strings.hpp"
 #include "tec/eval/collect.hpp"
+#include "tec/eval/outputs.hpp"
 #include "tec/eval/plot.hpp"
 #include "tec/io/atomic.hpp"
 
@@ -34,6 +35,9 @@ int main(int argc, char** argv) {
     if (inputs.empty()) inputs.push_back(".");
     if (index.empty() && table.empty() && plot.empty() && !tool.json())
       tec::fail(tec::Exit::usage, "", "nothing to do: give --index, --table, --plot or --json");
+    if (!plot.empty() && (x_key.empty() || y_keys.empty())) tec::fail(tec::Exit::usage, "", "--plot needs --x and --y");
+    // Every output goes to its temporary; all are renamed at the end, once nothing can fail.
+    tec::eval::OutputSet outputs;
     std::vector<tec::eval::Where> where;
     for (const std::string& w : where_specs) where.push_back(tec::eval::parse_where(w));
     const std::vector<tec::eval::Record> records = tec::eval::select(tec::eval::read_summaries(inputs), where);
@@ -41,18 +45,17 @@ int main(int argc, char** argv) {
     auto& s = tool.summary();
     s["runs"] = records.size();
     if (!index.empty()) {
-      tec::io::write_file_atomic(index, tec::eval::results_index(records).dump(2) + "\n");
+      outputs.write(index, tec::eval::results_index(records).dump(2) + "\n");
       s["index"] = index;
     }
     if (!table.empty()) {
       std::vector<std::string> cols;
       for (auto c : tec::split_tokens(columns, ",")) cols.emplace_back(c);
       const bool tsv = table.size() > 4 && table.substr(table.size() - 4) == ".tsv";
-      tec::io::write_file_atomic(table, tec::eval::table(records, cols, tsv ? '\t' : ','));
+      outputs.write(table, tec::eval::table(records, cols, tsv ? '\t' : ','));
       s["table"] = table;
     }
     if (!plot.empty()) {
-      if (x_key.empty() || y_keys.empty()) tec::fail(tec::Exit::usage, "", "--plot needs --x and --y");
       std::vector<std::string> keys;
       for (auto k : tec::split_tokens(series, ",")) keys.emplace_back(k);
       const auto xy = tec::eval::xy_series(records, x_key, y_keys, keys, first_y);
@@ -65,8 +68,9 @@ int main(int argc, char** argv) {
       std::string yl = ylabel;
       if (yl.empty())
         for (std::size_t i = 0; i < y_keys.size(); ++i) yl += (i ? ", " : "") + y_keys[i];
-      tec::eval::plot_xy(plot, lines, {xlabel.empty() ? x_key : xlabel, yl, title, log_x, log_y});
+      tec::eval::plot_xy(outputs.open(plot), lines, {xlabel.empty() ? x_key : xlabel, yl, title, log_x, log_y});
       s["plot"] = {{"file", plot}, {"series", drawn}};
     }
+    outputs.commit();
   });
 }

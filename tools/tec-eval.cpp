@@ -11,6 +11,7 @@
 #include "tec/core/strings.hpp"
 #include "tec/eval/aggregate.hpp"
 #include "tec/eval/metrics.hpp"
+#include "tec/eval/outputs.hpp"
 #include "tec/eval/plot.hpp"
 #include "tec/eval/table.hpp"
 #include "tec/eval/track.hpp"
@@ -97,6 +98,8 @@ int main(int argc, char** argv) {
   app.add_option("--track-distance-plot", track_distance_plot, "--track: the contact's distance to the agent over time")->type_name("FILE");
   for (std::string* out : {&csv, &table, &plot, &box, &render, &track_plot, &track_axis_plot, &track_distance_plot}) tool.watch_output(*out);
   return tool.run(argc, argv, [&] {
+    // Every output goes to its temporary; all are renamed at the end, once nothing can fail.
+    tec::eval::OutputSet outputs;
     const std::vector<std::string>& names = tec::eval::series_names();
     if (std::find(names.begin(), names.end(), metric) == names.end())
       tec::fail(tec::Exit::usage, "", "unknown --metric '" + metric + "'");
@@ -106,6 +109,10 @@ int main(int argc, char** argv) {
     mo.spectral = metric == "spectral";
     mo.goal = goal > 0 ? goal : epsilon_goal;
     mo.goal_metric = goal > 0 ? metric : "epsilon";
+    if (track.empty() && (!track_plot.empty() || !track_axis_plot.empty() || !track_distance_plot.empty()))
+      tec::fail(tec::Exit::usage, "", "--track-plot, --track-axis-plot and --track-distance-plot need --track LOG.h5");
+    if (!render.empty() && std::size_t(run_index) >= inputs.size())
+      tec::fail(tec::Exit::usage, "", "--run " + std::to_string(run_index) + ": there are " + std::to_string(inputs.size()) + " runs");
     std::string table_format = "md";
     if (!table.empty() && table != "-") {
       const std::string ext = std::filesystem::path(table).extension().string();
@@ -137,17 +144,9 @@ int main(int argc, char** argv) {
       if (*end || t < 0) tec::fail(tec::Exit::usage, "", "--at '" + at + "': want STEP,STEP,...");
       at_steps.push_back(t);
     }
-    if (!csv.empty()) {
-      tec::io::AtomicOutput out(csv);
-      out.write(csv_table(groups, stats, keys));
-      out.commit();
-    }
+    if (!csv.empty()) outputs.write(csv, csv_table(groups, stats, keys));
     const std::vector<tec::eval::GroupRow> rows = tec::eval::group_rows(groups, metrics, metric);
-    if (!table.empty()) {
-      tec::io::AtomicOutput out(table);
-      out.write(tec::eval::format_table(rows, keys, metric, mo, table_format));
-      out.commit();
-    }
+    if (!table.empty()) outputs.write(table, tec::eval::format_table(rows, keys, metric, mo, table_format));
     const double dt = runs.front().dt();
     if (!plot.empty()) {
       std::vector<tec::eval::LineSet> sets;
@@ -156,7 +155,7 @@ int main(int argc, char** argv) {
         for (std::size_t i : groups[g].runs) s.runs.push_back(metrics[i].series.values.at(metric));
         sets.push_back(std::move(s));
       }
-      tec::eval::plot_metric(plot, sets, dt, metric, title.empty() ? metric + " over time" : title);
+      tec::eval::plot_metric(outputs.open(plot), sets, dt, metric, title.empty() ? metric + " over time" : title);
     }
     if (!box.empty()) {
       std::vector<std::string> bkeys = keys;
@@ -178,7 +177,7 @@ int main(int argc, char** argv) {
         const double x = std::strtod(a.label.c_str(), &ea), y = std::strtod(b.label.c_str(), &eb);
         return (*ea == 0 && *eb == 0) ? x < y : a.label < b.label;
       });
-      tec::eval::plot_boxes(box, boxes, box_by, metric + " (final)", title.empty() ? metric + " against " + box_by : title);
+      tec::eval::plot_boxes(outputs.open(box), boxes, box_by, metric + " (final)", title.empty() ? metric + " against " + box_by : title);
     }
     nlohmann::json render_info;
     if (!render.empty()) {
@@ -199,7 +198,7 @@ int main(int argc, char** argv) {
       opt.title = title.empty() ? r.path.substr(r.path.find_last_of('/') + 1) : title;
       std::vector<Eigen::Vector3d> path;
       for (long t = 0; t < r.steps; ++t) path.push_back(r.projected[std::size_t(t) * r.agents]);
-      const tec::eval::Render used = tec::eval::render_cloud(render, r.points, value, path, opt);
+      const tec::eval::Render used = tec::eval::render_cloud(outputs.open(render), r.points, value, path, opt);
       render_info = {{"file", render}, {"view", {used.view[0], used.view[1], used.view[2]}},
                      {"up", {used.up[0], used.up[1], used.up[2]}}, {"colormap", used.colormap}};
     }
@@ -219,7 +218,7 @@ int main(int argc, char** argv) {
         if (file.empty()) return;
         std::vector<tec::eval::LineSet> sets{{label, {}, v, none}};
         if (std::isfinite(bound)) sets.push_back({bound_label, {}, Eigen::VectorXd::Constant(ts.t.size(), bound), none});
-        tec::eval::plot_metric(file, sets, sample_dt, ylabel, heading);
+        tec::eval::plot_metric(outputs.open(file), sets, sample_dt, ylabel, heading);
         track_info[key] = file;
       };
       against(track_plot, "plot", "contact force", ts.force, "f_d", ts.desired_force, "normal force (N)", "the sponge's contact force");
@@ -266,5 +265,6 @@ int main(int argc, char** argv) {
     if (!csv.empty()) s["csv"] = csv;
     if (!table.empty()) s["table"] = table;
     if (mo.goal > 0) s["goal"] = {{"metric", mo.goal_metric}, {"value", mo.goal}};
+    outputs.commit();
   });
 }

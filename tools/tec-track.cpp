@@ -1,6 +1,7 @@
 // tec-track: the paper's contact controller, replayed offline against a robot's log.
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "tec/cli/tool.hpp"
 #include "tec/core/error.hpp"
@@ -170,7 +171,11 @@ int main(int argc, char** argv) {
     // A log written by simulate records its tool offset: the default for replaying it.
     if (tool_spec.empty() && tec::io::detect_input_format(log_path, tec::io::read_head(log_path, 512)) == tec::io::Format::hdf5) {
       const tec::h5::File lf = tec::h5::File::open(log_path);
-      if (lf.has("/track") && lf.has_attr("/track", "tool")) tool_spec = lf.attr("/track", "tool").get<std::string>();
+      if (lf.has("/track") && lf.has_attr("/track", "tool")) {
+        const std::optional<std::string> t = lf.attr_string("/track", "tool");
+        if (!t) tec::fail(tec::Exit::data, log_path, "/track attribute tool is not text (X,Y,Z[,R,P,Y])");
+        tool_spec = *t;
+      }
     }
     chain.tool = tec::robot::parse_offset(tool_spec);
     const tec::robot::Log log = tec::robot::read_log(log_path, chain.dof());

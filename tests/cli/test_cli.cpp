@@ -320,8 +320,10 @@ TEST(Cli, ConfigFileAndPrintConfig) {
   const json j = json::parse(r.out);
   EXPECT_EQ(j["points"], 123);
   EXPECT_EQ(j["parameters"]["shape"], "disk");
+  // A missing config file is a missing input (66), named.
   const RunResult bad = run_tool("tec-synth", {"--config", d / "missing.toml", "-o", d / "c.ply"});
-  EXPECT_EQ(bad.status, 64);
+  EXPECT_EQ(bad.status, 66);
+  EXPECT_NE(bad.err.find("missing.toml: cannot open"), std::string::npos) << bad.err;
   // A flag a config file sets to false is false, in the run and in what it records.
   tec::io::write_file_atomic(d / "off.toml", "ascii=false\n");
   const RunResult off = run_tool("tec-synth", {"--config", d / "off.toml", "-o", d / "o.ply", "-n", "5", "--json"});

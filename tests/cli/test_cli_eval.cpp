@@ -1,6 +1,7 @@
 // tec-eval over real tec-cover outputs: the replay, groups from the files, tables, errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -9,6 +10,7 @@
 #include "../unit/test_util.hpp"
 #include "run.hpp"
 #include "tec/io/bytes.hpp"
+#include "tec/io/h5.hpp"
 
 using nlohmann::json;
 
@@ -132,4 +134,50 @@ TEST(CliEval, ClearErrors) {
   EXPECT_NE(notrun.err.find("not a coverage run"), std::string::npos);
   EXPECT_EQ(run_tool("tec-eval", {d / "a.h5", "--plot", d / "m.gif"}).status, 64);
   EXPECT_FALSE(std::filesystem::exists(d / "m.gif"));
+}
+
+// Issue 21: the outputs of one invocation are one set. A run that fails — a bad option found
+// late, a bad input among several, a broken --track log — leaves every existing output with
+// its bytes and no temporary behind.
+TEST(CliEval, AFailingRunLeavesEveryOutputAsItWas) {
+  TempDir d;
+  prepare(d, "sphere", "s");
+  ASSERT_EQ(run_tool("tec-cover", {d / "s.h5", "--start", "0,0,0.05", "--steps", "40", "-o", d / "c.h5"}).status, 0);
+  // A simulated log whose /track/in_contact is empty: read without a length check, it crashed.
+  {
+    tec::h5::File f = tec::h5::File::create(d / "log.h5");
+    f.write_vector("/track/t", Eigen::VectorXd::LinSpaced(5, 0, 0.004));
+    for (const char* m : {"/track/contact_force", "/track/contact_point", "/track/line_point", "/track/line_normal"})
+      f.write_matrix(m, tec::h5::RowMatrixXd::Ones(5, 3));
+    f.write_vector("/track/in_contact", Eigen::VectorXd(0));
+    const Eigen::Matrix4d I = Eigen::Matrix4d::Identity();
+    f.set_attr("/track", "object_pose", std::vector<double>(I.data(), I.data() + 16));
+    f.close();
+  }
+  std::ofstream(d / "notarun.h5") << "not HDF5";
+  const std::vector<std::string> outputs = {"t.md", "t.csv", "p.png", "r.png", "b.svg", "f.png"};
+  for (const std::string& o : outputs) std::ofstream(d / o) << "previous " << o;
+  const std::vector<std::string> all = {"--table", d / "t.md", "--csv", d / "t.csv", "--plot", d / "p.png", "--render", d / "r.png"};
+  const auto failing = [&](std::vector<std::string> args, int status, const std::string& message) {
+    args.insert(args.end(), all.begin(), all.end());
+    const RunResult r = run_tool("tec-eval", args);
+    EXPECT_EQ(r.status, status) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    for (const std::string& o : outputs) EXPECT_EQ(tec::io::read_all(d / o), "previous " + o) << o << " after " << r.err;
+    for (const std::string& f : d.files()) EXPECT_EQ(f.find(".tmp."), std::string::npos) << f;
+  };
+  failing({d / "c.h5", "--at", "100000"}, 64, "--at 100000");                                 // found after the figures
+  failing({d / "c.h5", "--box", d / "b.jpg", "--box-by", "alpha"}, 64, "figures are .png or .svg");  // the fourth figure
+  failing({d / "c.h5", "--box", d / "b.svg", "--box-by", "alpha", "--run", "3"}, 64, "--run 3");
+  failing({d / "c.h5", d / "notarun.h5"}, 65, d / "notarun.h5");                              // one bad input of two
+  failing({d / "c.h5", "--track", d / "log.h5", "--track-plot", d / "f.png"}, 65, d / "log.h5" + ": /track/in_contact has 0 samples");
+  failing({d / "c.h5", "--box", d / "p.png", "--box-by", "alpha"}, 64, d / "p.png" + ": given for two outputs");  // as --plot
+  // The same outputs, when the run succeeds: all replaced.
+  std::vector<std::string> ok = {d / "c.h5", "--box", d / "b.svg", "--box-by", "alpha"};
+  ok.insert(ok.end(), all.begin(), all.end());
+  const RunResult r = run_tool("tec-eval", ok);
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const std::string o : {"t.md", "t.csv", "p.png", "r.png", "b.svg"}) EXPECT_NE(tec::io::read_all(d / o), "previous " + o) << o;
+  for (const std::string& f : d.files()) EXPECT_EQ(f.find(".tmp."), std::string::npos) << f;
 }

@@ -1,13 +1,16 @@
 // tec-track replay as a user meets it: a CSV log, a coverage run's lines, errors by row and column.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "../unit/test_util.hpp"
 #include "run.hpp"
+#include "tec/io/bytes.hpp"
 #include "tec/io/h5.hpp"
 
 using nlohmann::json;
@@ -122,4 +125,160 @@ TEST(CliTrack, SimulatesAndItsLogReplaysToTheSameTorques) {
   EXPECT_EQ(lone.status, 64);
   EXPECT_NE(lone.err.find("need --track"), std::string::npos) << lone.err;
   EXPECT_EQ(run_tool("tec-eval", {d / "c.h5", "--track", d / "c.h5"}).status, 65);  // not a simulated log
+}
+
+// Issue 21: hostile logs and robot descriptions. Each is refused with one line naming the file
+// (exit 65), leaves no temporary and no output, and a previous output stays as it was.
+namespace {
+
+// A /track log of T samples for 7 joints, with the target line; `edit` breaks it before it is closed.
+void h5_log(const std::string& path, Eigen::Index T, const std::function<void(tec::h5::File&)>& edit = {}) {
+  tec::h5::File f = tec::h5::File::create(path);
+  Eigen::VectorXd t(T);
+  for (Eigen::Index s = 0; s < T; ++s) t[s] = 0.001 * double(s);
+  f.write_vector("/track/t", t);
+  tec::h5::RowMatrixXd q(T, 7), w = tec::h5::RowMatrixXd::Zero(T, 6), lp(T, 3), ln(T, 3);
+  for (Eigen::Index s = 0; s < T; ++s) {
+    q.row(s) << 0.3, -0.5, 0.2, -2.0, 0.1, 1.7, 0.4;
+    w(s, 5) = 2;
+    lp.row(s) << 0.5, 0, 0.3;
+    ln.row(s) << 0, 0, 1;
+  }
+  f.write_matrix("/track/q", q);
+  f.write_matrix("/track/dq", tec::h5::RowMatrixXd::Zero(T, 7));
+  f.write_matrix("/track/wrench_measured", w);
+  f.write_matrix("/track/line_point", lp);
+  f.write_matrix("/track/line_normal", ln);
+  if (edit) edit(f);
+  f.close();
+}
+
+// Coverage lines of one agent for `steps` steps (all that replay reads of a tec-cover run).
+void cover_lines(const std::string& path, int steps) {
+  tec::h5::File f = tec::h5::File::create(path);
+  {
+    tec::h5::Series p(f, "/cover/projected", {1, 3}), n(f, "/cover/normal", {1, 3});
+    for (int k = 0; k < steps; ++k) {
+      const double pt[3] = {0.5 + 0.001 * k, 0, 0.3}, nm[3] = {0, 0, 1};
+      p.append(pt);
+      n.append(nm);
+    }
+    p.flush();
+    n.flush();
+  }
+  f.close();
+}
+
+// No file but these (no output, no "*.tmp.*").
+void expect_only(const TempDir& d, std::vector<std::string> names) {
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(d.files(), names);
+}
+
+// Runs under `timeout`: a regression to an endless loop fails the test instead of hanging it.
+RunResult track(const std::vector<std::string>& args) {
+  std::vector<std::string> a = {"20", tool_path("tec-track")};
+  a.insert(a.end(), args.begin(), args.end());
+  return run_tool("/usr/bin/timeout", a);
+}
+
+}  // namespace
+
+TEST(CliTrack, RefusesAnHdf5LogWithoutSamplesLikeAHeaderOnlyCsv) {
+  TempDir d;
+  cover_lines(d / "run.h5", 10);
+  h5_log(d / "log.h5", 0);
+  std::ofstream(d / "out.h5") << "previous";
+  const RunResult r = track({"replay", "--cover", d / "run.h5", "--log", d / "log.h5", "-o", d / "out.h5"});
+  EXPECT_EQ(r.status, 65) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("tec-track: error: " + d / "log.h5" + ": the log has no samples"), std::string::npos) << r.err;
+  EXPECT_EQ(tec::io::read_all(d / "out.h5"), "previous");
+  // The CSV form, for comparison: the same exit, the same kind of line.
+  std::ofstream(d / "log.csv") << csv_log(0);
+  const RunResult c = track({"replay", "--cover", d / "run.h5", "--log", d / "log.csv", "-o", d / "out.h5"});
+  EXPECT_EQ(c.status, 65) << c.err;
+  EXPECT_NE(c.err.find(d / "log.csv" + ": the log has a header but no samples"), std::string::npos) << c.err;
+  expect_only(d, {"run.h5", "log.h5", "log.csv", "out.h5"});
+  EXPECT_EQ(tec::io::read_all(d / "out.h5"), "previous");
+}
+
+TEST(CliTrack, RefusesLogDatasetsOfMismatchedLengths) {
+  TempDir d;
+  cover_lines(d / "run.h5", 10);
+  // One sample is a log: it replays.
+  h5_log(d / "one.h5", 1);
+  const RunResult one = track({"replay", "--cover", d / "run.h5", "--log", d / "one.h5", "-o", d / "one-out.h5", "--json"});
+  ASSERT_EQ(one.status, 0) << one.err;
+  EXPECT_EQ(json::parse(one.out)["samples"], 1);
+  const std::pair<const char*, std::function<void(tec::h5::File&)>> cases[] = {
+      {"/track/dq", [](tec::h5::File& f) { f.write_matrix("/track/dq", tec::h5::RowMatrixXd::Zero(4, 7)); }},
+      {"/track/wrench_measured", [](tec::h5::File& f) { f.write_matrix("/track/wrench_measured", tec::h5::RowMatrixXd::Zero(0, 6)); }},
+      {"/track/q", [](tec::h5::File& f) { f.write_matrix("/track/q", tec::h5::RowMatrixXd::Zero(6, 7)); }},
+      {"/track/tau_applied", [](tec::h5::File& f) { f.write_matrix("/track/tau_applied", tec::h5::RowMatrixXd::Zero(5, 3)); }},
+      {"/track/line_normal", [](tec::h5::File& f) { f.write_matrix("/track/line_normal", tec::h5::RowMatrixXd::Zero(1, 3)); }},
+      {"/track/line_normal", [](tec::h5::File& f) { f.remove("/track/line_normal"); }},
+  };
+  std::ofstream(d / "out.h5") << "previous";
+  for (const auto& [dataset, edit] : cases) {
+    h5_log(d / "bad.h5", 5, edit);
+    for (const char* by : {"index", "log"}) {
+      const RunResult r = track({"replay", "--cover", d / "run.h5", "--line-by", by, "--log", d / "bad.h5", "-o", d / "out.h5"});
+      EXPECT_EQ(r.status, 65) << dataset << ": " << r.err;
+      EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+      EXPECT_NE(r.err.find(d / "bad.h5"), std::string::npos) << r.err;
+      EXPECT_NE(r.err.find(dataset), std::string::npos) << r.err;
+    }
+  }
+  // A coverage run without steps is refused too (the step index would be clamped into nothing).
+  cover_lines(d / "empty-run.h5", 0);
+  const RunResult e = track({"replay", "--cover", d / "empty-run.h5", "--log", d / "one.h5", "-o", d / "out.h5"});
+  EXPECT_EQ(e.status, 65) << e.err;
+  EXPECT_NE(e.err.find(d / "empty-run.h5" + ": /cover/projected has no steps"), std::string::npos) << e.err;
+  expect_only(d, {"run.h5", "empty-run.h5", "one.h5", "one-out.h5", "bad.h5", "out.h5"});
+  EXPECT_EQ(tec::io::read_all(d / "out.h5"), "previous");
+}
+
+TEST(CliTrack, RefusesAUrdfNestedTooDeep) {
+  TempDir d;
+  std::ofstream(d / "log.csv") << csv_log(5);
+  std::string deep = "<?xml version=\"1.0\"?>\n<robot name=\"deep\">";
+  // One element per line, as an editor or generator writes it (a single 1.3 MB line is
+  // refused earlier, by the longest-line bound).
+  for (int i = 0; i < 100000; ++i) deep += "<link>\n";
+  for (int i = 0; i < 100000; ++i) deep += "</link>\n";
+  deep += "</robot>\n";
+  std::ofstream(d / "deep.urdf") << deep;
+  std::ofstream(d / "out.h5") << "previous";
+  const RunResult r = track({"replay", "--robot", d / "deep.urdf", "--log", d / "log.csv", "--line-by", "log", "-o", d / "out.h5"});
+  EXPECT_EQ(r.status, 65) << r.err;
+  EXPECT_EQ(r.err, "tec-track: error: " + d / "deep.urdf" + ": XML nested deeper than 256 levels\n");
+  expect_only(d, {"log.csv", "deep.urdf", "out.h5"});
+  EXPECT_EQ(tec::io::read_all(d / "out.h5"), "previous");
+}
+
+TEST(CliTrack, RefusesAUrdfWhoseJointsFormACycle) {
+  TempDir d;
+  std::ofstream(d / "log.csv") << csv_log(5);
+  std::string urdf = tec::io::read_all(std::string(TEC_TESTDATA) + "/../share/tec/robots/panda.urdf");
+  // panda_joint2 hangs panda_link2 under panda_link7: link2 … link7 are their own ancestors.
+  const std::size_t j2 = urdf.find("name=\"panda_joint2\"");
+  ASSERT_NE(j2, std::string::npos);
+  const std::size_t parent = urdf.find("<parent link=\"panda_link1\"", j2);
+  ASSERT_NE(parent, std::string::npos);
+  urdf.replace(parent, std::string("<parent link=\"panda_link1\"").size(), "<parent link=\"panda_link7\"");
+  std::ofstream(d / "cycle.urdf") << urdf;
+  std::ofstream(d / "out.h5") << "previous";
+  // The default chain runs through the cycle; a chain beside it (link0 to link1) is refused as well.
+  for (const char* tip : {"panda_link8", "panda_link1"}) {
+    const RunResult r = track({"replay", "--robot", d / "cycle.urdf", "--tip", tip, "--log", d / "log.csv", "--line-by", "log",
+                               "-o", d / "out.h5"});
+    EXPECT_EQ(r.status, 65) << tip << ": " << r.err;  // 124: timed out
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("tec-track: error: " + d / "cycle.urdf" + ": the joints form a cycle"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("'panda_joint2'"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("link 'panda_link"), std::string::npos) << r.err;
+  }
+  expect_only(d, {"log.csv", "cycle.urdf", "out.h5"});
+  EXPECT_EQ(tec::io::read_all(d / "out.h5"), "previous");
 }

@@ -109,6 +109,6 @@ TEST(Collect, ReadsFoldersInPathOrderAndNamesABadFile) {
   std::ofstream(d / "b/3.json") << "[1, 2]";
   expect_error([&] { eval::read_summaries({d.path()}); }, Exit::data, "3.json", "not a JSON object");
   std::ofstream(d / "b/3.json") << "{";
-  expect_error([&] { eval::read_summaries({d / "b/3.json"}); }, Exit::data, "3.json", "not JSON");
+  expect_error([&] { eval::read_summaries({d / "b/3.json"}); }, Exit::data, "3.json", "not valid JSON");
   expect_error([&] { eval::read_summaries({d / "nope"}); }, Exit::no_input, "nope", "no such file");
 }

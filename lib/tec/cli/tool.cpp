@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <iostream>
 #include <memory>
 #include <new>
@@ -20,6 +21,8 @@
 #include "tec/core/strings.hpp"
 #include "tec/core/version.hpp"
 #include "tec/io/atomic.hpp"
+#include "tec/io/bytes.hpp"
+#include "tec/io/h5.hpp"
 
 namespace tec::cli {
 namespace {
@@ -51,6 +54,95 @@ std::string shell_quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c == '\n' ? ' ' : c);
   return out + "'";
+}
+
+// The file given to --config, if any (CLI11 reads it during parse; it is checked first).
+std::string config_argument(int argc, char** argv) {
+  std::string path;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--") break;
+    if (a == "--config" && i + 1 < argc) path = argv[++i];
+    else if (starts_with(a, "--config=")) path = a.substr(9);
+  }
+  return path;
+}
+
+// A config file as CLI11 reads it: [section] lines, key = value lines (a number, a quoted
+// string, true/false, a bare word, or an [array], possibly over several lines), comments.
+// CLI11 itself turns a malformed line into a confusing message about an option's count
+// ("--points: At Most 1 required but received 2"); here it names the file and the line.
+void check_config(const std::string& path) {
+  const std::string text = io::read_text(path, "a config file");
+  const auto bad = [&](int line, const std::string& what) {
+    fail(Exit::data, path, "line " + std::to_string(line) + ": " + what);
+  };
+  int number = 0, array_from = 0;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t nl = text.find('\n', pos);
+    std::string_view line = std::string_view(text).substr(pos, nl == std::string::npos ? std::string::npos : nl - pos);
+    pos = nl == std::string::npos ? text.size() + 1 : nl + 1;
+    ++number;
+    line = trim(line);
+    if (array_from) {  // inside a multi-line [array]
+      if (line.find(']') != std::string_view::npos) array_from = 0;
+      continue;
+    }
+    if (line.empty() || line[0] == '#' || line[0] == ';') continue;
+    if (line[0] == '[') {
+      if (line.back() != ']' || line.size() < 3) bad(number, "a section header is [name]");
+      continue;
+    }
+    const auto eq = line.find('=');
+    if (eq == std::string_view::npos) bad(number, "expected key = value, not '" + std::string(line.substr(0, 60)) + "'");
+    const std::string_view key = trim(line.substr(0, eq));
+    std::string_view value = trim(line.substr(eq + 1));
+    if (key.empty() || key.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.") != std::string_view::npos)
+      bad(number, "'" + std::string(key.substr(0, 60)) + "' is not an option name");
+    if (value.empty()) bad(number, std::string(key) + " has no value");
+    if (value[0] == '"' || value[0] == '\'') {
+      const auto close = value.find(value[0], 1);
+      if (close == std::string_view::npos) bad(number, std::string(key) + ": unterminated string");
+      const std::string_view rest = trim(value.substr(close + 1));
+      if (!rest.empty() && rest[0] != '#') bad(number, std::string(key) + ": text after the string");
+      continue;
+    }
+    if (value[0] == '[') {
+      if (value.find(']') == std::string_view::npos) array_from = number;
+      continue;
+    }
+    if (const auto hash = value.find(" #"); hash != std::string_view::npos) value = trim(value.substr(0, hash));
+    if (value.find_first_of(" \t") != std::string_view::npos)
+      bad(number, std::string(key) + " = " + std::string(value.substr(0, 60)) +
+                      ": one value per key (quote text with spaces; several values go in [a, b])");
+  }
+  if (array_from) bad(array_from, "an [array] that is never closed");
+}
+
+// The tool's input files, for messages that concern no particular one (out of memory).
+std::string first_input(const CLI::App& app) {
+  for (const CLI::Option* o : app.get_options())
+    if (o->get_positional() && !o->results().empty()) return o->results().front();
+  for (const CLI::App* sub : app.get_subcommands()) {
+    const std::string in = first_input(*sub);
+    if (!in.empty()) return in;
+  }
+  return "";
+}
+
+// Unknown keys in a config file are errors (a misspelt key would otherwise change nothing).
+void refuse_config_extras(CLI::App& app) {
+  app.allow_config_extras(CLI::config_extras_mode::error);
+  for (CLI::App* sub : app.get_subcommands({})) refuse_config_extras(*sub);
+}
+
+// A repeatable option takes one argument per occurrence: CLI11's default lets a vector option
+// swallow the words after it, so `--start 0,0,0 IN.h5` took the input as a second start.
+void one_value_per_occurrence(CLI::App& app) {
+  for (CLI::Option* o : app.get_options())
+    if (!o->get_positional() && o->get_expected_min() == 1 && o->get_expected_max() > 1) o->allow_extra_args(false);
+  for (CLI::App* sub : app.get_subcommands({})) one_value_per_occurrence(*sub);
 }
 
 // CLI11 writes each check's description into an option's type in --help
@@ -284,8 +376,24 @@ int Tool::run(int argc, char** argv, const std::function<void()>& body) {
   for (int i = 1; i < argc; ++i) history_line_ += " " + shell_quote(argv[i]);
   auto error = [&](const std::string& msg, Exit code) {
     std::cerr << name_ << ": error: " << msg << "\n";
+    if (h5::write_failed()) {
+      // libhdf5 may crash in its exit handler closing what a failed write left open; the
+      // outputs' temporaries are already gone (unwound), so end here.
+      std::cout.flush();
+      std::fflush(nullptr);
+      ::_exit(int(code));
+    }
     return int(code);
   };
+  refuse_config_extras(app_);
+  one_value_per_occurrence(app_);
+  if (const std::string config = config_argument(argc, argv); !config.empty()) {
+    try {
+      check_config(config);
+    } catch (const Error& e) {
+      return error(e.message(), e.code());
+    }
+  }
   try {
     app_.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
@@ -297,6 +405,12 @@ int Tool::run(int argc, char** argv, const std::function<void()>& body) {
   } catch (const CLI::CallForVersion&) {
     std::cout << app_.version() << "\n";
     return 0;
+  } catch (const CLI::ConfigError& e) {
+    std::string what = e.what();
+    const std::string extra = "INI was not able to parse ";  // CLI11's text for an unknown key
+    if (starts_with(what, extra))
+      what = "unknown key '" + what.substr(extra.size()) + "' (no such option of " + name_ + "; --print-config lists them)";
+    return error(config_argument(argc, argv) + ": " + what, Exit::usage);
   } catch (const CLI::ParseError& e) {
     return error(std::string(e.what()) + " (try --help)", Exit::usage);
   }
@@ -338,12 +452,17 @@ int Tool::run(int argc, char** argv, const std::function<void()>& body) {
     if (!summary_path_.empty()) summary_file = std::make_unique<io::AtomicOutput>(summary_path_);
     body();
     if (json_ || summary_file) emit_summary(summary_file.get());
+    // A full disk or /dev/full behind stdout shows only here (buffered writes succeed).
+    std::cout.flush();
+    if (!std::cout || std::fflush(stdout) != 0) fail(Exit::io, "<stdout>", std::string("write error: ") + std::strerror(errno));
   } catch (const Error& e) {
     return error(e.message(), e.code());
   } catch (const CLI::Error& e) {
     return error(std::string(e.what()), Exit::usage);
   } catch (const std::bad_alloc&) {
-    return error("out of memory", Exit::internal);
+    const std::string input = first_input(app_);
+    return error((input.empty() ? "" : display_input(input) + ": ") + "out of memory (the input needs more memory than this machine has free)",
+                 Exit::internal);
   } catch (const std::exception& e) {
     return error(std::string("internal error: ") + e.what(), Exit::internal);
   }

@@ -1,6 +1,9 @@
 #include "tec/coverage/cover_tool.hpp"
 
+#include <sys/statvfs.h>
+
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -195,6 +198,40 @@ nlohmann::json settings_json(const CoverCommand& c, const Problem& pr, const Res
   return s;
 }
 
+namespace {
+
+// Bytes the run will write: per agent and step the trajectory, velocity, projection, normal
+// (3 doubles each) and a few scalars; per snapshot c and u over the points. An over-estimate
+// by design: it guards against --steps 2147483648, not a close call.
+double expected_output_bytes(long steps, std::size_t agents, std::size_t points, long snapshot_every) {
+  const double per_step = 128.0 * double(agents) + 32.0;
+  const double snapshots = snapshot_every > 0 ? std::ceil(double(steps) / double(snapshot_every)) : 0.0;
+  return double(steps) * per_step + snapshots * double(points) * 16.0;
+}
+
+std::string gigabytes(double bytes) {
+  char buf[32];
+  if (bytes >= 1e9) std::snprintf(buf, sizeof buf, "%.1f GB", bytes / 1e9);
+  else std::snprintf(buf, sizeof buf, "%.1f MB", bytes / 1e6);
+  return buf;
+}
+
+// A run whose output cannot fit is refused before it starts (it would otherwise run for hours
+// and then fail with 74).
+void check_output_room(const std::string& output, double bytes) {
+  if (output == "-") return;  // stdout: the reader's business
+  const auto slash = output.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : output.substr(0, slash);
+  struct statvfs fs {};
+  if (::statvfs(dir.c_str(), &fs) != 0) return;
+  const double free_bytes = double(fs.f_bavail) * double(fs.f_frsize);
+  if (bytes > free_bytes)
+    fail(Exit::cant_create, output, "the run would write about " + gigabytes(bytes) + " and the disk has " +
+                                        gigabytes(free_bytes) + " free (fewer --steps, or a larger --snapshot-every)");
+}
+
+}  // namespace
+
 void run_cover_command(CoverCommand& c, cli::Tool& tool, const std::function<bool(const std::string&)>& given) {
   std::vector<std::string> notes = apply_preset(c, given);  // (once: the tool may have resolved them for --print-config)
   Options& o = c.o;
@@ -206,6 +243,8 @@ void run_cover_command(CoverCommand& c, cli::Tool& tool, const std::function<boo
     starts.emplace_back(v[0], v[1], v[2]);
   }
   if (!c.starts_file.empty()) starts = read_starts(c.starts_file, c.start_index);
+  // 10⁹ steps are days of running at a microsecond each: beyond it is a typo.
+  if (c.o.steps > 1000000000L) fail(Exit::usage, "", "--steps " + std::to_string(c.o.steps) + " is more than 10⁹");
   io::require_h5_name(c.output, tool.name());
   io::AtomicOutput out(c.output);
   io::PlySideOutput ply_out(c.ply);
@@ -228,6 +267,7 @@ void run_cover_command(CoverCommand& c, cli::Tool& tool, const std::function<boo
   tool.mark("read");
   cli::Progress progress = tool.progress();
   progress.stage("steps", std::uint64_t(o.steps));
+  check_output_room(c.output, expected_output_bytes(o.steps, starts.size(), std::size_t(pr.p.size()), c.snapshot_every));
   CoverWriter writer(derived.file(), starts.size(), std::size_t(pr.p.size()), c.snapshot_every > 0, o.controller == Controller::multiscale);
   double eps0 = -1;
   const Result r = with_file(name, [&] {

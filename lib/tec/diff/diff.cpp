@@ -1,11 +1,14 @@
 #include "tec/diff/diff.hpp"
 
+#include <hdf5.h>
+
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
 
 #include "tec/core/error.hpp"
+#include "tec/core/limits.hpp"
 #include "tec/core/strings.hpp"
 #include "tec/io/bytes.hpp"
 #include "tec/io/cloud_io.hpp"
@@ -128,7 +131,12 @@ class Comparer {
     }
   }
 
-  void h5_group(const h5::File& a, const h5::File& b, const std::string& group) {
+  void h5_group(const h5::File& a, const h5::File& b, const std::string& group, int depth = 0) {
+    // Hard links can make a group its own descendant, or reach one group by many paths: each
+    // pair of groups is compared once, and nesting is bounded (the walk recurses per level).
+    if (!visited_.insert(object_id(a, group) + "|" + object_id(b, group)).second) return;
+    if (depth > limits::kMaxNesting)
+      fail(Exit::data, a.name(), "HDF5 groups nested deeper than " + std::to_string(limits::kMaxNesting) + " levels at " + group.substr(0, 200));
     h5_attrs(a, b, group);
     std::set<std::string> names;
     for (const auto& n : a.children(group)) names.insert(n);
@@ -139,7 +147,7 @@ class Comparer {
       if (ka == h5::Kind::none) { add(path, "missing"); continue; }
       if (kb == h5::Kind::none) { add(path, "unexpected (not in the expected file)"); continue; }
       if (ka != kb) { add(path, "is a group in one file and a dataset in the other"); continue; }
-      if (ka == h5::Kind::group) { h5_group(a, b, path); continue; }
+      if (ka == h5::Kind::group) { h5_group(a, b, path, depth + 1); continue; }
       const auto ia = a.info(path), ib = b.info(path);
       h5_attrs(a, b, path);
       if (ia.shape != ib.shape) {
@@ -225,8 +233,21 @@ class Comparer {
 
  private:
   void add(const std::string& where, const std::string& what) { diffs_.push_back({where, what}); }
+  // Where the object at `path` lives in its file: the same for every hard link to it.
+  static std::string object_id(const h5::File& f, const std::string& path) {
+#if H5_VERSION_GE(1, 12, 0)
+    H5O_info2_t info;
+    if (H5Oget_info_by_name3(f.id(), path.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) return path;
+    return std::string(reinterpret_cast<const char*>(&info.token), sizeof info.token);
+#else
+    H5O_info_t info;
+    if (H5Oget_info_by_name2(f.id(), path.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) return path;
+    return std::to_string(info.addr);
+#endif
+  }
   const Options& opt_;
   Diffs diffs_;
+  std::set<std::string> visited_;
 };
 
 }  // namespace
@@ -244,17 +265,8 @@ std::vector<Difference> compare_files(const std::string& actual, const std::stri
   const bool ja = fa == io::Format::unknown && looks_json(actual, ba), jb = fb == io::Format::unknown && looks_json(expected, bb);
   Comparer c(opt);
   if (ja || jb) {
-    json a, b;
-    try {
-      a = json::parse(ba);
-    } catch (const json::exception& e) {
-      fail(Exit::data, na, std::string("not valid JSON: ") + e.what());
-    }
-    try {
-      b = json::parse(bb);
-    } catch (const json::exception& e) {
-      fail(Exit::data, nb, std::string("not valid JSON: ") + e.what());
-    }
+    // Depth-limited: the parser and json_values recurse once per nesting level.
+    const json a = limits::parse_json(ba, na), b = limits::parse_json(bb, nb);
     c.json_values("", a, b);
     return c.result();
   }

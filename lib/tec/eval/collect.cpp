@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "tec/core/error.hpp"
+#include "tec/core/limits.hpp"
 #include "tec/core/strings.hpp"
 #include "tec/io/bytes.hpp"
 
@@ -35,14 +36,11 @@ std::string scalar_text(const nlohmann::json& v) {
 }
 
 Record read_one(const std::string& path) {
-  const std::string text = io::read_all(path);
+  const std::string text = io::read_text(path, "a JSON summary");
   Record r;
   r.file = path;
-  try {
-    r.summary = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    fail(Exit::data, path, std::string("not JSON: ") + e.what());
-  }
+  // Depth-limited: nlohmann's parser, flatten and dump recurse once per nesting level.
+  r.summary = limits::parse_json(text, path);
   if (!r.summary.is_object()) fail(Exit::data, path, "not a JSON object (a tool's --summary)");
   r.flat = flatten(r.summary);
   return r;
@@ -56,8 +54,13 @@ bool natural_less(const std::string& a, const std::string& b) {
       std::size_t i2 = i, j2 = j;
       while (i2 < a.size() && std::isdigit(static_cast<unsigned char>(a[i2]))) ++i2;
       while (j2 < b.size() && std::isdigit(static_cast<unsigned char>(b[j2]))) ++j2;
-      const double x = std::stod(a.substr(i, i2 - i)), y = std::stod(b.substr(j, j2 - j));
-      if (x != y) return x < y;
+      // Compared as digit strings: a run of hundreds of digits is beyond a double (std::stod throws).
+      std::size_t ia = i, jb = j;
+      while (ia + 1 < i2 && a[ia] == '0') ++ia;
+      while (jb + 1 < j2 && b[jb] == '0') ++jb;
+      if (i2 - ia != j2 - jb) return i2 - ia < j2 - jb;
+      const int c = a.compare(ia, i2 - ia, b, jb, j2 - jb);
+      if (c != 0) return c < 0;
       i = i2, j = j2;
     } else {
       if (a[i] != b[j]) return a[i] < b[j];

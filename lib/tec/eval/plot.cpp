@@ -24,10 +24,11 @@ cairo_status_t append(void* closure, const unsigned char* data, unsigned int len
   return CAIRO_STATUS_SUCCESS;
 }
 
-// A drawing surface that ends as PNG or SVG bytes, written atomically to `path`.
+// A drawing surface that ends as PNG or SVG bytes, written to `out` (committed by its owner).
 class Canvas {
  public:
-  Canvas(const std::string& path, int w, int h) : path_(path), w_(w), h_(h) {
+  Canvas(io::AtomicOutput& out, int w, int h) : out_(out), path_(out.path()), w_(w), h_(h) {
+    const std::string& path = path_;
     const std::string ext = to_lower(path.substr(path.find_last_of('.') + 1));
     svg_ = ext == "svg";
     if (!svg_ && ext != "png") fail(Exit::usage, path, "figures are .png or .svg");
@@ -53,10 +54,11 @@ class Canvas {
     if (cairo_surface_status(surface_) != CAIRO_STATUS_SUCCESS) fail(Exit::io, path_, "cannot draw the figure");
     cairo_surface_destroy(surface_);
     surface_ = nullptr;
-    io::write_file_atomic(path_, bytes_);
+    out_.write(bytes_);
   }
 
  private:
+  io::AtomicOutput& out_;
   std::string path_, bytes_;
   int w_, h_;
   bool svg_ = false;
@@ -202,9 +204,9 @@ void polyline(cairo_t* cr, const Frame& f, const Eigen::VectorXd& v, double dt) 
 }
 }  // namespace
 
-void plot_metric(const std::string& path, const std::vector<LineSet>& sets, double dt, const std::string& ylabel,
+void plot_metric(io::AtomicOutput& out, const std::vector<LineSet>& sets, double dt, const std::string& ylabel,
                  const std::string& title) {
-  Canvas c(path, 900, 560);
+  Canvas c(out, 900, 560);
   cairo_t* cr = c.cr();
   double ymax = 0, tmax = 0;
   for (const LineSet& s : sets) {
@@ -247,10 +249,11 @@ void plot_metric(const std::string& path, const std::vector<LineSet>& sets, doub
   c.finish();
 }
 
-void plot_boxes(const std::string& path, const std::vector<Box>& boxes, const std::string& xlabel,
+void plot_boxes(io::AtomicOutput& out, const std::vector<Box>& boxes, const std::string& xlabel,
                 const std::string& ylabel, const std::string& title) {
+  const std::string& path = out.path();
   if (boxes.empty()) fail(Exit::usage, path, "no groups to draw");
-  Canvas c(path, 800, 520);
+  Canvas c(out, 800, 520);
   cairo_t* cr = c.cr();
   double ymax = 0;
   for (const Box& b : boxes)
@@ -296,8 +299,9 @@ void plot_boxes(const std::string& path, const std::vector<Box>& boxes, const st
   c.finish();
 }
 
-Render render_cloud(const std::string& path, const Points& points, const Eigen::VectorXd& value,
+Render render_cloud(io::AtomicOutput& out, const Points& points, const Eigen::VectorXd& value,
                     const std::vector<Eigen::Vector3d>& trajectory, Render r) {
+  const std::string& path = out.path();
   const Eigen::Index n = points.rows();
   if (n == 0) fail(Exit::data, path, "nothing to render: no points");
   const Eigen::RowVector3d mean = points.colwise().mean();
@@ -328,7 +332,7 @@ Render render_cloud(const std::string& path, const Points& points, const Eigen::
   const double dot = std::max(1.5, 0.8 * mean_spacing(points) * s);
   double lo = value.minCoeff(), hi = value.maxCoeff();
   if (!(hi > lo)) hi = lo + 1;
-  Canvas c(path, r.width, r.height);
+  Canvas c(out, r.width, r.height);
   cairo_t* cr = c.cr();
   std::vector<Eigen::Index> order(static_cast<std::size_t>(n));
   std::iota(order.begin(), order.end(), 0);
@@ -378,7 +382,8 @@ Render render_cloud(const std::string& path, const Points& points, const Eigen::
   return r;
 }
 
-void plot_xy(const std::string& path, const std::vector<XYLine>& lines, const XYAxes& ax) {
+void plot_xy(io::AtomicOutput& out, const std::vector<XYLine>& lines, const XYAxes& ax) {
+  const std::string& path = out.path();
   if (lines.empty()) fail(Exit::data, path, "nothing to draw: no record has both the x and the y key");
   const auto tx = [&](double v) { return ax.log_x ? std::log10(v) : v; };
   const auto ty = [&](double v) { return ax.log_y ? std::log10(v) : v; };
@@ -396,7 +401,7 @@ void plot_xy(const std::string& path, const std::vector<XYLine>& lines, const XY
   const double ylo = !ax.log_y && ymin >= 0 && ymin - pady < 0 ? 0.0 : ymin - pady;  // non-negative: from 0
   Frame f(xmin - padx, xmax + padx, ylo, ymax + pady, 900, 560);
   f.log_x = ax.log_x, f.log_y = ax.log_y;
-  Canvas c(path, 900, 560);
+  Canvas c(out, 900, 560);
   cairo_t* cr = c.cr();
   f.clip(cr);
   for (std::size_t g = 0; g < lines.size(); ++g) {
@@ -417,6 +422,35 @@ void plot_xy(const std::string& path, const std::vector<XYLine>& lines, const XY
   legend(cr, f, f.left + 12, f.left + 36, labels);
   f.axes(cr, ax.xlabel, ax.ylabel, ax.title);
   c.finish();
+}
+
+// The single-figure forms: the figure alone, committed at once.
+void plot_metric(const std::string& path, const std::vector<LineSet>& sets, double dt, const std::string& ylabel,
+                 const std::string& title) {
+  io::AtomicOutput out(path);
+  plot_metric(out, sets, dt, ylabel, title);
+  out.commit();
+}
+
+void plot_boxes(const std::string& path, const std::vector<Box>& boxes, const std::string& xlabel, const std::string& ylabel,
+                const std::string& title) {
+  io::AtomicOutput out(path);
+  plot_boxes(out, boxes, xlabel, ylabel, title);
+  out.commit();
+}
+
+Render render_cloud(const std::string& path, const Points& points, const Eigen::VectorXd& value,
+                    const std::vector<Eigen::Vector3d>& trajectory, Render r) {
+  io::AtomicOutput out(path);
+  const Render used = render_cloud(out, points, value, trajectory, std::move(r));
+  out.commit();
+  return used;
+}
+
+void plot_xy(const std::string& path, const std::vector<XYLine>& lines, const XYAxes& axes) {
+  io::AtomicOutput out(path);
+  plot_xy(out, lines, axes);
+  out.commit();
 }
 
 }  // namespace tec::eval

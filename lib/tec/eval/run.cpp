@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
+#include <utility>
 
 #include "tec/core/error.hpp"
 #include "tec/core/strings.hpp"
@@ -55,6 +56,8 @@ Run load_run(const std::string& path, bool need_basis) {
   for (const std::string& a : f.attr_names("/cover")) r.attrs[a] = f.attr("/cover", a);
   const std::vector<std::uint64_t> shape = f.info("/cover/x").shape;
   if (shape.size() != 3 || shape[2] != 3) fail(Exit::data, path, "/cover/x is not (T, A, 3)");
+  // Every metric reads the first and the last step of the first agent.
+  if (shape[0] == 0 || shape[1] == 0) fail(Exit::data, path, "/cover/x has no steps or no agents");
   r.steps = long(shape[0]);
   r.agents = std::size_t(shape[1]);
   r.x = triples(f, "/cover/x", r.steps, r.agents);
@@ -71,6 +74,11 @@ Run load_run(const std::string& path, bool need_basis) {
   r.c = f.read_vector("/cover/c", hint);
   r.u = f.read_vector("/cover/u", hint);
   r.remaining = f.read_vector("/cover/remaining", hint);
+  // Per-point fields, indexed by point in the metrics and the render.
+  for (const auto& [v, what] : {std::pair{&r.c, "/cover/c"}, std::pair{&r.u, "/cover/u"}, std::pair{&r.remaining, "/cover/remaining"}})
+    if (v->size() != r.points.rows()) fail(Exit::data, path, std::string(what) + " does not have one value per point");
+  if (need_basis && (r.phi.rows() != r.points.rows() || r.lambda.size() != r.phi.cols()))
+    fail(Exit::data, path, "/eigs/vectors is not one row per point and one column per value of /eigs/values");
   return r;
 }
 

@@ -1,6 +1,8 @@
 #include "tec/eval/track.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "tec/core/error.hpp"
 #include "tec/geometry/kdtree.hpp"
@@ -22,13 +24,26 @@ TrackSeries evaluate_track(const std::string& path, double radius) {
   std::vector<std::uint64_t> shape;
   const std::vector<double> contact = f.read_flat("/track/in_contact", shape);
   const Eigen::Index T = s.t.size();
+  if (T == 0) fail(Exit::data, path, "the log has no samples (/track/t is empty)");
   const bool has_normal = f.has("/track/contact_normal");
   const h5::RowMatrixXd CN = has_normal ? f.read_matrix("/track/contact_normal") : h5::RowMatrixXd(T, 3);
-  if (CN.rows() != T) fail(Exit::data, path, "/track/contact_normal has " + std::to_string(CN.rows()) + " samples, /track/t " + std::to_string(T));
+  // The loop below reads every series at every sample: each must have one row per sample.
+  for (const auto& [m, what] : {std::pair{&F, "/track/contact_force"}, std::pair{&C, "/track/contact_point"},
+                                std::pair{&L, "/track/line_point"}, std::pair{&N, "/track/line_normal"},
+                                std::pair{&CN, "/track/contact_normal"}})
+    if (m->rows() != T || m->cols() != 3)
+      fail(Exit::data, path, std::string(what) + " is " + std::to_string(m->rows()) + " × " + std::to_string(m->cols()) +
+                                 ", not " + std::to_string(T) + " × 3 (one row per sample of /track/t)");
+  if (contact.size() != std::size_t(T))
+    fail(Exit::data, path, "/track/in_contact has " + std::to_string(contact.size()) + " samples, /track/t " + std::to_string(T));
   s.force.resize(T), s.force_angle_deg.resize(T), s.distance.resize(T);
   s.axis_angle_deg = f.has("/track/axis_angle") ? f.read_vector("/track/axis_angle") : Eigen::VectorXd::Constant(T, NAN);
   if (s.axis_angle_deg.size() != T) fail(Exit::data, path, "/track/axis_angle has " + std::to_string(s.axis_angle_deg.size()) + " samples, /track/t " + std::to_string(T));
-  if (f.has_attr("/track", "force")) s.desired_force = f.attr("/track", "force").get<double>();
+  if (f.has_attr("/track", "force")) {
+    const nlohmann::json fd = f.attr("/track", "force");
+    if (!fd.is_number()) fail(Exit::data, path, "/track attribute force is not a number");
+    s.desired_force = fd.get<double>();
+  }
   s.contact.resize(std::size_t(T));
   long episodes = 0;
   double in_contact = 0;
@@ -72,6 +87,9 @@ TrackSeries evaluate_track(const std::string& path, double radius) {
 Eigen::Isometry3d log_to_cloud(const h5::File& f) {
   if (!f.has_attr("/track", "object_pose")) fail(Exit::data, f.name(), "no object_pose: not a tec-track simulate log");
   const nlohmann::json pose = f.attr("/track", "object_pose");
+  const auto number = [](const nlohmann::json& x) { return x.is_number() && std::isfinite(x.get<double>()); };
+  if (!pose.is_array() || pose.size() != 16 || !std::all_of(pose.begin(), pose.end(), number))
+    fail(Exit::data, f.name(), "/track attribute object_pose is not 16 numbers (a 4 × 4 pose)");
   Eigen::Matrix4d m;
   for (int k = 0; k < 16; ++k) m.data()[k] = pose[std::size_t(k)].get<double>();
   Eigen::Isometry3d P;

@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "tec/core/error.hpp"
+#include "tec/core/strings.hpp"
 #include "tec/geometry/kdtree.hpp"
 
 namespace tec {
@@ -37,6 +38,12 @@ Cloud voxel_average(const Cloud& c, double voxel) {
   const Eigen::Index n = c.size();
   if (n == 0) return c;
   const Eigen::RowVector3d lo = c.points.colwise().minCoeff().array() - 0.5 * voxel;
+  // Cell keys are int64 and exact only while cells per axis stay below 2^53.
+  const double cells = (c.points.colwise().maxCoeff() - lo).maxCoeff() / voxel;
+  if (!(cells < 9007199254740992.0))
+    fail(Exit::usage, "", "--voxel " + format_double(voxel) + " is too small for a cloud " +
+                              format_double((c.points.colwise().maxCoeff() - c.points.colwise().minCoeff()).maxCoeff()) +
+                              " across (more than 2^53 cells per axis)");
   std::vector<std::array<std::int64_t, 3>> cell(static_cast<std::size_t>(n));
   for (Eigen::Index i = 0; i < n; ++i)
     for (int k = 0; k < 3; ++k) cell[std::size_t(i)][std::size_t(k)] = std::int64_t(std::floor((c.points(i, k) - lo[k]) / voxel));

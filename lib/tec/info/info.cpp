@@ -1,10 +1,14 @@
 #include "tec/info/info.hpp"
 
+#include <hdf5.h>
+
 #include <algorithm>
 #include <filesystem>
+#include <set>
 #include <sstream>
 
 #include "tec/core/error.hpp"
+#include "tec/core/limits.hpp"
 #include "tec/core/strings.hpp"
 #include "tec/geometry/kdtree.hpp"
 #include "tec/io/bytes.hpp"
@@ -18,8 +22,23 @@ using nlohmann::json;
 
 json parsed_parameters(const std::string& text) {
   if (text.empty()) return nullptr;
+  // Nested too deep to parse without deep recursion: shown as text, like any non-JSON.
+  if (limits::json_depth(text) > limits::kMaxNesting) return json(text);
   json j = json::parse(text, nullptr, false);
   return j.is_discarded() ? json(text) : j;
+}
+
+// Where the object at `path` lives in its file: the same for every hard link to it.
+std::string object_id(const h5::File& f, const std::string& path) {
+#if H5_VERSION_GE(1, 12, 0)
+  H5O_info2_t info;
+  if (H5Oget_info_by_name3(f.id(), path.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) return path;
+  return std::string(reinterpret_cast<const char*>(&info.token), sizeof info.token);
+#else
+  H5O_info_t info;
+  if (H5Oget_info_by_name2(f.id(), path.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) return path;
+  return std::to_string(info.addr);
+#endif
 }
 
 json range_of(const Eigen::Ref<const Eigen::VectorXd>& v) {
@@ -54,7 +73,13 @@ json cloud_report(const Cloud& c, const Options& opt) {
   return r;
 }
 
-void walk_h5(const h5::File& f, const std::string& group, json& objects, const Options& opt) {
+// Hard links can make a group its own descendant or reach it by several paths: each group is
+// listed under its first path only, and nesting is bounded (the walk recurses per level).
+void walk_h5(const h5::File& f, const std::string& group, json& objects, const Options& opt, std::set<std::string>& seen,
+             int depth = 0) {
+  if (!seen.insert(object_id(f, group)).second) return;
+  if (depth > limits::kMaxNesting)
+    fail(Exit::data, f.name(), "HDF5 groups nested deeper than " + std::to_string(limits::kMaxNesting) + " levels at " + group.substr(0, 200));
   for (const std::string& child : f.children(group)) {
     const std::string path = (group == "/" ? "" : group) + "/" + child;
     json o;
@@ -81,7 +106,7 @@ void walk_h5(const h5::File& f, const std::string& group, json& objects, const O
     }
     if (!attrs.empty()) o["attrs"] = attrs;
     objects.push_back(o);
-    if (k == h5::Kind::group) walk_h5(f, path, objects, opt);
+    if (k == h5::Kind::group) walk_h5(f, path, objects, opt, seen, depth + 1);
   }
 }
 
@@ -91,7 +116,8 @@ json inspect_h5(const h5::File& f, const std::string& name, std::uintmax_t size,
   r["bytes"] = size;
   r["format"] = io::format_name(io::Format::hdf5);
   json objects = json::array();
-  walk_h5(f, "/", objects, opt);
+  std::set<std::string> seen;
+  walk_h5(f, "/", objects, opt, seen);
   r["hdf5"]["objects"] = objects;
   json root = json::object();
   for (const std::string& a : f.attr_names("/"))
@@ -108,11 +134,12 @@ json inspect_h5(const h5::File& f, const std::string& name, std::uintmax_t size,
 json inspect(const std::string& path, const Options& opt) {
   const std::string name = display_input(path);
   // A named HDF5 file is opened in place: eigenvector files run to gigabytes.
-  if (path != "-") {
+  if (io::is_regular_file(path)) {
     const io::Format f = opt.format != io::Format::unknown ? opt.format : io::detect_input_format(path, io::read_head(path, 4096));
     if (f == io::Format::hdf5) return inspect_h5(h5::File::open(path), name, std::filesystem::file_size(path), opt);
   }
-  const std::string bytes = io::read_all(path);
+  // A stream (stdin, a FIFO, /dev/zero) once, bounded: an unknown start fails at once.
+  const std::string bytes = io::is_regular_file(path) ? io::read_all(path) : io::read_all(path, io::cloud_stream_limits(path, opt.format));
   const io::Format fmt = opt.format != io::Format::unknown ? opt.format : io::detect_input_format(path, bytes.substr(0, 4096));
   if (fmt == io::Format::hdf5) return inspect_h5(h5::File::from_image(bytes, name, false), name, bytes.size(), opt);
   json r;

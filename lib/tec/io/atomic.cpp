@@ -50,6 +50,20 @@ std::string folder_of(const std::string& path) {
   return path.substr(0, slash);
 }
 
+// "<path>.tmp.<pid>" beside the output; when that name would pass the folder's name limit
+// (a 250-character output name), a short ".tec-<pid>-<n>.tmp" in the same folder instead.
+std::string temp_name_for(const std::string& path, const std::string& dir) {
+  static std::atomic<unsigned> count{0};
+  const std::string suffix = ".tmp." + std::to_string(::getpid());
+  const auto slash = path.find_last_of('/');
+  const std::size_t base = path.size() - (slash == std::string::npos ? 0 : slash + 1);
+  long name_max = ::pathconf(dir.c_str(), _PC_NAME_MAX);
+  if (name_max <= 0) name_max = 255;
+  if (base + suffix.size() <= std::size_t(name_max)) return path + suffix;
+  const std::string prefix = slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
+  return prefix + ".tec-" + std::to_string(::getpid()) + "-" + std::to_string(count++) + ".tmp";
+}
+
 }  // namespace
 
 void install_signal_cleanup() {
@@ -84,7 +98,7 @@ AtomicOutput::AtomicOutput(std::string path) : path_(std::move(path)) {
   const std::string dir = folder_of(path_);
   if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
     fail(Exit::cant_create, path_, "cannot create output: folder '" + dir + "' does not exist");
-  temp_ = path_ + ".tmp." + std::to_string(::getpid());
+  temp_ = temp_name_for(path_, dir);
   slot_ = claim_slot(temp_);
   const int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (fd < 0) {

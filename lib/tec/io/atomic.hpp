@@ -1,5 +1,6 @@
 #pragma once
-// Outputs appear whole or not at all: bytes go to "<path>.tmp.<pid>" in the target folder and
+// Outputs appear whole or not at all: bytes go to "<path>.tmp.<pid>" in the target folder
+// (".tec-<pid>-<n>.tmp" there when that name would be too long) and
 // are renamed over <path> on commit(). Destruction without commit, an exception, SIGINT or
 // SIGTERM remove the temporary, and an existing <path> stays untouched. "-" is stdout: bytes
 // are held in memory and written only on commit, so a failed run prints no partial data.

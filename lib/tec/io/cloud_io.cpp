@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "tec/core/error.hpp"
+#include "tec/core/limits.hpp"
 #include "tec/io/atomic.hpp"
 #include "tec/io/bytes.hpp"
 
@@ -24,13 +25,36 @@ Format detect_input_format(const std::string& path, const std::string& head) {
   return by_bytes;
 }
 
+ReadLimits cloud_stream_limits(const std::string& path, Format forced) {
+  ReadLimits lim;
+  lim.what = "a point cloud stream";
+  lim.check_head = [path, forced](std::string_view head) -> std::size_t {
+    const Format f = forced != Format::unknown ? forced : detect_input_format(path, std::string(head.substr(0, 4096)));
+    if (f == Format::unknown) fail_unknown_format(display_input(path), head.empty());
+    // Text clouds have lines; binary PLY/HDF5/PCD bodies need not.
+    if (f == Format::xyz || f == Format::csv || f == Format::obj || f == Format::off) return limits::kMaxLine;
+    if ((f == Format::ply || f == Format::pcd) && head.size() >= limits::kMaxHeader && head.find("end_header") == std::string_view::npos &&
+        head.find("\nDATA ") == std::string_view::npos)
+      fail(Exit::data, display_input(path), "no end of header in the first " + std::to_string(limits::kMaxHeader >> 20) + " MiB");
+    return 0;
+  };
+  return lim;
+}
+
+void fail_unknown_format(const std::string& name, bool empty) {
+  if (empty) fail(Exit::data, name, "empty file");
+  fail(Exit::data, name, "unknown format (expected PLY, HDF5, PCD, XYZ/CSV, OBJ, STL, OFF or glTF)");
+}
+
 Cloud read_cloud(const std::string& path, const ReadOptions& opt) {
   // A named HDF5 file is opened in place: no copy of what may be gigabytes of eigenvectors.
-  if (path != "-") {
+  // Anything else that is not a regular file (stdin, a FIFO, <(…)) is read once, whole.
+  if (is_regular_file(path)) {
     const Format f = opt.format != Format::unknown ? opt.format : detect_input_format(path, read_head(path, 4096));
     if (f == Format::hdf5) return read_cloud_h5(h5::File::open(path), !opt.allow_nonfinite);
+    return parse_cloud(read_all(path), path, opt.format, !opt.allow_nonfinite);
   }
-  return parse_cloud(read_all(path), path, opt.format, !opt.allow_nonfinite);
+  return parse_cloud(read_all(path, cloud_stream_limits(path, opt.format)), path, opt.format, !opt.allow_nonfinite);
 }
 
 Cloud parse_cloud(const std::string& bytes, const std::string& path, Format f, bool require_finite) {
@@ -52,8 +76,7 @@ Cloud parse_cloud(const std::string& bytes, const std::string& path, Format f, b
     case Format::glb: return read_mesh(bytes, path, f, require_finite);
     case Format::unknown: break;
   }
-  if (bytes.empty()) fail(Exit::data, name, "empty file");
-  fail(Exit::data, name, "unknown format (expected PLY, HDF5, PCD, XYZ/CSV, OBJ, STL, OFF or glTF)");
+  fail_unknown_format(name, bytes.empty());
 }
 
 Format output_format(const std::string& path, const WriteOptions& opt) {
@@ -70,6 +93,7 @@ void write_h5(AtomicOutput& out, const std::function<void(h5::File&)>& fill) {
     out.write(h.image());
   } else {
     h5::File h = h5::File::create(out.temp_path());
+    h.set_name(display_output(out.path()));
     fill(h);
     h.close();
   }

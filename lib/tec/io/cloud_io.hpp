@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "tec/io/bytes.hpp"
 #include "tec/io/cloud.hpp"
 #include "tec/io/format.hpp"
 #include "tec/io/h5.hpp"
@@ -30,6 +31,10 @@ Cloud parse_cloud(const std::string& bytes, const std::string& path, Format f = 
                   bool require_finite = true);
 // The format read_cloud would use for this input (reads the head of the file when needed).
 Format detect_input_format(const std::string& path, const std::string& head);
+// Bounds for reading a cloud from a stream (stdin, a FIFO): an unrecognisable start fails at
+// once, text formats get a longest line, PLY/PCD a header size.
+ReadLimits cloud_stream_limits(const std::string& path, Format forced);
+[[noreturn]] void fail_unknown_format(const std::string& name, bool empty);
 void write_cloud(const std::string& path, const Cloud& c, const WriteOptions& opt = {});
 Format output_format(const std::string& path, const WriteOptions& opt);
 // $TMPDIR, or /tmp when unset or empty: where libraries that need a named file get one.

@@ -101,15 +101,16 @@ void run_convert_command(const ConvertCommand& c, cli::Tool& tool) {
   // HDF5 is opened as a file, so that its datasets beyond the cloud can be carried too.
   std::string bytes;
   Format in_format = ro.format;
+  // A stream (stdin, a FIFO, <(…)) is read once, whole: a second open would block or find it empty.
+  const bool stream = !is_regular_file(c.input);
+  if (stream) bytes = read_all(c.input, cloud_stream_limits(c.input, in_format));
   if (in_format == Format::unknown)
-    in_format = c.input == "-" ? detect_input_format("-", (bytes = read_all("-")).substr(0, 4096))
-                               : detect_input_format(c.input, read_head(c.input, 4096));
+    in_format = stream ? detect_input_format(c.input, bytes.substr(0, 4096)) : detect_input_format(c.input, read_head(c.input, 4096));
   Cloud cloud;
   Carried carried;
   if (in_format == Format::hdf5) {
-    if (c.input == "-" && bytes.empty()) bytes = read_all("-");
-    if (c.input == "-" && bytes.empty()) fail(Exit::data, name, "empty file");
-    const h5::File f = c.input == "-" ? h5::File::from_image(bytes, name, false) : h5::File::open(c.input);
+    if (stream && bytes.empty()) fail(Exit::data, name, "empty file");
+    const h5::File f = stream ? h5::File::from_image(bytes, name, false) : h5::File::open(c.input);
     cloud = read_cloud_h5(f);
     if (out_format == Format::hdf5) {  // HDF5 to HDF5: every group as it was, the drops left out
       tool.mark("read");
@@ -134,7 +135,7 @@ void run_convert_command(const ConvertCommand& c, cli::Tool& tool) {
     carried = carry_per_point(f, cloud, c.drop);
   } else {
     if (!c.drop.empty()) fail(Exit::usage, name, "--drop names HDF5 datasets; this input is " + std::string(format_name(in_format)));
-    cloud = c.input == "-" ? parse_cloud(bytes, "-", in_format) : read_cloud(c.input, ro);
+    cloud = stream ? parse_cloud(bytes, c.input, in_format, !ro.allow_nonfinite) : read_cloud(c.input, ro);
   }
   tool.mark("read");
   tool.stamp(cloud, true);  // a conversion: the file's comments stay

@@ -1,7 +1,10 @@
 #include "tec/io/h5.hpp"
 
 #include <hdf5.h>
+#include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -32,10 +35,25 @@ std::string hdf5_reason() {
       },
       &msg);
   H5Eclear2(H5E_DEFAULT);
-  return msg.empty() ? "HDF5 call failed" : msg;
+  if (msg.empty()) return "HDF5 call failed";
+  // The file drivers' messages span lines and carry the time of day ("file write failed:
+  // time = …, filename = …, errno = 28, error message = 'No space left on device', …"): one
+  // line, the same for every run.
+  const std::string tag = "error message = '";
+  if (const auto at = msg.find(tag); at != std::string::npos) {
+    const auto end = msg.find('\'', at + tag.size());
+    const std::string head = msg.substr(0, msg.find(':'));
+    msg = head + ": " + msg.substr(at + tag.size(), end == std::string::npos ? std::string::npos : end - at - tag.size());
+  }
+  for (char& c : msg)
+    if (c == '\n' || c == '\r') c = ' ';
+  return msg;
 }
 
+std::atomic<bool> g_write_failed{false};
+
 [[noreturn]] void h5fail(const std::string& file, const std::string& what, Exit code = Exit::io) {
+  if (code == Exit::io) g_write_failed = true;
   fail(code, file, what + " (" + hdf5_reason() + ")");
 }
 
@@ -112,21 +130,105 @@ bool is_numeric(hid_t type) {
 
 }  // namespace
 
+void check_global_heaps(const char* bytes, std::size_t size, const std::string& name) {
+  // Global heap collection (HDF5 file format spec, III.E): "GCOL", version 1, 3 reserved
+  // bytes, the collection size (8 bytes: tec and h5py files use 8-byte lengths), then objects:
+  // index (2), reference count (2), reserved (4), size (8), data padded to 8 bytes; index 0 is
+  // the free space, whose size is the rest of the collection.
+  static const char kSignature[8] = {'G', 'C', 'O', 'L', 1, 0, 0, 0};
+  const auto u64 = [&](std::size_t at) {
+    std::uint64_t v = 0;
+    for (int b = 7; b >= 0; --b) v = (v << 8) | static_cast<unsigned char>(bytes[at + std::size_t(b)]);
+    return v;
+  };
+  const auto bad = [&](std::size_t at, const std::string& what) {
+    fail(Exit::data, name, "damaged HDF5 file: the global heap (variable-length strings) at byte " + std::to_string(at) +
+                               " " + what);
+  };
+  for (const char* hit = bytes; size >= 16;) {
+    hit = static_cast<const char*>(memmem(hit, std::size_t(bytes + size - hit), kSignature, sizeof kSignature));
+    if (!hit || std::size_t(hit - bytes) + 16 > size) break;
+    const std::size_t at = std::size_t(hit - bytes);
+    const std::uint64_t length = u64(at + 8);
+    if (length < 4096 || length > size - at) bad(at, "declares " + std::to_string(length) + " bytes, past the end of the file");
+    const std::size_t end = at + std::size_t(length);
+    std::vector<bool> seen(65536, false);
+    for (std::size_t p = at + 16; p + 16 <= end;) {
+      const unsigned index = static_cast<unsigned char>(bytes[p]) | (unsigned(static_cast<unsigned char>(bytes[p + 1])) << 8);
+      const std::uint64_t object = u64(p + 8);
+      if (index == 0) {
+        if (object != end - p) bad(at, "has a free-space entry of " + std::to_string(object) + " bytes where " + std::to_string(end - p) + " remain");
+        break;
+      }
+      if (seen[index]) bad(at, "holds object " + std::to_string(index) + " twice");
+      seen[index] = true;
+      const std::uint64_t padded = (object + 7) / 8 * 8;
+      if (object > end - p - 16 || padded > end - p - 16)
+        bad(at, "has object " + std::to_string(index) + " of " + std::to_string(object) + " bytes, larger than its collection");
+      p += 16 + std::size_t(padded);
+    }
+    hit += 8;
+  }
+}
+
+void File::check_heaps() const {
+  if (heaps_checked_) return;
+  heaps_checked_ = true;
+  if (path_.empty()) return;
+  const int fd = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return;  // HDF5 has it open: a failure here is not the file's
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && st.st_size > 0) {
+    void* map = ::mmap(nullptr, std::size_t(st.st_size), PROT_READ, MAP_PRIVATE, fd, 0);
+    if (map != MAP_FAILED) {
+      struct Unmap {
+        void* p;
+        std::size_t n;
+        ~Unmap() { ::munmap(p, n); }
+      } unmap{map, std::size_t(st.st_size)};
+      ::close(fd);
+      check_global_heaps(static_cast<const char*>(map), std::size_t(st.st_size), name_);
+      return;
+    }
+  }
+  ::close(fd);
+}
+
+bool write_failed() { return g_write_failed; }
+
 bool is_hdf5(const std::string& b) { return b.size() >= 8 && std::memcmp(b.data(), "\x89HDF\r\n\x1a\n", 8) == 0; }
 
 File File::open(const std::string& path, bool writable) {
   quiet();
-  if (path == "-") return from_image(io::read_all("-"), "<stdin>", writable);
+  if (path == "-") {
+    io::ReadLimits lim;
+    lim.what = "an HDF5 stream";
+    lim.check_head = [](std::string_view head) -> std::size_t {
+      if (!is_hdf5(std::string(head.substr(0, 8)))) fail(Exit::data, "<stdin>", head.empty() ? "empty input" : "not an HDF5 file");
+      return 0;
+    };
+    return from_image(io::read_all("-", lim), "<stdin>", writable);
+  }
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) fail(Exit::no_input, path, std::string("cannot open: ") + std::strerror(errno));
   if (S_ISDIR(st.st_mode)) fail(Exit::no_input, path, "is a directory, not a file");
+  if (!S_ISREG(st.st_mode)) {
+    // A FIFO or device: read once into memory (HDF5 seeks, and a second open would block).
+    io::ReadLimits lim;
+    lim.what = "an HDF5 stream";
+    lim.check_head = [&](std::string_view head) -> std::size_t {
+      if (!is_hdf5(std::string(head.substr(0, 8)))) fail(Exit::data, path, head.empty() ? "empty file" : "not an HDF5 file");
+      return 0;
+    };
+    return from_image(io::read_all(path, lim), path, writable);
+  }
   if (H5Fis_hdf5(path.c_str()) <= 0) {
     H5Eclear2(H5E_DEFAULT);
     fail(Exit::data, path, st.st_size == 0 ? "empty file" : "not an HDF5 file");
   }
   hid_t id = H5Fopen(path.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT);
   if (id < 0) h5fail(path, writable ? "cannot open HDF5 file for writing" : "corrupt HDF5 file", writable ? Exit::cant_create : Exit::data);
-  return File(id, path);
+  return File(id, path, path);
 }
 
 File File::create(const std::string& path) {
@@ -148,6 +250,7 @@ File File::from_image(const std::string& bytes, const std::string& name, bool wr
   quiet();
   if (bytes.empty()) fail(Exit::data, name, "empty input");
   if (!is_hdf5(bytes)) fail(Exit::data, name, "not an HDF5 file");
+  check_global_heaps(bytes.data(), bytes.size(), name);
   Handle fapl = memory_fapl();
   if (H5Pset_file_image(fapl.get(), const_cast<char*>(bytes.data()), bytes.size()) < 0)
     h5fail(name, "cannot load HDF5 image", Exit::internal);
@@ -156,10 +259,15 @@ File File::from_image(const std::string& bytes, const std::string& name, bool wr
   return File(id, name);
 }
 
-File::File(File&& o) noexcept : id_(o.id_), name_(std::move(o.name_)) { o.id_ = -1; }
+File::File(File&& o) noexcept
+    : id_(o.id_), name_(std::move(o.name_)), path_(std::move(o.path_)), heaps_checked_(o.heaps_checked_) {
+  o.id_ = -1;
+}
 File& File::operator=(File&& o) noexcept {
   std::swap(id_, o.id_);
   std::swap(name_, o.name_);
+  std::swap(path_, o.path_);
+  std::swap(heaps_checked_, o.heaps_checked_);
   return *this;
 }
 File::~File() {
@@ -314,6 +422,26 @@ Hid File::open_dataset(const std::string& path, const std::string& hint) const {
 
 namespace {
 
+// A header can declare any shape: before allocating for it, the bytes the file really holds
+// for the dataset must account for it (a 1.4 KB file declaring 10⁸ points would otherwise
+// cost gigabytes and minutes of fill values). Compressed data may hold up to deflate's
+// 1032:1 ratio.
+void check_declared_size(hid_t ds, hid_t type, hsize_t values, const std::string& file, const std::string& path) {
+  if (values == 0) return;
+  const std::size_t element = std::max<std::size_t>(H5Tget_size(type), 1);
+  if (values > (hsize_t(1) << 60) / element)
+    fail(Exit::data, file, "dataset '" + path + "' declares " + std::to_string(values) + " values, more than any file holds");
+  const double declared = double(values) * double(element);
+  const double stored = double(H5Dget_storage_size(ds));
+  Handle dcpl(H5Dget_create_plist(ds));
+  const int filters = dcpl.ok() ? H5Pget_nfilters(dcpl.get()) : 0;
+  const double room = filters > 0 ? stored * 1100 + double(1 << 20) : stored;
+  if (declared > room)
+    fail(Exit::data, file, "dataset '" + path + "' declares " + std::to_string(values) + " values (" +
+                               std::to_string(std::uint64_t(declared)) + " bytes) but the file stores " +
+                               std::to_string(std::uint64_t(stored)) + " bytes for it (truncated or damaged)");
+}
+
 template <typename T>
 std::vector<T> read_all_values(hid_t ds, hid_t mem_type, const std::string& file, const std::string& path,
                                std::vector<hsize_t>& dims) {
@@ -324,7 +452,11 @@ std::vector<T> read_all_values(hid_t ds, hid_t mem_type, const std::string& file
   dims.assign(std::max(rank, 0), 0);
   if (rank > 0) H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
   hsize_t total = 1;
-  for (auto d : dims) total *= d;
+  for (auto d : dims) {
+    if (d != 0 && total > (hsize_t(1) << 62) / d) fail(Exit::data, file, "dataset '" + path + "' declares an impossible shape");
+    total *= d;
+  }
+  check_declared_size(ds, type.get(), total, file, path);
   std::vector<T> out(total);
   if (total > 0 && H5Dread(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
     h5fail(file, "cannot read dataset '" + path + "'", Exit::data);
@@ -354,6 +486,12 @@ Eigen::VectorXd File::read_vector(const std::string& path, const std::string& hi
 
 std::vector<std::int64_t> File::read_i64(const std::string& path, const std::string& hint) const {
   Handle d(open_dataset(path, hint));
+  {
+    // Indices and counts: a float 2.7 converted to 2 would be silently wrong.
+    Handle type(H5Dget_type(d.get()));
+    if (H5Tget_class(type.get()) == H5T_FLOAT)
+      fail(Exit::data, name_, "dataset '" + path + "' holds floating-point values where integers are expected");
+  }
   std::vector<hsize_t> dims;
   return read_all_values<std::int64_t>(d.get(), H5T_NATIVE_INT64, name_, path, dims);
 }
@@ -366,6 +504,7 @@ std::vector<std::string> File::read_strings(const std::string& path) const {
   const auto n = std::size_t(std::max<hssize_t>(H5Sget_simple_extent_npoints(space.get()), 0));
   std::vector<std::string> out;
   if (H5Tis_variable_str(type.get()) > 0) {
+    check_heaps();
     Handle mem = string_type();
     H5Tset_cset(mem.get(), H5Tget_cset(type.get()));  // HDF5 converts no character sets
     std::vector<char*> p(n, nullptr);
@@ -376,6 +515,7 @@ std::vector<std::string> File::read_strings(const std::string& path) const {
     return out;
   }
   const std::size_t size = H5Tget_size(type.get());
+  check_declared_size(d.get(), type.get(), n, name_, path);
   std::string buf(n * size, '\0');
   Handle mem(H5Tcopy(H5T_C_S1));
   H5Tset_size(mem.get(), size);
@@ -441,6 +581,9 @@ Eigen::SparseMatrix<double> File::read_csc(const std::string& group, const std::
   trip.reserve(indices.size());
   for (std::int64_t c = 0; c < cols; ++c) {
     if (indptr[c + 1] < indptr[c]) fail(Exit::data, name_, where + "indptr decreases");
+    if (indptr[c + 1] > std::int64_t(indices.size()))
+      fail(Exit::data, name_, where + "indptr[" + std::to_string(c + 1) + "] = " + std::to_string(indptr[c + 1]) +
+                                  " is past the " + std::to_string(indices.size()) + " non-zeros");
     for (std::int64_t k = indptr[c]; k < indptr[c + 1]; ++k) {
       if (indices[k] < 0 || indices[k] >= rows) fail(Exit::data, name_, where + "row index out of range");
       trip.emplace_back(int(indices[k]), int(c), data[k]);
@@ -523,6 +666,7 @@ nlohmann::json File::attr(const std::string& obj, const std::string& attr) const
   if (cls == H5T_STRING) {
     if (n != 1) return nullptr;
     if (H5Tis_variable_str(type.get()) > 0) {
+      check_heaps();
       Handle mem = string_type();
       H5Tset_cset(mem.get(), H5Tget_cset(type.get()));
       char* p = nullptr;

@@ -90,13 +90,22 @@ class File {
   std::optional<double> attr_double(const std::string& obj, const std::string& attr) const;
 
  private:
-  File(Hid id, std::string name) : id_(id), name_(std::move(name)) {}
+  File(Hid id, std::string name, std::string path = {}) : id_(id), name_(std::move(name)), path_(std::move(path)) {}
   Hid open_dataset(const std::string& path, const std::string& hint) const;
+  // Refuses the file if a global heap collection (where variable-length strings live) is
+  // inconsistent: libhdf5 1.10 loops forever or overruns its buffers on such heaps.
+  void check_heaps() const;
   void write_raw(const std::string& path, Hid file_type, Hid mem_type, const void* data,
                  const std::vector<std::uint64_t>& dims);
   Hid id_ = -1;
   std::string name_;
+  std::string path_;  // the file on disk, for the heap check; empty for images (checked on load)
+  mutable bool heaps_checked_ = false;
 };
+
+// The global heap collections of an HDF5 file's bytes are consistent (each object inside its
+// collection, the free space exactly the rest); otherwise Exit::data naming `name`.
+void check_global_heaps(const char* bytes, std::size_t size, const std::string& name);
 
 // A dataset that grows along its first axis, chunked, so long runs stream to disk.
 class Series {
@@ -121,6 +130,10 @@ class Series {
   std::vector<double> buffer_;
   Hid ds_ = -1;
 };
+
+// True once a write or flush failed (a full disk): libhdf5 1.10 may then crash in its exit
+// handler while closing what the failure left open, so the tools end by _exit instead.
+bool write_failed();
 
 // True when the bytes start with the HDF5 signature (at offset 0; user blocks are not used).
 bool is_hdf5(const std::string& bytes_prefix);

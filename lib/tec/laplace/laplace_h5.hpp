@@ -21,7 +21,10 @@ struct Description {
 };
 
 void write_laplacian(h5::File& f, const Result& r, const Description& d);
-// Reads /laplacian/C and /laplacian/M; a missing group says which tool makes it.
+// Refuses (Exit::data, naming file) an operator that is not a Laplacian's: NaN/Inf, M not
+// positive, C not symmetric to 1e-10 of its largest entry.
+void check_operator(const Eigen::SparseMatrix<double>& C, const Eigen::VectorXd& M, const std::string& file);
+// Reads /laplacian/C and /laplacian/M (checked as above); a missing group says which tool makes it.
 Stored read_laplacian(const h5::File& f);
 
 }  // namespace tec::laplace

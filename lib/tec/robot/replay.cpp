@@ -1,9 +1,12 @@
 #include "tec/robot/replay.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <tuple>
 
 #include "tec/core/error.hpp"
+#include "tec/core/limits.hpp"
 #include "tec/core/strings.hpp"
 #include "tec/io/bytes.hpp"
 #include "tec/io/cloud_io.hpp"
@@ -22,7 +25,10 @@ std::vector<std::string> cells(const std::string& line) {
 }
 
 Log read_csv(const std::string& path, int dof) {
-  std::istringstream in(io::read_all(path));
+  io::ReadLimits lim;  // a long log may be large, but it has lines
+  lim.max_line = limits::kMaxLine;
+  lim.what = "a replay log";
+  std::istringstream in(io::read_all(path, lim));
   std::string line;
   std::size_t row = 0;
   std::vector<std::string> header;
@@ -103,21 +109,38 @@ Log read_h5(const std::string& path, int dof) {
   const std::string hint = "a tec-track log has /track/t, q, dq, wrench_measured";
   Log L;
   L.t = f.read_vector("/track/t", hint);
+  const Eigen::Index T = L.t.size();
+  // Checked before any other dataset is looked at: an empty log has nothing to replay, and
+  // every later step indexes sample 0 and T - 1.
+  if (T == 0) fail(Exit::data, path, "the log has no samples (/track/t is empty)");
   L.q = f.read_matrix("/track/q", hint);
   L.dq = f.read_matrix("/track/dq", hint);
   L.wrench = f.read_matrix("/track/wrench_measured", hint);
   if (f.has("/track/tau_applied")) L.tau_applied = f.read_matrix("/track/tau_applied");
-  if (f.has("/track/line_point")) L.line_point = f.read_matrix("/track/line_point"), L.line_normal = f.read_matrix("/track/line_normal");
-  const Eigen::Index T = L.t.size();
+  if (f.has("/track/line_point") || f.has("/track/line_normal")) {
+    const std::string both = "the target line needs both /track/line_point and /track/line_normal";
+    L.line_point = f.read_matrix("/track/line_point", both);
+    L.line_normal = f.read_matrix("/track/line_normal", both);
+  }
   if (L.q.cols() != dof)
     fail(Exit::data, path, "/track/q has " + std::to_string(L.q.cols()) + " joints for a robot of " + std::to_string(dof));
-  for (auto [m, what, cols] : {std::tuple{&L.q, "/track/q", Eigen::Index(dof)}, std::tuple{&L.dq, "/track/dq", Eigen::Index(dof)},
-                               std::tuple{&L.wrench, "/track/wrench_measured", Eigen::Index(6)}})
+  // Every per-sample dataset must have exactly T rows: the replay indexes them all by sample.
+  std::vector<std::tuple<const Eigen::MatrixXd*, const char*, Eigen::Index>> shapes = {
+      {&L.q, "/track/q", dof}, {&L.dq, "/track/dq", dof}, {&L.wrench, "/track/wrench_measured", 6}};
+  if (f.has("/track/tau_applied")) shapes.emplace_back(&L.tau_applied, "/track/tau_applied", dof);
+  if (f.has("/track/line_point") || f.has("/track/line_normal")) {
+    shapes.emplace_back(&L.line_point, "/track/line_point", 3);
+    shapes.emplace_back(&L.line_normal, "/track/line_normal", 3);
+  }
+  for (const auto& [m, what, cols] : shapes)
     if (m->rows() != T || m->cols() != cols)
-      fail(Exit::data, path, std::string(what) + " is not " + std::to_string(T) + " × " + std::to_string(cols));
-  for (Eigen::Index r = 0; r < T; ++r)
-    if (!L.q.row(r).allFinite() || !L.dq.row(r).allFinite() || !L.wrench.row(r).allFinite() || !std::isfinite(L.t[r]))
-      fail(Exit::data, path, "sample " + std::to_string(r) + ": a value is not finite");
+      fail(Exit::data, path, std::string(what) + " is " + std::to_string(m->rows()) + " × " + std::to_string(m->cols()) +
+                                 ", not " + std::to_string(T) + " × " + std::to_string(cols) + " (one row per sample of /track/t)");
+  for (Eigen::Index r = 0; r < T; ++r) {
+    bool finite = std::isfinite(L.t[r]);
+    for (const auto& [m, what, cols] : shapes) finite = finite && m->row(r).allFinite();
+    if (!finite) fail(Exit::data, path, "sample " + std::to_string(r) + ": a value is not finite");
+  }
   return L;
 }
 
@@ -143,6 +166,7 @@ CoverLines read_cover_lines(const h5::File& f, int agent) {
   if (shape.size() != 3 || shape[2] != 3 || nshape != shape) fail(Exit::data, f.name(), "/cover/projected is not (T, A, 3)");
   if (agent < 0 || std::uint64_t(agent) >= shape[1])
     fail(Exit::usage, f.name(), "has " + std::to_string(shape[1]) + " agents, no agent " + std::to_string(agent));
+  if (shape[0] == 0) fail(Exit::data, f.name(), "/cover/projected has no steps");
   const auto T = Eigen::Index(shape[0]), A = Eigen::Index(shape[1]);
   c.point.resize(T, 3);
   c.normal.resize(T, 3);
@@ -151,15 +175,31 @@ CoverLines read_cover_lines(const h5::File& f, int agent) {
       c.point(t, k) = p[std::size_t((t * A + agent) * 3 + k)];
       c.normal(t, k) = n[std::size_t((t * A + agent) * 3 + k)];
     }
-  if (f.has_attr("/cover", "dt")) c.dt = f.attr("/cover", "dt").get<double>();
+  if (f.has_attr("/cover", "dt")) {
+    const nlohmann::json dt = f.attr("/cover", "dt");
+    // --line-by time divides by it.
+    if (!dt.is_number() || !(dt.get<double>() > 0) || !std::isfinite(dt.get<double>()))
+      fail(Exit::data, f.name(), "/cover attribute dt is not a positive number of seconds");
+    c.dt = dt.get<double>();
+  }
   return c;
 }
 
 ReplayResult replay(const Log& log, ContactController& c, const CoverLines* lines, LineBy by, double contact_threshold) {
   const Eigen::Index T = log.t.size();
   const int N = c.chain().dof();
-  if (by == LineBy::log && log.line_point.rows() != T) fail(Exit::data, log.name, "the log has no px py pz nx ny nz columns for the target line");
+  // read_log guarantees these for its logs; a Log built in memory is checked here, since the
+  // loop below indexes every sample of every series.
+  if (T == 0) fail(Exit::data, log.name, "the log has no samples");
+  const auto per_sample = [&](const Eigen::MatrixXd& m, Eigen::Index cols) { return m.rows() == T && m.cols() == cols; };
+  if (!per_sample(log.q, N) || !per_sample(log.dq, N) || !per_sample(log.wrench, 6) ||
+      (log.tau_applied.size() && !per_sample(log.tau_applied, N)))
+    fail(Exit::data, log.name, "the log's series do not all have one row per sample");
+  if (by == LineBy::log && !(per_sample(log.line_point, 3) && per_sample(log.line_normal, 3)))
+    fail(Exit::data, log.name, "the log has no px py pz nx ny nz columns for the target line");
   if (by != LineBy::log && !lines) fail(Exit::usage, "", "give the target lines: --cover FILE, or --line-by log");
+  if (by != LineBy::log && (lines->point.rows() == 0 || lines->normal.rows() != lines->point.rows() || !(lines->dt > 0)))
+    fail(Exit::data, "", "the coverage run has no target lines");
   ReplayResult r;
   for (Eigen::MatrixXd* m : {&r.w_line, &r.w_damping, &r.w_force}) m->resize(T, 6);
   r.tau.resize(T, N);
@@ -178,8 +218,9 @@ ReplayResult replay(const Log& log, ContactController& c, const CoverLines* line
       line.normal = log.line_normal.row(s).transpose();
     } else {
       const Eigen::Index steps = lines->point.rows();
-      Eigen::Index k = by == LineBy::index ? s : Eigen::Index(std::floor((log.t[s] - log.t[0]) / lines->dt));
-      k = std::clamp<Eigen::Index>(k, 0, steps - 1);
+      // Clamped as a double: a long log over a short dt must not overflow the integer.
+      const double at = by == LineBy::index ? double(s) : std::floor((log.t[s] - log.t[0]) / lines->dt);
+      const Eigen::Index k = at >= double(steps - 1) ? steps - 1 : at > 0 ? Eigen::Index(at) : 0;
       line.point = lines->point.row(k).transpose();
       line.normal = lines->normal.row(k).transpose();
     }
@@ -203,7 +244,7 @@ ReplayResult replay(const Log& log, ContactController& c, const CoverLines* line
     saturated_samples += any;
     const double dt = s + 1 < T ? log.t[s + 1] - log.t[s] : 0;
     if (log.wrench.row(s).tail<3>().norm() > contact_threshold) contact += dt;  // in contact: a measured force
-    if (log.tau_applied.rows() == T) applied_sq += (o.tau - log.tau_applied.row(s).transpose()).squaredNorm();
+    if (log.tau_applied.size()) applied_sq += (o.tau - log.tau_applied.row(s).transpose()).squaredNorm();
   }
   const auto rms = [](const Eigen::VectorXd& v) { return std::sqrt(v.squaredNorm() / double(v.size())); };
   r.summary = {{"samples", T},
@@ -214,7 +255,7 @@ ReplayResult replay(const Log& log, ContactController& c, const CoverLines* line
                {"time_in_contact_s", contact},
                {"saturation_share", saturated_samples / double(T)},
                {"max_torque_nm", r.tau.cwiseAbs().maxCoeff()}};
-  if (log.tau_applied.rows() == T) r.summary["rms_difference_to_applied_nm"] = std::sqrt(applied_sq / double(T * N));
+  if (log.tau_applied.size()) r.summary["rms_difference_to_applied_nm"] = std::sqrt(applied_sq / double(T * N));
   return r;
 }
 

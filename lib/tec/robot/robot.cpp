@@ -3,11 +3,15 @@
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "tec/cga/cga.hpp"
 #include "tec/core/error.hpp"
+#include "tec/core/limits.hpp"
 #include "tec/io/bytes.hpp"
 #include "tec/target/build.hpp"
 
@@ -56,6 +60,42 @@ std::vector<cga::Multivector> joint_motors(const Chain& c, const Eigen::VectorXd
   return frames;
 }
 
+// Refuses joints that form a cycle: follows each link's parent joints, iteratively (a chain
+// may be as long as the file), marking links on the current walk and links known to reach
+// the root.
+void check_tree(const urdf::ModelInterface& model, const std::string& name) {
+  enum State : char { walking = 1, rooted = 2 };
+  std::map<std::string, char> state;
+  std::vector<std::string> walk;
+  for (const auto& [start, unused] : model.links_) {
+    walk.clear();
+    std::string at = start;
+    for (;;) {
+      char& s = state[at];
+      if (s == rooted) break;
+      if (s == walking) {
+        // The links from `at` to the end of the walk form the cycle: name their parent joints.
+        std::string joints;
+        const auto first = std::find(walk.begin(), walk.end(), at);
+        for (auto w = first; w != walk.end(); ++w) {
+          if (w - first == 8) {
+            joints += ", …";
+            break;
+          }
+          joints += (w == first ? "'" : ", '") + model.getLink(*w)->parent_joint->name + "'";
+        }
+        fail(Exit::data, name, "the joints form a cycle: link '" + at + "' is its own ancestor through joints " + joints);
+      }
+      s = walking;
+      walk.push_back(at);
+      const urdf::LinkConstSharedPtr l = model.getLink(at);
+      if (!l || !l->parent_joint || !model.getLink(l->parent_joint->parent_link_name)) break;
+      at = l->parent_joint->parent_link_name;
+    }
+    for (const std::string& w : walk) state[w] = rooted;
+  }
+}
+
 }  // namespace
 
 Eigen::VectorXd Chain::effort_limits() const {
@@ -66,17 +106,25 @@ Eigen::VectorXd Chain::effort_limits() const {
 
 Chain parse_urdf(const std::string& xml, const std::string& name, const std::string& base, const std::string& tip) {
   console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);  // our errors are one line, naming the file
+  // urdfdom's XML walk recurses once per nesting level: a deep document would exhaust the stack.
+  limits::check_xml_depth(xml, name);
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
   if (!model) fail(Exit::data, name, "not a valid URDF robot description");
+  // urdfdom links each joint's child to its parent without checking that the joints form a
+  // tree (a cycle away from the root still leaves one root link): a cycle would make any walk
+  // up the parents endless, so the whole description is refused.
+  check_tree(*model, name);
   if (!model->getLink(base)) fail(Exit::data, name, "has no link '" + base + "'");
   if (!model->getLink(tip)) fail(Exit::data, name, "has no link '" + tip + "'");
-  // Walk up from the tip to the base.
+  // Walk up from the tip to the base; check_tree bounds it by the number of links.
   std::vector<urdf::JointConstSharedPtr> path;
   for (urdf::LinkConstSharedPtr l = model->getLink(tip); l->name != base;) {
     const urdf::JointConstSharedPtr j = l->parent_joint;
     if (!j) fail(Exit::data, name, "link '" + base + "' is not an ancestor of '" + tip + "'");
     path.push_back(j);
     l = model->getLink(j->parent_link_name);
+    if (!l || path.size() > model->links_.size())
+      fail(Exit::data, name, "joint '" + j->name + "': the chain from '" + tip + "' does not reach a root link");
   }
   Chain c;
   c.base = base;
@@ -115,7 +163,11 @@ Chain parse_urdf(const std::string& xml, const std::string& name, const std::str
     out.name = j.name;
     out.origin = pending;
     pending = Eigen::Isometry3d::Identity();
-    out.axis = Eigen::Vector3d(j.axis.x, j.axis.y, j.axis.z).normalized();
+    const Eigen::Vector3d axis(j.axis.x, j.axis.y, j.axis.z);
+    // A zero or non-finite axis or origin would turn every torque into NaN.
+    if (!(axis.norm() > 0) || !axis.allFinite() || !out.origin.matrix().allFinite())
+      fail(Exit::data, name, "joint '" + j.name + "': the axis must be a non-zero vector and the origin finite");
+    out.axis = axis.normalized();
     out.prismatic = j.type == urdf::Joint::PRISMATIC;
     if (j.limits) {
       if (j.type != urdf::Joint::CONTINUOUS) out.lower = j.limits->lower, out.upper = j.limits->upper;
@@ -131,7 +183,7 @@ Chain parse_urdf(const std::string& xml, const std::string& name, const std::str
 }
 
 Chain load_urdf(const std::string& path, const std::string& base, const std::string& tip) {
-  return parse_urdf(io::read_all(path), path, base, tip);
+  return parse_urdf(io::read_text(path, "a URDF"), path, base, tip);
 }
 
 Eigen::Isometry3d flange_pose(const Chain& c, const Eigen::VectorXd& q) {
@@ -198,16 +250,15 @@ Eigen::Isometry3d parse_offset(const std::string& spec) {
     const std::vector<double> v = target::parse_numbers(spec, count, "--tool");
     return rpy_pose(v[0], v[1], v[2], count == 6 ? v[3] : 0, count == 6 ? v[4] : 0, count == 6 ? v[5] : 0);
   }
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(io::read_all(spec));
-  } catch (const nlohmann::json::exception& e) {
-    fail(Exit::data, spec, std::string("not valid JSON: ") + e.what());
-  }
+  const nlohmann::json j = limits::parse_json(io::read_text(spec, "a tool description"), spec);
+  if (!j.is_object()) fail(Exit::data, spec, "not a JSON object {\"translation\": [x, y, z], \"rpy\": [r, p, y]}");
   const auto get3 = [&](const char* key) {
     if (!j.contains(key)) return Eigen::Vector3d::Zero().eval();
-    if (!j[key].is_array() || j[key].size() != 3) fail(Exit::data, spec, std::string("'") + key + "' must be 3 numbers");
-    return Eigen::Vector3d(j[key][0].get<double>(), j[key][1].get<double>(), j[key][2].get<double>());
+    const nlohmann::json& v = j.at(key);
+    const auto number = [](const nlohmann::json& x) { return x.is_number() && std::isfinite(x.get<double>()); };
+    if (!v.is_array() || v.size() != 3 || !number(v[0]) || !number(v[1]) || !number(v[2]))
+      fail(Exit::data, spec, std::string("'") + key + "' must be 3 numbers");
+    return Eigen::Vector3d(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
   };
   const Eigen::Vector3d t = get3("translation"), r = get3("rpy");
   return rpy_pose(t[0], t[1], t[2], r[0], r[1], r[2]);

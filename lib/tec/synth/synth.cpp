@@ -314,23 +314,26 @@ bool painted(Target t, const Eigen::Vector2d& uv, double L) {
 
 void check_options(const Options& o) {
   auto bad = [](const std::string& what) { fail(Exit::usage, "", what); };
+  // "inf" and "nan" parse as numbers: lengths must be finite as well as positive.
+  const auto positive = [](double v) { return v > 0 && std::isfinite(v); };
   if (o.n < 1) bad("--points must be at least 1");
-  if (o.shape != Shape::square && o.shape != Shape::corner && o.shape != Shape::strip && !(o.radius > 0))
-    bad("--radius must be positive");
-  if (o.shape == Shape::cylinder && !(o.height > 0)) bad("--height must be positive");
+  if (o.n > 200000000) bad("--points must be at most 200,000,000 (the Laplacian of 10⁸ points needs more memory than a node has)");
+  if (o.shape != Shape::square && o.shape != Shape::corner && o.shape != Shape::strip && !positive(o.radius))
+    bad("--radius must be positive and finite");
+  if (o.shape == Shape::cylinder && !positive(o.height)) bad("--height must be positive and finite");
   if ((o.shape == Shape::square || o.shape == Shape::corner || o.shape == Shape::saddle || o.shape == Shape::strip) &&
-      !(o.size > 0))
-    bad("--size must be positive");
-  if (o.shape == Shape::strip && !(o.width > 0)) bad("--width must be positive");
+      !positive(o.size))
+    bad("--size must be positive and finite");
+  if (o.shape == Shape::strip && !positive(o.width)) bad("--width must be positive and finite");
   if (o.holes < 0 || o.holes > 1000) bad("--holes must be between 0 and 1000");
-  if (o.holes > 0 && !(o.hole_radius > 0)) bad("--hole-radius must be positive");
-  if (o.shape == Shape::torus && !(o.tube_radius > 0)) bad("--tube-radius must be positive");
+  if (o.holes > 0 && !positive(o.hole_radius)) bad("--hole-radius must be positive and finite");
+  if (o.shape == Shape::torus && !positive(o.tube_radius)) bad("--tube-radius must be positive and finite");
   if (o.shape == Shape::torus && !(o.tube_radius < o.radius)) bad("torus: --tube-radius must be smaller than --radius");
-  if (!(o.noise >= 0)) bad("--noise must be non-negative");
+  if (!(o.noise >= 0 && std::isfinite(o.noise))) bad("--noise must be non-negative");
   if (!(o.outliers >= 0 && o.outliers <= 10)) bad("--outliers must be a fraction between 0 and 10");
-  if (!(o.uneven_ratio >= 1)) bad("--uneven-ratio must be at least 1");
-  if (o.view && !(o.view->norm() > 0)) bad("--view must be a non-zero direction");
-  if (!(o.target_size >= 0)) bad("--target-size must be non-negative");
+  if (!(o.uneven_ratio >= 1 && std::isfinite(o.uneven_ratio))) bad("--uneven-ratio must be at least 1");
+  if (o.view && !positive(o.view->norm())) bad("--view must be a non-zero direction");
+  if (!(o.target_size >= 0 && std::isfinite(o.target_size))) bad("--target-size must be non-negative");
 }
 
 }  // namespace

@@ -55,7 +55,7 @@ bool number(const std::string& s, double& v) {
 }  // namespace
 
 Eigen::VectorXd read_text_column(const std::string& path, const std::string& column) {
-  std::istringstream in(io::read_all(path));
+  std::istringstream in(io::read_text(path, "a CSV file"));
   std::string line;
   std::vector<double> values;
   long col = -1;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "tec/core/error.hpp"
+#include "tec/core/limits.hpp"
 #include "tec/eval/track.hpp"
 #include "tec/geometry/axes.hpp"
 #include "tec/geometry/kdtree.hpp"
@@ -122,9 +123,10 @@ json page_data(const h5::File& f, const std::string& name, const Options& o, con
 
   json params = json::object();
   if (const auto p = f.attr_string("/", "parameters")) {
+    // Too deep or not JSON: kept as the text it is (limits::parse_json refuses both).
     try {
-      params["file"] = json::parse(*p);
-    } catch (const json::exception&) {
+      params["file"] = limits::parse_json(*p, name);
+    } catch (const Error&) {
       params["file"] = *p;
     }
   }

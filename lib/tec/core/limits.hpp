@@ -1,0 +1,37 @@
+#pragma once
+// Bounds on untrusted input, in one place so tec-formats(5) can list them: every reader checks
+// its input against these before a recursive or header-sized step can exhaust the stack,
+// the memory or the time.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include <nlohmann/json_fwd.hpp>
+
+namespace tec::limits {
+
+// JSON (summaries, configs, robot specs) and XML (URDF): deeper nesting is refused.
+constexpr int kMaxNesting = 256;
+// Text formats (XYZ, CSV, logs, configs, PLY/PCD headers): a longer line is refused.
+constexpr std::size_t kMaxLine = 1 << 20;
+// PLY and PCD headers.
+constexpr std::size_t kMaxHeader = 1 << 20;
+// A stream (stdin, a FIFO, a device) read to its end: 64 GiB, which stops /dev/zero in
+// about a minute rather than never; regular files are read to their stat()ed size.
+constexpr std::uint64_t kMaxStream = std::uint64_t(64) << 30;
+// Text inputs that are small by nature (configs, URDF, JSON summaries, robot specs).
+constexpr std::uint64_t kMaxSmallText = std::uint64_t(256) << 20;
+
+// Deepest nesting of {}/[] outside strings; stops counting past `limit`.
+int json_depth(std::string_view text, int limit = kMaxNesting + 1);
+// Deepest element nesting of an XML text (comments, CDATA, processing instructions and
+// declarations skipped; self-closing tags do not nest).
+int xml_depth(std::string_view text, int limit = kMaxNesting + 1);
+
+// Parses JSON after the depth check; errors name `file` (Exit::data), with nlohmann's position.
+nlohmann::json parse_json(std::string_view text, const std::string& file);
+// Refuses (Exit::data, naming `file`) XML nested deeper than kMaxNesting.
+void check_xml_depth(std::string_view text, const std::string& file);
+
+}  // namespace tec::limits
