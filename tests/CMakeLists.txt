@@ -32,7 +32,7 @@ target_link_libraries(tec_unit_tests PRIVATE tec tec_warnings GTest::gtest_main 
 target_include_directories(tec_unit_tests SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_compile_definitions(tec_unit_tests PRIVATE
   TEC_SHARED_DATA="${TEC_SHARED_DATA}" TEC_TESTDATA="${TEC_TESTDATA}" TEC_SHARE="${PROJECT_SOURCE_DIR}/share/tec")
-gtest_discover_tests(tec_unit_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(tec_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # CLI behaviour: runs the installed-to-be binaries as a user would.
 add_executable(tec_cli_tests cli/test_cli.cpp cli/test_cli_target.cpp cli/test_cli_cover.cpp cli/test_cli_eval.cpp cli/test_cli_track.cpp cli/test_cli_collect.cpp cli/test_cli_view.cpp cli/test_cli_hostile.cpp cli/run.cpp)
@@ -40,7 +40,7 @@ target_link_libraries(tec_cli_tests PRIVATE tec tec_warnings GTest::gtest_main u
 add_dependencies(tec_cli_tests ${TEC_TOOLS})
 target_compile_definitions(tec_cli_tests PRIVATE
   TEC_BIN_DIR="$<TARGET_FILE_DIR:tec-info>" TEC_SHARED_DATA="${TEC_SHARED_DATA}" TEC_TESTDATA="${TEC_TESTDATA}")
-gtest_discover_tests(tec_cli_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(tec_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
 
 # Golden files: each case's output compared with testdata/golden by tec-diff.
 # Regenerate with: scripts/regen-goldens.sh

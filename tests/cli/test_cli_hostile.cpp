@@ -341,6 +341,8 @@ TEST(CliHostile, OutOfMemoryNamesTheInput) {
   // An address-space limit makes the Laplacian's allocations fail (std::bad_alloc).
   const RunResult r = shell("ulimit -v 400000; exec " + tool_path("tec-laplace") + " '" + s + "' -o '" + (d / "l.h5") + "' --threads 1 -q");
   if (r.status == 0) GTEST_SKIP() << "fit in 400 MB of address space";
+  // AddressSanitizer reserves terabytes of address space for its shadow: it cannot start there.
+  if (r.err.find("Sanitizer") != std::string::npos) GTEST_SKIP() << "a sanitizer build";
   EXPECT_EQ(r.status, 70) << r.err;
   expect_one_line(r, "tec-laplace", s, "out of memory");
   EXPECT_FALSE(std::filesystem::exists(d / "l.h5"));
