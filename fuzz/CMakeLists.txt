@@ -2,21 +2,49 @@
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "TEC_BUILD_FUZZERS needs clang (libFuzzer): CC=clang CXX=clang++")
 endif()
-set(TEC_FUZZ_SECONDS 30 CACHE STRING "How long the fuzz smoke test runs in ctest")
-add_executable(fuzz_ply fuzz_ply.cpp)
-target_compile_options(fuzz_ply PRIVATE -fsanitize=fuzzer,address,undefined)
-target_link_options(fuzz_ply PRIVATE -fsanitize=fuzzer,address,undefined)
-# tec_core is compiled with coverage instrumentation too, so the fuzzer sees inside the parser.
+set(TEC_FUZZ_SECONDS 30 CACHE STRING "How long each fuzz smoke test runs in ctest")
+set(TEC_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined)
+# The libraries are compiled with coverage instrumentation too, so the fuzzer sees inside the
+# readers (libhdf5, assimp, PCL, urdfdom and CLI11's headers-only parts in tec are what they are).
 target_compile_options(tec_core PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
-target_link_libraries(fuzz_ply PRIVATE tec_core)
+target_compile_options(tec PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+if(TARGET tec_pcd)
+  target_compile_options(tec_pcd PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+endif()
 enable_testing()
-# Bounded memory and time: a header that lies about its counts must not make us allocate.
-# libFuzzer adds what it finds to its first corpus folder: one in the build tree, so the
-# source tree's seed corpus (the second) stays as committed.
-file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/corpus-ply)
-add_test(NAME fuzz.ply
-         COMMAND fuzz_ply -max_total_time=${TEC_FUZZ_SECONDS} -rss_limit_mb=1024 -malloc_limit_mb=256
-                 -max_len=65536 -timeout=10 -print_final_stats=1 ${CMAKE_CURRENT_BINARY_DIR}/corpus-ply
-                 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/ply)
 math(EXPR TEC_FUZZ_TIMEOUT "${TEC_FUZZ_SECONDS} * 2 + 60")
-set_tests_properties(fuzz.ply PROPERTIES TIMEOUT ${TEC_FUZZ_TIMEOUT})
+
+# tec_fuzzer(NAME LIB [MALLOC_MB]): fuzz_NAME from fuzz_NAME.cpp linked to LIB, and the
+# ctest fuzz.NAME. Bounded memory and time: a header that lies about its counts must not make
+# us allocate. libFuzzer adds what it finds to its first corpus folder: one in the build tree,
+# so the source tree's seed corpus (the second) stays as committed.
+# Extra arguments go to libFuzzer (e.g. -runs=0: replay the corpus only, no mutation).
+function(tec_fuzzer name lib malloc_mb)
+  add_executable(fuzz_${name} fuzz_${name}.cpp)
+  target_compile_options(fuzz_${name} PRIVATE ${TEC_FUZZ_FLAGS})
+  target_link_options(fuzz_${name} PRIVATE ${TEC_FUZZ_FLAGS})
+  target_link_libraries(fuzz_${name} PRIVATE ${lib})
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/corpus-${name})
+  add_test(NAME fuzz.${name}
+           COMMAND fuzz_${name} -max_total_time=${TEC_FUZZ_SECONDS} -rss_limit_mb=1024 -malloc_limit_mb=${malloc_mb}
+                   -max_len=65536 -timeout=10 -print_final_stats=1 ${ARGN} ${CMAKE_CURRENT_BINARY_DIR}/corpus-${name}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+  set_tests_properties(fuzz.${name} PROPERTIES TIMEOUT ${TEC_FUZZ_TIMEOUT})
+endfunction()
+
+tec_fuzzer(ply tec_core 256)
+# Readers of the full library: HDF5 (file images), XYZ/CSV/OBJ/OFF/STL, PCD, JSON summaries,
+# URDF, replay logs, config files.
+foreach(name text pcd json urdf config)
+  tec_fuzzer(${name} tec 512)
+endforeach()
+# libhdf5 1.10.8 itself crashes on mutated attribute messages within minutes (fuzz/RESULTS.md,
+# fuzz/findings/h5-*, open upstream): in ctest the HDF5 harness replays its corpus (tec's own
+# files, the hostile ones, every fixed finding) rather than exploring; long runs are offline.
+tec_fuzzer(h5 tec 512 -runs=0)
+# The replay log's HDF5 error paths leak inside libhdf5 (fuzz/findings/log-1): leaks off.
+tec_fuzzer(log tec 512 -detect_leaks=0)
+# The PCD module is found through TEC_PLUGIN_DIR, set by the harness to this build's module.
+target_compile_definitions(fuzz_pcd PRIVATE TEC_FUZZ_PLUGIN_DIR="${PROJECT_BINARY_DIR}/lib/tec")
+# Every harness at once (cmake --build build-fuzz --target fuzzers): ctest runs them all.
+add_custom_target(fuzzers DEPENDS fuzz_ply fuzz_h5 fuzz_text fuzz_pcd fuzz_json fuzz_urdf fuzz_log fuzz_config)

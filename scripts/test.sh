@@ -10,14 +10,14 @@ sh "$root/scripts/build.sh"
 (cd "$root/build" && ctest --output-on-failure -j "$(nproc)")
 # Fuzzing needs clang's libFuzzer: a separate build of the parser only.
 CC=clang CXX=clang++ cmake -S "$root" -B "$root/build-fuzz" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DTEC_BUILD_TESTS=OFF -DTEC_BUILD_FUZZERS=ON -DTEC_FUZZ_SECONDS="${TEC_FUZZ_SECONDS:-30}" >"$root/build-fuzz.log" 2>&1 \
+  -DTEC_BUILD_TESTS=OFF -DTEC_BUILD_FUZZERS=ON -DTEC_FUZZ_SECONDS="${TEC_FUZZ_SECONDS:-20}" >"$root/build-fuzz.log" 2>&1 \
   || { cat "$root/build-fuzz.log" >&2; exit 1; }
-cmake --build "$root/build-fuzz" -j "$(nproc)"
+cmake --build "$root/build-fuzz" --target fuzzers -j "$(nproc)"
 (cd "$root/build-fuzz" && ctest --output-on-failure)
 # The unit and CLI tests again under AddressSanitizer and UBSan (a separate build; the golden,
 # Python, experiment and Slurm tests are the release build's). TEC_SANITIZE_TESTS=0 skips it.
 if [ "${TEC_SANITIZE_TESTS:-1}" != 0 ]; then
-  cmake -S "$root" -B "$root/build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+  cmake -S "$root" -B "$root/build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
     -DTEC_SANITIZE=ON >"$root/build-asan.log" 2>&1 || { cat "$root/build-asan.log" >&2; exit 1; }
   cmake --build "$root/build-asan" --target tec_unit_tests tec_cli_tests -j "$(nproc)"
   # Leaks are not checked: libhdf5 and the OpenMP runtime keep their globals to exit.

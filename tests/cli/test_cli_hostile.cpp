@@ -348,3 +348,35 @@ TEST(CliHostile, OutOfMemoryNamesTheInput) {
   EXPECT_FALSE(std::filesystem::exists(d / "l.h5"));
   EXPECT_FALSE(has_temporary(d));
 }
+
+TEST(CliHostile, FuzzFindingsInThirdPartyReadersAreStoppedBeforeThem) {
+  TempDir d;
+  struct Case {
+    std::string file, what;
+  };
+  // Found by fuzz/fuzz_pcd and fuzz_text: PCL 1.13 segfaulted on a header it cannot parse;
+  // assimp 5.2's OFF importer aborted (triangulation assert), asked for 13 GB, or grew past
+  // 8 GB on files of a few dozen bytes. tec checks the header and the counts first.
+  const std::vector<Case> cases = {
+      {"pcd-null-header.pcd", "not a PCD file: no DATA line"},
+      {"off-triangulate-assert.off", "not a valid OFF file"},
+      {"off-13gb-counts.off", "not a valid OFF file: count '49695372008'"},
+      {"off-2gb-climb.off", "not a valid OFF file"},
+  };
+  for (const Case& c : cases) {
+    const RunResult r = run_bounded("tec-convert", {kHostile + c.file, "-o", d / "x.ply"}, 60);
+    EXPECT_EQ(r.status, 65) << c.file << ": " << r.err;
+    expect_one_line(r, "tec-convert", kHostile + c.file, c.what);
+  }
+  // A PCD with a header that promises more than the file holds.
+  tec::io::write_file_atomic(d / "short.pcd", "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1000000\nHEIGHT 1\nPOINTS 1000000\nDATA binary\nabc");
+  RunResult r = run_bounded("tec-info", {d / "short.pcd"});
+  EXPECT_EQ(r.status, 65) << r.err;
+  expect_one_line(r, "tec-info", d / "short.pcd", "declares 1000000 points but the file holds 3 bytes");
+  // A number beyond a double in a JSON summary (fuzz_json): was an uncaught exception, exit 70.
+  tec::io::write_file_atomic(d / "big.json", "{\"x\": 1e400}");
+  r = run_tool("tec-collect", {d / "big.json", "--json"});
+  EXPECT_EQ(r.status, 65) << r.err;
+  expect_one_line(r, "tec-collect", d / "big.json", "not valid JSON: number overflow");
+  EXPECT_FALSE(has_temporary(d));
+}

@@ -72,8 +72,9 @@ nlohmann::json parse_json(std::string_view text, const std::string& file) {
     fail(Exit::data, file, "JSON nested deeper than " + std::to_string(kMaxNesting) + " levels");
   try {
     return nlohmann::json::parse(text.begin(), text.end());
-  } catch (const nlohmann::json::parse_error& e) {
-    // nlohmann's text is "[json.exception.parse_error.101] parse error at line 1, …": keep the part after "] ".
+  } catch (const nlohmann::json::exception& e) {
+    // A syntax error, or a number beyond a double (1e400: out_of_range 406). nlohmann's text
+    // is "[json.exception.parse_error.101] parse error at line 1, …": the part after "] ".
     std::string what = e.what();
     const auto close = what.find("] ");
     if (close != std::string::npos) what = what.substr(close + 2);

@@ -113,7 +113,16 @@ Chain parse_urdf(const std::string& xml, const std::string& name, const std::str
   // urdfdom links each joint's child to its parent without checking that the joints form a
   // tree (a cycle away from the root still leaves one root link): a cycle would make any walk
   // up the parents endless, so the whole description is refused.
-  check_tree(*model, name);
+  try {
+    check_tree(*model, name);
+  } catch (const Error&) {
+    // urdfdom's links own their children by shared_ptr: a cycle would outlive the model.
+    for (auto& entry : model->links_) {
+      entry.second->child_links.clear();
+      entry.second->child_joints.clear();
+    }
+    throw;
+  }
   if (!model->getLink(base)) fail(Exit::data, name, "has no link '" + base + "'");
   if (!model->getLink(tip)) fail(Exit::data, name, "has no link '" + tip + "'");
   // Walk up from the tip to the base; check_tree bounds it by the number of links.

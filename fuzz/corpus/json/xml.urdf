@@ -1,0 +1,1 @@
+<?xml version="1.0"?><!-- c --><robot name="r"><![CDATA[<a><b>]]><link name="a"/><joint><x/></joint></robot>
