@@ -154,7 +154,9 @@ std::vector<Record> select(std::vector<Record> records, const std::vector<Where>
 nlohmann::json results_index(const std::vector<Record>& records) {
   nlohmann::json runs = nlohmann::json::array(), tools = nlohmann::json::object();
   for (const Record& r : records) {
-    const std::string tool = r.summary.value("tool", std::string());
+    // A summary is untrusted: "tool" may be anything (value() would throw on a number).
+    const auto t = r.summary.find("tool");
+    const std::string tool = t != r.summary.end() && t->is_string() ? t->get<std::string>() : std::string();
     tools[tool.empty() ? "(none)" : tool] = tools.value(tool.empty() ? "(none)" : tool, 0) + 1;
     runs.push_back({{"file", r.file}, {"tool", tool}, {"output", r.summary.value("output", nlohmann::json())}, {"summary", r.summary}});
   }
