@@ -25,7 +25,12 @@ RunResult run_tool(const std::string& tool, const std::vector<std::string>& args
     dup2(err[1], 2);
     for (int fd : {in[0], in[1], out[0], out[1], err[0], err[1]}) close(fd);
     if (!cwd.empty() && chdir(cwd.c_str()) != 0) _exit(127);
-    for (const auto& e : env) putenv(const_cast<char*>(e.c_str()));
+    // "NAME=" unsets NAME: an empty OMP_NUM_THREADS is an error to some OpenMP runtimes
+    // (clang's libomp aborts on it), and what the tests mean is "not set".
+    for (const auto& e : env) {
+      if (!e.empty() && e.back() == '=') unsetenv(e.substr(0, e.size() - 1).c_str());
+      else putenv(const_cast<char*>(e.c_str()));
+    }
     std::vector<char*> argv{const_cast<char*>(path.c_str())};
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);

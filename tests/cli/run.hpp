@@ -10,7 +10,7 @@ struct RunResult {
 
 // `tool` is a name like "tec-info" (found in TEC_BIN_DIR) or an absolute path.
 RunResult run_tool(const std::string& tool, const std::vector<std::string>& args, const std::string& stdin_data = "",
-                   const std::string& cwd = "", const std::vector<std::string>& env = {});
+                   const std::string& cwd = "", const std::vector<std::string>& env = {});  // env: "NAME=VALUE", or "NAME=" to unset
 std::string tool_path(const std::string& tool);
 // As run_tool, but with stderr on a pseudo-terminal (what a user at a shell sees); stdout
 // is discarded. Returns what the terminal received.
