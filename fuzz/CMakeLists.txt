@@ -32,12 +32,14 @@ function(tec_fuzzer name lib malloc_mb)
   set_tests_properties(fuzz.${name} PROPERTIES TIMEOUT ${TEC_FUZZ_TIMEOUT})
 endfunction()
 
-tec_fuzzer(ply tec_core 256)
+tec_fuzzer(ply tec_core 256 -seed=1 -runs=300000)
 # Readers of the full library: HDF5 (file images), XYZ/CSV/OBJ/OFF/STL, PCD, JSON summaries,
 # URDF, replay logs, config files.
-# Where tec's own code is all there is to find (JSON, config files), ctest explores.
+# Where tec's own code is all there is to find (JSON, config files), ctest explores, from a
+# fixed seed and for a fixed number of inputs: the same inputs on every machine, so CI does
+# not pass or fail by luck (a slower machine stops at the time bound, within that prefix).
 foreach(name json config)
-  tec_fuzzer(${name} tec 512)
+  tec_fuzzer(${name} tec 512 -seed=1 -runs=30000)
 endforeach()
 # Where the readers hand over to libraries that are not hardened — libhdf5 1.10.8, PCL 1.13,
 # assimp 5.2, urdfdom 3.0 crash or leak on mutated input within seconds (fuzz/RESULTS.md,
