@@ -210,6 +210,7 @@ TEST(CliHostile, FullDiskEndsIn74WithOneLineAndTheOldOutput) {
       {"tec-eigs", {t, "-k", "10", "-o", out + ".h5"}},
       {"tec-convert", {s, "-o", out + ".h5"}},
       {"tec-cover", {t, "--start", "0,0,-0.05", "--steps", "50", "-o", out + ".h5"}},
+      {"tec-target", {d / "l.h5", "--red-full", "-o", out + ".h5"}},
   };
   // A file-size limit (SIGXFSZ ignored, so writes fail with EFBIG) stands in for a full disk:
   // no privileges needed, and the same failing write(2) the tools meet on a full disk.
