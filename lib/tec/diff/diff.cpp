@@ -1,7 +1,5 @@
 #include "tec/diff/diff.hpp"
 
-#include <hdf5.h>
-
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -134,7 +132,7 @@ class Comparer {
   void h5_group(const h5::File& a, const h5::File& b, const std::string& group, int depth = 0) {
     // Hard links can make a group its own descendant, or reach one group by many paths: each
     // pair of groups is compared once, and nesting is bounded (the walk recurses per level).
-    if (!visited_.insert(object_id(a, group) + "|" + object_id(b, group)).second) return;
+    if (!visited_.insert(a.object_id(group) + "|" + b.object_id(group)).second) return;
     if (depth > limits::kMaxNesting)
       fail(Exit::data, a.name(), "HDF5 groups nested deeper than " + std::to_string(limits::kMaxNesting) + " levels at " + group.substr(0, 200));
     h5_attrs(a, b, group);
@@ -233,18 +231,6 @@ class Comparer {
 
  private:
   void add(const std::string& where, const std::string& what) { diffs_.push_back({where, what}); }
-  // Where the object at `path` lives in its file: the same for every hard link to it.
-  static std::string object_id(const h5::File& f, const std::string& path) {
-#if H5_VERSION_GE(1, 12, 0)
-    H5O_info2_t info;
-    if (H5Oget_info_by_name3(f.id(), path.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) return path;
-    return std::string(reinterpret_cast<const char*>(&info.token), sizeof info.token);
-#else
-    H5O_info_t info;
-    if (H5Oget_info_by_name2(f.id(), path.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) return path;
-    return std::to_string(info.addr);
-#endif
-  }
   const Options& opt_;
   Diffs diffs_;
   std::set<std::string> visited_;

@@ -1,7 +1,5 @@
 #include "tec/info/info.hpp"
 
-#include <hdf5.h>
-
 #include <algorithm>
 #include <filesystem>
 #include <set>
@@ -26,19 +24,6 @@ json parsed_parameters(const std::string& text) {
   if (limits::json_depth(text) > limits::kMaxNesting) return json(text);
   json j = json::parse(text, nullptr, false);
   return j.is_discarded() ? json(text) : j;
-}
-
-// Where the object at `path` lives in its file: the same for every hard link to it.
-std::string object_id(const h5::File& f, const std::string& path) {
-#if H5_VERSION_GE(1, 12, 0)
-  H5O_info2_t info;
-  if (H5Oget_info_by_name3(f.id(), path.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) return path;
-  return std::string(reinterpret_cast<const char*>(&info.token), sizeof info.token);
-#else
-  H5O_info_t info;
-  if (H5Oget_info_by_name2(f.id(), path.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) return path;
-  return std::to_string(info.addr);
-#endif
 }
 
 json range_of(const Eigen::Ref<const Eigen::VectorXd>& v) {
@@ -77,7 +62,7 @@ json cloud_report(const Cloud& c, const Options& opt) {
 // listed under its first path only, and nesting is bounded (the walk recurses per level).
 void walk_h5(const h5::File& f, const std::string& group, json& objects, const Options& opt, std::set<std::string>& seen,
              int depth = 0) {
-  if (!seen.insert(object_id(f, group)).second) return;
+  if (!seen.insert(f.object_id(group)).second) return;
   if (depth > limits::kMaxNesting)
     fail(Exit::data, f.name(), "HDF5 groups nested deeper than " + std::to_string(limits::kMaxNesting) + " levels at " + group.substr(0, 200));
   for (const std::string& child : f.children(group)) {

@@ -198,30 +198,43 @@ bool write_failed() { return g_write_failed; }
 
 bool is_hdf5(const std::string& b) { return b.size() >= 8 && std::memcmp(b.data(), "\x89HDF\r\n\x1a\n", 8) == 0; }
 
+namespace {
+
+// Stdin, a FIFO or a device, read once into memory (HDF5 seeks, and a second open would
+// block); a start that is not HDF5 fails before the rest is read.
+std::string read_stream(const std::string& path) {
+  const std::string name = display_input(path);
+  io::ReadLimits lim;
+  lim.what = "an HDF5 stream";
+  lim.check_head = [&](std::string_view head) -> std::size_t {
+    if (!is_hdf5(std::string(head.substr(0, 8))))
+      fail(Exit::data, name, head.empty() ? (path == "-" ? "empty input" : "empty file") : "not an HDF5 file");
+    return 0;
+  };
+  return io::read_all(path, lim);
+}
+
+}  // namespace
+
+std::string File::object_id(const std::string& path) const {
+#if H5_VERSION_GE(1, 12, 0)
+  H5O_info2_t info;
+  if (H5Oget_info_by_name3(id_, path.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) return path;
+  return std::string(reinterpret_cast<const char*>(&info.token), sizeof info.token);
+#else
+  H5O_info_t info;
+  if (H5Oget_info_by_name2(id_, path.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) return path;
+  return std::to_string(info.addr);
+#endif
+}
+
 File File::open(const std::string& path, bool writable) {
   quiet();
-  if (path == "-") {
-    io::ReadLimits lim;
-    lim.what = "an HDF5 stream";
-    lim.check_head = [](std::string_view head) -> std::size_t {
-      if (!is_hdf5(std::string(head.substr(0, 8)))) fail(Exit::data, "<stdin>", head.empty() ? "empty input" : "not an HDF5 file");
-      return 0;
-    };
-    return from_image(io::read_all("-", lim), "<stdin>", writable);
-  }
+  if (path == "-") return from_image(read_stream(path), "<stdin>", writable);
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) fail(Exit::no_input, path, std::string("cannot open: ") + std::strerror(errno));
   if (S_ISDIR(st.st_mode)) fail(Exit::no_input, path, "is a directory, not a file");
-  if (!S_ISREG(st.st_mode)) {
-    // A FIFO or device: read once into memory (HDF5 seeks, and a second open would block).
-    io::ReadLimits lim;
-    lim.what = "an HDF5 stream";
-    lim.check_head = [&](std::string_view head) -> std::size_t {
-      if (!is_hdf5(std::string(head.substr(0, 8)))) fail(Exit::data, path, head.empty() ? "empty file" : "not an HDF5 file");
-      return 0;
-    };
-    return from_image(io::read_all(path, lim), path, writable);
-  }
+  if (!S_ISREG(st.st_mode)) return from_image(read_stream(path), path, writable);
   if (H5Fis_hdf5(path.c_str()) <= 0) {
     H5Eclear2(H5E_DEFAULT);
     fail(Exit::data, path, st.st_size == 0 ? "empty file" : "not an HDF5 file");

@@ -48,6 +48,9 @@ class File {
   Kind kind(const std::string& path) const;
   bool has(const std::string& path) const { return kind(path) != Kind::none; }
   std::vector<std::string> children(const std::string& group) const;  // sorted by name
+  // Where the object at `path` lives in the file: the same for every hard link to it (walks
+  // use it to visit a group once); `path` itself when HDF5 cannot say.
+  std::string object_id(const std::string& path) const;
   DatasetInfo info(const std::string& dataset) const;
   void ensure_group(const std::string& path);
   void remove(const std::string& path);
