@@ -93,6 +93,52 @@ TEST(CliHostile, ShippedHostileHdf5FilesAreRefusedInBoundedTime) {
   }
 }
 
+// The fuzzer's files that crash, hang or exhaust libhdf5 1.10 itself (fuzz/RESULTS.md,
+// h5-1 … h5-10, log-1): the probe reads them in a child first, so a tool exits 0 or 65 with one
+// line, never by a signal, whichever of its inputs the file is and however it arrives.
+TEST(CliHostile, LibHdf5FaultsAreContainedByTheProbe) {
+  TempDir d;
+  const std::string dir = kHostile + "libhdf5/";
+  std::vector<std::string> files;
+  for (int i = 1; i <= 10; ++i) files.push_back("h5-" + std::to_string(i) + ".h5");
+  files.push_back("log-1.h5");
+  for (const std::string& f : files) {
+    for (const std::string tool : {"tec-info", "tec-convert", "tec-laplace", "tec-eigs", "tec-cover"}) {
+      const std::string out = d / "out.h5";
+      tec::io::write_file_atomic(out, "old");
+      std::vector<std::string> args{dir + f};
+      if (tool != "tec-info") args.insert(args.end(), {"-o", out});
+      const RunResult r = run_bounded(tool, args, 90);
+      EXPECT_TRUE(r.status == 0 || r.status == 65 || r.status == 64) << tool << " " << f << ": status " << r.status << " " << r.err;
+      if (r.status == 65) expect_one_line(r, tool, dir + f, "");
+      if (r.status != 0) {
+        EXPECT_EQ(slurp(out), "old") << tool << " " << f;
+      }
+      EXPECT_FALSE(has_temporary(d)) << tool << " " << f;
+    }
+  }
+  struct Case {
+    std::string file, what;
+  };
+  const std::vector<Case> cases = {
+      {"h5-10.h5", "damaged HDF5 file: the HDF5 library crashed reading its metadata (Segmentation fault)"},
+      {"h5-8.h5", "damaged HDF5 file: the HDF5 library needed more than 4096 MiB to read its metadata"},
+  };
+  for (const Case& c : cases) {
+    const RunResult r = run_bounded("tec-info", {dir + c.file}, 60);
+    EXPECT_EQ(r.status, 65) << r.err;
+    expect_one_line(r, "tec-info", dir + c.file, c.what);
+    // The same bytes from a pipe go through the in-memory image, probed the same way.
+    const RunResult piped = shell("timeout 60 " + tool_path("tec-info") + " - < " + dir + c.file);
+    EXPECT_EQ(piped.status, 65) << piped.err;
+    expect_one_line(piped, "tec-info", "<stdin>", c.what);
+  }
+  // Without the probe libhdf5 itself dies on h5-10: the case is real, and the probe is what
+  // contains it.
+  const RunResult bare = shell("TEC_HDF5_PROBE=0 timeout 60 " + tool_path("tec-info") + " " + dir + "h5-10.h5 2>/dev/null");
+  EXPECT_GT(bare.status, 128) << bare.err;
+}
+
 TEST(CliHostile, CscIndptrPastTheNonZerosIsRefused) {
   TempDir d;
   const RunResult r = run_bounded("tec-eigs", {kHostile + "csc-indptr-interior-past-nnz.h5", "-o", d / "e.h5", "-k", "5"});

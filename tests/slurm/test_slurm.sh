@@ -31,8 +31,9 @@ export SLURM_CONF="$d/slurm.conf"
 cleanup() {
   $as_root env SLURM_CONF="$SLURM_CONF" scontrol shutdown >/dev/null 2>&1 || :
   for pid in "$d/slurmd.pid" "$d/slurmctld.pid" "$d/munge/munged.pid"; do
-    [ -f "$pid" ] || continue
-    p=$(cat "$pid")
+    # scontrol shutdown may remove the file between the test and the read.
+    p=$(cat "$pid" 2>/dev/null) || continue
+    [ -n "$p" ] || continue
     $as_root kill "$p" 2>/dev/null || :
     for _ in 1 2 3 4 5 6 7 8 9 10; do kill -0 "$p" 2>/dev/null || break; sleep 0.5; done
   done

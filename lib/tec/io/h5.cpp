@@ -14,6 +14,7 @@
 #include "tec/core/error.hpp"
 #include "tec/core/strings.hpp"
 #include "tec/io/bytes.hpp"
+#include "tec/io/h5_probe.hpp"
 
 namespace tec::h5 {
 namespace {
@@ -171,11 +172,11 @@ void check_global_heaps(const char* bytes, std::size_t size, const std::string& 
   }
 }
 
-void File::check_heaps() const {
-  if (heaps_checked_) return;
-  heaps_checked_ = true;
-  if (path_.empty()) return;
-  const int fd = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
+namespace {
+
+// check_global_heaps over a file on disk, mapped (the heaps lie anywhere in it).
+void check_file_heaps(const std::string& path, const std::string& name) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return;  // HDF5 has it open: a failure here is not the file's
   struct stat st {};
   if (::fstat(fd, &st) == 0 && st.st_size > 0) {
@@ -187,11 +188,19 @@ void File::check_heaps() const {
         ~Unmap() { ::munmap(p, n); }
       } unmap{map, std::size_t(st.st_size)};
       ::close(fd);
-      check_global_heaps(static_cast<const char*>(map), std::size_t(st.st_size), name_);
+      check_global_heaps(static_cast<const char*>(map), std::size_t(st.st_size), name);
       return;
     }
   }
   ::close(fd);
+}
+
+}  // namespace
+
+void File::check_heaps() const {
+  if (heaps_checked_) return;
+  heaps_checked_ = true;
+  if (!path_.empty()) check_file_heaps(path_, name_);
 }
 
 bool write_failed() { return g_write_failed; }
@@ -239,6 +248,7 @@ File File::open(const std::string& path, bool writable) {
     H5Eclear2(H5E_DEFAULT);
     fail(Exit::data, path, st.st_size == 0 ? "empty file" : "not an HDF5 file");
   }
+  probe_untrusted(path, nullptr, path, [&] { check_file_heaps(path, path); });
   hid_t id = H5Fopen(path.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT);
   if (id < 0) h5fail(path, writable ? "cannot open HDF5 file for writing" : "corrupt HDF5 file", writable ? Exit::cant_create : Exit::data);
   return File(id, path, path);
@@ -264,6 +274,7 @@ File File::from_image(const std::string& bytes, const std::string& name, bool wr
   if (bytes.empty()) fail(Exit::data, name, "empty input");
   if (!is_hdf5(bytes)) fail(Exit::data, name, "not an HDF5 file");
   check_global_heaps(bytes.data(), bytes.size(), name);
+  probe_untrusted({}, &bytes, name, {});
   Handle fapl = memory_fapl();
   if (H5Pset_file_image(fapl.get(), const_cast<char*>(bytes.data()), bytes.size()) < 0)
     h5fail(name, "cannot load HDF5 image", Exit::internal);

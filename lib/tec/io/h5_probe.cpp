@@ -1,0 +1,226 @@
+#include "tec/io/h5_probe.hpp"
+
+#include <hdf5.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <vector>
+
+#include "tec/core/error.hpp"
+
+#if defined(__SANITIZE_ADDRESS__)
+#define TEC_PROBE_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define TEC_PROBE_ASAN 1
+#endif
+#endif
+
+namespace tec::h5 {
+namespace {
+
+struct Walk {
+  ProbeLimits limits;
+  const std::function<void()>* check_heaps = nullptr;
+  unsigned long long data_read = 0;
+};
+
+constexpr int kChildOutOfMemory = 3;
+constexpr int kChildDamagedHeap = 4;
+
+// The values of one attribute or dataset, read as libhdf5's native memory type and released
+// again (variable-length strings and sequences included: their heap reads are where damaged
+// files crashed libhdf5).
+void read_values(hid_t obj, hid_t file_type, hid_t space, bool is_attribute, unsigned long long bound, Walk& w) {
+  const hid_t mem = H5Tget_native_type(file_type, H5T_DIR_DEFAULT);
+  if (mem < 0) return;
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  const std::size_t size = H5Tget_size(mem);
+  if (n > 0 && size > 0 && static_cast<unsigned long long>(n) <= bound / size &&
+      w.data_read + static_cast<unsigned long long>(n) * size <= w.limits.data_bytes) {
+    const std::size_t bytes = static_cast<std::size_t>(n) * size;
+    w.data_read += bytes;
+    if (w.check_heaps && *w.check_heaps && (H5Tdetect_class(mem, H5T_VLEN) > 0 || H5Tis_variable_str(mem) > 0)) {
+      try {
+        (*w.check_heaps)();
+      } catch (const tec::Error&) {
+        _exit(kChildDamagedHeap);
+      }
+      w.check_heaps = nullptr;
+    }
+    std::vector<unsigned char> buf(bytes);
+    const herr_t ok = is_attribute ? H5Aread(obj, mem, buf.data()) : H5Dread(obj, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data());
+    if (ok >= 0 && (H5Tdetect_class(mem, H5T_VLEN) > 0 || H5Tis_variable_str(mem) > 0))
+      H5Dvlen_reclaim(mem, space, H5P_DEFAULT, buf.data());
+  }
+  H5Tclose(mem);
+}
+
+herr_t visit_attribute(hid_t loc, const char* name, const H5A_info_t*, void* data) {
+  Walk& w = *static_cast<Walk*>(data);
+  const hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
+  if (a < 0) return 0;
+  const hid_t type = H5Aget_type(a);
+  const hid_t space = H5Aget_space(a);
+  if (type >= 0 && space >= 0) read_values(a, type, space, true, 1ull << 20, w);
+  if (space >= 0) H5Sclose(space);
+  if (type >= 0) H5Tclose(type);
+  H5Aclose(a);
+  return 0;
+}
+
+void visit_dataset(hid_t ds, Walk& w) {
+  const hid_t type = H5Dget_type(ds);
+  const hid_t space = H5Dget_space(ds);
+  const hid_t dcpl = H5Dget_create_plist(ds);
+  (void)H5Dget_storage_size(ds);
+  if (dcpl >= 0 && space >= 0 && H5Pget_layout(dcpl) == H5D_CHUNKED) {
+    // The chunk index (a B-tree) is what H5Dread walks first.
+    hsize_t chunks = 0;
+    const int rank = H5Sget_simple_extent_ndims(space);
+    if (rank > 0 && rank <= 32 && H5Dget_num_chunks(ds, space, &chunks) >= 0) {
+      std::vector<hsize_t> offset(static_cast<std::size_t>(rank));
+      unsigned mask = 0;
+      haddr_t addr = 0;
+      hsize_t size = 0;
+      for (hsize_t i = 0; i < chunks && i < 100000; ++i)
+        if (H5Dget_chunk_info(ds, space, i, offset.data(), &mask, &addr, &size) < 0) break;
+    }
+  }
+  if (type >= 0 && space >= 0) read_values(ds, type, space, false, w.limits.dataset_bytes, w);
+  if (dcpl >= 0) H5Pclose(dcpl);
+  if (space >= 0) H5Sclose(space);
+  if (type >= 0) H5Tclose(type);
+}
+
+void visit(hid_t root, const char* name, H5O_type_t type, Walk& w) {
+  const hid_t o = H5Oopen(root, name, H5P_DEFAULT);
+  if (o < 0) return;
+  hsize_t at = 0;
+  H5Aiterate2(o, H5_INDEX_NAME, H5_ITER_NATIVE, &at, visit_attribute, &w);
+  if (type == H5O_TYPE_DATASET) visit_dataset(o, w);
+  H5Oclose(o);
+}
+
+#if H5_VERSION_GE(1, 12, 0)
+herr_t visit_object(hid_t root, const char* name, const H5O_info2_t* info, void* data) {
+#else
+herr_t visit_object(hid_t root, const char* name, const H5O_info_t* info, void* data) {
+#endif
+  visit(root, name, info->type, *static_cast<Walk*>(data));
+  return 0;
+}
+
+// Set when libhdf5 reports an allocation it could not make: within the walk's allowance that
+// is a size read from a damaged header, which the tool itself would try to allocate for real.
+bool g_out_of_memory = false;
+
+herr_t note_allocation_failure(hid_t stack, void*) {
+  H5Ewalk2(
+      stack, H5E_WALK_DOWNWARD,
+      [](unsigned, const H5E_error2_t* e, void*) -> herr_t {
+        if (e->min_num == H5E_CANTALLOC || e->min_num == H5E_NOSPACE) g_out_of_memory = true;
+        return 0;
+      },
+      nullptr);
+  return 0;
+}
+
+
+[[noreturn]] void walk_in_child(const std::string& path, const std::string* image, const std::function<void()>& check_heaps,
+                                const ProbeLimits& limits) {
+  // Nothing of the parent's may run here: its signal handlers remove the tool's temporary
+  // output, its atexit handlers flush its files.
+  for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGALRM, SIGSEGV, SIGBUS, SIGABRT, SIGFPE, SIGILL}) signal(sig, SIG_DFL);
+  const int null = ::open("/dev/null", O_RDWR);
+  if (null >= 0) {
+    dup2(null, 1);
+    dup2(null, 2);
+  }
+  const rlimit no_core{0, 0};
+  setrlimit(RLIMIT_CORE, &no_core);
+#ifndef TEC_PROBE_ASAN
+  // What the process has mapped already, plus the walk's allowance.
+  unsigned long long pages = 0;
+  if (FILE* f = std::fopen("/proc/self/statm", "r")) {
+    if (std::fscanf(f, "%llu", &pages) != 1) pages = 0;
+    std::fclose(f);
+  }
+  if (pages > 0) {
+    const rlim_t cap = static_cast<rlim_t>(pages * static_cast<unsigned long long>(sysconf(_SC_PAGESIZE)) + limits.memory);
+    const rlimit as{cap, cap};
+    setrlimit(RLIMIT_AS, &as);
+  }
+#endif
+  alarm(limits.seconds);
+  H5Eset_auto2(H5E_DEFAULT, note_allocation_failure, nullptr);
+  hid_t file = -1;
+  if (image) {
+    const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+    H5Pset_fapl_core(fapl, 1 << 20, 0);
+    H5Pset_file_image(fapl, const_cast<char*>(image->data()), image->size());
+    file = H5Fopen("tec-probe", H5F_ACC_RDONLY, fapl);
+  } else {
+    file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  }
+  if (file >= 0) try {
+    Walk w{limits, &check_heaps};
+    // The root group is visited too (its attributes hold the history).
+#if H5_VERSION_GE(1, 12, 0)
+    H5Ovisit3(file, H5_INDEX_NAME, H5_ITER_NATIVE, visit_object, &w, H5O_INFO_BASIC);
+#else
+    H5Ovisit2(file, H5_INDEX_NAME, H5_ITER_NATIVE, visit_object, &w, H5O_INFO_BASIC);
+#endif
+  } catch (...) {
+    // Out of the walk's memory in tec's own buffers: libhdf5 did not crash.
+  }
+  _exit(g_out_of_memory ? kChildOutOfMemory : 0);
+}
+
+bool probe_disabled() {
+  const char* v = std::getenv("TEC_HDF5_PROBE");
+  return v && std::strcmp(v, "0") == 0;
+}
+
+}  // namespace
+
+void probe_untrusted(const std::string& path, const std::string* image, const std::string& name,
+                     const std::function<void()>& check_heaps, const ProbeLimits& limits) {
+  if (probe_disabled()) return;
+  std::fflush(nullptr);  // buffered output would be written twice, once by the child
+  const pid_t pid = fork();
+  if (pid < 0) return;  // no process to spare: read unprobed, as without the probe
+  if (pid == 0) walk_in_child(path, image, check_heaps, limits);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return;
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return;
+  const std::string what = "damaged HDF5 file: the HDF5 library ";
+  if (WIFSIGNALED(status)) {
+    const int sig = WTERMSIG(status);
+    if (sig == SIGALRM)
+      fail(Exit::data, name, what + "did not finish reading its metadata in " + std::to_string(limits.seconds) + " s");
+    if (sig == SIGINT || sig == SIGTERM || sig == SIGHUP || sig == SIGKILL)
+      fail(Exit::internal, name, "interrupted while checking the HDF5 file (signal " + std::to_string(sig) + ")");
+    fail(Exit::data, name, what + "crashed reading its metadata (" + strsignal(sig) + ")");
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == kChildDamagedHeap && check_heaps) {
+    check_heaps();  // throws the precise message
+    fail(Exit::data, name, "damaged HDF5 file: its global heap");
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == kChildOutOfMemory)
+    fail(Exit::data, name,
+         what + "needed more than " + std::to_string(limits.memory >> 20) + " MiB to read its metadata (a size in a damaged header)");
+  // A sanitizer's report ends the child with a status instead of the signal.
+  fail(Exit::data, name, what + "failed reading its metadata (status " + std::to_string(WEXITSTATUS(status)) + ")");
+}
+
+}  // namespace tec::h5
