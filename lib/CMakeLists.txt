@@ -70,6 +70,7 @@ add_library(tec STATIC
   tec/robot/controller.cpp
   tec/robot/replay.cpp
   tec/robot/simulate.cpp
+  tec/robot/track_tool.cpp
   tec/io/derive.cpp
   tec/io/convert.cpp
   tec/spectral/eigs_h5.cpp

@@ -41,6 +41,11 @@ add_dependencies(tec_cli_tests ${TEC_TOOLS})
 target_compile_definitions(tec_cli_tests PRIVATE
   TEC_BIN_DIR="$<TARGET_FILE_DIR:tec-info>" TEC_SHARED_DATA="${TEC_SHARED_DATA}" TEC_TESTDATA="${TEC_TESTDATA}")
 gtest_discover_tests(tec_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
+if(TEC_SANITIZE)
+  # The CLI tests only start tools and read their outputs: unoptimized, they compile in half
+  # the time under the sanitizers and run as fast (the tools are the optimized build's).
+  target_compile_options(tec_cli_tests PRIVATE -O0)
+endif()
 
 # Golden files: each case's output compared with testdata/golden by tec-diff.
 # Regenerate with: scripts/regen-goldens.sh

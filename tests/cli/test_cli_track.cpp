@@ -282,3 +282,83 @@ TEST(CliTrack, RefusesAUrdfWhoseJointsFormACycle) {
   expect_only(d, {"log.csv", "cycle.urdf", "out.h5"});
   EXPECT_EQ(tec::io::read_all(d / "out.h5"), "previous");
 }
+
+// Issue 22, replay defect 1: a log stamped in nanoseconds (ROS) used to replay with exit 0 while
+// the PID's integral saturated. The median period is checked; --time-unit converts.
+TEST(CliTrack, NanosecondStampsAreRefusedUnlessTheUnitIsGiven) {
+  TempDir d;
+  const std::string seconds = csv_log(40);
+  std::ofstream(d / "s.csv") << seconds;
+  // The same log with t in ns since an epoch, as a ROS header stamp gives it.
+  std::istringstream in(seconds);
+  std::ostringstream ns;
+  std::string line;
+  std::getline(in, line);
+  ns << line << "\n";
+  for (int s = 0; std::getline(in, line); ++s) ns << (1734000000000000000LL + 1000000LL * s) << line.substr(line.find(',')) << "\n";
+  std::ofstream(d / "ns.csv") << ns.str();
+  const RunResult bad = track({"replay", "--log", d / "ns.csv", "--line-by", "log", "-o", d / "o.h5"});
+  EXPECT_EQ(bad.status, 65) << bad.err;
+  EXPECT_EQ(bad.err, "tec-track: error: " + d / "ns.csv" +
+                         ": the median sample period is 999936 s, outside 1e-5 … 1 s: the times look like ns (--time-unit ns)\n");
+  EXPECT_FALSE(std::filesystem::exists(d / "o.h5"));
+  const RunResult a = track({"replay", "--log", d / "s.csv", "--line-by", "log", "-o", d / "a.h5", "--json"});
+  const RunResult b = track({"replay", "--log", d / "ns.csv", "--line-by", "log", "--time-unit", "ns", "-o", d / "b.h5", "--json"});
+  ASSERT_EQ(a.status, 0) << a.err;
+  ASSERT_EQ(b.status, 0) << b.err;
+  const tec::h5::File fa = tec::h5::File::open(d / "a.h5"), fb = tec::h5::File::open(d / "b.h5");
+  const Eigen::MatrixXd ta = fa.read_matrix("/track/tau"), tb = fb.read_matrix("/track/tau");
+  EXPECT_LT((ta - tb).cwiseAbs().maxCoeff(), 1e-9);  // the epoch's digits subtracted exactly
+  EXPECT_NEAR(json::parse(b.out)["duration_s"].get<double>(), 0.039, 1e-12);
+  EXPECT_EQ(fb.read_vector("/track/t")[0], 0);  // seconds since the first sample
+  EXPECT_EQ(json::parse(b.out)["settings"]["time_unit"], "ns");
+  // Seconds at a period of 2 s are as implausible for a torque loop.
+  std::ofstream(d / "slow.csv") << [&] {
+    std::istringstream i2(seconds);
+    std::ostringstream o;
+    std::getline(i2, line);
+    o << line << "\n";
+    for (int s = 0; std::getline(i2, line); ++s) o << 2 * s << line.substr(line.find(',')) << "\n";
+    return o.str();
+  }();
+  const RunResult slow = track({"replay", "--log", d / "slow.csv", "--line-by", "log", "-o", d / "o.h5"});
+  EXPECT_EQ(slow.status, 65);
+  EXPECT_NE(slow.err.find("the median sample period is 2 s, outside 1e-5 … 1 s: the times look like ms (--time-unit ms)"),
+            std::string::npos)
+      << slow.err;
+}
+
+// Issue 22, replay defect 2: a simulated log records where the object sat; replaying it against
+// the coverage run (whose lines are in the cloud's frame) must put the lines there too.
+TEST(CliTrack, ReplayPutsTheCoverageRunWhereTheLogSaysTheObjectWas) {
+  TempDir d;
+  ASSERT_EQ(cylinder_run(d.path().string(), 8), d / "c.h5");
+  ASSERT_EQ(track({"simulate", "--cover", d / "c.h5", "-o", d / "log.h5"}).status, 0);
+  const RunResult own = track({"replay", "--log", d / "log.h5", "--cover", d / "c.h5", "-o", d / "r.h5", "--json"});
+  ASSERT_EQ(own.status, 0) << own.err;
+  const json j = json::parse(own.out);
+  EXPECT_EQ(j["settings"]["object_pose_from"], "log");
+  EXPECT_LT(j["distance_error_m"]["rms"].get<double>(), 0.02) << j.dump();
+  EXPECT_LT(j["saturation_share"].get<double>(), 0.05) << j.dump();
+  // The run's cloud at the base origin instead: lines far from the arm (the old behaviour).
+  const RunResult origin = track({"replay", "--log", d / "log.h5", "--cover", d / "c.h5", "--object-pose", "0,0,0", "-o",
+                                  d / "r0.h5", "--json"});
+  ASSERT_EQ(origin.status, 0) << origin.err;
+  const json k = json::parse(origin.out);
+  EXPECT_EQ(k["settings"]["object_pose_from"], "option");
+  EXPECT_GT(k["distance_error_m"]["rms"].get<double>(), 0.1) << k.dump();
+  // The pose given explicitly as the log's own gives the same torques.
+  const tec::h5::File f = tec::h5::File::open(d / "r.h5");
+  const std::string pose = j["settings"]["object_pose"];
+  const RunResult given = track({"replay", "--log", d / "log.h5", "--cover", d / "c.h5", "--object-pose", pose, "-o",
+                                 d / "r1.h5"});
+  ASSERT_EQ(given.status, 0) << given.err;
+  const tec::h5::File g = tec::h5::File::open(d / "r1.h5");
+  EXPECT_LT((f.read_matrix("/track/tau") - g.read_matrix("/track/tau")).cwiseAbs().maxCoeff(), 1e-6);
+  // A pose that is not a rigid motion is refused, naming the log.
+  h5_log(d / "bad.h5", 5, [](tec::h5::File& h) { h.set_attr("/track", "object_pose", std::vector<double>(16, 2.0)); });
+  const RunResult bad = track({"replay", "--log", d / "bad.h5", "--cover", d / "c.h5", "-o", d / "rb.h5"});
+  EXPECT_EQ(bad.status, 65);
+  EXPECT_EQ(bad.err, "tec-track: error: " + d / "bad.h5" +
+                         ": /track attribute object_pose is not a rigid 4 × 4 matrix (16 numbers, column-major)\n");
+}

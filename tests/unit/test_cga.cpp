@@ -78,3 +78,29 @@ TEST(Cga, LinesAndTheMotorBetweenThem) {
     EXPECT_LT((M.sandwich(L1) - L2).max_abs(), 1e-10) << k;
   }
 }
+
+// Issue 22: within ~1e-6 rad of anti-parallel the motor takes the special branch. It must be
+// the limit of the general one: lines through the same point give a half turn about an axis
+// through that point (the point stays), not a swing about the line's foot nearest the origin.
+TEST(Cga, AntiParallelMotorIsContinuousWithTheGeneralCase) {
+  const Eigen::Vector3d P(0.4, 0.3, 0.5), d = Eigen::Vector3d(0.2, -0.1, 1).normalized();
+  const Eigen::Vector3d across = d.unitOrthogonal();
+  const Multivector L1 = cga::line(P, d);
+  for (double off : {0.0, 1e-8, 1e-7, 3e-7, 5e-7, 7e-7, 1e-6, 3e-6, 1e-5, 1e-3}) {
+    const Eigen::Vector3d d2 = -(Eigen::AngleAxisd(off, across) * d);
+    const Multivector L2 = cga::line(P, d2);
+    for (const Eigen::Vector3d* pivot : {static_cast<const Eigen::Vector3d*>(nullptr), &P}) {
+      const Multivector M = cga::line_motor(L1, L2, pivot);
+      EXPECT_LT((M.sandwich(L1) - L2).max_abs(), 1e-9) << off;
+      // Without a pivot, lines that coincide say nothing of which point to hold.
+      if (pivot) {
+        EXPECT_LT((cga::euclidean(M.sandwich(cga::point(P))) - P).norm(), 1e-6) << off;
+      }
+      EXPECT_NEAR(cga::log(M).head<3>().norm(), M_PI - off, 1e-6) << off;
+    }
+  }
+  // Parallel offset by w: the point moves by |w| (onto L2 the shortest way), not by metres.
+  const Eigen::Vector3d w = 0.01 * across;
+  const Multivector M = cga::line_motor(L1, cga::line(P + w, -d), &P);
+  EXPECT_NEAR((cga::euclidean(M.sandwich(cga::point(P))) - P).norm(), 0.01, 1e-9);
+}

@@ -80,6 +80,23 @@ TEST(Controller, TorquesTurnTheToolOntoTheLineAndPressAlongIt) {
   EXPECT_GT(twist[5], 0);
 }
 
+// Issue 22: the tool pointing away from the surface (its axis anti-parallel to the target
+// line) within 5e-7 rad of a half turn used to command ~980 N: the motor turned about the
+// line's point nearest the base origin. Either side of the switch the line wrench is a torque.
+TEST(Controller, AntiParallelToolAxisCommandsATorqueNotAForce) {
+  const robot::Chain c = panda();
+  const Eigen::VectorXd q = home();
+  const Eigen::Isometry3d T = robot::tool_pose(c, q);
+  for (double off : {0.0, 1e-7, 4e-7, 6e-7, 1e-6, 1e-4}) {
+    robot::ContactController k(c, robot::Gains{}, Eigen::VectorXd::Zero(7), 0);
+    robot::TargetLine line{T.translation(), Eigen::AngleAxisd(off, T.linear().col(0)) * T.linear().col(2)};
+    const robot::ControlOutput o = k.step(0, q, Eigen::VectorXd::Zero(7), pressing(c, 5), line);
+    EXPECT_LT(o.w_line.tail<3>().norm(), 1e-3) << off;      // N: no translation error to correct
+    EXPECT_NEAR(o.w_line.head<3>().norm(), 30 * (M_PI - off), 1e-3) << off;  // K_rot · angle
+    EXPECT_NEAR(o.angle_error, M_PI - off, 1e-6) << off;
+  }
+}
+
 TEST(Controller, WrenchPidReachesTheDesiredForceOnASpring) {
   // A 1-D plant: the tool, damped (b ẋ = u − f), driven by the PID's force u, and a surface
   // that pushes back as a spring once touched (f = k x for x > 0).

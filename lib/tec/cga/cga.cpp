@@ -254,18 +254,27 @@ Eigen::Matrix<double, 6, 1> log(const Multivector& M) {
   return xi;
 }
 
-Multivector line_motor(const Multivector& L1, const Multivector& L2) {
+Multivector line_motor(const Multivector& L1, const Multivector& L2, const Eigen::Vector3d* pivot) {
   const Multivector Y = Multivector::scalar(1) + L2 * L1;
   const Multivector K = Y * Y.reverse();
   const double k0 = K.scalar_part();
   if (k0 < 1e-12) {
-    // Anti-parallel: turn L1 half a turn about an axis perpendicular to it through its point.
-    Eigen::Vector3d p, d;
-    line_parts(L1, p, d);
-    const Eigen::Vector3d axis = d.unitOrthogonal();
+    // Anti-parallel: half a turn of L1 about an axis through the pivot (by default the point of
+    // L1 nearest L2), perpendicular to L1 and to the offset w between the lines; the
+    // translation by w that follows makes the whole a half turn about the axis through the
+    // pivot + w/2, the limit of the general case. (A pivot far from the lines, such as the
+    // point nearest the origin, would swing the line through metres.)
+    Eigen::Vector3d p1, d1, p2, d2;
+    line_parts(L1, p1, d1);
+    line_parts(L2, p2, d2);
+    const Eigen::Vector3d on1 = pivot ? p1 + d1 * (*pivot - p1).dot(d1) : p1 + d1 * (p2 - p1).dot(d1);
+    Eigen::Vector3d w = p2 - on1;
+    w -= d1 * w.dot(d1);
+    const Eigen::Vector3d across = d1.cross(w);
+    const Eigen::Vector3d axis = across.norm() > 1e-12 * (1 + w.norm()) ? across.normalized() : d1.unitOrthogonal();
     Eigen::Isometry3d half = Eigen::Isometry3d::Identity();
     half.linear() = Eigen::AngleAxisd(M_PI, axis).toRotationMatrix();
-    half.translation() = p - half.linear() * p;
+    half.translation() = on1 - half.linear() * on1;
     const Multivector H = motor(half);
     return line_motor(H.sandwich(L1), L2) * H;
   }

@@ -71,8 +71,10 @@ Multivector exp(const Eigen::Matrix<double, 6, 1>& twist);
 Eigen::Matrix<double, 6, 1> log(const Multivector& M);
 
 // The motor taking line L1 onto L2 (Lasenby, Hadfield & Lasenby 2019): Y = 1 + L₂L₁,
-// K = YỸ = ⟨K⟩₀ + ⟨K⟩₄, M = Y(1 − ⟨K⟩₄/(2⟨K⟩₀))/√⟨K⟩₀; anti-parallel lines first turned
-// half a turn about a perpendicular through L1.
-Multivector line_motor(const Multivector& L1, const Multivector& L2);
+// K = YỸ = ⟨K⟩₀ + ⟨K⟩₄, M = Y(1 − ⟨K⟩₄/(2⟨K⟩₀))/√⟨K⟩₀; anti-parallel lines (⟨K⟩₀ < 1e-12,
+// within about 1e-6 rad of a half turn) first turned half a turn about a perpendicular through
+// `pivot`'s foot on L1 (the controller's tool point; default: L1's point nearest L2), so the
+// motor is continuous across the switch.
+Multivector line_motor(const Multivector& L1, const Multivector& L2, const Eigen::Vector3d* pivot = nullptr);
 
 }  // namespace tec::cga

@@ -60,7 +60,8 @@ ControlOutput ContactController::step(double t, const Kinematics& k, const Eigen
   // The tool's z axis and the target line, as CGA lines; the motor between them.
   const cga::Multivector ee = cga::line(tool.translation(), tool.linear().col(2));
   const cga::Multivector goal = cga::line(target.point, -target.normal.normalized());
-  const cga::Multivector M = cga::line_motor(ee, goal);
+  const Eigen::Vector3d tool_point = tool.translation();
+  const cga::Multivector M = cga::line_motor(ee, goal, &tool_point);
   // The motor's screw, as a twist in the base frame, into the tool frame (the current
   // end-effector motor is the reference).
   const Vector6 xi_base = cga::log(M);

@@ -62,6 +62,7 @@ Log read_csv(const std::string& path, int dof) {
   if (has_line)
     for (const char* n : {"px", "py", "pz", "nx", "ny", "nz"}) cols.push_back(column(n, true));
   std::vector<std::vector<double>> rows;
+  std::vector<long double> times;  // a ROS stamp in ns needs 61 bits: more than a double holds
   while (std::getline(in, line)) {
     ++row;
     if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
@@ -75,11 +76,13 @@ Log read_csv(const std::string& path, int dof) {
         fail(Exit::data, path, "row " + std::to_string(row) + ", column " + header[std::size_t(k)] + ": '" + cell +
                                    "' is not a finite number");
       v.push_back(x);
+      if (k == cols[0]) times.push_back(std::strtold(cell.c_str(), nullptr));
     }
     rows.push_back(std::move(v));
   }
   if (rows.empty()) fail(Exit::data, path, "the log has a header but no samples");
   Log L;
+  L.raw_t = std::move(times);
   const auto T = Eigen::Index(rows.size());
   L.t.resize(T);
   L.q.resize(T, dof);
@@ -122,6 +125,22 @@ Log read_h5(const std::string& path, int dof) {
     L.line_point = f.read_matrix("/track/line_point", both);
     L.line_normal = f.read_matrix("/track/line_normal", both);
   }
+  if (f.has_attr("/track", "object_pose")) {
+    const nlohmann::json m = f.attr("/track", "object_pose");
+    bool ok = m.is_array() && m.size() == 16;
+    Eigen::Matrix4d pm;
+    for (int i = 0; ok && i < 16; ++i) {
+      ok = m[std::size_t(i)].is_number() && std::isfinite(m[std::size_t(i)].get<double>());
+      if (ok) pm.data()[i] = m[std::size_t(i)].get<double>();
+    }
+    Eigen::Isometry3d P;
+    P.matrix() = pm;
+    // A rigid motion: orthonormal rotation, last row 0 0 0 1.
+    ok = ok && (P.linear() * P.linear().transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6 &&
+         P.linear().determinant() > 0 && (pm.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() < 1e-12;
+    if (!ok) fail(Exit::data, path, "/track attribute object_pose is not a rigid 4 × 4 matrix (16 numbers, column-major)");
+    L.object_pose = P;
+  }
   if (L.q.cols() != dof)
     fail(Exit::data, path, "/track/q has " + std::to_string(L.q.cols()) + " joints for a robot of " + std::to_string(dof));
   // Every per-sample dataset must have exactly T rows: the replay indexes them all by sample.
@@ -146,14 +165,43 @@ Log read_h5(const std::string& path, int dof) {
 
 }  // namespace
 
-Log read_log(const std::string& path, int dof) {
+void check_sample_period(const Log& log, double seconds_per_unit) {
+  const Eigen::Index T = log.t.size();
+  if (T < 2) return;
+  std::vector<double> dt(std::size_t(T - 1));
+  for (Eigen::Index r = 1; r < T; ++r) dt[std::size_t(r - 1)] = log.t[r] - log.t[r - 1];
+  std::nth_element(dt.begin(), dt.begin() + std::ptrdiff_t(dt.size() / 2), dt.end());
+  const double period = dt[dt.size() / 2];
+  if (period >= 1e-5 && period <= 1) return;
+  // What unit the numbers look like: the one that puts the period nearest 1 ms.
+  std::string guess;
+  double best = 1e300;
+  for (const auto& [name, per] : {std::pair{"s", 1.0}, {"ms", 1e-3}, {"us", 1e-6}, {"ns", 1e-9}}) {
+    const double p = period / seconds_per_unit * per;
+    if (p >= 1e-5 && p <= 1 && std::abs(std::log10(p) + 3) < best) best = std::abs(std::log10(p) + 3), guess = name;
+  }
+  fail(Exit::data, log.name,
+       "the median sample period is " + format_double(period) + " s, outside 1e-5 … 1 s" +
+           (guess.empty() ? std::string(": the time column is not in a known unit")
+                          : ": the times look like " + guess + " (--time-unit " + guess + ")"));
+}
+
+Log read_log(const std::string& path, int dof, double seconds_per_unit) {
   const io::Format f = io::detect_input_format(path, io::read_head(path, 512));
   Log L = f == io::Format::hdf5 ? read_h5(path, dof) : read_csv(path, dof);
   L.name = path;
+  if (seconds_per_unit != 1) {
+    // Relative to the first sample, subtracted before rounding to double (see read_log).
+    const long double t0 = L.raw_t.empty() ? L.t[0] : L.raw_t[0];
+    for (Eigen::Index r = 0; r < L.t.size(); ++r)
+      L.t[r] = double(((L.raw_t.empty() ? (long double)L.t[r] : L.raw_t[std::size_t(r)]) - t0) * (long double)seconds_per_unit);
+  }
+  L.raw_t.clear();
   for (Eigen::Index r = 1; r < L.t.size(); ++r)
     if (!(L.t[r] > L.t[r - 1]))
       fail(Exit::data, path, "sample " + std::to_string(r) + ": time " + format_double(L.t[r]) + " does not follow " +
                                  format_double(L.t[r - 1]));
+  check_sample_period(L, seconds_per_unit);
   return L;
 }
 
@@ -265,6 +313,10 @@ void write_log(h5::File& f, const Log& log) {
   f.write_matrix("/track/dq", log.dq);
   f.write_matrix("/track/wrench_measured", log.wrench);
   if (log.tau_applied.rows()) f.write_matrix("/track/tau_applied", log.tau_applied);
+  if (log.object_pose) {
+    const Eigen::Matrix4d pm = log.object_pose->matrix();
+    f.set_attr("/track", "object_pose", std::vector<double>(pm.data(), pm.data() + 16));
+  }
 }
 
 void write_replay(h5::File& f, const Log& log, const ReplayResult& r) {

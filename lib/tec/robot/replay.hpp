@@ -1,8 +1,11 @@
 #pragma once
 // Offline replay of the contact controller against a robot's log: joint states and measured
 // wrenches per sample, the target line from a coverage run or from the log.
+#include <optional>
 #include <string>
 #include <vector>
+
+#include <Eigen/Geometry>
 
 #include <nlohmann/json.hpp>
 
@@ -18,12 +21,21 @@ struct Log {
   Eigen::MatrixXd wrench;      // T × 6: (τ, f) the tool exerts, sensor frame
   Eigen::MatrixXd tau_applied;  // T × N, or 0 × 0 when the log has none
   Eigen::MatrixXd line_point, line_normal;  // T × 3 each, or empty
+  // Where the coverage run's cloud sat in the base frame (tec-track simulate records it as
+  // /track attribute object_pose, a column-major 4 × 4 matrix).
+  std::optional<Eigen::Isometry3d> object_pose;
+  std::vector<long double> raw_t;  // the CSV's times as read, while read_log converts them
 };
 
 // CSV (header: t, q1..qN, dq1..dqN, tx ty tz fx fy fz, optionally tau1..tauN and
 // px py pz nx ny nz) or HDF5 (/track/t, q, dq, wrench_measured, optionally tau_applied,
-// line_point, line_normal). Errors name the row and the column.
-Log read_log(const std::string& path, int dof);
+// line_point, line_normal). Errors name the row and the column. With `seconds_per_unit` ≠ 1
+// times become seconds since the first sample (a ROS stamp in ns since 1970 as a double keeps
+// only 0.25 µs; the CSV's digits are subtracted exactly first). The median sample period must
+// lie in 1e-5 … 1 s (a log in ns read as seconds would saturate the PID's integral silently).
+Log read_log(const std::string& path, int dof, double seconds_per_unit = 1);
+// Refuses a median sample period outside 1e-5 … 1 s, naming the unit it looks like.
+void check_sample_period(const Log& log, double seconds_per_unit);
 
 // Target lines per coverage step: /cover/projected and /cover/normal of one agent.
 struct CoverLines {
