@@ -7,6 +7,7 @@
 #include "tec/geometry/kdtree.hpp"
 #include "tec/io/bytes.hpp"
 #include "tec/io/cloud_io.hpp"
+#include "tec/io/h5_probe.hpp"
 #include "bench_common.hpp"
 
 #ifdef TEC_BENCH_PCL
@@ -56,7 +57,15 @@ void BM_PlyReadAscii(benchmark::State& s) {
   read_bench(s, "ra.ply", o);
 }
 void BM_H5Write(benchmark::State& s) { write_bench(s, "w.h5"); }
+// Includes the probe's walk once per file (lib/tec/io/h5_probe: a file walked is not walked
+// again while unchanged), so over many iterations the figure is the read's.
 void BM_H5Read(benchmark::State& s) { read_bench(s, "r.h5"); }
+// The same read without the child-process walk of libhdf5 (TEC_HDF5_PROBE=0): the probe's cost.
+void BM_H5ReadUnprobed(benchmark::State& s) {
+  tec::h5::set_probing(false);
+  read_bench(s, "r.h5");
+  tec::h5::set_probing(true);
+}
 
 #ifdef TEC_BENCH_PCL
 void BM_PclPlyReadBinary(benchmark::State& s) {  // baseline: PCL's generic PLY reader
@@ -87,5 +96,17 @@ BENCHMARK(BM_PlyReadBinary)->Arg(6000)->Arg(100000)->Arg(1000000)->Unit(benchmar
 BENCHMARK(BM_PlyReadAscii)->Arg(6000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_H5Write)->Arg(6000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_H5Read)->Arg(6000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+// The walk alone, on the file's bytes as an image (as from stdin: never cached), in this
+// process: a fork of it, so the figure grows with what the process holds (here the clouds of
+// every size, ~0.3 GB); a tool at start holds little.
+void BM_H5Probe(benchmark::State& s) {
+  const std::string path = scratch("p.h5");
+  tec::io::write_cloud(path, cloud(std::size_t(s.range(0))));
+  const std::string bytes = tec::io::read_all(path);
+  for (auto _ : s) tec::h5::probe_untrusted({}, &bytes, path, {});
+  points_counter(s, std::size_t(s.range(0)));
+}
+BENCHMARK(BM_H5Probe)->Arg(6000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_H5ReadUnprobed)->Arg(6000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MeanSpacing)->Arg(6000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

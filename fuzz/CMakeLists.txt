@@ -46,10 +46,15 @@ endforeach()
 # fuzz/findings) — ctest replays the corpus (tec's own files, the hostile ones, every fixed
 # finding: the regression test) without leak checks, so CI stays deterministic; exploring
 # them is the offline campaign's job.
-foreach(name h5 text pcd urdf log)
+foreach(name text pcd urdf log)
   tec_fuzzer(${name} tec 512 -runs=0 -detect_leaks=0)
   set_tests_properties(fuzz.${name} PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endforeach()
+# HDF5: every image is first walked by libhdf5 in a child process (lib/tec/io/h5_probe), which
+# contains libhdf5's own crashes, so ctest explores here too (few inputs: each forks). Leaks
+# stay unchecked: libhdf5 leaks on its error paths.
+tec_fuzzer(h5 tec 512 -seed=1 -runs=300 -detect_leaks=0)
+set_tests_properties(fuzz.h5 PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 # The PCD module is found through TEC_PLUGIN_DIR, set by the harness to this build's module.
 target_compile_definitions(fuzz_pcd PRIVATE TEC_FUZZ_PLUGIN_DIR="${PROJECT_BINARY_DIR}/lib/tec")
 # Every harness at once (cmake --build build-fuzz --target fuzzers): ctest runs them all.

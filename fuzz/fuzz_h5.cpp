@@ -10,6 +10,7 @@
 #include "tec/coverage/cover_h5.hpp"
 #include "tec/io/cloud_io.hpp"
 #include "tec/io/h5.hpp"
+#include "tec/io/h5_probe.hpp"
 #include "tec/laplace/laplace_h5.hpp"
 #include "tec/robot/replay.hpp"
 #include "tec/spectral/eigs_h5.hpp"
@@ -58,18 +59,34 @@ void walk(const tec::h5::File& f, const std::string& path, int depth, int& budge
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string bytes(reinterpret_cast<const char*>(data), size);
+  // As the tools meet a file: probed once (lib/tec/io/h5_probe), then each reader on its own
+  // open, as a separate tool run would (one long sequence of every reader on one handle is
+  // no tool's, and leaves libhdf5 in states no tool reaches).
+  tec::h5::set_probing(true);
   try {
-    const tec::h5::File f = tec::h5::File::from_image(bytes, "fuzz.h5", false);
-    expect([&] { (void)tec::io::read_cloud_h5(f, true); });
-    expect([&] { (void)tec::io::read_history(f); });
-    expect([&] { (void)tec::laplace::read_laplacian(f); });
-    expect([&] { (void)tec::spectral::read_eigs(f); });
-    expect([&] { (void)tec::target::read_target(f); });
-    expect([&] { (void)tec::robot::read_cover_lines(f, 0); });
-    expect([&] { (void)tec::coverage::load_problem(f, nullptr, true); });
+    (void)tec::h5::File::from_image(bytes, "fuzz.h5", false);
+  } catch (const tec::Error&) {
+    return 0;
+  }
+  tec::h5::set_probing(false);
+  const auto each = [&](auto&& reader) {
+    try {
+      const tec::h5::File f = tec::h5::File::from_image(bytes, "fuzz.h5", false);
+      reader(f);
+    } catch (const tec::Error&) {
+    }
+  };
+  each([](const tec::h5::File& f) { (void)tec::io::read_cloud_h5(f, true); });
+  each([](const tec::h5::File& f) { (void)tec::io::read_history(f); });
+  each([](const tec::h5::File& f) { (void)tec::laplace::read_laplacian(f); });
+  each([](const tec::h5::File& f) { (void)tec::spectral::read_eigs(f); });
+  each([](const tec::h5::File& f) { (void)tec::target::read_target(f); });
+  each([](const tec::h5::File& f) { (void)tec::robot::read_cover_lines(f, 0); });
+  each([](const tec::h5::File& f) { (void)tec::coverage::load_problem(f, nullptr, true); });
+  // tec-info's and tec-diff's walk over everything.
+  each([](const tec::h5::File& f) {
     int budget = 64;
     walk(f, "/", 0, budget);
-  } catch (const tec::Error&) {
-  }
+  });
   return 0;
 }

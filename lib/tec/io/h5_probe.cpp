@@ -4,13 +4,18 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <mutex>
+#include <set>
+#include <string>
 #include <vector>
 
 #include "tec/core/error.hpp"
@@ -94,28 +99,60 @@ void visit_dataset(hid_t ds, Walk& w) {
         if (H5Dget_chunk_info(ds, space, i, offset.data(), &mask, &addr, &size) < 0) break;
     }
   }
-  if (type >= 0 && space >= 0) read_values(ds, type, space, false, w.limits.dataset_bytes, w);
+  // Values only where libhdf5 follows pointers in them (variable-length strings and
+  // sequences, into the global heap); fixed-size values are copied or inflated from the
+  // chunks indexed above, where damage is an error, not a crash.
+  const bool indirect = type >= 0 && (H5Tdetect_class(type, H5T_VLEN) > 0 || H5Tis_variable_str(type) > 0);
+  if (indirect && space >= 0) read_values(ds, type, space, false, w.limits.dataset_bytes, w);
   if (dcpl >= 0) H5Pclose(dcpl);
   if (space >= 0) H5Sclose(space);
   if (type >= 0) H5Tclose(type);
 }
 
-void visit(hid_t root, const char* name, H5O_type_t type, Walk& w) {
-  const hid_t o = H5Oopen(root, name, H5P_DEFAULT);
-  if (o < 0) return;
-  hsize_t at = 0;
-  H5Aiterate2(o, H5_INDEX_NAME, H5_ITER_NATIVE, &at, visit_attribute, &w);
-  if (type == H5O_TYPE_DATASET) visit_dataset(o, w);
-  H5Oclose(o);
+// Twice: a damaged attribute table that fails one iteration leaves libhdf5's cached header
+// such that the next iteration (a tool's has_attr after attr_names) crashes.
+void visit_attributes(hid_t o, Walk& w) {
+  for (int pass = 0; pass < 2; ++pass) {
+    hsize_t at = 0;
+    H5Aiterate2(o, H5_INDEX_NAME, H5_ITER_NATIVE, &at, visit_attribute, &w);
+  }
 }
 
+herr_t collect_link(hid_t, const char* name, const H5L_info_t*, void* data) {
+  auto& names = *static_cast<std::vector<std::string>*>(data);
+  names.emplace_back(name);
+  return names.size() < 100000 ? 0 : 1;
+}
+
+// By links, as the tools reach objects (by path): a damaged object does not end the walk,
+// as it would end H5Ovisit's; every object once, whatever links lead to it.
+void visit_group(hid_t g, int depth, Walk& w, std::set<std::string>& seen) {
+  visit_attributes(g, w);
+  std::vector<std::string> names;
+  hsize_t at = 0;
+  H5Literate(g, H5_INDEX_NAME, H5_ITER_NATIVE, &at, collect_link, &names);
+  for (const std::string& name : names) {
+    const hid_t o = H5Oopen(g, name.c_str(), H5P_DEFAULT);
+    if (o < 0) continue;
 #if H5_VERSION_GE(1, 12, 0)
-herr_t visit_object(hid_t root, const char* name, const H5O_info2_t* info, void* data) {
+    H5O_info2_t info;
+    const bool known = H5Oget_info3(o, &info, H5O_INFO_BASIC) >= 0;
+    const std::string id = known ? std::string(reinterpret_cast<const char*>(&info.token), sizeof info.token) : name;
 #else
-herr_t visit_object(hid_t root, const char* name, const H5O_info_t* info, void* data) {
+    H5O_info_t info;
+    const bool known = H5Oget_info2(o, &info, H5O_INFO_BASIC) >= 0;
+    const std::string id = known ? std::to_string(info.addr) : name;
 #endif
-  visit(root, name, info->type, *static_cast<Walk*>(data));
-  return 0;
+    if (known && seen.insert(id).second) {
+      if (info.type == H5O_TYPE_GROUP) {
+        if (depth < 64) visit_group(o, depth + 1, w, seen);
+      } else {
+        visit_attributes(o, w);
+        if (info.type == H5O_TYPE_DATASET) visit_dataset(o, w);
+      }
+    }
+    H5Oclose(o);
+  }
 }
 
 // Set when libhdf5 reports an allocation it could not make: within the walk's allowance that
@@ -172,28 +209,43 @@ herr_t note_allocation_failure(hid_t stack, void*) {
   }
   if (file >= 0) try {
     Walk w{limits, &check_heaps};
-    // The root group is visited too (its attributes hold the history).
-#if H5_VERSION_GE(1, 12, 0)
-    H5Ovisit3(file, H5_INDEX_NAME, H5_ITER_NATIVE, visit_object, &w, H5O_INFO_BASIC);
-#else
-    H5Ovisit2(file, H5_INDEX_NAME, H5_ITER_NATIVE, visit_object, &w, H5O_INFO_BASIC);
-#endif
+    std::set<std::string> seen;
+    visit_group(file, 0, w, seen);
+    H5Fclose(file);  // damaged attribute messages also crashed libhdf5 at close (h5-6)
   } catch (...) {
     // Out of the walk's memory in tec's own buffers: libhdf5 did not crash.
   }
   _exit(g_out_of_memory ? kChildOutOfMemory : 0);
 }
 
+std::atomic<bool> g_probing{true};
+
 bool probe_disabled() {
+  if (!g_probing) return true;
   const char* v = std::getenv("TEC_HDF5_PROBE");
   return v && std::strcmp(v, "0") == 0;
 }
 
 }  // namespace
 
+void set_probing(bool on) { g_probing = on; }
+
 void probe_untrusted(const std::string& path, const std::string* image, const std::string& name,
                      const std::function<void()>& check_heaps, const ProbeLimits& limits) {
   if (probe_disabled()) return;
+  // A file already walked in this process, unchanged since, is not walked again (tec-eval
+  // and tec-collect open the same preprocessing for every run).
+  struct stat st {};
+  std::string key;
+  if (!image && ::stat(path.c_str(), &st) == 0)
+    key = std::to_string(st.st_dev) + ":" + std::to_string(st.st_ino) + ":" + std::to_string(st.st_size) + ":" +
+          std::to_string(st.st_mtim.tv_sec) + "." + std::to_string(st.st_mtim.tv_nsec);
+  static std::mutex walked_mutex;
+  static std::set<std::string> walked;
+  if (!key.empty()) {
+    std::lock_guard<std::mutex> lock(walked_mutex);
+    if (walked.count(key)) return;
+  }
   std::fflush(nullptr);  // buffered output would be written twice, once by the child
   const pid_t pid = fork();
   if (pid < 0) return;  // no process to spare: read unprobed, as without the probe
@@ -202,7 +254,13 @@ void probe_untrusted(const std::string& path, const std::string* image, const st
   while (waitpid(pid, &status, 0) < 0) {
     if (errno != EINTR) return;
   }
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return;
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+    if (!key.empty()) {
+      std::lock_guard<std::mutex> lock(walked_mutex);
+      walked.insert(key);
+    }
+    return;
+  }
   const std::string what = "damaged HDF5 file: the HDF5 library ";
   if (WIFSIGNALED(status)) {
     const int sig = WTERMSIG(status);

@@ -2,8 +2,9 @@
 // An untrusted HDF5 file is first read by libhdf5 in a child process: damaged object headers
 // and attribute messages crash or hang libhdf5 1.10 (fuzz/RESULTS.md, h5-1 … h5-10) where no
 // check of tec's can see them coming. The child walks every object the tools could read
-// (attributes with their values, dataset headers, chunk indexes, small datasets' values); if it
-// dies, runs out of time or of memory, the file is refused before the tool touches it.
+// (attributes with their values, dataset headers, chunk indexes, variable-length datasets'
+// values); if it dies, runs out of time or of memory, the file is refused before the tool
+// touches it.
 #include <functional>
 #include <string>
 
@@ -23,5 +24,9 @@ struct ProbeLimits {
 // Setting TEC_HDF5_PROBE=0 skips the walk (files from a trusted source, many small reads).
 void probe_untrusted(const std::string& path, const std::string* image, const std::string& name,
                      const std::function<void()>& check_heaps, const ProbeLimits& limits = {});
+
+// For the fuzz harness only: after one probe of an image, its several opens (one per reader,
+// as separate tool runs would) skip the walk. Tools never call this.
+void set_probing(bool on);
 
 }  // namespace tec::h5
