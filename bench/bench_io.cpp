@@ -60,7 +60,7 @@ void BM_H5Write(benchmark::State& s) { write_bench(s, "w.h5"); }
 // Includes the probe's walk once per file (lib/tec/io/h5_probe: a file walked is not walked
 // again while unchanged), so over many iterations the figure is the read's.
 void BM_H5Read(benchmark::State& s) { read_bench(s, "r.h5"); }
-// The same read without the child-process walk of libhdf5 (TEC_HDF5_PROBE=0): the probe's cost.
+// The same read without the child-process walk of libhdf5 (TEC_CONTAIN=0): the probe's cost.
 void BM_H5ReadUnprobed(benchmark::State& s) {
   tec::h5::set_probing(false);
   read_bench(s, "r.h5");

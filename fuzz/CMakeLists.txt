@@ -43,18 +43,19 @@ foreach(name json config)
 endforeach()
 # Where the readers hand over to libraries that are not hardened — libhdf5 1.10.8, PCL 1.13,
 # assimp 5.2, urdfdom 3.0 crash or leak on mutated input within seconds (fuzz/RESULTS.md,
-# fuzz/findings) — ctest replays the corpus (tec's own files, the hostile ones, every fixed
-# finding: the regression test) without leak checks, so CI stays deterministic; exploring
-# them is the offline campaign's job.
-foreach(name text pcd urdf log)
-  tec_fuzzer(${name} tec 512 -runs=0 -detect_leaks=0)
+# fuzz/findings) — tec reads HDF5, PCD and meshes once in a child process first
+# (lib/tec/io/contain, h5_probe), which contains their crashes: ctest explores those too, for
+# fewer inputs (each forks), without leak checks (the libraries leak on their error paths).
+# URDF stays a replay of the corpus (tec's own files, the hostile ones, every fixed finding):
+# urdfdom leaks on most mutations.
+tec_fuzzer(urdf tec 512 -runs=0 -detect_leaks=0)
+set_tests_properties(fuzz.urdf PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+foreach(spec "h5;300" "pcd;1000" "text;3000" "log;3000")
+  list(GET spec 0 name)
+  list(GET spec 1 runs)
+  tec_fuzzer(${name} tec 512 -seed=1 -runs=${runs} -detect_leaks=0)
   set_tests_properties(fuzz.${name} PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endforeach()
-# HDF5: every image is first walked by libhdf5 in a child process (lib/tec/io/h5_probe), which
-# contains libhdf5's own crashes, so ctest explores here too (few inputs: each forks). Leaks
-# stay unchecked: libhdf5 leaks on its error paths.
-tec_fuzzer(h5 tec 512 -seed=1 -runs=300 -detect_leaks=0)
-set_tests_properties(fuzz.h5 PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 # The PCD module is found through TEC_PLUGIN_DIR, set by the harness to this build's module.
 target_compile_definitions(fuzz_pcd PRIVATE TEC_FUZZ_PLUGIN_DIR="${PROJECT_BINARY_DIR}/lib/tec")
 # Every harness at once (cmake --build build-fuzz --target fuzzers): ctest runs them all.

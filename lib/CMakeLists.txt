@@ -27,6 +27,7 @@ add_library(tec STATIC
   tec/io/mesh.cpp
   tec/io/h5.cpp
   tec/io/h5_probe.cpp
+  tec/io/contain.cpp
   tec/io/cloud_h5.cpp
   tec/io/atomic.cpp
   tec/io/format.cpp

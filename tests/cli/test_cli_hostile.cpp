@@ -133,9 +133,37 @@ TEST(CliHostile, LibHdf5FaultsAreContainedByTheProbe) {
     EXPECT_EQ(piped.status, 65) << piped.err;
     expect_one_line(piped, "tec-info", "<stdin>", c.what);
   }
-  // Without the probe libhdf5 itself dies on h5-10: the case is real, and the probe is what
+  // Without the probe (TEC_CONTAIN=0) libhdf5 itself dies on h5-10: the case is real, and the probe is what
   // contains it.
-  const RunResult bare = shell("TEC_HDF5_PROBE=0 timeout 60 " + tool_path("tec-info") + " " + dir + "h5-10.h5 2>/dev/null");
+  const RunResult bare = shell("TEC_CONTAIN=0 timeout 60 " + tool_path("tec-info") + " " + dir + "h5-10.h5 2>/dev/null");
+  EXPECT_GT(bare.status, 128) << bare.err;
+}
+
+// PCL 1.13's PCD reader on fuzzed bodies behind a header tec's check accepts: use-after-free
+// and SEGV in PCDReader::read (fuzz/RESULTS.md). Contained in a child: 65 and one line.
+TEST(CliHostile, PclFaultsAreContainedInAChild) {
+  TempDir d;
+  for (int i = 1; i <= 3; ++i) {
+    const std::string f = kHostile + "pcd-pcl-crash-" + std::to_string(i) + ".pcd";
+    for (const std::string tool : {"tec-convert", "tec-laplace"}) {
+      const std::string out = d / (tool == "tec-laplace" ? "out.h5" : "out.ply");
+      tec::io::write_file_atomic(out, "old");
+      const RunResult r = run_bounded(tool, {f, "-o", out}, 60);
+      EXPECT_EQ(r.status, 65) << tool << " " << f << ": " << r.err;
+      expect_one_line(r, tool, f, "damaged PCD file: PCL crashed reading it (");
+      EXPECT_EQ(slurp(out), "old");
+      EXPECT_FALSE(has_temporary(d)) << tool << " " << f;
+    }
+    // From a pipe: PCL reads a private copy, which goes too.
+    const RunResult piped = shell("TMPDIR=" + d.path().string() + " timeout 60 " + tool_path("tec-convert") +
+                                  " - --from pcd -o " + d / "p.ply" + " < " + f);
+    EXPECT_EQ(piped.status, 65) << piped.err;
+    EXPECT_NE(piped.err.find("damaged PCD file: PCL crashed reading it"), std::string::npos) << piped.err;
+    EXPECT_FALSE(has_temporary(d));
+  }
+  // Without the child, PCL takes the tool down: the case is real.
+  const RunResult bare = shell("TEC_CONTAIN=0 timeout 60 " + tool_path("tec-convert") + " " + kHostile +
+                               "pcd-pcl-crash-1.pcd -o " + d / "b.ply" + " 2>/dev/null");
   EXPECT_GT(bare.status, 128) << bare.err;
 }
 

@@ -1,32 +1,17 @@
 #include "tec/io/h5_probe.hpp"
 
 #include <hdf5.h>
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/resource.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
-#include <cerrno>
-#include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <mutex>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "tec/core/error.hpp"
-
-#if defined(__SANITIZE_ADDRESS__)
-#define TEC_PROBE_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define TEC_PROBE_ASAN 1
-#endif
-#endif
+#include "tec/io/contain.hpp"
 
 namespace tec::h5 {
 namespace {
@@ -171,32 +156,8 @@ herr_t note_allocation_failure(hid_t stack, void*) {
 }
 
 
-[[noreturn]] void walk_in_child(const std::string& path, const std::string* image, const std::function<void()>& check_heaps,
-                                const ProbeLimits& limits) {
-  // Nothing of the parent's may run here: its signal handlers remove the tool's temporary
-  // output, its atexit handlers flush its files.
-  for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGALRM, SIGSEGV, SIGBUS, SIGABRT, SIGFPE, SIGILL}) signal(sig, SIG_DFL);
-  const int null = ::open("/dev/null", O_RDWR);
-  if (null >= 0) {
-    dup2(null, 1);
-    dup2(null, 2);
-  }
-  const rlimit no_core{0, 0};
-  setrlimit(RLIMIT_CORE, &no_core);
-#ifndef TEC_PROBE_ASAN
-  // What the process has mapped already, plus the walk's allowance.
-  unsigned long long pages = 0;
-  if (FILE* f = std::fopen("/proc/self/statm", "r")) {
-    if (std::fscanf(f, "%llu", &pages) != 1) pages = 0;
-    std::fclose(f);
-  }
-  if (pages > 0) {
-    const rlim_t cap = static_cast<rlim_t>(pages * static_cast<unsigned long long>(sysconf(_SC_PAGESIZE)) + limits.memory);
-    const rlimit as{cap, cap};
-    setrlimit(RLIMIT_AS, &as);
-  }
-#endif
-  alarm(limits.seconds);
+// The walk, in the child: 0, or kChildOutOfMemory / kChildDamagedHeap.
+int walk(const std::string& path, const std::string* image, const std::function<void()>& check_heaps, const ProbeLimits& limits) {
   H5Eset_auto2(H5E_DEFAULT, note_allocation_failure, nullptr);
   hid_t file = -1;
   if (image) {
@@ -207,24 +168,16 @@ herr_t note_allocation_failure(hid_t stack, void*) {
   } else {
     file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   }
-  if (file >= 0) try {
+  if (file >= 0) {
     Walk w{limits, &check_heaps};
     std::set<std::string> seen;
     visit_group(file, 0, w, seen);
     H5Fclose(file);  // damaged attribute messages also crashed libhdf5 at close (h5-6)
-  } catch (...) {
-    // Out of the walk's memory in tec's own buffers: libhdf5 did not crash.
   }
-  _exit(g_out_of_memory ? kChildOutOfMemory : 0);
+  return g_out_of_memory ? kChildOutOfMemory : 0;
 }
 
 std::atomic<bool> g_probing{true};
-
-bool probe_disabled() {
-  if (!g_probing) return true;
-  const char* v = std::getenv("TEC_HDF5_PROBE");
-  return v && std::strcmp(v, "0") == 0;
-}
 
 }  // namespace
 
@@ -232,7 +185,7 @@ void set_probing(bool on) { g_probing = on; }
 
 void probe_untrusted(const std::string& path, const std::string* image, const std::string& name,
                      const std::function<void()>& check_heaps, const ProbeLimits& limits) {
-  if (probe_disabled()) return;
+  if (!g_probing || !io::containment_enabled()) return;
   // A file already walked in this process, unchanged since, is not walked again (tec-eval
   // and tec-collect open the same preprocessing for every run).
   struct stat st {};
@@ -246,39 +199,23 @@ void probe_untrusted(const std::string& path, const std::string* image, const st
     std::lock_guard<std::mutex> lock(walked_mutex);
     if (walked.count(key)) return;
   }
-  std::fflush(nullptr);  // buffered output would be written twice, once by the child
-  const pid_t pid = fork();
-  if (pid < 0) return;  // no process to spare: read unprobed, as without the probe
-  if (pid == 0) walk_in_child(path, image, check_heaps, limits);
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return;
-  }
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
-    if (!key.empty()) {
-      std::lock_guard<std::mutex> lock(walked_mutex);
-      walked.insert(key);
-    }
-    return;
-  }
-  const std::string what = "damaged HDF5 file: the HDF5 library ";
-  if (WIFSIGNALED(status)) {
-    const int sig = WTERMSIG(status);
-    if (sig == SIGALRM)
-      fail(Exit::data, name, what + "did not finish reading its metadata in " + std::to_string(limits.seconds) + " s");
-    if (sig == SIGINT || sig == SIGTERM || sig == SIGHUP || sig == SIGKILL)
-      fail(Exit::internal, name, "interrupted while checking the HDF5 file (signal " + std::to_string(sig) + ")");
-    fail(Exit::data, name, what + "crashed reading its metadata (" + strsignal(sig) + ")");
-  }
-  if (WIFEXITED(status) && WEXITSTATUS(status) == kChildDamagedHeap && check_heaps) {
+  io::ContainLimits cl;
+  cl.seconds = limits.seconds;
+  cl.memory = limits.memory;
+  const io::ChildResult r = io::run_in_child([&] { return walk(path, image, check_heaps, limits); }, cl);
+  const std::string who = "damaged HDF5 file: the HDF5 library";
+  if (r.end == io::ChildEnd::failed && r.code == kChildDamagedHeap && check_heaps) {
     check_heaps();  // throws the precise message
     fail(Exit::data, name, "damaged HDF5 file: its global heap");
   }
-  if (WIFEXITED(status) && WEXITSTATUS(status) == kChildOutOfMemory)
-    fail(Exit::data, name,
-         what + "needed more than " + std::to_string(limits.memory >> 20) + " MiB to read its metadata (a size in a damaged header)");
-  // A sanitizer's report ends the child with a status instead of the signal.
-  fail(Exit::data, name, what + "failed reading its metadata (status " + std::to_string(WEXITSTATUS(status)) + ")");
+  if (r.end == io::ChildEnd::failed && r.code == kChildOutOfMemory)
+    fail(Exit::data, name, who + " needed more than " + std::to_string(limits.memory >> 20) +
+                               " MiB to read its metadata (a size in a damaged header)");
+  io::refuse_unless_normal(r, name, who, "reading its metadata", cl);
+  if (!key.empty()) {
+    std::lock_guard<std::mutex> lock(walked_mutex);
+    walked.insert(key);
+  }
 }
 
 }  // namespace tec::h5

@@ -21,7 +21,7 @@ struct ProbeLimits {
 // regular file; `image`, when not null, is the file's bytes (stdin, FIFO) and `path` unused.
 // `check_heaps`, if set, runs (in the child) before the first variable-length value is read and
 // throws tec::Error on heaps libhdf5 would loop on; the parent then runs it for the message.
-// Setting TEC_HDF5_PROBE=0 skips the walk (files from a trusted source, many small reads).
+// TEC_CONTAIN=0 skips the walk (files from a trusted source, many small reads; see io/contain).
 void probe_untrusted(const std::string& path, const std::string* image, const std::string& name,
                      const std::function<void()>& check_heaps, const ProbeLimits& limits = {});
 

@@ -4,6 +4,7 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <cctype>
 #include <string_view>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include "tec/core/strings.hpp"
 #include "tec/io/bytes.hpp"
 #include "tec/io/cloud_io.hpp"
+#include "tec/io/contain.hpp"
 
 namespace tec::io {
 namespace {
@@ -65,9 +67,9 @@ void check_off(const std::string& bytes, const std::string& name) {
 
 }  // namespace
 
-Cloud read_mesh(const std::string& bytes, const std::string& path, Format f, bool require_finite) {
-  const std::string name = display_input(path);
-  if (bytes.empty()) fail(Exit::data, name, "empty file");
+namespace {
+
+Cloud import_mesh(const std::string& bytes, const std::string& path, const std::string& name, Format f) {
   Assimp::Importer imp;
   // Everything but positions is removed first, so that vertices split only for normals or
   // texture seams (STL's per-face normals, OBJ's vn) join again into one connected mesh.
@@ -80,7 +82,6 @@ Cloud read_mesh(const std::string& bytes, const std::string& path, Format f, boo
                          aiProcess_PreTransformVertices;
   // From a named file assimp resolves relative references (glTF buffers) beside it.
   // A format forced against the file's extension must come from memory with that hint.
-  if (f == Format::off) check_off(bytes, name);
   // (A stream was read once already: from memory.)
   const bool by_name = is_regular_file(path) && format_from_extension(path) == f;
   const aiScene* s = by_name ? imp.ReadFile(path, flags)
@@ -110,6 +111,21 @@ Cloud read_mesh(const std::string& bytes, const std::string& path, Format f, boo
     }
     v0 += mesh->mNumVertices;
   }
+  return c;
+}
+
+}  // namespace
+
+Cloud read_mesh(const std::string& bytes, const std::string& path, Format f, bool require_finite) {
+  const std::string name = display_input(path);
+  if (bytes.empty()) fail(Exit::data, name, "empty file");
+  if (f == Format::off) check_off(bytes, name);
+  // assimp 5.2 asserts, overruns and allocates without bound on damaged files (fuzz/
+  // RESULTS.md, text-1 … text-3 and the STL leaks): it imports once in a child first.
+  std::string kind = format_name(f);
+  for (char& ch : kind) ch = char(std::toupper(static_cast<unsigned char>(ch)));
+  contain(name, "damaged " + kind + " file: assimp", "reading it", [&] { (void)import_mesh(bytes, path, name, f); });
+  Cloud c = import_mesh(bytes, path, name, f);
   validate(c, name, require_finite);
   return c;
 }

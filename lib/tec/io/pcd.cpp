@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <memory>
+#include <new>
 #include <string_view>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "tec/core/paths.hpp"
 #include "tec/core/strings.hpp"
 #include "tec/io/bytes.hpp"
+#include "tec/io/contain.hpp"
 #include "tec/io/cloud_io.hpp"
 
 namespace tec::io {
@@ -162,6 +164,14 @@ Cloud read_pcd(const std::string& path, const std::string& bytes, bool require_f
   const std::string file = tmp ? tmp->path() : path;
   Cloud c;
   std::string message;
+  // PCL 1.13's reader is not safe on hostile bodies (use-after-free, SEGV, unbounded
+  // allocations behind a header that passes the check above: fuzz/RESULTS.md): it reads once
+  // in a child first.
+  contain(name, "damaged PCD file: PCL", "reading it", [&] {
+    Cloud probe;
+    std::string why;
+    if (m.read(&file, &name, &probe, &why) != 0 && why.find("bad_alloc") != std::string::npos) throw std::bad_alloc();
+  });
   raise(m.read(&file, &name, &c, &message), message);
   validate(c, name, require_finite);
   return c;
