@@ -466,46 +466,63 @@ void check_declared_size(hid_t ds, hid_t type, hsize_t values, const std::string
                                std::to_string(std::uint64_t(stored)) + " bytes for it (truncated or damaged)");
 }
 
-template <typename T>
-std::vector<T> read_all_values(hid_t ds, hid_t mem_type, const std::string& file, const std::string& path,
-                               std::vector<hsize_t>& dims) {
+// The shape of a numeric dataset, checked against the bytes the file stores for it.
+std::vector<hsize_t> checked_dims(hid_t ds, const std::string& file, const std::string& path, hsize_t& total) {
   Handle space(H5Dget_space(ds));
   Handle type(H5Dget_type(ds));
   if (!is_numeric(type.get())) fail(Exit::data, file, "dataset '" + path + "' is not numeric");
   const int rank = H5Sget_simple_extent_ndims(space.get());
-  dims.assign(std::max(rank, 0), 0);
+  std::vector<hsize_t> dims(std::size_t(std::max(rank, 0)), 0);
   if (rank > 0) H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
-  hsize_t total = 1;
+  total = 1;
   for (auto d : dims) {
     if (d != 0 && total > (hsize_t(1) << 62) / d) fail(Exit::data, file, "dataset '" + path + "' declares an impossible shape");
     total *= d;
   }
   check_declared_size(ds, type.get(), total, file, path);
-  std::vector<T> out(total);
-  if (total > 0 && H5Dread(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+  return dims;
+}
+
+void read_into(hid_t ds, hid_t mem_type, void* out, hsize_t total, const std::string& file, const std::string& path) {
+  if (total > 0 && H5Dread(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0)
     h5fail(file, "cannot read dataset '" + path + "'", Exit::data);
+}
+
+template <typename T>
+std::vector<T> read_all_values(hid_t ds, hid_t mem_type, const std::string& file, const std::string& path,
+                               std::vector<hsize_t>& dims) {
+  hsize_t total = 0;
+  dims = checked_dims(ds, file, path, total);
+  std::vector<T> out(total);
+  read_into(ds, mem_type, out.data(), total, file, path);
   return out;
 }
 
 }  // namespace
 
+// Straight into the matrix: no zero-filled buffer, no copy (a million-point cloud's points,
+// normals and field are 60 MB).
 RowMatrixXd File::read_matrix(const std::string& path, const std::string& hint) const {
   Handle d(open_dataset(path, hint));
-  std::vector<hsize_t> dims;
-  auto v = read_all_values<double>(d.get(), H5T_NATIVE_DOUBLE, name_, path, dims);
+  hsize_t total = 0;
+  const std::vector<hsize_t> dims = checked_dims(d.get(), name_, path, total);
   if (dims.size() > 2) fail(Exit::data, name_, "dataset '" + path + "' has rank " + std::to_string(dims.size()) + ", expected 1 or 2");
   const Eigen::Index rows = dims.empty() ? 1 : Eigen::Index(dims[0]);
   const Eigen::Index cols = dims.size() == 2 ? Eigen::Index(dims[1]) : 1;
-  return Eigen::Map<RowMatrixXd>(v.data(), rows, cols);
+  RowMatrixXd m(rows, cols);
+  read_into(d.get(), H5T_NATIVE_DOUBLE, m.data(), total, name_, path);
+  return m;
 }
 
 Eigen::VectorXd File::read_vector(const std::string& path, const std::string& hint) const {
   Handle d(open_dataset(path, hint));
-  std::vector<hsize_t> dims;
-  auto v = read_all_values<double>(d.get(), H5T_NATIVE_DOUBLE, name_, path, dims);
+  hsize_t total = 0;
+  const std::vector<hsize_t> dims = checked_dims(d.get(), name_, path, total);
   if (dims.size() != 1 && !(dims.size() == 2 && dims[1] == 1))
     fail(Exit::data, name_, "dataset '" + path + "' is not a vector");
-  return Eigen::Map<Eigen::VectorXd>(v.data(), Eigen::Index(v.size()));
+  Eigen::VectorXd v(static_cast<Eigen::Index>(total));
+  read_into(d.get(), H5T_NATIVE_DOUBLE, v.data(), total, name_, path);
+  return v;
 }
 
 std::vector<std::int64_t> File::read_i64(const std::string& path, const std::string& hint) const {
