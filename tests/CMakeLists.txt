@@ -45,6 +45,9 @@ if(TEC_SANITIZE)
   # The CLI tests only start tools and read their outputs: unoptimized, they compile in half
   # the time under the sanitizers and run as fast (the tools are the optimized build's).
   target_compile_options(tec_cli_tests PRIVATE -O0)
+  # Under ASan a fault inside a library is a report and exit 1, not a signal, and the child
+  # that reads untrusted files has no memory allowance (ASan reserves terabytes of shadow).
+  target_compile_definitions(tec_cli_tests PRIVATE TEC_SANITIZED=1)
 endif()
 
 # Golden files: each case's output compared with testdata/golden by tec-diff.

@@ -6,6 +6,9 @@
 #include <pcl/io/pcd_io.h>
 
 #include <cstring>
+#include <new>
+#include <stdexcept>
+#include <string>
 
 #include "tec/core/error.hpp"
 #include "tec/io/pcd.hpp"
@@ -36,7 +39,16 @@ double field_value(const std::uint8_t* p, std::uint8_t type) {
 Cloud load_pcd(const std::string& file, const std::string& name) {
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   pcl::PCLPointCloud2 pc;
-  if (pcl::io::loadPCDFile(file, pc) < 0) fail(Exit::data, name, "not a readable PCD file");
+  int status = 0;
+  try {
+    status = pcl::io::loadPCDFile(file, pc);
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::exception& e) {
+    // PCL's reader throws std::length_error and the like on damaged bodies: the file's fault.
+    fail(Exit::data, name, std::string("not a readable PCD file (PCL: ") + e.what() + ")");
+  }
+  if (status < 0) fail(Exit::data, name, "not a readable PCD file");
   const std::size_t n = std::size_t(pc.width) * pc.height;
   if (pc.data.size() < n * pc.point_step) fail(Exit::data, name, "PCD data shorter than its header says");
   auto find = [&](const char* f) -> const pcl::PCLPointField* {
