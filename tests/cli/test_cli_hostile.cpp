@@ -342,8 +342,10 @@ TEST(CliHostile, SigkillMidWriteKeepsTheOldOutput) {
     execl(tool.c_str(), tool.c_str(), "-o", out.c_str(), "-n", "8000000", "--ascii", "-q", static_cast<char*>(nullptr));
     _exit(127);
   }
+  // Up to 2 minutes for the temporary to appear: a sanitizer build under a parallel ctest
+  // takes ~30 s to generate the points before it writes.
   bool seen = false;
-  for (int i = 0; i < 40000 && !seen; ++i) {
+  for (int i = 0; i < 240000 && !seen; ++i) {
     seen = has_temporary(d);
     if (!seen) std::this_thread::sleep_for(std::chrono::microseconds(500));
   }
