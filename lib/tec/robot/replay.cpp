@@ -313,10 +313,12 @@ void write_log(h5::File& f, const Log& log) {
   f.write_matrix("/track/dq", log.dq);
   f.write_matrix("/track/wrench_measured", log.wrench);
   if (log.tau_applied.rows()) f.write_matrix("/track/tau_applied", log.tau_applied);
-  if (log.object_pose) {
-    const Eigen::Matrix4d pm = log.object_pose->matrix();
-    f.set_attr("/track", "object_pose", std::vector<double>(pm.data(), pm.data() + 16));
-  }
+  if (log.object_pose) write_object_pose(f, *log.object_pose);
+}
+
+void write_object_pose(h5::File& f, const Eigen::Isometry3d& P) {
+  const Eigen::Matrix4d pm = P.matrix();
+  f.set_attr("/track", "object_pose", std::vector<double>(pm.data(), pm.data() + 16));
 }
 
 void write_replay(h5::File& f, const Log& log, const ReplayResult& r) {

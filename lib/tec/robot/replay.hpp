@@ -55,6 +55,8 @@ struct ReplayResult {
 
 ReplayResult replay(const Log& log, ContactController& c, const CoverLines* lines, LineBy by, double contact_threshold);
 void write_replay(h5::File& f, const Log& log, const ReplayResult& r);
+// /track attribute object_pose: P as a column-major 4 × 4 matrix (read back by read_log).
+void write_object_pose(h5::File& f, const Eigen::Isometry3d& P);
 // The log itself under /track, as read_log reads it back: t, q, dq, wrench_measured, and
 // tau_applied when the log has it.
 void write_log(h5::File& f, const Log& log);

@@ -103,10 +103,7 @@ void run_replay_command(ReplayCommand& c, cli::Tool& tool) {
     f.set_attr("/track", "base", c.base);
     f.set_attr("/track", "tip", c.tip);
     f.set_attr("/track", "force", c.gains.force);
-    if (lines) {
-      const Eigen::Matrix4d pm = pose.matrix();
-      f.set_attr("/track", "object_pose", std::vector<double>(pm.data(), pm.data() + 16));
-    }
+    if (lines) write_object_pose(f, pose);  // the pose in effect, over the log's own
     io::write_root_attrs(f, {tool.history_line()}, tool.provenance());
   });
   out.commit();
@@ -160,8 +157,7 @@ void run_simulate_command(SimulateCommand& c, cli::Tool& tool) {
     f.set_attr("/track", "tool", c.tool);
     // Where the object was put: replay puts the coverage run's lines there too, and it maps the
     // true contacts back onto the run's cloud.
-    const Eigen::Matrix4d pm = P.matrix();
-    f.set_attr("/track", "object_pose", std::vector<double>(pm.data(), pm.data() + 16));
+    write_object_pose(f, P);
     io::write_root_attrs(f, {tool.history_line()}, tool.provenance());
   });
   out.commit();
