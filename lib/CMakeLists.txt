@@ -104,3 +104,28 @@ target_link_libraries(tec
   PRIVATE tec_warnings assimp::assimp tec_stb PkgConfig::CAIRO tec_urdfdom tec_kdl)
 target_link_libraries(tec PUBLIC nanoflann::nanoflann)
 add_library(tec::tec ALIAS tec)
+
+# ROS 1 bags (tec-bag) through Debian's ROS libraries (librosbag-storage-dev, libsensor-msgs-dev,
+# libgeometry-msgs-dev). Their CMake configs run catkin's templates with a Python that has
+# catkin_pkg: Debian's, not a pyenv shim.
+set(TEC_WITH_ROS AUTO CACHE STRING "Build tec-bag (ROS 1 bags): AUTO (when Debian's ROS libraries are found), ON (required), OFF")
+set_property(CACHE TEC_WITH_ROS PROPERTY STRINGS AUTO ON OFF)
+if(NOT TEC_WITH_ROS STREQUAL "OFF")
+  if(EXISTS /usr/bin/python3 AND NOT Python3_EXECUTABLE)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(rosbag_storage QUIET)
+  find_package(sensor_msgs QUIET)
+  find_package(geometry_msgs QUIET)
+  if(rosbag_storage_FOUND AND sensor_msgs_FOUND AND geometry_msgs_FOUND)
+    add_library(tec_bag STATIC tec/bag/bag.cpp tec/bag/bag_tool.cpp)
+    target_include_directories(tec_bag SYSTEM PUBLIC ${rosbag_storage_INCLUDE_DIRS} ${sensor_msgs_INCLUDE_DIRS}
+                               ${geometry_msgs_INCLUDE_DIRS})
+    target_link_libraries(tec_bag PUBLIC tec ${rosbag_storage_LIBRARIES} rostime cpp_common roscpp_serialization console_bridge
+                          PRIVATE tec_warnings)
+  elseif(TEC_WITH_ROS STREQUAL "ON")
+    message(FATAL_ERROR "TEC_WITH_ROS=ON but the ROS bag libraries were not found (scripts/install-deps.sh installs them)")
+  else()
+    message(WARNING "ROS bag libraries not found: tec-bag is not built (scripts/install-deps.sh installs them)")
+  endif()
+endif()

@@ -40,6 +40,11 @@ target_link_libraries(tec_cli_tests PRIVATE tec tec_warnings GTest::gtest_main u
 add_dependencies(tec_cli_tests ${TEC_TOOLS})
 target_compile_definitions(tec_cli_tests PRIVATE
   TEC_BIN_DIR="$<TARGET_FILE_DIR:tec-info>" TEC_SHARED_DATA="${TEC_SHARED_DATA}" TEC_TESTDATA="${TEC_TESTDATA}")
+# tec-bag's tests write their bags with Debian's rosbag C++ API (built when tec-bag is).
+if(TARGET tec_bag)
+  target_sources(tec_cli_tests PRIVATE cli/test_cli_bag.cpp)
+  target_link_libraries(tec_cli_tests PRIVATE tec_bag)
+endif()
 gtest_discover_tests(tec_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
 if(TEC_SANITIZE)
   # The CLI tests only start tools and read their outputs: unoptimized, they compile in half

@@ -1,0 +1,586 @@
+#include "tec/bag/bag.hpp"
+
+#include <console_bridge/console.h>
+#include <geometry_msgs/WrenchStamped.h>
+#include <rosbag/bag.h>
+#include <rosbag/exceptions.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/JointState.h>
+#include <sensor_msgs/PointCloud2.h>
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <new>
+#include <stdexcept>
+#include <sstream>
+
+#include "tec/core/error.hpp"
+#include "tec/core/strings.hpp"
+
+namespace tec::bag {
+namespace {
+
+std::string join(const std::vector<std::string>& v, const std::string& sep) {
+  std::string out;
+  for (const std::string& s : v) out += (out.empty() ? "" : sep) + s;
+  return out;
+}
+
+// A damaged array length in a message makes ROS's deserializer allocate that many elements
+// before it finds the message too short: minutes and gigabytes for one flipped byte. Messages
+// are read into containers whose allocator refuses any block larger than the bound set for
+// the message being read (8 × its serialized size: the widest element, a std::string, takes 32
+// bytes against at least 4 serialized), so a lying length fails at once.
+thread_local std::size_t allocation_bound = 0;
+
+template <typename T>
+struct Bounded {
+  using value_type = T;
+  template <typename U>
+  struct rebind {
+    using other = Bounded<U>;
+  };
+  Bounded() = default;
+  template <typename U>
+  Bounded(const Bounded<U>&) {}
+  T* allocate(std::size_t n) {
+    if (allocation_bound && n > allocation_bound / sizeof(T)) throw DamagedLength();
+    return std::allocator<T>().allocate(n);
+  }
+  void deallocate(T* p, std::size_t n) { std::allocator<T>().deallocate(p, n); }
+  template <typename U>
+  bool operator==(const Bounded<U>&) const { return true; }
+  template <typename U>
+  bool operator!=(const Bounded<U>&) const { return false; }
+  struct DamagedLength : std::bad_alloc {
+    const char* what() const noexcept override { return "an array length larger than the message"; }
+  };
+};
+
+template <typename S>
+std::string text(const S& s) {
+  return std::string(s.data(), s.size());
+}
+
+using JointState = sensor_msgs::JointState_<Bounded<void>>;
+using WrenchStamped = geometry_msgs::WrenchStamped_<Bounded<void>>;
+using PointCloud2 = sensor_msgs::PointCloud2_<Bounded<void>>;
+using PointField = sensor_msgs::PointField_<Bounded<void>>;
+
+template <typename M>
+boost::shared_ptr<M> read_message(const rosbag::MessageInstance& m) {
+  allocation_bound = 8 * std::size_t(m.size()) + 4096;
+  struct Reset {
+    ~Reset() { allocation_bound = 0; }
+  } reset;
+  try {
+    return m.instantiate<M>();
+  } catch (const std::bad_alloc&) {
+    throw ros::Exception("message on " + m.getTopic() + " holds an array length larger than the message");
+  }
+}
+
+// rosbag's libraries print their own complaints (console_bridge) before throwing; the
+// exception becomes tec's one line.
+void quiet_ros_logging() {
+  static const bool once = [] {
+    console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
+    return true;
+  }();
+  (void)once;
+}
+
+// rosbag reports a damaged or truncated bag by exception: one line, naming the file, exit 65.
+template <typename F>
+auto guarded(const std::string& path, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const rosbag::BagException& e) {
+    fail(Exit::data, path, std::string("not a readable ROS bag (truncated, damaged or another format): ") + e.what());
+  } catch (const ros::Exception& e) {
+    fail(Exit::data, path, std::string("damaged ROS bag: ") + e.what());
+  } catch (const std::bad_alloc&) {
+    // rosbag allocates what a record's length field says before reading it.
+    fail(Exit::data, path, "damaged ROS bag: a record's length asks for more memory than there is");
+  } catch (const std::length_error&) {
+    fail(Exit::data, path, "damaged ROS bag: a record's length is impossible");
+  }
+}
+
+void open(rosbag::Bag& bag, const std::string& path) {
+  quiet_ros_logging();
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) fail(Exit::no_input, path, std::string("cannot open: ") + std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) fail(Exit::no_input, path, "is a directory, not a file");
+  if (::access(path.c_str(), R_OK) != 0) fail(Exit::no_input, path, std::string("cannot open: ") + std::strerror(errno));
+  guarded(path, [&] { bag.open(path, rosbag::bagmode::Read); });
+}
+
+// The one topic of `type`, or the named one (checked to have that type).
+std::string pick_topic(const rosbag::Bag& bag, const std::string& path, const std::string& wanted, const std::string& type) {
+  rosbag::View all(bag);
+  std::vector<std::string> of_type;
+  for (const rosbag::ConnectionInfo* c : all.getConnections()) {
+    if (!wanted.empty() && c->topic == wanted) {
+      if (c->datatype != type) fail(Exit::data, path, "topic " + wanted + " holds " + c->datatype + ", not " + type);
+      return wanted;
+    }
+    if (c->datatype == type && std::find(of_type.begin(), of_type.end(), c->topic) == of_type.end()) of_type.push_back(c->topic);
+  }
+  if (!wanted.empty()) fail(Exit::data, path, "no topic " + wanted + " in the bag (tec-bag list shows what it holds)");
+  if (of_type.empty()) fail(Exit::data, path, "no " + type + " topic in the bag");
+  if (of_type.size() > 1) fail(Exit::usage, path, "several " + type + " topics (" + join(of_type, ", ") + "): name one");
+  return of_type[0];
+}
+
+double seconds(const ros::Time& t) { return double(t.sec) + 1e-9 * double(t.nsec); }
+
+std::string fixed(double v, int digits) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+
+
+}  // namespace
+
+nlohmann::json BagInfo::to_json() const {
+  nlohmann::json t = nlohmann::json::array();
+  for (const TopicInfo& i : topics)
+    t.push_back({{"topic", i.topic}, {"type", i.type}, {"messages", i.messages}, {"first_s", i.first_s}, {"last_s", i.last_s},
+                 {"rate_hz", i.rate_hz}});
+  return {{"bag", path}, {"start_s", start_s}, {"end_s", end_s}, {"duration_s", duration_s}, {"topics", t}};
+}
+
+std::string BagInfo::to_text() const {
+  std::ostringstream o;
+  o << path << ": " << messages << " messages on " << topics.size() << " topics over " << fixed(duration_s, 3)
+    << " s (receive times " << fixed(start_s, 3) << " to " << fixed(end_s, 3) << ")\n";
+  std::size_t wt = 5, wy = 4;
+  for (const TopicInfo& i : topics) wt = std::max(wt, i.topic.size()), wy = std::max(wy, i.type.size());
+  const auto left = [](const std::string& s, std::size_t w) { return s + std::string(w - std::min(w, s.size()), ' '); };
+  const auto right = [](const std::string& s, std::size_t w) { return std::string(w - std::min(w, s.size()), ' ') + s; };
+  o << left("topic", wt) << "  " << left("type", wy) << "  " << right("messages", 8) << "  " << right("rate_hz", 9) << "  "
+    << right("first_s", 9) << "  " << right("last_s", 9) << "\n";
+  for (const TopicInfo& i : topics)
+    o << left(i.topic, wt) << "  " << left(i.type, wy) << "  " << right(std::to_string(i.messages), 8) << "  "
+      << right(fixed(i.rate_hz, 3), 9) << "  " << right(fixed(i.first_s - start_s, 3), 9) << "  "
+      << right(fixed(i.last_s - start_s, 3), 9) << "\n";
+  return o.str();
+}
+
+BagInfo list_bag(const std::string& path) {
+  rosbag::Bag bag;
+  open(bag, path);
+  BagInfo info;
+  info.path = path;
+  guarded(path, [&] {
+    rosbag::View view(bag);
+    struct Span {
+      TopicInfo info;
+      std::int64_t first = 0, last = 0;  // ns: a double of seconds since 1970 keeps only 0.2 µs
+    };
+    std::map<std::string, Span> by_topic;
+    for (const rosbag::ConnectionInfo* c : view.getConnections()) {
+      Span& t = by_topic[c->topic];
+      t.info.topic = c->topic;
+      t.info.type = c->datatype;
+    }
+    std::int64_t start = 0, end = 0;
+    for (const rosbag::MessageInstance& m : view) {
+      Span& t = by_topic[m.getTopic()];
+      const auto ns = std::int64_t(m.getTime().toNSec());
+      t.first = t.info.messages == 0 ? ns : std::min(t.first, ns);
+      t.last = t.info.messages == 0 ? ns : std::max(t.last, ns);
+      start = info.messages == 0 ? ns : std::min(start, ns);
+      end = info.messages == 0 ? ns : std::max(end, ns);
+      ++t.info.messages;
+      ++info.messages;
+    }
+    info.start_s = 1e-9 * double(start);
+    info.end_s = 1e-9 * double(end);
+    info.duration_s = 1e-9 * double(end - start);
+    for (auto& [name, t] : by_topic) {
+      t.info.first_s = 1e-9 * double(t.first);
+      t.info.last_s = 1e-9 * double(t.last);
+      t.info.rate_hz = t.info.messages > 1 && t.last > t.first ? double(t.info.messages - 1) / (1e-9 * double(t.last - t.first)) : 0;
+      info.topics.push_back(t.info);
+    }
+  });
+  return info;
+}
+
+nlohmann::json LogImportReport::to_json() const {
+  return {{"joints_topic", joints_topic},
+          {"wrench_topic", wrench_topic},
+          {"wrench_frame_id", wrench_frame_id},
+          {"wrench_frame", wrench_frame},
+          {"joint_messages", joint_messages},
+          {"wrench_messages", wrench_messages},
+          {"out_of_order", out_of_order},
+          {"duplicate_stamps", duplicates},
+          {"trimmed_samples", trimmed},
+          {"gaps", gaps},
+          {"median_period_s", median_period_s},
+          {"longest_gap_s", longest_gap_s},
+          {"longest_gap_at_s", longest_gap_at_s},
+          {"t0_ns", t0_ns},
+          {"velocities_differentiated", velocities_differentiated},
+          {"joints", joints},
+          {"ignored_joints", ignored_joints}};
+}
+
+std::vector<std::string> LogImportReport::warnings() const {
+  std::vector<std::string> w;
+  if (gaps > 0)
+    w.push_back(joints_topic + ": " + std::to_string(gaps) + " gap(s) in the joint states, the longest " +
+                fixed(longest_gap_s, 4) + " s at t = " + fixed(longest_gap_at_s, 4) + " s (median period " +
+                fixed(median_period_s, 4) + " s); the wrench is interpolated across them");
+  if (out_of_order > 0)
+    w.push_back(joints_topic + ": " + std::to_string(out_of_order) +
+                " message(s) recorded out of stamp order (the log is sorted by header stamp)");
+  if (duplicates > 0) w.push_back(joints_topic + ": " + std::to_string(duplicates) + " repeated stamp(s) dropped");
+  if (trimmed > 0)
+    w.push_back(std::to_string(trimmed) + " joint state(s) outside the wrench messages' time span dropped");
+  return w;
+}
+
+namespace {
+
+struct JointSample {
+  std::int64_t ns;
+  Eigen::VectorXd q, dq;
+  bool has_dq;
+};
+struct WrenchSample {
+  std::int64_t ns;
+  robot::Vector6 w;  // (τ, f) as the message gives it
+};
+
+JointSample joint_sample(const JointState& msg, const robot::Chain& chain, const std::string& where,
+                         const std::string& path) {
+  const int N = chain.dof();
+  JointSample s{std::int64_t(msg.header.stamp.toNSec()), Eigen::VectorXd(N), Eigen::VectorXd::Zero(N),
+                !msg.name.empty() && msg.velocity.size() == msg.name.size()};
+  if (msg.position.size() != msg.name.size())
+    fail(Exit::data, path, where + ": " + std::to_string(msg.name.size()) + " names but " +
+                               std::to_string(msg.position.size()) + " positions");
+  std::vector<std::string> names;
+  for (const auto& n : msg.name) names.push_back(text(n));
+  for (int i = 0; i < N; ++i) {
+    const std::string& want = chain.joints[std::size_t(i)].name;
+    const auto at = std::find(names.begin(), names.end(), want);
+    if (at == names.end())
+      fail(Exit::data, path, where + " has no joint '" + want + "' of the robot (it names " + join(names, ", ") + ")");
+    const std::size_t k = std::size_t(at - names.begin());
+    s.q[i] = msg.position[k];
+    if (s.has_dq) s.dq[i] = msg.velocity[k];
+  }
+  if (!s.q.allFinite() || !s.dq.allFinite()) fail(Exit::data, path, where + ": a joint position or velocity is not finite");
+  return s;
+}
+
+}  // namespace
+
+robot::Log import_log(const std::string& path, const robot::Chain& chain, const LogImport& o, LogImportReport& rep) {
+  rosbag::Bag bag;
+  open(bag, path);
+  const int N = chain.dof();
+  const std::string jt = pick_topic(bag, path, o.joints_topic, "sensor_msgs/JointState");
+  const std::string wt = pick_topic(bag, path, o.wrench_topic, "geometry_msgs/WrenchStamped");
+  rep.joints_topic = jt;
+  rep.wrench_topic = wt;
+  for (const robot::Joint& j : chain.joints) rep.joints.push_back(j.name);
+  std::vector<JointSample> js;
+  std::vector<WrenchSample> ws;
+  guarded(path, [&] {
+    rosbag::View view(bag, rosbag::TopicQuery(std::vector<std::string>{jt, wt}));
+    for (const rosbag::MessageInstance& m : view) {
+      if (m.getTopic() == jt) {
+        const auto msg = read_message<JointState>(m);
+        if (!msg) fail(Exit::data, path, "a message on " + jt + " is not a sensor_msgs/JointState");
+        js.push_back(joint_sample(*msg, chain, jt + " message " + std::to_string(js.size()), path));
+        if (js.size() == 1)
+          for (const auto& name : msg->name) {
+            const std::string n = text(name);
+            if (std::none_of(chain.joints.begin(), chain.joints.end(), [&](const robot::Joint& j) { return j.name == n; }))
+              rep.ignored_joints.push_back(n);
+          }
+      } else {
+        const auto msg = read_message<WrenchStamped>(m);
+        if (!msg) fail(Exit::data, path, "a message on " + wt + " is not a geometry_msgs/WrenchStamped");
+        robot::Vector6 w;  // ROS orders force first; tec torque first
+        w << msg->wrench.torque.x, msg->wrench.torque.y, msg->wrench.torque.z, msg->wrench.force.x, msg->wrench.force.y,
+            msg->wrench.force.z;
+        if (!w.allFinite()) fail(Exit::data, path, wt + " message " + std::to_string(ws.size()) + ": the wrench is not finite");
+        if (ws.empty()) rep.wrench_frame_id = text(msg->header.frame_id);
+        ws.push_back({std::int64_t(msg->header.stamp.toNSec()), w});
+      }
+    }
+  });
+  rep.joint_messages = js.size();
+  rep.wrench_messages = ws.size();
+  if (js.empty()) fail(Exit::data, path, "no messages on " + jt);
+  if (ws.empty()) fail(Exit::data, path, "no messages on " + wt);
+  if (js.front().ns == 0 && js.back().ns == 0)
+    fail(Exit::data, path, jt + ": every header stamp is 0 (the publisher left them unset); tec needs the stamps");
+  const bool in_base = o.frame == WrenchFrame::base || (o.frame == WrenchFrame::automatic && rep.wrench_frame_id == chain.base);
+  rep.wrench_frame = in_base ? "base" : "sensor";
+  // Stamps, not receive order, are the clock; a message that arrived late is counted.
+  for (std::size_t k = 1; k < js.size(); ++k) rep.out_of_order += js[k].ns < js[k - 1].ns;
+  std::stable_sort(js.begin(), js.end(), [](const JointSample& a, const JointSample& b) { return a.ns < b.ns; });
+  std::stable_sort(ws.begin(), ws.end(), [](const WrenchSample& a, const WrenchSample& b) { return a.ns < b.ns; });
+  std::vector<JointSample> kept;
+  for (JointSample& s : js) {
+    if (!kept.empty() && kept.back().ns == s.ns) {
+      ++rep.duplicates;
+      continue;
+    }
+    // Only the samples the wrench messages span: interpolation, not extrapolation.
+    if (s.ns < ws.front().ns || s.ns > ws.back().ns) {
+      ++rep.trimmed;
+      continue;
+    }
+    kept.push_back(std::move(s));
+  }
+  if (kept.empty())
+    fail(Exit::data, path, "the joint states (" + jt + ") and the wrenches (" + wt + ") do not overlap in time");
+  const auto T = Eigen::Index(kept.size());
+  robot::Log L;
+  L.name = path;
+  L.t.resize(T);
+  L.q.resize(T, N);
+  L.dq.resize(T, N);
+  L.wrench.resize(T, 6);
+  rep.t0_ns = kept[0].ns;
+  std::size_t w = 0;
+  for (Eigen::Index r = 0; r < T; ++r) {
+    const JointSample& s = kept[std::size_t(r)];
+    L.t[r] = 1e-9 * double(s.ns - rep.t0_ns);
+    L.q.row(r) = s.q.transpose();
+    while (w + 1 < ws.size() && ws[w + 1].ns <= s.ns) ++w;
+    const WrenchSample& a = ws[w];
+    const WrenchSample& b = ws[std::min(w + 1, ws.size() - 1)];
+    const double u = b.ns > a.ns ? double(s.ns - a.ns) / double(b.ns - a.ns) : 0.0;
+    robot::Vector6 x = (1 - u) * a.w + u * b.w;
+    if (o.sign == WrenchSign::reaction) x = -x;
+    if (in_base) {
+      // Same reference point (the tip link's origin), the tip's axes instead of the base's.
+      Eigen::Isometry3d R = Eigen::Isometry3d::Identity();
+      R.linear() = robot::flange_pose(chain, s.q).linear();
+      x = robot::wrench_to(R, x);
+    }
+    L.wrench.row(r) = x.transpose();
+  }
+  const bool all_dq = std::all_of(kept.begin(), kept.end(), [](const JointSample& s) { return s.has_dq; });
+  rep.velocities_differentiated = !all_dq;
+  for (Eigen::Index r = 0; r < T; ++r) {
+    if (all_dq) {
+      L.dq.row(r) = kept[std::size_t(r)].dq.transpose();
+    } else if (T == 1) {
+      L.dq.row(r).setZero();
+    } else {
+      const Eigen::Index a = std::max<Eigen::Index>(r - 1, 0), b = std::min<Eigen::Index>(r + 1, T - 1);
+      L.dq.row(r) = (L.q.row(b) - L.q.row(a)) / (L.t[b] - L.t[a]);
+    }
+  }
+  if (T > 1) {
+    std::vector<double> dt(std::size_t(T - 1));
+    for (Eigen::Index r = 1; r < T; ++r) dt[std::size_t(r - 1)] = L.t[r] - L.t[r - 1];
+    std::vector<double> sorted = dt;
+    std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(sorted.size() / 2), sorted.end());
+    rep.median_period_s = sorted[sorted.size() / 2];
+    for (std::size_t k = 0; k < dt.size(); ++k)
+      if (dt[k] > o.gap_factor * rep.median_period_s) {
+        ++rep.gaps;
+        if (dt[k] > rep.longest_gap_s) rep.longest_gap_s = dt[k], rep.longest_gap_at_s = L.t[Eigen::Index(k)];
+      }
+  }
+  return L;
+}
+
+nlohmann::json CloudImportReport::to_json() const {
+  return {{"topic", topic},         {"frame_id", frame_id},
+          {"messages", indices},    {"points_in", points_in},
+          {"dropped_non_finite", dropped_non_finite}, {"organized", organized},
+          {"colors", colors}};
+}
+
+namespace {
+
+// One PointCloud2 appended to pts/cols; false when it has no colour fields.
+struct CloudReader {
+  const PointCloud2& msg;
+  const std::string& where;
+  const std::string& path;
+  bool swap = false;
+
+  const PointField* field(const std::string& name) const {
+    for (const auto& f : msg.fields)
+      if (text(f.name) == name) return &f;
+    return nullptr;
+  }
+  static std::uint32_t size_of(std::uint8_t type) {
+    switch (type) {
+      case PointField::INT8:
+      case PointField::UINT8: return 1;
+      case PointField::INT16:
+      case PointField::UINT16: return 2;
+      case PointField::FLOAT64: return 8;
+      default: return 4;
+    }
+  }
+  void check_fits(const PointField& f) const {
+    if (std::uint64_t(f.offset) + size_of(f.datatype) > msg.point_step)
+      fail(Exit::data, path, where + ": field " + text(f.name) + " lies past the point's " + std::to_string(msg.point_step) + " bytes");
+  }
+  template <typename T>
+  T load(const std::uint8_t* p) const {
+    std::uint8_t b[sizeof(T)];
+    std::memcpy(b, p, sizeof(T));
+    if (swap) std::reverse(b, b + sizeof(T));
+    T v;
+    std::memcpy(&v, b, sizeof(T));
+    return v;
+  }
+  double coordinate(const PointField& f, const std::uint8_t* p) const {
+    return f.datatype == PointField::FLOAT64 ? load<double>(p + f.offset) : double(load<float>(p + f.offset));
+  }
+};
+
+void append_cloud(const PointCloud2& msg, const std::string& where, const std::string& path,
+                  std::vector<Eigen::Vector3d>& pts, std::vector<std::array<std::uint8_t, 3>>& cols, bool& with_colors,
+                  CloudImportReport& rep) {
+  const bool host_big = [] {
+    const std::uint16_t one = 1;
+    std::uint8_t b;
+    std::memcpy(&b, &one, 1);
+    return b == 0;
+  }();
+  CloudReader r{msg, where, path, bool(msg.is_bigendian) != host_big};
+  const PointField *fx = r.field("x"), *fy = r.field("y"), *fz = r.field("z");
+  if (!fx || !fy || !fz) fail(Exit::data, path, where + ": the cloud has no x, y and z fields");
+  for (const PointField* f : {fx, fy, fz}) {
+    if (f->datatype != PointField::FLOAT32 && f->datatype != PointField::FLOAT64)
+      fail(Exit::data, path, where + ": field " + text(f->name) + " is not float32 or float64");
+    r.check_fits(*f);
+  }
+  if (msg.point_step == 0 || std::uint64_t(msg.row_step) * msg.height != msg.data.size() ||
+      std::uint64_t(msg.point_step) * msg.width > msg.row_step)
+    fail(Exit::data, path, where + ": the cloud's sizes (width " + std::to_string(msg.width) + ", height " +
+                               std::to_string(msg.height) + ", point_step " + std::to_string(msg.point_step) +
+                               ", row_step " + std::to_string(msg.row_step) + ") do not match its " +
+                               std::to_string(msg.data.size()) + " bytes");
+  const PointField* rgb = r.field("rgb") ? r.field("rgb") : r.field("rgba");
+  const PointField *fr = r.field("r"), *fg = r.field("g"), *fb = r.field("b");
+  if (rgb) r.check_fits(*rgb);
+  const bool separate = !rgb && fr && fg && fb;
+  if (separate)
+    for (const PointField* f : {fr, fg, fb}) {
+      if (f->datatype != PointField::UINT8)
+        fail(Exit::data, path, where + ": colour field " + text(f->name) + " is not uint8");
+      r.check_fits(*f);
+    }
+  const bool colored = rgb || separate;
+  if (rep.indices.size() == 1) with_colors = colored;
+  else if (with_colors != colored) fail(Exit::data, path, where + ": some of the clouds have colours and some do not");
+  rep.organized = rep.organized || msg.height > 1;
+  for (std::uint32_t row = 0; row < msg.height; ++row)
+    for (std::uint32_t col = 0; col < msg.width; ++col) {
+      const std::uint8_t* p = msg.data.data() + std::size_t(row) * msg.row_step + std::size_t(col) * msg.point_step;
+      ++rep.points_in;
+      const Eigen::Vector3d x(r.coordinate(*fx, p), r.coordinate(*fy, p), r.coordinate(*fz, p));
+      if (!x.allFinite()) {  // a depth camera's "no return"
+        ++rep.dropped_non_finite;
+        continue;
+      }
+      pts.push_back(x);
+      if (rgb) {
+        // PCL packs 0x00RRGGBB into the bytes of a float32 (or a uint32).
+        const std::uint32_t packed = r.load<std::uint32_t>(p + rgb->offset);
+        cols.push_back({std::uint8_t(packed >> 16), std::uint8_t(packed >> 8), std::uint8_t(packed)});
+      } else if (separate) {
+        cols.push_back({p[fr->offset], p[fg->offset], p[fb->offset]});
+      }
+    }
+}
+
+}  // namespace
+
+Cloud import_cloud(const std::string& path, const CloudImport& o, CloudImportReport& rep) {
+  rosbag::Bag bag;
+  open(bag, path);
+  const std::string topic = pick_topic(bag, path, o.topic, "sensor_msgs/PointCloud2");
+  rep.topic = topic;
+  std::vector<Eigen::Vector3d> pts;
+  std::vector<std::array<std::uint8_t, 3>> cols;
+  bool with_colors = false;
+  guarded(path, [&] {
+    rosbag::View view(bag, rosbag::TopicQuery(topic));
+    const long n = long(view.size());
+    std::vector<long> want;
+    if (o.all) {
+      for (long k = 0; k < n; ++k) want.push_back(k);
+    } else if (o.time_s) {
+      // The message stamped nearest the time (header stamps, from the bag's first receive time).
+      const double start = seconds(view.getBeginTime());
+      long best = -1, k = 0;
+      double best_d = 0;
+      for (const rosbag::MessageInstance& m : view) {
+        const auto msg = read_message<PointCloud2>(m);
+        const double d = msg ? std::abs(seconds(msg->header.stamp) - start - *o.time_s) : 0;
+        if (msg && (best < 0 || d < best_d)) best = k, best_d = d;
+        ++k;
+      }
+      if (best >= 0) want.push_back(best);
+    } else {
+      for (long i : o.indices.empty() ? std::vector<long>{0} : o.indices) {
+        const long k = i < 0 ? n + i : i;
+        if (k < 0 || k >= n)
+          fail(Exit::usage, path, topic + " has " + std::to_string(n) + " messages: no index " + std::to_string(i));
+        want.push_back(k);
+      }
+    }
+    if (want.empty()) fail(Exit::data, path, "no messages on " + topic);
+    long k = 0;
+    for (const rosbag::MessageInstance& m : view) {
+      for (std::size_t j = 0; j < want.size(); ++j) {
+        if (want[j] != k) continue;
+        const auto msg = read_message<PointCloud2>(m);
+        const std::string where = topic + " message " + std::to_string(k);
+        if (!msg) fail(Exit::data, path, where + " is not a sensor_msgs/PointCloud2");
+        const std::string frame = text(msg->header.frame_id);
+        if (rep.indices.empty()) rep.frame_id = frame;
+        else if (frame != rep.frame_id)
+          fail(Exit::data, path, where + " is in frame '" + frame + "', message " +
+                                     std::to_string(rep.indices[0]) + " in '" + rep.frame_id +
+                                     "': fusing needs one frame (import them one by one)");
+        rep.indices.push_back(k);
+        append_cloud(*msg, where, path, pts, cols, with_colors, rep);
+      }
+      ++k;
+    }
+  });
+  rep.colors = with_colors;
+  if (pts.empty()) fail(Exit::data, path, topic + ": the cloud has no finite point");
+  Cloud c;
+  c.points.resize(Eigen::Index(pts.size()), 3);
+  const Eigen::Isometry3d T = o.transform.value_or(Eigen::Isometry3d::Identity());
+  for (std::size_t i = 0; i < pts.size(); ++i) c.points.row(Eigen::Index(i)) = (T * pts[i]).transpose();
+  if (with_colors) {
+    c.colors.resize(Eigen::Index(pts.size()), 3);
+    for (std::size_t i = 0; i < cols.size(); ++i)
+      for (int k = 0; k < 3; ++k) c.colors(Eigen::Index(i), k) = cols[i][std::size_t(k)];
+  }
+  return c;
+}
+
+}  // namespace tec::bag

@@ -1,0 +1,100 @@
+#pragma once
+// ROS 1 bags in (issue 22), through Debian's ROS libraries (rosbag_storage and the message
+// headers; no parser of our own): what a bag holds, a replay log from its joint states and
+// wrenches, and clouds from its PointCloud2 messages.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include "tec/io/cloud.hpp"
+#include "tec/robot/replay.hpp"
+#include "tec/robot/robot.hpp"
+
+namespace tec::bag {
+
+struct TopicInfo {
+  std::string topic, type;
+  std::size_t messages = 0;
+  double first_s = 0, last_s = 0;  // receive times, seconds since 1970
+  double rate_hz = 0;               // (messages − 1) / span (0 for a single message)
+};
+
+struct BagInfo {
+  std::string path;
+  double start_s = 0, end_s = 0;  // receive times, seconds since 1970
+  double duration_s = 0;
+  std::size_t messages = 0;
+  std::vector<TopicInfo> topics;  // by topic name
+  nlohmann::json to_json() const;
+  std::string to_text() const;  // a header line, then one topic a line
+};
+
+BagInfo list_bag(const std::string& path);
+
+// What the wrench messages report. A force/torque sensor, and Franka's estimated external
+// wrench, measure what acts on the robot from the surface; tec's log holds what the tool
+// exerts on it (the negative).
+enum class WrenchSign { reaction, exerted };
+// Axes the wrench is given in. sensor: the tip link's (a flange-mounted F/T sensor); base: the
+// base link's, about the tip link's origin (Franka's O_F_ext_hat_K), turned into the tip's
+// with the joint angles of each sample; auto: base when the messages' frame_id is the base
+// link, else sensor.
+enum class WrenchFrame { automatic, sensor, base };
+
+struct LogImport {
+  std::string joints_topic;  // empty: the bag's only sensor_msgs/JointState topic
+  std::string wrench_topic;  // empty: the bag's only geometry_msgs/WrenchStamped topic
+  WrenchSign sign = WrenchSign::reaction;
+  WrenchFrame frame = WrenchFrame::automatic;
+  double gap_factor = 5;  // a joint-state period longer than this × the median is a gap
+};
+
+struct LogImportReport {
+  std::string joints_topic, wrench_topic, wrench_frame_id;
+  std::string wrench_frame;  // "sensor" or "base": the one in effect
+  std::size_t joint_messages = 0, wrench_messages = 0;
+  std::size_t out_of_order = 0, duplicates = 0, trimmed = 0, gaps = 0;
+  double median_period_s = 0, longest_gap_s = 0, longest_gap_at_s = 0;
+  std::int64_t t0_ns = 0;  // stamp of the first sample: the log's t is seconds since it
+  bool velocities_differentiated = false;
+  std::vector<std::string> joints, ignored_joints;
+  nlohmann::json to_json() const;
+  // One line each for what a user should look at (gaps, late messages, dropped samples).
+  std::vector<std::string> warnings() const;
+};
+
+// One sample per joint-state message (sorted by header stamp, duplicates dropped), q and dq by
+// the chain's joint names (any order; others ignored; dq by central differences when the
+// messages carry no velocities), the wrench interpolated linearly in time at each stamp
+// (samples outside the wrench messages' span dropped), torque first, the sensor's axes, what
+// the tool exerts.
+robot::Log import_log(const std::string& path, const robot::Chain& chain, const LogImport& options, LogImportReport& report);
+
+struct CloudImport {
+  std::string topic;          // empty: the bag's only sensor_msgs/PointCloud2 topic
+  std::vector<long> indices;  // which messages (0 first; negative from the end); empty: {0}
+  std::optional<double> time_s;  // instead: the message stamped nearest this (s since the bag's start)
+  bool all = false;              // instead: every message on the topic
+  // Pose of the messages' frame in the output frame (several messages are fused only when they
+  // share a frame_id; a moving camera needs one import per message).
+  std::optional<Eigen::Isometry3d> transform;
+};
+
+struct CloudImportReport {
+  std::string topic, frame_id;
+  std::vector<long> indices;  // the messages read, 0-based
+  std::size_t points_in = 0, dropped_non_finite = 0;
+  bool organized = false, colors = false;
+  nlohmann::json to_json() const;
+};
+
+// x y z (float32 or float64), rgb packed (float32 or uint32 "rgb"/"rgba") or separate uint8
+// r g b fields, organized or not, either endianness; points with a non-finite coordinate
+// dropped; several messages concatenated in order.
+Cloud import_cloud(const std::string& path, const CloudImport& options, CloudImportReport& report);
+
+}  // namespace tec::bag

@@ -1,0 +1,144 @@
+#include "tec/bag/bag_tool.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+
+#include "tec/cli/tool.hpp"
+#include "tec/core/error.hpp"
+#include "tec/io/atomic.hpp"
+#include "tec/io/cloud_io.hpp"
+#include "tec/robot/track_tool.hpp"
+
+namespace tec::bag {
+namespace {
+
+// A bag is read by seeking (its index is at the end): "-" is copied to a temporary file first,
+// removed when the command ends.
+class BagInput {
+ public:
+  explicit BagInput(const std::string& path) : path_(path) {
+    if (path != "-") return;
+    const char* dir = std::getenv("TMPDIR");
+    std::string tmpl = std::string(dir && *dir ? dir : "/tmp") + "/tec-bag-stdin-XXXXXX";
+    const int fd = mkstemp(tmpl.data());
+    if (fd < 0) fail(Exit::io, "-", "cannot create a temporary file for the bag read from standard input");
+    spool_ = tmpl;
+    char buf[1 << 16];
+    std::size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, stdin)) > 0)
+      if (::write(fd, buf, n) != ssize_t(n)) {
+        ::close(fd);
+        fail(Exit::io, "-", "cannot copy the bag from standard input to " + spool_);
+      }
+    ::close(fd);
+    path_ = spool_;
+  }
+  ~BagInput() {
+    if (!spool_.empty()) std::remove(spool_.c_str());
+  }
+  BagInput(const BagInput&) = delete;
+  BagInput& operator=(const BagInput&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_, spool_;
+};
+
+WrenchFrame frame_of(const std::string& s) {
+  if (s == "auto") return WrenchFrame::automatic;
+  if (s == "sensor") return WrenchFrame::sensor;
+  if (s == "base") return WrenchFrame::base;
+  fail(Exit::usage, "", "--wrench-frame must be auto, sensor or base");
+}
+
+void warn(const cli::Tool& tool, const std::string& name, const std::vector<std::string>& warnings) {
+  if (tool.quiet()) return;
+  for (const std::string& w : warnings) std::cerr << tool.name() << ": warning: " << name << ": " << w << "\n";
+}
+
+}  // namespace
+
+void run_list_command(ListCommand& c, cli::Tool& tool) {
+  const BagInput in(c.bag);
+  BagInfo info = list_bag(in.path());
+  info.path = c.bag;
+  if (!tool.json()) std::cout << info.to_text();
+  tool.summary()["bag"] = info.to_json();
+}
+
+void run_log_command(LogCommand& c, cli::Tool& tool) {
+  if (c.sign != "reaction" && c.sign != "exerted") fail(Exit::usage, "", "--wrench-sign must be reaction or exerted");
+  c.import.sign = c.sign == "exerted" ? WrenchSign::exerted : WrenchSign::reaction;
+  c.import.frame = frame_of(c.frame);
+  if (!(c.import.gap_factor > 1)) fail(Exit::usage, "", "--gap-factor must be more than 1");
+  if (c.robot.empty()) c.robot = robot::default_robot();
+  const robot::Chain chain = robot::load_urdf(c.robot, c.base, c.tip);
+  // Checked before the bag is read: a bad option fails at once.
+  if (!c.tool.empty()) robot::parse_offset(c.tool);
+  std::optional<Eigen::Isometry3d> pose;
+  if (!c.object_pose.empty()) pose = robot::parse_offset(c.object_pose);
+  io::require_h5_name(c.output, tool.name());
+  io::AtomicOutput out(c.output);
+  const BagInput in(c.bag);
+  LogImportReport rep;
+  robot::Log L = import_log(in.path(), chain, c.import, rep);
+  L.name = c.bag;
+  L.object_pose = pose;
+  robot::check_sample_period(L, 1);
+  tool.mark("import");
+  warn(tool, c.bag, rep.warnings());
+  io::write_h5(out, [&](h5::File& f) {
+    robot::write_log(f, L);
+    f.set_attr("/track", "t0_ns", std::int64_t(rep.t0_ns));
+    f.set_attr("/track", "source", c.bag);
+    f.set_attr("/track", "robot", c.robot);
+    f.set_attr("/track", "base", c.base);
+    f.set_attr("/track", "tip", c.tip);
+    if (!c.tool.empty()) f.set_attr("/track", "tool", c.tool);
+    f.set_attr("/track", "wrench_frame",
+               std::string("sensor (tip link ") + c.tip + ") for wrench_measured: (torque, force) the tool exerts");
+    io::write_root_attrs(f, {tool.history_line()}, tool.provenance());
+  });
+  out.commit();
+  tool.mark("write");
+  auto& s = tool.summary();
+  s["import"] = rep.to_json();
+  s["samples"] = L.t.size();
+  s["duration_s"] = L.t.size() ? L.t[L.t.size() - 1] : 0.0;
+  s["output"] = c.output;
+  s["settings"] = {{"wrench_sign", c.sign},
+                   {"wrench_frame", rep.wrench_frame},
+                   {"wrench_frame_from", c.frame == "auto" ? "frame_id" : "option"},
+                   {"gap_factor", c.import.gap_factor},
+                   {"robot", c.robot},
+                   {"base", c.base},
+                   {"tip", c.tip},
+                   {"tool", c.tool.empty() ? "none" : c.tool},
+                   {"object_pose", c.object_pose.empty() ? "none" : c.object_pose}};
+}
+
+void run_cloud_command(CloudCommand& c, cli::Tool& tool) {
+  const int selectors = int(!c.import.indices.empty()) + int(bool(c.import.time_s)) + int(c.import.all);
+  if (selectors > 1) fail(Exit::usage, "", "give one of --index, --time and --all");
+  if (!c.transform.empty()) c.import.transform = robot::parse_offset(c.transform);
+  const BagInput in(c.bag);
+  CloudImportReport rep;
+  Cloud cloud = import_cloud(in.path(), c.import, rep);
+  tool.mark("import");
+  if (rep.dropped_non_finite > 0 && !tool.quiet())
+    std::cerr << tool.name() << ": " << c.bag << ": " << rep.dropped_non_finite << " of " << rep.points_in
+              << " points had no finite coordinates (no depth return) and were dropped\n";
+  tool.stamp(cloud);
+  io::write_cloud(c.output, cloud);  // atomic: a temporary renamed on success
+  tool.mark("write");
+  auto& s = tool.summary();
+  s["import"] = rep.to_json();
+  s["points"] = cloud.size();
+  s["output"] = c.output;
+  s["settings"] = {{"transform", c.transform.empty() ? "none" : c.transform}};
+}
+
+}  // namespace tec::bag

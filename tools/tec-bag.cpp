@@ -1,0 +1,60 @@
+// tec-bag: ROS 1 bags into tec's files: what a bag holds, a replay log for tec-track replay,
+// a cloud for tec-laplace (lib/tec/bag/bag_tool does the work).
+#include "tec/bag/bag_tool.hpp"
+#include "tec/cli/tool.hpp"
+
+int main(int argc, char** argv) {
+  tec::cli::Tool tool("tec-bag", "ROS 1 bags into tec's files: list, replay log, cloud");
+  auto& app = tool.app();
+  app.require_subcommand(1, 1);
+  app.fallthrough();
+
+  tec::bag::ListCommand lc;
+  CLI::App* list = app.add_subcommand("list", "Topics, types, message counts, rates and time span of a bag");
+  list->add_option("bag", lc.bag, "The bag (- for standard input)")->required()->type_name("BAG");
+
+  tec::bag::LogCommand g;
+  CLI::App* log = app.add_subcommand("log", "A replay log (HDF5 /track) from joint states and wrenches");
+  log->add_option("bag", g.bag, "The bag (- for standard input)")->required()->type_name("BAG");
+  log->add_option("-o,--output", g.output, "HDF5 log for tec-track replay")->required()->type_name("FILE");
+  log->add_option("--joints", g.import.joints_topic, "sensor_msgs/JointState topic (default: the bag's only one)")
+      ->type_name("TOPIC");
+  log->add_option("--wrench", g.import.wrench_topic, "geometry_msgs/WrenchStamped topic (default: the bag's only one)")
+      ->type_name("TOPIC");
+  log->add_option("--wrench-sign", g.sign,
+                  "reaction: what acts on the sensor (an F/T sensor, Franka's F_ext; negated) | exerted: what the tool exerts")
+      ->capture_default_str();
+  log->add_option("--wrench-frame", g.frame,
+                  "auto: base when the messages' frame_id is --base, else sensor | sensor: the tip link's axes | "
+                  "base: the base's axes about the tip (Franka's O_F_ext_hat_K)")
+      ->capture_default_str();
+  log->add_option("--gap-factor", g.import.gap_factor, "Report joint-state periods longer than this × the median")
+      ->capture_default_str();
+  log->add_option("--robot", g.robot, "URDF of the arm: its joint names pick the columns (default: the shipped Panda)")
+      ->type_name("URDF");
+  log->add_option("--base", g.base, "Base link")->capture_default_str();
+  log->add_option("--tip", g.tip, "Tip link (where the sensor sits)")->capture_default_str();
+  log->add_option("--tool", g.tool, "Sensor-to-tool offset X,Y,Z[,R,P,Y] recorded for tec-track replay");
+  log->add_option("--object-pose", g.object_pose, "The cloud's pose in the base frame X,Y,Z[,R,P,Y] recorded for replay");
+
+  tec::bag::CloudCommand cc;
+  CLI::App* cloud = app.add_subcommand("cloud", "A cloud (PLY, HDF5, ...) from sensor_msgs/PointCloud2 messages");
+  cloud->add_option("bag", cc.bag, "The bag (- for standard input)")->required()->type_name("BAG");
+  cloud->add_option("-o,--output", cc.output, "Output cloud (format by extension; - for PLY on standard output)")
+      ->required()->type_name("FILE");
+  cloud->add_option("--topic", cc.import.topic, "PointCloud2 topic (default: the bag's only one)")->type_name("TOPIC");
+  cloud->add_option("--index", cc.import.indices, "Which messages, fused (0: first; -1: last; default 0)")
+      ->delimiter(',')->type_name("K[,K...]");
+  cloud->add_option("--time", cc.import.time_s, "The message stamped nearest this many seconds after the bag's start")
+      ->type_name("S");
+  cloud->add_flag("--all", cc.import.all, "Every message on the topic, fused");
+  cloud->add_option("--transform", cc.transform, "Pose X,Y,Z[,R,P,Y] of the clouds' frame in the output's frame");
+
+  tool.watch_output(g.output);
+  tool.watch_output(cc.output);
+  return tool.run(argc, argv, [&] {
+    if (list->parsed()) return tec::bag::run_list_command(lc, tool);
+    if (log->parsed()) return tec::bag::run_log_command(g, tool);
+    tec::bag::run_cloud_command(cc, tool);
+  });
+}
