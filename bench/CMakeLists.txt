@@ -45,3 +45,12 @@ if(TEC_SYSTEM_PYTHON)
                    --data ${CMAKE_SOURCE_DIR}/../shared/data --peer ${CMAKE_SOURCE_DIR}/../shared/peer --clouds cup
                    --work laplacian,eigs --repeats 1 --eigs 50 --max-eig-diff 1e-6)
 endif()
+# tec-bag log against the rosbag + numpy + h5py import a lab writes, 3 s of a 1 kHz run once:
+# the two logs must agree (the figures: bench/bag_import.py, docs/benchmarks.md); skips without
+# Debian's python3-rosbag.
+if(TEC_SYSTEM_PYTHON AND TARGET tec-bag)
+  add_test(NAME bench.bag_import_smoke
+           COMMAND ${TEC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bag_import.py --bin $<TARGET_FILE_DIR:tec-bag>
+                   --seconds 3 --repeats 1 --work ${CMAKE_CURRENT_BINARY_DIR}/bag_import)
+  set_tests_properties(bench.bag_import_smoke PROPERTIES SKIP_RETURN_CODE 77)
+endif()

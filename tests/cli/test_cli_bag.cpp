@@ -335,6 +335,15 @@ TEST(CliBag, BaseFrameWrenchIsTurnedIntoTheSensorsAxes) {
     // The force's size survives the turn; its components do not.
     EXPECT_NEAR(w.row(n).tail<3>().norm(), f_base.norm(), 1e-12);
   }
+  EXPECT_EQ(r.err, "");
+  // A frame auto cannot place (Franka's stiffness frame): taken in the tip's axes, with a warning.
+  BagSpec k;
+  k.wrench_frame = "panda_K";
+  write_bag(d / "k.bag", k, false);
+  const RunResult rk = run_tool("tec-bag", {"log", d / "k.bag", "-o", d / "k.h5"});
+  ASSERT_EQ(rk.status, 0) << rk.err;
+  EXPECT_NE(rk.err.find("frame_id 'panda_K' is neither the base (panda_link0) nor the tip (panda_link8)"), std::string::npos)
+      << rk.err;
   // Told it is a flange sensor, the same messages are taken as they are.
   ASSERT_EQ(run_tool("tec-bag", {"log", d / "b.bag", "-o", d / "s.h5", "--wrench-frame", "sensor"}).status, 0);
   const tec::h5::RowMatrixXd ws = matrix(d / "s.h5", "/track/wrench_measured");

@@ -240,6 +240,7 @@ nlohmann::json LogImportReport::to_json() const {
 
 std::vector<std::string> LogImportReport::warnings() const {
   std::vector<std::string> w;
+  if (!frame_note.empty()) w.push_back(frame_note);
   if (gaps > 0)
     w.push_back(joints_topic + ": " + std::to_string(gaps) + " gap(s) in the joint states, the longest " +
                 fixed(longest_gap_s, 4) + " s at t = " + fixed(longest_gap_at_s, 4) + " s (median period " +
@@ -334,6 +335,9 @@ robot::Log import_log(const std::string& path, const robot::Chain& chain, const 
     fail(Exit::data, path, jt + ": every header stamp is 0 (the publisher left them unset); tec needs the stamps");
   const bool in_base = o.frame == WrenchFrame::base || (o.frame == WrenchFrame::automatic && rep.wrench_frame_id == chain.base);
   rep.wrench_frame = in_base ? "base" : "sensor";
+  if (o.frame == WrenchFrame::automatic && !in_base && !rep.wrench_frame_id.empty() && rep.wrench_frame_id != chain.tip)
+    rep.frame_note = wt + ": frame_id '" + rep.wrench_frame_id + "' is neither the base (" + chain.base + ") nor the tip (" +
+                     chain.tip + "): taken in the tip's axes (--tip names the sensor's link; --wrench-frame sensor silences this)";
   // Stamps, not receive order, are the clock; a message that arrived late is counted.
   for (std::size_t k = 1; k < js.size(); ++k) rep.out_of_order += js[k].ns < js[k - 1].ns;
   std::stable_sort(js.begin(), js.end(), [](const JointSample& a, const JointSample& b) { return a.ns < b.ns; });

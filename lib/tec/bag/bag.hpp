@@ -56,6 +56,7 @@ struct LogImport {
 struct LogImportReport {
   std::string joints_topic, wrench_topic, wrench_frame_id;
   std::string wrench_frame;  // "sensor" or "base": the one in effect
+  std::string frame_note;    // set when auto met a frame_id that is neither the base nor the tip
   std::size_t joint_messages = 0, wrench_messages = 0;
   std::size_t out_of_order = 0, duplicates = 0, trimmed = 0, gaps = 0;
   double median_period_s = 0, longest_gap_s = 0, longest_gap_at_s = 0;
