@@ -28,6 +28,10 @@ int main(int argc, char** argv) {
                   "auto: base when the messages' frame_id is --base, else sensor | sensor: the tip link's axes | "
                   "base: the base's axes about the tip (Franka's O_F_ext_hat_K)")
       ->capture_default_str();
+  log->add_option("--clock", g.clock,
+                  "joints: a sample per joint state, the wrench interpolated | wrench: a sample per wrench message, q and dq "
+                  "interpolated")
+      ->capture_default_str();
   log->add_option("--gap-factor", g.import.gap_factor, "Report joint-state periods longer than this × the median")
       ->capture_default_str();
   log->add_option("--robot", g.robot, "URDF of the arm: its joint names pick the columns (default: the shipped Panda)")

@@ -281,6 +281,39 @@ TEST(CliBag, LogResamplesTheWrenchOntoTheJointStateClock) {
   }
 }
 
+TEST(CliBag, LogOnTheWrenchClockInterpolatesTheJoints) {
+  TempDir d;
+  BagSpec b;
+  b.joint_messages = 40;  // 100 Hz joint states, a 1 kHz sensor from 15.3 ms
+  b.wrench_messages = 420;
+  b.wrench_period_ns = 1000000;
+  b.wrench_offset_ns = 15300000;
+  write_bag(d / "b.bag", b, false);
+  const RunResult r = run_tool("tec-bag", {"log", d / "b.bag", "-o", d / "log.h5", "--clock", "wrench", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json s = json::parse(r.out);
+  // Wrenches after the last joint state (390 ms) are dropped: 15.3 … 389.3 ms are kept.
+  EXPECT_EQ(s["samples"], 375);
+  EXPECT_EQ(s["import"]["trimmed_samples"], 45);
+  EXPECT_EQ(s["import"]["t0_ns"], kT0 + 15300000);
+  EXPECT_EQ(s["settings"]["clock"], "wrench");
+  EXPECT_NE(r.err.find("45 wrench message(s) outside the joint states' time span dropped"), std::string::npos) << r.err;
+  const tec::h5::File f = tec::h5::File::open(d / "log.h5");
+  const Eigen::VectorXd t = f.read_vector("/track/t");
+  const tec::h5::RowMatrixXd q = f.read_matrix("/track/q"), dq = f.read_matrix("/track/dq"),
+                             w = f.read_matrix("/track/wrench_measured");
+  for (Eigen::Index n = 0; n < t.size(); ++n) {
+    const double abs_t = 0.0153 + 0.001 * double(n);
+    EXPECT_NEAR(t[n], 0.001 * double(n), 1e-12);
+    EXPECT_NEAR(w(n, 5), -w_of(2, abs_t), 1e-12);  // the sensor's own samples, not interpolated
+    // Linear interpolation of q = q0 + 0.05 sin(1.3 t + i) at 100 Hz: error ≤ h² q'' / 8 ≈ 1.1e-6.
+    for (int i = 0; i < 7; ++i) {
+      EXPECT_NEAR(q(n, i), q_of(i, abs_t), 1.2e-6) << n << " " << i;
+      EXPECT_NEAR(dq(n, i), dq_of(i, abs_t), 1e-5) << n << " " << i;
+    }
+  }
+}
+
 TEST(CliBag, LogDifferentiatesMissingVelocitiesAndReportsGapsAndLateMessages) {
   TempDir d;
   BagSpec b;

@@ -227,6 +227,7 @@ nlohmann::json LogImportReport::to_json() const {
           {"wrench_messages", wrench_messages},
           {"out_of_order", out_of_order},
           {"duplicate_stamps", duplicates},
+          {"clock", clock},
           {"trimmed_samples", trimmed},
           {"gaps", gaps},
           {"median_period_s", median_period_s},
@@ -250,7 +251,8 @@ std::vector<std::string> LogImportReport::warnings() const {
                 " message(s) recorded out of stamp order (the log is sorted by header stamp)");
   if (duplicates > 0) w.push_back(joints_topic + ": " + std::to_string(duplicates) + " repeated stamp(s) dropped");
   if (trimmed > 0)
-    w.push_back(std::to_string(trimmed) + " joint state(s) outside the wrench messages' time span dropped");
+    w.push_back(clock == "joints" ? std::to_string(trimmed) + " joint state(s) outside the wrench messages' time span dropped"
+                                  : std::to_string(trimmed) + " wrench message(s) outside the joint states' time span dropped");
   return w;
 }
 
@@ -342,71 +344,91 @@ robot::Log import_log(const std::string& path, const robot::Chain& chain, const 
   for (std::size_t k = 1; k < js.size(); ++k) rep.out_of_order += js[k].ns < js[k - 1].ns;
   std::stable_sort(js.begin(), js.end(), [](const JointSample& a, const JointSample& b) { return a.ns < b.ns; });
   std::stable_sort(ws.begin(), ws.end(), [](const WrenchSample& a, const WrenchSample& b) { return a.ns < b.ns; });
-  std::vector<JointSample> kept;
+  std::vector<JointSample> joints;
   for (JointSample& s : js) {
-    if (!kept.empty() && kept.back().ns == s.ns) {
+    if (!joints.empty() && joints.back().ns == s.ns) {
       ++rep.duplicates;
       continue;
     }
-    // Only the samples the wrench messages span: interpolation, not extrapolation.
-    if (s.ns < ws.front().ns || s.ns > ws.back().ns) {
-      ++rep.trimmed;
-      continue;
-    }
-    kept.push_back(std::move(s));
+    joints.push_back(std::move(s));
   }
-  if (kept.empty())
-    fail(Exit::data, path, "the joint states (" + jt + ") and the wrenches (" + wt + ") do not overlap in time");
-  const auto T = Eigen::Index(kept.size());
-  robot::Log L;
-  L.name = path;
-  L.t.resize(T);
-  L.q.resize(T, N);
-  L.dq.resize(T, N);
-  L.wrench.resize(T, 6);
-  rep.t0_ns = kept[0].ns;
-  std::size_t w = 0;
-  for (Eigen::Index r = 0; r < T; ++r) {
-    const JointSample& s = kept[std::size_t(r)];
-    L.t[r] = 1e-9 * double(s.ns - rep.t0_ns);
-    L.q.row(r) = s.q.transpose();
-    while (w + 1 < ws.size() && ws[w + 1].ns <= s.ns) ++w;
-    const WrenchSample& a = ws[w];
-    const WrenchSample& b = ws[std::min(w + 1, ws.size() - 1)];
-    const double u = b.ns > a.ns ? double(s.ns - a.ns) / double(b.ns - a.ns) : 0.0;
-    robot::Vector6 x = (1 - u) * a.w + u * b.w;
-    if (o.sign == WrenchSign::reaction) x = -x;
-    if (in_base) {
-      // Same reference point (the tip link's origin), the tip's axes instead of the base's.
-      Eigen::Isometry3d R = Eigen::Isometry3d::Identity();
-      R.linear() = robot::flange_pose(chain, s.q).linear();
-      x = robot::wrench_to(R, x);
-    }
-    L.wrench.row(r) = x.transpose();
-  }
-  const bool all_dq = std::all_of(kept.begin(), kept.end(), [](const JointSample& s) { return s.has_dq; });
+  std::vector<WrenchSample> wrenches;
+  for (WrenchSample& w : ws)
+    if (wrenches.empty() || wrenches.back().ns != w.ns) wrenches.push_back(w);
+  const auto J = Eigen::Index(joints.size());
+  // Velocities on the joint states' own clock: given, or central differences of q.
+  const bool all_dq = std::all_of(joints.begin(), joints.end(), [](const JointSample& s) { return s.has_dq; });
   rep.velocities_differentiated = !all_dq;
-  for (Eigen::Index r = 0; r < T; ++r) {
-    if (all_dq) {
-      L.dq.row(r) = kept[std::size_t(r)].dq.transpose();
-    } else if (T == 1) {
-      L.dq.row(r).setZero();
-    } else {
-      const Eigen::Index a = std::max<Eigen::Index>(r - 1, 0), b = std::min<Eigen::Index>(r + 1, T - 1);
-      L.dq.row(r) = (L.q.row(b) - L.q.row(a)) / (L.t[b] - L.t[a]);
+  if (!all_dq)
+    for (Eigen::Index r = 0; r < J; ++r) {
+      const Eigen::Index a = std::max<Eigen::Index>(r - 1, 0), b = std::min<Eigen::Index>(r + 1, J - 1);
+      JointSample& s = joints[std::size_t(r)];
+      s.dq = b > a ? Eigen::VectorXd((joints[std::size_t(b)].q - joints[std::size_t(a)].q) /
+                                     (1e-9 * double(joints[std::size_t(b)].ns - joints[std::size_t(a)].ns)))
+                   : Eigen::VectorXd::Zero(N);
     }
-  }
-  if (T > 1) {
-    std::vector<double> dt(std::size_t(T - 1));
-    for (Eigen::Index r = 1; r < T; ++r) dt[std::size_t(r - 1)] = L.t[r] - L.t[r - 1];
+  // Gaps in what the robot reported, whichever clock the log follows.
+  if (J > 1) {
+    std::vector<double> dt(std::size_t(J - 1));
+    for (Eigen::Index r = 1; r < J; ++r)
+      dt[std::size_t(r - 1)] = 1e-9 * double(joints[std::size_t(r)].ns - joints[std::size_t(r - 1)].ns);
     std::vector<double> sorted = dt;
     std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(sorted.size() / 2), sorted.end());
     rep.median_period_s = sorted[sorted.size() / 2];
     for (std::size_t k = 0; k < dt.size(); ++k)
       if (dt[k] > o.gap_factor * rep.median_period_s) {
         ++rep.gaps;
-        if (dt[k] > rep.longest_gap_s) rep.longest_gap_s = dt[k], rep.longest_gap_at_s = L.t[Eigen::Index(k)];
+        if (dt[k] > rep.longest_gap_s) rep.longest_gap_s = dt[k], rep.longest_gap_at_s = 1e-9 * double(joints[k].ns - joints[0].ns);
       }
+  }
+  // The log's clock, inside the span both series cover: interpolation, never extrapolation.
+  const std::int64_t lo = std::max(joints.front().ns, wrenches.front().ns), hi = std::min(joints.back().ns, wrenches.back().ns);
+  std::vector<std::int64_t> clock;
+  const auto take = [&](std::int64_t ns) {
+    if (ns < lo || ns > hi) ++rep.trimmed;
+    else clock.push_back(ns);
+  };
+  rep.clock = o.clock == Clock::joints ? "joints" : "wrench";
+  if (o.clock == Clock::joints)
+    for (const JointSample& s : joints) take(s.ns);
+  else
+    for (const WrenchSample& w : wrenches) take(w.ns);
+  if (clock.empty())
+    fail(Exit::data, path, "the joint states (" + jt + ") and the wrenches (" + wt + ") do not overlap in time");
+  // Linear in time between the two samples around `ns` (the cursor only moves forward).
+  const auto bracket = [](const auto& series, std::size_t& at, std::int64_t ns) {
+    while (at + 1 < series.size() && series[at + 1].ns <= ns) ++at;
+    const std::size_t next = std::min(at + 1, series.size() - 1);
+    const double u = series[next].ns > series[at].ns ? double(ns - series[at].ns) / double(series[next].ns - series[at].ns) : 0.0;
+    return std::make_pair(next, u);
+  };
+  const auto T = Eigen::Index(clock.size());
+  robot::Log L;
+  L.name = path;
+  L.t.resize(T);
+  L.q.resize(T, N);
+  L.dq.resize(T, N);
+  L.wrench.resize(T, 6);
+  rep.t0_ns = clock[0];
+  std::size_t ja = 0, wa = 0;
+  for (Eigen::Index r = 0; r < T; ++r) {
+    const std::int64_t ns = clock[std::size_t(r)];
+    L.t[r] = 1e-9 * double(ns - rep.t0_ns);
+    const auto [jb, ju] = bracket(joints, ja, ns);
+    // At a sample's own stamp u = 0 exactly: the joint-state clock copies the values.
+    const Eigen::VectorXd q = ju == 0 ? joints[ja].q : Eigen::VectorXd((1 - ju) * joints[ja].q + ju * joints[jb].q);
+    L.q.row(r) = q.transpose();
+    L.dq.row(r) = (ju == 0 ? joints[ja].dq : Eigen::VectorXd((1 - ju) * joints[ja].dq + ju * joints[jb].dq)).transpose();
+    const auto [wb, wu] = bracket(wrenches, wa, ns);
+    robot::Vector6 x = wu == 0 ? wrenches[wa].w : robot::Vector6((1 - wu) * wrenches[wa].w + wu * wrenches[wb].w);
+    if (o.sign == WrenchSign::reaction) x = -x;
+    if (in_base) {
+      // Same reference point (the tip link's origin), the tip's axes instead of the base's.
+      Eigen::Isometry3d R = Eigen::Isometry3d::Identity();
+      R.linear() = robot::flange_pose(chain, q).linear();
+      x = robot::wrench_to(R, x);
+    }
+    L.wrench.row(r) = x.transpose();
   }
   return L;
 }

@@ -45,17 +45,24 @@ enum class WrenchSign { reaction, exerted };
 // link, else sensor.
 enum class WrenchFrame { automatic, sensor, base };
 
+// Whose stamps the log's samples take: the joint states' (the default: the robot's own state,
+// copied exactly, the wrench interpolated) or the wrench messages' (a sensor faster than the
+// joint states: q and dq interpolated linearly).
+enum class Clock { joints, wrench };
+
 struct LogImport {
   std::string joints_topic;  // empty: the bag's only sensor_msgs/JointState topic
   std::string wrench_topic;  // empty: the bag's only geometry_msgs/WrenchStamped topic
   WrenchSign sign = WrenchSign::reaction;
   WrenchFrame frame = WrenchFrame::automatic;
+  Clock clock = Clock::joints;
   double gap_factor = 5;  // a joint-state period longer than this × the median is a gap
 };
 
 struct LogImportReport {
   std::string joints_topic, wrench_topic, wrench_frame_id;
   std::string wrench_frame;  // "sensor" or "base": the one in effect
+  std::string clock;         // "joints" or "wrench"
   std::string frame_note;    // set when auto met a frame_id that is neither the base nor the tip
   std::size_t joint_messages = 0, wrench_messages = 0;
   std::size_t out_of_order = 0, duplicates = 0, trimmed = 0, gaps = 0;
@@ -68,11 +75,11 @@ struct LogImportReport {
   std::vector<std::string> warnings() const;
 };
 
-// One sample per joint-state message (sorted by header stamp, duplicates dropped), q and dq by
-// the chain's joint names (any order; others ignored; dq by central differences when the
-// messages carry no velocities), the wrench interpolated linearly in time at each stamp
-// (samples outside the wrench messages' span dropped), torque first, the sensor's axes, what
-// the tool exerts.
+// One sample per message of the clock's topic (sorted by header stamp, repeated stamps
+// dropped, samples outside the span both topics cover dropped), q and dq by the chain's joint
+// names (any order; others ignored; dq by central differences when the messages carry no
+// velocities), the other topic interpolated linearly in time, the wrench torque first, in the
+// sensor's axes, what the tool exerts.
 robot::Log import_log(const std::string& path, const robot::Chain& chain, const LogImport& options, LogImportReport& report);
 
 struct CloudImport {

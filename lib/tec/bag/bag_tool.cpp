@@ -73,6 +73,8 @@ void run_log_command(LogCommand& c, cli::Tool& tool) {
   if (c.sign != "reaction" && c.sign != "exerted") fail(Exit::usage, "", "--wrench-sign must be reaction or exerted");
   c.import.sign = c.sign == "exerted" ? WrenchSign::exerted : WrenchSign::reaction;
   c.import.frame = frame_of(c.frame);
+  if (c.clock != "joints" && c.clock != "wrench") fail(Exit::usage, "", "--clock must be joints or wrench");
+  c.import.clock = c.clock == "joints" ? Clock::joints : Clock::wrench;
   if (!(c.import.gap_factor > 1)) fail(Exit::usage, "", "--gap-factor must be more than 1");
   if (c.robot.empty()) c.robot = robot::default_robot();
   const robot::Chain chain = robot::load_urdf(c.robot, c.base, c.tip);
@@ -112,6 +114,7 @@ void run_log_command(LogCommand& c, cli::Tool& tool) {
   s["settings"] = {{"wrench_sign", c.sign},
                    {"wrench_frame", rep.wrench_frame},
                    {"wrench_frame_from", c.frame == "auto" ? "frame_id" : "option"},
+                   {"clock", c.clock},
                    {"gap_factor", c.import.gap_factor},
                    {"robot", c.robot},
                    {"base", c.base},

@@ -20,6 +20,7 @@ struct LogCommand {
   std::string bag, output, robot, base = "panda_link0", tip = "panda_link8";
   std::string sign = "reaction";  // reaction | exerted
   std::string frame = "auto";     // auto | sensor | base
+  std::string clock = "joints";   // joints | wrench
   std::string tool;               // sensor-to-tool offset recorded for replay; empty: none
   std::string object_pose;        // the cloud's pose in the base frame, recorded for replay; empty: none
   LogImport import;
