@@ -24,6 +24,7 @@
 
 #include "tec/core/error.hpp"
 #include "tec/core/strings.hpp"
+#include "tec/io/contain.hpp"
 
 namespace tec::bag {
 namespace {
@@ -177,7 +178,8 @@ std::string BagInfo::to_text() const {
   return o.str();
 }
 
-BagInfo list_bag(const std::string& path) {
+namespace {
+BagInfo list_bag_here(const std::string& path) {
   rosbag::Bag bag;
   open(bag, path);
   BagInfo info;
@@ -217,6 +219,7 @@ BagInfo list_bag(const std::string& path) {
   });
   return info;
 }
+}  // namespace
 
 nlohmann::json LogImportReport::to_json() const {
   return {{"joints_topic", joints_topic},
@@ -293,7 +296,8 @@ JointSample joint_sample(const JointState& msg, const robot::Chain& chain, const
 
 }  // namespace
 
-robot::Log import_log(const std::string& path, const robot::Chain& chain, const LogImport& o, LogImportReport& rep) {
+namespace {
+robot::Log import_log_here(const std::string& path, const robot::Chain& chain, const LogImport& o, LogImportReport& rep) {
   rosbag::Bag bag;
   open(bag, path);
   const int N = chain.dof();
@@ -432,6 +436,7 @@ robot::Log import_log(const std::string& path, const robot::Chain& chain, const 
   }
   return L;
 }
+}  // namespace
 
 nlohmann::json CloudImportReport::to_json() const {
   return {{"topic", topic},         {"frame_id", frame_id},
@@ -541,7 +546,8 @@ void append_cloud(const PointCloud2& msg, const std::string& where, const std::s
 
 }  // namespace
 
-Cloud import_cloud(const std::string& path, const CloudImport& o, CloudImportReport& rep) {
+namespace {
+Cloud import_cloud_here(const std::string& path, const CloudImport& o, CloudImportReport& rep) {
   rosbag::Bag bag;
   open(bag, path);
   const std::string topic = pick_topic(bag, path, o.topic, "sensor_msgs/PointCloud2");
@@ -607,6 +613,32 @@ Cloud import_cloud(const std::string& path, const CloudImport& o, CloudImportRep
       for (int k = 0; k < 3; ++k) c.colors(Eigen::Index(i), k) = cols[i][std::size_t(k)];
   }
   return c;
+}
+
+}  // namespace
+
+// rosbag_storage and cpp_common are not hardened: a damaged record header makes
+// ros::Header::parse read past its buffer (ASan, fuzzed bytes). Each read runs once in a
+// contained child first (tec/io/contain), so a fault there is exit 65 naming the bag.
+BagInfo list_bag(const std::string& path) {
+  io::contain(path, "damaged ROS bag: rosbag", "reading it", [&] { (void)list_bag_here(path); });
+  return list_bag_here(path);
+}
+
+robot::Log import_log(const std::string& path, const robot::Chain& chain, const LogImport& o, LogImportReport& rep) {
+  io::contain(path, "damaged ROS bag: rosbag", "reading it", [&] {
+    LogImportReport r;
+    (void)import_log_here(path, chain, o, r);
+  });
+  return import_log_here(path, chain, o, rep);
+}
+
+Cloud import_cloud(const std::string& path, const CloudImport& o, CloudImportReport& rep) {
+  io::contain(path, "damaged ROS bag: rosbag", "reading it", [&] {
+    CloudImportReport r;
+    (void)import_cloud_here(path, o, r);
+  });
+  return import_cloud_here(path, o, rep);
 }
 
 }  // namespace tec::bag
