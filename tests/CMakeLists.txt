@@ -21,6 +21,7 @@ add_executable(tec_unit_tests
   unit/test_target.cpp
   unit/test_coverage.cpp
   unit/test_eval.cpp
+  unit/test_figures.cpp
   unit/test_collect.cpp
   unit/test_view.cpp
   unit/test_cga.cpp

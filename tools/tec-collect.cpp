@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   app.add_option("--table", table, "Write a table of --columns: CSV, or TSV when FILE ends in .tsv; '-' = stdout")->type_name("FILE");
   app.add_option("--columns", columns, "Dotted keys of the table, comma separated (file = the summary's path)")->capture_default_str();
   app.add_option("--where", where_specs, "Keep runs whose KEY has VALUE (KEY=VALUE) or that have KEY; A|B: either; repeatable: all")->type_name("KEY[=VALUE]");
-  app.add_option("--plot", plot, "Draw --y against --x (.png or .svg)")->type_name("FILE");
+  app.add_option("--plot", plot, "Draw --y against --x (.png, .pdf or .svg)")->type_name("FILE");
   app.add_option("--x", x_key, "--plot: the x key (e.g. points)");
   app.add_option("--y", y_keys, "--plot: a y key, KEY or KEY=LABEL (e.g. timings.eigs_s=eigenbasis); repeatable, one family of lines each");
   app.add_flag("--first-y", first_y, "--plot: a run counts only for the first --y key it has");
@@ -30,6 +30,11 @@ int main(int argc, char** argv) {
   app.add_option("--xlabel", xlabel, "--plot: x axis label (default: the x key)");
   app.add_option("--ylabel", ylabel, "--plot: y axis label (default: the y keys)");
   app.add_option("--title", title, "--plot: title");
+  std::string fig_size;
+  double font_pt = 8, dpi = 300;
+  app.add_option("--size", fig_size, "--plot: figure size W,H with a unit in|cm|mm|pt (default 3.5,2.5in)")->type_name("W,H[UNIT]");
+  app.add_option("--font-size", font_pt, "--plot: text size (pt)")->capture_default_str();
+  app.add_option("--dpi", dpi, "--plot: pixels per inch of a PNG")->capture_default_str();
   for (std::string* out : {&index, &table, &plot}) tool.watch_output(*out);
   return tool.run(argc, argv, [&] {
     if (inputs.empty()) inputs.push_back(".");
@@ -68,8 +73,10 @@ int main(int argc, char** argv) {
       std::string yl = ylabel;
       if (yl.empty())
         for (std::size_t i = 0; i < y_keys.size(); ++i) yl += (i ? ", " : "") + y_keys[i];
-      tec::eval::plot_xy(outputs.open(plot), lines, {xlabel.empty() ? x_key : xlabel, yl, title, log_x, log_y});
-      s["plot"] = {{"file", plot}, {"series", drawn}};
+      const tec::eval::FigureStyle fig = tec::eval::FigureStyle::parse(fig_size, font_pt, dpi);
+      const tec::eval::FigureLayout layout =
+          tec::eval::plot_xy(outputs.open(plot), lines, {xlabel.empty() ? x_key : xlabel, yl, title, log_x, log_y}, fig);
+      s["plot"] = {{"file", plot}, {"series", drawn}, {"figure", fig.to_json()}, {"layout", layout.to_json()}};
     }
     outputs.commit();
   });

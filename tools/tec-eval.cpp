@@ -80,10 +80,10 @@ int main(int argc, char** argv) {
       ->excludes("--goal");
   app.add_option("--table", table, "One row per group: final metric, time to goal, path length, time on target (.md, .csv, .tsv; '-' = Markdown on stdout)")
       ->type_name("FILE");
-  app.add_option("--plot", plot, "Metric against time, one line per run, mean +- std per group (.png or .svg)")->type_name("FILE");
-  app.add_option("--box", box, "Box plot of the final metric per value of --box-by (.png or .svg)")->type_name("FILE");
+  app.add_option("--plot", plot, "Metric against time, one line per run, mean +- std per group (.png, .pdf or .svg)")->type_name("FILE");
+  app.add_option("--box", box, "Box plot of the final metric per value of --box-by (.png, .pdf or .svg)")->type_name("FILE");
   app.add_option("--box-by", box_by, "The parameter of --box's x axis (n_M, alpha, ...)")->capture_default_str();
-  app.add_option("--render", render, "The cloud coloured by --color-by with the path of --run (.png or .svg)")->type_name("FILE");
+  app.add_option("--render", render, "The cloud coloured by --color-by with the path of --run (.png, .pdf or .svg)")->type_name("FILE");
   app.add_option("--color-by", color_by, "p (target) | c (coverage) | u (potential) | dirt (remaining)")->capture_default_str();
   app.add_option("--run", run_index, "Which run --render draws (0 = the first)")->check(tec::cli::non_negative())->capture_default_str();
   app.add_option("--view", view, "--render: looking along DX,DY,DZ (default: least spread)")->type_name("DX,DY,DZ");
@@ -91,13 +91,23 @@ int main(int argc, char** argv) {
   app.add_option("--colormap", cmap, "--render: coolwarm | viridis | grey-red (default: grey-red for p and dirt, viridis otherwise)");
   std::string track, track_plot, track_axis_plot, track_distance_plot, title;
   app.add_option("--title", title, "Title of --plot, --box and --render (default: what they show)");
+  std::string fig_size;
+  double font_pt = 8, dpi = 300;
+  app.add_option("--size", fig_size, "Figure size W,H with a unit in|cm|mm|pt (default 3.5,2.5in; --render 3.5,3in)")
+      ->type_name("W,H[UNIT]");
+  app.add_option("--font-size", font_pt, "Text size of the figures (pt)")->capture_default_str();
+  app.add_option("--dpi", dpi, "Pixels per inch of PNG figures")->capture_default_str();
   app.add_option("--track", track, "A tec-track simulate log of the first run: force, contact, and the sponge's actual coverage")
       ->type_name("LOG.h5");
-  app.add_option("--track-plot", track_plot, "--track: the normal contact force against f_d over time (.png or .svg)")->type_name("FILE");
+  app.add_option("--track-plot", track_plot, "--track: the normal contact force against f_d over time (.png, .pdf or .svg)")->type_name("FILE");
   app.add_option("--track-axis-plot", track_axis_plot, "--track: the tool axis's angle to the surface normal over time")->type_name("FILE");
   app.add_option("--track-distance-plot", track_distance_plot, "--track: the contact's distance to the agent over time")->type_name("FILE");
   for (std::string* out : {&csv, &table, &plot, &box, &render, &track_plot, &track_axis_plot, &track_distance_plot}) tool.watch_output(*out);
   return tool.run(argc, argv, [&] {
+    const tec::eval::FigureStyle fig = tec::eval::FigureStyle::parse(fig_size, font_pt, dpi);
+    tec::eval::FigureStyle render_fig = fig;
+    if (fig_size.empty()) render_fig.height_pt = 216;  // a render wants a squarer page
+    nlohmann::json figures = {{"style", fig.to_json()}};
     // Every output goes to its temporary; all are renamed at the end, once nothing can fail.
     tec::eval::OutputSet outputs;
     const std::vector<std::string>& names = tec::eval::series_names();
@@ -155,7 +165,8 @@ int main(int argc, char** argv) {
         for (std::size_t i : groups[g].runs) s.runs.push_back(metrics[i].series.values.at(metric));
         sets.push_back(std::move(s));
       }
-      tec::eval::plot_metric(outputs.open(plot), sets, dt, metric, title.empty() ? metric + " over time" : title);
+      figures["plot"] =
+          tec::eval::plot_metric(outputs.open(plot), sets, dt, metric, title.empty() ? metric + " over time" : title, fig).to_json();
     }
     if (!box.empty()) {
       std::vector<std::string> bkeys = keys;
@@ -177,7 +188,9 @@ int main(int argc, char** argv) {
         const double x = std::strtod(a.label.c_str(), &ea), y = std::strtod(b.label.c_str(), &eb);
         return (*ea == 0 && *eb == 0) ? x < y : a.label < b.label;
       });
-      tec::eval::plot_boxes(outputs.open(box), boxes, box_by, metric + " (final)", title.empty() ? metric + " against " + box_by : title);
+      figures["box"] = tec::eval::plot_boxes(outputs.open(box), boxes, box_by, metric + " (final)",
+                                             title.empty() ? metric + " against " + box_by : title, fig)
+                           .to_json();
     }
     nlohmann::json render_info;
     if (!render.empty()) {
@@ -195,6 +208,7 @@ int main(int argc, char** argv) {
       opt.colormap = !cmap.empty() ? cmap : (color_by == "p" || color_by == "dirt") ? "grey-red" : "viridis";
       const Eigen::VectorXd& value = color_by == "p" ? r.p : color_by == "c" ? r.c : color_by == "u" ? r.u : r.remaining;
       opt.label = color_by;
+      opt.style = render_fig;
       opt.title = title.empty() ? r.path.substr(r.path.find_last_of('/') + 1) : title;
       std::vector<Eigen::Vector3d> path;
       for (long t = 0; t < r.steps; ++t) path.push_back(r.projected[std::size_t(t) * r.agents]);
@@ -218,7 +232,7 @@ int main(int argc, char** argv) {
         if (file.empty()) return;
         std::vector<tec::eval::LineSet> sets{{label, {}, v, none}};
         if (std::isfinite(bound)) sets.push_back({bound_label, {}, Eigen::VectorXd::Constant(ts.t.size(), bound), none});
-        tec::eval::plot_metric(outputs.open(file), sets, sample_dt, ylabel, heading);
+        tec::eval::plot_metric(outputs.open(file), sets, sample_dt, ylabel, heading, fig);
         track_info[key] = file;
       };
       against(track_plot, "plot", "contact force", ts.force, "f_d", ts.desired_force, "normal force (N)", "the sponge's contact force");
@@ -261,6 +275,7 @@ int main(int argc, char** argv) {
     }
     if (!render_info.is_null()) s["render"] = render_info;
     if (!plot.empty()) s["plot"] = plot;
+    if (!plot.empty() || !box.empty()) s["figures"] = figures;
     if (!box.empty()) s["box"] = box;
     if (!csv.empty()) s["csv"] = csv;
     if (!table.empty()) s["table"] = table;

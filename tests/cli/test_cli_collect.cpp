@@ -103,7 +103,7 @@ TEST(CliCollect, AFailingRunLeavesEveryOutputAsItWas) {
   // The figure fails after the index and the table are ready: a zero on a log axis, no --x, a bad format.
   failing({"--plot", d / "f.png", "--x", "points", "--y", "timings.eigs_s", "--log-y"}, 65, "positive");
   failing({"--plot", d / "f.png", "--y", "timings.eigs_s"}, 64, "--plot needs --x and --y");
-  failing({"--plot", d / "f.gif", "--x", "points", "--y", "timings.eigs_s"}, 64, "figures are .png or .svg");
+  failing({"--plot", d / "f.gif", "--x", "points", "--y", "timings.eigs_s"}, 64, "figures are .png, .pdf or .svg");
   // One broken summary among several.
   std::ofstream(d / "runs/c.json") << "{\"points\": ";
   failing({}, 65, d / "runs/c.json");

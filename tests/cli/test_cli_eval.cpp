@@ -168,7 +168,7 @@ TEST(CliEval, AFailingRunLeavesEveryOutputAsItWas) {
     for (const std::string& f : d.files()) EXPECT_EQ(f.find(".tmp."), std::string::npos) << f;
   };
   failing({d / "c.h5", "--at", "100000"}, 64, "--at 100000");                                 // found after the figures
-  failing({d / "c.h5", "--box", d / "b.jpg", "--box-by", "alpha"}, 64, "figures are .png or .svg");  // the fourth figure
+  failing({d / "c.h5", "--box", d / "b.jpg", "--box-by", "alpha"}, 64, "figures are .png, .pdf or .svg");  // the fourth figure
   failing({d / "c.h5", "--box", d / "b.svg", "--box-by", "alpha", "--run", "3"}, 64, "--run 3");
   failing({d / "c.h5", d / "notarun.h5"}, 65, d / "notarun.h5");                              // one bad input of two
   failing({d / "c.h5", "--track", d / "log.h5", "--track-plot", d / "f.png"}, 65, d / "log.h5" + ": /track/in_contact has 0 samples");

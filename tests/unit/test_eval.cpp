@@ -199,8 +199,9 @@ TEST(Eval, FiguresDecodeAndARedTargetRendersRed) {
   eval::plot_metric(d / "m.png", {s}, 1.0, "eps", "t");
   cairo_surface_t* png = cairo_image_surface_create_from_png((d / "m.png").c_str());
   ASSERT_EQ(cairo_surface_status(png), CAIRO_STATUS_SUCCESS);
-  EXPECT_EQ(cairo_image_surface_get_width(png), 900);
-  EXPECT_EQ(cairo_image_surface_get_height(png), 560);
+  // One column, 3.5 × 2.5 in, at 300 dpi.
+  EXPECT_EQ(cairo_image_surface_get_width(png), 1050);
+  EXPECT_EQ(cairo_image_surface_get_height(png), 750);
   EXPECT_EQ(cairo_image_surface_get_format(png), CAIRO_FORMAT_RGB24);
   cairo_surface_destroy(png);
   eval::plot_boxes(d / "b.svg", {{"5", {1, 2, 3}}, {"10", {2, 3, 9}}}, "alpha", "eps", "t");
@@ -228,8 +229,10 @@ TEST(Eval, FiguresDecodeAndARedTargetRendersRed) {
     const std::uint32_t v = *reinterpret_cast<const std::uint32_t*>(px + y * stride + 4 * x);
     return Eigen::Vector3i(int((v >> 16) & 255), int((v >> 8) & 255), int(v & 255));
   };
-  // The plate spans the drawing area (710 × 600 less margins); its right quarter is the target.
-  const int y = 300, right_x = 355 + 230, left_x = 355 - 230;
+  // 3.5 × 3 in at 300 dpi (1050 × 900 px); the drawing area left of the colour bar (52 pt) is
+  // centred at 100 pt, the plate 196.8 pt across it (the height limits), its right fifth the target.
+  const double k = 300.0 / 72;
+  const int y = int(108 * k), right_x = int((100 + 0.8 * 98.4) * k), left_x = int((100 - 0.8 * 98.4) * k);
   const Eigen::Vector3i red = rgb(right_x, y), grey = rgb(left_x, y);
   EXPECT_GT(red[0], 200);
   EXPECT_LT(red[1], 60);
@@ -237,6 +240,6 @@ TEST(Eval, FiguresDecodeAndARedTargetRendersRed) {
   EXPECT_NEAR(grey[0], 191, 10);
   EXPECT_NEAR(grey[1], 191, 10);
   cairo_surface_destroy(img);
-  expect_error([&] { eval::plot_metric(d / "m.jpg", {s}, 1, "", ""); }, Exit::usage, "figures are .png or .svg");
+  expect_error([&] { eval::plot_metric(d / "m.jpg", {s}, 1, "", ""); }, Exit::usage, "figures are .png, .pdf or .svg");
   expect_error([] { eval::colormap("rainbow", 0.5); }, Exit::usage, "unknown colour map");
 }

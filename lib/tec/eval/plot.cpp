@@ -1,9 +1,14 @@
 #include "tec/eval/plot.hpp"
 
+#include <cairo-pdf.h>
 #include <cairo-svg.h>
 #include <cairo.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <cstring>
+#include <functional>
 #include <cmath>
 #include <numeric>
 
@@ -17,6 +22,89 @@
 #include "tec/io/format.hpp"
 
 namespace tec::eval {
+
+FigureStyle FigureStyle::parse(const std::string& size, double font_pt, double dpi) {
+  FigureStyle s;
+  if (!(font_pt > 0 && font_pt < 200)) fail(Exit::usage, "", "--font-size must be between 0 and 200 points");
+  if (!(dpi >= 10 && dpi <= 2400)) fail(Exit::usage, "", "--dpi must be between 10 and 2400");
+  s.font_pt = font_pt;
+  s.dpi = dpi;
+  if (size.empty()) return s;
+  std::string spec = size, unit = "in";
+  for (const char* u : {"in", "cm", "mm", "pt"}) {
+    const std::size_t n = std::char_traits<char>::length(u);
+    if (spec.size() > n && spec.compare(spec.size() - n, n, u) == 0) {
+      unit = u;
+      spec = spec.substr(0, spec.size() - n);
+    }
+  }
+  const double per = unit == "in" ? 72 : unit == "cm" ? 72 / 2.54 : unit == "mm" ? 72 / 25.4 : 1;
+  double w = 0, h = 0;
+  char extra = 0;
+  if (std::sscanf(spec.c_str(), "%lf,%lf%c", &w, &h, &extra) != 2 || !(w > 0) || !(h > 0))
+    fail(Exit::usage, "", "--size '" + size + "': want W,H with a unit in, cm, mm or pt (3.5,2.5in)");
+  s.width_pt = w * per;
+  s.height_pt = h * per;
+  if (s.width_pt < 36 || s.height_pt < 36 || s.width_pt > 14400 || s.height_pt > 14400)
+    fail(Exit::usage, "", "--size '" + size + "': a figure is 0.5 to 200 inches a side");
+  return s;
+}
+
+nlohmann::json FigureStyle::to_json() const {
+  return {{"width_in", width_pt / 72}, {"height_in", height_pt / 72}, {"font_pt", font_pt}, {"dpi", dpi}};
+}
+
+nlohmann::json FigureLayout::to_json() const {
+  nlohmann::json j = {{"width_pt", width_pt}, {"height_pt", height_pt},
+                      {"plot", {plot.x, plot.y, plot.w, plot.h}}};
+  if (legend.w > 0) j["legend"] = {{"place", legend_place}, {"box", {legend.x, legend.y, legend.w, legend.h}}};
+  return j;
+}
+
+std::string display_label(const std::string& raw) {
+  const std::string& s = raw;
+  // A group's label "k=v,k2=v2" (tec-eval --group-by): "k = v, k2 = v2", a tag by its value.
+  const auto is_key = [](const std::string& k) {
+    return !k.empty() && std::all_of(k.begin(), k.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.'; });
+  };
+  if (s.find('=') != std::string::npos && s.find(' ') == std::string::npos) {
+    std::string out;
+    bool all_pairs = true;
+    for (std::string_view part : split_tokens(s, ",")) {
+      const std::size_t eq = part.find('=');
+      if (eq == std::string_view::npos || !is_key(std::string(part.substr(0, eq)))) {
+        all_pairs = false;
+        break;
+      }
+      const std::string k(part.substr(0, eq)), v(part.substr(eq + 1));
+      out += (out.empty() ? "" : ", ") + (k == "tag" ? v : display_label(k) + " = " + v);
+    }
+    if (all_pairs) return out;
+  }
+  // Whole words only: "us" in "status" stays.
+  static const std::pair<const char*, const char*> words[] = {
+      {"epsilon_p", "ε\x01p"}, {"epsilon", "ε"}, {"alpha", "α"},   {"tau", "τ"},     {"lambda", "λ"},
+      {"sigma", "σ"},         {"us", "µs"},    {"r_a", "r\x01a"}, {"n_M", "n\x01M"}, {"n_P", "n\x01P"}};
+  std::string out;
+  std::size_t i = 0;
+  const auto word_char = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+  while (i < s.size()) {
+    if (!word_char(s[i])) {
+      out += s[i++];
+      continue;
+    }
+    std::size_t j = i;
+    while (j < s.size() && word_char(s[j])) ++j;
+    const std::string w = s.substr(i, j - i);
+    std::string r = w;
+    for (const auto& [from, to] : words)
+      if (w == from) r = to;
+    out += r;
+    i = j;
+  }
+  return out;
+}
+
 namespace {
 
 cairo_status_t append(void* closure, const unsigned char* data, unsigned int length) {
@@ -24,31 +112,47 @@ cairo_status_t append(void* closure, const unsigned char* data, unsigned int len
   return CAIRO_STATUS_SUCCESS;
 }
 
-// A drawing surface that ends as PNG or SVG bytes, written to `out` (committed by its owner).
+// A drawing surface in points that ends as PNG, PDF or SVG bytes, written to `out`
+// (committed by its owner).
 class Canvas {
  public:
-  Canvas(io::AtomicOutput& out, int w, int h) : out_(out), path_(out.path()), w_(w), h_(h) {
-    const std::string& path = path_;
-    const std::string ext = to_lower(path.substr(path.find_last_of('.') + 1));
-    svg_ = ext == "svg";
-    if (!svg_ && ext != "png") fail(Exit::usage, path, "figures are .png or .svg");
-    surface_ = svg_ ? cairo_svg_surface_create_for_stream(append, &bytes_, w, h)
-                    : cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
+  Canvas(io::AtomicOutput& out, const FigureStyle& style) : out_(out), path_(out.path()), style_(style) {
+    const std::string ext = to_lower(path_.substr(path_.find_last_of('.') + 1));
+    const double w = style.width_pt, h = style.height_pt;
+    if (ext == "svg") {
+      surface_ = cairo_svg_surface_create_for_stream(append, &bytes_, w, h);
+    } else if (ext == "pdf") {
+      surface_ = cairo_pdf_surface_create_for_stream(append, &bytes_, w, h);
+      // Same inputs, same bytes: no creation date in the file.
+      cairo_pdf_surface_set_metadata(surface_, CAIRO_PDF_METADATA_CREATE_DATE, "2000-01-01T00:00:00Z");
+      cairo_pdf_surface_set_metadata(surface_, CAIRO_PDF_METADATA_CREATOR, "tec");
+    } else if (ext == "png") {
+      png_ = true;
+      const double k = style.dpi / 72;
+      surface_ = cairo_image_surface_create(CAIRO_FORMAT_RGB24, int(std::lround(w * k)), int(std::lround(h * k)));
+    } else {
+      fail(Exit::usage, path_, "figures are .png, .pdf or .svg");
+    }
     cr_ = cairo_create(surface_);
+    if (png_) cairo_scale(cr_, style.dpi / 72, style.dpi / 72);
     cairo_set_source_rgb(cr_, 1, 1, 1);
     cairo_paint(cr_);
-    cairo_select_font_face(cr_, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-    cairo_set_font_size(cr_, 13);
+    // DejaVu Sans has ε, α, µ, ², ₚ (Debian's fonts-dejavu-core); fontconfig falls back otherwise.
+    cairo_select_font_face(cr_, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(cr_, style.font_pt);
   }
   ~Canvas() {
     if (cr_) cairo_destroy(cr_);
     if (surface_) cairo_surface_destroy(surface_);
   }
+  Canvas(const Canvas&) = delete;
+  Canvas& operator=(const Canvas&) = delete;
   cairo_t* cr() { return cr_; }
+  const FigureStyle& style() const { return style_; }
   void finish() {
     cairo_destroy(cr_);
     cr_ = nullptr;
-    if (!svg_ && cairo_surface_write_to_png_stream(surface_, append, &bytes_) != CAIRO_STATUS_SUCCESS)
+    if (png_ && cairo_surface_write_to_png_stream(surface_, append, &bytes_) != CAIRO_STATUS_SUCCESS)
       fail(Exit::io, path_, "cannot encode the PNG");
     cairo_surface_finish(surface_);
     if (cairo_surface_status(surface_) != CAIRO_STATUS_SUCCESS) fail(Exit::io, path_, "cannot draw the figure");
@@ -60,41 +164,89 @@ class Canvas {
  private:
   io::AtomicOutput& out_;
   std::string path_, bytes_;
-  int w_, h_;
-  bool svg_ = false;
+  FigureStyle style_;
+  bool png_ = false;
   cairo_surface_t* surface_ = nullptr;
   cairo_t* cr_ = nullptr;
 };
 
-void text(cairo_t* cr, double x, double y, const std::string& s, double align_x = 0, double align_y = 0) {
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, s.c_str(), &e);
-  cairo_move_to(cr, x - align_x * e.width - e.x_bearing, y - align_y * e.height - e.y_bearing);
-  cairo_show_text(cr, s.c_str());
-}
-
-// "Nice" tick values covering [lo, hi].
-std::vector<double> ticks(double lo, double hi, int target = 6) {
-  if (!(hi > lo)) return {lo};
-  const double raw = (hi - lo) / target, mag = std::pow(10, std::floor(std::log10(raw)));
-  const double step = raw / mag < 1.5 ? mag : raw / mag < 3 ? 2 * mag : raw / mag < 7 ? 5 * mag : 10 * mag;
-  std::vector<double> t;
-  for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * step; v += step) t.push_back(std::abs(v) < 1e-12 * step ? 0 : v);
-  return t;
-}
-
-// Whole powers of ten in a log10 range (at least the two ends when it spans less than one).
-std::vector<double> decades(double lo, double hi) {
-  std::vector<double> t;
-  // Fewer than three decades: 1, 2 and 5 of each.
-  const bool fine = hi - lo < 3;
-  for (double d = std::floor(lo); d <= hi + 1e-9; d += 1)
-    for (double m : fine ? std::vector<double>{1, 2, 5} : std::vector<double>{1}) {
-      const double v = d + std::log10(m);
-      if (v >= lo - 1e-9 && v <= hi + 1e-9) t.push_back(v);
+// Text with kSub / kSup before a word (or a {group}) as sub- and superscripts: pieces at
+// their sizes and rises.
+struct Piece {
+  std::string s;
+  int level = 0;  // -1 sub, 0 base, 1 super
+};
+std::vector<Piece> pieces(const std::string& markup) {
+  std::vector<Piece> out{{"", 0}};
+  for (std::size_t i = 0; i < markup.size();) {
+    const char c = markup[i];
+    if ((c == kSub || c == kSup) && i + 1 < markup.size() && markup[i + 1] != ' ') {
+      std::string inner;
+      std::size_t j = i + 1;
+      if (markup[j] == '{') {
+        const std::size_t close = markup.find('}', j);
+        inner = markup.substr(j + 1, close == std::string::npos ? std::string::npos : close - j - 1);
+        j = close == std::string::npos ? markup.size() : close + 1;
+      } else {
+        // One word (a UTF-8 sequence counts as a letter) or a signed number.
+        while (j < markup.size() && (std::isalnum(static_cast<unsigned char>(markup[j])) || (markup[j] & 0x80) ||
+                                     (j == i + 1 && markup[j] == '-')))
+          ++j;
+        inner = markup.substr(i + 1, j - i - 1);
+      }
+      out.push_back({inner, c == kSub ? -1 : 1});
+      out.push_back({"", 0});
+      i = j;
+      continue;
     }
-  if (t.size() < 2) t = {lo, hi};
+    out.back().s += c;
+    ++i;
+  }
+  return out;
+}
+
+struct TextSize {
+  double width = 0, ascent = 0, descent = 0;
+};
+TextSize measure(cairo_t* cr, const std::string& markup, double size) {
+  TextSize t;
+  cairo_font_extents_t fe;
+  for (const Piece& p : pieces(markup)) {
+    const double ps = p.level ? 0.7 * size : size;
+    cairo_set_font_size(cr, ps);
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, p.s.c_str(), &e);
+    t.width += e.x_advance;
+  }
+  cairo_set_font_size(cr, size);
+  cairo_font_extents(cr, &fe);
+  t.ascent = fe.ascent;
+  t.descent = fe.descent;
   return t;
+}
+
+// Draws markup with its box aligned at (x, y): align 0 left/top, 0.5 centre, 1 right/bottom
+// (vertically by ascent + descent); `angle` turns it about (x, y).
+void text(cairo_t* cr, double x, double y, const std::string& markup, double size, double align_x = 0,
+          double align_y = 0, double angle = 0) {
+  const TextSize t = measure(cr, markup, size);
+  cairo_save(cr);
+  cairo_translate(cr, x, y);
+  cairo_rotate(cr, angle);
+  double pen = -align_x * t.width;
+  const double baseline = -align_y * (t.ascent + t.descent) + t.ascent;
+  for (const Piece& p : pieces(markup)) {
+    const double ps = p.level ? 0.7 * size : size;
+    const double rise = p.level < 0 ? 0.22 * size : p.level > 0 ? -0.38 * size : 0;
+    cairo_set_font_size(cr, ps);
+    cairo_move_to(cr, pen, baseline + rise);
+    cairo_show_text(cr, p.s.c_str());
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, p.s.c_str(), &e);
+    pen += e.x_advance;
+  }
+  cairo_restore(cr);
+  cairo_set_font_size(cr, size);
 }
 
 std::string short_number(double v) {
@@ -103,14 +255,160 @@ std::string short_number(double v) {
   return buf;
 }
 
-// The plot frame: maps data to the canvas inside margins; draws axes, ticks, labels.
+// The size at which markup fits `room` (down to 60 % of `size`; past that it overflows, which
+// the figure's size or a shorter label fixes).
+double fit(cairo_t* cr, const std::string& markup, double size, double room) {
+  const double w = measure(cr, markup, size).width;
+  return w <= room ? size : std::max(0.6 * size, size * room / w);
+}
+
+// "Nice" tick values covering [lo, hi], and the step between them.
+std::vector<double> ticks(double lo, double hi, double* step_out = nullptr, int target = 5) {
+  if (!(hi > lo)) return {lo};
+  const double raw = (hi - lo) / target, mag = std::pow(10, std::floor(std::log10(raw)));
+  const double step = raw / mag < 1.5 ? mag : raw / mag < 3 ? 2 * mag : raw / mag < 7 ? 5 * mag : 10 * mag;
+  if (step_out) *step_out = step;
+  std::vector<double> t;
+  for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * step; v += step) t.push_back(std::abs(v) < 1e-12 * step ? 0 : v);
+  return t;
+}
+
+// Labels of linear ticks: one number of decimals for the whole axis (0.5, 1.0, 1.5), plain up
+// to 10⁵, then mantissa × 10^k.
+std::string tick_label(double v, double step) {
+  char buf[48];
+  if (v != 0 && (std::abs(v) >= 1e5 || std::abs(step) < 1e-4)) {
+    const int k = int(std::floor(std::log10(std::abs(v))));
+    const double m = v / std::pow(10.0, k);
+    std::snprintf(buf, sizeof buf, "%.3g×10\x02{%d}", m, k);
+    std::string s = buf;
+    if (s.rfind("1×", 0) == 0) s = s.substr(std::strlen("1×"));
+    return s;
+  }
+  const int decimals = std::max(0, int(std::ceil(-std::log10(step) - 1e-9)));
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return std::strcmp(buf, "-0") == 0 ? "0" : buf;
+}
+
+// Ticks of a log10 axis: labelled decades (10^k), unlabelled 2 and 5 between them when the
+// range spans fewer than three; at least the two ends when it spans less than one decade.
+struct LogTick {
+  double at;  // log10 of the value
+  bool major;
+};
+std::vector<LogTick> log_ticks(double lo, double hi) {
+  std::vector<LogTick> t;
+  const bool fine = hi - lo < 3;
+  for (double d = std::floor(lo); d <= hi + 1e-9; d += 1)
+    for (double m : fine ? std::vector<double>{1, 2, 5} : std::vector<double>{1}) {
+      const double v = d + std::log10(m);
+      if (v >= lo - 1e-9 && v <= hi + 1e-9) t.push_back({v, m == 1});
+    }
+  if (std::none_of(t.begin(), t.end(), [](const LogTick& k) { return k.major; })) {
+    // Less than a decade: the minor ticks carry their values.
+    for (LogTick& k : t) k.major = true;
+    if (t.empty()) t = {{lo, true}, {hi, true}};
+  }
+  return t;
+}
+std::string log_label(double at) {
+  const double r = std::round(at);
+  if (std::abs(at - r) < 1e-9) return "10" + std::string(1, kSup) + "{" + std::to_string(int(r)) + "}";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", std::pow(10.0, at));
+  return buf;
+}
+
+// Okabe & Ito's colour-blind-safe palette, and a dash and a marker per series so curves that
+// lie on each other stay apart in grey print too.
+const Eigen::Vector3d kPalette[] = {{0.0, 0.447, 0.698}, {0.835, 0.369, 0.0},   {0.0, 0.620, 0.451},
+                                    {0.800, 0.475, 0.655}, {0.902, 0.624, 0.0}, {0.337, 0.706, 0.914},
+                                    {0.0, 0.0, 0.0},       {0.941, 0.894, 0.259}};
+const std::vector<double> kDashes[] = {{}, {4, 2}, {1, 1.6}, {5, 1.6, 1, 1.6}, {8, 2.5}, {2.5, 2.5}};
+enum class Marker { circle, square, triangle, diamond, cross, plus };
+
+struct Series {
+  Eigen::Vector3d color;
+  std::vector<double> dash;
+  Marker marker;
+};
+Series series(std::size_t g) {
+  return {kPalette[g % 8], kDashes[g % 6], Marker(g % 6)};
+}
+
+void set_color(cairo_t* cr, const Eigen::Vector3d& c, double alpha = 1) { cairo_set_source_rgba(cr, c[0], c[1], c[2], alpha); }
+void set_dash(cairo_t* cr, const std::vector<double>& d, double scale) {
+  std::vector<double> s;
+  for (double v : d) s.push_back(v * scale);
+  cairo_set_dash(cr, s.data(), int(s.size()), 0);
+}
+
+void marker(cairo_t* cr, Marker m, double x, double y, double r) {
+  switch (m) {
+    case Marker::circle: cairo_new_sub_path(cr); cairo_arc(cr, x, y, r, 0, 2 * M_PI); cairo_fill(cr); break;
+    case Marker::square: cairo_rectangle(cr, x - 0.85 * r, y - 0.85 * r, 1.7 * r, 1.7 * r); cairo_fill(cr); break;
+    case Marker::triangle:
+      cairo_move_to(cr, x, y - 1.15 * r);
+      cairo_line_to(cr, x + r, y + 0.7 * r);
+      cairo_line_to(cr, x - r, y + 0.7 * r);
+      cairo_close_path(cr);
+      cairo_fill(cr);
+      break;
+    case Marker::diamond:
+      cairo_move_to(cr, x, y - 1.2 * r);
+      cairo_line_to(cr, x + r, y);
+      cairo_line_to(cr, x, y + 1.2 * r);
+      cairo_line_to(cr, x - r, y);
+      cairo_close_path(cr);
+      cairo_fill(cr);
+      break;
+    case Marker::cross:
+    case Marker::plus: {
+      const double a = m == Marker::cross ? M_PI / 4 : 0;
+      cairo_save(cr);
+      cairo_set_dash(cr, nullptr, 0, 0);
+      for (double k : {0.0, M_PI / 2}) {
+        cairo_move_to(cr, x + 1.2 * r * std::cos(a + k), y + 1.2 * r * std::sin(a + k));
+        cairo_line_to(cr, x - 1.2 * r * std::cos(a + k), y - 1.2 * r * std::sin(a + k));
+      }
+      cairo_set_line_width(cr, 0.45 * r);
+      cairo_stroke(cr);
+      cairo_restore(cr);
+      break;
+    }
+  }
+}
+
+// The plot frame: maps data to the page inside margins sized from the text; draws axes,
+// ticks, labels.
 struct Frame {
-  Frame(double x0_, double x1_, double y0_, double y1_, double w, double h) : x0(x0_), x1(x1_), y0(y0_), y1(y1_), W(w), H(h) {}
-  double x0, x1, y0, y1;  // data range
-  double W, H;
-  double left = 80, right = 30, top = 40, bottom = 60;
-  bool log_x = false, log_y = false;  // the range is log10 of the data: ticks at decades
-  // Saves the state and clips drawing to the plot area (the caller restores).
+  double x0 = 0, x1 = 1, y0 = 0, y1 = 1;  // data range (log10 of it on a log axis)
+  double W = 0, H = 0, font = 8;
+  double left = 0, right = 0, top = 0, bottom = 0;
+  bool log_x = false, log_y = false, x_ticks = true;
+  std::string xlabel, ylabel, title;
+
+  // Margins from the widest tick label and the labels present.
+  void layout(cairo_t* cr, double extra_right = 0) {
+    double widest = 0;
+    for (const std::string& l : y_labels()) widest = std::max(widest, measure(cr, l, font).width);
+    left = widest + 0.6 * font + (ylabel.empty() ? 0.4 * font : 1.9 * font);
+    bottom = (x_ticks ? 1.6 * font : 0.6 * font) + (xlabel.empty() ? 0.4 * font : 1.5 * font);
+    top = title.empty() ? 0.8 * font : 2.0 * font;
+    right = 0.9 * font + extra_right;
+  }
+  std::vector<std::string> y_labels() const {
+    std::vector<std::string> out;
+    if (log_y) {
+      for (const LogTick& t : log_ticks(y0, y1))
+        if (t.major) out.push_back(log_label(t.at));
+    } else {
+      double step = 1;
+      for (double t : ticks(y0, y1, &step)) out.push_back(tick_label(t, step));
+    }
+    return out;
+  }
+  Box2 area() const { return {left, top, W - left - right, H - top - bottom}; }
   void clip(cairo_t* cr) const {
     cairo_save(cr);
     cairo_rectangle(cr, left, top, W - left - right, H - top - bottom);
@@ -118,52 +416,141 @@ struct Frame {
   }
   double px(double x) const { return left + (x - x0) / (x1 - x0) * (W - left - right); }
   double py(double y) const { return H - bottom - (y - y0) / (y1 - y0) * (H - top - bottom); }
-  void axes(cairo_t* cr, const std::string& xlabel, const std::string& ylabel, const std::string& title,
-            bool x_ticks = true) const {
+  void axes(cairo_t* cr) const {
+    const double tick = 0.35 * font, lw = std::max(0.4, font / 16);
     cairo_set_source_rgb(cr, 0, 0, 0);
-    cairo_set_line_width(cr, 1);
+    cairo_set_dash(cr, nullptr, 0, 0);
+    cairo_set_line_width(cr, lw);
     cairo_rectangle(cr, left, top, W - left - right, H - top - bottom);
     cairo_stroke(cr);
-    for (double t : log_y ? decades(y0, y1) : ticks(y0, y1)) {
-      cairo_move_to(cr, left - 5, py(t));
-      cairo_line_to(cr, left, py(t));
+    const auto ytick = [&](double at, bool major, const std::string& label) {
+      cairo_move_to(cr, left - (major ? tick : 0.6 * tick), py(at));
+      cairo_line_to(cr, left, py(at));
       cairo_stroke(cr);
-      text(cr, left - 8, py(t), short_number(log_y ? std::pow(10.0, t) : t), 1, 0.5);
+      if (!label.empty()) text(cr, left - tick - 0.25 * font, py(at), label, font, 1, 0.5);
+    };
+    const auto xtick = [&](double at, bool major, const std::string& label) {
+      cairo_move_to(cr, px(at), H - bottom);
+      cairo_line_to(cr, px(at), H - bottom + (major ? tick : 0.6 * tick));
+      cairo_stroke(cr);
+      if (!label.empty()) text(cr, px(at), H - bottom + tick + 0.15 * font, label, font, 0.5, 0);
+    };
+    if (log_y) {
+      for (const LogTick& t : log_ticks(y0, y1)) ytick(t.at, t.major, t.major ? log_label(t.at) : "");
+    } else {
+      double step = 1;
+      for (double t : ticks(y0, y1, &step)) ytick(t, true, tick_label(t, step));
     }
-    if (x_ticks)
-      for (double t : log_x ? decades(x0, x1) : ticks(x0, x1)) {
-        cairo_move_to(cr, px(t), H - bottom);
-        cairo_line_to(cr, px(t), H - bottom + 5);
-        cairo_stroke(cr);
-        text(cr, px(t), H - bottom + 8, short_number(log_x ? std::pow(10.0, t) : t), 0.5, 0);
+    if (x_ticks) {
+      if (log_x) {
+        for (const LogTick& t : log_ticks(x0, x1)) xtick(t.at, t.major, t.major ? log_label(t.at) : "");
+      } else {
+        double step = 1;
+        for (double t : ticks(x0, x1, &step)) xtick(t, true, tick_label(t, step));
       }
-    text(cr, (left + W - right) / 2, H - 22, xlabel, 0.5, 0);
-    cairo_save(cr);
-    cairo_translate(cr, 18, (top + H - bottom) / 2);
-    cairo_rotate(cr, -M_PI / 2);
-    text(cr, 0, 0, ylabel, 0.5, 0.5);
-    cairo_restore(cr);
-    cairo_set_font_size(cr, 15);
-    text(cr, W / 2, 12, title, 0.5, 0);
-    cairo_set_font_size(cr, 13);
+    }
+    const double aw = W - left - right, ah = H - top - bottom;
+    if (!xlabel.empty()) text(cr, (left + W - right) / 2, H - 0.25 * font, display_label(xlabel), fit(cr, display_label(xlabel), font, aw), 0.5, 1);
+    if (!ylabel.empty())
+      text(cr, 0.3 * font, (top + H - bottom) / 2, display_label(ylabel), fit(cr, display_label(ylabel), font, ah), 0.5, 0, -M_PI / 2);
+    if (!title.empty()) text(cr, W / 2, 0.35 * font, display_label(title), fit(cr, display_label(title), 1.1 * font, W - font), 0.5, 0);
   }
 };
 
-const Eigen::Vector3d kPalette[] = {{0.12, 0.47, 0.71}, {1.0, 0.5, 0.05}, {0.17, 0.63, 0.17}, {0.84, 0.15, 0.16},
-                                    {0.58, 0.4, 0.74},  {0.55, 0.34, 0.29}, {0.89, 0.47, 0.76}, {0.5, 0.5, 0.5}};
-
-// A swatch of each line's palette colour at swatch_x and its label at text_x, one row each
-// from the top of the frame.
-void legend(cairo_t* cr, const Frame& f, double swatch_x, double text_x, const std::vector<std::string>& labels) {
-  for (std::size_t g = 0; g < labels.size(); ++g) {
-    const Eigen::Vector3d col = kPalette[g % 8];
-    const double ly = f.top + 14 + 18 * double(g);
-    cairo_set_source_rgb(cr, col[0], col[1], col[2]);
-    cairo_rectangle(cr, swatch_x, ly - 5, 18, 4);
-    cairo_fill(cr);
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    text(cr, text_x, ly - 3, labels[g], 0, 0.5);
+// Legend: one row per series (its line, dash and marker, then its label), in the corner of
+// the plot where no drawn point falls, else outside on the right.
+struct LegendEntry {
+  std::string label;
+  Series style;
+  bool line = true, dot = true;
+};
+struct Legend {
+  std::vector<LegendEntry> entries;
+  double font = 8;
+  double row() const { return 1.35 * font; }
+  double swatch() const { return 2.4 * font; }
+  double width(cairo_t* cr) const {
+    double w = 0;
+    for (const LegendEntry& e : entries) w = std::max(w, measure(cr, display_label(e.label), font).width);
+    return swatch() + 0.5 * font + w + 0.8 * font;
   }
+  double height() const { return double(entries.size()) * row() + 0.5 * font; }
+  void draw(cairo_t* cr, const Box2& b) const {
+    cairo_save(cr);
+    cairo_set_source_rgba(cr, 1, 1, 1, 0.92);
+    cairo_rectangle(cr, b.x, b.y, b.w, b.h);
+    cairo_fill(cr);
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      const LegendEntry& e = entries[i];
+      const double y = b.y + 0.25 * font + (double(i) + 0.5) * row(), x = b.x + 0.4 * font;
+      set_color(cr, e.style.color);
+      if (e.line) {
+        cairo_set_line_width(cr, font / 7);
+        set_dash(cr, e.style.dash, font / 8);
+        cairo_move_to(cr, x, y);
+        cairo_line_to(cr, x + swatch(), y);
+        cairo_stroke(cr);
+        cairo_set_dash(cr, nullptr, 0, 0);
+      }
+      if (e.dot) marker(cr, e.style.marker, x + swatch() / 2, y, 0.28 * font);
+      cairo_set_source_rgb(cr, 0, 0, 0);
+      text(cr, x + swatch() + 0.5 * font, y, display_label(e.label), font, 0, 0.5);
+    }
+    cairo_restore(cr);
+  }
+};
+
+using Curves = std::vector<std::vector<Eigen::Vector2d>>;  // what is drawn, in points on the page
+
+// How many drawn points (segments sampled every half point) fall in b grown by `pad`.
+std::size_t hits(const Curves& curves, const Box2& b, double pad) {
+  std::size_t n = 0;
+  const auto in = [&](const Eigen::Vector2d& p) {
+    return p.x() >= b.x - pad && p.x() <= b.x + b.w + pad && p.y() >= b.y - pad && p.y() <= b.y + b.h + pad;
+  };
+  for (const auto& c : curves)
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      if (in(c[i])) ++n;
+      if (i + 1 < c.size()) {
+        const Eigen::Vector2d d = c[i + 1] - c[i];
+        const int k = int(std::min(4000.0, std::ceil(d.norm() / 0.5)));
+        for (int s = 1; s < k; ++s) n += in(c[i] + d * (double(s) / k));
+      }
+    }
+  return n;
+}
+
+// Places the legend: the first free corner (upper right, upper left, lower right, lower left),
+// else outside on the right (the frame narrows; `curves` gives what is drawn for a frame).
+FigureLayout place_legend(cairo_t* cr, Frame& f, const Legend& legend, const std::function<Curves(const Frame&)>& curves,
+                          double pad) {
+  FigureLayout L;
+  L.width_pt = f.W;
+  L.height_pt = f.H;
+  f.layout(cr);
+  L.plot = f.area();
+  if (legend.entries.empty()) return L;
+  const double w = legend.width(cr), h = legend.height(), inset = 0.4 * f.font;
+  const Box2 a = f.area();
+  const std::pair<const char*, Box2> corners[] = {
+      {"upper right", {a.x + a.w - w - inset, a.y + inset, w, h}},
+      {"upper left", {a.x + inset, a.y + inset, w, h}},
+      {"lower right", {a.x + a.w - w - inset, a.y + a.h - h - inset, w, h}},
+      {"lower left", {a.x + inset, a.y + a.h - h - inset, w, h}}};
+  if (w + 2 * inset < a.w && h + 2 * inset < a.h) {
+    const Curves drawn = curves(f);
+    for (const auto& [name, b] : corners)
+      if (hits(drawn, b, pad) == 0) {
+        L.legend = b;
+        L.legend_place = name;
+        return L;
+      }
+  }
+  f.layout(cr, w + 0.6 * f.font);
+  L.plot = f.area();
+  L.legend = {f.W - w - 0.3 * f.font, f.top, w, h};
+  L.legend_place = "outside right";
+  return L;
 }
 
 }  // namespace
@@ -204,9 +591,9 @@ void polyline(cairo_t* cr, const Frame& f, const Eigen::VectorXd& v, double dt) 
 }
 }  // namespace
 
-void plot_metric(io::AtomicOutput& out, const std::vector<LineSet>& sets, double dt, const std::string& ylabel,
-                 const std::string& title) {
-  Canvas c(out, 900, 560);
+FigureLayout plot_metric(io::AtomicOutput& out, const std::vector<LineSet>& sets, double dt, const std::string& ylabel,
+                         const std::string& title, const FigureStyle& style) {
+  Canvas c(out, style);
   cairo_t* cr = c.cr();
   double ymax = 0, tmax = 0;
   for (const LineSet& s : sets) {
@@ -219,46 +606,94 @@ void plot_metric(io::AtomicOutput& out, const std::vector<LineSet>& sets, double
       tmax = std::max(tmax, double(s.mean.size() - 1) * dt);
     }
   }
-  const Frame f(0, std::max(tmax, dt), 0, ymax > 0 ? 1.05 * ymax : 1, 900, 560);
+  Frame f;
+  f.W = style.width_pt, f.H = style.height_pt, f.font = style.font_pt;
+  f.x0 = 0, f.x1 = std::max(tmax, dt), f.y0 = 0, f.y1 = ymax > 0 ? 1.05 * ymax : 1;
+  f.xlabel = "time (s)", f.ylabel = ylabel, f.title = title;
+  const auto band = [](const LineSet& s) { return s.std.size() == s.mean.size() && s.mean.size() && s.std.cwiseAbs().maxCoeff() > 0; };
+  // Everything drawn, on the page: thin runs, band edges and its inside, the mean.
+  const auto curves = [&](const Frame& fr) {
+    Curves drawn;
+    const auto line = [&](const Eigen::VectorXd& v) {
+      std::vector<Eigen::Vector2d> l;
+      for (Eigen::Index t = 0; t < v.size(); ++t) {
+        if (!std::isfinite(v[t])) {
+          if (!l.empty()) drawn.push_back(std::move(l)), l.clear();
+          continue;
+        }
+        l.push_back({fr.px(double(t) * dt), fr.py(v[t])});
+      }
+      if (!l.empty()) drawn.push_back(std::move(l));
+    };
+    for (const LineSet& s : sets) {
+      for (const auto& r : s.runs) line(r);
+      if (s.mean.size()) line(s.mean);
+      if (band(s)) {
+        line(s.mean + s.std);
+        line((s.mean - s.std).cwiseMax(0.0));
+        for (Eigen::Index t = 0; t < s.mean.size(); t += std::max<Eigen::Index>(1, s.mean.size() / 200))
+          drawn.push_back({{fr.px(double(t) * dt), fr.py(s.mean[t] + s.std[t])},
+                         {fr.px(double(t) * dt), fr.py(std::max(0.0, s.mean[t] - s.std[t]))}});
+      }
+    }
+    return drawn;
+  };
+  Legend legend{{}, style.font_pt};
+  for (std::size_t g = 0; g < sets.size(); ++g)
+    legend.entries.push_back({sets[g].label + (sets[g].runs.empty() ? "" : " (n = " + std::to_string(sets[g].runs.size()) + ")"),
+                              series(g), true, true});
+  const double lw = style.font_pt / 6;
+  FigureLayout L = place_legend(cr, f, legend, curves, lw);
   f.clip(cr);
   for (std::size_t g = 0; g < sets.size(); ++g) {
     const LineSet& s = sets[g];
-    const Eigen::Vector3d col = kPalette[g % 8];
-    cairo_set_source_rgba(cr, col[0], col[1], col[2], 0.35);
-    cairo_set_line_width(cr, 0.8);
+    const Series st = series(g);
+    set_color(cr, st.color, 0.35);
+    cairo_set_line_width(cr, 0.35 * lw);
     for (const auto& r : s.runs) polyline(cr, f, r, dt);
     if (s.mean.size() == 0) continue;
-    // ± std band (where there is one), then the mean.
-    if (s.std.size() == s.mean.size() && s.std.cwiseAbs().maxCoeff() > 0) {
-      cairo_set_source_rgba(cr, col[0], col[1], col[2], 0.2);
+    if (band(s)) {
+      set_color(cr, st.color, 0.18);
       for (Eigen::Index t = 0; t < s.mean.size(); ++t)
         (t ? cairo_line_to : cairo_move_to)(cr, f.px(double(t) * dt), f.py(s.mean[t] + s.std[t]));
       for (Eigen::Index t = s.mean.size() - 1; t >= 0; --t) cairo_line_to(cr, f.px(double(t) * dt), f.py(std::max(0.0, s.mean[t] - s.std[t])));
       cairo_close_path(cr);
       cairo_fill(cr);
     }
-    cairo_set_source_rgb(cr, col[0], col[1], col[2]);
-    cairo_set_line_width(cr, 2.5);
+    set_color(cr, st.color);
+    cairo_set_line_width(cr, lw);
+    set_dash(cr, st.dash, lw * 1.2);
     polyline(cr, f, s.mean, dt);
+    cairo_set_dash(cr, nullptr, 0, 0);
+    // Markers at staggered samples: curves on top of each other still show each series.
+    const Eigen::Index n = s.mean.size(), every = std::max<Eigen::Index>(1, n / 8);
+    for (Eigen::Index t = (every * Eigen::Index(g)) / Eigen::Index(std::max<std::size_t>(1, sets.size())); t < n; t += every)
+      if (std::isfinite(s.mean[t])) marker(cr, st.marker, f.px(double(t) * dt), f.py(s.mean[t]), 0.28 * style.font_pt);
   }
   cairo_restore(cr);
-  std::vector<std::string> labels;  // legend, outside the clip
-  for (const LineSet& s : sets) labels.push_back(s.label + (s.runs.empty() ? "" : " (n=" + std::to_string(s.runs.size()) + ")"));
-  legend(cr, f, f.W - f.right - 230, f.W - f.right - 205, labels);
-  f.axes(cr, "time (s)", ylabel, title);
+  if (style.legend) legend.draw(cr, L.legend);
+  f.axes(cr);
   c.finish();
+  return L;
 }
 
-void plot_boxes(io::AtomicOutput& out, const std::vector<Box>& boxes, const std::string& xlabel,
-                const std::string& ylabel, const std::string& title) {
+FigureLayout plot_boxes(io::AtomicOutput& out, const std::vector<Box>& boxes, const std::string& xlabel,
+                        const std::string& ylabel, const std::string& title, const FigureStyle& style) {
   const std::string& path = out.path();
   if (boxes.empty()) fail(Exit::usage, path, "no groups to draw");
-  Canvas c(out, 800, 520);
+  Canvas c(out, style);
   cairo_t* cr = c.cr();
   double ymax = 0;
   for (const Box& b : boxes)
     for (double v : b.values) ymax = std::max(ymax, v);
-  const Frame f(0, double(boxes.size()), 0, ymax > 0 ? 1.05 * ymax : 1, 800, 520);
+  Frame f;
+  f.W = style.width_pt, f.H = style.height_pt, f.font = style.font_pt;
+  f.x0 = 0, f.x1 = double(boxes.size()), f.y0 = 0, f.y1 = ymax > 0 ? 1.05 * ymax : 1;
+  f.xlabel = xlabel, f.ylabel = ylabel, f.title = title, f.x_ticks = false;
+  f.layout(cr);
+  FigureLayout L;
+  L.width_pt = f.W, L.height_pt = f.H, L.plot = f.area();
+  const double lw = std::max(0.4, style.font_pt / 12);
   for (std::size_t i = 0; i < boxes.size(); ++i) {
     std::vector<double> v = boxes[i].values;
     std::sort(v.begin(), v.end());
@@ -269,18 +704,17 @@ void plot_boxes(io::AtomicOutput& out, const std::vector<Box>& boxes, const std:
       if (x <= q3 + 1.5 * iqr) hi = std::max(hi, x);
     }
     const double cx = f.px(double(i) + 0.5), half = 0.3 * (f.px(1) - f.px(0));
-    const Eigen::Vector3d col = kPalette[i % 8];
-    cairo_set_source_rgba(cr, col[0], col[1], col[2], 0.5);
+    set_color(cr, series(i).color, 0.45);
     cairo_rectangle(cr, cx - half, f.py(q3), 2 * half, f.py(q1) - f.py(q3));
     cairo_fill_preserve(cr);
     cairo_set_source_rgb(cr, 0, 0, 0);
-    cairo_set_line_width(cr, 1);
+    cairo_set_line_width(cr, lw);
     cairo_stroke(cr);
-    cairo_set_line_width(cr, 2);
+    cairo_set_line_width(cr, 2 * lw);
     cairo_move_to(cr, cx - half, f.py(q2));
     cairo_line_to(cr, cx + half, f.py(q2));
     cairo_stroke(cr);
-    cairo_set_line_width(cr, 1);
+    cairo_set_line_width(cr, lw);
     for (auto [a, b] : {std::pair{q3, hi}, std::pair{q1, lo}}) {
       cairo_move_to(cr, cx, f.py(a));
       cairo_line_to(cr, cx, f.py(b));
@@ -290,13 +724,15 @@ void plot_boxes(io::AtomicOutput& out, const std::vector<Box>& boxes, const std:
     }
     for (double x : v)
       if (x < lo || x > hi) {
-        cairo_arc(cr, cx, f.py(x), 2.5, 0, 2 * M_PI);
+        cairo_new_sub_path(cr);
+        cairo_arc(cr, cx, f.py(x), 0.22 * style.font_pt, 0, 2 * M_PI);
         cairo_fill(cr);
       }
-    text(cr, cx, f.H - f.bottom + 8, boxes[i].label, 0.5, 0);
+    text(cr, cx, f.H - f.bottom + 0.4 * f.font, display_label(boxes[i].label), f.font, 0.5, 0);
   }
-  f.axes(cr, xlabel, ylabel, title, false);
+  f.axes(cr);
   c.finish();
+  return L;
 }
 
 Render render_cloud(io::AtomicOutput& out, const Points& points, const Eigen::VectorXd& value,
@@ -321,18 +757,22 @@ Render render_cloud(io::AtomicOutput& out, const Points& points, const Eigen::Ve
     const Eigen::Vector3d q = (points.row(i) - mean).transpose();
     u[i] = q.dot(right), v[i] = q.dot(up), depth[i] = q.dot(d);
   }
-  const double bar = 90;  // room for the colour bar
-  const double W = r.width, H = r.height, margin = 30;
+  const FigureStyle& st = r.style;
+  const double font = st.font_pt, W = st.width_pt, H = st.height_pt;
+  const double bar = 6.5 * font;  // room for the colour bar, its ticks and label
+  const double margin = 1.2 * font, top = r.title.empty() ? margin : 2.2 * font;
   const double su = (W - bar - 2 * margin) / std::max(u.maxCoeff() - u.minCoeff(), 1e-12);
-  const double sv = (H - 2 * margin - 20) / std::max(v.maxCoeff() - v.minCoeff(), 1e-12);
+  const double sv = (H - top - margin) / std::max(v.maxCoeff() - v.minCoeff(), 1e-12);
   const double s = std::min(su, sv);
   const double cu = (u.maxCoeff() + u.minCoeff()) / 2, cv = (v.maxCoeff() + v.minCoeff()) / 2;
   const auto X = [&](double a) { return (W - bar) / 2 + (a - cu) * s; };
-  const auto Y = [&](double b) { return H / 2 + 10 - (b - cv) * s; };
-  const double dot = std::max(1.5, 0.8 * mean_spacing(points) * s);
+  const auto Y = [&](double b) { return top + (H - top - margin) / 2 - (b - cv) * s; };
+  const double dot = std::max(0.4, 0.8 * mean_spacing(points) * s);
   double lo = value.minCoeff(), hi = value.maxCoeff();
   if (!(hi > lo)) hi = lo + 1;
-  Canvas c(out, r.width, r.height);
+  // A diverging map is centred at 0 when the values straddle it.
+  if (r.colormap == "coolwarm" && lo < 0 && hi > 0) lo = -std::max(-lo, hi), hi = -lo;
+  Canvas c(out, st);
   cairo_t* cr = c.cr();
   std::vector<Eigen::Index> order(static_cast<std::size_t>(n));
   std::iota(order.begin(), order.end(), 0);
@@ -340,12 +780,13 @@ Render render_cloud(io::AtomicOutput& out, const Points& points, const Eigen::Ve
   for (Eigen::Index i : order) {  // far first: nearer points paint over
     const Eigen::Vector3d col = colormap(r.colormap, (value[i] - lo) / (hi - lo));
     cairo_set_source_rgb(cr, col[0], col[1], col[2]);
+    cairo_new_sub_path(cr);
     cairo_arc(cr, X(u[i]), Y(v[i]), dot, 0, 2 * M_PI);
     cairo_fill(cr);
   }
   if (trajectory.size() > 1) {
     cairo_set_source_rgb(cr, 0.05, 0.05, 0.05);
-    cairo_set_line_width(cr, 1.6);
+    cairo_set_line_width(cr, font / 7);
     for (std::size_t t = 0; t < trajectory.size(); ++t) {
       const Eigen::Vector3d q = trajectory[t] - mean.transpose();
       (t ? cairo_line_to : cairo_move_to)(cr, X(q.dot(right)), Y(q.dot(up)));
@@ -354,35 +795,46 @@ Render render_cloud(io::AtomicOutput& out, const Points& points, const Eigen::Ve
   }
   if (!trajectory.empty()) {
     const Eigen::Vector3d a = trajectory.front() - mean.transpose(), b = trajectory.back() - mean.transpose();
-    cairo_set_source_rgb(cr, 0.0, 0.75, 0.0);
-    cairo_arc(cr, X(a.dot(right)), Y(a.dot(up)), 6, 0, 2 * M_PI);
-    cairo_fill(cr);
+    cairo_set_source_rgb(cr, 0.0, 0.62, 0.45);
+    marker(cr, Marker::circle, X(a.dot(right)), Y(a.dot(up)), 0.45 * font);
     cairo_set_source_rgb(cr, 0, 0, 0);
-    cairo_rectangle(cr, X(b.dot(right)) - 5, Y(b.dot(up)) - 5, 10, 10);
-    cairo_fill(cr);
+    marker(cr, Marker::square, X(b.dot(right)), Y(b.dot(up)), 0.45 * font);
+    // Which marker is which, bottom left.
+    cairo_set_source_rgb(cr, 0.0, 0.62, 0.45);
+    marker(cr, Marker::circle, margin, H - 0.8 * font, 0.35 * font);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    text(cr, margin + 0.7 * font, H - 0.8 * font, "start", font, 0, 0.5);
+    const double x2 = margin + 0.7 * font + measure(cr, "start", font).width + 1.2 * font;
+    marker(cr, Marker::square, x2, H - 0.8 * font, 0.35 * font);
+    text(cr, x2 + 0.7 * font, H - 0.8 * font, "end", font, 0, 0.5);
   }
-  // Colour bar.
-  const double bx = W - bar + 20, by0 = 50, by1 = H - 50;
+  // Colour bar with ticks and its label.
+  const double bw = 0.9 * font, bx = W - bar + 0.8 * font, by0 = top + 0.6 * font, by1 = H - margin - 0.6 * font;
   for (int k = 0; k < 200; ++k) {
     const Eigen::Vector3d col = colormap(r.colormap, double(k) / 199);
     cairo_set_source_rgb(cr, col[0], col[1], col[2]);
-    cairo_rectangle(cr, bx, by1 - (by1 - by0) * (k + 1) / 200.0, 18, (by1 - by0) / 200.0 + 0.5);
+    cairo_rectangle(cr, bx, by1 - (by1 - by0) * (k + 1) / 200.0, bw, (by1 - by0) / 200.0 + 0.2);
     cairo_fill(cr);
   }
   cairo_set_source_rgb(cr, 0, 0, 0);
-  cairo_set_line_width(cr, 1);
-  cairo_rectangle(cr, bx, by0, 18, by1 - by0);
+  cairo_set_line_width(cr, std::max(0.4, font / 16));
+  cairo_rectangle(cr, bx, by0, bw, by1 - by0);
   cairo_stroke(cr);
-  cairo_set_font_size(cr, 11);
-  text(cr, bx + 9, by0 - 6, short_number(hi), 0.5, 1);
-  text(cr, bx + 9, by1 + 6, short_number(lo), 0.5, 0);
-  cairo_set_font_size(cr, 14);
-  text(cr, (W - bar) / 2, 10, r.title.empty() ? r.label : r.title + " — " + r.label, 0.5, 0);
+  double step = 1;
+  for (double t : ticks(lo, hi, &step, 4)) {
+    const double y = by1 - (t - lo) / (hi - lo) * (by1 - by0);
+    cairo_move_to(cr, bx + bw, y);
+    cairo_line_to(cr, bx + bw + 0.3 * font, y);
+    cairo_stroke(cr);
+    text(cr, bx + bw + 0.45 * font, y, tick_label(t, step), 0.9 * font, 0, 0.5);
+  }
+  if (!r.label.empty()) text(cr, W - 0.3 * font, (by0 + by1) / 2, display_label(r.label), font, 0.5, 1, -M_PI / 2);
+  if (!r.title.empty()) text(cr, (W - bar) / 2, 0.35 * font, display_label(r.title), 1.1 * font, 0.5, 0);
   c.finish();
   return r;
 }
 
-void plot_xy(io::AtomicOutput& out, const std::vector<XYLine>& lines, const XYAxes& ax) {
+FigureLayout plot_xy(io::AtomicOutput& out, const std::vector<XYLine>& lines, const XYAxes& ax, const FigureStyle& style) {
   const std::string& path = out.path();
   if (lines.empty()) fail(Exit::data, path, "nothing to draw: no record has both the x and the y key");
   const auto tx = [&](double v) { return ax.log_x ? std::log10(v) : v; };
@@ -399,44 +851,60 @@ void plot_xy(io::AtomicOutput& out, const std::vector<XYLine>& lines, const XYAx
   if (!(ymax > ymin)) ymin -= 0.5, ymax += 0.5;
   const double padx = 0.04 * (xmax - xmin), pady = 0.06 * (ymax - ymin);
   const double ylo = !ax.log_y && ymin >= 0 && ymin - pady < 0 ? 0.0 : ymin - pady;  // non-negative: from 0
-  Frame f(xmin - padx, xmax + padx, ylo, ymax + pady, 900, 560);
+  Frame f;
+  f.W = style.width_pt, f.H = style.height_pt, f.font = style.font_pt;
+  f.x0 = xmin - padx, f.x1 = xmax + padx, f.y0 = ylo, f.y1 = ymax + pady;
   f.log_x = ax.log_x, f.log_y = ax.log_y;
-  Canvas c(out, 900, 560);
+  f.xlabel = ax.xlabel, f.ylabel = ax.ylabel, f.title = ax.title;
+  Canvas c(out, style);
   cairo_t* cr = c.cr();
+  const auto curves = [&](const Frame& fr) {
+    Curves outl;
+    for (const XYLine& l : lines) {
+      std::vector<Eigen::Vector2d> p;
+      for (std::size_t i = 0; i < l.x.size(); ++i) p.push_back({fr.px(tx(l.x[i])), fr.py(ty(l.y[i]))});
+      outl.push_back(std::move(p));
+    }
+    return outl;
+  };
+  Legend legend{{}, style.font_pt};
+  for (std::size_t g = 0; g < lines.size(); ++g) legend.entries.push_back({lines[g].label, series(g), true, true});
+  const double lw = style.font_pt / 7;
+  FigureLayout L = place_legend(cr, f, legend, curves, 0.35 * style.font_pt);
   f.clip(cr);
   for (std::size_t g = 0; g < lines.size(); ++g) {
     const XYLine& l = lines[g];
-    const Eigen::Vector3d col = kPalette[g % 8];
-    cairo_set_source_rgb(cr, col[0], col[1], col[2]);
-    cairo_set_line_width(cr, 2);
+    const Series st = series(g);
+    set_color(cr, st.color);
+    cairo_set_line_width(cr, lw);
+    set_dash(cr, st.dash, lw * 1.2);
     for (std::size_t i = 0; i < l.x.size(); ++i) (i ? cairo_line_to : cairo_move_to)(cr, f.px(tx(l.x[i])), f.py(ty(l.y[i])));
     cairo_stroke(cr);
-    for (std::size_t i = 0; i < l.x.size(); ++i) {  // markers
-      cairo_arc(cr, f.px(tx(l.x[i])), f.py(ty(l.y[i])), 3.5, 0, 2 * M_PI);
-      cairo_fill(cr);
-    }
+    cairo_set_dash(cr, nullptr, 0, 0);
+    for (std::size_t i = 0; i < l.x.size(); ++i) marker(cr, st.marker, f.px(tx(l.x[i])), f.py(ty(l.y[i])), 0.28 * style.font_pt);
   }
   cairo_restore(cr);
-  std::vector<std::string> labels;  // legend, top left
-  for (const XYLine& l : lines) labels.push_back(l.label);
-  legend(cr, f, f.left + 12, f.left + 36, labels);
-  f.axes(cr, ax.xlabel, ax.ylabel, ax.title);
+  if (style.legend) legend.draw(cr, L.legend);
+  f.axes(cr);
   c.finish();
+  return L;
 }
 
 // The single-figure forms: the figure alone, committed at once.
-void plot_metric(const std::string& path, const std::vector<LineSet>& sets, double dt, const std::string& ylabel,
-                 const std::string& title) {
+FigureLayout plot_metric(const std::string& path, const std::vector<LineSet>& sets, double dt, const std::string& ylabel,
+                         const std::string& title, const FigureStyle& style) {
   io::AtomicOutput out(path);
-  plot_metric(out, sets, dt, ylabel, title);
+  const FigureLayout L = plot_metric(out, sets, dt, ylabel, title, style);
   out.commit();
+  return L;
 }
 
-void plot_boxes(const std::string& path, const std::vector<Box>& boxes, const std::string& xlabel, const std::string& ylabel,
-                const std::string& title) {
+FigureLayout plot_boxes(const std::string& path, const std::vector<Box>& boxes, const std::string& xlabel,
+                        const std::string& ylabel, const std::string& title, const FigureStyle& style) {
   io::AtomicOutput out(path);
-  plot_boxes(out, boxes, xlabel, ylabel, title);
+  const FigureLayout L = plot_boxes(out, boxes, xlabel, ylabel, title, style);
   out.commit();
+  return L;
 }
 
 Render render_cloud(const std::string& path, const Points& points, const Eigen::VectorXd& value,
@@ -447,10 +915,11 @@ Render render_cloud(const std::string& path, const Points& points, const Eigen::
   return used;
 }
 
-void plot_xy(const std::string& path, const std::vector<XYLine>& lines, const XYAxes& axes) {
+FigureLayout plot_xy(const std::string& path, const std::vector<XYLine>& lines, const XYAxes& axes, const FigureStyle& style) {
   io::AtomicOutput out(path);
-  plot_xy(out, lines, axes);
+  const FigureLayout L = plot_xy(out, lines, axes, style);
   out.commit();
+  return L;
 }
 
 }  // namespace tec::eval

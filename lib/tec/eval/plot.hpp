@@ -1,16 +1,46 @@
 #pragma once
-// Figures with Cairo: PNG or SVG by the file's extension, written atomically. Each figure has
-// two forms: to a path (written and committed at once), and to an io::AtomicOutput the caller
-// commits with the run's other outputs (its path names the format).
+// Figures with Cairo: PNG, PDF or SVG by the file's extension, written atomically. Each figure
+// has two forms: to a path (written and committed at once), and to an io::AtomicOutput the
+// caller commits with the run's other outputs (its path names the format).
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 #include "tec/io/atomic.hpp"
 #include "tec/io/cloud.hpp"
 
 namespace tec::eval {
+
+// The page a figure is made for: its size and text in points (1/72 in), as a journal asks
+// ("3.5 in wide, 8-pt text"); PNG pixels are points × dpi / 72. The layout scales with the font.
+struct FigureStyle {
+  double width_pt = 252, height_pt = 180;  // 3.5 × 2.5 in: one column of a two-column paper
+  double font_pt = 8;
+  double dpi = 300;     // PNG only
+  bool legend = true;   // false: the legend's place is kept but not drawn (tests)
+  // "W,H" with a unit suffix in|cm|mm|pt (default in): "3.5,2.5in", "8.8,6cm".
+  static FigureStyle parse(const std::string& size, double font_pt, double dpi);
+  nlohmann::json to_json() const;
+};
+
+// Where a figure put things (points from the top left), for the summary and for tests.
+struct Box2 {
+  double x = 0, y = 0, w = 0, h = 0;
+};
+struct FigureLayout {
+  double width_pt = 0, height_pt = 0;
+  Box2 plot, legend;  // legend.w == 0: none
+  std::string legend_place;  // "upper right", ..., "outside right", or "" (none)
+  nlohmann::json to_json() const;
+};
+
+// Display text of a key or label: epsilon_p → "ε" kSub "p", alpha → "α", us → "µs",
+// "tag=x" → "x", "k=v" → "k = v". kSub / kSup before a word (or a {group}) draw it as a sub- or
+// superscript; a raw key's own underscores stay as they are (force_error_n).
+inline constexpr char kSub = '\x01', kSup = '\x02';
+std::string display_label(const std::string& raw);
 
 struct LineSet {
   std::string label;
@@ -18,10 +48,10 @@ struct LineSet {
   Eigen::VectorXd mean, std;          // the thick line and its ± band
 };
 // Metric against time (Fig. 9): x = step × dt.
-void plot_metric(const std::string& path, const std::vector<LineSet>& sets, double dt, const std::string& ylabel,
-                 const std::string& title);
-void plot_metric(io::AtomicOutput& out, const std::vector<LineSet>& sets, double dt, const std::string& ylabel,
-                 const std::string& title);
+FigureLayout plot_metric(const std::string& path, const std::vector<LineSet>& sets, double dt, const std::string& ylabel,
+                         const std::string& title, const FigureStyle& style = {});
+FigureLayout plot_metric(io::AtomicOutput& out, const std::vector<LineSet>& sets, double dt, const std::string& ylabel,
+                         const std::string& title, const FigureStyle& style = {});
 
 struct Box {
   std::string label;
@@ -29,15 +59,15 @@ struct Box {
 };
 // Box plots (Figs. 7–8): box q1–q3, median, whiskers to the farthest values within 1.5 IQR,
 // the rest as dots.
-void plot_boxes(const std::string& path, const std::vector<Box>& boxes, const std::string& xlabel,
-                const std::string& ylabel, const std::string& title);
-void plot_boxes(io::AtomicOutput& out, const std::vector<Box>& boxes, const std::string& xlabel,
-                const std::string& ylabel, const std::string& title);
+FigureLayout plot_boxes(const std::string& path, const std::vector<Box>& boxes, const std::string& xlabel,
+                        const std::string& ylabel, const std::string& title, const FigureStyle& style = {});
+FigureLayout plot_boxes(io::AtomicOutput& out, const std::vector<Box>& boxes, const std::string& xlabel,
+                        const std::string& ylabel, const std::string& title, const FigureStyle& style = {});
 
 struct Render {
   Eigen::Vector3d view = Eigen::Vector3d::Zero();  // looking along; zero: the smallest principal axis
   Eigen::Vector3d up = Eigen::Vector3d::Zero();    // zero: the largest principal axis
-  int width = 800, height = 600;
+  FigureStyle style{252, 216, 8, 300, true};  // 3.5 × 3 in
   std::string colormap = "coolwarm";  // coolwarm (blue–grey–red) | viridis | grey-red
   std::string title, label;           // the colour bar's label
 };
@@ -58,8 +88,10 @@ struct XYAxes {
   std::string xlabel, ylabel, title;
   bool log_x = false, log_y = false;
 };
-void plot_xy(const std::string& path, const std::vector<XYLine>& lines, const XYAxes& axes);
-void plot_xy(io::AtomicOutput& out, const std::vector<XYLine>& lines, const XYAxes& axes);
+FigureLayout plot_xy(const std::string& path, const std::vector<XYLine>& lines, const XYAxes& axes,
+                     const FigureStyle& style = {});
+FigureLayout plot_xy(io::AtomicOutput& out, const std::vector<XYLine>& lines, const XYAxes& axes,
+                     const FigureStyle& style = {});
 
 // The colour of t in [0, 1] for a colormap name (Exit::usage for an unknown one).
 Eigen::Vector3d colormap(const std::string& name, double t);

@@ -1,0 +1,156 @@
+// Figures for print: page size and text size in points, Unicode text a PDF reader can extract,
+// legends off the data, log ticks as powers of ten, byte-identical output.
+#include <gtest/gtest.h>
+
+#include <cairo.h>
+
+#include <cmath>
+#include <cstdio>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "tec/eval/plot.hpp"
+#include "tec/io/bytes.hpp"
+#include "test_util.hpp"
+
+using namespace tec;
+
+namespace {
+
+std::string run(const std::string& cmd) {
+  std::string out;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return out;
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  ::pclose(p);
+  return out;
+}
+
+bool have_pdftotext() { return run("command -v pdftotext").find("pdftotext") != std::string::npos; }
+
+struct Word {
+  double x0, y0, x1, y1;
+  std::string text;
+};
+// The words of a PDF's first page with their boxes in points (poppler's pdftotext -bbox).
+std::vector<Word> pdf_words(const std::string& pdf) {
+  std::vector<Word> words;
+  const std::string html = run("pdftotext -bbox '" + pdf + "' - 2>/dev/null");
+  const std::regex re(R"re(<word xMin="([0-9.]+)" yMin="([0-9.]+)" xMax="([0-9.]+)" yMax="([0-9.]+)">([^<]*)</word>)re");
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), re); it != std::sregex_iterator(); ++it)
+    words.push_back({std::stod((*it)[1]), std::stod((*it)[2]), std::stod((*it)[3]), std::stod((*it)[4]), (*it)[5]});
+  return words;
+}
+
+eval::LineSet line(const std::string& label, const std::function<double(int)>& f, int n = 100) {
+  Eigen::VectorXd v(n);
+  for (int t = 0; t < n; ++t) v[t] = f(t);
+  return {label, {}, v, Eigen::VectorXd::Zero(n)};
+}
+
+}  // namespace
+
+TEST(Figures, SizeParsesUnitsAndRefusesNonsense) {
+  const eval::FigureStyle a = eval::FigureStyle::parse("8.8,6cm", 9, 600);
+  EXPECT_NEAR(a.width_pt, 8.8 / 2.54 * 72, 1e-9);
+  EXPECT_NEAR(a.height_pt, 6 / 2.54 * 72, 1e-9);
+  EXPECT_EQ(a.font_pt, 9);
+  EXPECT_EQ(eval::FigureStyle::parse("3.5,2", 8, 300).width_pt, 252);  // inches by default
+  EXPECT_EQ(eval::FigureStyle::parse("", 8, 300).width_pt, 252);
+  expect_error([] { eval::FigureStyle::parse("3.5", 8, 300); }, Exit::usage, "want W,H with a unit");
+  expect_error([] { eval::FigureStyle::parse("3.5,2ft", 8, 300); }, Exit::usage, "want W,H");
+  expect_error([] { eval::FigureStyle::parse("0.1,2in", 8, 300); }, Exit::usage, "0.5 to 200 inches");
+  expect_error([] { eval::FigureStyle::parse("3,2in", -1, 300); }, Exit::usage, "--font-size");
+}
+
+TEST(Figures, LabelsAreShownInTheirNotation) {
+  const std::string sub(1, eval::kSub);
+  EXPECT_EQ(eval::display_label("epsilon_p"), "ε" + sub + "p");
+  EXPECT_EQ(eval::display_label("epsilon_p over time"), "ε" + sub + "p over time");
+  EXPECT_EQ(eval::display_label("force_error_n.rms"), "force_error_n.rms");  // a key's own underscores
+  EXPECT_EQ(eval::display_label("time (us)"), "time (µs)");
+  EXPECT_EQ(eval::display_label("status"), "status");  // whole words only
+  EXPECT_EQ(eval::display_label("tag=diffusion"), "diffusion");
+  EXPECT_EQ(eval::display_label("alpha=0.5,n_M=100"), "α = 0.5, n" + sub + "M = 100");
+  EXPECT_EQ(eval::display_label("all (n = 3)"), "all (n = 3)");
+}
+
+TEST(Figures, PdfHasExtractableUnicodeTextAtTheRequestedSize) {
+  if (!have_pdftotext()) GTEST_SKIP() << "pdftotext (poppler-utils) not installed";
+  TempDir d;
+  eval::FigureStyle style = eval::FigureStyle::parse("3.5,2.5in", 10, 300);
+  eval::plot_metric(d / "m.pdf", {line("alpha=0.5", [](int t) { return 1.0 / (1 + 0.1 * t); })}, 1.0, "epsilon_p",
+                    "coverage", style);
+  const std::vector<Word> words = pdf_words(d / "m.pdf");
+  ASSERT_FALSE(words.empty());
+  bool epsilon = false, alpha = false;
+  int sized = 0;
+  for (const Word& w : words) {
+    epsilon = epsilon || w.text.find("ε") != std::string::npos;
+    alpha = alpha || w.text.find("α") != std::string::npos;
+    // Tick labels: a word box is ascent + descent of DejaVu Sans, 1.164 em.
+    if (w.text == "0.5" || w.text == "1.0" || w.text == "0.0" || w.text == "20" || w.text == "40") {
+      EXPECT_NEAR((w.y1 - w.y0) / 1.164, 10.0, 0.3) << w.text;
+      ++sized;
+    }
+  }
+  EXPECT_TRUE(epsilon) << "no ε in the PDF's text";
+  EXPECT_TRUE(alpha) << "no α in the legend";
+  EXPECT_GE(sized, 3);
+  // The page is the size asked for.
+  const std::string html = run("pdftotext -bbox '" + d / "m.pdf" + "' - 2>/dev/null");
+  EXPECT_NE(html.find("<page width=\"252.000000\" height=\"180.000000\">"), std::string::npos) << html.substr(0, 600);
+  // And the same bytes every time (no creation date).
+  eval::plot_metric(d / "n.pdf", {line("alpha=0.5", [](int t) { return 1.0 / (1 + 0.1 * t); })}, 1.0, "epsilon_p",
+                    "coverage", style);
+  EXPECT_EQ(io::read_all(d / "m.pdf"), io::read_all(d / "n.pdf"));
+}
+
+TEST(Figures, LogAxesAreLabelledInPowersOfTen) {
+  if (!have_pdftotext()) GTEST_SKIP() << "pdftotext (poppler-utils) not installed";
+  TempDir d;
+  eval::XYLine l{"eigs", {1e3, 1e4, 1e5, 1e6}, {0.01, 0.3, 4, 90}};
+  eval::plot_xy(d / "x.pdf", {l}, {"n_P", "time (s)", "", true, true});
+  std::string all;
+  for (const Word& w : pdf_words(d / "x.pdf")) all += w.text + " ";
+  EXPECT_EQ(all.find("e+"), std::string::npos) << all;
+  EXPECT_EQ(all.find("1000 "), std::string::npos) << all;
+  // "10" with a raised exponent: pdftotext gives the two as one word "103" or as "10" "3".
+  EXPECT_TRUE(all.find("103") != std::string::npos || all.find("10 3") != std::string::npos) << all;
+  EXPECT_NE(all.find("n"), std::string::npos);
+}
+
+// The legend goes where no curve is: drawn without it (its place kept), the box is blank.
+TEST(Figures, TheLegendCoversNoCurve) {
+  TempDir d;
+  eval::FigureStyle style;
+  style.legend = false;
+  // Falling curves fill the upper left and lower right; one rises into the upper right.
+  const std::vector<eval::LineSet> sets = {line("falling", [](int t) { return 1.0 - 0.01 * t; }),
+                                           line("rising", [](int t) { return 0.2 + 0.008 * t; }),
+                                           line("flat", [](int) { return 0.05; })};
+  const eval::FigureLayout L = eval::plot_metric(d / "m.png", sets, 1.0, "y", "", style);
+  ASSERT_GT(L.legend.w, 0);
+  EXPECT_NE(L.legend_place, "upper right");  // that corner has the rising curve's end
+  cairo_surface_t* img = cairo_image_surface_create_from_png((d / "m.png").c_str());
+  ASSERT_EQ(cairo_surface_status(img), CAIRO_STATUS_SUCCESS);
+  cairo_surface_flush(img);
+  const unsigned char* px = cairo_image_surface_get_data(img);
+  const int stride = cairo_image_surface_get_stride(img);
+  const double k = style.dpi / 72;
+  int coloured = 0;
+  for (int y = int(L.legend.y * k); y < int((L.legend.y + L.legend.h) * k); ++y)
+    for (int x = int(L.legend.x * k); x < int((L.legend.x + L.legend.w) * k); ++x)
+      coloured += (*reinterpret_cast<const std::uint32_t*>(px + y * stride + 4 * x) & 0xffffff) != 0xffffff;
+  cairo_surface_destroy(img);
+  EXPECT_EQ(coloured, 0) << "the legend's box at " << L.legend.x << "," << L.legend.y << " (" << L.legend_place << ")";
+  // Curves in every corner: the legend moves out of the plot, to the right of it.
+  const std::vector<eval::LineSet> busy = {line("a", [](int t) { return std::abs(std::sin(0.3 * t)); }),
+                                           line("b", [](int t) { return std::abs(std::cos(0.3 * t)); })};
+  const eval::FigureLayout B = eval::plot_metric(d / "b.png", busy, 1.0, "y", "", style);
+  EXPECT_EQ(B.legend_place, "outside right");
+  EXPECT_GE(B.legend.x, B.plot.x + B.plot.w);
+}
