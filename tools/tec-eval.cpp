@@ -86,7 +86,8 @@ int main(int argc, char** argv) {
   app.add_option("--render", render, "The cloud coloured by --color-by with the path of --run (.png, .pdf or .svg)")->type_name("FILE");
   app.add_option("--color-by", color_by, "p (target) | c (coverage) | u (potential) | dirt (remaining)")->capture_default_str();
   app.add_option("--run", run_index, "Which run --render draws (0 = the first)")->check(tec::cli::non_negative())->capture_default_str();
-  app.add_option("--view", view, "--render: looking along DX,DY,DZ (default: least spread)")->type_name("DX,DY,DZ");
+  app.add_option("--view", view, "--render: looking along DX,DY,DZ, or from AZIMUTH,ELEVATION in degrees (+z up; default: along the least spread)")
+      ->type_name("DX,DY,DZ|AZ,EL");
   app.add_option("--up", up, "--render: image up (default: most spread)")->type_name("X,Y,Z");
   app.add_option("--colormap", cmap, "--render: coolwarm | viridis | grey-red (default: grey-red for p and dirt, viridis otherwise)");
   std::string track, track_plot, track_axis_plot, track_distance_plot, title;
@@ -197,10 +198,7 @@ int main(int argc, char** argv) {
       if (std::size_t(run_index) >= runs.size()) tec::fail(tec::Exit::usage, "", "--run " + std::to_string(run_index) + ": there are " + std::to_string(runs.size()) + " runs");
       const tec::eval::Run& r = runs[std::size_t(run_index)];
       tec::eval::Render opt;
-      if (!view.empty()) {
-        const auto v = tec::target::parse_numbers(view, 3, "--view");
-        opt.view = {v[0], v[1], v[2]};
-      }
+      if (!view.empty()) tec::eval::set_view(opt, view);
       if (!up.empty()) {
         const auto v = tec::target::parse_numbers(up, 3, "--up");
         opt.up = {v[0], v[1], v[2]};

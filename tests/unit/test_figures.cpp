@@ -5,6 +5,7 @@
 #include <cairo.h>
 
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <regex>
 #include <string>
@@ -153,4 +154,97 @@ TEST(Figures, TheLegendCoversNoCurve) {
   const eval::FigureLayout B = eval::plot_metric(d / "b.png", busy, 1.0, "y", "", style);
   EXPECT_EQ(B.legend_place, "outside right");
   EXPECT_GE(B.legend.x, B.plot.x + B.plot.w);
+}
+
+namespace {
+
+// A sphere of radius 5 cm, seen from +z: the near side is z > 0.
+Points sphere(int n) {
+  Points p(n, 3);
+  const double golden = M_PI * (3 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {
+    const double z = 1 - 2 * (i + 0.5) / n, r = std::sqrt(1 - z * z), a = golden * i;
+    p.row(i) << 0.05 * r * std::cos(a), 0.05 * r * std::sin(a), 0.05 * z;
+  }
+  return p;
+}
+
+// A ring of radius 2 cm about the view axis on one side of the sphere.
+std::vector<Eigen::Vector3d> ring(double side) {
+  std::vector<Eigen::Vector3d> t;
+  for (int k = 0; k <= 120; ++k) {
+    const double a = 2 * M_PI * k / 120;
+    t.push_back({0.02 * std::cos(a), 0.02 * std::sin(a), side * std::sqrt(0.05 * 0.05 - 0.02 * 0.02)});
+  }
+  return t;
+}
+
+// The darkest pixel along the ring's projection (0 black … 255 white).
+int darkest_on_ring(const std::string& png, const eval::Render& r) {
+  cairo_surface_t* img = cairo_image_surface_create_from_png(png.c_str());
+  cairo_surface_flush(img);
+  const unsigned char* px = cairo_image_surface_get_data(img);
+  const int stride = cairo_image_surface_get_stride(img);
+  // The sphere's disk: the page left of the colour bar, centred; 1 m on the page = scale points.
+  const eval::FigureStyle& st = r.style;
+  const double font = st.font_pt, bar = 6.5 * font, margin = 1.2 * font, top = margin;
+  const double scale = std::min((st.width_pt - bar - 2 * margin) / 0.1, (st.height_pt - top - margin) / 0.1);
+  const double cx = (st.width_pt - bar) / 2, cy = top + (st.height_pt - top - margin) / 2, k = st.dpi / 72;
+  int darkest = 255;
+  for (int a = 0; a < 360; a += 3) {
+    const double x = (cx + 0.02 * scale * std::cos(a * M_PI / 180)) * k, y = (cy - 0.02 * scale * std::sin(a * M_PI / 180)) * k;
+    const std::uint32_t v = *reinterpret_cast<const std::uint32_t*>(px + int(y) * stride + 4 * int(x));
+    darkest = std::min(darkest, int((v >> 8) & 255));
+  }
+  cairo_surface_destroy(img);
+  return darkest;
+}
+
+}  // namespace
+
+TEST(Figures, APathBehindTheSurfaceIsNotDrawnOverIt) {
+  TempDir d;
+  const Points p = sphere(4000);
+  const Eigen::VectorXd value = Eigen::VectorXd::Zero(p.rows());
+  eval::Render r;
+  r.view = Eigen::Vector3d(0, 0, -1);
+  r.up = Eigen::Vector3d(0, 1, 0);
+  r.colormap = "grey-red";
+  eval::render_cloud(d / "near.png", p, value, ring(+1), r);
+  eval::render_cloud(d / "far.png", p, value, ring(-1), r);
+  EXPECT_LT(darkest_on_ring(d / "near.png", r), 40);  // the front ring: a dark line
+  // The back ring (and its start and end markers): the grey surface, at most a faint trace.
+  EXPECT_GT(darkest_on_ring(d / "far.png", r), 70);
+}
+
+TEST(Figures, TheColourBarHasItsLabelAndTicks) {
+  if (!have_pdftotext()) GTEST_SKIP() << "pdftotext (poppler-utils) not installed";
+  TempDir d;
+  const Points p = sphere(800);
+  Eigen::VectorXd value(p.rows());
+  for (Eigen::Index i = 0; i < p.rows(); ++i) value[i] = p(i, 0) * 20;  // -1 … 1
+  eval::Render r;
+  r.label = "potential u";
+  r.colormap = "coolwarm";
+  eval::render_cloud(d / "r.pdf", p, value, {}, r);
+  std::string all;
+  for (const Word& w : pdf_words(d / "r.pdf")) all += w.text + " ";
+  EXPECT_NE(all.find("potential u"), std::string::npos) << all;
+  EXPECT_NE(all.find("0.0 "), std::string::npos) << all;   // centred at 0: a tick there
+  EXPECT_NE(all.find("-0.5 "), std::string::npos) << all;  // symmetric about it
+  EXPECT_NE(all.find(" 0.5 "), std::string::npos) << all;
+}
+
+TEST(Figures, ViewFromAzimuthAndElevation) {
+  eval::Render r;
+  eval::set_view(r, "0,90");  // from straight above: looking down −z
+  EXPECT_TRUE(r.view.isApprox(Eigen::Vector3d(0, 0, -1), 1e-12));
+  eval::set_view(r, "90,0");  // from +y, level
+  EXPECT_TRUE(r.view.isApprox(Eigen::Vector3d(0, -1, 0), 1e-12));
+  EXPECT_TRUE(r.up.isApprox(Eigen::Vector3d(0, 0, 1), 1e-12));
+  eval::set_view(r, "1,2,3");
+  EXPECT_TRUE(r.view.isApprox(Eigen::Vector3d(1, 2, 3), 1e-12));
+  expect_error([&] { eval::set_view(r, "10,95"); }, Exit::usage, "AZIMUTH,ELEVATION");
+  expect_error([&] { eval::set_view(r, "a,b"); }, Exit::usage, "--view 'a,b'");
+  expect_error([&] { eval::set_view(r, "0,0,0"); }, Exit::usage, "want X,Y,Z");
 }

@@ -17,6 +17,9 @@
 #include "tec/eval/aggregate.hpp"
 #include "tec/geometry/axes.hpp"
 #include "tec/geometry/kdtree.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <limits>
 #include "tec/io/atomic.hpp"
 #include "tec/io/bytes.hpp"
 #include "tec/io/format.hpp"
@@ -735,6 +738,31 @@ FigureLayout plot_boxes(io::AtomicOutput& out, const std::vector<Box>& boxes, co
   return L;
 }
 
+void set_view(Render& r, const std::string& spec) {
+  std::vector<double> v;
+  for (std::string_view t : split_tokens(spec, ",")) {
+    char* end = nullptr;
+    const std::string s(t);
+    const double x = std::strtod(s.c_str(), &end);
+    if (end == s.c_str() || *end || !std::isfinite(x)) v.clear(), v.push_back(NAN);
+    else v.push_back(x);
+    if (!std::isfinite(v.back())) break;
+  }
+  if (v.size() == 3 && std::isfinite(v[2]) && Eigen::Vector3d(v[0], v[1], v[2]).norm() > 0) {
+    r.view = {v[0], v[1], v[2]};
+    return;
+  }
+  if (v.size() == 2 && std::isfinite(v[1]) && std::abs(v[1]) <= 90) {
+    const double az = v[0] * M_PI / 180, el = v[1] * M_PI / 180;
+    const Eigen::Vector3d viewer(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+    r.view = -viewer;
+    // Straight down or up: "up" on the page is the azimuth's direction.
+    r.up = std::abs(v[1]) > 89.9 ? Eigen::Vector3d(std::cos(az), std::sin(az), 0) : Eigen::Vector3d(0, 0, 1);
+    return;
+  }
+  fail(Exit::usage, "", "--view '" + spec + "': want X,Y,Z (a direction) or AZIMUTH,ELEVATION in degrees (|EL| <= 90)");
+}
+
 Render render_cloud(io::AtomicOutput& out, const Points& points, const Eigen::VectorXd& value,
                     const std::vector<Eigen::Vector3d>& trajectory, Render r) {
   const std::string& path = out.path();
@@ -767,7 +795,40 @@ Render render_cloud(io::AtomicOutput& out, const Points& points, const Eigen::Ve
   const double cu = (u.maxCoeff() + u.minCoeff()) / 2, cv = (v.maxCoeff() + v.minCoeff()) / 2;
   const auto X = [&](double a) { return (W - bar) / 2 + (a - cu) * s; };
   const auto Y = [&](double b) { return top + (H - top - margin) / 2 - (b - cv) * s; };
-  const double dot = std::max(0.4, 0.8 * mean_spacing(points) * s);
+  // Per point: a normal (the plane of its 8 nearest neighbours) for Lambert shading, and a splat
+  // radius from its own spacing (the 4th neighbour), so sparse parts are closed, not speckled.
+  const KdTree tree(points);
+  const double mean_gap = mean_spacing(points);
+  Eigen::VectorXd radius_pt(n), shade(n);
+  Eigen::MatrixXd slope(n, 2);  // d(depth)/d(page x, page y) of each point's tangent plane
+  {
+    std::vector<std::uint32_t> idx;
+    std::vector<double> d2;
+    const std::size_t k = std::size_t(std::min<Eigen::Index>(n, 9));
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const Eigen::Vector3d q = points.row(i).transpose();
+      tree.knn(q, k, idx, d2);
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (std::uint32_t j : idx) c += points.row(j).transpose();
+      c /= double(idx.size());
+      Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+      for (std::uint32_t j : idx) {
+        const Eigen::Vector3d e = points.row(j).transpose() - c;
+        C += e * e.transpose();
+      }
+      const Eigen::Vector3d normal = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvectors().col(0);
+      // Two-sided: a capture's normals need not be oriented; a light from over the viewer's
+      // left shoulder gives the surface its shape.
+      const Eigen::Vector3d light = (-d + 0.45 * up - 0.35 * right).normalized();
+      shade[i] = 0.62 + 0.38 * std::abs(normal.dot(light));
+      const double spacing = std::sqrt(d2[std::min<std::size_t>(3, d2.size() - 1)]);
+      radius_pt[i] = std::max(0.25, std::min(0.6 * spacing, 3 * mean_gap) * s);
+      // Page y grows downwards; edge-on planes (|n·d| small) are capped at 1:1.
+      const double nd = std::max(0.3, std::abs(normal.dot(d))) * (normal.dot(d) < 0 ? -1 : 1);
+      slope(i, 0) = -normal.dot(right) / nd / s;
+      slope(i, 1) = normal.dot(up) / nd / s;
+    }
+  }
   double lo = value.minCoeff(), hi = value.maxCoeff();
   if (!(hi > lo)) hi = lo + 1;
   // A diverging map is centred at 0 when the values straddle it.
@@ -777,27 +838,59 @@ Render render_cloud(io::AtomicOutput& out, const Points& points, const Eigen::Ve
   std::vector<Eigen::Index> order(static_cast<std::size_t>(n));
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return depth[a] > depth[b]; });
+  // A depth buffer at quarter-point cells: what the path is hidden behind.
+  const double cell = 0.25;
+  const int gw = int(std::ceil(W / cell)) + 1, gh = int(std::ceil(H / cell)) + 1;
+  std::vector<float> zbuf(std::size_t(gw) * std::size_t(gh), std::numeric_limits<float>::infinity());
   for (Eigen::Index i : order) {  // far first: nearer points paint over
-    const Eigen::Vector3d col = colormap(r.colormap, (value[i] - lo) / (hi - lo));
+    const Eigen::Vector3d col = shade[i] * colormap(r.colormap, (value[i] - lo) / (hi - lo));
     cairo_set_source_rgb(cr, col[0], col[1], col[2]);
     cairo_new_sub_path(cr);
-    cairo_arc(cr, X(u[i]), Y(v[i]), dot, 0, 2 * M_PI);
+    const double x = X(u[i]), y = Y(v[i]), rad = radius_pt[i];
+    cairo_arc(cr, x, y, rad, 0, 2 * M_PI);
     cairo_fill(cr);
+    for (int gy = std::max(0, int((y - rad) / cell)); gy <= std::min(gh - 1, int((y + rad) / cell)); ++gy)
+      for (int gx = std::max(0, int((x - rad) / cell)); gx <= std::min(gw - 1, int((x + rad) / cell)); ++gx) {
+        const double ex = gx * cell - x, ey = gy * cell - y;
+        if (ex * ex + ey * ey <= rad * rad) {
+          float& z = zbuf[std::size_t(gy) * std::size_t(gw) + std::size_t(gx)];
+          z = std::min(z, float(depth[i] + slope(i, 0) * ex + slope(i, 1) * ey));
+        }
+      }
   }
+  // The path where it is in front of the surface (within a spacing); behind it, thin and faint.
+  const double tolerance = 1.5 * mean_gap;
+  const auto visible = [&](double x, double y, double z) {
+    const int gx = int(std::lround(x / cell)), gy = int(std::lround(y / cell));
+    if (gx < 0 || gy < 0 || gx >= gw || gy >= gh) return true;
+    return z <= double(zbuf[std::size_t(gy) * std::size_t(gw) + std::size_t(gx)]) + tolerance;
+  };
   if (trajectory.size() > 1) {
-    cairo_set_source_rgb(cr, 0.05, 0.05, 0.05);
-    cairo_set_line_width(cr, font / 7);
-    for (std::size_t t = 0; t < trajectory.size(); ++t) {
-      const Eigen::Vector3d q = trajectory[t] - mean.transpose();
-      (t ? cairo_line_to : cairo_move_to)(cr, X(q.dot(right)), Y(q.dot(up)));
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+    for (std::size_t t = 0; t + 1 < trajectory.size(); ++t) {
+      const Eigen::Vector3d qa = trajectory[t] - mean.transpose(), qb = trajectory[t + 1] - mean.transpose();
+      const double xa = X(qa.dot(right)), ya = Y(qa.dot(up)), xb = X(qb.dot(right)), yb = Y(qb.dot(up));
+      const int pieces = std::max(1, int(std::ceil(std::hypot(xb - xa, yb - ya) / cell)));
+      for (int k = 0; k < pieces; ++k) {
+        const double u0 = double(k) / pieces, u1 = double(k + 1) / pieces, um = (u0 + u1) / 2;
+        const double z = (1 - um) * qa.dot(d) + um * qb.dot(d);
+        const bool front = visible(xa + um * (xb - xa), ya + um * (yb - ya), z);
+        if (front) cairo_set_source_rgb(cr, 0.05, 0.05, 0.05), cairo_set_line_width(cr, font / 7);
+        else cairo_set_source_rgba(cr, 0.05, 0.05, 0.05, 0.18), cairo_set_line_width(cr, font / 14);
+        cairo_move_to(cr, xa + u0 * (xb - xa), ya + u0 * (yb - ya));
+        cairo_line_to(cr, xa + u1 * (xb - xa), ya + u1 * (yb - ya));
+        cairo_stroke(cr);
+      }
     }
-    cairo_stroke(cr);
   }
   if (!trajectory.empty()) {
     const Eigen::Vector3d a = trajectory.front() - mean.transpose(), b = trajectory.back() - mean.transpose();
-    cairo_set_source_rgb(cr, 0.0, 0.62, 0.45);
+    // Behind the surface, the markers are as faint as the path there.
+    const double alpha_a = visible(X(a.dot(right)), Y(a.dot(up)), a.dot(d)) ? 1 : 0.25;
+    const double alpha_b = visible(X(b.dot(right)), Y(b.dot(up)), b.dot(d)) ? 1 : 0.25;
+    cairo_set_source_rgba(cr, 0.0, 0.62, 0.45, alpha_a);
     marker(cr, Marker::circle, X(a.dot(right)), Y(a.dot(up)), 0.45 * font);
-    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_set_source_rgba(cr, 0, 0, 0, alpha_b);
     marker(cr, Marker::square, X(b.dot(right)), Y(b.dot(up)), 0.45 * font);
     // Which marker is which, bottom left.
     cairo_set_source_rgb(cr, 0.0, 0.62, 0.45);

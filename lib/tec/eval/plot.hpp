@@ -71,6 +71,10 @@ struct Render {
   std::string colormap = "coolwarm";  // coolwarm (blue–grey–red) | viridis | grey-red
   std::string title, label;           // the colour bar's label
 };
+// --view: "X,Y,Z" (the direction looked along) or "AZ,EL" (degrees: the viewer at azimuth AZ
+// about +z from +x and elevation EL above the xy plane, looking at the centre, +z up).
+void set_view(Render& r, const std::string& spec);
+
 // The cloud from orthographic view, each point a disk coloured by `value` (painter's order),
 // a colour bar, the path (points in order) on top with its start (green) and end (black).
 // Returns the view used.
