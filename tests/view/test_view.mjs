@@ -88,6 +88,58 @@ await page.click('#play');
 await page.waitForTimeout(200);
 check(await page.evaluate(() => window.tecView.state.playing), 'play did not start');
 
+await page.click('#play');  // pause again
+await page.selectOption('#field', 'target');
+
+// Point size: larger splats cover more of the canvas (pixels, not the DOM).
+await page.locator('#point-size').fill('0.3');
+await page.waitForTimeout(300);
+const small = await pixels();
+await page.locator('#point-size').fill('3');
+await page.waitForTimeout(300);
+const large = await pixels();
+check(large.drawn > 1.3 * small.drawn, `the point size slider does not change the drawing (${small.drawn} → ${large.drawn} pixels)`);
+check(await page.evaluate(() => window.tecView.state.pointSize) === 3, 'state.pointSize is not 3');
+
+// The metric plot has axes: tick labels in its left margin (dark pixels there), not only a line.
+const axisInk = await page.evaluate(() => {
+  const c = document.getElementById('metric'), d = c.getContext('2d').getImageData(0, 0, 38, c.height).data;
+  let ink = 0;
+  for (let i = 3; i < d.length; i += 4) if (d[i] > 128) ++ink;
+  return ink;
+});
+check(axisInk > 40, `the metric plot has no tick labels (${axisInk} pixels of ink left of its frame)`);
+
+// Parameters as a table, not raw JSON.
+const rows = await page.evaluate(() => document.querySelectorAll('#params tr').length);
+check(rows > 3, `the parameter table has ${rows} rows`);
+check(await page.evaluate(() => document.getElementById('side').scrollWidth <= document.getElementById('side').clientWidth + 1),
+      'the side panel scrolls sideways');
+
+// PNG export: the view as a PNG of the canvas's size.
+await page.click('#png');
+const png = await page.evaluate(async () => {
+  const url = window.tecView.state.lastPng || '';
+  if (!url.startsWith('data:image/png;base64,')) return { ok: false, url: url.slice(0, 30) };
+  const img = new Image();
+  await new Promise((r) => { img.onload = r; img.src = url; });
+  const c = document.querySelector('#view canvas');
+  return { ok: true, w: img.width, h: img.height, cw: c.width, ch: c.height };
+});
+check(png.ok && png.w === png.cw && png.h === png.ch, `save PNG did not give the canvas as a PNG (${JSON.stringify(png)})`);
+
+// The view state in the URL: a page opened with it shows the same step, field and size.
+await page.evaluate(() => { window.tecView.setStep(7); window.tecView.setField('coverage'); });
+await page.waitForTimeout(400);
+const hash = await page.evaluate(() => location.hash);
+check(/step=7/.test(hash) && /field=coverage/.test(hash) && /size=3/.test(hash) && /cam=/.test(hash), `the URL hash does not hold the view: ${hash}`);
+const again = await context.newPage();
+again.on('pageerror', (e) => errors.push(String(e)));
+await again.goto('file://' + page_path + hash);
+await again.waitForFunction(() => window.tecView && window.tecView.ready, null, { timeout: 60000 });
+const restored = await again.evaluate(() => ({ step: window.tecView.state.step, field: window.tecView.state.field, size: window.tecView.state.pointSize }));
+check(restored.step === 7 && restored.field === 'coverage' && restored.size === 3, `a page opened with the hash shows ${JSON.stringify(restored)}`);
+
 check(errors.length === 0, 'console errors: ' + errors.join(' | '));
 check(requests.length === 0, 'network requests: ' + requests.join(' '));
 await browser.close();

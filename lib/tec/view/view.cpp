@@ -198,7 +198,7 @@ json page_data(const h5::File& f, const std::string& name, const Options& o, con
   d["size"] = size;
   d["view"] = {view_dir[0], view_dir[1], view_dir[2]};
   d["up"] = {up[0], up[1], up[2]};
-  d["point_size"] = 1.6 * spacing;
+  d["point_size"] = 2.4 * spacing;  // round splats this wide close a capture's surface
   d["points_total"] = N;
   d["points_shown"] = n;
   d["note"] = shown.stride > 1 ? "showing " + std::to_string(n) + " of " + std::to_string(N) + " points (every " +
@@ -227,10 +227,15 @@ std::string html_escape(const std::string& s) {
 const char* kStyle = R"(
 body { margin: 0; font: 13px sans-serif; display: flex; height: 100vh; overflow: hidden; }
 #view { flex: 1; min-width: 0; position: relative; }
-#side { width: 340px; padding: 10px; overflow-y: auto; border-left: 1px solid #ccc; box-sizing: border-box; }
+#side { width: 340px; padding: 10px; overflow-y: auto; overflow-x: hidden; border-left: 1px solid #ccc; box-sizing: border-box; }
+#side canvas { max-width: 100%; }
+#params { width: 100%; border-collapse: collapse; font-size: 11px; table-layout: fixed; }
+#params td { border-bottom: 1px solid #eee; padding: 1px 3px; vertical-align: top; overflow-wrap: anywhere; }
+#params td:first-child { color: #555; width: 45%; }
+#size-row { display: flex; gap: 6px; align-items: center; margin: 6px 0; }
+#point-size { flex: 1; }
 #side h1 { font-size: 15px; margin: 0 0 6px; word-break: break-all; }
 #side h2 { font-size: 13px; margin: 12px 0 4px; }
-#params { font-size: 11px; white-space: pre-wrap; word-break: break-all; background: #f6f6f6; padding: 4px; }
 #history { font-size: 11px; padding-left: 16px; word-break: break-all; }
 #timeline { margin: 8px 0; }
 #step { width: 100%; }
@@ -246,10 +251,13 @@ std::string page(const json& data, const std::string& script, const std::string&
   h += std::string("<style>") + kStyle + "</style>\n</head>\n<body>\n<div id=\"view\"></div>\n<div id=\"side\">\n";
   h += "<h1>" + html_escape(title) + "</h1>\n<div id=\"note\"></div>\n";
   h += "<h2>Colour</h2>\n<select id=\"field\"></select>\n<canvas id=\"colorbar\" width=\"220\" height=\"220\"></canvas>\n";
+  h += "<div id=\"size-row\"><label for=\"point-size\">point size</label>"
+       "<input id=\"point-size\" type=\"range\" min=\"0.25\" max=\"4\" step=\"0.05\" value=\"1\">"
+       "<button id=\"png\">save PNG</button></div>\n";
   h += "<div id=\"timeline\"><h2>Time</h2><button id=\"play\">play</button> <span id=\"step-label\"></span>\n"
        "<input id=\"step\" type=\"range\" min=\"0\" max=\"0\" value=\"0\">\n"
        "<canvas id=\"metric\" width=\"320\" height=\"160\"></canvas></div>\n";
-  h += "<h2>Parameters</h2>\n<pre id=\"params\"></pre>\n<h2>History</h2>\n<ol id=\"history\"></ol>\n</div>\n";
+  h += "<h2>Parameters</h2>\n<table id=\"params\"></table>\n<h2>History</h2>\n<ol id=\"history\"></ol>\n</div>\n";
   h += "<script id=\"tec-data\" type=\"application/json\">" + script_safe(data.dump()) + "</script>\n";
   h += "<script>" + script + "</script>\n</body>\n</html>\n";
   return h;

@@ -59,9 +59,30 @@ function main() {
   geometry.setAttribute('position', new THREE.BufferAttribute(centred, 3));
   const colors = new Float32Array(3 * n);
   geometry.setAttribute('color', new THREE.BufferAttribute(colors, 3));
-  const material = new THREE.PointsMaterial({ size: data.point_size, vertexColors: true, sizeAttenuation: true });
+  // Round splats, lit like small spheres (a radial ramp the vertex colour is multiplied by),
+  // so the surface reads as a surface and not as square dots.
+  const sprite = document.createElement('canvas');
+  sprite.width = sprite.height = 64;
+  {
+    const g = sprite.getContext('2d');
+    const grad = g.createRadialGradient(26, 24, 2, 32, 32, 31);
+    grad.addColorStop(0, '#ffffff');
+    grad.addColorStop(0.7, '#d8d8d8');
+    grad.addColorStop(1, '#a8a8a8');
+    g.fillStyle = grad;
+    g.beginPath();
+    g.arc(32, 32, 31, 0, 2 * Math.PI);
+    g.fill();
+  }
+  const spriteTexture = new THREE.CanvasTexture(sprite);
+  // three.js attenuates a point's size by H / (2 z) without the lens's tan(fov / 2): divide
+  // by it so a splat is data.point_size across in the scene, as the page meant.
+  const fov = 35, baseSize = data.point_size / Math.tan((fov / 2) * Math.PI / 180);
+  const material = new THREE.PointsMaterial({
+    size: baseSize, vertexColors: true, sizeAttenuation: true, map: spriteTexture, alphaTest: 0.5, transparent: false,
+  });
   scene.add(new THREE.Points(geometry, material));
-  const camera = new THREE.PerspectiveCamera(35, 1, size * 1e-3, size * 100);
+  const camera = new THREE.PerspectiveCamera(fov, 1, size * 1e-3, size * 100);
   const eye = data.view;
   const dist = 1.6 * size;
   camera.position.set(-eye[0] * dist, -eye[1] * dist, -eye[2] * dist);
@@ -177,33 +198,69 @@ function main() {
   // The metric curve with the current step marked.
   const curve = document.getElementById('metric');
   const metric = buffers.metric;
+  function niceTicks(lo, hi, target) {
+    if (!(hi > lo)) return { ticks: [lo], step: 1 };
+    const raw = (hi - lo) / target, mag = Math.pow(10, Math.floor(Math.log10(raw)));
+    const r = raw / mag, step = (r < 1.5 ? 1 : r < 3 ? 2 : r < 7 ? 5 : 10) * mag;
+    const out = [];
+    for (let v = Math.ceil(lo / step) * step; v <= hi + 1e-9 * step; v += step) out.push(Math.abs(v) < 1e-12 * step ? 0 : v);
+    return { ticks: out, step };
+  }
+  function tickText(v, step) {
+    const decimals = Math.max(0, Math.ceil(-Math.log10(step) - 1e-9));
+    return v.toFixed(decimals);
+  }
   function drawMetric() {
     const ctx = curve.getContext('2d');
-    const w = curve.width, h = curve.height, m = 30;
+    const w = curve.width, h = curve.height;
+    const left = 42, right = 8, top = 8, bottom = 34;
     ctx.clearRect(0, 0, w, h);
     if (!metric) return;
     let hi = 0;
     for (const v of metric) hi = Math.max(hi, v);
-    hi = hi > 0 ? hi : 1;
+    hi = hi > 0 ? 1.05 * hi : 1;
+    const last = Math.max(1, metric.length - 1);
+    const X = (t) => left + (t / last) * (w - left - right), Y = (v) => h - bottom - (v / hi) * (h - top - bottom);
     ctx.strokeStyle = '#000';
-    ctx.strokeRect(m, 8, w - m - 8, h - m - 8);
+    ctx.lineWidth = 1;
+    ctx.strokeRect(left, top, w - left - right, h - top - bottom);
+    ctx.fillStyle = '#000';
+    ctx.font = '11px sans-serif';
+    const ys = niceTicks(0, hi, 4);
+    ctx.textAlign = 'right';
+    ctx.textBaseline = 'middle';
+    for (const v of ys.ticks) {
+      ctx.beginPath(); ctx.moveTo(left - 4, Y(v)); ctx.lineTo(left, Y(v)); ctx.stroke();
+      ctx.fillText(tickText(v, ys.step), left - 6, Y(v));
+    }
+    // The x axis in seconds (step × dt) when the run has a time step, else in steps.
+    const dt = traj ? traj.dt : 1;
+    const xs = niceTicks(0, last * dt, 4);
+    ctx.textAlign = 'center';
+    ctx.textBaseline = 'top';
+    for (const v of xs.ticks) {
+      const x = X(v / dt);
+      ctx.beginPath(); ctx.moveTo(x, h - bottom); ctx.lineTo(x, h - bottom + 4); ctx.stroke();
+      ctx.fillText(tickText(v, xs.step), x, h - bottom + 6);
+    }
+    ctx.fillText(traj ? 'time (s)' : 'step', left + (w - left - right) / 2, h - 14);
     ctx.beginPath();
-    ctx.strokeStyle = '#1f77b4';
+    ctx.strokeStyle = '#0072b2';
+    ctx.lineWidth = 1.5;
     for (let t = 0; t < metric.length; ++t) {
-      const x = m + (t / Math.max(1, metric.length - 1)) * (w - m - 8), y = h - m - (metric[t] / hi) * (h - m - 16);
-      if (t) ctx.lineTo(x, y);
-      else ctx.moveTo(x, y);
+      if (t) ctx.lineTo(X(t), Y(metric[t]));
+      else ctx.moveTo(X(t), Y(metric[t]));
     }
     ctx.stroke();
-    const xs = m + (state.step / Math.max(1, metric.length - 1)) * (w - m - 8);
-    ctx.strokeStyle = '#d62728';
+    const xsNow = X(Math.min(state.step, last));
+    ctx.strokeStyle = '#d55e00';
     ctx.beginPath();
-    ctx.moveTo(xs, 8);
-    ctx.lineTo(xs, h - m);
+    ctx.moveTo(xsNow, top);
+    ctx.lineTo(xsNow, h - bottom);
     ctx.stroke();
+    ctx.textAlign = 'left';
     ctx.fillStyle = '#000';
-    ctx.font = '12px sans-serif';
-    ctx.fillText(data.metric_name + ' = ' + metric[Math.min(state.step, metric.length - 1)].toPrecision(4), m + 4, h - 10);
+    ctx.fillText(data.metric_name + ' = ' + metric[Math.min(state.step, metric.length - 1)].toPrecision(4), left + 4, top + 2);
   }
 
   const slider = document.getElementById('step');
@@ -225,7 +282,8 @@ function main() {
       arr[3 + k] = x[k] + L * nl[k];
     }
     normalLine.geometry.attributes.position.needsUpdate = true;
-    stepLabel.textContent = `step ${t + 1} / ${steps}  (t = ${(t * traj.dt).toFixed(1)} s)`;
+    // Steps count from 0 like the time: step t of steps − 1 is at t·dt seconds.
+    stepLabel.textContent = `step ${t} of ${steps - 1}, t = ${(t * traj.dt).toFixed(1)} s of ${((steps - 1) * traj.dt).toFixed(1)} s`;
   }
 
   function setStep(t) {
@@ -234,11 +292,13 @@ function main() {
     placeAgent();
     if (state.field === 'replay') colour();
     drawMetric();
+    saveHash();
   }
   function setField(name) {
     state.field = name;
     select.value = name;
     colour();
+    saveHash();
   }
   slider.addEventListener('input', () => setStep(Number(slider.value)));
   select.addEventListener('change', () => setField(select.value));
@@ -253,10 +313,69 @@ function main() {
   });
 
   // The side panel: what the run was.
-  document.getElementById('params').textContent = JSON.stringify(data.parameters, null, 1);
+  // Parameters as a table of dotted keys (cover.alpha, file.tool ...), not raw JSON.
+  const table = document.getElementById('params');
+  function rows(prefix, v) {
+    if (v !== null && typeof v === 'object' && !Array.isArray(v)) {
+      for (const [k, x] of Object.entries(v)) rows(prefix ? prefix + '.' + k : k, x);
+      return;
+    }
+    const tr = element('tr');
+    tr.appendChild(element('td', {}, prefix));
+    tr.appendChild(element('td', {}, Array.isArray(v) ? v.join(', ') : String(v)));
+    table.appendChild(tr);
+  }
+  rows('', data.parameters);
   const hist = document.getElementById('history');
   for (const line of data.history) hist.appendChild(element('li', {}, line));
   document.getElementById('note').textContent = data.note + (data.contact ? `; orange: the sponge's contact (${data.contact.samples} samples of ${data.contact.log})` : '');
+
+  // Point size: a factor on the spacing-derived size the page was written with.
+  const sizeSlider = document.getElementById('point-size');
+  function setPointSize(f) {
+    state.pointSize = Math.max(0.25, Math.min(4, Number(f) || 1));
+    sizeSlider.value = String(state.pointSize);
+    material.size = baseSize * state.pointSize;
+    saveHash();
+  }
+  sizeSlider.addEventListener('input', () => setPointSize(sizeSlider.value));
+  // The view as it is drawn, as a PNG file (the drawing buffer is preserved for this).
+  document.getElementById('png').addEventListener('click', () => {
+    renderer.render(scene, camera);
+    const a = element('a', { href: renderer.domElement.toDataURL('image/png'), download: (data.title || 'tec-view') + '.png' });
+    state.lastPng = a.getAttribute('href');
+    document.body.appendChild(a);
+    a.click();
+    a.remove();
+  });
+  // The view in the URL's hash (#step=…&field=…&size=…&cam=…): a link or a reload shows the same.
+  let hashTimer = null;
+  function saveHash() {
+    if (hashTimer) return;
+    hashTimer = setTimeout(() => {
+      hashTimer = null;
+      const p = camera.position, q = controls.target;
+      const h = `step=${state.step}&field=${encodeURIComponent(state.field)}&size=${state.pointSize}` +
+        `&cam=${[p.x, p.y, p.z, q.x, q.y, q.z].map((v) => v.toPrecision(6)).join(',')}`;
+      history.replaceState(null, '', '#' + h);
+    }, 150);
+  }
+  function loadHash() {
+    const h = new URLSearchParams(location.hash.slice(1));
+    if (h.has('field') && [...select.options].some((o) => o.value === h.get('field'))) state.field = h.get('field');
+    if (h.has('step')) state.step = Math.max(0, Math.min(Math.max(0, steps - 1), Math.round(Number(h.get('step')) || 0)));
+    if (h.has('size')) setPointSize(h.get('size'));
+    const cam = (h.get('cam') || '').split(',').map(Number);
+    if (cam.length === 6 && cam.every(Number.isFinite)) {
+      camera.position.set(cam[0], cam[1], cam[2]);
+      controls.target.set(cam[3], cam[4], cam[5]);
+      controls.update();
+    }
+  }
+  state.pointSize = 1;
+  loadHash();
+  select.value = state.field;
+  controls.addEventListener('change', saveHash);
 
   function resize() {
     const w = view.clientWidth, h = view.clientHeight;
@@ -293,7 +412,7 @@ function main() {
   function agentAt() {
     return [agent.position.x + c[0], agent.position.y + c[1], agent.position.z + c[2]];
   }
-  window.tecView = { state, setStep, setField, project, agentAt: traj ? agentAt : null, steps, points: n, ready: true };
+  window.tecView = { state, setStep, setField, setPointSize, project, agentAt: traj ? agentAt : null, steps, points: n, ready: true };
 }
 
 main();
