@@ -248,3 +248,18 @@ TEST(Figures, ViewFromAzimuthAndElevation) {
   expect_error([&] { eval::set_view(r, "a,b"); }, Exit::usage, "--view 'a,b'");
   expect_error([&] { eval::set_view(r, "0,0,0"); }, Exit::usage, "want X,Y,Z");
 }
+
+TEST(Figures, SvgTextIsText) {
+  TempDir d;
+  eval::FigureStyle style = eval::FigureStyle::parse("3.5,2.5in", 9, 300);
+  eval::plot_metric(d / "m.svg", {line("alpha=0.5", [](int t) { return 1.0 / (1 + 0.1 * t); })}, 1.0, "epsilon_p", "coverage",
+                    style);
+  const std::string svg = io::read_all(d / "m.svg");
+  EXPECT_NE(svg.find(">ε</text>"), std::string::npos);        // the axis label's ε, its p a subscript beside it
+  EXPECT_NE(svg.find("font-size=\"9.900\">coverage</text>"), std::string::npos);  // the title at 1.1 × the text
+  EXPECT_NE(svg.find("font-size=\"9.000\">0.0</text>"), std::string::npos);     // a tick label at --font-size
+  EXPECT_NE(svg.find("font-size=\"6.300\""), std::string::npos);  // the subscript p at 70 %
+  EXPECT_NE(svg.find("transform=\"rotate(-90.000"), std::string::npos);    // the y label, turned
+  EXPECT_EQ(svg.find("<symbol"), std::string::npos);                       // no glyph outlines
+  EXPECT_EQ(svg.rfind("</svg>"), svg.size() - std::string("</svg>\n").size());
+}

@@ -110,6 +110,26 @@ std::string display_label(const std::string& raw) {
 
 namespace {
 
+// Cairo's SVG surface draws text as glyph outlines. An SVG canvas collects the text instead,
+// as <text> elements (a reader can search, select and edit them) added before </svg>.
+struct SvgText {
+  double x, y, angle_deg, size;
+  std::string s;
+};
+thread_local std::vector<SvgText>* svg_text_sink = nullptr;
+
+std::string xml_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '&') o += "&amp;";
+    else if (c == '<') o += "&lt;";
+    else if (c == '>') o += "&gt;";
+    else if (c == '"') o += "&quot;";
+    else o += c;
+  }
+  return o;
+}
+
 cairo_status_t append(void* closure, const unsigned char* data, unsigned int length) {
   static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
   return CAIRO_STATUS_SUCCESS;
@@ -124,6 +144,8 @@ class Canvas {
     const double w = style.width_pt, h = style.height_pt;
     if (ext == "svg") {
       surface_ = cairo_svg_surface_create_for_stream(append, &bytes_, w, h);
+      svg_ = true;
+      svg_text_sink = &texts_;
     } else if (ext == "pdf") {
       surface_ = cairo_pdf_surface_create_for_stream(append, &bytes_, w, h);
       // Same inputs, same bytes: no creation date in the file.
@@ -145,6 +167,7 @@ class Canvas {
     cairo_set_font_size(cr_, style.font_pt);
   }
   ~Canvas() {
+    if (svg_text_sink == &texts_) svg_text_sink = nullptr;
     if (cr_) cairo_destroy(cr_);
     if (surface_) cairo_surface_destroy(surface_);
   }
@@ -161,6 +184,24 @@ class Canvas {
     if (cairo_surface_status(surface_) != CAIRO_STATUS_SUCCESS) fail(Exit::io, path_, "cannot draw the figure");
     cairo_surface_destroy(surface_);
     surface_ = nullptr;
+    if (svg_) {
+      svg_text_sink = nullptr;
+      std::string t = "<g font-family=\"DejaVu Sans, sans-serif\" fill=\"#000\">\n";
+      char buf[160];
+      for (const SvgText& x : texts_) {
+        std::snprintf(buf, sizeof buf, "<text x=\"%.3f\" y=\"%.3f\" font-size=\"%.3f\"", x.x, x.y, x.size);
+        t += buf;
+        if (x.angle_deg != 0) {
+          std::snprintf(buf, sizeof buf, " transform=\"rotate(%.3f %.3f %.3f)\"", x.angle_deg, x.x, x.y);
+          t += buf;
+        }
+        t += ">" + xml_escape(x.s) + "</text>\n";
+      }
+      t += "</g>\n";
+      const std::size_t end = bytes_.rfind("</svg>");
+      if (end == std::string::npos) fail(Exit::io, path_, "cannot draw the figure (no </svg> from cairo)");
+      bytes_.insert(end, t);
+    }
     out_.write(bytes_);
   }
 
@@ -168,7 +209,8 @@ class Canvas {
   io::AtomicOutput& out_;
   std::string path_, bytes_;
   FigureStyle style_;
-  bool png_ = false;
+  bool png_ = false, svg_ = false;
+  std::vector<SvgText> texts_;
   cairo_surface_t* surface_ = nullptr;
   cairo_t* cr_ = nullptr;
 };
@@ -242,8 +284,14 @@ void text(cairo_t* cr, double x, double y, const std::string& markup, double siz
     const double ps = p.level ? 0.7 * size : size;
     const double rise = p.level < 0 ? 0.22 * size : p.level > 0 ? -0.38 * size : 0;
     cairo_set_font_size(cr, ps);
-    cairo_move_to(cr, pen, baseline + rise);
-    cairo_show_text(cr, p.s.c_str());
+    if (svg_text_sink) {
+      double dx = pen, dy = baseline + rise;
+      cairo_user_to_device(cr, &dx, &dy);
+      if (!p.s.empty()) svg_text_sink->push_back({dx, dy, angle * 180 / M_PI, ps, p.s});
+    } else {
+      cairo_move_to(cr, pen, baseline + rise);
+      cairo_show_text(cr, p.s.c_str());
+    }
     cairo_text_extents_t e;
     cairo_text_extents(cr, p.s.c_str(), &e);
     pen += e.x_advance;
