@@ -205,7 +205,7 @@ int main(int argc, char** argv) {
       }
       opt.colormap = !cmap.empty() ? cmap : (color_by == "p" || color_by == "dirt") ? "grey-red" : "viridis";
       const Eigen::VectorXd& value = color_by == "p" ? r.p : color_by == "c" ? r.c : color_by == "u" ? r.u : r.remaining;
-      opt.label = color_by;
+      opt.label = color_by == "p" ? "target p" : color_by == "c" ? "coverage c" : color_by == "u" ? "potential u" : "dirt left";
       opt.style = render_fig;
       opt.title = title.empty() ? r.path.substr(r.path.find_last_of('/') + 1) : title;
       std::vector<Eigen::Vector3d> path;
