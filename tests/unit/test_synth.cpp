@@ -40,6 +40,7 @@ TEST(Synth, PointsLieOnTheirSurfaceWithUnitNormals) {
           case Shape::square: ASSERT_EQ(p.z(), 0); ASSERT_LE(p.head<2>().cwiseAbs().maxCoeff(), o.size / 2); break;
           case Shape::disk: ASSERT_EQ(p.z(), 0); ASSERT_LE(p.head<2>().norm(), o.radius + 1e-15); break;
           case Shape::torus: ASSERT_NEAR(std::hypot(std::hypot(p.x(), p.y()) - o.radius, p.z()), o.tube_radius, 1e-12); break;
+          case Shape::corner: case Shape::saddle: case Shape::strip: FAIL() << "has a test of its own below";
         }
       }
     }

@@ -144,11 +144,6 @@ std::string pick_topic(const rosbag::Bag& bag, const std::string& path, const st
 
 double seconds(const ros::Time& t) { return double(t.sec) + 1e-9 * double(t.nsec); }
 
-std::string fixed(double v, int digits) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", digits, v);
-  return b;
-}
 
 
 }  // namespace
@@ -163,8 +158,8 @@ nlohmann::json BagInfo::to_json() const {
 
 std::string BagInfo::to_text() const {
   std::ostringstream o;
-  o << path << ": " << messages << " messages on " << topics.size() << " topics over " << fixed(duration_s, 3)
-    << " s (receive times " << fixed(start_s, 3) << " to " << fixed(end_s, 3) << ")\n";
+  o << path << ": " << messages << " messages on " << topics.size() << " topics over " << format_fixed(duration_s, 3)
+    << " s (receive times " << format_fixed(start_s, 3) << " to " << format_fixed(end_s, 3) << ")\n";
   std::size_t wt = 5, wy = 4;
   for (const TopicInfo& i : topics) wt = std::max(wt, i.topic.size()), wy = std::max(wy, i.type.size());
   const auto left = [](const std::string& s, std::size_t w) { return s + std::string(w - std::min(w, s.size()), ' '); };
@@ -173,8 +168,8 @@ std::string BagInfo::to_text() const {
     << right("first_s", 9) << "  " << right("last_s", 9) << "\n";
   for (const TopicInfo& i : topics)
     o << left(i.topic, wt) << "  " << left(i.type, wy) << "  " << right(std::to_string(i.messages), 8) << "  "
-      << right(fixed(i.rate_hz, 3), 9) << "  " << right(fixed(i.first_s - start_s, 3), 9) << "  "
-      << right(fixed(i.last_s - start_s, 3), 9) << "\n";
+      << right(format_fixed(i.rate_hz, 3), 9) << "  " << right(format_fixed(i.first_s - start_s, 3), 9) << "  "
+      << right(format_fixed(i.last_s - start_s, 3), 9) << "\n";
   return o.str();
 }
 
@@ -247,8 +242,8 @@ std::vector<std::string> LogImportReport::warnings() const {
   if (!frame_note.empty()) w.push_back(frame_note);
   if (gaps > 0)
     w.push_back(joints_topic + ": " + std::to_string(gaps) + " gap(s) in the joint states, the longest " +
-                fixed(longest_gap_s, 4) + " s at t = " + fixed(longest_gap_at_s, 4) + " s (median period " +
-                fixed(median_period_s, 4) + " s); the wrench is interpolated across them");
+                format_fixed(longest_gap_s, 4) + " s at t = " + format_fixed(longest_gap_at_s, 4) + " s (median period " +
+                format_fixed(median_period_s, 4) + " s); the wrench is interpolated across them");
   if (out_of_order > 0)
     w.push_back(joints_topic + ": " + std::to_string(out_of_order) +
                 " message(s) recorded out of stamp order (the log is sorted by header stamp)");

@@ -54,11 +54,6 @@ WrenchFrame frame_of(const std::string& s) {
   fail(Exit::usage, "", "--wrench-frame must be auto, sensor or base");
 }
 
-void warn(const cli::Tool& tool, const std::string& name, const std::vector<std::string>& warnings) {
-  if (tool.quiet()) return;
-  for (const std::string& w : warnings) std::cerr << tool.name() << ": warning: " << name << ": " << w << "\n";
-}
-
 }  // namespace
 
 void run_list_command(ListCommand& c, cli::Tool& tool) {
@@ -91,7 +86,7 @@ void run_log_command(LogCommand& c, cli::Tool& tool) {
   L.object_pose = pose;
   robot::check_sample_period(L, 1);
   tool.mark("import");
-  warn(tool, c.bag, rep.warnings());
+  tool.warn(c.bag, rep.warnings());
   io::write_h5(out, [&](h5::File& f) {
     robot::write_log(f, L);
     f.set_attr("/track", "t0_ns", std::int64_t(rep.t0_ns));

@@ -183,6 +183,16 @@ CLI::Validator positive() {
       "NUMBER>0");
 }
 
+CLI::Validator within(double lo, double hi) {
+  const std::string range = format_significant(lo, 6) + " to " + format_significant(hi, 6);
+  return CLI::Validator(
+      [=](std::string& s) -> std::string {
+        const auto v = parse_double(s);
+        return v && *v >= lo && *v <= hi ? "" : "must be a number from " + range + ", not '" + s + "'";
+      },
+      "NUMBER in " + format_significant(lo, 6) + ".." + format_significant(hi, 6));
+}
+
 namespace {
 
 // Cores this process may run on (taskset, cgroup cpusets), not all the machine has.
@@ -281,6 +291,11 @@ CLI::Option* Tool::add_seed(std::uint64_t default_seed) {
 }
 
 bool Tool::interactive() const { return !quiet_ && ::isatty(STDERR_FILENO); }
+
+void Tool::warn(const std::string& file, const std::vector<std::string>& lines) const {
+  if (quiet_) return;
+  for (const std::string& w : lines) std::cerr << name_ << ": warning: " << file << ": " << w << "\n";
+}
 
 double Tool::progress_interval() const {
   if (!progress_arg_.empty()) return parse_double(progress_arg_).value_or(10);

@@ -38,6 +38,8 @@ class Tool {
   int threads() const { return threads_; }
   bool quiet() const { return quiet_; }
   bool json() const { return json_; }
+  // "<tool>: warning: <file>: <line>" on stderr for each line, unless --quiet.
+  void warn(const std::string& file, const std::vector<std::string>& lines) const;
   // Progress bars and chatter: stderr is a terminal and --quiet was not given.
   bool interactive() const;
   // The progress display the command line asks for (cli/progress.hpp): lines with --progress or
@@ -92,6 +94,8 @@ class Tool {
 // Option checks with short messages (CLI11's ranges print the limits of double).
 CLI::Validator non_negative();
 CLI::Validator positive();
+// lo <= x <= hi, said with the limits as typed ("from 0.05 to 5"), not CLI11's "0.050000".
+CLI::Validator within(double lo, double hi);
 
 // Default thread count: OMP_NUM_THREADS, else SLURM_CPUS_PER_TASK, else the usable cores
 // (affinity) less those other tasks are running on at start; `source` says which.

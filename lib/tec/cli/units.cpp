@@ -1,15 +1,11 @@
 #include "tec/cli/units.hpp"
 
-#include <cstdio>
+#include "tec/core/strings.hpp"
 
 namespace tec::cli {
 namespace {
 
-std::string short_number(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
-}
+std::string short_number(double v) { return format_significant(v, 3); }
 
 }  // namespace
 

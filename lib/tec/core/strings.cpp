@@ -13,6 +13,18 @@ std::string format_double(double v) {
   return std::string(buf, r.ptr);
 }
 
+std::string format_fixed(double v, int decimals) {
+  char buf[400];  // 1e308 in fixed notation
+  auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
+  return std::string(buf, r.ptr);
+}
+
+std::string format_significant(double v, int digits) {
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, digits);
+  return std::string(buf, r.ptr);
+}
+
 std::optional<double> parse_double(std::string_view s) {
   if (!s.empty() && s.front() == '+') s.remove_prefix(1);
   double v = 0;
@@ -68,6 +80,19 @@ std::vector<std::string_view> split_tokens(std::string_view s, std::string_view 
     i = j;
   }
   return out;
+}
+
+std::string xml_escape(std::string_view s) {
+  std::string o;
+  o.reserve(s.size());
+  for (char c : s) {
+    if (c == '&') o += "&amp;";
+    else if (c == '<') o += "&lt;";
+    else if (c == '>') o += "&gt;";
+    else if (c == '"') o += "&quot;";
+    else o += c;
+  }
+  return o;
 }
 
 }  // namespace tec

@@ -262,8 +262,7 @@ void run_cover_command(CoverCommand& c, cli::Tool& tool, const std::function<boo
   for (const auto& [option, value] : {std::pair<std::string, double>{"--radius", o.radius}, {"--v-max", o.v_max}})
     if (std::string w = cli::scale_warning(option, value, span, 0.5); !w.empty()) notes.push_back(w);
   // Before the run, which may be long: a mistyped option can be stopped.
-  for (const std::string& w : notes)
-    if (!tool.quiet()) std::cerr << "tec-cover: warning: " << name << ": " << w << "\n";
+  tool.warn(name, notes);
   tool.mark("read");
   cli::Progress progress = tool.progress();
   progress.stage("steps", std::uint64_t(o.steps));
@@ -283,8 +282,7 @@ void run_cover_command(CoverCommand& c, cli::Tool& tool, const std::function<boo
   tool.mark("cover");
   progress.update(std::uint64_t(r.steps));
   progress.stage("write");
-  for (const std::string& w : r.warnings)
-    if (!tool.quiet()) std::cerr << "tec-cover: warning: " << name << ": " << w << "\n";
+  tool.warn(name, r.warnings);
   notes.insert(notes.end(), r.warnings.begin(), r.warnings.end());
   const double radius = radius_of(o, pr);
   const nlohmann::json settings = settings_json(c, pr, r);

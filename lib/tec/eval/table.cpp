@@ -31,9 +31,7 @@ const std::vector<Column>& scalar_columns() {
 
 std::string short_number(double v) {
   if (std::isinf(v)) return "never";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
+  return format_significant(v, 3);
 }
 
 std::string median_iqr(const Quartiles& q, double scale) {

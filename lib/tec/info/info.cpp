@@ -164,9 +164,7 @@ namespace {
 std::string num(const json& v) {
   if (v.is_null()) return "-";
   if (v.is_number_integer() || v.is_number_unsigned()) return v.dump();
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v.get<double>());
-  return buf;
+  return format_significant(v.get<double>(), 6);
 }
 
 }  // namespace

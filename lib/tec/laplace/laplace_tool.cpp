@@ -84,8 +84,7 @@ void run_laplace_command(const LaplaceCommand& c, cli::Tool& tool) {
          std::to_string(input_points) + " points became " + std::to_string(cloud.size()) + " after preprocessing, too few for -k " +
              std::to_string(o.n_neighbors) + " (need " + std::to_string(needed) + ")" +
              (voxel_warning.empty() ? "" : ": " + voxel_warning));
-  for (const std::string& w : warnings)
-    if (!tool.quiet()) std::cerr << "tec-laplace: warning: " << name << ": " << w << "\n";
+  tool.warn(name, warnings);
   tool.mark("preprocess");
   progress.stage("laplacian");
   o.progress = progress.sink("laplacian");

@@ -5,6 +5,7 @@
 
 #include "tec/core/error.hpp"
 #include "tec/core/limits.hpp"
+#include "tec/core/strings.hpp"
 #include "tec/eval/track.hpp"
 #include "tec/geometry/axes.hpp"
 #include "tec/geometry/kdtree.hpp"
@@ -218,12 +219,6 @@ std::string script_safe(std::string s) {
   return s;
 }
 
-std::string html_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : c == '"' ? "&quot;" : std::string(1, c);
-  return o;
-}
-
 const char* kStyle = R"(
 body { margin: 0; font: 13px sans-serif; display: flex; height: 100vh; overflow: hidden; }
 #view { flex: 1; min-width: 0; position: relative; }
@@ -246,10 +241,10 @@ body { margin: 0; font: 13px sans-serif; display: flex; height: 100vh; overflow:
 
 std::string page(const json& data, const std::string& script, const std::string& notices, const std::string& title) {
   std::string h;
-  h += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + html_escape(title) + "</title>\n";
-  h += "<!-- Made by tec-view. It loads nothing: the viewer and the data are below.\n" + html_escape(notices) + "\n-->\n";
+  h += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + xml_escape(title) + "</title>\n";
+  h += "<!-- Made by tec-view. It loads nothing: the viewer and the data are below.\n" + xml_escape(notices) + "\n-->\n";
   h += std::string("<style>") + kStyle + "</style>\n</head>\n<body>\n<div id=\"view\"></div>\n<div id=\"side\">\n";
-  h += "<h1>" + html_escape(title) + "</h1>\n<div id=\"note\"></div>\n";
+  h += "<h1>" + xml_escape(title) + "</h1>\n<div id=\"note\"></div>\n";
   h += "<h2>Colour</h2>\n<select id=\"field\"></select>\n<canvas id=\"colorbar\" width=\"220\" height=\"220\"></canvas>\n";
   h += "<div id=\"size-row\"><label for=\"point-size\">point size</label>"
        "<input id=\"point-size\" type=\"range\" min=\"0.25\" max=\"4\" step=\"0.05\" value=\"1\">"
