@@ -65,6 +65,7 @@ add_library(tec STATIC
   tec/eval/track.cpp
   tec/eval/collect.cpp
   tec/eval/table.cpp
+  tec/eval/eval_tool.cpp
   tec/view/view.cpp
   tec/cga/cga.cpp
   tec/robot/robot.cpp

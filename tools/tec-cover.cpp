@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
   app.add_option("--voxel", c.voxel, "Voxel size (m) the notebook preset's lengths are in (default: h)")->check(tec::cli::positive());
   app.add_option("--radius", c.radius, "Agent radius r_a: metres, or spacings with h (4h: 4 mean point spacings; default 5h)")
       ->type_name("LENGTH");
-  app.add_option("--min-neighbors", o.min_neighbors, "Fewer within r_a: the nearest this many")->check(CLI::Range(10, 100000))->capture_default_str();
+  app.add_option("--min-neighbors", o.min_neighbors, "Fewer within r_a: the nearest this many")->check(tec::cli::within(10, 100000))->capture_default_str();
   app.add_option("--footprint", c.footprint, "cga (eq. 37) | disk | gaussian | rbf (the published code's)")->capture_default_str();
   app.add_option("--falloff", o.falloff, "epsilon of the CGA footprint exp(-eps^2 r^2)")->check(tec::cli::non_negative())->capture_default_str();
   app.add_option("--controller", c.controller,
@@ -31,15 +31,15 @@ int main(int argc, char** argv) {
   app.add_option("--edge", c.edge, "At an open edge: slide (put back, pull along the edge) | stop (put back: tec 0.1) | none (the published code)")
       ->capture_default_str();
   app.add_option("--scale-ratio", o.scale_ratio, "--controller multiscale: tau of each level over the one before")
-      ->check(CLI::Range(1.5, 100.0))->capture_default_str();
+      ->check(tec::cli::within(1.5, 100.0))->capture_default_str();
   app.add_option("--scale-levels", o.scale_levels, "--controller multiscale: at most this many levels (0: up to lambda_1 tau >= 1)")
-      ->check(CLI::Range(0, 12))->capture_default_str();
+      ->check(tec::cli::within(0, 12))->capture_default_str();
   app.add_option("--noise-ratio", o.noise_ratio, "--controller multiscale: a level steers where its top quarter of modes carries at most this share of its gradient")
-      ->check(CLI::Range(0.01, 10.0))->capture_default_str();
+      ->check(tec::cli::within(0.01, 10.0))->capture_default_str();
   app.add_option("--depletion", o.depletion, "--controller multiscale: a level where less than this share of the source it first saw is left defers to a coarser one")
-      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+      ->check(tec::cli::within(0.0, 1.0))->capture_default_str();
   app.add_option("--stall-window", o.stall_window, "Stall watch: steps without progress (moved < r_a, touched no source left) that make a stall; 0 off, -1 max(50, 10 r_a/v_max)")
-      ->check(CLI::Range(-1L, 1000000000L))->capture_default_str();
+      ->check(tec::cli::within(-1, 1e9))->capture_default_str();
   app.add_option("--tag", c.tag, "A label stored with the run (/cover attribute tag): what a study groups by (tec-eval --group-by tag)")
       ->type_name("TEXT");
   app.add_option("--lookahead", o.lookahead, "--controller greedy: radius searched for the largest source (m; default 5 r_a)")
@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
   app.add_option("--tangent", c.tangent, "cga (the tangent sphere, eq. 31-36) | published (the authors' loop: a plane z = ax + by + c)")
       ->capture_default_str();
   app.add_option("--degree", o.degree, "Degree of the polynomial fit for the gradient (eq. 41: 3)")
-      ->check(CLI::Range(1, 3))->capture_default_str();
+      ->check(tec::cli::within(1, 3))->capture_default_str();
   app.add_option("--dynamics", c.dynamics, "second (acceleration) | first (velocity) order agent")->capture_default_str();
   app.add_option("--drive", c.drive, "unit (a_max along the gradient) | gain (gain x gradient) | heat (unit gradient x u at the nearest point); clipped to a_max")->capture_default_str();
   app.add_option("--gain", o.gain, "--drive gain: acceleration per unit gradient")->check(tec::cli::positive())->capture_default_str();
@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
   app.add_option("--refresh-every", o.refresh_every, "Incremental sums recomputed every this many steps (default max(1000, N/10))")
       ->check(tec::cli::positive());
   app.add_option("--dirt-removal", o.dirt_removal, "Dirt model: fraction of the dirt under the footprint removed per step")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(tec::cli::within(0.0, 1.0));
   app.add_option("--pause", o.pause, "Dirt model: re-measure the target as the remaining dirt every this many steps")
       ->check(tec::cli::positive());
   app.add_option("--max-start-distance", o.max_start_distance, "A start farther from the surface fails (default 10 r_a)")

@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
       ->required()->type_name("FILE");
   tool.add_output(c.output, "HDF5 output: points used, colours, fields, /laplacian ('-' = stdout)");
   app.add_option("-k,--neighbors", o.n_neighbors, "Neighbours per point for the local triangulations")
-      ->check(CLI::Range(2, 1000))->capture_default_str();
+      ->check(tec::cli::within(2, 1000))->capture_default_str();
   app.add_option("--mollify", o.mollify_factor, "Intrinsic mollification, relative to the mean edge length")
       ->check(tec::cli::non_negative())->capture_default_str();
   app.add_option("--compat", c.compat, "none (corrected, default) | robust_laplacian (the reference, flaws included)")

@@ -112,6 +112,12 @@ TEST(CliEval, FiguresAndTheirFiles) {
   const json j = json::parse(r.out);
   EXPECT_GT(j["runs"][0]["spectral_final"].get<double>(), 0);
   EXPECT_EQ(j["render"]["colormap"], "viridis");
+  EXPECT_EQ(j["render"]["splat"], 0.6);  // the default, as used
+  // --splat reaches the renderer: smaller disks, other pixels, and the summary says so.
+  const RunResult small = run_tool("tec-eval", {d / "c.h5", "--render", d / "r2.png", "--color-by", "c", "--splat", "0.2", "--json"});
+  ASSERT_EQ(small.status, 0) << small.err;
+  EXPECT_EQ(json::parse(small.out)["render"]["splat"], 0.2);
+  EXPECT_NE(tec::io::read_all(d / "r2.png"), tec::io::read_all(d / "r.png"));
 }
 
 TEST(CliEval, ClearErrors) {
@@ -134,6 +140,11 @@ TEST(CliEval, ClearErrors) {
   EXPECT_NE(notrun.err.find("not a coverage run"), std::string::npos);
   EXPECT_EQ(run_tool("tec-eval", {d / "a.h5", "--plot", d / "m.gif"}).status, 64);
   EXPECT_FALSE(std::filesystem::exists(d / "m.gif"));
+  // A range said as the limits were typed, not as CLI11 prints doubles ("0.050000").
+  const RunResult splat = run_tool("tec-eval", {d / "a.h5", "--render", d / "r.png", "--splat", "9"});
+  EXPECT_EQ(splat.status, 64);
+  EXPECT_NE(splat.err.find("--splat: must be a number from 0.05 to 5, not '9'"), std::string::npos) << splat.err;
+  EXPECT_FALSE(std::filesystem::exists(d / "r.png"));
 }
 
 // Issue 21: the outputs of one invocation are one set. A run that fails — a bad option found

@@ -244,9 +244,11 @@ TEST(Figures, ViewFromAzimuthAndElevation) {
   EXPECT_TRUE(r.up.isApprox(Eigen::Vector3d(0, 0, 1), 1e-12));
   eval::set_view(r, "1,2,3");
   EXPECT_TRUE(r.view.isApprox(Eigen::Vector3d(1, 2, 3), 1e-12));
-  expect_error([&] { eval::set_view(r, "10,95"); }, Exit::usage, "AZIMUTH,ELEVATION");
-  expect_error([&] { eval::set_view(r, "a,b"); }, Exit::usage, "--view 'a,b'");
-  expect_error([&] { eval::set_view(r, "0,0,0"); }, Exit::usage, "want X,Y,Z");
+  expect_error([&] { eval::set_view(r, "10,95"); }, Exit::usage, "elevation must be within [-90, 90]");
+  expect_error([&] { eval::set_view(r, "a,b"); }, Exit::usage, "--view 'a,b': 'a' is not a number");
+  expect_error([&] { eval::set_view(r, "0,0,0"); }, Exit::usage, "the direction is zero");
+  expect_error([&] { eval::set_view(r, "1,2,3,4"); }, Exit::usage, "want X,Y,Z");
+  expect_error([&] { eval::set_view(r, "1,,3"); }, Exit::usage, "'' is not a number");
 }
 
 TEST(Figures, SvgTextIsText) {
@@ -262,4 +264,35 @@ TEST(Figures, SvgTextIsText) {
   EXPECT_NE(svg.find("transform=\"rotate(-90.000"), std::string::npos);    // the y label, turned
   EXPECT_EQ(svg.find("<symbol"), std::string::npos);                       // no glyph outlines
   EXPECT_EQ(svg.rfind("</svg>"), svg.size() - std::string("</svg>\n").size());
+}
+
+TEST(Figures, LongBoxLabelsAreTurnedAndDoNotOverlap) {
+  TempDir d;
+  const eval::FigureStyle style = eval::FigureStyle::parse("3.5,2.5in", 8, 300);
+  std::vector<eval::Box> boxes;
+  for (const char* l : {"diffusion alpha=100", "multiscale default", "smc k=25", "diffusion alpha=1", "tec-0.1 legacy"})
+    boxes.push_back({l, {0.3, 0.4, 0.5, 0.45}});
+  const eval::FigureLayout L = eval::plot_boxes(d / "long.svg", boxes, "controller", "epsilon_p", "", style);
+  const std::string svg = io::read_all(d / "long.svg");
+  // Each label's first piece: <text x= y= font-size= transform="rotate(-40.000 x y)">…
+  const std::regex turned("<text x=\"([0-9.]+)\" y=\"([0-9.]+)\" font-size=\"([0-9.]+)\" transform=\"rotate\\(-40\\.000");
+  std::vector<double> xs, ys;
+  double size = 0;
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), turned); it != std::sregex_iterator(); ++it) {
+    xs.push_back(std::stod((*it)[1]));
+    ys.push_back(std::stod((*it)[2]));
+    size = std::stod((*it)[3]);
+  }
+  ASSERT_GE(xs.size(), boxes.size()) << svg.substr(0, 2000);
+  EXPECT_GE(size, 0.6 * 8 - 1e-9);
+  // Parallel lines 40° from the axis (through each label's start): the distance between
+  // neighbours' lines must exceed the text's height; every label lies below the plot.
+  const double c40 = std::cos(40 * M_PI / 180), s40 = std::sin(40 * M_PI / 180);
+  for (std::size_t i = 1; i < boxes.size(); ++i)
+    EXPECT_GT(std::abs((xs[i] - xs[i - 1]) * s40 + (ys[i] - ys[i - 1]) * c40), size) << i;
+  for (double y : ys) EXPECT_GT(y, L.plot.y + L.plot.h);
+  EXPECT_LT(L.plot.h, 180.0 - 40);  // the plot gave up room for them
+  // Short labels stay level.
+  eval::plot_boxes(d / "short.svg", {{"5", {1, 2, 3}}, {"10", {2, 3, 9}}}, "alpha", "eps", "", style);
+  EXPECT_EQ(io::read_all(d / "short.svg").find("rotate(-40"), std::string::npos);
 }

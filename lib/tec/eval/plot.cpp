@@ -23,6 +23,7 @@
 #include "tec/io/atomic.hpp"
 #include "tec/io/bytes.hpp"
 #include "tec/io/format.hpp"
+#include "tec/target/build.hpp"
 
 namespace tec::eval {
 
@@ -117,18 +118,6 @@ struct SvgText {
   std::string s;
 };
 thread_local std::vector<SvgText>* svg_text_sink = nullptr;
-
-std::string xml_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '&') o += "&amp;";
-    else if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '"') o += "&quot;";
-    else o += c;
-  }
-  return o;
-}
 
 cairo_status_t append(void* closure, const unsigned char* data, unsigned int length) {
   static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
@@ -300,11 +289,7 @@ void text(cairo_t* cr, double x, double y, const std::string& markup, double siz
   cairo_set_font_size(cr, size);
 }
 
-std::string short_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
+std::string short_number(double v) { return format_significant(v, 4); }
 
 // The size at which markup fits `room` (down to 60 % of `size`; past that it overflows, which
 // the figure's size or a shorter label fixes).
@@ -337,8 +322,8 @@ std::string tick_label(double v, double step) {
     return s;
   }
   const int decimals = std::max(0, int(std::ceil(-std::log10(step) - 1e-9)));
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return std::strcmp(buf, "-0") == 0 ? "0" : buf;
+  const std::string s = format_fixed(v, decimals);
+  return s.find_first_not_of("-0.") == std::string::npos ? s.substr(s[0] == '-' ? 1 : 0) : s;
 }
 
 // Ticks of a log10 axis: labelled decades (10^k), unlabelled 2 and 5 between them when the
@@ -365,9 +350,7 @@ std::vector<LogTick> log_ticks(double lo, double hi) {
 std::string log_label(double at) {
   const double r = std::round(at);
   if (std::abs(at - r) < 1e-9) return "10" + std::string(1, kSup) + "{" + std::to_string(int(r)) + "}";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", std::pow(10.0, at));
-  return buf;
+  return format_significant(std::pow(10.0, at), 3);
 }
 
 // Okabe & Ito's colour-blind-safe palette, and a dash and a marker per series so curves that
@@ -742,6 +725,18 @@ FigureLayout plot_boxes(io::AtomicOutput& out, const std::vector<Box>& boxes, co
   f.x0 = 0, f.x1 = double(boxes.size()), f.y0 = 0, f.y1 = ymax > 0 ? 1.05 * ymax : 1;
   f.xlabel = xlabel, f.ylabel = ylabel, f.title = title, f.x_ticks = false;
   f.layout(cr);
+  // Group labels wider than their slot are turned 40° (ending under their box) and get the
+  // room they need below the plot, shrunk (to 60 % at most) so they take under 40 % of it.
+  double widest = 0;
+  for (const Box& b : boxes) widest = std::max(widest, measure(cr, display_label(b.label), f.font).width);
+  const double slot = (f.W - f.left - f.right) / double(boxes.size());
+  const bool turn = widest > 0.92 * slot;
+  const double turn_angle = 40 * M_PI / 180;
+  double label_font = f.font;
+  if (turn) {
+    label_font = std::max(0.6 * f.font, std::min(f.font, f.font * 0.4 * f.H / (widest * std::sin(turn_angle) + f.font)));
+    f.bottom += (widest * label_font / f.font) * std::sin(turn_angle) + label_font * std::cos(turn_angle) - 1.2 * f.font;
+  }
   FigureLayout L;
   L.width_pt = f.W, L.height_pt = f.H, L.plot = f.area();
   const double lw = std::max(0.4, style.font_pt / 12);
@@ -779,7 +774,10 @@ FigureLayout plot_boxes(io::AtomicOutput& out, const std::vector<Box>& boxes, co
         cairo_arc(cr, cx, f.py(x), 0.22 * style.font_pt, 0, 2 * M_PI);
         cairo_fill(cr);
       }
-    text(cr, cx, f.H - f.bottom + 0.4 * f.font, display_label(boxes[i].label), f.font, 0.5, 0);
+    if (turn)
+      text(cr, cx, f.H - f.bottom + 0.4 * f.font, display_label(boxes[i].label), label_font, 1, 0, -turn_angle);
+    else
+      text(cr, cx, f.H - f.bottom + 0.4 * f.font, display_label(boxes[i].label), f.font, 0.5, 0);
   }
   f.axes(cr);
   c.finish();
@@ -787,28 +785,21 @@ FigureLayout plot_boxes(io::AtomicOutput& out, const std::vector<Box>& boxes, co
 }
 
 void set_view(Render& r, const std::string& spec) {
-  std::vector<double> v;
-  for (std::string_view t : split_tokens(spec, ",")) {
-    char* end = nullptr;
-    const std::string s(t);
-    const double x = std::strtod(s.c_str(), &end);
-    if (end == s.c_str() || *end || !std::isfinite(x)) v.clear(), v.push_back(NAN);
-    else v.push_back(x);
-    if (!std::isfinite(v.back())) break;
-  }
-  if (v.size() == 3 && std::isfinite(v[2]) && Eigen::Vector3d(v[0], v[1], v[2]).norm() > 0) {
+  const std::string want = "want X,Y,Z (a direction) or AZIMUTH,ELEVATION in degrees (|EL| <= 90)";
+  const std::size_t count = std::size_t(std::count(spec.begin(), spec.end(), ',')) + 1;
+  if (count != 2 && count != 3) fail(Exit::usage, "", "--view '" + spec + "': " + want);
+  const std::vector<double> v = target::parse_numbers(spec, count, "--view");
+  if (count == 3) {
+    if (Eigen::Vector3d(v[0], v[1], v[2]).norm() == 0) fail(Exit::usage, "", "--view '" + spec + "': the direction is zero");
     r.view = {v[0], v[1], v[2]};
     return;
   }
-  if (v.size() == 2 && std::isfinite(v[1]) && std::abs(v[1]) <= 90) {
-    const double az = v[0] * M_PI / 180, el = v[1] * M_PI / 180;
-    const Eigen::Vector3d viewer(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
-    r.view = -viewer;
-    // Straight down or up: "up" on the page is the azimuth's direction.
-    r.up = std::abs(v[1]) > 89.9 ? Eigen::Vector3d(std::cos(az), std::sin(az), 0) : Eigen::Vector3d(0, 0, 1);
-    return;
-  }
-  fail(Exit::usage, "", "--view '" + spec + "': want X,Y,Z (a direction) or AZIMUTH,ELEVATION in degrees (|EL| <= 90)");
+  if (std::abs(v[1]) > 90) fail(Exit::usage, "", "--view '" + spec + "': the elevation must be within [-90, 90] degrees");
+  const double az = v[0] * M_PI / 180, el = v[1] * M_PI / 180;
+  const Eigen::Vector3d viewer(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+  r.view = -viewer;
+  // Straight down or up: "up" on the page is the azimuth's direction.
+  r.up = std::abs(v[1]) > 89.9 ? Eigen::Vector3d(std::cos(az), std::sin(az), 0) : Eigen::Vector3d(0, 0, 1);
 }
 
 Render render_cloud(io::AtomicOutput& out, const Points& points, const Eigen::VectorXd& value,
@@ -844,7 +835,7 @@ Render render_cloud(io::AtomicOutput& out, const Points& points, const Eigen::Ve
   const auto X = [&](double a) { return (W - bar) / 2 + (a - cu) * s; };
   const auto Y = [&](double b) { return top + (H - top - margin) / 2 - (b - cv) * s; };
   // Per point: a normal (the plane of its 8 nearest neighbours) for Lambert shading, and a splat
-  // radius from its own spacing (the 4th neighbour), so sparse parts are closed, not speckled.
+  // radius from its own spacing (the 3rd neighbour), so sparse parts are closed, not speckled.
   const KdTree tree(points);
   const double mean_gap = mean_spacing(points);
   Eigen::VectorXd radius_pt(n), shade(n);
@@ -870,7 +861,7 @@ Render render_cloud(io::AtomicOutput& out, const Points& points, const Eigen::Ve
       const Eigen::Vector3d light = (-d + 0.45 * up - 0.35 * right).normalized();
       shade[i] = 0.62 + 0.38 * std::abs(normal.dot(light));
       const double spacing = std::sqrt(d2[std::min<std::size_t>(3, d2.size() - 1)]);
-      radius_pt[i] = std::max(0.25, std::min(0.6 * spacing, 3 * mean_gap) * s);
+      radius_pt[i] = std::max(0.25, std::min(r.splat * spacing, 3 * mean_gap) * s);
       // Page y grows downwards; edge-on planes (|n·d| small) are capped at 1:1.
       const double nd = std::max(0.3, std::abs(normal.dot(d))) * (normal.dot(d) < 0 ? -1 : 1);
       slope(i, 0) = -normal.dot(right) / nd / s;
