@@ -54,3 +54,12 @@ if(TEC_SYSTEM_PYTHON AND TARGET tec-bag)
                    --seconds 3 --repeats 1 --work ${CMAKE_CURRENT_BINARY_DIR}/bag_import)
   set_tests_properties(bench.bag_import_smoke PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+# tec-eval --render's splat size on a development and two held-out surfaces, and its time on
+# 1000 points; fails when the default leaves background showing through (the study:
+# bench/render_study.py, docs/benchmarks.md).
+if(TEC_SYSTEM_PYTHON)
+  add_test(NAME bench.render_study_smoke
+           COMMAND ${TEC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/render_study.py --bin $<TARGET_FILE_DIR:tec-eval>
+                   --quick --repeats 1 --timing-points 1000 --factors 0.6,1.2 --max-speckle 1.0)
+  set_tests_properties(bench.render_study_smoke PROPERTIES SKIP_RETURN_CODE 77)
+endif()

@@ -6,7 +6,7 @@ A splat is a disk of radius SPLAT x the point's distance to its 3rd nearest neig
 3 mean spacings). Too small and the background shows through between points ("speckle"); too
 large and the surface's edges and details blur. The rule: the smallest factor whose speckle is
 under 0.1 % on every development surface. Speckle = background pixels enclosed by the surface
-within 1 pt in all four directions, over the surface's pixels, read from the PNG (cairo).
+within 4 pt in all four directions, over the surface's pixels, read from the PNG (cairo).
 
   bench/render_study.py --bin build/tools [--data ../shared/data] [--old-bin OLD/tools] [--quick]
 
@@ -22,6 +22,8 @@ import subprocess
 import sys
 import tempfile
 import time
+
+import numpy as np
 
 # Chosen before looking: development (what the default was first drawn on) and held out.
 DEV = [
@@ -95,32 +97,32 @@ class Png:
         stride = Png.lib.cairo_image_surface_get_stride(s)
         raw = ctypes.string_at(Png.lib.cairo_image_surface_get_data(s), stride * self.h)
         Png.lib.cairo_surface_destroy(s)
-        # ARGB32/RGB24 little-endian: B G R A per pixel.
-        self.ink = [bytearray(self.w) for _ in range(self.h)]
-        for y in range(self.h):
-            row = raw[y * stride:y * stride + 4 * self.w]
-            ink = self.ink[y]
-            for x in range(self.w):
-                b, g, r = row[4 * x], row[4 * x + 1], row[4 * x + 2]
-                ink[x] = 1 if min(r, g, b) < 235 else 0
+        # ARGB32/RGB24 little-endian: B G R A per pixel; ink is anything not near white.
+        px = np.frombuffer(raw, dtype=np.uint8).reshape(self.h, stride)[:, :4 * self.w].reshape(self.h, self.w, 4)
+        self.ink = px[:, :, :3].min(axis=2) < 235
+
+
+def enclosed(ink, reach, axis):
+    """Where ink lies within `reach` pixels on both sides along axis."""
+    c = np.cumsum(ink, axis=axis, dtype=np.int32)
+    pad = [(0, 0), (0, 0)]
+    pad[axis] = (reach + 1, reach)
+    c = np.pad(c, pad, mode="edge")
+    c[(slice(None),) * axis + (slice(0, reach + 1),)] = 0  # nothing before the first pixel
+    n = ink.shape[axis]
+    take = lambda a, b: c[(slice(None),) * axis + (slice(a, a + n),)] - c[(slice(None),) * axis + (slice(b, b + n),)]
+    before = take(reach, 0) > 0           # ink in (x - reach - 1, x - 1]
+    after = take(2 * reach + 1, reach + 1) > 0  # ink in [x + 1, x + reach]
+    return before & after
 
 
 def speckle(png, box, reach):
-    """Background pixels in box with ink within `reach` px on all four sides, over inked pixels."""
+    """Background pixels in box with ink within `reach` px on all four sides (gaps between
+    splats, not the surface's own holes, which are wider), over the surface's pixels."""
     x0, y0, x1, y1 = box
-    ink = png.ink
-    holes = inked = 0
-    for y in range(max(y0, reach), min(y1, png.h - reach)):
-        row = ink[y]
-        for x in range(max(x0, reach), min(x1, png.w - reach)):
-            if row[x]:
-                inked += 1
-                continue
-            if not any(row[x - reach:x]) or not any(row[x + 1:x + reach + 1]):
-                continue
-            if any(ink[y - k][x] for k in range(1, reach + 1)) and any(ink[y + k][x] for k in range(1, reach + 1)):
-                holes += 1
-    return holes / max(inked, 1), inked
+    ink = png.ink[y0:y1, x0:x1]
+    hole = ~ink & enclosed(ink, reach, 0) & enclosed(ink, reach, 1)
+    return float(hole.sum()) / max(int(ink.sum()), 1), int(ink.sum())
 
 
 def render(tools, run, out, splat=None, extra=()):
@@ -132,19 +134,23 @@ def render(tools, run, out, splat=None, extra=()):
     return time.perf_counter() - t, summary
 
 
-def study(tools, runs, factors, work, dpi):
-    """Speckle per surface and factor; the cloud's area of the page (the colour bar, title and
-    start/end legend excluded: 3.5 x 3 in at --font-size 8 leaves them in known margins)."""
+def page_box(dpi):
+    """The cloud's area of the page (3.5 x 3 in, --font-size 8): no colour bar, title, legend."""
     px = dpi / 72.0
     font = 8
     W, H = 252 * px, 216 * px
-    box = (int(1.2 * font * px), int(2.2 * font * px), int(W - 6.5 * font * px), int(H - 1.3 * font * px))
+    return (int(1.2 * font * px), int(2.2 * font * px), int(W - 6.5 * font * px), int(H - 1.3 * font * px)), px
+
+
+def study(tools, runs, factors, work, dpi):
+    """Speckle per surface and factor (None: tec-eval's default, as shipped)."""
+    box, px = page_box(dpi)
     table = {}
     for name, run in runs:
         for f in factors:
-            png = os.path.join(work, f"{name}-{f}.png")
+            png = os.path.join(work, f"{name}-{f or 'default'}.png")
             render(tools, run, png, f, ["--dpi", str(dpi)])
-            table[(name, f)] = speckle(Png(png), box, max(1, round(px)))[0]
+            table[(name, f)] = speckle(Png(png), box, max(1, round(4 * px)))[0]
     return table
 
 
@@ -161,11 +167,12 @@ def main():
     ap.add_argument("--bin", default="build/tools")
     ap.add_argument("--old-bin", help="an older build's tools folder: timed against --bin, alternating")
     ap.add_argument("--data", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "shared", "data"))
-    ap.add_argument("--factors", default="0.3,0.4,0.5,0.6,0.8,1.0")
-    ap.add_argument("--dpi", type=int, default=150, help="of the study's PNGs (speckle is judged at 1 pt either way)")
+    ap.add_argument("--factors", default="0.4,0.5,0.6,0.7,0.8,0.9,1.0,1.2")
+    ap.add_argument("--dpi", type=int, default=300, help="of the study's PNGs (tec-eval's default)")
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--timing-points", default="1000,100000,1000000", help="synthetic sphere sizes timed")
     ap.add_argument("--quick", action="store_true", help="one development and two held-out surfaces, no timing beyond 10k points")
+    ap.add_argument("--max-speckle", type=float, help="exit 1 when tec-eval's default leaves more than this %% on a surface")
     a = ap.parse_args()
     tools = os.path.abspath(a.bin)
     if not os.access(f"{tools}/tec-eval", os.X_OK):
@@ -199,6 +206,9 @@ def main():
         worst = max(held_names, key=lambda n: t_held[(n, chosen)])
         print(f"\nHeld out at {chosen:g}: worst {worst} {100 * t_held[(worst, chosen)]:.3f} %; "
               f"surfaces over 0.1 %: {[n for n in held_names if t_held[(n, chosen)] >= 1e-3]}")
+        shipped = study(tools, [(n, runs[n]) for n in dev_names + held_names], [None], work, a.dpi)
+        print("\ntec-eval's default (no --splat): " + ", ".join(f"{n} {100 * shipped[(n, None)]:.3f} %" for n in dev_names + held_names))
+        failed = [n for n in dev_names + held_names if a.max_speckle is not None and 100 * shipped[(n, None)] > a.max_speckle]
 
         # Time: a whole tec-eval --render (read the run, normals, depth buffer, PNG at 300 dpi).
         sizes = [int(x) for x in a.timing_points.split(",")]
@@ -226,6 +236,8 @@ def main():
             print(line)
     cpu = subprocess.run(["sh", "-c", "lscpu | sed -n 's/^Model name: *//p'"], stdout=subprocess.PIPE, text=True).stdout.strip()
     print(f"\nCPU: {cpu}; load average at the end: {os.getloadavg()[0]:.2f}")
+    if failed:
+        sys.exit(f"render_study: the default leaves more than {a.max_speckle} % speckle on {', '.join(failed)}")
 
 
 if __name__ == "__main__":

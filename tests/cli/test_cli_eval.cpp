@@ -112,7 +112,7 @@ TEST(CliEval, FiguresAndTheirFiles) {
   const json j = json::parse(r.out);
   EXPECT_GT(j["runs"][0]["spectral_final"].get<double>(), 0);
   EXPECT_EQ(j["render"]["colormap"], "viridis");
-  EXPECT_EQ(j["render"]["splat"], 0.6);  // the default, as used
+  EXPECT_EQ(j["render"]["splat"], 1.2);  // the default, as used
   // --splat reaches the renderer: smaller disks, other pixels, and the summary says so.
   const RunResult small = run_tool("tec-eval", {d / "c.h5", "--render", d / "r2.png", "--color-by", "c", "--splat", "0.2", "--json"});
   ASSERT_EQ(small.status, 0) << small.err;

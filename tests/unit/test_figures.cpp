@@ -77,6 +77,8 @@ TEST(Figures, LabelsAreShownInTheirNotation) {
   EXPECT_EQ(eval::display_label("tag=diffusion"), "diffusion");
   EXPECT_EQ(eval::display_label("alpha=0.5,n_M=100"), "α = 0.5, n" + sub + "M = 100");
   EXPECT_EQ(eval::display_label("all (n = 3)"), "all (n = 3)");
+  EXPECT_EQ(eval::display_label("r_a = 0.0075 m"), "r" + sub + "a = 0.0075 m");  // not "\x01a", one hex escape
+  EXPECT_EQ(eval::display_label("heat=spectral modes=25"), "heat = spectral, modes = 25");  // tec-collect's series
 }
 
 TEST(Figures, PdfHasExtractableUnicodeTextAtTheRequestedSize) {
@@ -122,6 +124,17 @@ TEST(Figures, LogAxesAreLabelledInPowersOfTen) {
   // "10" with a raised exponent: pdftotext gives the two as one word "103" or as "10" "3".
   EXPECT_TRUE(all.find("103") != std::string::npos || all.find("10 3") != std::string::npos) << all;
   EXPECT_NE(all.find("n"), std::string::npos);
+  // Within about a decade (one power of ten or none inside): the 2s and 5s are labelled, as
+  // plain numbers, never "5e+03".
+  eval::XYLine p{"plate", {2429, 6228, 7235, 7672}, {60, 300, 450, 700}};
+  eval::plot_xy(d / "p.pdf", {p}, {"n_P", "time (us)", "", true, true});
+  std::string narrow;
+  for (const Word& w : pdf_words(d / "p.pdf")) narrow += w.text + " ";
+  EXPECT_EQ(narrow.find("e+"), std::string::npos) << narrow;
+  EXPECT_NE(narrow.find("5000 "), std::string::npos) << narrow;
+  EXPECT_NE(narrow.find("200 "), std::string::npos) << narrow;
+  EXPECT_NE(narrow.find("500 "), std::string::npos) << narrow;
+  EXPECT_NE(narrow.find("100 "), std::string::npos) << narrow;  // the decade among them plain too
 }
 
 // The legend goes where no curve is: drawn without it (its place kept), the box is blank.
@@ -154,6 +167,20 @@ TEST(Figures, TheLegendCoversNoCurve) {
   const eval::FigureLayout B = eval::plot_metric(d / "b.png", busy, 1.0, "y", "", style);
   EXPECT_EQ(B.legend_place, "outside right");
   EXPECT_GE(B.legend.x, B.plot.x + B.plot.w);
+  // Long labels on a narrow page: at the right the plot would keep under 55 % of the width, so
+  // the legend goes under the x label, in columns, and the plot keeps the width.
+  eval::FigureStyle narrow = eval::FigureStyle::parse("2.5,2.5in", 8, 150);
+  narrow.legend = false;
+  std::vector<eval::LineSet> many;
+  for (int j = 0; j < 5; ++j)
+    many.push_back(line("heat=spectral modes=" + std::to_string(25 << j), [j](int t) { return std::abs(std::sin(0.3 * t + j)); }));
+  const eval::FigureLayout N = eval::plot_metric(d / "n.png", many, 1.0, "y", "", narrow);
+  EXPECT_EQ(N.legend_place, "below");
+  EXPECT_GT(N.plot.w, 0.55 * 180);
+  EXPECT_GT(N.legend.y, N.plot.y + N.plot.h + 8);  // under the tick labels and the x label
+  EXPECT_LE(N.legend.y + N.legend.h, 180.0);
+  EXPECT_GE(N.legend.x, 0.0);
+  EXPECT_LE(N.legend.x + N.legend.w, 180.0);
 }
 
 namespace {
@@ -294,5 +321,11 @@ TEST(Figures, LongBoxLabelsAreTurnedAndDoNotOverlap) {
   EXPECT_LT(L.plot.h, 180.0 - 40);  // the plot gave up room for them
   // Short labels stay level.
   eval::plot_boxes(d / "short.svg", {{"5", {1, 2, 3}}, {"10", {2, 3, 9}}}, "alpha", "eps", "", style);
-  EXPECT_EQ(io::read_all(d / "short.svg").find("rotate(-40"), std::string::npos);
+  const std::string level = io::read_all(d / "short.svg");
+  EXPECT_EQ(level.find("rotate(-40"), std::string::npos);
+  // The group labels' row and the x label below it do not overlap: baselines a line apart.
+  std::smatch group, xlab;
+  ASSERT_TRUE(std::regex_search(level, group, std::regex("<text x=\"[0-9.]+\" y=\"([0-9.]+)\" font-size=\"8.000\">10</text>")));
+  ASSERT_TRUE(std::regex_search(level, xlab, std::regex("<text x=\"[0-9.]+\" y=\"([0-9.]+)\" font-size=\"8.000\">α</text>")));
+  EXPECT_GE(std::stod(xlab[1]) - std::stod(group[1]), 8.0);
 }

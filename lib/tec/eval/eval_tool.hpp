@@ -22,7 +22,7 @@ struct EvalCommand {
   // --render
   std::string render, color_by = "p", view, up, cmap;
   int run_index = 0;
-  double splat = 0.6;
+  double splat = 1.2;
   // Figures: --size, --font-size, --dpi
   std::string fig_size;
   double font_pt = 8, dpi = 300;

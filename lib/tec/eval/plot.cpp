@@ -67,14 +67,15 @@ nlohmann::json FigureLayout::to_json() const {
 
 std::string display_label(const std::string& raw) {
   const std::string& s = raw;
-  // A group's label "k=v,k2=v2" (tec-eval --group-by): "k = v, k2 = v2", a tag by its value.
+  // A group's label "k=v,k2=v2" (tec-eval --group-by; tec-collect's "k=v k2=v2"):
+  // "k = v, k2 = v2", a tag by its value.
   const auto is_key = [](const std::string& k) {
     return !k.empty() && std::all_of(k.begin(), k.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.'; });
   };
-  if (s.find('=') != std::string::npos && s.find(' ') == std::string::npos) {
+  if (s.find('=') != std::string::npos) {
     std::string out;
     bool all_pairs = true;
-    for (std::string_view part : split_tokens(s, ",")) {
+    for (std::string_view part : split_tokens(s, ", ")) {
       const std::size_t eq = part.find('=');
       if (eq == std::string_view::npos || !is_key(std::string(part.substr(0, eq)))) {
         all_pairs = false;
@@ -88,7 +89,7 @@ std::string display_label(const std::string& raw) {
   // Whole words only: "us" in "status" stays.
   static const std::pair<const char*, const char*> words[] = {
       {"epsilon_p", "ε\x01p"}, {"epsilon", "ε"}, {"alpha", "α"},   {"tau", "τ"},     {"lambda", "λ"},
-      {"sigma", "σ"},         {"us", "µs"},    {"r_a", "r\x01a"}, {"n_M", "n\x01M"}, {"n_P", "n\x01P"}};
+      {"sigma", "σ"},         {"us", "µs"},    {"r_a", "r\x01" "a"}, {"n_M", "n\x01M"}, {"n_P", "n\x01P"}};
   std::string out;
   std::size_t i = 0;
   const auto word_char = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
@@ -331,6 +332,7 @@ std::string tick_label(double v, double step) {
 struct LogTick {
   double at;  // log10 of the value
   bool major;
+  bool plain = false;  // labelled with the 2s and 5s: every label a plain number (50, 100, 200)
 };
 std::vector<LogTick> log_ticks(double lo, double hi) {
   std::vector<LogTick> t;
@@ -340,17 +342,23 @@ std::vector<LogTick> log_ticks(double lo, double hi) {
       const double v = d + std::log10(m);
       if (v >= lo - 1e-9 && v <= hi + 1e-9) t.push_back({v, m == 1});
     }
-  if (std::none_of(t.begin(), t.end(), [](const LogTick& k) { return k.major; })) {
-    // Less than a decade: the minor ticks carry their values.
-    for (LogTick& k : t) k.major = true;
-    if (t.empty()) t = {{lo, true}, {hi, true}};
+  if (std::count_if(t.begin(), t.end(), [](const LogTick& k) { return k.major; }) < 2) {
+    // Fewer than two decades labelled: the 2s and 5s carry their values too.
+    for (LogTick& k : t) k.major = k.plain = true;
+    if (t.empty()) t = {{lo, true, true}, {hi, true, true}};
   }
   return t;
 }
-std::string log_label(double at) {
+std::string log_label(double at, bool plain = false) {
   const double r = std::round(at);
-  if (std::abs(at - r) < 1e-9) return "10" + std::string(1, kSup) + "{" + std::to_string(int(r)) + "}";
-  return format_significant(std::pow(10.0, at), 3);
+  if (std::abs(at - r) < 1e-9 && !(plain && r >= -3 && r < 5))
+    return "10" + std::string(1, kSup) + "{" + std::to_string(int(r)) + "}";
+  // 2 and 5 between decades: plain from 0.001 to 50000 (no "5e+03"), else m×10^k.
+  const double v = std::pow(10.0, at);
+  const int k = int(std::floor(at + 1e-9));
+  if (k >= 0 && k < 5) return format_fixed(v, 0);
+  if (k >= -3 && k < 0) return format_significant(v, 3);
+  return format_significant(v / std::pow(10.0, k), 3) + "×10" + std::string(1, kSup) + "{" + std::to_string(k) + "}";
 }
 
 // Okabe & Ito's colour-blind-safe palette, and a dash and a marker per series so curves that
@@ -419,6 +427,7 @@ struct Frame {
   double x0 = 0, x1 = 1, y0 = 0, y1 = 1;  // data range (log10 of it on a log axis)
   double W = 0, H = 0, font = 8;
   double left = 0, right = 0, top = 0, bottom = 0;
+  double below = 0;  // room under the x label (a legend there)
   bool log_x = false, log_y = false, x_ticks = true;
   std::string xlabel, ylabel, title;
 
@@ -427,7 +436,7 @@ struct Frame {
     double widest = 0;
     for (const std::string& l : y_labels()) widest = std::max(widest, measure(cr, l, font).width);
     left = widest + 0.6 * font + (ylabel.empty() ? 0.4 * font : 1.9 * font);
-    bottom = (x_ticks ? 1.6 * font : 0.6 * font) + (xlabel.empty() ? 0.4 * font : 1.5 * font);
+    bottom = (x_ticks ? 1.6 * font : 0.6 * font) + (xlabel.empty() ? 0.4 * font : 1.5 * font) + below;
     top = title.empty() ? 0.8 * font : 2.0 * font;
     right = 0.9 * font + extra_right;
   }
@@ -435,7 +444,7 @@ struct Frame {
     std::vector<std::string> out;
     if (log_y) {
       for (const LogTick& t : log_ticks(y0, y1))
-        if (t.major) out.push_back(log_label(t.at));
+        if (t.major) out.push_back(log_label(t.at, t.plain));
     } else {
       double step = 1;
       for (double t : ticks(y0, y1, &step)) out.push_back(tick_label(t, step));
@@ -470,21 +479,29 @@ struct Frame {
       if (!label.empty()) text(cr, px(at), H - bottom + tick + 0.15 * font, label, font, 0.5, 0);
     };
     if (log_y) {
-      for (const LogTick& t : log_ticks(y0, y1)) ytick(t.at, t.major, t.major ? log_label(t.at) : "");
+      for (const LogTick& t : log_ticks(y0, y1)) ytick(t.at, t.major, t.major ? log_label(t.at, t.plain) : "");
     } else {
       double step = 1;
       for (double t : ticks(y0, y1, &step)) ytick(t, true, tick_label(t, step));
     }
     if (x_ticks) {
       if (log_x) {
-        for (const LogTick& t : log_ticks(x0, x1)) xtick(t.at, t.major, t.major ? log_label(t.at) : "");
+        for (const LogTick& t : log_ticks(x0, x1)) xtick(t.at, t.major, t.major ? log_label(t.at, t.plain) : "");
       } else {
+        // As many as fit: labels at least 1.5 font apart on a narrow plot.
         double step = 1;
-        for (double t : ticks(x0, x1, &step)) xtick(t, true, tick_label(t, step));
+        std::vector<double> at;
+        for (int target = 5; target >= 2; --target) {
+          at = ticks(x0, x1, &step, target);
+          double widths = 0;
+          for (double t : at) widths += measure(cr, tick_label(t, step), font).width + 1.5 * font;
+          if (widths <= W - left - right) break;
+        }
+        for (double t : at) xtick(t, true, tick_label(t, step));
       }
     }
     const double aw = W - left - right, ah = H - top - bottom;
-    if (!xlabel.empty()) text(cr, (left + W - right) / 2, H - 0.25 * font, display_label(xlabel), fit(cr, display_label(xlabel), font, aw), 0.5, 1);
+    if (!xlabel.empty()) text(cr, (left + W - right) / 2, H - below - 0.25 * font, display_label(xlabel), fit(cr, display_label(xlabel), font, aw), 0.5, 1);
     if (!ylabel.empty())
       text(cr, 0.3 * font, (top + H - bottom) / 2, display_label(ylabel), fit(cr, display_label(ylabel), font, ah), 0.5, 0, -M_PI / 2);
     if (!title.empty()) text(cr, W / 2, 0.35 * font, display_label(title), fit(cr, display_label(title), 1.1 * font, W - font), 0.5, 0);
@@ -501,22 +518,27 @@ struct LegendEntry {
 struct Legend {
   std::vector<LegendEntry> entries;
   double font = 8;
+  int columns = 1;  // more under the plot
   double row() const { return 1.35 * font; }
   double swatch() const { return 2.4 * font; }
+  // One entry's width (the widest), a column's.
   double width(cairo_t* cr) const {
     double w = 0;
     for (const LegendEntry& e : entries) w = std::max(w, measure(cr, display_label(e.label), font).width);
     return swatch() + 0.5 * font + w + 0.8 * font;
   }
-  double height() const { return double(entries.size()) * row() + 0.5 * font; }
+  std::size_t rows() const { return (entries.size() + std::size_t(columns) - 1) / std::size_t(columns); }
+  double height() const { return double(rows()) * row() + 0.5 * font; }
   void draw(cairo_t* cr, const Box2& b) const {
     cairo_save(cr);
     cairo_set_source_rgba(cr, 1, 1, 1, 0.92);
     cairo_rectangle(cr, b.x, b.y, b.w, b.h);
     cairo_fill(cr);
+    const double column_w = b.w / double(columns);
     for (std::size_t i = 0; i < entries.size(); ++i) {
       const LegendEntry& e = entries[i];
-      const double y = b.y + 0.25 * font + (double(i) + 0.5) * row(), x = b.x + 0.4 * font;
+      const std::size_t r = i / std::size_t(columns), c = i % std::size_t(columns);
+      const double y = b.y + 0.25 * font + (double(r) + 0.5) * row(), x = b.x + 0.4 * font + double(c) * column_w;
       set_color(cr, e.style.color);
       if (e.line) {
         cairo_set_line_width(cr, font / 7);
@@ -555,8 +577,9 @@ std::size_t hits(const Curves& curves, const Box2& b, double pad) {
 }
 
 // Places the legend: the first free corner (upper right, upper left, lower right, lower left),
-// else outside on the right (the frame narrows; `curves` gives what is drawn for a frame).
-FigureLayout place_legend(cairo_t* cr, Frame& f, const Legend& legend, const std::function<Curves(const Frame&)>& curves,
+// else outside on the right (the frame narrows; `curves` gives what is drawn for a frame), or
+// below the plot in columns when the right would leave the plot under 55 % of the page.
+FigureLayout place_legend(cairo_t* cr, Frame& f, Legend& legend, const std::function<Curves(const Frame&)>& curves,
                           double pad) {
   FigureLayout L;
   L.width_pt = f.W;
@@ -580,10 +603,20 @@ FigureLayout place_legend(cairo_t* cr, Frame& f, const Legend& legend, const std
         return L;
       }
   }
-  f.layout(cr, w + 0.6 * f.font);
+  if (a.w - (w + 0.6 * f.font) >= 0.55 * f.W) {
+    f.layout(cr, w + 0.6 * f.font);
+    L.plot = f.area();
+    L.legend = {f.W - w - 0.3 * f.font, f.top, w, h};
+    L.legend_place = "outside right";
+    return L;
+  }
+  legend.columns = int(std::clamp(std::floor((f.W - f.font) / w), 1.0, double(legend.entries.size())));
+  const double hb = legend.height();
+  f.below = hb + 0.2 * f.font;
+  f.layout(cr);
   L.plot = f.area();
-  L.legend = {f.W - w - 0.3 * f.font, f.top, w, h};
-  L.legend_place = "outside right";
+  L.legend = {(f.W - w * legend.columns) / 2, f.H - hb - 0.1 * f.font, w * legend.columns, hb};
+  L.legend_place = "below";
   return L;
 }
 
@@ -674,7 +707,7 @@ FigureLayout plot_metric(io::AtomicOutput& out, const std::vector<LineSet>& sets
   };
   Legend legend{{}, style.font_pt};
   for (std::size_t g = 0; g < sets.size(); ++g)
-    legend.entries.push_back({sets[g].label + (sets[g].runs.empty() ? "" : " (n = " + std::to_string(sets[g].runs.size()) + ")"),
+    legend.entries.push_back({display_label(sets[g].label) + (sets[g].runs.empty() ? "" : " (n = " + std::to_string(sets[g].runs.size()) + ")"),
                               series(g), true, true});
   const double lw = style.font_pt / 6;
   FigureLayout L = place_legend(cr, f, legend, curves, lw);
@@ -735,7 +768,9 @@ FigureLayout plot_boxes(io::AtomicOutput& out, const std::vector<Box>& boxes, co
   double label_font = f.font;
   if (turn) {
     label_font = std::max(0.6 * f.font, std::min(f.font, f.font * 0.4 * f.H / (widest * std::sin(turn_angle) + f.font)));
-    f.bottom += (widest * label_font / f.font) * std::sin(turn_angle) + label_font * std::cos(turn_angle) - 1.2 * f.font;
+    f.bottom += (widest * label_font / f.font) * std::sin(turn_angle) + label_font * std::cos(turn_angle);
+  } else {
+    f.bottom += 1.3 * f.font;  // the group labels' row, above the x label
   }
   FigureLayout L;
   L.width_pt = f.W, L.height_pt = f.H, L.plot = f.area();
@@ -961,7 +996,9 @@ Render render_cloud(io::AtomicOutput& out, const Points& points, const Eigen::Ve
     text(cr, bx + bw + 0.45 * font, y, tick_label(t, step), 0.9 * font, 0, 0.5);
   }
   if (!r.label.empty()) text(cr, W - 0.3 * font, (by0 + by1) / 2, display_label(r.label), font, 0.5, 1, -M_PI / 2);
-  if (!r.title.empty()) text(cr, (W - bar) / 2, 0.35 * font, display_label(r.title), 1.1 * font, 0.5, 0);
+  // Centred on the page and shrunk to it (a long title centred over the cloud alone would start
+  // off the page).
+  if (!r.title.empty()) text(cr, W / 2, 0.35 * font, display_label(r.title), fit(cr, display_label(r.title), 1.1 * font, W - font), 0.5, 0);
   c.finish();
   return r;
 }

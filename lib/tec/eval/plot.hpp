@@ -68,7 +68,7 @@ struct Render {
   Eigen::Vector3d view = Eigen::Vector3d::Zero();  // looking along; zero: the smallest principal axis
   Eigen::Vector3d up = Eigen::Vector3d::Zero();    // zero: the largest principal axis
   FigureStyle style{252, 216, 8, 300, true};  // 3.5 × 3 in
-  double splat = 0.6;  // disk radius / distance to the 3rd neighbour (0.6: no speckle, see docs/benchmarks.md)
+  double splat = 1.2;  // disk radius / distance to the 3rd neighbour (bench/render_study.py, docs/benchmarks.md)
   std::string colormap = "coolwarm";  // coolwarm (blue–grey–red) | viridis | grey-red
   std::string title, label;           // the colour bar's label
 };
