@@ -45,6 +45,12 @@ std::vector<Word> pdf_words(const std::string& pdf) {
     words.push_back({std::stod((*it)[1]), std::stod((*it)[2]), std::stod((*it)[3]), std::stod((*it)[4]), (*it)[5]});
   return words;
 }
+// The page's words in reading order, each followed by a space.
+std::string pdf_text(const std::string& pdf) {
+  std::string all;
+  for (const Word& w : pdf_words(pdf)) all += w.text + " ";
+  return all;
+}
 
 eval::LineSet line(const std::string& label, const std::function<double(int)>& f, int n = 100) {
   Eigen::VectorXd v(n);
@@ -117,8 +123,7 @@ TEST(Figures, LogAxesAreLabelledInPowersOfTen) {
   TempDir d;
   eval::XYLine l{"eigs", {1e3, 1e4, 1e5, 1e6}, {0.01, 0.3, 4, 90}};
   eval::plot_xy(d / "x.pdf", {l}, {"n_P", "time (s)", "", true, true});
-  std::string all;
-  for (const Word& w : pdf_words(d / "x.pdf")) all += w.text + " ";
+  const std::string all = pdf_text(d / "x.pdf");
   EXPECT_EQ(all.find("e+"), std::string::npos) << all;
   EXPECT_EQ(all.find("1000 "), std::string::npos) << all;
   // "10" with a raised exponent: pdftotext gives the two as one word "103" or as "10" "3".
@@ -128,8 +133,7 @@ TEST(Figures, LogAxesAreLabelledInPowersOfTen) {
   // plain numbers, never "5e+03".
   eval::XYLine p{"plate", {2429, 6228, 7235, 7672}, {60, 300, 450, 700}};
   eval::plot_xy(d / "p.pdf", {p}, {"n_P", "time (us)", "", true, true});
-  std::string narrow;
-  for (const Word& w : pdf_words(d / "p.pdf")) narrow += w.text + " ";
+  const std::string narrow = pdf_text(d / "p.pdf");
   EXPECT_EQ(narrow.find("e+"), std::string::npos) << narrow;
   EXPECT_NE(narrow.find("5000 "), std::string::npos) << narrow;
   EXPECT_NE(narrow.find("200 "), std::string::npos) << narrow;
@@ -254,8 +258,7 @@ TEST(Figures, TheColourBarHasItsLabelAndTicks) {
   r.label = "potential u";
   r.colormap = "coolwarm";
   eval::render_cloud(d / "r.pdf", p, value, {}, r);
-  std::string all;
-  for (const Word& w : pdf_words(d / "r.pdf")) all += w.text + " ";
+  const std::string all = pdf_text(d / "r.pdf");
   EXPECT_NE(all.find("potential u"), std::string::npos) << all;
   EXPECT_NE(all.find("0.0 "), std::string::npos) << all;   // centred at 0: a tick there
   EXPECT_NE(all.find("-0.5 "), std::string::npos) << all;  // symmetric about it

@@ -310,18 +310,18 @@ std::vector<double> ticks(double lo, double hi, double* step_out = nullptr, int 
   return t;
 }
 
+// v as m×10^k (k the decade of v), "10^k" alone when m is 1: the one form of a number too
+// large or too small for plain digits on any axis.
+std::string times_power_of_ten(double v) {
+  const int k = int(std::floor(std::log10(std::abs(v))));
+  const std::string m = format_significant(v / std::pow(10.0, k), 3);
+  return (m == "1" ? "" : m + "×") + "10" + std::string(1, kSup) + "{" + std::to_string(k) + "}";
+}
+
 // Labels of linear ticks: one number of decimals for the whole axis (0.5, 1.0, 1.5), plain up
 // to 10⁵, then mantissa × 10^k.
 std::string tick_label(double v, double step) {
-  char buf[48];
-  if (v != 0 && (std::abs(v) >= 1e5 || std::abs(step) < 1e-4)) {
-    const int k = int(std::floor(std::log10(std::abs(v))));
-    const double m = v / std::pow(10.0, k);
-    std::snprintf(buf, sizeof buf, "%.3g×10\x02{%d}", m, k);
-    std::string s = buf;
-    if (s.rfind("1×", 0) == 0) s = s.substr(std::strlen("1×"));
-    return s;
-  }
+  if (v != 0 && (std::abs(v) >= 1e5 || std::abs(step) < 1e-4)) return times_power_of_ten(v);
   const int decimals = std::max(0, int(std::ceil(-std::log10(step) - 1e-9)));
   const std::string s = format_fixed(v, decimals);
   return s.find_first_not_of("-0.") == std::string::npos ? s.substr(s[0] == '-' ? 1 : 0) : s;
@@ -358,7 +358,7 @@ std::string log_label(double at, bool plain = false) {
   const int k = int(std::floor(at + 1e-9));
   if (k >= 0 && k < 5) return format_fixed(v, 0);
   if (k >= -3 && k < 0) return format_significant(v, 3);
-  return format_significant(v / std::pow(10.0, k), 3) + "×10" + std::string(1, kSup) + "{" + std::to_string(k) + "}";
+  return times_power_of_ten(v);
 }
 
 // Okabe & Ito's colour-blind-safe palette, and a dash and a marker per series so curves that
