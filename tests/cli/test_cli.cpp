@@ -360,6 +360,22 @@ TEST(Cli, ThreadsChosenAreReportedAndSmallLaplaciansUseOne) {
   EXPECT_EQ(large["laplacian_threads"], 2);
 }
 
+// What a batch job's --mem must cover (share/tec/slurm/resources.tsv is fitted from these): in
+// bytes, and growing with the work. A million points hold 72 MB of coordinates and normals.
+TEST(Cli, SummariesReportPeakMemory) {
+  TempDir d;
+  const auto peak = [&](const std::string& n) {
+    const RunResult r = run_tool("tec-synth", {"-n", n, "-o", d / ("s" + n + ".h5"), "--json"});
+    EXPECT_EQ(r.status, 0) << r.err;
+    return json::parse(r.out)["peak_memory_bytes"].get<double>();
+  };
+  const double small = peak("10"), large = peak("1000000");
+  EXPECT_GT(small, 1e6);    // a process is more than a megabyte (not KiB read as bytes)
+  EXPECT_LT(small, 200e6);  // and not a thousand times that
+  EXPECT_GT(large - small, 72e6);
+  EXPECT_LT(large, 2e9);
+}
+
 TEST(Cli, ProgressOnlyOnATerminalAndNotWhenQuiet) {
   TempDir d;
   std::vector<std::string> files;

@@ -3,6 +3,7 @@
 #include <malloc.h>
 #include <omp.h>
 #include <sched.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <Eigen/Core>
@@ -370,6 +371,12 @@ void Tool::emit_summary(io::AtomicOutput* file) {
   summary_["threads"] = threads_;
   summary_["threads_from"] = app_.count("--threads") ? std::string("--threads") : threads_source_;
   summary_["timings"]["total_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  // The peak resident memory, this process's or a contained child's (a first read of a file
+  // runs in one), whichever is larger: what a batch job's memory request must cover.
+  struct rusage self {}, children {};
+  ::getrusage(RUSAGE_SELF, &self);
+  ::getrusage(RUSAGE_CHILDREN, &children);
+  summary_["peak_memory_bytes"] = std::int64_t(std::max(self.ru_maxrss, children.ru_maxrss)) * 1024;
   const std::string text = summary_.dump(2) + "\n";
   if (json_) std::cout << text << std::flush;
   if (file) {
