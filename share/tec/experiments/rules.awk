@@ -2,7 +2,7 @@
 # lists each study's targets; level-9 lines (figures) also depend on the table (-v table=).
 # `$` is doubled so that make passes commands through unchanged.
 BEGIN { FS = "\t" }
-NF != 5 { printf "runs.sh line %d has %d fields, not 5\n", NR, NF > "/dev/stderr"; exit 65 }
+NF != 6 { printf "runs.sh line %d has %d fields, not 6\n", NR, NF > "/dev/stderr"; exit 65 }
 {
   cmd = $5
   gsub(/\$/, "$$", cmd)

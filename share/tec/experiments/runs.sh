@@ -1,8 +1,11 @@
 #!/bin/sh
 # The runs of the paper's studies (Section V-B), one per line, tab-separated:
 #
-#   STUDY  LEVEL  TARGET  PREREQUISITES  COMMAND
+#   STUDY  LEVEL  TARGET  PREREQUISITES  COMMAND  POINTS
 #
+# POINTS is the size of the cloud the command works on (0 when it is not a cloud's: figures),
+# from which share/tec/slurm/submit.sh sizes a job's memory and time (resources.tsv); the
+# loops below set SIZE before the lines they emit.
 # The one definition of the experiments: the Makefile beside this file turns the lines into
 # rules, and share/tec/slurm/submit.sh runs each LEVEL as a job array after the one before
 # (a line depends only on lines of lower levels). Each COMMAND is one tool invocation with
@@ -55,8 +58,10 @@ if [ $have_data = no ]; then
 fi
 
 ALL_RUNS=""
+SIZE=0
 emit() {
-  printf '%s\t%s\t%s\t%s\t%s\n' "$1" "$2" "$3" "$4" "$5"
+  if [ "$2" -ge 9 ]; then size=0; else size=$SIZE; fi
+  printf '%s\t%s\t%s\t%s\t%s\t%s\n' "$1" "$2" "$3" "$4" "$5" "$size"
   [ "$2" -ge 9 ] || ALL_RUNS="$ALL_RUNS $3"
 }
 last() { for w in "$@"; do :; done; echo "$w"; }
@@ -66,7 +71,10 @@ P="$OUT/prep" F="$OUT/figures"
 # The objects: source, agent radius (the paper: 7.5 mm, the plate 15 mm), starts.
 radius() { case $1 in plate) echo 0.015 ;; *) echo 0.0075 ;; esac; }
 starts() { case $1 in cup) echo "$DATA/cup_X.starts.csv" ;; plate) echo "$DATA/plate_shapes.starts.csv" ;; *) echo "$SHARE/starts/$1.starts.csv" ;; esac; }
+# The clouds' sizes as the studies use them (the captures after the 3 mm voxel filter).
+points_of() { case $1 in cup) echo 1511 ;; plate) echo 6228 ;; *) echo 3000 ;; esac; }
 for o in $OBJECTS; do
+  SIZE=$(points_of $o)
   case $o in
   bowl)
     emit prep 0 "$P/bowl.ply" "" "${BIN}tec-synth --shape hemisphere -n 3000 --target x --seed 1 -o $P/bowl.ply --summary $P/bowl.ply.json -q"
@@ -83,6 +91,7 @@ done
 COMPARE_OBJECTS=""
 if [ -n "$COMPARE_STARTS" ]; then
   COMPARE_OBJECTS="$OBJECTS caps stripes"
+  SIZE=3000
   emit prep 0 "$P/caps.ply" "" "${BIN}tec-synth --shape sphere -n 3000 --seed 1 -o $P/caps.ply --summary $P/caps.ply.json -q"
   emit prep 0 "$P/stripes.ply" "" "${BIN}tec-synth --shape square -n 3000 --target stripes --target-size 0.09 --seed 1 -o $P/stripes.ply --summary $P/stripes.ply.json -q"
   for o in caps stripes; do
@@ -113,12 +122,14 @@ timing_chain() { # cloud-stem start-options n_P
   done
 }
 for np in $TIMING_NP; do
+  SIZE=$np
   c="$OUT/timing/sphere/n$np"
   emit timing 0 "$c.ply" "" "${BIN}tec-synth --shape sphere -n $np --target x --seed 1 -o $c.ply --summary $c.ply.json -q"
   emit timing 1 "$c.h5" "$c.ply" "${BIN}tec-laplace $c.ply $T -o $c.h5 --summary $c.json -q"
   timing_chain "$c" "--start 0.05,0,0" "$np"
 done
 for v in $TIMING_VOXELS; do  # the plate voxel-filtered at several resolutions (as the paper's bunny)
+  SIZE=8000  # 2,429 to 7,672 points from 5 to 1.5 mm
   c="$OUT/timing/plate/v$v"
   emit timing 1 "$c.h5" "" "${BIN}tec-laplace $DATA/plate_shapes.ply --voxel $v -k 40 $T -o $c.h5 --summary $c.json -q"
   timing_chain "$c" "--starts $DATA/plate_shapes.starts.csv --start-index 0" 0
@@ -126,6 +137,7 @@ done
 
 # Coverage (Figs. 6-9): every object x n_M x alpha x start, the paper's limits.
 for o in $OBJECTS; do
+  SIZE=$(points_of $o)
   for nm in $COVER_NM; do for a in $COVER_ALPHA; do for s in $COVER_STARTS; do
     r="$OUT/coverage/$o/nm$nm-a$a-s$s"
     emit coverage 3 "$r.h5" "$P/$o.target.h5" "${BIN}tec-cover $P/$o.target.h5 --controller diffusion --modes $nm --alpha $a --starts $(starts $o) --start-index $s --radius $(radius $o) --v-max 0.003 --a-max 0.003 --steps $COVER_STEPS --lean $T -o $r.h5 --summary $r.json -q"
@@ -136,6 +148,7 @@ done
 # re-measured every 100, 200, 500 steps or never; the paper's controller at alpha = 10, and
 # tec's default controller (multiscale, alpha auto: "auto").
 for o in $OBJECTS; do
+  SIZE=$(points_of $o)
   for a in $CLOSED_ALPHA; do for pause in $CLOSED_PAUSE; do for s in $CLOSED_STARTS; do
     r="$OUT/closed/$o/a$a-pause$pause-s$s"
     opt=""
@@ -157,6 +170,7 @@ variant_options() {
   esac
 }
 for o in $COMPARE_OBJECTS; do
+  SIZE=$(points_of $o)
   for v in $VARIANTS; do for s in $COMPARE_STARTS; do
     r="$OUT/compare/$o/$v-s$s"
     emit compare 3 "$r.h5" "$P/$o.target.h5" "${BIN}tec-cover $P/$o.target.h5 $(variant_options $v) --tag $v --modes 200 --starts $(starts $o) --start-index $s --radius $(radius $o) --v-max 0.003 --a-max 0.003 --steps 1000 --seed $((s + 1)) --lean $T -o $r.h5 --summary $r.json -q"
@@ -215,8 +229,8 @@ if [ -n "$ROBUST_STARTS" ]; then
     d=$(robust_surface $o)
     half=$(field "$d" 1) shape=$(field "$d" 2) tgt=$(field "$d" 3) rad=$(field "$d" 4)
     q="$P/robust/$o"
-    n="-n 3000"
-    case $shape in *" -n "*) n="" ;; esac
+    n="-n 3000" SIZE=3000
+    case $shape in *" -n "*) n="" SIZE=$(echo "$shape" | sed 's/.*-n \([0-9]*\).*/\1/') ;; esac
     emit prep 0 "$q.ply" "" "${BIN}tec-synth $shape $n --seed $((40 + k)) -o $q.ply --summary $q.ply.json -q"
     # The starts: ten points of the same (clean, visible) surface, a seed of their own.
     starts_shape=$(echo "$shape" | sed -e 's/--noise [^ ]*//' -e 's/--outliers [^ ]*//' -e 's/--holes [^ ]*//' -e 's/--hole-radius [^ ]*//' -e 's/--sampling [^ ]*//' -e 's/--uneven-ratio [^ ]*//' -e 's/--target [^ ]*//' -e 's/--target-size [^ ]*//' -e 's/-n [0-9]*//')
@@ -251,6 +265,7 @@ for fam in $families; do
   emit figures 9 "$F/fig5-incremental-$fam.png" "$deps" "$collect --where parameters.naive=false --y us_per_step_loop --series parameters.heat,modes --ylabel 'time per step (us)' --title 'Fig. 5 ($fam): incremental spectral source against implicit' --plot $F/fig5-incremental-$fam.png --table $F/fig5-incremental-$fam.csv --columns points,parameters.heat,modes,us_per_step_loop,timings.setup_s"
 done
 for o in $OBJECTS; do
+  SIZE=$(points_of $o)
   runs=""
   for nm in $COVER_NM; do for a in $COVER_ALPHA; do for s in $COVER_STARTS; do runs="$runs $OUT/coverage/$o/nm$nm-a$a-s$s.h5"; done; done; done
   runs=${runs# }
@@ -294,6 +309,7 @@ object_figures() {
 }
 all_compare=""
 for o in $COMPARE_OBJECTS; do
+  SIZE=$(points_of $o)
   object_figures compare "$o" "$OUT/compare/$o" "Controllers ($o): epsilon_p, n_M = 200" "$VARIANTS" "$COMPARE_STARTS" \
     "--box $F/compare-box-$o.png --box-by tag --summary $F/compare-$o.json "
   all_compare="$all_compare $object_runs"
