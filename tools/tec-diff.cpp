@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
       ->type_name("PATH=R,A");
   app.add_option("--ignore", ignore, "Also skip attributes / JSON keys / PLY comments of this name; repeatable");
   app.add_flag("--strict", no_default_ignore,
-               "Compare history, tec_version, parameters, timings, threads, version and comments too");
+               "Compare history, tec_version, parameters, timings, peak_memory_bytes, threads, version and comments too");
  app.add_option("--max-lines", max_lines, "Differences printed on stderr at most (all are in the JSON summary)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();

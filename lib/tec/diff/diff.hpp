@@ -19,7 +19,8 @@ struct Options {
   // "element.property" or JSON pointer wins.
   std::vector<std::pair<std::string, Tolerance>> per_path;
   // Names skipped: attributes, JSON keys, PLY comments are matched by name.
-  std::vector<std::string> ignore = {"history", "tec_version", "parameters", "timings", "threads", "version", "comments"};
+  std::vector<std::string> ignore = {"history", "tec_version", "parameters", "timings", "peak_memory_bytes", "threads", "version",
+                                     "comments"};
 };
 
 struct Difference {
