@@ -36,8 +36,11 @@ add_library(tec STATIC
   tec/geometry/order.cpp
   tec/geometry/filters.cpp
   tec/synth/synth.cpp
+  tec/synth/synth_tool.cpp
   tec/info/info.cpp
+  tec/info/info_tool.cpp
   tec/diff/diff.cpp
+  tec/diff/diff_tool.cpp
   tec/laplace/fans.cpp
   tec/laplace/tufted.cpp
   tec/laplace/laplace.cpp
@@ -50,6 +53,7 @@ add_library(tec STATIC
   tec/target/target.cpp
   tec/target/target_h5.cpp
   tec/target/build.cpp
+  tec/target/target_tool.cpp
   tec/coverage/cga.cpp
   tec/coverage/poly.cpp
   tec/coverage/field.cpp
@@ -64,9 +68,11 @@ add_library(tec STATIC
   tec/eval/plot.cpp
   tec/eval/track.cpp
   tec/eval/collect.cpp
+  tec/eval/collect_tool.cpp
   tec/eval/table.cpp
   tec/eval/eval_tool.cpp
   tec/view/view.cpp
+  tec/view/view_tool.cpp
   tec/cga/cga.cpp
   tec/robot/robot.cpp
   tec/robot/controller.cpp
@@ -76,6 +82,7 @@ add_library(tec STATIC
   tec/io/derive.cpp
   tec/io/convert.cpp
   tec/spectral/eigs_h5.cpp
+  tec/spectral/eigs_tool.cpp
   tec/cli/tool.cpp
   tec/cli/progress.cpp
   tec/cli/units.cpp
