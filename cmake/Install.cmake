@@ -1,7 +1,10 @@
 # cmake --install: the tools, their data and manual pages, and the library for other programs:
 # headers, the static libraries, a CMake package (find_package(tec) → tec::tec) and tec.pc.
 # Everything is relative to the prefix, so an installed tree can be moved.
-install(DIRECTORY man/ DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 FILES_MATCHING PATTERN "*.1")
+# A page only for the tools this build made (tec-bag is optional).
+foreach(page IN LISTS TEC_TOOLS)
+  install(FILES man/${page}.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+endforeach()
 install(DIRECTORY man/ DESTINATION ${CMAKE_INSTALL_MANDIR}/man5 FILES_MATCHING PATTERN "*.5")
 # The viewer's sources and npm manifests are build inputs: tec-view embeds the bundle.
 install(DIRECTORY share/tec DESTINATION ${CMAKE_INSTALL_DATADIR} PATTERN view EXCLUDE)

@@ -15,7 +15,13 @@ fail() { echo "test_install: $*" >&2; exit 1; }
 # Nothing but what a user runs: no viewer sources or npm manifests.
 [ ! -e "$p/share/tec/view" ] || fail "share/tec/view was installed"
 [ -f "$p/share/tec/robots/panda.urdf" ] || fail "no robots/panda.urdf"
-[ -f "$p/share/man/man1/tec-cover.1" ] || fail "no man page"
+# One manual page per installed tool, and none for a tool this build did not make (tec-bag).
+for t in "$p"/bin/tec-*; do [ -f "$p/share/man/man1/${t##*/}.1" ] || fail "no man page for ${t##*/}"; done
+for m in "$p"/share/man/man1/*.1; do
+  t=${m##*/}
+  [ -x "$p/bin/${t%.1}" ] || fail "man page $t installed without its tool"
+done
+[ -f "$p/share/man/man5/tec-formats.5" ] || fail "no tec-formats(5)"
 
 # A run from the moved tree, with the build tree's share out of reach (TEC_SHARE unset).
 unset TEC_SHARE
