@@ -30,6 +30,7 @@ add_library(tec STATIC
   tec/io/contain.cpp
   tec/io/cloud_h5.cpp
   tec/io/atomic.cpp
+  tec/io/temp_file.cpp
   tec/io/format.cpp
   tec/io/cloud_io.cpp
   tec/geometry/kdtree.cpp

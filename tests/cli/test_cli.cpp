@@ -332,6 +332,43 @@ TEST(Cli, ConfigFileAndPrintConfig) {
   EXPECT_EQ(slurp(d / "o.ply").find("format ascii"), std::string::npos);
 }
 
+// CLI11 opens --config by name after tec read it to check it: a pipe or stdin read twice is
+// empty the second time, and the run silently took the defaults (points = 2000 here).
+TEST(Cli, ConfigFromStdinOrAPipeIsReadOnce) {
+  TempDir d;
+  for (const std::vector<std::string>& how : {std::vector<std::string>{"--config", "-"}, {"--config=-"}, {"--config", "/dev/stdin"}}) {
+    std::vector<std::string> args = how;
+    args.insert(args.end(), {"-o", d / "p.ply", "--json"});
+    const RunResult r = run_tool("tec-synth", args, "points = 55\nshape = \"disk\"\n");
+    ASSERT_EQ(r.status, 0) << how.back() << ": " << r.err;
+    const json j = json::parse(r.out);
+    EXPECT_EQ(j["points"], 55) << how.back();
+    EXPECT_EQ(j["parameters"]["shape"], "disk") << how.back();
+  }
+  // Errors in such a config still name the line, and the source.
+  const RunResult bad = run_tool("tec-synth", {"--config", "-", "-o", d / "q.ply"}, "points 55\n");
+  EXPECT_EQ(bad.status, 65);
+  EXPECT_NE(bad.err.find("<stdin>: line 1: expected key = value"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(d / "q.ply"));
+  const RunResult unknown = run_tool("tec-synth", {"--config", "-", "-o", d / "q.ply"}, "pionts = 55\n");
+  EXPECT_EQ(unknown.status, 64);
+  EXPECT_NE(unknown.err.find("<stdin>: unknown key 'pionts'"), std::string::npos) << unknown.err;
+}
+
+// --print-config is how a user starts a config file: like --help it needs no input or output.
+TEST(Cli, PrintConfigNeedsNoRequiredOptions) {
+  const RunResult e = run_tool("tec-eigs", {"--print-config", "-k", "42"});
+  ASSERT_EQ(e.status, 0) << e.err;
+  EXPECT_NE(e.out.find("eigenpairs=42"), std::string::npos) << e.out;
+  const RunResult s = run_tool("tec-synth", {"--print-config"});
+  ASSERT_EQ(s.status, 0) << s.err;
+  EXPECT_NE(s.out.find("points=2000"), std::string::npos) << s.out;
+  // Without --print-config the missing option is still an error.
+  const RunResult missing = run_tool("tec-eigs", {"-k", "42"});
+  EXPECT_EQ(missing.status, 64);
+  EXPECT_NE(missing.err.find("input is required"), std::string::npos) << missing.err;
+}
+
 TEST(Cli, ThreadsFromEnvironment) {
   TempDir d;
   auto threads = [&](const std::vector<std::string>& env, const std::vector<std::string>& extra = {}) {

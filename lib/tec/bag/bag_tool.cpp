@@ -5,11 +5,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <memory>
 
 #include "tec/cli/tool.hpp"
 #include "tec/core/error.hpp"
 #include "tec/io/atomic.hpp"
 #include "tec/io/cloud_io.hpp"
+#include "tec/io/temp_file.hpp"
 #include "tec/robot/track_tool.hpp"
 
 namespace tec::bag {
@@ -21,30 +23,15 @@ class BagInput {
  public:
   explicit BagInput(const std::string& path) : path_(path) {
     if (path != "-") return;
-    const char* dir = std::getenv("TMPDIR");
-    std::string tmpl = std::string(dir && *dir ? dir : "/tmp") + "/tec-bag-stdin-XXXXXX";
-    const int fd = mkstemp(tmpl.data());
-    if (fd < 0) fail(Exit::io, "-", "cannot create a temporary file for the bag read from standard input");
-    spool_ = tmpl;
-    char buf[1 << 16];
-    std::size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, stdin)) > 0)
-      if (::write(fd, buf, n) != ssize_t(n)) {
-        ::close(fd);
-        fail(Exit::io, "-", "cannot copy the bag from standard input to " + spool_);
-      }
-    ::close(fd);
-    path_ = spool_;
+    spool_ = std::make_unique<io::TempFile>("tec-bag-stdin", "-");
+    io::spool_stdin(*spool_);
+    path_ = spool_->path();
   }
-  ~BagInput() {
-    if (!spool_.empty()) std::remove(spool_.c_str());
-  }
-  BagInput(const BagInput&) = delete;
-  BagInput& operator=(const BagInput&) = delete;
   const std::string& path() const { return path_; }
 
  private:
-  std::string path_, spool_;
+  std::string path_;
+  std::unique_ptr<io::TempFile> spool_;
 };
 
 WrenchFrame frame_of(const std::string& s) {

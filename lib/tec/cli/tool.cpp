@@ -24,6 +24,7 @@
 #include "tec/io/atomic.hpp"
 #include "tec/io/bytes.hpp"
 #include "tec/io/h5.hpp"
+#include "tec/io/temp_file.hpp"
 
 namespace tec::cli {
 namespace {
@@ -57,24 +58,30 @@ std::string shell_quote(const std::string& s) {
   return out + "'";
 }
 
-// The file given to --config, if any (CLI11 reads it during parse; it is checked first).
-std::string config_argument(int argc, char** argv) {
+// The file given to --config, if any, and where: CLI11 reads it during parse; it is read and
+// checked here first.
+struct ConfigArgument {
   std::string path;
+  int index = -1;       // of the argv element that holds the path
+  bool joined = false;  // "--config=PATH" rather than "--config PATH"
+};
+
+ConfigArgument config_argument(int argc, char** argv) {
+  ConfigArgument c;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--") break;
-    if (a == "--config" && i + 1 < argc) path = argv[++i];
-    else if (starts_with(a, "--config=")) path = a.substr(9);
+    if (a == "--config" && i + 1 < argc) c = {argv[i + 1], i + 1, false}, ++i;
+    else if (starts_with(a, "--config=")) c = {a.substr(9), i, true};
   }
-  return path;
+  return c;
 }
 
 // A config file as CLI11 reads it: [section] lines, key = value lines (a number, a quoted
 // string, true/false, a bare word, or an [array], possibly over several lines), comments.
 // CLI11 itself turns a malformed line into a confusing message about an option's count
 // ("--points: At Most 1 required but received 2"); here it names the file and the line.
-void check_config(const std::string& path) {
-  const std::string text = io::read_text(path, "a config file");
+void check_config(const std::string& text, const std::string& path) {
   const auto bad = [&](int line, const std::string& what) {
     fail(Exit::data, path, "line " + std::to_string(line) + ": " + what);
   };
@@ -409,15 +416,34 @@ int Tool::run(int argc, char** argv, const std::function<void()>& body) {
   };
   refuse_config_extras(app_);
   one_value_per_occurrence(app_);
-  if (const std::string config = config_argument(argc, argv); !config.empty()) {
+  const ConfigArgument config = config_argument(argc, argv);
+  std::vector<char*> args(argv, argv + argc);
+  std::string config_arg;                 // the rewritten argv element
+  std::unique_ptr<io::TempFile> config_copy;
+  if (!config.path.empty()) {
     try {
-      check_config(config);
+      const std::string text = io::read_text(config.path, "a config file");
+      check_config(text, display_input(config.path));
+      // CLI11 opens the file again by name: a pipe (--config <(...)) or stdin ("-") would then
+      // be empty and the run would silently take the defaults. It reads what was read here.
+      if (!io::is_regular_file(config.path)) {
+        config_copy = std::make_unique<io::TempFile>("tec-config", display_input(config.path));
+        config_copy->write(text);
+        config_copy->close();
+        config_arg = (config.joined ? "--config=" : "") + config_copy->path();
+        args[std::size_t(config.index)] = config_arg.data();
+      }
     } catch (const Error& e) {
       return error(e.message(), e.code());
     }
   }
   try {
-    app_.parse(argc, argv);
+    try {
+      app_.parse(int(args.size()), args.data());
+    } catch (const CLI::RequiredError&) {
+      // --print-config shows the options in effect, as --help does, without the required ones.
+      if (!print_config_) throw;
+    }
   } catch (const CLI::CallForHelp&) {
     std::cout << app_.help();
     return 0;
@@ -432,7 +458,7 @@ int Tool::run(int argc, char** argv, const std::function<void()>& body) {
     const std::string extra = "INI was not able to parse ";  // CLI11's text for an unknown key
     if (starts_with(what, extra))
       what = "unknown key '" + what.substr(extra.size()) + "' (no such option of " + name_ + "; --print-config lists them)";
-    return error(config_argument(argc, argv) + ": " + what, Exit::usage);
+    return error(display_input(config.path) + ": " + what, Exit::usage);
   } catch (const CLI::ParseError& e) {
     return error(std::string(e.what()) + " (try --help)", Exit::usage);
   }

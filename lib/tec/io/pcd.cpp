@@ -17,6 +17,7 @@
 #include "tec/io/bytes.hpp"
 #include "tec/io/contain.hpp"
 #include "tec/io/cloud_io.hpp"
+#include "tec/io/temp_file.hpp"
 
 namespace tec::io {
 namespace {
@@ -69,24 +70,6 @@ const Module& module(const std::string& file) {
 void raise(int code, const std::string& message) {
   if (code != 0) fail(Exit(code), "", message);
 }
-
-// PCL reads only named files: stdin goes through a private temporary.
-class TempCopy {
- public:
-  explicit TempCopy(const std::string& bytes) {
-    path_ = temp_folder() + "/tec-pcd-XXXXXX";
-    const int fd = ::mkstemp(path_.data());
-    if (fd < 0) fail(Exit::io, "<stdin>", "cannot create a temporary file for PCD input");
-    const bool ok = ::write(fd, bytes.data(), bytes.size()) == ssize_t(bytes.size());
-    ::close(fd);
-    if (!ok) fail(Exit::io, "<stdin>", "cannot write a temporary file for PCD input");
-  }
-  ~TempCopy() { ::unlink(path_.c_str()); }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
 
 // PCL 1.13 dereferences null on a header it cannot parse ("hello" segfaults loadPCDFile) and
 // sizes its buffers by the header: the header is checked here first, against the file's size.
@@ -159,8 +142,12 @@ Cloud read_pcd(const std::string& path, const std::string& bytes, bool require_f
   const Module& m = module(name);
   check_pcd_header(bytes, name);
   // PCL reads by name: a stream (stdin, a FIFO) was read once already, so it goes through a copy.
-  std::unique_ptr<TempCopy> tmp;
-  if (!is_regular_file(path)) tmp = std::make_unique<TempCopy>(bytes);
+  std::unique_ptr<TempFile> tmp;
+  if (!is_regular_file(path)) {
+    tmp = std::make_unique<TempFile>("tec-pcd", name);
+    tmp->write(bytes);
+    tmp->close();
+  }
   const std::string file = tmp ? tmp->path() : path;
   Cloud c;
   std::string message;
