@@ -127,11 +127,13 @@ if(NOT TEC_WITH_ROS STREQUAL "OFF")
   find_package(sensor_msgs QUIET)
   find_package(geometry_msgs QUIET)
   if(rosbag_storage_FOUND AND sensor_msgs_FOUND AND geometry_msgs_FOUND)
-    add_library(tec_bag STATIC tec/bag/bag.cpp tec/bag/bag_tool.cpp)
+    # ROS 2 bags: tec's reader of rosbag2's MCAP and sqlite3 storage (Debian has no ROS 2).
+    pkg_check_modules(TEC_ROS2_STORAGE REQUIRED IMPORTED_TARGET sqlite3 libzstd liblz4)
+    add_library(tec_bag STATIC tec/bag/bag.cpp tec/bag/ros2.cpp tec/bag/bag_tool.cpp)
     target_include_directories(tec_bag SYSTEM PUBLIC ${rosbag_storage_INCLUDE_DIRS} ${sensor_msgs_INCLUDE_DIRS}
                                ${geometry_msgs_INCLUDE_DIRS})
     target_link_libraries(tec_bag PUBLIC tec ${rosbag_storage_LIBRARIES} rostime cpp_common roscpp_serialization console_bridge
-                          PRIVATE tec_warnings)
+                          PRIVATE tec_warnings PkgConfig::TEC_ROS2_STORAGE)
   elseif(TEC_WITH_ROS STREQUAL "ON")
     message(FATAL_ERROR "TEC_WITH_ROS=ON but the ROS bag libraries were not found (scripts/install-deps.sh installs them)")
   else()

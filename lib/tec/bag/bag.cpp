@@ -1,4 +1,5 @@
 #include "tec/bag/bag.hpp"
+#include "tec/bag/source.hpp"
 
 #include <console_bridge/console.h>
 #include <geometry_msgs/WrenchStamped.h>
@@ -27,6 +28,11 @@
 #include "tec/io/contain.hpp"
 
 namespace tec::bag {
+
+namespace detail {
+thread_local std::size_t allocation_bound = 0;
+}  // namespace detail
+
 namespace {
 
 std::string join(const std::vector<std::string>& v, const std::string& sep) {
@@ -35,46 +41,19 @@ std::string join(const std::vector<std::string>& v, const std::string& sep) {
   return out;
 }
 
-// A damaged array length in a message makes ROS's deserializer allocate that many elements
-// before it finds the message too short: minutes and gigabytes for one flipped byte. Messages
-// are read into containers whose allocator refuses any block larger than the bound set for
-// the message being read (8 × its serialized size: the widest element, a std::string, takes 32
-// bytes against at least 4 serialized), so a lying length fails at once.
-thread_local std::size_t allocation_bound = 0;
-
-template <typename T>
-struct Bounded {
-  using value_type = T;
-  template <typename U>
-  struct rebind {
-    using other = Bounded<U>;
-  };
-  Bounded() = default;
-  template <typename U>
-  Bounded(const Bounded<U>&) {}
-  T* allocate(std::size_t n) {
-    if (allocation_bound && n > allocation_bound / sizeof(T)) throw DamagedLength();
-    return std::allocator<T>().allocate(n);
-  }
-  void deallocate(T* p, std::size_t n) { std::allocator<T>().deallocate(p, n); }
-  template <typename U>
-  bool operator==(const Bounded<U>&) const { return true; }
-  template <typename U>
-  bool operator!=(const Bounded<U>&) const { return false; }
-  struct DamagedLength : std::bad_alloc {
-    const char* what() const noexcept override { return "an array length larger than the message"; }
-  };
-};
-
 template <typename S>
 std::string text(const S& s) {
   return std::string(s.data(), s.size());
 }
 
-using JointState = sensor_msgs::JointState_<Bounded<void>>;
-using WrenchStamped = geometry_msgs::WrenchStamped_<Bounded<void>>;
-using PointCloud2 = sensor_msgs::PointCloud2_<Bounded<void>>;
-using PointField = sensor_msgs::PointField_<Bounded<void>>;
+using detail::allocation_bound;
+using detail::Connection;
+using detail::JointState;
+using detail::Message;
+using detail::PointCloud2;
+using detail::PointField;
+using detail::Source;
+using detail::WrenchStamped;
 
 template <typename M>
 boost::shared_ptr<M> read_message(const rosbag::MessageInstance& m) {
@@ -118,23 +97,75 @@ auto guarded(const std::string& path, F&& f) -> decltype(f()) {
 
 void open(rosbag::Bag& bag, const std::string& path) {
   quiet_ros_logging();
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) fail(Exit::no_input, path, std::string("cannot open: ") + std::strerror(errno));
-  if (S_ISDIR(st.st_mode)) fail(Exit::no_input, path, "is a directory, not a file");
-  if (::access(path.c_str(), R_OK) != 0) fail(Exit::no_input, path, std::string("cannot open: ") + std::strerror(errno));
   guarded(path, [&] { bag.open(path, rosbag::bagmode::Read); });
 }
 
-// The one topic of `type`, or the named one (checked to have that type).
-std::string pick_topic(const rosbag::Bag& bag, const std::string& path, const std::string& wanted, const std::string& type) {
-  rosbag::View all(bag);
+// A ROS 1 bag through rosbag_storage.
+class Ros1Message : public Message {
+ public:
+  explicit Ros1Message(const rosbag::MessageInstance& m) : m_(m), topic_(m.getTopic()) {}
+  const std::string& topic() const override { return topic_; }
+  std::int64_t receive_ns() const override { return std::int64_t(m_.getTime().toNSec()); }
+  std::shared_ptr<JointState> joint_state() const override { return get<JointState>(); }
+  std::shared_ptr<WrenchStamped> wrench() const override { return get<WrenchStamped>(); }
+  std::shared_ptr<PointCloud2> cloud() const override { return get<PointCloud2>(); }
+
+ private:
+  template <typename M>
+  std::shared_ptr<M> get() const {
+    boost::shared_ptr<M> b = read_message<M>(m_);
+    if (!b) return nullptr;
+    return std::shared_ptr<M>(b.get(), [b](M*) mutable { b.reset(); });
+  }
+  const rosbag::MessageInstance& m_;
+  std::string topic_;
+};
+
+class Ros1Source : public Source {
+ public:
+  explicit Ros1Source(const std::string& path) : path_(path) { open(bag_, path); }
+  std::vector<Connection> connections() override {
+    std::vector<Connection> out;
+    guarded(path_, [&] {
+      rosbag::View all(bag_);
+      for (const rosbag::ConnectionInfo* c : all.getConnections()) out.push_back({c->topic, c->datatype});
+    });
+    return out;
+  }
+  void each(const std::vector<std::string>& topics, const std::function<void(const Message&)>& visit) override {
+    guarded(path_, [&] {
+      std::unique_ptr<rosbag::View> view =
+          topics.empty() ? std::make_unique<rosbag::View>(bag_) : std::make_unique<rosbag::View>(bag_, rosbag::TopicQuery(topics));
+      for (const rosbag::MessageInstance& m : *view) visit(Ros1Message(m));
+    });
+  }
+  std::string format() const override { return "ROS 1 bag"; }
+
+ private:
+  std::string path_;
+  rosbag::Bag bag_;
+};
+
+// A ROS 1 bag file, or a ROS 2 bag (a directory, or one .mcap / .db3 file).
+std::unique_ptr<Source> open_source(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) fail(Exit::no_input, path, std::string("cannot open: ") + std::strerror(errno));
+  if (::access(path.c_str(), R_OK) != 0) fail(Exit::no_input, path, std::string("cannot open: ") + std::strerror(errno));
+  if (detail::is_ros2(path)) return detail::open_ros2(path);
+  return std::make_unique<Ros1Source>(path);
+}
+
+// The one topic of `type` (ROS 1 spelling; a ROS 2 bag's sensor_msgs/msg/JointState matches
+// sensor_msgs/JointState), or the named one (checked to have that type).
+std::string pick_topic(Source& bag, const std::string& path, const std::string& wanted, const std::string& type) {
   std::vector<std::string> of_type;
-  for (const rosbag::ConnectionInfo* c : all.getConnections()) {
-    if (!wanted.empty() && c->topic == wanted) {
-      if (c->datatype != type) fail(Exit::data, path, "topic " + wanted + " holds " + c->datatype + ", not " + type);
+  for (const Connection& c : bag.connections()) {
+    if (!wanted.empty() && c.topic == wanted) {
+      if (detail::common_type(c.type) != type) fail(Exit::data, path, "topic " + wanted + " holds " + c.type + ", not " + type);
       return wanted;
     }
-    if (c->datatype == type && std::find(of_type.begin(), of_type.end(), c->topic) == of_type.end()) of_type.push_back(c->topic);
+    if (detail::common_type(c.type) == type && std::find(of_type.begin(), of_type.end(), c.topic) == of_type.end())
+      of_type.push_back(c.topic);
   }
   if (!wanted.empty()) fail(Exit::data, path, "no topic " + wanted + " in the bag (tec-bag list shows what it holds)");
   if (of_type.empty()) fail(Exit::data, path, "no " + type + " topic in the bag");
@@ -153,12 +184,12 @@ nlohmann::json BagInfo::to_json() const {
   for (const TopicInfo& i : topics)
     t.push_back({{"topic", i.topic}, {"type", i.type}, {"messages", i.messages}, {"first_s", i.first_s}, {"last_s", i.last_s},
                  {"rate_hz", i.rate_hz}});
-  return {{"bag", path}, {"start_s", start_s}, {"end_s", end_s}, {"duration_s", duration_s}, {"topics", t}};
+  return {{"bag", path}, {"format", format}, {"start_s", start_s}, {"end_s", end_s}, {"duration_s", duration_s}, {"topics", t}};
 }
 
 std::string BagInfo::to_text() const {
   std::ostringstream o;
-  o << path << ": " << messages << " messages on " << topics.size() << " topics over " << format_fixed(duration_s, 3)
+  o << path << " (" << format << "): " << messages << " messages on " << topics.size() << " topics over " << format_fixed(duration_s, 3)
     << " s (receive times " << format_fixed(start_s, 3) << " to " << format_fixed(end_s, 3) << ")\n";
   std::size_t wt = 5, wy = 4;
   for (const TopicInfo& i : topics) wt = std::max(wt, i.topic.size()), wy = std::max(wy, i.type.size());
@@ -175,43 +206,40 @@ std::string BagInfo::to_text() const {
 
 namespace {
 BagInfo list_bag_here(const std::string& path) {
-  rosbag::Bag bag;
-  open(bag, path);
+  const std::unique_ptr<Source> bag = open_source(path);
   BagInfo info;
   info.path = path;
-  guarded(path, [&] {
-    rosbag::View view(bag);
-    struct Span {
-      TopicInfo info;
-      std::int64_t first = 0, last = 0;  // ns: a double of seconds since 1970 keeps only 0.2 µs
-    };
-    std::map<std::string, Span> by_topic;
-    for (const rosbag::ConnectionInfo* c : view.getConnections()) {
-      Span& t = by_topic[c->topic];
-      t.info.topic = c->topic;
-      t.info.type = c->datatype;
-    }
-    std::int64_t start = 0, end = 0;
-    for (const rosbag::MessageInstance& m : view) {
-      Span& t = by_topic[m.getTopic()];
-      const auto ns = std::int64_t(m.getTime().toNSec());
-      t.first = t.info.messages == 0 ? ns : std::min(t.first, ns);
-      t.last = t.info.messages == 0 ? ns : std::max(t.last, ns);
-      start = info.messages == 0 ? ns : std::min(start, ns);
-      end = info.messages == 0 ? ns : std::max(end, ns);
-      ++t.info.messages;
-      ++info.messages;
-    }
-    info.start_s = 1e-9 * double(start);
-    info.end_s = 1e-9 * double(end);
-    info.duration_s = 1e-9 * double(end - start);
-    for (auto& [name, t] : by_topic) {
-      t.info.first_s = 1e-9 * double(t.first);
-      t.info.last_s = 1e-9 * double(t.last);
-      t.info.rate_hz = t.info.messages > 1 && t.last > t.first ? double(t.info.messages - 1) / (1e-9 * double(t.last - t.first)) : 0;
-      info.topics.push_back(t.info);
-    }
+  info.format = bag->format();
+  struct Span {
+    TopicInfo info;
+    std::int64_t first = 0, last = 0;  // ns: a double of seconds since 1970 keeps only 0.2 µs
+  };
+  std::map<std::string, Span> by_topic;
+  for (const Connection& c : bag->connections()) {
+    Span& t = by_topic[c.topic];
+    t.info.topic = c.topic;
+    t.info.type = c.type;
+  }
+  std::int64_t start = 0, end = 0;
+  bag->each({}, [&](const Message& m) {
+    Span& t = by_topic[m.topic()];
+    const std::int64_t ns = m.receive_ns();
+    t.first = t.info.messages == 0 ? ns : std::min(t.first, ns);
+    t.last = t.info.messages == 0 ? ns : std::max(t.last, ns);
+    start = info.messages == 0 ? ns : std::min(start, ns);
+    end = info.messages == 0 ? ns : std::max(end, ns);
+    ++t.info.messages;
+    ++info.messages;
   });
+  info.start_s = 1e-9 * double(start);
+  info.end_s = 1e-9 * double(end);
+  info.duration_s = 1e-9 * double(end - start);
+  for (auto& [name, t] : by_topic) {
+    t.info.first_s = 1e-9 * double(t.first);
+    t.info.last_s = 1e-9 * double(t.last);
+    t.info.rate_hz = t.info.messages > 1 && t.last > t.first ? double(t.info.messages - 1) / (1e-9 * double(t.last - t.first)) : 0;
+    info.topics.push_back(t.info);
+  }
   return info;
 }
 }  // namespace
@@ -293,21 +321,18 @@ JointSample joint_sample(const JointState& msg, const robot::Chain& chain, const
 
 namespace {
 robot::Log import_log_here(const std::string& path, const robot::Chain& chain, const LogImport& o, LogImportReport& rep) {
-  rosbag::Bag bag;
-  open(bag, path);
+  const std::unique_ptr<Source> bag = open_source(path);
   const int N = chain.dof();
-  const std::string jt = pick_topic(bag, path, o.joints_topic, "sensor_msgs/JointState");
-  const std::string wt = pick_topic(bag, path, o.wrench_topic, "geometry_msgs/WrenchStamped");
+  const std::string jt = pick_topic(*bag, path, o.joints_topic, "sensor_msgs/JointState");
+  const std::string wt = pick_topic(*bag, path, o.wrench_topic, "geometry_msgs/WrenchStamped");
   rep.joints_topic = jt;
   rep.wrench_topic = wt;
   for (const robot::Joint& j : chain.joints) rep.joints.push_back(j.name);
   std::vector<JointSample> js;
   std::vector<WrenchSample> ws;
-  guarded(path, [&] {
-    rosbag::View view(bag, rosbag::TopicQuery(std::vector<std::string>{jt, wt}));
-    for (const rosbag::MessageInstance& m : view) {
-      if (m.getTopic() == jt) {
-        const auto msg = read_message<JointState>(m);
+  bag->each({jt, wt}, [&](const Message& m) {
+      if (m.topic() == jt) {
+        const auto msg = m.joint_state();
         if (!msg) fail(Exit::data, path, "a message on " + jt + " is not a sensor_msgs/JointState");
         js.push_back(joint_sample(*msg, chain, jt + " message " + std::to_string(js.size()), path));
         if (js.size() == 1)
@@ -317,7 +342,7 @@ robot::Log import_log_here(const std::string& path, const robot::Chain& chain, c
               rep.ignored_joints.push_back(n);
           }
       } else {
-        const auto msg = read_message<WrenchStamped>(m);
+        const auto msg = m.wrench();
         if (!msg) fail(Exit::data, path, "a message on " + wt + " is not a geometry_msgs/WrenchStamped");
         robot::Vector6 w;  // ROS orders force first; tec torque first
         w << msg->wrench.torque.x, msg->wrench.torque.y, msg->wrench.torque.z, msg->wrench.force.x, msg->wrench.force.y,
@@ -326,7 +351,6 @@ robot::Log import_log_here(const std::string& path, const robot::Chain& chain, c
         if (ws.empty()) rep.wrench_frame_id = text(msg->header.frame_id);
         ws.push_back({std::int64_t(msg->header.stamp.toNSec()), w});
       }
-    }
   });
   rep.joint_messages = js.size();
   rep.wrench_messages = ws.size();
@@ -543,58 +567,58 @@ void append_cloud(const PointCloud2& msg, const std::string& where, const std::s
 
 namespace {
 Cloud import_cloud_here(const std::string& path, const CloudImport& o, CloudImportReport& rep) {
-  rosbag::Bag bag;
-  open(bag, path);
-  const std::string topic = pick_topic(bag, path, o.topic, "sensor_msgs/PointCloud2");
+  const std::unique_ptr<Source> bag = open_source(path);
+  const std::string topic = pick_topic(*bag, path, o.topic, "sensor_msgs/PointCloud2");
   rep.topic = topic;
   std::vector<Eigen::Vector3d> pts;
   std::vector<std::array<std::uint8_t, 3>> cols;
   bool with_colors = false;
-  guarded(path, [&] {
-    rosbag::View view(bag, rosbag::TopicQuery(topic));
-    const long n = long(view.size());
-    std::vector<long> want;
-    if (o.all) {
-      for (long k = 0; k < n; ++k) want.push_back(k);
-    } else if (o.time_s) {
-      // The message stamped nearest the time (header stamps, from the bag's first receive time).
-      const double start = seconds(view.getBeginTime());
-      long best = -1, k = 0;
-      double best_d = 0;
-      for (const rosbag::MessageInstance& m : view) {
-        const auto msg = read_message<PointCloud2>(m);
-        const double d = msg ? std::abs(seconds(msg->header.stamp) - start - *o.time_s) : 0;
-        if (msg && (best < 0 || d < best_d)) best = k, best_d = d;
-        ++k;
-      }
-      if (best >= 0) want.push_back(best);
-    } else {
-      for (long i : o.indices.empty() ? std::vector<long>{0} : o.indices) {
-        const long k = i < 0 ? n + i : i;
-        if (k < 0 || k >= n)
-          fail(Exit::usage, path, topic + " has " + std::to_string(n) + " messages: no index " + std::to_string(i));
-        want.push_back(k);
-      }
-    }
-    if (want.empty()) fail(Exit::data, path, "no messages on " + topic);
-    long k = 0;
-    for (const rosbag::MessageInstance& m : view) {
-      for (std::size_t j = 0; j < want.size(); ++j) {
-        if (want[j] != k) continue;
-        const auto msg = read_message<PointCloud2>(m);
-        const std::string where = topic + " message " + std::to_string(k);
-        if (!msg) fail(Exit::data, path, where + " is not a sensor_msgs/PointCloud2");
-        const std::string frame = text(msg->header.frame_id);
-        if (rep.indices.empty()) rep.frame_id = frame;
-        else if (frame != rep.frame_id)
-          fail(Exit::data, path, where + " is in frame '" + frame + "', message " +
-                                     std::to_string(rep.indices[0]) + " in '" + rep.frame_id +
-                                     "': fusing needs one frame (import them one by one)");
-        rep.indices.push_back(k);
-        append_cloud(*msg, where, path, pts, cols, with_colors, rep);
-      }
+  long n = 0;
+  std::int64_t first_ns = 0;  // the topic's first receive time
+  bag->each({topic}, [&](const Message& m) {
+    first_ns = n++ == 0 ? m.receive_ns() : std::min(first_ns, m.receive_ns());
+  });
+  std::vector<long> want;
+  if (o.all) {
+    for (long k = 0; k < n; ++k) want.push_back(k);
+  } else if (o.time_s) {
+    // The message stamped nearest the time (header stamps, from the topic's first receive time).
+    const double start = 1e-9 * double(first_ns);
+    long best = -1, k = 0;
+    double best_d = 0;
+    bag->each({topic}, [&](const Message& m) {
+      const auto msg = m.cloud();
+      const double d = msg ? std::abs(seconds(msg->header.stamp) - start - *o.time_s) : 0;
+      if (msg && (best < 0 || d < best_d)) best = k, best_d = d;
       ++k;
+    });
+    if (best >= 0) want.push_back(best);
+  } else {
+    for (long i : o.indices.empty() ? std::vector<long>{0} : o.indices) {
+      const long k = i < 0 ? n + i : i;
+      if (k < 0 || k >= n)
+        fail(Exit::usage, path, topic + " has " + std::to_string(n) + " messages: no index " + std::to_string(i));
+      want.push_back(k);
     }
+  }
+  if (want.empty()) fail(Exit::data, path, "no messages on " + topic);
+  long at = 0;
+  bag->each({topic}, [&](const Message& m) {
+    for (std::size_t j = 0; j < want.size(); ++j) {
+      if (want[j] != at) continue;
+      const auto msg = m.cloud();
+      const std::string where = topic + " message " + std::to_string(at);
+      if (!msg) fail(Exit::data, path, where + " is not a sensor_msgs/PointCloud2");
+      const std::string frame = text(msg->header.frame_id);
+      if (rep.indices.empty()) rep.frame_id = frame;
+      else if (frame != rep.frame_id)
+        fail(Exit::data, path, where + " is in frame '" + frame + "', message " +
+                                   std::to_string(rep.indices[0]) + " in '" + rep.frame_id +
+                                   "': fusing needs one frame (import them one by one)");
+      rep.indices.push_back(at);
+      append_cloud(*msg, where, path, pts, cols, with_colors, rep);
+    }
+    ++at;
   });
   rep.colors = with_colors;
   if (pts.empty()) fail(Exit::data, path, topic + ": the cloud has no finite point");
@@ -613,15 +637,16 @@ Cloud import_cloud_here(const std::string& path, const CloudImport& o, CloudImpo
 }  // namespace
 
 // rosbag_storage and cpp_common are not hardened: a damaged record header makes
-// ros::Header::parse read past its buffer (ASan, fuzzed bytes). Each read runs once in a
-// contained child first (tec/io/contain), so a fault there is exit 65 naming the bag.
+// ros::Header::parse read past its buffer (ASan, fuzzed bytes). Each read of a ROS 1 bag runs
+// once in a contained child first (tec/io/contain), so a fault there is exit 65 naming the bag.
+// ROS 2 bags are read by tec's own checked reader (and sqlite3), once.
 BagInfo list_bag(const std::string& path) {
-  io::contain(path, "damaged ROS bag: rosbag", "reading it", [&] { (void)list_bag_here(path); });
+  if (!detail::is_ros2(path)) io::contain(path, "damaged ROS bag: rosbag", "reading it", [&] { (void)list_bag_here(path); });
   return list_bag_here(path);
 }
 
 robot::Log import_log(const std::string& path, const robot::Chain& chain, const LogImport& o, LogImportReport& rep) {
-  io::contain(path, "damaged ROS bag: rosbag", "reading it", [&] {
+  if (!detail::is_ros2(path)) io::contain(path, "damaged ROS bag: rosbag", "reading it", [&] {
     LogImportReport r;
     (void)import_log_here(path, chain, o, r);
   });
@@ -629,7 +654,7 @@ robot::Log import_log(const std::string& path, const robot::Chain& chain, const 
 }
 
 Cloud import_cloud(const std::string& path, const CloudImport& o, CloudImportReport& rep) {
-  io::contain(path, "damaged ROS bag: rosbag", "reading it", [&] {
+  if (!detail::is_ros2(path)) io::contain(path, "damaged ROS bag: rosbag", "reading it", [&] {
     CloudImportReport r;
     (void)import_cloud_here(path, o, r);
   });

@@ -1,7 +1,9 @@
 #pragma once
-// ROS 1 bags in (issue 22), through Debian's ROS libraries (rosbag_storage and the message
-// headers; no parser of our own): what a bag holds, a replay log from its joint states and
-// wrenches, and clouds from its PointCloud2 messages.
+// ROS bags in: ROS 1 bags through Debian's ROS libraries (rosbag_storage and the message
+// headers), ROS 2 bags (rosbag2's MCAP or sqlite3 storage, CDR messages; a bag directory or one
+// storage file) through tec's own reader (lib/tec/bag/ros2.cpp: Debian has no ROS 2): what a
+// bag holds, a replay log from its joint states and wrenches, and clouds from its PointCloud2
+// messages.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -25,6 +27,7 @@ struct TopicInfo {
 
 struct BagInfo {
   std::string path;
+  std::string format;  // "ROS 1 bag", "ROS 2 bag (mcap)", "ROS 2 bag (sqlite3, 2 files)"
   double start_s = 0, end_s = 0;  // receive times, seconds since 1970
   double duration_s = 0;
   std::size_t messages = 0;
