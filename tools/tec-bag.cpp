@@ -1,21 +1,23 @@
-// tec-bag: ROS 1 bags into tec's files: what a bag holds, a replay log for tec-track replay,
+// tec-bag: ROS 1 and ROS 2 bags into tec's files: what a bag holds, a replay log for tec-track replay,
 // a cloud for tec-laplace (lib/tec/bag/bag_tool does the work).
 #include "tec/bag/bag_tool.hpp"
 #include "tec/cli/tool.hpp"
 
+const char* const kBagHelp = "The bag: a ROS 1 .bag, a ROS 2 bag directory, or one .mcap/.db3 file (- for standard input: a single file)";
+
 int main(int argc, char** argv) {
-  tec::cli::Tool tool("tec-bag", "ROS 1 bags into tec's files: list, replay log, cloud");
+  tec::cli::Tool tool("tec-bag", "ROS 1 and ROS 2 bags into tec's files: list, replay log, cloud");
   auto& app = tool.app();
   app.require_subcommand(1, 1);
   app.fallthrough();
 
   tec::bag::ListCommand lc;
   CLI::App* list = app.add_subcommand("list", "Topics, types, message counts, rates and time span of a bag");
-  list->add_option("bag", lc.bag, "The bag (- for standard input)")->required()->type_name("BAG");
+  list->add_option("bag", lc.bag, kBagHelp)->required()->type_name("BAG");
 
   tec::bag::LogCommand g;
   CLI::App* log = app.add_subcommand("log", "A replay log (HDF5 /track) from joint states and wrenches");
-  log->add_option("bag", g.bag, "The bag (- for standard input)")->required()->type_name("BAG");
+  log->add_option("bag", g.bag, kBagHelp)->required()->type_name("BAG");
   log->add_option("-o,--output", g.output, "HDF5 log for tec-track replay")->required()->type_name("FILE");
   log->add_option("--joints", g.import.joints_topic, "sensor_msgs/JointState topic (default: the bag's only one)")
       ->type_name("TOPIC");
@@ -43,7 +45,7 @@ int main(int argc, char** argv) {
 
   tec::bag::CloudCommand cc;
   CLI::App* cloud = app.add_subcommand("cloud", "A cloud (PLY, HDF5, ...) from sensor_msgs/PointCloud2 messages");
-  cloud->add_option("bag", cc.bag, "The bag (- for standard input)")->required()->type_name("BAG");
+  cloud->add_option("bag", cc.bag, kBagHelp)->required()->type_name("BAG");
   cloud->add_option("-o,--output", cc.output, "Output cloud (format by extension; - for PLY on standard output)")
       ->required()->type_name("FILE");
   cloud->add_option("--topic", cc.import.topic, "PointCloud2 topic (default: the bag's only one)")->type_name("TOPIC");

@@ -609,3 +609,114 @@ TEST(CliBag, AnArrayLengthLargerThanItsMessageIsRefusedAtOnce) {
       << r.err;
   EXPECT_FALSE(std::filesystem::exists(d / "o.h5"));
 }
+
+// ---- ROS 2 bags: testdata/ros2 holds the bag write_bag(BagSpec{}) makes, written by Foxglove's
+// MCAP and ROS 2 CDR libraries (tests/ros2/make_fixtures.mjs): a bag directory (MCAP, zstd
+// chunks), single MCAP files with lz4 and without chunks, and a sqlite3 bag directory. Each
+// imports as the ROS 1 bag does.
+namespace {
+
+const std::string kRos2 = std::string(TEC_TESTDATA) + "/ros2/";
+const char* kRos2Bags[] = {"spec_mcap", "spec_lz4.mcap", "spec_plain.mcap", "spec_db3"};
+
+}  // namespace
+
+TEST(CliBag, Ros2BagsListTheirTopicsAsTheRos1BagDoes) {
+  TempDir d;
+  write_bag(d / "b.bag", BagSpec{});
+  const json one = json::parse(run_tool("tec-bag", {"list", d / "b.bag", "--json"}).out)["bag"];
+  for (const char* name : kRos2Bags) {
+    const RunResult r = run_tool("tec-bag", {"list", kRos2 + name, "--json"});
+    ASSERT_EQ(r.status, 0) << name << ": " << r.err;
+    const json two = json::parse(r.out)["bag"];
+    EXPECT_EQ(two["format"], std::string(name) == "spec_db3" ? "ROS 2 bag (sqlite3)" : "ROS 2 bag (mcap)") << name;
+    ASSERT_EQ(two["topics"].size(), 3u) << name;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const json &a = one["topics"][k], &b = two["topics"][k];
+      EXPECT_EQ(b["topic"], a["topic"]) << name;
+      EXPECT_EQ(b["messages"], a["messages"]) << name;
+      EXPECT_EQ(b["first_s"], a["first_s"]) << name;
+      EXPECT_EQ(b["last_s"], a["last_s"]) << name;
+      EXPECT_NEAR(b["rate_hz"].get<double>(), a["rate_hz"].get<double>(), 1e-9) << name;
+      // ROS 2 spells types with /msg/.
+      std::string type = a["type"];
+      type.insert(type.find('/'), "/msg");
+      EXPECT_EQ(b["type"], type) << name;
+    }
+    EXPECT_EQ(two["duration_s"], one["duration_s"]) << name;
+  }
+  EXPECT_EQ(one["format"], "ROS 1 bag");
+}
+
+TEST(CliBag, Ros2BagsImportTheSameLogAndCloudAsTheRos1Bag) {
+  TempDir d;
+  write_bag(d / "b.bag", BagSpec{});
+  ASSERT_EQ(run_tool("tec-bag", {"log", d / "b.bag", "-o", d / "one.h5"}).status, 0);
+  ASSERT_EQ(run_tool("tec-bag", {"cloud", d / "b.bag", "-o", d / "one.ply"}).status, 0);
+  for (const char* name : kRos2Bags) {
+    const RunResult r = run_tool("tec-bag", {"log", kRos2 + name, "-o", d / "two.h5", "--json"});
+    ASSERT_EQ(r.status, 0) << name << ": " << r.err;
+    const json s = json::parse(r.out);
+    EXPECT_EQ(s["import"]["t0_ns"], kT0) << name;
+    EXPECT_EQ(s["import"]["ignored_joints"], json({"panda_finger_joint1", "panda_finger_joint2"})) << name;
+    // JavaScript's sin and cos may differ from glibc's in the last bit.
+    const RunResult diff = run_tool("tec-diff", {d / "two.h5", d / "one.h5", "--rtol", "1e-14", "--atol", "1e-15", "--ignore", "source"});
+    EXPECT_EQ(diff.status, 0) << name << ": " << diff.err;
+    const RunResult c = run_tool("tec-bag", {"cloud", kRos2 + name, "-o", d / "two.ply"});
+    ASSERT_EQ(c.status, 0) << name << ": " << c.err;
+    EXPECT_EQ(run_tool("tec-diff", {d / "two.ply", d / "one.ply", "--rtol", "0", "--atol", "0"}).status, 0) << name;
+  }
+  // A single storage file from a pipe (spooled, then recognized by its first bytes).
+  const RunResult p = run_tool("tec-bag", {"list", "-", "--json"}, tec::io::read_all(kRos2 + "spec_lz4.mcap"));
+  ASSERT_EQ(p.status, 0) << p.err;
+  EXPECT_EQ(json::parse(p.out)["bag"]["topics"].size(), 3u);
+}
+
+// Truncated and damaged storage files, a directory that is no bag, metadata naming a missing
+// file: exit 65 with one line naming the file, nothing written.
+TEST(CliBag, DamagedRos2BagsFailCleanly) {
+  TempDir d;
+  const auto expect_65 = [&](const std::string& bag, const std::string& names, const std::string& says) {
+    for (const char* cmd : {"log", "cloud", "list"}) {
+      std::vector<std::string> args = {cmd, bag};
+      if (std::string(cmd) != "list") args.insert(args.end(), {"-o", d / "o.h5"});
+      const RunResult r = run_tool("tec-bag", args);
+      EXPECT_EQ(r.status, 65) << bag << " " << cmd << ": " << r.err;
+      EXPECT_EQ(r.err.rfind("tec-bag: error: " + names + ": ", 0), 0u) << r.err;
+      EXPECT_NE(r.err.find(says), std::string::npos) << r.err;
+      EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+      EXPECT_FALSE(std::filesystem::exists(d / "o.h5"));
+    }
+  };
+  for (const char* name : {"spec_lz4.mcap", "spec_plain.mcap"}) {
+    const std::string good = tec::io::read_all(kRos2 + name);
+    std::ofstream(d / "cut.mcap", std::ios::binary) << good.substr(0, good.size() / 2);
+    expect_65(d / "cut.mcap", d / "cut.mcap", "damaged ROS 2 bag: ");
+  }
+  std::filesystem::create_directories(d / "empty");
+  expect_65(d / "empty", d / "empty", "not a ROS 2 bag");
+  std::filesystem::create_directories(d / "missing");
+  std::ofstream(d / "missing/metadata.yaml") << "rosbag2_bagfile_information:\n  relative_file_paths:\n    - missing_0.db3\n";
+  expect_65(d / "missing", d / "missing", "metadata.yaml names missing_0.db3, which is not there");
+  const std::string db = tec::io::read_all(kRos2 + "spec_db3/spec_db3_0.db3");
+  std::ofstream(d / "cut.db3", std::ios::binary) << db.substr(0, db.size() / 3);
+  expect_65(d / "cut.db3", d / "cut.db3", "damaged ROS 2 bag: ");
+  // Bytes flipped anywhere in a compressed bag: an answer or 65, never a signal.
+  const std::string good = tec::io::read_all(kRos2 + "spec_mcap/spec_mcap_0.mcap");
+  std::uint64_t state = 777;
+  const auto next = [&] { return (state = state * 6364136223846793005ULL + 1442695040888963407ULL) >> 33; };
+  int failures = 0;
+  for (int round = 0; round < 30; ++round) {
+    std::string bytes = good;
+    for (int k = 0; k < 1 + round % 5; ++k) bytes[next() % bytes.size()] = char(next() & 0xff);
+    std::ofstream(d / "f.mcap", std::ios::binary) << bytes;
+    for (const char* cmd : {"log", "cloud"}) {
+      const RunResult r = run_tool("tec-bag", {cmd, d / "f.mcap", "-o", d / (std::string(cmd) == "log" ? "o.h5" : "o.ply")});
+      EXPECT_TRUE(r.status == 0 || r.status == 65) << cmd << " round " << round << ": " << r.status << " " << r.err;
+      failures += r.status == 65;
+      std::filesystem::remove(d / "o.h5");
+      std::filesystem::remove(d / "o.ply");
+    }
+  }
+  EXPECT_GT(failures, 5);
+}
