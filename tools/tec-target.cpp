@@ -32,8 +32,9 @@ int main(int argc, char** argv) {
       "Source: 1 within graph-geodesic distance R of the surface point nearest X,Y,Z: X,Y,Z,R",
       "Source: exp(-d^2/2 sigma^2) of the graph-geodesic distance d from X,Y,Z: X,Y,Z,SIGMA",
       "Source: the dirt that remains after a simulated run, /cover/remaining of a tec-cover file",
-      "Closed loop: the marker left in a NEW capture (colour rule: --red-full unless --hsv/--color), "
-      "moved onto the input's points; points it does not see keep the previous /target"};
+      // One help text over two lines (clang's -Wstring-concatenation asks for the parentheses).
+      ("Closed loop: the marker left in a NEW capture (colour rule: --red-full unless --hsv/--color), "
+       "moved onto the input's points; points it does not see keep the previous /target")};
   for (int i = 0; i < 10; ++i)
     sources.push_back(app.add_option(std::string("--") + kinds[i], values[i], helps[i])->type_name("SPEC"));
   app.add_option("--combine", c.combine, "How terms combine: sum (weighted with --weights) or max")->capture_default_str();

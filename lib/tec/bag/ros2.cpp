@@ -403,57 +403,60 @@ class Mcap {
 // messages(topic_id, timestamp, data).
 class Db3 {
  public:
-  explicit Db3(const std::string& path) : path_(path) {
-    if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) throw Damaged(error());
-    sqlite3_stmt* s = prepare("SELECT id, name, type, serialization_format FROM topics");
-    while (step(s))
-      topics[sqlite3_column_int64(s, 0)] = {text(s, 1), text(s, 2), text(s, 3)};
-    sqlite3_finalize(s);
+  explicit Db3(const std::string& path) {
+    sqlite3* db = nullptr;
+    const int rc = sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
+    db_.reset(db);  // closed however this ends, also when it throws
+    if (rc != SQLITE_OK) throw Damaged(error());
+    const Statement s = prepare("SELECT id, name, type, serialization_format FROM topics");
+    while (step(s.get())) topics[sqlite3_column_int64(s.get(), 0)] = {text(s.get(), 1), text(s.get(), 2), text(s.get(), 3)};
   }
-  ~Db3() { sqlite3_close(db_); }
-  Db3(const Db3&) = delete;
-  Db3& operator=(const Db3&) = delete;
 
   std::map<std::int64_t, Channel> topics;
 
   template <typename F>
   void each(F&& visit) {
-    sqlite3_stmt* s = prepare("SELECT topic_id, timestamp, data FROM messages ORDER BY timestamp, id");
-    struct Finalize {
-      sqlite3_stmt* s;
-      ~Finalize() { sqlite3_finalize(s); }
-    } finalize{s};
+    const Statement s = prepare("SELECT topic_id, timestamp, data FROM messages ORDER BY timestamp, id");
     std::string data;
-    while (step(s)) {
-      const auto it = topics.find(sqlite3_column_int64(s, 0));
-      if (it == topics.end()) throw Damaged("a message of topic id " + std::to_string(sqlite3_column_int64(s, 0)) + ", which is not in the topics table");
-      const auto* p = static_cast<const char*>(sqlite3_column_blob(s, 2));
-      data.assign(p ? p : "", std::size_t(sqlite3_column_bytes(s, 2)));
-      visit(it->second, std::int64_t(sqlite3_column_int64(s, 1)), data);
+    while (step(s.get())) {
+      const std::int64_t id = sqlite3_column_int64(s.get(), 0);
+      const auto it = topics.find(id);
+      if (it == topics.end()) throw Damaged("a message of topic id " + std::to_string(id) + ", which is not in the topics table");
+      const auto* p = static_cast<const char*>(sqlite3_column_blob(s.get(), 2));
+      data.assign(p ? p : "", std::size_t(sqlite3_column_bytes(s.get(), 2)));
+      visit(it->second, std::int64_t(sqlite3_column_int64(s.get(), 1)), data);
     }
   }
 
  private:
-  std::string error() const { return std::string("not a readable rosbag2 sqlite3 file: ") + (db_ ? sqlite3_errmsg(db_) : "cannot open"); }
-  sqlite3_stmt* prepare(const char* sql) {
+  struct Close {
+    void operator()(sqlite3* db) const { sqlite3_close(db); }
+    void operator()(sqlite3_stmt* s) const { sqlite3_finalize(s); }
+  };
+  using Statement = std::unique_ptr<sqlite3_stmt, Close>;
+
+  std::string error() const {
+    return std::string("not a readable rosbag2 sqlite3 file: ") + (db_ ? sqlite3_errmsg(db_.get()) : "cannot open");
+  }
+  Statement prepare(const char* sql) {
     sqlite3_stmt* s = nullptr;
-    if (sqlite3_prepare_v2(db_, sql, -1, &s, nullptr) != SQLITE_OK) throw Damaged(error());
-    return s;
+    if (sqlite3_prepare_v2(db_.get(), sql, -1, &s, nullptr) != SQLITE_OK) {
+      sqlite3_finalize(s);
+      throw Damaged(error());
+    }
+    return Statement(s);
   }
   bool step(sqlite3_stmt* s) {
     const int rc = sqlite3_step(s);
     if (rc == SQLITE_ROW) return true;
     if (rc == SQLITE_DONE) return false;
-    const std::string e = error();
-    sqlite3_finalize(s);
-    throw Damaged(e);
+    throw Damaged(error());
   }
   static std::string text(sqlite3_stmt* s, int col) {
     const unsigned char* t = sqlite3_column_text(s, col);
     return t ? reinterpret_cast<const char*>(t) : "";
   }
-  std::string path_;
-  sqlite3* db_ = nullptr;
+  std::unique_ptr<sqlite3, Close> db_;
 };
 
 std::string head_of(const std::string& path, std::size_t n) {
@@ -522,6 +525,7 @@ class Ros2Source : public Source {
       else if (is_db3(f)) kinds_.push_back("sqlite3");
       else fail(Exit::data, f, "neither MCAP nor sqlite3: not a ROS 2 bag's storage file");
     }
+    mcaps_.resize(files_.size());
   }
 
   std::string format() const override {
@@ -538,8 +542,7 @@ class Ros2Source : public Source {
     for (std::size_t k = 0; k < files_.size(); ++k)
       guard(files_[k], [&] {
         if (kinds_[k] == "mcap") {
-          const Mcap m(files_[k]);
-          for (const auto& [id, c] : m.channels) add(c);
+          for (const auto& [id, c] : mcap(k).channels) add(c);
         } else {
           const Db3 d(files_[k]);
           for (const auto& [id, c] : d.topics) add(c);
@@ -553,7 +556,7 @@ class Ros2Source : public Source {
     for (std::size_t k = 0; k < files_.size(); ++k)
       guard(files_[k], [&] {
         if (kinds_[k] == "mcap") {
-          Mcap m(files_[k]);
+          Mcap& m = mcap(k);
           std::vector<const Mcap::Entry*> order;
           for (const Mcap::Entry& e : m.entries)
             if (wanted(m.channels[e.channel].topic)) order.push_back(&e);
@@ -579,8 +582,15 @@ class Ros2Source : public Source {
       fail(Exit::data, file, "damaged ROS 2 bag: a length asks for more memory than there is");
     }
   }
+  // An MCAP file's index is made once (a pass that decompresses every chunk) and kept for
+  // the reads that follow (topics, then messages).
+  Mcap& mcap(std::size_t k) {
+    if (!mcaps_[k]) mcaps_[k] = std::make_unique<Mcap>(files_[k]);
+    return *mcaps_[k];
+  }
   std::string path_;
   std::vector<std::string> files_, kinds_;
+  std::vector<std::unique_ptr<Mcap>> mcaps_;
 };
 
 }  // namespace
