@@ -58,5 +58,13 @@ foreach(spec "h5;300" "pcd;1000" "text;3000" "log;3000")
 endforeach()
 # The PCD module is found through TEC_PLUGIN_DIR, set by the harness to this build's module.
 target_compile_definitions(fuzz_pcd PRIVATE TEC_FUZZ_PLUGIN_DIR="${PROJECT_BINARY_DIR}/lib/tec")
+# ROS 2 bags: tec's own MCAP/CDR reader, uncontained, so it explores with leak checks, from a
+# fixed seed (the three MCAP layouts of testdata/ros2 as seeds).
+set(tec_fuzzers fuzz_ply fuzz_h5 fuzz_text fuzz_pcd fuzz_json fuzz_urdf fuzz_log fuzz_config)
+if(TARGET tec_bag)
+  target_compile_options(tec_bag PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+  tec_fuzzer(ros2 tec_bag 512 -seed=1 -runs=20000)
+  list(APPEND tec_fuzzers fuzz_ros2)
+endif()
 # Every harness at once (cmake --build build-fuzz --target fuzzers): ctest runs them all.
-add_custom_target(fuzzers DEPENDS fuzz_ply fuzz_h5 fuzz_text fuzz_pcd fuzz_json fuzz_urdf fuzz_log fuzz_config)
+add_custom_target(fuzzers DEPENDS ${tec_fuzzers})

@@ -192,19 +192,13 @@ class Ros2Message : public Message {
 // lie in the data section, bare or inside chunks (compressed with zstd or lz4, or not).
 class Mcap {
  public:
-  explicit Mcap(const std::string& path) : path_(path) {
-    f_ = std::fopen(path.c_str(), "rb");
+  explicit Mcap(const std::string& path) : f_(std::fopen(path.c_str(), "rb")) {
     if (!f_) fail(Exit::no_input, path, std::string("cannot open: ") + std::strerror(errno));
     struct stat st {};
-    ::fstat(fileno(f_), &st);
+    ::fstat(fileno(f_.get()), &st);
     size_ = std::uint64_t(st.st_size);
-    index();
+    index();  // may throw: f_ closes itself
   }
-  ~Mcap() {
-    if (f_) std::fclose(f_);
-  }
-  Mcap(const Mcap&) = delete;
-  Mcap& operator=(const Mcap&) = delete;
 
   std::map<std::uint16_t, Channel> channels;
   struct Entry {
@@ -238,7 +232,7 @@ class Mcap {
   std::string read_at(std::uint64_t offset, std::uint64_t n) {
     if (offset > size_ || n > size_ - offset) throw Damaged("a record runs past the end of the file (truncated?)");
     std::string s(n, '\0');
-    if (::fseeko(f_, off_t(offset), SEEK_SET) != 0 || std::fread(s.data(), 1, n, f_) != n)
+    if (::fseeko(f_.get(), off_t(offset), SEEK_SET) != 0 || std::fread(s.data(), 1, n, f_.get()) != n)
       throw Damaged("cannot read " + std::to_string(n) + " bytes at " + std::to_string(offset));
     return s;
   }
@@ -390,8 +384,10 @@ class Mcap {
     }
   }
 
-  std::string path_;
-  std::FILE* f_ = nullptr;
+  struct Close {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+  };
+  std::unique_ptr<std::FILE, Close> f_;
   std::uint64_t size_ = 0;
   std::map<std::uint16_t, std::string> schemas_;
   std::vector<Chunk> chunks_;
