@@ -347,11 +347,12 @@ class Mcap {
     std::uint64_t at = 8;
     bool ended = false;
     while (!ended) {
-      if (size_ - at < 9) throw Damaged("the file ends inside the data section (truncated: no data end record)");
+      if (size_ - at < 9) throw Damaged("the file ends inside the data section (a recording cut off? 'mcap recover' rewrites what it holds)");
       const std::string rh = read_at(at, 9);
       const auto op = std::uint8_t(rh[0]);
       const auto len = little<std::uint64_t>(reinterpret_cast<const std::uint8_t*>(rh.data()) + 1);
-      if (len > size_ - at - 9) throw Damaged("a record at byte " + std::to_string(at) + " runs past the end of the file (truncated?)");
+      if (len > size_ - at - 9)
+        throw Damaged("a record at byte " + std::to_string(at) + " runs past the end of the file (a recording cut off? 'mcap recover' rewrites what it holds)");
       const std::uint64_t content = at + 9;
       switch (op) {
         case 0x03:
