@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <list>
 #include <map>
 #include <stdexcept>
 
@@ -209,21 +210,36 @@ class Mcap {
   };
   std::vector<Entry> entries;  // in file order
 
-  // The data of an entry (chunks are decompressed once, the last one kept).
+  // The data of an entry. Messages are visited in log-time order, which in a file whose chunks
+  // overlap in time (a writer that chunks per topic) alternates between chunks: the most
+  // recently used decompressed chunks are kept, up to kChunkCacheBytes (always at least one).
   const std::string& data(const Entry& e) {
     if (e.chunk < 0) {
       buffer_ = read_at(e.offset, e.size);
       return buffer_;
     }
-    if (e.chunk != cached_) {
-      chunk_bytes_ = decompress(chunks_[std::size_t(e.chunk)]);
-      cached_ = e.chunk;
+    auto hit = std::find_if(recent_.begin(), recent_.end(), [&](const auto& c) { return c.first == e.chunk; });
+    if (hit == recent_.end()) {
+      remember(e.chunk, decompress(chunks_[std::size_t(e.chunk)]));
+      hit = recent_.begin();
+    } else if (hit != recent_.begin()) {
+      recent_.splice(recent_.begin(), recent_, hit);
+      hit = recent_.begin();
     }
-    buffer_.assign(chunk_bytes_, e.offset, e.size);
+    buffer_.assign(hit->second, e.offset, e.size);
     return buffer_;
   }
 
  private:
+  void remember(std::int64_t chunk, std::string bytes) {
+    cached_bytes_ += bytes.size();
+    recent_.emplace_front(chunk, std::move(bytes));
+    while (recent_.size() > 1 && cached_bytes_ > kChunkCacheBytes) {
+      cached_bytes_ -= recent_.back().second.size();
+      recent_.pop_back();
+    }
+  }
+
   struct Chunk {
     std::uint64_t offset, size, uncompressed;  // of the compressed records
     std::string compression;
@@ -374,7 +390,9 @@ class Mcap {
           c.size = records_len;
           chunks_.push_back(c);
           const std::int64_t k = std::int64_t(chunks_.size() - 1);
-          records(decompress(c), k, 0);
+          std::string bytes = decompress(c);
+          records(bytes, k, 0);
+          remember(k, std::move(bytes));  // a bag under the cache's size is decompressed once
           break;
         }
         case 0x0F: ended = true; break;    // data end: the summary follows
@@ -392,8 +410,10 @@ class Mcap {
   std::uint64_t size_ = 0;
   std::map<std::uint16_t, std::string> schemas_;
   std::vector<Chunk> chunks_;
-  std::string buffer_, chunk_bytes_;
-  std::int64_t cached_ = -1;
+  static constexpr std::uint64_t kChunkCacheBytes = 256ull << 20;
+  std::string buffer_;
+  std::list<std::pair<std::int64_t, std::string>> recent_;  // decompressed chunks, most recent first
+  std::uint64_t cached_bytes_ = 0;
 };
 
 // ---- sqlite3 (rosbag2_storage_default_plugins): topics(id, name, type, serialization_format),
