@@ -21,6 +21,8 @@ import { createRequire } from "node:module";
 import fs from "node:fs";
 import path from "node:path";
 
+import { fullText } from "../tests/ros2/ros2_msgs.mjs";
+
 const PREFIX = process.env.ROS2FIX_PREFIX ?? "/tmp/ros2fix";
 const require = createRequire(path.join(PREFIX, "node_modules", "_anchor.js"));
 const mcap = require("@mcap/core");
@@ -37,106 +39,6 @@ const CHUNK_SIZE = 768 * 1024;  // rosbag2_storage_mcap default
 const ZSTD_LEVEL = 1;           // mcap C++ CompressionLevel::Default for zstd, rosbag2's default
 
 const VERSION = JSON.parse(fs.readFileSync(path.join(PREFIX, "node_modules", "@mcap", "core", "package.json"), "utf8")).version;
-
-// .msg texts as ROS 2 Jazzy ships them (the ones tests/ros2/make_fixtures.mjs uses).
-const MSG = {
-  "builtin_interfaces/Time": `# This message communicates ROS Time defined here:
-# https://design.ros2.org/articles/clock_and_time.html
-
-# The seconds component, valid over all int32 values.
-int32 sec
-
-# The nanoseconds component, valid in the range [0, 1e9), to be added to the seconds component.
-# e.g.
-# The time -1.7 seconds is represented as {sec: -2, nanosec: 3e8}
-# The time 1.7 seconds is represented as {sec: 1, nanosec: 7e8}
-uint32 nanosec
-`,
-  "std_msgs/Header": `# Standard metadata for higher-level stamped data types.
-# This is generally used to communicate timestamped data
-# in a particular coordinate frame.
-
-# Two-integer timestamp that is expressed as seconds and nanoseconds.
-builtin_interfaces/Time stamp
-
-# Transform frame with which this data is associated.
-string frame_id
-`,
-  "sensor_msgs/JointState": `# This is a message that holds data to describe the state of a set of torque controlled joints.
-#
-# The state of each joint (revolute or prismatic) is defined by:
-#  * the position of the joint (rad or m),
-#  * the velocity of the joint (rad/s or m/s) and
-#  * the effort that is applied in the joint (Nm or N).
-#
-# Each joint is uniquely identified by its name
-# The header specifies the time at which the joint states were recorded. All the joint states
-# in one message have to be recorded at the same time.
-#
-# This message consists of a multiple arrays, one for each part of the joint state.
-# The goal is to make each of the fields optional. When e.g. your joints have no
-# effort associated with them, you can leave the effort array empty.
-#
-# All arrays in this message should have the same size, or be empty.
-# This is the only way to uniquely associate the joint name with the correct
-# states.
-
-std_msgs/Header header
-
-string[] name
-float64[] position
-float64[] velocity
-float64[] effort
-`,
-  "geometry_msgs/WrenchStamped": `# A wrench with reference coordinate frame and timestamp
-std_msgs/Header header
-Wrench wrench
-`,
-  "geometry_msgs/Wrench": `# This represents force in free space, separated into
-# its linear and angular parts.
-Vector3  force
-Vector3  torque
-`,
-  "geometry_msgs/Vector3": `# This represents a vector in free space.
-
-# This is semantically different than a point.
-# A vector is always anchored at the origin.
-# When a trasform is applied to a vector only
-# the rotational component is applied.
-
-float64 x
-float64 y
-float64 z
-`,
-};
-
-// rosbag2_cpp LocalMessageDefinitionSource::get_full_text(): the root text, then each
-// dependency (sorted, depth first, each once) after a line of 80 '=' and "MSG: pkg/Name".
-const PRIMITIVES = new Set(["bool", "byte", "char", "float32", "float64", "int8", "uint8",
-  "int16", "uint16", "int32", "uint32", "int64", "uint64", "string"]);
-function deps(text, pkg) {
-  const out = new Set();
-  for (const m of text.matchAll(/(?:^|\n)\s*([a-zA-Z0-9_/]+)(?:\[[^\]]*\])?\s+/g)) {
-    if (PRIMITIVES.has(m[1])) continue;
-    out.add(m[1].includes("/") ? m[1] : `${pkg}/${m[1]}`);
-  }
-  return [...out].sort();
-}
-function fullText(ros1Type /* pkg/Name */) {
-  const seen = new Set();
-  const rec = (type) => {
-    const text = MSG[type];
-    if (text === undefined) throw new Error(`no ROS 2 definition for ${type}`);
-    let result = text;
-    for (const d of deps(text, type.split("/")[0])) {
-      if (seen.has(d)) continue;
-      seen.add(d);
-      result += "\n" + "=".repeat(80) + "\n" + `MSG: ${d}\n` + rec(d);
-    }
-    return result;
-  };
-  return rec(ros1Type);
-}
 
 class FileWritable {  // IWritable on a file descriptor, buffered
   #fd; #pos = 0n; #buf = []; #bufBytes = 0;
