@@ -533,7 +533,7 @@ std::vector<std::string> storage_files(const std::string& dir) {
 
 class Ros2Source : public Source {
  public:
-  explicit Ros2Source(const std::string& path) : path_(path) {
+  explicit Ros2Source(const std::string& path) {
     struct stat st {};
     if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) files_ = storage_files(path);
     else files_ = {path};
@@ -605,7 +605,6 @@ class Ros2Source : public Source {
     if (!mcaps_[k]) mcaps_[k] = std::make_unique<Mcap>(files_[k]);
     return *mcaps_[k];
   }
-  std::string path_;
   std::vector<std::string> files_, kinds_;
   std::vector<std::unique_ptr<Mcap>> mcaps_;
 };
