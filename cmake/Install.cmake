@@ -1,5 +1,6 @@
 # cmake --install: the tools, their data and manual pages, and the library for other programs:
-# headers, the static libraries, a CMake package (find_package(tec) → tec::tec) and tec.pc.
+# headers, the static libraries (one per floor), a CMake package (find_package(tec) → tec::tec,
+# or COMPONENTS laplace coverage ... → tec::laplace, tec::coverage) and pkg-config modules.
 # Everything is relative to the prefix, so an installed tree can be moved.
 # A page only for the tools this build made (tec-bag is optional).
 foreach(page IN LISTS TEC_TOOLS)
@@ -11,17 +12,66 @@ install(DIRECTORY share/tec DESTINATION ${CMAKE_INSTALL_DATADIR} PATTERN view EX
 
 install(DIRECTORY lib/tec DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
 install(FILES ${PROJECT_BINARY_DIR}/lib/generated/tec/core/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/tec/core)
-set(tec_exported tec tec_core tec_warnings tec_hdf5 tec_cholmod tec_stb tec_urdfdom tec_kdl)
+# Every floor but the ROS ones (tec-bag links Debian's ROS libraries by name): tec::core,
+# tec::laplace, tec::coverage, ... and tec::tec for all of them.
+get_property(tec_floors GLOBAL PROPERTY TEC_FLOORS)
+set(tec_exported tec tec_warnings tec_hdf5 tec_cholmod tec_stb tec_urdfdom tec_kdl)
+foreach(f IN LISTS tec_floors)
+  if(NOT f MATCHES "bag")
+    list(APPEND tec_exported tec_${f})
+  endif()
+endforeach()
 install(TARGETS ${tec_exported} EXPORT tecTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 set(tec_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/tec)
 install(EXPORT tecTargets NAMESPACE tec:: DESTINATION ${tec_cmake_dir})
+set(tec_floor_list "")
+set(tec_floor_deps "")
+foreach(f IN LISTS tec_floors)
+  if(NOT f MATCHES "bag")
+    get_property(below GLOBAL PROPERTY TEC_FLOOR_${f}_FLOORS)
+    string(APPEND tec_floor_list " ${f}")
+    string(APPEND tec_floor_deps "set(_tec_floor_${f} ${below})\n")
+  endif()
+endforeach()
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/tecConfig.cmake.in ${PROJECT_BINARY_DIR}/tecConfig.cmake INSTALL_DESTINATION ${tec_cmake_dir})
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/tecConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/tecConfig.cmake ${PROJECT_BINARY_DIR}/tecConfigVersion.cmake DESTINATION ${tec_cmake_dir})
 
-# pkg-config: the prefix is found from the .pc file's own place (${pcfiledir}), so it moves too.
+# pkg-config: one module per floor (tec-laplace links what the Laplacian needs and no more),
+# and tec for everything. The prefix is found from the .pc file's own place (${pcfiledir}), so
+# it moves too. What each floor adds beyond the floors it links:
 file(RELATIVE_PATH tec_pc_to_prefix /p/${CMAKE_INSTALL_LIBDIR}/pkgconfig /p)
-set(tec_pc_requires "eigen3 nlohmann_json CLI11 nanoflann hdf5-serial urdfdom orocos-kdl stb assimp cairo")
-configure_file(cmake/tec.pc.in ${PROJECT_BINARY_DIR}/tec.pc @ONLY)
-install(FILES ${PROJECT_BINARY_DIR}/tec.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+set(tec_pc_core_requires "eigen3 nlohmann_json")
+set(tec_pc_core_libs "-pthread")
+set(tec_pc_io_requires "hdf5-serial assimp")
+set(tec_pc_io_libs "-ldl")
+set(tec_pc_geometry_requires "nanoflann")
+set(tec_pc_target_requires "stb")
+set(tec_pc_robot_requires "urdfdom orocos-kdl")
+set(tec_pc_plot_requires "cairo")
+set(tec_pc_cli_requires "CLI11")
+set(tec_pc_spectral_libs "-lcholmod -lsuitesparseconfig -lopenblas")
+set(tec_pc_spectral_cflags "-I${CHOLMOD_INCLUDE_DIR}")
+foreach(floor geometry laplace spectral cli)  # OpenMP
+  string(APPEND tec_pc_${floor}_libs " -fopenmp")
+  string(APPEND tec_pc_${floor}_cflags " -fopenmp")
+endforeach()
+foreach(floor IN LISTS tec_floors)
+  if(floor MATCHES "bag")
+    continue()
+  endif()
+  get_property(floor_dir GLOBAL PROPERTY TEC_FLOOR_${floor}_DIR)
+  get_property(below GLOBAL PROPERTY TEC_FLOOR_${floor}_FLOORS)
+  set(floor_requires "")
+  foreach(b IN LISTS below)
+    string(APPEND floor_requires " tec-${b}")
+  endforeach()
+  string(STRIP "${floor_requires} ${tec_pc_${floor}_requires}" floor_requires)
+  string(STRIP "${tec_pc_${floor}_libs}" floor_libs)
+  string(STRIP "${tec_pc_${floor}_cflags}" floor_cflags)
+  configure_file(cmake/tec-floor.pc.in ${PROJECT_BINARY_DIR}/pkgconfig/tec-${floor}.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/pkgconfig/tec-${floor}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endforeach()
+configure_file(cmake/tec.pc.in ${PROJECT_BINARY_DIR}/pkgconfig/tec.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/pkgconfig/tec.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -6,8 +6,10 @@ set(TEC_FUZZ_SECONDS 30 CACHE STRING "How long each fuzz smoke test runs in ctes
 set(TEC_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined)
 # The libraries are compiled with coverage instrumentation too, so the fuzzer sees inside the
 # readers (libhdf5, assimp, PCL, urdfdom and CLI11's headers-only parts in tec are what they are).
-target_compile_options(tec_core PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
-target_compile_options(tec PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+get_property(tec_floors GLOBAL PROPERTY TEC_FLOORS)
+foreach(f IN LISTS tec_floors)
+  target_compile_options(tec_${f} PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+endforeach()
 if(TARGET tec_pcd)
   target_compile_options(tec_pcd PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
 endif()
@@ -32,7 +34,7 @@ function(tec_fuzzer name lib malloc_mb)
   set_tests_properties(fuzz.${name} PROPERTIES TIMEOUT ${TEC_FUZZ_TIMEOUT})
 endfunction()
 
-tec_fuzzer(ply tec_core 256 -seed=1 -runs=300000)
+tec_fuzzer(ply tec_io_base 256 -seed=1 -runs=300000)
 # Readers of the full library: HDF5 (file images), XYZ/CSV/OBJ/OFF/STL, PCD, JSON summaries,
 # URDF, replay logs, config files.
 # Where tec's own code is all there is to find (JSON, config files), ctest explores, from a
@@ -62,7 +64,6 @@ target_compile_definitions(fuzz_pcd PRIVATE TEC_FUZZ_PLUGIN_DIR="${PROJECT_BINAR
 # fixed seed (the three MCAP layouts of testdata/ros2 as seeds).
 set(tec_fuzzers fuzz_ply fuzz_h5 fuzz_text fuzz_pcd fuzz_json fuzz_urdf fuzz_log fuzz_config)
 if(TARGET tec_bag)
-  target_compile_options(tec_bag PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
   tec_fuzzer(ros2 tec_bag 512 -seed=1 -runs=20000)
   list(APPEND tec_fuzzers fuzz_ros2)
 endif()

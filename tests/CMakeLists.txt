@@ -27,6 +27,7 @@ add_executable(tec_unit_tests
   unit/test_cga.cpp
   unit/test_robot.cpp
   unit/test_controller.cpp
+  unit/test_commands.cpp
 )
 # Orocos KDL (found with the dependencies): an independent check of the robot kinematics.
 target_link_libraries(tec_unit_tests PRIVATE tec tec_warnings GTest::gtest_main PkgConfig::CAIRO ${orocos_kdl_LIBRARIES})
@@ -99,3 +100,11 @@ add_test(NAME install.relocated
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/install-test)
 set_tests_properties(install.relocated PROPERTIES TIMEOUT 600)
+
+# The floors (docs/architecture.md): no file includes a header of a floor its target does not
+# link (the same check runs at configure time), and the check itself catches one that does.
+add_test(NAME lint.floors COMMAND ${CMAKE_COMMAND} -DTEC_FLOOR_MANIFEST=${TEC_FLOOR_MANIFEST}
+                                  -DTEC_FLOOR_ROOT=${PROJECT_SOURCE_DIR}/lib -P ${PROJECT_SOURCE_DIR}/cmake/check_floors.cmake)
+add_test(NAME lint.floors_selftest COMMAND ${CMAKE_COMMAND} -DCHECK=${PROJECT_SOURCE_DIR}/cmake/check_floors.cmake
+                                           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/floors-selftest -P ${CMAKE_CURRENT_SOURCE_DIR}/lint/floors_selftest.cmake)
+set_tests_properties(lint.floors lint.floors_selftest PROPERTIES LABELS lint)

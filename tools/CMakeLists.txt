@@ -41,10 +41,10 @@ else()
   message(WARNING "npm and node not found: tec-view is not built (scripts/install-deps.sh installs them)")
 endif()
 
-# tec-bag: built when lib/ found Debian's ROS bag libraries (the tec_bag library).
+# tec-bag: built when lib/ found Debian's ROS bag libraries (the bag floor and its commands).
 if(TARGET tec_bag)
   add_executable(tec-bag tec-bag.cpp)
-  target_link_libraries(tec-bag PRIVATE tec_bag tec tec_warnings)
+  target_link_libraries(tec-bag PRIVATE tec_commands_bag tec_cli tec_warnings)
   install(TARGETS tec-bag RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   list(APPEND TEC_TOOLS tec-bag)
   set(TEC_TOOLS ${TEC_TOOLS} PARENT_SCOPE)

@@ -1,6 +1,6 @@
 // tec-bag: ROS 1 and ROS 2 bags into tec's files: what a bag holds, a replay log for tec-track replay,
-// a cloud for tec-laplace (lib/tec/bag/bag_tool does the work).
-#include "tec/bag/bag_tool.hpp"
+// a cloud for tec-laplace (lib/tec/commands/bag does the work).
+#include "tec/commands/bag.hpp"
 #include "tec/cli/tool.hpp"
 
 const char* const kBagHelp = "The bag: a ROS 1 .bag, a ROS 2 bag directory, or one .mcap/.db3 file (- for standard input: a single file)";
@@ -11,11 +11,11 @@ int main(int argc, char** argv) {
   app.require_subcommand(1, 1);
   app.fallthrough();
 
-  tec::bag::ListCommand lc;
+  tec::commands::ListCommand lc;
   CLI::App* list = app.add_subcommand("list", "Topics, types, message counts, rates and time span of a bag");
   list->add_option("bag", lc.bag, kBagHelp)->required()->type_name("BAG");
 
-  tec::bag::LogCommand g;
+  tec::commands::LogCommand g;
   CLI::App* log = app.add_subcommand("log", "A replay log (HDF5 /track) from joint states and wrenches");
   log->add_option("bag", g.bag, kBagHelp)->required()->type_name("BAG");
   log->add_option("-o,--output", g.output, "HDF5 log for tec-track replay")->required()->type_name("FILE");
@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   log->add_option("--tool", g.tool, "Sensor-to-tool offset X,Y,Z[,R,P,Y] recorded for tec-track replay");
   log->add_option("--object-pose", g.object_pose, "The cloud's pose in the base frame X,Y,Z[,R,P,Y] recorded for replay");
 
-  tec::bag::CloudCommand cc;
+  tec::commands::CloudCommand cc;
   CLI::App* cloud = app.add_subcommand("cloud", "A cloud (PLY, HDF5, ...) from sensor_msgs/PointCloud2 messages");
   cloud->add_option("bag", cc.bag, kBagHelp)->required()->type_name("BAG");
   cloud->add_option("-o,--output", cc.output, "Output cloud (format by extension; - for PLY on standard output)")
@@ -59,8 +59,8 @@ int main(int argc, char** argv) {
   tool.watch_output(g.output);
   tool.watch_output(cc.output);
   return tool.run(argc, argv, [&] {
-    if (list->parsed()) return tec::bag::run_list_command(lc, tool);
-    if (log->parsed()) return tec::bag::run_log_command(g, tool);
-    tec::bag::run_cloud_command(cc, tool);
+    if (list->parsed()) return tec::commands::run_list_command(lc, tool);
+    if (log->parsed()) return tec::commands::run_log_command(g, tool);
+    tec::commands::run_cloud_command(cc, tool);
   });
 }

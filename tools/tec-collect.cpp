@@ -1,11 +1,11 @@
 // tec-collect: many runs' JSON summaries into a results index, a table, or a figure. The options
-// are declared here; what they do is tec::eval::run_collect_command (lib/tec/eval/collect_tool).
+// are declared here; what they do is tec::commands::run_collect_command (lib/tec/commands/collect).
 #include "tec/cli/tool.hpp"
-#include "tec/eval/collect_tool.hpp"
+#include "tec/commands/collect.hpp"
 
 int main(int argc, char** argv) {
   tec::cli::Tool tool("tec-collect", "Collect the JSON summaries of many runs into a results index, a table or an x-y figure");
-  tec::eval::CollectCommand c;
+  tec::commands::CollectCommand c;
   auto& app = tool.app();
   app.add_option("inputs", c.inputs, "Summaries (--summary files) or folders searched for *.json (default: .)")->type_name("PATH");
   app.add_option("--index", c.index, "Write the results index (JSON: every run, its tool, output and summary); '-' = stdout")->type_name("FILE");
@@ -26,5 +26,5 @@ int main(int argc, char** argv) {
   app.add_option("--font-size", c.font_pt, "--plot: text size (pt)")->capture_default_str();
   app.add_option("--dpi", c.dpi, "--plot: pixels per inch of a PNG")->capture_default_str();
   for (std::string* out : {&c.index, &c.table, &c.plot}) tool.watch_output(*out);
-  return tool.run(argc, argv, [&] { tec::eval::run_collect_command(c, tool); });
+  return tool.run(argc, argv, [&] { tec::commands::run_collect_command(c, tool); });
 }

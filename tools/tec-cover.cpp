@@ -1,12 +1,12 @@
 // tec-cover: the paper's virtual coverage agents on a captured surface; streams the
 // trajectory, the surface normals the controller tracks, and the coverage metric. The options
-// are declared here; what they do is tec::coverage::run_cover_command (lib/tec/coverage/cover_tool).
+// are declared here; what they do is tec::commands::run_cover_command (lib/tec/commands/cover).
 #include "tec/cli/tool.hpp"
-#include "tec/coverage/cover_tool.hpp"
+#include "tec/commands/cover.hpp"
 
 int main(int argc, char** argv) {
   tec::cli::Tool tool("tec-cover", "Tactile ergodic coverage: virtual agents on the surface, the paper's loop");
-  tec::coverage::CoverCommand c;
+  tec::commands::CoverCommand c;
   tec::coverage::Options& o = c.o;
   auto& app = tool.app();
   app.add_option("input", c.input, "HDF5 with points, /laplacian, /eigs and /target (tec-laplace, tec-eigs, tec-target; '-' = stdin)")
@@ -83,6 +83,6 @@ int main(int argc, char** argv) {
   app.add_flag("--ascii", c.ascii, "Text PLY for --ply");
   tool.watch_output(c.ply);
   const auto given = [&](const std::string& name) { return app.count(name) > 0; };
-  tool.resolve_parameters([&] { return tec::coverage::effective_parameters(c, given); });
-  return tool.run(argc, argv, [&] { tec::coverage::run_cover_command(c, tool, given); });
+  tool.resolve_parameters([&] { return tec::commands::effective_parameters(c, given); });
+  return tool.run(argc, argv, [&] { tec::commands::run_cover_command(c, tool, given); });
 }

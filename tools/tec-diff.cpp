@@ -1,11 +1,11 @@
 // tec-diff: compare an output with its golden file, within tolerances. The options are declared
-// here; what they do is tec::diff::run_diff_command (lib/tec/diff/diff_tool).
+// here; what they do is tec::commands::run_diff_command (lib/tec/commands/diff).
 #include "tec/cli/tool.hpp"
-#include "tec/diff/diff_tool.hpp"
+#include "tec/commands/diff.hpp"
 
 int main(int argc, char** argv) {
   tec::cli::Tool tool("tec-diff", "Compare a file with its expected (golden) version, within tolerances");
-  tec::diff::DiffCommand c;
+  tec::commands::DiffCommand c;
   tec::diff::Options& opt = c.opt;
   auto& app = tool.app();
   app.add_option("actual", c.actual, "File produced by the run")->required()->type_name("FILE");
@@ -21,6 +21,6 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   int status = 0;
-  const int rc = tool.run(argc, argv, [&] { status = tec::diff::run_diff_command(c, tool); });
+  const int rc = tool.run(argc, argv, [&] { status = tec::commands::run_diff_command(c, tool); });
   return rc != 0 ? rc : status;
 }

@@ -1,11 +1,11 @@
 // tec-eigs: the first k generalized eigenpairs C φ = λ M φ of a file's Laplacian. The options
-// are declared here; what they do is tec::spectral::run_eigs_command (lib/tec/spectral/eigs_tool).
+// are declared here; what they do is tec::commands::run_eigs_command (lib/tec/commands/eigs).
 #include "tec/cli/tool.hpp"
-#include "tec/spectral/eigs_tool.hpp"
+#include "tec/commands/eigs.hpp"
 
 int main(int argc, char** argv) {
   tec::cli::Tool tool("tec-eigs", "The first k eigenpairs of a file's Laplacian (C phi = lambda M phi)");
-  tec::spectral::EigsCommand c;
+  tec::commands::EigsCommand c;
   tec::spectral::EigsOptions& o = c.o;
   auto& app = tool.app();
   app.add_option("input", c.input, "HDF5 with /laplacian (from tec-laplace; '-' = stdin)")->required()->type_name("FILE");
@@ -22,5 +22,5 @@ int main(int argc, char** argv) {
                  "orthogonality nears sqrt(eps)) or full (every step)")
       ->check(CLI::IsMember({"partial", "full"}))
       ->capture_default_str();
-  return tool.run(argc, argv, [&] { tec::spectral::run_eigs_command(c, tool); });
+  return tool.run(argc, argv, [&] { tec::commands::run_eigs_command(c, tool); });
 }

@@ -1,12 +1,12 @@
 // tec-eval: metrics of coverage runs, tables over groups of runs, and the figures of a paper.
-// The options are declared here; what they do is tec::eval::run_eval_command
-// (lib/tec/eval/eval_tool).
+// The options are declared here; what they do is tec::commands::run_eval_command
+// (lib/tec/commands/eval).
 #include "tec/cli/tool.hpp"
-#include "tec/eval/eval_tool.hpp"
+#include "tec/commands/eval.hpp"
 
 int main(int argc, char** argv) {
   tec::cli::Tool tool("tec-eval", "Metrics, tables and figures of coverage runs (tec-cover outputs)");
-  tec::eval::EvalCommand c;
+  tec::commands::EvalCommand c;
   auto& app = tool.app();
   app.add_option("runs", c.inputs, "tec-cover outputs (HDF5)")->required()->type_name("RUN.h5 ...");
   app.add_option("--metric", c.metric,
@@ -48,5 +48,5 @@ int main(int argc, char** argv) {
   app.add_option("--track-axis-plot", c.track_axis_plot, "--track: the tool axis's angle to the surface normal over time")->type_name("FILE");
   app.add_option("--track-distance-plot", c.track_distance_plot, "--track: the contact's distance to the agent over time")->type_name("FILE");
   for (std::string* out : {&c.csv, &c.table, &c.plot, &c.box, &c.render, &c.track_plot, &c.track_axis_plot, &c.track_distance_plot}) tool.watch_output(*out);
-  return tool.run(argc, argv, [&] { tec::eval::run_eval_command(c, tool); });
+  return tool.run(argc, argv, [&] { tec::commands::run_eval_command(c, tool); });
 }

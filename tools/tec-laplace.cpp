@@ -1,12 +1,12 @@
 // tec-laplace: the robust Laplacian (C, M) of a point cloud or mesh, written to HDF5. The
-// options are declared here; what they do is tec::laplace::run_laplace_command
-// (lib/tec/laplace/laplace_tool).
+// options are declared here; what they do is tec::commands::run_laplace_command
+// (lib/tec/commands/laplace).
 #include "tec/cli/tool.hpp"
-#include "tec/laplace/laplace_tool.hpp"
+#include "tec/commands/laplace.hpp"
 
 int main(int argc, char** argv) {
   tec::cli::Tool tool("tec-laplace", "The robust Laplacian (weak Laplacian C, lumped mass M) of a point cloud or mesh");
-  tec::laplace::LaplaceCommand c;
+  tec::commands::LaplaceCommand c;
   tec::laplace::Options& o = c.o;
   auto& app = tool.app();
   app.add_option("input", c.input, "Cloud or mesh (PLY, HDF5, PCD, XYZ/CSV, OBJ, STL, OFF, glTF; '-' = stdin)")
@@ -32,5 +32,5 @@ int main(int argc, char** argv) {
   app.add_option("--eigs", c.eigs, "Also compute the first K eigenpairs into /eigs (as tec-eigs -k K)")
       ->check(CLI::NonNegativeNumber)->type_name("K");
   tool.watch_output(c.ply);
-  return tool.run(argc, argv, [&] { tec::laplace::run_laplace_command(c, tool); });
+  return tool.run(argc, argv, [&] { tec::commands::run_laplace_command(c, tool); });
 }

@@ -1,11 +1,11 @@
 // tec-synth: surfaces with known geometry, captured like an RGB-D camera would. The options are
-// declared here; what they do is tec::synth::run_synth_command (lib/tec/synth/synth_tool).
+// declared here; what they do is tec::commands::run_synth_command (lib/tec/commands/synth).
 #include "tec/cli/tool.hpp"
-#include "tec/synth/synth_tool.hpp"
+#include "tec/commands/synth.hpp"
 
 int main(int argc, char** argv) {
   tec::cli::Tool tool("tec-synth", "Generate point clouds of surfaces with known geometry and painted targets");
-  tec::synth::SynthCommand c;
+  tec::commands::SynthCommand c;
   tec::synth::Options& o = c.o;
   auto& app = tool.app();
   tool.add_output(c.output, "Output cloud (.ply, .h5, .pcd, .xyz, .csv; '-' = PLY on stdout)");
@@ -33,5 +33,5 @@ int main(int argc, char** argv) {
   app.add_option("--format", c.format, "Output format, overriding the extension: ply | h5 | pcd | xyz | csv");
   app.add_flag("--ascii", c.ascii, "Text PLY / PCD instead of binary");
   app.add_option("--eigenvalues", c.eigenvalues, "Analytic eigenvalues listed in the JSON summary")->capture_default_str();
-  return tool.run(argc, argv, [&] { tec::synth::run_synth_command(c, tool); });
+  return tool.run(argc, argv, [&] { tec::commands::run_synth_command(c, tool); });
 }

@@ -1,15 +1,15 @@
 // tec-target: the coverage target p on a cloud's points, from colour, data, a projected mask
 // image, shapes, or a new capture (the closed loop), written to /target. The options are
-// declared here; what they do is tec::target::run_target_command (lib/tec/target/target_tool).
+// declared here; what they do is tec::commands::run_target_command (lib/tec/commands/target).
 #include <algorithm>
 #include <map>
 
 #include "tec/cli/tool.hpp"
-#include "tec/target/target_tool.hpp"
+#include "tec/commands/target.hpp"
 
 int main(int argc, char** argv) {
   tec::cli::Tool tool("tec-target", "The coverage target p on a cloud's points (/target/p, sums to 1)");
-  tec::target::TargetCommand c;
+  tec::commands::TargetCommand c;
   tec::target::BuildOptions& o = c.o;
   auto& app = tool.app();
   app.add_option("input", c.input, "Cloud the target lives on: HDF5 from tec-laplace/tec-eigs, or PLY, PCD, …; '-' = stdin")
@@ -75,6 +75,6 @@ int main(int argc, char** argv) {
       }
       o.sources.push_back({kinds[k - 1], values[k - 1][next[opt]++]});
     }
-    tec::target::run_target_command(c, tool);
+    tec::commands::run_target_command(c, tool);
   });
 }

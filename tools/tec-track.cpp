@@ -1,14 +1,14 @@
 // tec-track: the paper's contact controller, replayed offline against a robot's log, or
-// simulated pressing a sponge. Options here; the commands are lib/tec/robot/track_tool.
+// simulated pressing a sponge. Options here; the commands are lib/tec/commands/track.
 #include "tec/cli/tool.hpp"
-#include "tec/robot/track_tool.hpp"
+#include "tec/commands/track.hpp"
 
 int main(int argc, char** argv) {
   tec::cli::Tool tool("tec-track", "The paper's geometric-algebra contact controller on a robot arm");
   auto& app = tool.app();
   app.require_subcommand(1, 1);
   app.fallthrough();  // the common options (--json, --quiet, ...) also after the subcommand
-  tec::robot::ReplayCommand rc;
+  tec::commands::ReplayCommand rc;
   CLI::App* rep = app.add_subcommand("replay", "Replay the controller against a robot's log (offline)");
   rep->add_option("--log", rc.log, "Robot log: CSV with a header, or HDF5 /track")->required()->type_name("FILE");
   rep->add_option("--cover", rc.cover, "tec-cover output: the target line per step (/cover/projected, /cover/normal)")->type_name("FILE");
@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
       ->check(tec::cli::non_negative())->capture_default_str();
   tool.watch_output(rc.output);
   // simulate: the arm in contact, closed loop.
-  tec::robot::SimulateCommand sc;
+  tec::commands::SimulateCommand sc;
   CLI::App* sim = app.add_subcommand("simulate", "Simulate the arm pressing a sponge while following a coverage run");
   sim->add_option("--cover", sc.cover, "tec-cover output: the surface (its points) and the agent's lines")->required()->type_name("FILE");
   sim->add_option("-o,--output", sc.output, "HDF5 log in replay's format, plus the true contact")->required()->type_name("FILE");
@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"surface", "cover"}))->capture_default_str();
   tool.watch_output(sc.output);
   return tool.run(argc, argv, [&] {
-    if (sim->parsed()) tec::robot::run_simulate_command(sc, tool);
-    else tec::robot::run_replay_command(rc, tool);
+    if (sim->parsed()) tec::commands::run_simulate_command(sc, tool);
+    else tec::commands::run_replay_command(rc, tool);
   });
 }

@@ -21,7 +21,7 @@
 #include "tec/io/cloud_io.hpp"
 #include "tec/io/h5.hpp"
 #include "tec/robot/robot.hpp"
-#include "tec/robot/track_tool.hpp"
+#include "tec/robot/robot.hpp"
 
 using nlohmann::json;
 

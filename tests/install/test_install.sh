@@ -48,18 +48,29 @@ fi
 # The help names the installed robot, not the build machine's paths.
 "$b/tec-track" simulate --help | grep -q "$p/share/tec/robots/panda.urdf" || fail "--help does not show the moved robot path"
 
-# find_package(tec) from the moved prefix.
-cmake -S "$src/tests/install/consumer" -B cmake-consumer -DCMAKE_PREFIX_PATH="$p" -DCMAKE_BUILD_TYPE=Release >cmake-consumer.log 2>&1 ||
-  { cat cmake-consumer.log; fail "find_package(tec) failed"; }
+# find_package(tec COMPONENTS laplace spectral coverage) from the moved prefix: builds without
+# CLI11 or Cairo (CLI11 is made unfindable; neither is on the link line or among the libraries
+# the program loads).
+cmake -S "$src/tests/install/consumer" -B cmake-consumer -DCMAKE_PREFIX_PATH="$p" -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_DISABLE_FIND_PACKAGE_CLI11=ON >cmake-consumer.log 2>&1 ||
+  { cat cmake-consumer.log; fail "find_package(tec COMPONENTS laplace spectral coverage) failed"; }
 cmake --build cmake-consumer >>cmake-consumer.log 2>&1 || { cat cmake-consumer.log; fail "the find_package consumer did not build"; }
-./cmake-consumer/consumer || fail "the find_package consumer gave a wrong Laplacian"
+link=cmake-consumer/CMakeFiles/consumer.dir/link.txt
+grep -q "libtec_coverage.a" "$link" || fail "the consumer's link line has no tec_coverage: $(cat "$link")"
+! grep -qiE "cairo|CLI11|libtec_plot|libtec_cli|libtec_commands" "$link" || fail "the consumer links more than its floors: $(cat "$link")"
+! ldd ./cmake-consumer/consumer | grep -qi cairo || fail "the consumer loads Cairo"
+./cmake-consumer/consumer || fail "the find_package consumer gave a wrong Laplacian, spectrum or coverage"
 
-# pkg-config from the moved prefix.
+# pkg-config from the moved prefix: the three floors' modules, then the whole library (tec).
 PKG_CONFIG_PATH=$p/lib/pkgconfig
 export PKG_CONFIG_PATH
 [ "$(pkg-config --modversion tec)" = "$("$b/tec-info" --version | awk '{print $NF}')" ] || fail "tec.pc's version is not the tools'"
-# shellcheck disable=SC2046
-c++ -std=c++17 -O1 -o pc-consumer "$src/tests/install/consumer/main.cpp" $(pkg-config --cflags --libs tec) ||
-  fail "the pkg-config consumer did not build"
-./pc-consumer || fail "the pkg-config consumer gave a wrong Laplacian"
+! pkg-config --libs tec-laplace tec-spectral tec-coverage | grep -qiE "cairo|CLI11|tec_plot" ||
+  fail "tec-coverage.pc asks for more than its floors: $(pkg-config --libs tec-coverage)"
+for modules in "tec-laplace tec-spectral tec-coverage" tec; do
+  # shellcheck disable=SC2046,SC2086
+  c++ -std=c++17 -O1 -o pc-consumer "$src/tests/install/consumer/main.cpp" $(pkg-config --cflags --libs $modules) ||
+    fail "the pkg-config consumer ($modules) did not build"
+  ./pc-consumer || fail "the pkg-config consumer ($modules) gave a wrong result"
+done
 echo "test_install: ok"

@@ -3,7 +3,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "tec/core/random.hpp"
-#include "tec/coverage/cga.hpp"
+#include "tec/coverage/tangent_sphere.hpp"
 #include "tec/coverage/cover.hpp"
 #include "tec/coverage/smc.hpp"
 #include "tec/coverage/steer.hpp"

@@ -7,7 +7,7 @@
 
 #include "tec/eval/aggregate.hpp"
 #include "tec/eval/metrics.hpp"
-#include "tec/eval/plot.hpp"
+#include "tec/plot/figures.hpp"
 #include "tec/eval/table.hpp"
 #include "tec/io/bytes.hpp"
 #include "test_util.hpp"
@@ -194,9 +194,9 @@ TEST(Eval, TablesOfGroups) {
 
 TEST(Eval, FiguresDecodeAndARedTargetRendersRed) {
   TempDir d;
-  eval::LineSet s{"a", {Eigen::Vector3d(1, 0.5, 0.2), Eigen::Vector3d(1, 0.6, 0.3)}, Eigen::Vector3d(1, 0.55, 0.25),
+  plot::LineSet s{"a", {Eigen::Vector3d(1, 0.5, 0.2), Eigen::Vector3d(1, 0.6, 0.3)}, Eigen::Vector3d(1, 0.55, 0.25),
                   Eigen::Vector3d(0, 0.05, 0.05)};
-  eval::plot_metric(d / "m.png", {s}, 1.0, "eps", "t");
+  plot::plot_metric(d / "m.png", {s}, 1.0, "eps", "t");
   cairo_surface_t* png = cairo_image_surface_create_from_png((d / "m.png").c_str());
   ASSERT_EQ(cairo_surface_status(png), CAIRO_STATUS_SUCCESS);
   // One column, 3.5 × 2.5 in, at 300 dpi.
@@ -204,7 +204,7 @@ TEST(Eval, FiguresDecodeAndARedTargetRendersRed) {
   EXPECT_EQ(cairo_image_surface_get_height(png), 750);
   EXPECT_EQ(cairo_image_surface_get_format(png), CAIRO_FORMAT_RGB24);
   cairo_surface_destroy(png);
-  eval::plot_boxes(d / "b.svg", {{"5", {1, 2, 3}}, {"10", {2, 3, 9}}}, "alpha", "eps", "t");
+  plot::plot_boxes(d / "b.svg", {{"5", {1, 2, 3}}, {"10", {2, 3, 9}}}, "alpha", "eps", "t");
   const std::string svg = io::read_all(d / "b.svg");
   EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
   EXPECT_NE(svg.find("</svg>"), std::string::npos);
@@ -215,11 +215,11 @@ TEST(Eval, FiguresDecodeAndARedTargetRendersRed) {
     p.row(i) << 0.005 * (i % 20), 0.005 * (i / 20), 0;
     value[i] = i % 20 >= 15 ? 1.0 : 0.0;
   }
-  eval::Render r;
+  plot::Render r;
   r.view = Eigen::Vector3d(0, 0, -1);
   r.up = Eigen::Vector3d(0, 1, 0);
   r.colormap = "grey-red";
-  eval::render_cloud(d / "r.png", p, value, {}, r);
+  plot::render_cloud(d / "r.png", p, value, {}, r);
   cairo_surface_t* img = cairo_image_surface_create_from_png((d / "r.png").c_str());
   ASSERT_EQ(cairo_surface_status(img), CAIRO_STATUS_SUCCESS);
   cairo_surface_flush(img);
@@ -241,6 +241,6 @@ TEST(Eval, FiguresDecodeAndARedTargetRendersRed) {
   EXPECT_NEAR(grey[0], grey[2], 3);
   EXPECT_NEAR(grey[0], 191 * 0.92, 10);
   cairo_surface_destroy(img);
-  expect_error([&] { eval::plot_metric(d / "m.jpg", {s}, 1, "", ""); }, Exit::usage, "figures are .png, .pdf or .svg");
-  expect_error([] { eval::colormap("rainbow", 0.5); }, Exit::usage, "unknown colour map");
+  expect_error([&] { plot::plot_metric(d / "m.jpg", {s}, 1, "", ""); }, Exit::usage, "figures are .png, .pdf or .svg");
+  expect_error([] { plot::colormap("rainbow", 0.5); }, Exit::usage, "unknown colour map");
 }

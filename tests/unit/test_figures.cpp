@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "tec/eval/plot.hpp"
+#include "tec/plot/figures.hpp"
 #include "tec/io/bytes.hpp"
 #include "test_util.hpp"
 
@@ -52,7 +52,7 @@ std::string pdf_text(const std::string& pdf) {
   return all;
 }
 
-eval::LineSet line(const std::string& label, const std::function<double(int)>& f, int n = 100) {
+plot::LineSet line(const std::string& label, const std::function<double(int)>& f, int n = 100) {
   Eigen::VectorXd v(n);
   for (int t = 0; t < n; ++t) v[t] = f(t);
   return {label, {}, v, Eigen::VectorXd::Zero(n)};
@@ -61,37 +61,37 @@ eval::LineSet line(const std::string& label, const std::function<double(int)>& f
 }  // namespace
 
 TEST(Figures, SizeParsesUnitsAndRefusesNonsense) {
-  const eval::FigureStyle a = eval::FigureStyle::parse("8.8,6cm", 9, 600);
+  const plot::FigureStyle a = plot::FigureStyle::parse("8.8,6cm", 9, 600);
   EXPECT_NEAR(a.width_pt, 8.8 / 2.54 * 72, 1e-9);
   EXPECT_NEAR(a.height_pt, 6 / 2.54 * 72, 1e-9);
   EXPECT_EQ(a.font_pt, 9);
-  EXPECT_EQ(eval::FigureStyle::parse("3.5,2", 8, 300).width_pt, 252);  // inches by default
-  EXPECT_EQ(eval::FigureStyle::parse("", 8, 300).width_pt, 252);
-  expect_error([] { eval::FigureStyle::parse("3.5", 8, 300); }, Exit::usage, "want W,H with a unit");
-  expect_error([] { eval::FigureStyle::parse("3.5,2ft", 8, 300); }, Exit::usage, "want W,H");
-  expect_error([] { eval::FigureStyle::parse("0.1,2in", 8, 300); }, Exit::usage, "0.5 to 200 inches");
-  expect_error([] { eval::FigureStyle::parse("3,2in", -1, 300); }, Exit::usage, "--font-size");
+  EXPECT_EQ(plot::FigureStyle::parse("3.5,2", 8, 300).width_pt, 252);  // inches by default
+  EXPECT_EQ(plot::FigureStyle::parse("", 8, 300).width_pt, 252);
+  expect_error([] { plot::FigureStyle::parse("3.5", 8, 300); }, Exit::usage, "want W,H with a unit");
+  expect_error([] { plot::FigureStyle::parse("3.5,2ft", 8, 300); }, Exit::usage, "want W,H");
+  expect_error([] { plot::FigureStyle::parse("0.1,2in", 8, 300); }, Exit::usage, "0.5 to 200 inches");
+  expect_error([] { plot::FigureStyle::parse("3,2in", -1, 300); }, Exit::usage, "--font-size");
 }
 
 TEST(Figures, LabelsAreShownInTheirNotation) {
-  const std::string sub(1, eval::kSub);
-  EXPECT_EQ(eval::display_label("epsilon_p"), "ε" + sub + "p");
-  EXPECT_EQ(eval::display_label("epsilon_p over time"), "ε" + sub + "p over time");
-  EXPECT_EQ(eval::display_label("force_error_n.rms"), "force_error_n.rms");  // a key's own underscores
-  EXPECT_EQ(eval::display_label("time (us)"), "time (µs)");
-  EXPECT_EQ(eval::display_label("status"), "status");  // whole words only
-  EXPECT_EQ(eval::display_label("tag=diffusion"), "diffusion");
-  EXPECT_EQ(eval::display_label("alpha=0.5,n_M=100"), "α = 0.5, n" + sub + "M = 100");
-  EXPECT_EQ(eval::display_label("all (n = 3)"), "all (n = 3)");
-  EXPECT_EQ(eval::display_label("r_a = 0.0075 m"), "r" + sub + "a = 0.0075 m");  // not "\x01a", one hex escape
-  EXPECT_EQ(eval::display_label("heat=spectral modes=25"), "heat = spectral, modes = 25");  // tec-collect's series
+  const std::string sub(1, plot::kSub);
+  EXPECT_EQ(plot::display_label("epsilon_p"), "ε" + sub + "p");
+  EXPECT_EQ(plot::display_label("epsilon_p over time"), "ε" + sub + "p over time");
+  EXPECT_EQ(plot::display_label("force_error_n.rms"), "force_error_n.rms");  // a key's own underscores
+  EXPECT_EQ(plot::display_label("time (us)"), "time (µs)");
+  EXPECT_EQ(plot::display_label("status"), "status");  // whole words only
+  EXPECT_EQ(plot::display_label("tag=diffusion"), "diffusion");
+  EXPECT_EQ(plot::display_label("alpha=0.5,n_M=100"), "α = 0.5, n" + sub + "M = 100");
+  EXPECT_EQ(plot::display_label("all (n = 3)"), "all (n = 3)");
+  EXPECT_EQ(plot::display_label("r_a = 0.0075 m"), "r" + sub + "a = 0.0075 m");  // not "\x01a", one hex escape
+  EXPECT_EQ(plot::display_label("heat=spectral modes=25"), "heat = spectral, modes = 25");  // tec-collect's series
 }
 
 TEST(Figures, PdfHasExtractableUnicodeTextAtTheRequestedSize) {
   if (!have_pdftotext()) GTEST_SKIP() << "pdftotext (poppler-utils) not installed";
   TempDir d;
-  eval::FigureStyle style = eval::FigureStyle::parse("3.5,2.5in", 10, 300);
-  eval::plot_metric(d / "m.pdf", {line("alpha=0.5", [](int t) { return 1.0 / (1 + 0.1 * t); })}, 1.0, "epsilon_p",
+  plot::FigureStyle style = plot::FigureStyle::parse("3.5,2.5in", 10, 300);
+  plot::plot_metric(d / "m.pdf", {line("alpha=0.5", [](int t) { return 1.0 / (1 + 0.1 * t); })}, 1.0, "epsilon_p",
                     "coverage", style);
   const std::vector<Word> words = pdf_words(d / "m.pdf");
   ASSERT_FALSE(words.empty());
@@ -113,7 +113,7 @@ TEST(Figures, PdfHasExtractableUnicodeTextAtTheRequestedSize) {
   const std::string html = run("pdftotext -bbox '" + d / "m.pdf" + "' - 2>/dev/null");
   EXPECT_NE(html.find("<page width=\"252.000000\" height=\"180.000000\">"), std::string::npos) << html.substr(0, 600);
   // And the same bytes every time (no creation date).
-  eval::plot_metric(d / "n.pdf", {line("alpha=0.5", [](int t) { return 1.0 / (1 + 0.1 * t); })}, 1.0, "epsilon_p",
+  plot::plot_metric(d / "n.pdf", {line("alpha=0.5", [](int t) { return 1.0 / (1 + 0.1 * t); })}, 1.0, "epsilon_p",
                     "coverage", style);
   EXPECT_EQ(io::read_all(d / "m.pdf"), io::read_all(d / "n.pdf"));
 }
@@ -121,8 +121,8 @@ TEST(Figures, PdfHasExtractableUnicodeTextAtTheRequestedSize) {
 TEST(Figures, LogAxesAreLabelledInPowersOfTen) {
   if (!have_pdftotext()) GTEST_SKIP() << "pdftotext (poppler-utils) not installed";
   TempDir d;
-  eval::XYLine l{"eigs", {1e3, 1e4, 1e5, 1e6}, {0.01, 0.3, 4, 90}};
-  eval::plot_xy(d / "x.pdf", {l}, {"n_P", "time (s)", "", true, true});
+  plot::XYLine l{"eigs", {1e3, 1e4, 1e5, 1e6}, {0.01, 0.3, 4, 90}};
+  plot::plot_xy(d / "x.pdf", {l}, {"n_P", "time (s)", "", true, true});
   const std::string all = pdf_text(d / "x.pdf");
   EXPECT_EQ(all.find("e+"), std::string::npos) << all;
   EXPECT_EQ(all.find("1000 "), std::string::npos) << all;
@@ -131,8 +131,8 @@ TEST(Figures, LogAxesAreLabelledInPowersOfTen) {
   EXPECT_NE(all.find("n"), std::string::npos);
   // Within about a decade (one power of ten or none inside): the 2s and 5s are labelled, as
   // plain numbers, never "5e+03".
-  eval::XYLine p{"plate", {2429, 6228, 7235, 7672}, {60, 300, 450, 700}};
-  eval::plot_xy(d / "p.pdf", {p}, {"n_P", "time (us)", "", true, true});
+  plot::XYLine p{"plate", {2429, 6228, 7235, 7672}, {60, 300, 450, 700}};
+  plot::plot_xy(d / "p.pdf", {p}, {"n_P", "time (us)", "", true, true});
   const std::string narrow = pdf_text(d / "p.pdf");
   EXPECT_EQ(narrow.find("e+"), std::string::npos) << narrow;
   EXPECT_NE(narrow.find("5000 "), std::string::npos) << narrow;
@@ -144,13 +144,13 @@ TEST(Figures, LogAxesAreLabelledInPowersOfTen) {
 // The legend goes where no curve is: drawn without it (its place kept), the box is blank.
 TEST(Figures, TheLegendCoversNoCurve) {
   TempDir d;
-  eval::FigureStyle style;
+  plot::FigureStyle style;
   style.legend = false;
   // Falling curves fill the upper left and lower right; one rises into the upper right.
-  const std::vector<eval::LineSet> sets = {line("falling", [](int t) { return 1.0 - 0.01 * t; }),
+  const std::vector<plot::LineSet> sets = {line("falling", [](int t) { return 1.0 - 0.01 * t; }),
                                            line("rising", [](int t) { return 0.2 + 0.008 * t; }),
                                            line("flat", [](int) { return 0.05; })};
-  const eval::FigureLayout L = eval::plot_metric(d / "m.png", sets, 1.0, "y", "", style);
+  const plot::FigureLayout L = plot::plot_metric(d / "m.png", sets, 1.0, "y", "", style);
   ASSERT_GT(L.legend.w, 0);
   EXPECT_NE(L.legend_place, "upper right");  // that corner has the rising curve's end
   cairo_surface_t* img = cairo_image_surface_create_from_png((d / "m.png").c_str());
@@ -166,19 +166,19 @@ TEST(Figures, TheLegendCoversNoCurve) {
   cairo_surface_destroy(img);
   EXPECT_EQ(coloured, 0) << "the legend's box at " << L.legend.x << "," << L.legend.y << " (" << L.legend_place << ")";
   // Curves in every corner: the legend moves out of the plot, to the right of it.
-  const std::vector<eval::LineSet> busy = {line("a", [](int t) { return std::abs(std::sin(0.3 * t)); }),
+  const std::vector<plot::LineSet> busy = {line("a", [](int t) { return std::abs(std::sin(0.3 * t)); }),
                                            line("b", [](int t) { return std::abs(std::cos(0.3 * t)); })};
-  const eval::FigureLayout B = eval::plot_metric(d / "b.png", busy, 1.0, "y", "", style);
+  const plot::FigureLayout B = plot::plot_metric(d / "b.png", busy, 1.0, "y", "", style);
   EXPECT_EQ(B.legend_place, "outside right");
   EXPECT_GE(B.legend.x, B.plot.x + B.plot.w);
   // Long labels on a narrow page: at the right the plot would keep under 55 % of the width, so
   // the legend goes under the x label, in columns, and the plot keeps the width.
-  eval::FigureStyle narrow = eval::FigureStyle::parse("2.5,2.5in", 8, 150);
+  plot::FigureStyle narrow = plot::FigureStyle::parse("2.5,2.5in", 8, 150);
   narrow.legend = false;
-  std::vector<eval::LineSet> many;
+  std::vector<plot::LineSet> many;
   for (int j = 0; j < 5; ++j)
     many.push_back(line("heat=spectral modes=" + std::to_string(25 << j), [j](int t) { return std::abs(std::sin(0.3 * t + j)); }));
-  const eval::FigureLayout N = eval::plot_metric(d / "n.png", many, 1.0, "y", "", narrow);
+  const plot::FigureLayout N = plot::plot_metric(d / "n.png", many, 1.0, "y", "", narrow);
   EXPECT_EQ(N.legend_place, "below");
   EXPECT_GT(N.plot.w, 0.55 * 180);
   EXPECT_GT(N.legend.y, N.plot.y + N.plot.h + 8);  // under the tick labels and the x label
@@ -211,13 +211,13 @@ std::vector<Eigen::Vector3d> ring(double side) {
 }
 
 // The darkest pixel along the ring's projection (0 black … 255 white).
-int darkest_on_ring(const std::string& png, const eval::Render& r) {
+int darkest_on_ring(const std::string& png, const plot::Render& r) {
   cairo_surface_t* img = cairo_image_surface_create_from_png(png.c_str());
   cairo_surface_flush(img);
   const unsigned char* px = cairo_image_surface_get_data(img);
   const int stride = cairo_image_surface_get_stride(img);
   // The sphere's disk: the page left of the colour bar, centred; 1 m on the page = scale points.
-  const eval::FigureStyle& st = r.style;
+  const plot::FigureStyle& st = r.style;
   const double font = st.font_pt, bar = 6.5 * font, margin = 1.2 * font, top = margin;
   const double scale = std::min((st.width_pt - bar - 2 * margin) / 0.1, (st.height_pt - top - margin) / 0.1);
   const double cx = (st.width_pt - bar) / 2, cy = top + (st.height_pt - top - margin) / 2, k = st.dpi / 72;
@@ -237,12 +237,12 @@ TEST(Figures, APathBehindTheSurfaceIsNotDrawnOverIt) {
   TempDir d;
   const Points p = sphere(4000);
   const Eigen::VectorXd value = Eigen::VectorXd::Zero(p.rows());
-  eval::Render r;
+  plot::Render r;
   r.view = Eigen::Vector3d(0, 0, -1);
   r.up = Eigen::Vector3d(0, 1, 0);
   r.colormap = "grey-red";
-  eval::render_cloud(d / "near.png", p, value, ring(+1), r);
-  eval::render_cloud(d / "far.png", p, value, ring(-1), r);
+  plot::render_cloud(d / "near.png", p, value, ring(+1), r);
+  plot::render_cloud(d / "far.png", p, value, ring(-1), r);
   EXPECT_LT(darkest_on_ring(d / "near.png", r), 40);  // the front ring: a dark line
   // The back ring (and its start and end markers): the grey surface, at most a faint trace.
   EXPECT_GT(darkest_on_ring(d / "far.png", r), 70);
@@ -254,10 +254,10 @@ TEST(Figures, TheColourBarHasItsLabelAndTicks) {
   const Points p = sphere(800);
   Eigen::VectorXd value(p.rows());
   for (Eigen::Index i = 0; i < p.rows(); ++i) value[i] = p(i, 0) * 20;  // -1 … 1
-  eval::Render r;
+  plot::Render r;
   r.label = "potential u";
   r.colormap = "coolwarm";
-  eval::render_cloud(d / "r.pdf", p, value, {}, r);
+  plot::render_cloud(d / "r.pdf", p, value, {}, r);
   const std::string all = pdf_text(d / "r.pdf");
   EXPECT_NE(all.find("potential u"), std::string::npos) << all;
   EXPECT_NE(all.find("0.0 "), std::string::npos) << all;   // centred at 0: a tick there
@@ -266,25 +266,25 @@ TEST(Figures, TheColourBarHasItsLabelAndTicks) {
 }
 
 TEST(Figures, ViewFromAzimuthAndElevation) {
-  eval::Render r;
-  eval::set_view(r, "0,90");  // from straight above: looking down −z
+  plot::Render r;
+  plot::set_view(r, "0,90");  // from straight above: looking down −z
   EXPECT_TRUE(r.view.isApprox(Eigen::Vector3d(0, 0, -1), 1e-12));
-  eval::set_view(r, "90,0");  // from +y, level
+  plot::set_view(r, "90,0");  // from +y, level
   EXPECT_TRUE(r.view.isApprox(Eigen::Vector3d(0, -1, 0), 1e-12));
   EXPECT_TRUE(r.up.isApprox(Eigen::Vector3d(0, 0, 1), 1e-12));
-  eval::set_view(r, "1,2,3");
+  plot::set_view(r, "1,2,3");
   EXPECT_TRUE(r.view.isApprox(Eigen::Vector3d(1, 2, 3), 1e-12));
-  expect_error([&] { eval::set_view(r, "10,95"); }, Exit::usage, "elevation must be within [-90, 90]");
-  expect_error([&] { eval::set_view(r, "a,b"); }, Exit::usage, "--view 'a,b': 'a' is not a number");
-  expect_error([&] { eval::set_view(r, "0,0,0"); }, Exit::usage, "the direction is zero");
-  expect_error([&] { eval::set_view(r, "1,2,3,4"); }, Exit::usage, "want X,Y,Z");
-  expect_error([&] { eval::set_view(r, "1,,3"); }, Exit::usage, "'' is not a number");
+  expect_error([&] { plot::set_view(r, "10,95"); }, Exit::usage, "elevation must be within [-90, 90]");
+  expect_error([&] { plot::set_view(r, "a,b"); }, Exit::usage, "--view 'a,b': 'a' is not a number");
+  expect_error([&] { plot::set_view(r, "0,0,0"); }, Exit::usage, "the direction is zero");
+  expect_error([&] { plot::set_view(r, "1,2,3,4"); }, Exit::usage, "want X,Y,Z");
+  expect_error([&] { plot::set_view(r, "1,,3"); }, Exit::usage, "'' is not a number");
 }
 
 TEST(Figures, SvgTextIsText) {
   TempDir d;
-  eval::FigureStyle style = eval::FigureStyle::parse("3.5,2.5in", 9, 300);
-  eval::plot_metric(d / "m.svg", {line("alpha=0.5", [](int t) { return 1.0 / (1 + 0.1 * t); })}, 1.0, "epsilon_p", "coverage",
+  plot::FigureStyle style = plot::FigureStyle::parse("3.5,2.5in", 9, 300);
+  plot::plot_metric(d / "m.svg", {line("alpha=0.5", [](int t) { return 1.0 / (1 + 0.1 * t); })}, 1.0, "epsilon_p", "coverage",
                     style);
   const std::string svg = io::read_all(d / "m.svg");
   EXPECT_NE(svg.find(">ε</text>"), std::string::npos);        // the axis label's ε, its p a subscript beside it
@@ -298,11 +298,11 @@ TEST(Figures, SvgTextIsText) {
 
 TEST(Figures, LongBoxLabelsAreTurnedAndDoNotOverlap) {
   TempDir d;
-  const eval::FigureStyle style = eval::FigureStyle::parse("3.5,2.5in", 8, 300);
-  std::vector<eval::Box> boxes;
+  const plot::FigureStyle style = plot::FigureStyle::parse("3.5,2.5in", 8, 300);
+  std::vector<plot::Box> boxes;
   for (const char* l : {"diffusion alpha=100", "multiscale default", "smc k=25", "diffusion alpha=1", "tec-0.1 legacy"})
     boxes.push_back({l, {0.3, 0.4, 0.5, 0.45}});
-  const eval::FigureLayout L = eval::plot_boxes(d / "long.svg", boxes, "controller", "epsilon_p", "", style);
+  const plot::FigureLayout L = plot::plot_boxes(d / "long.svg", boxes, "controller", "epsilon_p", "", style);
   const std::string svg = io::read_all(d / "long.svg");
   // Each label's first piece: <text x= y= font-size= transform="rotate(-40.000 x y)">…
   const std::regex turned("<text x=\"([0-9.]+)\" y=\"([0-9.]+)\" font-size=\"([0-9.]+)\" transform=\"rotate\\(-40\\.000");
@@ -323,7 +323,7 @@ TEST(Figures, LongBoxLabelsAreTurnedAndDoNotOverlap) {
   for (double y : ys) EXPECT_GT(y, L.plot.y + L.plot.h);
   EXPECT_LT(L.plot.h, 180.0 - 40);  // the plot gave up room for them
   // Short labels stay level.
-  eval::plot_boxes(d / "short.svg", {{"5", {1, 2, 3}}, {"10", {2, 3, 9}}}, "alpha", "eps", "", style);
+  plot::plot_boxes(d / "short.svg", {{"5", {1, 2, 3}}, {"10", {2, 3, 9}}}, "alpha", "eps", "", style);
   const std::string level = io::read_all(d / "short.svg");
   EXPECT_EQ(level.find("rotate(-40"), std::string::npos);
   // The group labels' row and the x label below it do not overlap: baselines a line apart.

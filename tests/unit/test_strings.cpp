@@ -3,7 +3,7 @@
 #include <cmath>
 #include <limits>
 
-#include "tec/cli/progress.hpp"
+#include "tec/commands/progress.hpp"
 #include "tec/core/random.hpp"
 #include "tec/core/strings.hpp"
 
@@ -57,9 +57,9 @@ TEST(Random, StreamIsFixedAcrossPlatforms) {
 }
 
 TEST(Progress, ClockTextRoundsToSecondsAndGrowsAnHourField) {
-  EXPECT_EQ(tec::cli::clock_text(0), "0:00");
-  EXPECT_EQ(tec::cli::clock_text(59.6), "1:00");
-  EXPECT_EQ(tec::cli::clock_text(65.4), "1:05");
-  EXPECT_EQ(tec::cli::clock_text(3725), "1:02:05");
-  EXPECT_EQ(tec::cli::clock_text(-3), "0:00");
+  EXPECT_EQ(tec::commands::clock_text(0), "0:00");
+  EXPECT_EQ(tec::commands::clock_text(59.6), "1:00");
+  EXPECT_EQ(tec::commands::clock_text(65.4), "1:05");
+  EXPECT_EQ(tec::commands::clock_text(3725), "1:02:05");
+  EXPECT_EQ(tec::commands::clock_text(-3), "0:00");
 }

@@ -313,16 +313,11 @@ double Tool::progress_interval() const {
   return d && *d > 0 ? *d : 0;  // (validated at parse time: run() refuses a malformed one)
 }
 
-Progress Tool::progress() const {
+commands::Progress Tool::progress() const {
   const double every = progress_interval();
+  using commands::ProgressMode;
   const ProgressMode mode = quiet_ ? ProgressMode::off : every > 0 ? ProgressMode::lines : interactive() ? ProgressMode::bar : ProgressMode::off;
-  return Progress(mode, name_, every);
-}
-
-void Tool::mark(const std::string& phase) {
-  const auto now = std::chrono::steady_clock::now();
-  summary_["timings"][phase + "_s"] = std::chrono::duration<double>(now - last_mark_).count();
-  last_mark_ = now;
+  return commands::Progress(mode, name_, every);
 }
 
 namespace {
@@ -365,19 +360,13 @@ nlohmann::json Tool::parameters() const {
 
 std::string Tool::provenance() const { return nlohmann::json{{"tool", name_}, {"parameters", parameters()}}.dump(); }
 
-void Tool::stamp(Cloud& c, bool keep_comments) const {
-  if (!keep_comments) c.comments.clear();
-  c.history.push_back(history_line_);
-  c.parameters = provenance();
-}
-
 void Tool::emit_summary(io::AtomicOutput* file) {
   summary_["tool"] = name_;
   summary_["version"] = kVersion;
   summary_["parameters"] = parameters();
   summary_["threads"] = threads_;
   summary_["threads_from"] = app_.count("--threads") ? std::string("--threads") : threads_source_;
-  summary_["timings"]["total_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  summary_["timings"]["total_s"] = elapsed();
   // The peak resident memory, this process's or a contained child's (a first read of a file
   // runs in one), whichever is larger: what a batch job's memory request must cover.
   struct rusage self {}, children {};
@@ -392,34 +381,27 @@ void Tool::emit_summary(io::AtomicOutput* file) {
   }
 }
 
-int Tool::run(int argc, char** argv, const std::function<void()>& body) {
-  start_ = last_mark_ = std::chrono::steady_clock::now();
-  // Buffers of a few MB (the eigensolver's basis blocks, Ritz rotations, LAPACK workspace) are
-  // allocated and freed many times: glibc's defaults map each afresh and return it at free,
-  // and the page faults of zeroing it again were a seventh of a 1,500-point eigensolve.
-  // Reused from the heap instead; buffers above 64 MB are still mapped and returned.
-  mallopt(M_MMAP_THRESHOLD, 64 << 20);
-  mallopt(M_TRIM_THRESHOLD, 128 << 20);
-  mallopt(M_TOP_PAD, 16 << 20);
-  history_line_ = name_ + " " + kVersion;
-  for (int i = 1; i < argc; ++i) history_line_ += " " + shell_quote(argv[i]);
-  auto error = [&](const std::string& msg, Exit code) {
-    std::cerr << name_ << ": error: " << msg << "\n";
-    if (h5::write_failed()) {
-      // libhdf5 may crash in its exit handler closing what a failed write left open; the
-      // outputs' temporaries are already gone (unwound), so end here.
-      std::cout.flush();
-      std::fflush(nullptr);
-      ::_exit(int(code));
-    }
-    return int(code);
-  };
+Tool::~Tool() = default;
+
+int Tool::error(const std::string& message, Exit code) const {
+  std::cerr << name_ << ": error: " << message << "\n";
+  if (h5::write_failed()) {
+    // libhdf5 may crash in its exit handler closing what a failed write left open; the
+    // outputs' temporaries are already gone (unwound), so end here.
+    std::cout.flush();
+    std::fflush(nullptr);
+    ::_exit(int(code));
+  }
+  return int(code);
+}
+
+std::optional<int> Tool::parse(int argc, char** argv) {
   refuse_config_extras(app_);
   one_value_per_occurrence(app_);
   const ConfigArgument config = config_argument(argc, argv);
+  config_path_ = config.path;
   std::vector<char*> args(argv, argv + argc);
-  std::string config_arg;                 // the rewritten argv element
-  std::unique_ptr<io::TempFile> config_copy;
+  std::string config_arg;  // the rewritten argv element
   if (!config.path.empty()) {
     try {
       const std::string text = io::read_text(config.path, "a config file");
@@ -427,10 +409,10 @@ int Tool::run(int argc, char** argv, const std::function<void()>& body) {
       // CLI11 opens the file again by name: a pipe (--config <(...)) or stdin ("-") would then
       // be empty and the run would silently take the defaults. It reads what was read here.
       if (!io::is_regular_file(config.path)) {
-        config_copy = std::make_unique<io::TempFile>("tec-config", display_input(config.path));
-        config_copy->write(text);
-        config_copy->close();
-        config_arg = (config.joined ? "--config=" : "") + config_copy->path();
+        config_copy_ = std::make_unique<io::TempFile>("tec-config", display_input(config.path));
+        config_copy_->write(text);
+        config_copy_->close();
+        config_arg = (config.joined ? "--config=" : "") + config_copy_->path();
         args[std::size_t(config.index)] = config_arg.data();
       }
     } catch (const Error& e) {
@@ -458,10 +440,14 @@ int Tool::run(int argc, char** argv, const std::function<void()>& body) {
     const std::string extra = "INI was not able to parse ";  // CLI11's text for an unknown key
     if (starts_with(what, extra))
       what = "unknown key '" + what.substr(extra.size()) + "' (no such option of " + name_ + "; --print-config lists them)";
-    return error(display_input(config.path) + ": " + what, Exit::usage);
+    return error(display_input(config_path_) + ": " + what, Exit::usage);
   } catch (const CLI::ParseError& e) {
     return error(std::string(e.what()) + " (try --help)", Exit::usage);
   }
+  return std::nullopt;
+}
+
+std::optional<int> Tool::resolve() {
   if (resolve_) {
     try {
       resolved_ = resolve_();
@@ -473,25 +459,35 @@ int Tool::run(int argc, char** argv, const std::function<void()>& body) {
     const auto d = parse_double(v);
     if (!d || !(*d >= 0) || *d > 86400) return error(std::string("TEC_PROGRESS: want seconds between progress lines (0: none), not '") + v + "'", Exit::usage);
   }
-  if (print_config_) {
-    // parameters() as TOML: JSON scalars and arrays of numbers are valid TOML values.
-    std::cout << "# " << history_line_ << "\n";
-    const nlohmann::json params = parameters();
-    for (const auto& [key, value] : params.items())
-      if (!value.is_object()) std::cout << key << "=" << value.dump() << "\n";
-    for (const auto& [section, values] : params.items()) {
-      if (!values.is_object()) continue;
-      std::cout << "[" << section << "]\n";
-      for (const auto& [key, value] : values.items()) std::cout << key << "=" << value.dump() << "\n";
-    }
-    return 0;
+  return std::nullopt;
+}
+
+std::optional<int> Tool::print_config() const {
+  if (!print_config_) return std::nullopt;
+  // parameters() as TOML: JSON scalars and arrays of numbers are valid TOML values.
+  std::cout << "# " << history_line_ << "\n";
+  const nlohmann::json params = parameters();
+  for (const auto& [key, value] : params.items())
+    if (!value.is_object()) std::cout << key << "=" << value.dump() << "\n";
+  for (const auto& [section, values] : params.items()) {
+    if (!values.is_object()) continue;
+    std::cout << "[" << section << "]\n";
+    for (const auto& [key, value] : values.items()) std::cout << key << "=" << value.dump() << "\n";
   }
+  return 0;
+}
+
+std::optional<int> Tool::check_outputs() const {
   int on_stdout = 0;
   for (const std::string* o : outputs_) on_stdout += *o == "-";
   if (on_stdout > 1) return error("only one output can go to stdout ('-')", Exit::usage);
   if (on_stdout && (json_ || summary_path_ == "-"))
     return error("a summary on stdout would mix with the data there; use --summary FILE", Exit::usage);
   if (summary_path_ == "-" && json_) return error("--json and --summary - both print on stdout", Exit::usage);
+  return std::nullopt;
+}
+
+int Tool::execute(const std::function<void()>& body) {
   omp_set_num_threads(threads_);
   Eigen::setNbThreads(threads_);
   try {
@@ -515,6 +511,24 @@ int Tool::run(int argc, char** argv, const std::function<void()>& body) {
     return error(std::string("internal error: ") + e.what(), Exit::internal);
   }
   return 0;
+}
+
+int Tool::run(int argc, char** argv, const std::function<void()>& body) {
+  restart_clock();
+  // Buffers of a few MB (the eigensolver's basis blocks, Ritz rotations, LAPACK workspace) are
+  // allocated and freed many times: glibc's defaults map each afresh and return it at free,
+  // and the page faults of zeroing it again were a seventh of a 1,500-point eigensolve.
+  // Reused from the heap instead; buffers above 64 MB are still mapped and returned.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 128 << 20);
+  mallopt(M_TOP_PAD, 16 << 20);
+  history_line_ = name_ + " " + kVersion;
+  for (int i = 1; i < argc; ++i) history_line_ += " " + shell_quote(argv[i]);
+  if (auto ended = parse(argc, argv)) return *ended;
+  if (auto ended = resolve()) return *ended;
+  if (auto ended = print_config()) return *ended;
+  if (auto ended = check_outputs()) return *ended;
+  return execute(body);
 }
 
 }  // namespace tec::cli

@@ -1,31 +1,36 @@
 #pragma once
 // Everything the tec-* programs share on the command line: CLI11 setup, the common options,
 // the one error trap (message format and sysexits codes), the JSON summary, provenance.
-// A tool's main() builds a Tool, adds its own options, and passes its body to run().
+// A tool's main() builds a Tool, adds its own options, and passes its body to run(); the body
+// calls one commands::run_*_command with the Tool as its run context.
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "tec/cli/progress.hpp"
-#include "tec/io/cloud.hpp"
+#include "tec/commands/context.hpp"
+#include "tec/core/error.hpp"
 
 namespace tec::io {
 class AtomicOutput;
-}
+class TempFile;
+}  // namespace tec::io
 
 namespace tec::cli {
 
-class Tool {
+class Tool : public commands::RunContext {
  public:
   Tool(std::string name, std::string description);
+  ~Tool() override;
 
   CLI::App& app() { return app_; }
-  const std::string& name() const { return name_; }
+  const std::string& name() const override { return name_; }
 
   // -o/--output. "-" is stdout; then --json is refused (use --summary FILE).
   CLI::Option* add_output(std::string& path, const std::string& description, bool required = true);
@@ -34,27 +39,26 @@ class Tool {
   // --seed N for tools where randomness enters.
   CLI::Option* add_seed(std::uint64_t default_seed = 1);
 
-  std::uint64_t seed() const { return seed_; }
+  std::uint64_t seed() const override { return seed_; }
   int threads() const { return threads_; }
-  bool quiet() const { return quiet_; }
+  bool quiet() const override { return quiet_; }
   bool json() const { return json_; }
+  bool summary_on_stdout() const override { return json_; }
   // "<tool>: warning: <file>: <line>" on stderr for each line, unless --quiet.
-  void warn(const std::string& file, const std::vector<std::string>& lines) const;
+  void warn(const std::string& file, const std::vector<std::string>& lines) const override;
   // Progress bars and chatter: stderr is a terminal and --quiet was not given.
   bool interactive() const;
   // The progress display the command line asks for (cli/progress.hpp): lines with --progress or
   // TEC_PROGRESS, a bar on a terminal, nothing with --quiet or otherwise.
-  Progress progress() const;
+  commands::Progress progress() const override;
   // Seconds between progress lines (--progress, else TEC_PROGRESS), 0 for none.
-  double progress_interval() const;
+  double progress_interval() const override;
 
   // The summary object printed by --json / written by --summary. Tools add their figures.
-  nlohmann::json& summary() { return summary_; }
-  // Adds seconds since the previous mark under summary.timings.<phase>_s.
-  void mark(const std::string& phase);
+  nlohmann::json& summary() override { return summary_; }
 
   // "<tool> <version> <args…>", the provenance line appended to a file's history.
-  std::string history_line() const { return history_line_; }
+  std::string history_line() const override { return history_line_; }
   // Options actually used (defaults included), without output paths and plumbing options;
   // with the values a tool resolves itself (presets) in place of the given ones, so that a
   // summary, --print-config and a file's provenance replay the run.
@@ -63,16 +67,19 @@ class Tool {
   // a JSON object of option names (as in parameters()) and the values in effect.
   void resolve_parameters(std::function<nlohmann::json()> resolve) { resolve_ = std::move(resolve); }
   // The JSON a file's "parameters" attribute holds: {"tool": name, "parameters": parameters()}.
-  std::string provenance() const;
-  // Appends history_line() and sets parameters() on a cloud that is about to be written, and
-  // drops the comments its input file had ("Created by Open3D"): they described that file.
-  // tec-convert, whose output is that file in another format, keeps them.
-  void stamp(Cloud& c, bool keep_comments = false) const;
+  std::string provenance() const override;
 
-  // Parses argv, runs body, maps every failure to a message and an exit code.
+  // Parses argv, runs body, maps every failure to a message and an exit code: the steps below,
+  // in order, each returning an exit code when the run ends there (help, a usage error).
   int run(int argc, char** argv, const std::function<void()>& body);
 
  private:
+  std::optional<int> parse(int argc, char** argv);  // the config file checked, then argv
+  std::optional<int> resolve();                     // presets and environment, once parsed
+  std::optional<int> print_config() const;          // --print-config
+  std::optional<int> check_outputs() const;         // stdout for at most one thing
+  int execute(const std::function<void()>& body);  // the body, the summary, stdout flushed
+  int error(const std::string& message, Exit code) const;
   void emit_summary(io::AtomicOutput* file);
 
   std::string name_;
@@ -88,7 +95,8 @@ class Tool {
   std::function<nlohmann::json()> resolve_;
   nlohmann::json resolved_;  // resolve_'s answer, once parsed
   std::string history_line_;
-  std::chrono::steady_clock::time_point start_, last_mark_;
+  std::string config_path_;  // --config as given, for messages
+  std::unique_ptr<io::TempFile> config_copy_;  // what CLI11 reads for a --config that is not a regular file
 };
 
 // Option checks with short messages (CLI11's ranges print the limits of double).

@@ -8,7 +8,7 @@
 
 #include "tec/core/error.hpp"
 #include "tec/core/strings.hpp"
-#include "tec/coverage/cga.hpp"
+#include "tec/coverage/tangent_sphere.hpp"
 #include "tec/coverage/poly.hpp"
 #include "tec/coverage/steer.hpp"
 #include "tec/geometry/kdtree.hpp"
@@ -310,6 +310,279 @@ class StallWatch {
   long seen_ = 0, escape_until_ = -1, last_touch_ = -1;
 };
 
+// One agent of the loop: its state, what it covers this step, and what the loop remembers
+// of it between steps.
+struct Agent {
+  Agent(long stall_window, double radius) : watch(stall_window, radius) {}
+  AgentState state;
+  Local local;             // this step's neighbours and footprint weights
+  TangentFit fit;
+  Eigen::Vector3d from = Eigen::Vector3d::Zero();  // where its last move started
+  StallWatch watch;
+  long stalls = 0, first_stall = -1;
+  bool touched = false;    // this step's footprint touched source left
+  EdgeMemory memory;       // the last open edge it met
+};
+
+// The coverage loop as named steps over its agents: each step every agent is located on the
+// surface (fit), kept on it at open edges (edge) and covers its footprint (footprint, field);
+// then the field settles, the controller prepares, the stall watch looks, the step is recorded,
+// and every agent steers and moves; the closed loop re-measures at its pauses.
+class Loop {
+ public:
+  Loop(const Problem& pr, const std::vector<Eigen::Vector3d>& starts, const Options& o)
+      : pr_(pr), P_(*pr.points), o_(o), n_(P_.rows()) {
+    check(starts);
+    radius_ = o.radius > 0 ? o.radius : 5 * pr.h;
+    v_max_ = o.v_max > 0 ? o.v_max : pr.h;
+    a_max_ = o.a_max > 0 ? o.a_max : pr.h;
+    refresh_every_ = o.refresh_every > 0 ? o.refresh_every : std::max<long>(1000, long(n_ / 10));
+    stall_window_ = stall_window_of(o, radius_, v_max_);
+    published_ = o.tangent == Tangent::published;
+    select_modes();
+    field_ = std::make_unique<CoverageField>(*phi_, pr.M, pr.p, o.incremental && o.heat != Heat::implicit);
+    dirt_ = pr.dirt.size() == n_ ? pr.dirt : pr.p;
+    tree_ = std::make_unique<KdTree>(P_);
+    place(starts);
+    res_.epsilon0 = std::sqrt(field_->source_sum()) / field_->target_sum();
+    Options automatic = o;
+    automatic.stall_window = -1;
+    ctx_ = std::make_unique<SteerContext>(SteerContext{P_, *tree_, *phi_, lambda_, pr.M, pr.C, o, radius_, pr.h,
+                                                       stall_window_ > 0 ? stall_window_ : stall_window_of(automatic, radius_, v_max_)});
+    steering_ = make_steering(*ctx_, *field_);
+  }
+
+  Result run(const std::function<void(const StepRecord&)>& on_step,
+             const std::function<void(long, const Eigen::VectorXd&, const Eigen::VectorXd&)>& on_snapshot, long snapshot_every) {
+    for (long t = 0; t < o_.steps; ++t) {
+      for (Agent& a : agents_) {
+        if (t > 0) locate(a, t);
+        keep_on_surface(a, t);
+        cover(a);
+      }
+      settle(t);
+      const double eps = std::sqrt(field_->source_sum()) / field_->target_sum();
+      steering_->prepare(t, *field_, res_);
+      watch_stalls(t);
+      record(t, eps, on_step, on_snapshot, snapshot_every);
+      if (o_.until_epsilon > 0 && eps <= o_.until_epsilon) break;
+      for (std::size_t i = 0; i < agents_.size(); ++i) steer_and_move(i);
+      if (!remeasure(t)) break;
+    }
+    return finish();
+  }
+
+ private:
+  void check(const std::vector<Eigen::Vector3d>& starts) const {
+    if (n_ < o_.min_neighbors) fail(Exit::data, "", "the cloud has fewer points than --min-neighbors");
+    if (pr_.p.size() != n_)
+      fail(Exit::data, "", "the target has " + std::to_string(pr_.p.size()) + " values for " + std::to_string(n_) + " points");
+    if (starts.empty()) fail(Exit::usage, "", "no start position (--start X,Y,Z or --starts FILE)");
+  }
+
+  // The first n_M modes, rows contiguous.
+  void select_modes() {
+    const RowMatrixXd& all = *pr_.phi;
+    if (o_.modes > all.cols())
+      fail(Exit::usage, "", "--modes " + std::to_string(o_.modes) + ": the file has only " + std::to_string(all.cols()) + " eigenpairs");
+    const Eigen::Index k = o_.modes > 0 ? std::min<Eigen::Index>(o_.modes, all.cols()) : all.cols();
+    if (k < all.cols()) truncated_ = std::make_unique<RowMatrixXd>(all.leftCols(k));
+    phi_ = truncated_ ? truncated_.get() : &all;
+    lambda_ = pr_.lambda.head(k);
+  }
+
+  // Agents at their starts, on the surface.
+  void place(const std::vector<Eigen::Vector3d>& starts) {
+    const double max_start = o_.max_start_distance > 0 ? o_.max_start_distance : 10 * radius_;
+    agents_.reserve(starts.size());
+    for (std::size_t i = 0; i < starts.size(); ++i) {
+      Agent& a = agents_.emplace_back(stall_window_, radius_);
+      a.state.x = starts[i];
+      locate(a, 0);
+      a.from = a.state.x;
+      const double off = (starts[i] - a.state.projected).norm();
+      if (off > max_start)
+        fail(Exit::data, "", "start " + std::to_string(i) + " lies " + format_double(off) + " m from the surface (more than " +
+                                 format_double(max_start) + " m)");
+      if (off > radius_)
+        res_.warnings.push_back("start " + std::to_string(i) + " lies " + format_double(off) + " m from the surface: projected onto it");
+    }
+    states_.resize(agents_.size());
+  }
+
+  // fit: the agent's neighbours, the tangent fit there and its projection onto it.
+  void locate(Agent& a, long t) {
+    neighbours(*tree_, a.state.x, radius_, o_.min_neighbors, a.local, scratch_, d2_, published_);
+    if (published_) locate_published(P_, a.local, o_.min_neighbors, a.state, a.fit);
+    else ::tec::coverage::locate(P_, pr_.normals, a.local, radius_, a.state, t == 0, a.fit);
+  }
+
+  // edge: at an open edge the agent is put back onto the captured surface (a few passes: at a
+  // corner one correction can leave it beyond the other edge), held-in-place steps counted,
+  // the edge remembered while it stays near, and its velocity kept tangent and off the gap.
+  void keep_on_surface(Agent& a, long t) {
+    AgentState& ag = a.state;
+    ag.edge = 0;
+    ag.inward.setZero();
+    if (o_.edge != Edge::none) {
+      const long contacts_before = res_.edge_contacts;
+      double intended = 0;  // how far the last move took the agent before it was put back
+      for (int pass = 0; pass < 5; ++pass) {
+        const EdgeCheck e = check_edge(P_, a.local, radius_, ag, o_.edge == Edge::slide);
+        if (e.at_edge) {  // where the agent ends up: the last pass's
+          ag.edge = std::max(ag.edge, 1);
+          ag.inward = e.inward, ag.gap_ray1 = e.ray1, ag.gap_ray2 = e.ray2, ag.gap = e.gap;
+        }
+        if (!e.outside || pass == 4) break;
+        if (pass == 0) ++res_.edge_contacts, intended = (ag.x - a.from).norm();
+        put_back(ag, e.back);
+        locate(a, t);
+      }
+      // Held in place: put back, the step took the agent less than half as far as it went.
+      if (t > 0 && res_.edge_contacts > contacts_before && intended > 0 && (ag.projected - a.from).norm() < 0.5 * intended)
+        ag.edge = 2, ++res_.edge_stops;
+      remember_edge(a);
+    }
+    if (!published_) ag.v -= ag.v.dot(ag.normal) * ag.normal;  // stays tangent (the authors' loop does not)
+    // Sliding: no velocity into the gap either (at a corner, put back, it would carry the
+    // agent across the other edge next step).
+    if (o_.edge == Edge::slide && ag.edge > 0) ag.v = along_edge(ag.v, ag, false);
+  }
+
+  // The slide rule remembers an edge while the agent stays within a quarter r_a of where it
+  // met it: just inside, the hull test no longer sees it, and a pull into a corner would carry
+  // the agent out and back every other step.
+  void remember_edge(Agent& a) const {
+    AgentState& ag = a.state;
+    EdgeMemory& m = a.memory;
+    if (ag.edge > 0) {
+      m = {true, ag.projected, ag.inward, ag.gap_ray1, ag.gap_ray2, ag.gap};
+    } else if (o_.edge == Edge::slide && m.valid && (ag.projected - m.anchor).norm() < 0.25 * radius_) {
+      ag.edge = 1;
+      ag.inward = m.inward, ag.gap_ray1 = m.ray1, ag.gap_ray2 = m.ray2, ag.gap = m.gap;
+    } else {
+      m.valid = false;
+    }
+  }
+
+  // footprint and field: the agent's footprint weights, added to the coverage (and taken off
+  // the dirt in the closed loop).
+  void cover(Agent& a) {
+    footprint(P_, a.fit, a.state, o_, radius_, a.local);
+    steering_->visited(a.local);
+    a.touched = false;
+    for (std::uint32_t i : a.local.idx) a.touched = a.touched || field_->source(i) > 0;
+    for (std::size_t j = 0; j < a.local.idx.size(); ++j) {
+      field_->add(a.local.idx[j], a.local.weight[j]);
+      if (o_.dirt_removal > 0) dirt_[a.local.idx[j]] *= 1 - o_.dirt_removal * a.local.weight[j];
+    }
+  }
+
+  // The step's coverage in the field; every refresh_every steps the incremental projection is
+  // recomputed in full, and how far it had drifted recorded.
+  void settle(long t) {
+    field_->settle();
+    if (!field_->incremental() || (t + 1) % refresh_every_ != 0) return;
+    const Eigen::VectorXd before = field_->source_coefficients();
+    const Eigen::VectorXd full = phi_->transpose() * pr_.M.cwiseProduct(field_->source_vector());
+    const double scale = std::max(full.cwiseAbs().maxCoeff(), std::numeric_limits<double>::min());
+    res_.max_incremental_drift = std::max(res_.max_incremental_drift, (before - full).cwiseAbs().maxCoeff() / scale);
+    field_->refresh();
+    ++res_.refreshes;
+  }
+
+  void watch_stalls(long t) {
+    for (Agent& a : agents_) {
+      if (a.watch.observe(t, a.state.projected, a.touched)) {
+        ++res_.stalls;
+        ++a.stalls;
+        if (a.first_stall < 0) a.first_stall = t;
+        if (res_.stall_steps.size() < 100) res_.stall_steps.push_back(t);
+      }
+      a.state.escaping = steering_->can_escape() && a.watch.escaping(t);
+    }
+  }
+
+  // record: the step for whoever streams it, and a snapshot of c and u every so often.
+  void record(long t, double eps, const std::function<void(const StepRecord&)>& on_step,
+              const std::function<void(long, const Eigen::VectorXd&, const Eigen::VectorXd&)>& on_snapshot, long every) {
+    for (std::size_t i = 0; i < agents_.size(); ++i) states_[i] = agents_[i].state;
+    if (on_step) on_step(StepRecord{t, eps, &states_});
+    if (on_snapshot && every > 0 && t % every == 0) on_snapshot(t, field_->coverage_vector(), potential());
+    res_.steps = t + 1;
+    res_.epsilon = eps;
+  }
+
+  // steer and move: the controller's direction (along the edge when sliding), then the
+  // agent's dynamics within its limits.
+  void steer_and_move(std::size_t i) {
+    Agent& a = agents_[i];
+    AgentState& ag = a.state;
+    const Steer st = steering_->steer(i, ag, a.local, ag.escaping);
+    ag.level = st.level;
+    ag.goal = st.goal;
+    const Eigen::Vector3d pull = o_.edge == Edge::slide && ag.edge > 0 ? along_edge(st.direction, ag) : st.direction;
+    a.from = ag.projected;
+    move(ag, pull, st.u_nearest, o_, v_max_, a_max_);
+  }
+
+  // The closed loop's pause: what dirt is left becomes the target, coverage starts over.
+  // False when no dirt is left (the run ends).
+  bool remeasure(long t) {
+    if (!(o_.pause > 0 && (t + 1) % o_.pause == 0 && t + 1 < o_.steps)) return true;
+    const double left = dirt_.sum();
+    if (!(left > 0)) return false;
+    field_->reset(dirt_ / left);
+    steering_->remeasured(*field_);
+    ++res_.remeasures;
+    return true;
+  }
+
+  Eigen::VectorXd potential() const {
+    Eigen::VectorXd u(n_);
+    for (Eigen::Index i = 0; i < n_; ++i) u[i] = steering_->potential(std::uint32_t(i));
+    return u;
+  }
+
+  Result finish() {
+    steering_->finish(res_);
+    for (std::size_t i = 0; i < agents_.size(); ++i) {
+      const Agent& a = agents_[i];
+      if (a.stalls == 0) continue;
+      res_.warnings.push_back("agent " + std::to_string(i) + " stalled " + std::to_string(a.stalls) +
+                              (a.stalls == 1 ? " time" : " times") + " (moved less than r_a in " + std::to_string(stall_window_) +
+                              " steps without touching source left; first at step " + std::to_string(a.first_stall) + ")" +
+                              (steering_->can_escape() ? ": escaped along the coarsest diffusion scale"
+                                                       : ": this controller has no escape (--controller multiscale has)"));
+    }
+    res_.c = field_->coverage_vector();
+    res_.s = field_->source_vector();
+    res_.u = potential();
+    res_.remaining = o_.dirt_removal > 0 ? dirt_ : (field_->target() - res_.c).cwiseMax(0.0);
+    return std::move(res_);
+  }
+
+  const Problem& pr_;
+  const Points& P_;
+  const Options& o_;
+  const Eigen::Index n_;
+  double radius_ = 0, v_max_ = 0, a_max_ = 0;
+  long refresh_every_ = 0, stall_window_ = 0;
+  bool published_ = false;
+  std::unique_ptr<RowMatrixXd> truncated_;
+  const RowMatrixXd* phi_ = nullptr;
+  Eigen::VectorXd lambda_, dirt_;
+  std::unique_ptr<CoverageField> field_;
+  std::unique_ptr<KdTree> tree_;
+  std::unique_ptr<SteerContext> ctx_;
+  std::unique_ptr<Steering> steering_;
+  std::vector<Agent> agents_;
+  std::vector<AgentState> states_;  // the agents' states as a step record shows them
+  std::vector<std::pair<std::uint32_t, double>> scratch_;
+  std::vector<double> d2_;
+  Result res_;
+};
+
 }  // namespace
 
 Touch touch_at(const Points& P, const KdTree& tree, const Eigen::Vector3d& x, const Options& o, double radius) {
@@ -371,182 +644,11 @@ Result run_coverage(const Problem& pr, const std::vector<Eigen::Vector3d>& start
                     const std::function<void(long, const Eigen::VectorXd&, const Eigen::VectorXd&)>& on_snapshot,
                     long snapshot_every) {
   const auto setup_start = std::chrono::steady_clock::now();
-  const Points& P = *pr.points;
-  const Eigen::Index n = P.rows();
-  if (n < o.min_neighbors) fail(Exit::data, "", "the cloud has fewer points than --min-neighbors");
-  if (pr.p.size() != n) fail(Exit::data, "", "the target has " + std::to_string(pr.p.size()) + " values for " + std::to_string(n) + " points");
-  if (starts.empty()) fail(Exit::usage, "", "no start position (--start X,Y,Z or --starts FILE)");
-  const double radius = o.radius > 0 ? o.radius : 5 * pr.h;
-  const double v_max = o.v_max > 0 ? o.v_max : pr.h, a_max = o.a_max > 0 ? o.a_max : pr.h;
-  const double max_start = o.max_start_distance > 0 ? o.max_start_distance : 10 * radius;
-  const long refresh_every = o.refresh_every > 0 ? o.refresh_every : std::max<long>(1000, long(n / 10));
-  const long stall_window = stall_window_of(o, radius, v_max);
-  const bool published = o.tangent == Tangent::published;
-  // The first n_M modes, rows contiguous.
-  const Eigen::Index k = o.modes > 0 ? std::min<Eigen::Index>(o.modes, pr.phi->cols()) : pr.phi->cols();
-  if (o.modes > pr.phi->cols())
-    fail(Exit::usage, "", "--modes " + std::to_string(o.modes) + ": the file has only " + std::to_string(pr.phi->cols()) + " eigenpairs");
-  std::unique_ptr<RowMatrixXd> truncated;
-  if (k < pr.phi->cols()) truncated = std::make_unique<RowMatrixXd>(pr.phi->leftCols(k));
-  const RowMatrixXd& phi = truncated ? *truncated : *pr.phi;
-  const Eigen::VectorXd lambda = pr.lambda.head(k);
-  const bool spectral_source = o.heat != Heat::implicit;
-  CoverageField field(phi, pr.M, pr.p, o.incremental && spectral_source);
-  Eigen::VectorXd dirt = pr.dirt.size() == n ? pr.dirt : pr.p;
-  const KdTree tree(P);
-  std::vector<std::pair<std::uint32_t, double>> scratch;
-  std::vector<double> d2;
-  Result res;
-  // Agents at their starts, on the surface.
-  std::vector<AgentState> agents(starts.size());
-  std::vector<Local> local(starts.size());
-  std::vector<TangentFit> fits(starts.size());
-  std::vector<Eigen::Vector3d> from(starts.size());  // where each agent's last move started
-  std::vector<StallWatch> watch;
-  std::vector<long> agent_stalls(starts.size(), 0), first_stall(starts.size(), -1);
-  std::vector<bool> touched(starts.size(), false);  // this step's footprint touched source left
-  std::vector<EdgeMemory> memory(starts.size());
-  for (std::size_t a = 0; a < starts.size(); ++a) {
-    agents[a].x = starts[a];
-    neighbours(tree, starts[a], radius, o.min_neighbors, local[a], scratch, d2, published);
-    if (published) locate_published(P, local[a], o.min_neighbors, agents[a], fits[a]);
-    else locate(P, pr.normals, local[a], radius, agents[a], true, fits[a]);
-    from[a] = agents[a].x;
-    watch.emplace_back(stall_window, radius);
-    const double off = (starts[a] - agents[a].projected).norm();
-    if (off > max_start)
-      fail(Exit::data, "", "start " + std::to_string(a) + " lies " + format_double(off) + " m from the surface (more than " +
-                               format_double(max_start) + " m)");
-    if (off > radius)
-      res.warnings.push_back("start " + std::to_string(a) + " lies " + format_double(off) +
-                             " m from the surface: projected onto it");
-  }
-  res.epsilon0 = std::sqrt(field.source_sum()) / field.target_sum();
-  Options automatic = o;
-  automatic.stall_window = -1;
-  const SteerContext ctx{P, tree, phi, lambda, pr.M, pr.C, o, radius, pr.h,
-                         stall_window > 0 ? stall_window : stall_window_of(automatic, radius, v_max)};
-  const std::unique_ptr<Steering> steering = make_steering(ctx, field);
-  res.setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - setup_start).count();
-  for (long t = 0; t < o.steps; ++t) {
-    // Where each agent is, and what it covers.
-    for (std::size_t a = 0; a < agents.size(); ++a) {
-      AgentState& ag = agents[a];
-      const auto relocate = [&] {
-        neighbours(tree, ag.x, radius, o.min_neighbors, local[a], scratch, d2, published);
-        if (published) locate_published(P, local[a], o.min_neighbors, ag, fits[a]);
-        else locate(P, pr.normals, local[a], radius, ag, t == 0, fits[a]);
-      };
-      if (t > 0) relocate();
-      ag.edge = 0;
-      ag.inward.setZero();
-      if (o.edge != Edge::none) {
-        const long contacts_before = res.edge_contacts;
-        double intended = 0;  // how far the last move took the agent before it was put back
-        // At a corner one correction can leave the agent beyond the other edge: a few more.
-        for (int pass = 0; pass < 5; ++pass) {
-          const EdgeCheck e = check_edge(P, local[a], radius, ag, o.edge == Edge::slide);
-          if (e.at_edge) {  // where the agent ends up: the last pass's
-            ag.edge = std::max(ag.edge, 1);
-            ag.inward = e.inward, ag.gap_ray1 = e.ray1, ag.gap_ray2 = e.ray2, ag.gap = e.gap;
-          }
-          if (!e.outside || pass == 4) break;
-          if (pass == 0) ++res.edge_contacts, intended = (ag.x - from[a]).norm();
-          put_back(ag, e.back);
-          relocate();
-        }
-        // Held in place: put back, the step took the agent less than half as far as it went.
-        if (t > 0 && res.edge_contacts > contacts_before && intended > 0 && (ag.projected - from[a]).norm() < 0.5 * intended)
-          ag.edge = 2, ++res.edge_stops;
-        // The slide rule remembers an edge while the agent stays within a quarter r_a of where
-        // it met it: just inside, the hull test no longer sees it, and a pull into a corner
-        // would carry the agent out and back every other step.
-        EdgeMemory& m = memory[a];
-        if (ag.edge > 0) {
-          m = {true, ag.projected, ag.inward, ag.gap_ray1, ag.gap_ray2, ag.gap};
-        } else if (o.edge == Edge::slide && m.valid && (ag.projected - m.anchor).norm() < 0.25 * radius) {
-          ag.edge = 1;
-          ag.inward = m.inward, ag.gap_ray1 = m.ray1, ag.gap_ray2 = m.ray2, ag.gap = m.gap;
-        } else {
-          m.valid = false;
-        }
-      }
-      if (!published) ag.v -= ag.v.dot(ag.normal) * ag.normal;  // stays tangent (the authors' loop does not)
-      // Sliding: no velocity into the gap either (at a corner, put back, it would carry the
-      // agent across the other edge next step).
-      if (o.edge == Edge::slide && ag.edge > 0) ag.v = along_edge(ag.v, ag, false);
-      footprint(P, fits[a], ag, o, radius, local[a]);
-      steering->visited(local[a]);
-      touched[a] = false;
-      for (std::uint32_t i : local[a].idx) touched[a] = touched[a] || field.source(i) > 0;
-      for (std::size_t j = 0; j < local[a].idx.size(); ++j) {
-        field.add(local[a].idx[j], local[a].weight[j]);
-        if (o.dirt_removal > 0) dirt[local[a].idx[j]] *= 1 - o.dirt_removal * local[a].weight[j];
-      }
-    }
-    field.settle();
-    if (field.incremental() && (t + 1) % refresh_every == 0) {
-      const Eigen::VectorXd before = field.source_coefficients();
-      const Eigen::VectorXd full = phi.transpose() * pr.M.cwiseProduct(field.source_vector());
-      const double scale = std::max(full.cwiseAbs().maxCoeff(), std::numeric_limits<double>::min());
-      res.max_incremental_drift = std::max(res.max_incremental_drift, (before - full).cwiseAbs().maxCoeff() / scale);
-      field.refresh();
-      ++res.refreshes;
-    }
-    const double eps = std::sqrt(field.source_sum()) / field.target_sum();
-    steering->prepare(t, field, res);
-    for (std::size_t a = 0; a < agents.size(); ++a) {
-      if (watch[a].observe(t, agents[a].projected, touched[a])) {
-        ++res.stalls;
-        ++agent_stalls[a];
-        if (first_stall[a] < 0) first_stall[a] = t;
-        if (res.stall_steps.size() < 100) res.stall_steps.push_back(t);
-      }
-      agents[a].escaping = steering->can_escape() && watch[a].escaping(t);
-    }
-    StepRecord rec{t, eps, &agents};
-    if (on_step) on_step(rec);
-    if (on_snapshot && snapshot_every > 0 && t % snapshot_every == 0) {
-      Eigen::VectorXd u(n);
-      for (Eigen::Index i = 0; i < n; ++i) u[i] = steering->potential(std::uint32_t(i));
-      on_snapshot(t, field.coverage_vector(), u);
-    }
-    res.steps = t + 1;
-    res.epsilon = eps;
-    if (o.until_epsilon > 0 && eps <= o.until_epsilon) break;
-    for (std::size_t a = 0; a < agents.size(); ++a) {
-      AgentState& ag = agents[a];
-      const Steer st = steering->steer(a, ag, local[a], ag.escaping);
-      ag.level = st.level;
-      ag.goal = st.goal;
-      const Eigen::Vector3d pull = o.edge == Edge::slide && ag.edge > 0 ? along_edge(st.direction, ag) : st.direction;
-      from[a] = ag.projected;
-      move(ag, pull, st.u_nearest, o, v_max, a_max);
-    }
-    if (o.pause > 0 && (t + 1) % o.pause == 0 && t + 1 < o.steps) {
-      // Re-measure: what dirt is left becomes the target, coverage starts over.
-      const double left = dirt.sum();
-      if (!(left > 0)) break;
-      field.reset(dirt / left);
-      steering->remeasured(field);
-      ++res.remeasures;
-    }
-  }
-  steering->finish(res);
-  for (std::size_t a = 0; a < agents.size(); ++a)
-    if (agent_stalls[a] > 0)
-      res.warnings.push_back("agent " + std::to_string(a) + " stalled " + std::to_string(agent_stalls[a]) +
-                             (agent_stalls[a] == 1 ? " time" : " times") + " (moved less than r_a in " +
-                             std::to_string(stall_window) + " steps without touching source left; first at step " +
-                             std::to_string(first_stall[a]) + ")" +
-                             (steering->can_escape() ? ": escaped along the coarsest diffusion scale"
-                                                     : ": this controller has no escape (--controller multiscale has)"));
-  res.c = field.coverage_vector();
-  res.s = field.source_vector();
-  res.u.resize(n);
-  for (Eigen::Index i = 0; i < n; ++i) res.u[i] = steering->potential(std::uint32_t(i));
-  res.remaining = o.dirt_removal > 0 ? dirt : (field.target() - res.c).cwiseMax(0.0);
-  return res;
+  Loop loop(pr, starts, o);
+  const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - setup_start).count();
+  Result r = loop.run(on_step, on_snapshot, snapshot_every);
+  r.setup_s = setup_s;
+  return r;
 }
 
 long stall_window_of(const Options& o, double radius, double v_max) {

@@ -336,4 +336,11 @@ void write_replay(h5::File& f, const Log& log, const ReplayResult& r) {
   f.set_attr("/track", "wrench_frame", std::string("sensor (flange) for wrench_measured; tool for w_*; (torque, force)"));
 }
 
+void place_lines(CoverLines& lines, const Eigen::Isometry3d& P) {
+  for (Eigen::Index k = 0; k < lines.point.rows(); ++k) {
+    lines.point.row(k) = (P * Eigen::Vector3d(lines.point.row(k).transpose())).transpose();
+    lines.normal.row(k) = (P.linear() * lines.normal.row(k).transpose()).transpose();
+  }
+}
+
 }  // namespace tec::robot

@@ -43,6 +43,8 @@ struct CoverLines {
   double dt = 1;
 };
 CoverLines read_cover_lines(const h5::File& f, int agent);
+// Lines of a coverage run (cloud frame) into the robot's base frame.
+void place_lines(CoverLines& lines, const Eigen::Isometry3d& object_pose);
 
 enum class LineBy { time, index, log };
 

@@ -11,6 +11,7 @@
 
 #include "tec/cga/cga.hpp"
 #include "tec/core/error.hpp"
+#include "tec/core/paths.hpp"
 #include "tec/core/limits.hpp"
 #include "tec/io/bytes.hpp"
 #include "tec/target/build.hpp"
@@ -272,5 +273,7 @@ Eigen::Isometry3d parse_offset(const std::string& spec) {
   const Eigen::Vector3d t = get3("translation"), r = get3("rpy");
   return rpy_pose(t[0], t[1], t[2], r[0], r[1], r[2]);
 }
+
+std::string default_robot() { return data_file("robots/panda.urdf"); }
 
 }  // namespace tec::robot

@@ -37,6 +37,9 @@ struct Chain {
 };
 
 // The chain from `base` to `tip` of a URDF file; errors name the file and the links.
+// The shipped Panda, found relative to the executable (tec/core/paths).
+std::string default_robot();
+
 Chain load_urdf(const std::string& path, const std::string& base, const std::string& tip);
 // The same from URDF text (name for errors).
 Chain parse_urdf(const std::string& xml, const std::string& name, const std::string& base, const std::string& tip);

@@ -11,7 +11,7 @@
 #include "tec/cga/cga.hpp"
 #include "tec/core/error.hpp"
 #include "tec/core/random.hpp"
-#include "tec/coverage/cga.hpp"
+#include "tec/coverage/tangent_sphere.hpp"
 #include "tec/geometry/kdtree.hpp"
 
 namespace tec::robot {

@@ -1,0 +1,128 @@
+#include "tec/commands/bag.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+
+#include "tec/commands/context.hpp"
+#include "tec/core/error.hpp"
+#include "tec/io/atomic.hpp"
+#include "tec/io/cloud_io.hpp"
+#include "tec/io/temp_file.hpp"
+#include "tec/robot/robot.hpp"
+
+namespace tec::commands {
+using namespace bag;
+
+namespace {
+
+// A bag is read by seeking (its index is at the end): "-" is copied to a temporary file first,
+// removed when the command ends.
+class BagInput {
+ public:
+  explicit BagInput(const std::string& path) : path_(path) {
+    if (path != "-") return;
+    spool_ = std::make_unique<io::TempFile>("tec-bag-stdin", "-");
+    io::spool_stdin(*spool_);
+    path_ = spool_->path();
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::unique_ptr<io::TempFile> spool_;
+};
+
+WrenchFrame frame_of(const std::string& s) {
+  if (s == "auto") return WrenchFrame::automatic;
+  if (s == "sensor") return WrenchFrame::sensor;
+  if (s == "base") return WrenchFrame::base;
+  fail(Exit::usage, "", "--wrench-frame must be auto, sensor or base");
+}
+
+}  // namespace
+
+void run_list_command(ListCommand& c, RunContext& ctx) {
+  const BagInput in(c.bag);
+  BagInfo info = list_bag(in.path());
+  info.path = c.bag;
+  if (!ctx.summary_on_stdout()) std::cout << info.to_text();
+  ctx.summary()["bag"] = info.to_json();
+}
+
+void run_log_command(LogCommand& c, RunContext& ctx) {
+  if (c.sign != "reaction" && c.sign != "exerted") fail(Exit::usage, "", "--wrench-sign must be reaction or exerted");
+  c.import.sign = c.sign == "exerted" ? WrenchSign::exerted : WrenchSign::reaction;
+  c.import.frame = frame_of(c.frame);
+  if (c.clock != "joints" && c.clock != "wrench") fail(Exit::usage, "", "--clock must be joints or wrench");
+  c.import.clock = c.clock == "joints" ? Clock::joints : Clock::wrench;
+  if (!(c.import.gap_factor > 1)) fail(Exit::usage, "", "--gap-factor must be more than 1");
+  if (c.robot.empty()) c.robot = robot::default_robot();
+  const robot::Chain chain = robot::load_urdf(c.robot, c.base, c.tip);
+  // Checked before the bag is read: a bad option fails at once.
+  if (!c.tool.empty()) robot::parse_offset(c.tool);
+  std::optional<Eigen::Isometry3d> pose;
+  if (!c.object_pose.empty()) pose = robot::parse_offset(c.object_pose);
+  io::require_h5_name(c.output, ctx.name());
+  io::AtomicOutput out(c.output);
+  const BagInput in(c.bag);
+  LogImportReport rep;
+  robot::Log L = import_log(in.path(), chain, c.import, rep);
+  L.name = c.bag;
+  L.object_pose = pose;
+  robot::check_sample_period(L, 1);
+  ctx.mark("import");
+  ctx.warn(c.bag, rep.warnings());
+  ctx.write_h5(out, [&](h5::File& f) {
+    robot::write_log(f, L);
+    f.set_attr("/track", "t0_ns", std::int64_t(rep.t0_ns));
+    f.set_attr("/track", "source", c.bag);
+    f.set_attr("/track", "robot", c.robot);
+    f.set_attr("/track", "base", c.base);
+    f.set_attr("/track", "tip", c.tip);
+    if (!c.tool.empty()) f.set_attr("/track", "tool", c.tool);
+    f.set_attr("/track", "wrench_frame",
+               std::string("sensor (tip link ") + c.tip + ") for wrench_measured: (torque, force) the tool exerts");
+  });
+  ctx.commit(c.output, out);
+  auto& s = ctx.summary();
+  s["import"] = rep.to_json();
+  s["samples"] = L.t.size();
+  s["duration_s"] = L.t.size() ? L.t[L.t.size() - 1] : 0.0;
+  s["settings"] = {{"wrench_sign", c.sign},
+                   {"wrench_frame", rep.wrench_frame},
+                   {"wrench_frame_from", c.frame == "auto" ? "frame_id" : "option"},
+                   {"clock", c.clock},
+                   {"gap_factor", c.import.gap_factor},
+                   {"robot", c.robot},
+                   {"base", c.base},
+                   {"tip", c.tip},
+                   {"tool", c.tool.empty() ? "none" : c.tool},
+                   {"object_pose", c.object_pose.empty() ? "none" : c.object_pose}};
+}
+
+void run_cloud_command(CloudCommand& c, RunContext& ctx) {
+  const int selectors = int(!c.import.indices.empty()) + int(bool(c.import.time_s)) + int(c.import.all);
+  if (selectors > 1) fail(Exit::usage, "", "give one of --index, --time and --all");
+  if (!c.transform.empty()) c.import.transform = robot::parse_offset(c.transform);
+  const BagInput in(c.bag);
+  CloudImportReport rep;
+  Cloud cloud = import_cloud(in.path(), c.import, rep);
+  ctx.mark("import");
+  if (rep.dropped_non_finite > 0 && !ctx.quiet())
+    std::cerr << ctx.name() << ": " << c.bag << ": " << rep.dropped_non_finite << " of " << rep.points_in
+              << " points had no finite coordinates (no depth return) and were dropped\n";
+  ctx.stamp(cloud);
+  io::write_cloud(c.output, cloud);  // atomic: a temporary renamed on success
+  ctx.mark("write");
+  auto& s = ctx.summary();
+  s["import"] = rep.to_json();
+  s["points"] = cloud.size();
+  s["output"] = c.output;
+  s["settings"] = {{"transform", c.transform.empty() ? "none" : c.transform}};
+}
+
+}  // namespace tec::commands

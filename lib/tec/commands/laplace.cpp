@@ -1,0 +1,155 @@
+#include "tec/commands/laplace.hpp"
+
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "tec/commands/progress.hpp"
+#include "tec/commands/context.hpp"
+#include "tec/commands/units.hpp"
+#include "tec/core/error.hpp"
+#include "tec/core/strings.hpp"
+#include "tec/geometry/filters.hpp"
+#include "tec/io/atomic.hpp"
+#include "tec/io/cloud_io.hpp"
+#include "tec/laplace/laplace_h5.hpp"
+#include "tec/spectral/eigs_h5.hpp"
+
+namespace tec::commands {
+using namespace laplace;
+
+namespace {
+
+Cloud preprocess(Cloud c, const LaplaceCommand& o, nlohmann::json& s) {
+  std::size_t removed = 0;
+  s["input_points"] = c.size();
+  if (o.drop_nonfinite) {
+    c = remove_nonfinite(c, removed);
+    s["removed_nonfinite"] = removed;
+  }
+  if (o.voxel > 0) {
+    const auto before = c.size();
+    c = voxel_average(c, o.voxel);
+    s["voxel"] = o.voxel;
+    s["voxel_points"] = c.size();
+    s["voxel_merged"] = before - c.size();
+  }
+  if (o.dedupe) {
+    c = remove_duplicates(c, removed);
+    s["removed_duplicates"] = removed;
+  }
+  if (!o.sor.empty()) {
+    if (o.sor[0] >= double(c.size()))
+      fail(Exit::usage, "", "--sor: K must be smaller than the number of points (" + std::to_string(c.size()) + ")");
+    c = remove_statistical_outliers(c, int(o.sor[0]), o.sor[1], removed);
+    s["removed_outliers"] = removed;
+  }
+  return c;
+}
+
+}  // namespace
+
+void run_laplace_command(const LaplaceCommand& c, RunContext& ctx) {
+  Options o = c.o;
+  if (c.compat == "robust_laplacian") o.compat = Compat::robust_laplacian;
+  else if (c.compat != "none") fail(Exit::usage, "", "--compat must be none or robust_laplacian, not '" + c.compat + "'");
+  if (c.mesh != "tufted" && c.mesh != "cotan") fail(Exit::usage, "", "--mesh must be tufted or cotan, not '" + c.mesh + "'");
+  if (!c.sor.empty() && !(c.sor[0] >= 1 && c.sor[1] > 0)) fail(Exit::usage, "", "--sor needs K >= 1 and STD > 0");
+  // HDF5 out, PLY out: a name that says otherwise is a mistake worth stopping for.
+  io::require_h5_name(c.output, ctx.name());
+  Progress progress = ctx.progress();
+  // Outputs first: an unwritable destination fails before minutes of work.
+  io::AtomicOutput out(c.output);
+  io::PlySideOutput ply_out(c.ply);
+  io::ReadOptions ro;
+  ro.allow_nonfinite = c.drop_nonfinite;
+  auto& s = ctx.summary();
+  const std::string name = display_input(c.input);
+  progress.stage("read");
+  Cloud cloud = io::read_cloud(c.input, ro);
+  const bool is_mesh = cloud.has_faces() && !c.as_cloud;
+  if (is_mesh && (c.voxel > 0 || c.dedupe || !c.sor.empty() || c.drop_nonfinite))
+    fail(Exit::usage, name, "is a mesh: --voxel, --dedupe, --sor and --drop-nonfinite need --as-cloud");
+  ctx.mark("read");
+  std::vector<std::string> warnings;
+  // A voxel typed in millimetres (--voxel 3) leaves a handful of points: say so, in metres.
+  const double span = extent(cloud.points);
+  const std::string voxel_warning = c.voxel > 0 ? scale_warning("--voxel", c.voxel, span, 0.1) : "";
+  if (!voxel_warning.empty()) warnings.push_back(voxel_warning);
+  const auto input_points = cloud.size();
+  progress.stage("preprocess");
+  cloud = preprocess(std::move(cloud), c, s);
+  if (!is_mesh) cloud.faces.resize(0, 3);
+  const Eigen::Index needed = is_mesh ? 3 : Eigen::Index(o.n_neighbors) + 1;
+  if (cloud.size() < needed && cloud.size() < input_points)
+    fail(Exit::data, name,
+         std::to_string(input_points) + " points became " + std::to_string(cloud.size()) + " after preprocessing, too few for -k " +
+             std::to_string(o.n_neighbors) + " (need " + std::to_string(needed) + ")" +
+             (voxel_warning.empty() ? "" : ": " + voxel_warning));
+  ctx.warn(name, warnings);
+  ctx.mark("preprocess");
+  progress.stage("laplacian");
+  o.progress = progress.sink("laplacian");
+  const Result r = with_file(name, [&] {
+    return !is_mesh            ? point_cloud_laplacian(cloud.points, o)
+           : c.mesh == "cotan" ? cotan_laplacian(cloud.points, cloud.faces)
+                               : mesh_laplacian(cloud.points, cloud.faces, o);
+  });
+  Description d;
+  d.method = !is_mesh ? "robust_point_cloud" : c.mesh == "cotan" ? "cotan_mesh" : "tufted_mesh";
+  d.options = o;
+  ctx.mark("laplacian");
+  progress.stage("spacing");
+  d.h = neighbor_spacing(cloud.points);
+  ctx.mark("spacing");
+  spectral::Eigenpairs e;
+  if (c.eigs > 0) {
+    spectral::EigsOptions eo;
+    eo.k = c.eigs;
+    eo.progress = progress.sink("eigs");
+    e = with_file(name, [&] { return spectral::smallest_eigenpairs(r.op.C, r.op.M, eo); });
+    ctx.mark("eigs");
+    s["eigs"] = {{"k", e.values.size()}, {"zero_eigenvalues", e.zero_count}, {"max_residual", e.residuals.maxCoeff()},
+                 {"method", e.method}};
+  }
+  progress.stage("write");
+  ctx.stamp(cloud);
+  io::write_h5(out, [&](h5::File& f) {
+    io::write_cloud_h5(f, cloud);
+    write_laplacian(f, r, d);
+    if (c.eigs > 0) spectral::write_eigs(f, e);
+  });
+  if (ply_out) {
+    Cloud v = cloud;
+    Eigen::VectorXd b(cloud.size()), u(cloud.size());
+    for (Eigen::Index i = 0; i < cloud.size(); ++i) {
+      b[i] = r.boundary.empty() ? 0.0 : r.boundary[std::size_t(i)];
+      u[i] = r.op.unreferenced[std::size_t(i)];
+    }
+    v.set_field("boundary", b);
+    v.set_field("unreferenced", u);
+    ply_out.write(v, c.ascii);
+  }
+  ctx.commit(c.output, out, &ply_out);
+  s["points"] = cloud.size();
+  s["extent"] = span;
+  s["method"] = d.method;
+  s["h"] = d.h;
+  s["nnz_C"] = r.op.C.nonZeros();
+  s["trace_C"] = r.op.C.diagonal().sum();
+  s["sum_M"] = r.op.M.sum();
+  s["triangles"] = r.soup.size();
+  s["flips"] = r.op.stats.flips;
+  s["mollify_epsilon"] = r.op.stats.mollify_epsilon;
+  s["boundary_points"] = r.boundary_count;
+  s["unreferenced_points"] = r.op.unreferenced_count;
+  s["duplicates_decoupled"] = r.duplicates;
+  s["components"] = r.op.components;
+  if (d.method != "cotan_mesh") s["laplacian_threads"] = laplace::construction_threads(Eigen::Index(cloud.size()));
+  s["warnings"] = warnings;
+  s["stages_s"] = {{"reorder", r.seconds.reorder}, {"knn", r.seconds.knn},     {"normals", r.seconds.normals},
+                   {"fans", r.seconds.fans},       {"cover", r.seconds.cover}, {"flips", r.seconds.flips},
+                   {"assembly", r.seconds.assembly}};
+}
+
+}  // namespace tec::commands

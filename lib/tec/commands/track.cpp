@@ -1,0 +1,158 @@
+#include "tec/commands/track.hpp"
+
+#include <memory>
+#include <optional>
+
+#include "tec/commands/context.hpp"
+#include "tec/core/error.hpp"
+#include "tec/core/strings.hpp"
+#include "tec/io/atomic.hpp"
+#include "tec/io/bytes.hpp"
+#include "tec/io/cloud_io.hpp"
+#include "tec/io/format.hpp"
+#include "tec/target/build.hpp"
+
+namespace tec::commands {
+using namespace robot;
+
+namespace {
+
+Vector6 six(const std::string& spec, const char* option) {
+  const std::vector<double> v = target::parse_numbers(spec, 6, option);
+  return Eigen::Map<const Vector6>(v.data());
+}
+
+void apply_gains(Gains& g, const std::string& K, const std::string& D) {
+  if (!K.empty()) g.K = six(K, "--stiffness");
+  if (!D.empty()) g.D = six(D, "--damping");
+}
+
+std::string pose_text(const Eigen::Isometry3d& P) {
+  const Eigen::Vector3d t = P.translation();
+  const Eigen::Vector3d rpy = P.linear().eulerAngles(2, 1, 0).reverse();
+  std::string s;
+  for (double v : {t.x(), t.y(), t.z(), rpy.x(), rpy.y(), rpy.z()}) s += (s.empty() ? "" : ",") + format_double(v);
+  return s;
+}
+
+// Seconds per unit of a log's time column ("s", "ms", "us", "ns"); fails with usage otherwise.
+double seconds_per(const std::string& unit) {
+  if (unit == "s") return 1;
+  if (unit == "ms") return 1e-3;
+  if (unit == "us") return 1e-6;
+  if (unit == "ns") return 1e-9;
+  fail(Exit::usage, "", "--time-unit must be s, ms, us or ns, not '" + unit + "'");
+}
+
+}  // namespace
+
+void run_replay_command(ReplayCommand& c, RunContext& ctx) {
+  apply_gains(c.gains, c.stiffness, c.damping);
+  const LineBy by = c.line_by == "time"    ? LineBy::time
+                    : c.line_by == "index" ? LineBy::index
+                    : c.line_by == "log"   ? LineBy::log
+                                           : (fail(Exit::usage, "", "--line-by must be time, index or log"), LineBy::time);
+  if (by != LineBy::log && c.cover.empty()) fail(Exit::usage, "", "--cover FILE gives the target lines (or --line-by log)");
+  const double unit = seconds_per(c.time_unit);
+  io::require_h5_name(c.output, ctx.name());
+  io::AtomicOutput out(c.output);
+  Chain chain = load_urdf(c.robot, c.base, c.tip);
+  // A log written by simulate records its tool offset: the default for replaying it.
+  std::string tool_from = c.tool.empty() ? "none" : "option";
+  if (c.tool.empty() && io::detect_input_format(c.log, io::read_head(c.log, 512)) == io::Format::hdf5) {
+    const h5::File lf = h5::File::open(c.log);
+    if (lf.has("/track") && lf.has_attr("/track", "tool")) {
+      const std::optional<std::string> t = lf.attr_string("/track", "tool");
+      if (!t) fail(Exit::data, c.log, "/track attribute tool is not text (X,Y,Z[,R,P,Y])");
+      c.tool = *t;
+      tool_from = "log";
+    }
+  }
+  chain.tool = parse_offset(c.tool);
+  const Log log = read_log(c.log, chain.dof(), unit);
+  // The coverage run's lines are in the cloud's frame; the arm needs them in its base frame.
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  std::string pose_from = "identity";
+  if (!c.object_pose.empty()) {
+    pose = parse_offset(c.object_pose);
+    pose_from = "option";
+  } else if (log.object_pose) {
+    pose = *log.object_pose;
+    pose_from = "log";
+  }
+  std::unique_ptr<CoverLines> lines;
+  if (!c.cover.empty()) {
+    const h5::File cf = h5::File::open(c.cover);
+    lines = std::make_unique<CoverLines>(with_file(c.cover, [&] { return read_cover_lines(cf, c.agent); }));
+    place_lines(*lines, pose);
+  }
+  ctx.mark("read");
+  ContactController controller(chain, c.gains, chain.effort_limits(), c.torque_rate);
+  const ReplayResult r = replay(log, controller, lines.get(), by, c.contact_threshold);
+  ctx.mark("replay");
+  ctx.write_h5(out, [&](h5::File& f) {
+    write_replay(f, log, r);
+    f.set_attr("/track", "robot", c.robot);
+    f.set_attr("/track", "base", c.base);
+    f.set_attr("/track", "tip", c.tip);
+    f.set_attr("/track", "force", c.gains.force);
+    if (lines) write_object_pose(f, pose);  // the pose in effect, over the log's own
+  });
+  ctx.commit(c.output, out);
+  auto& s = ctx.summary();
+  for (const auto& [k, v] : r.summary.items()) s[k] = v;
+  s["joints"] = chain.dof();
+  s["settings"] = {{"tool", c.tool.empty() ? "0,0,0" : c.tool},
+                   {"tool_from", tool_from},
+                   {"object_pose", pose_text(pose)},
+                   {"object_pose_from", lines ? pose_from : "unused (--line-by log)"},
+                   {"time_unit", c.time_unit},
+                   {"line_by", c.line_by}};
+}
+
+void run_simulate_command(SimulateCommand& c, RunContext& ctx) {
+  apply_gains(c.gains, c.stiffness, c.damping);
+  c.sim.refit_line_normals = c.line_normals == "surface";
+  io::require_h5_name(c.output, ctx.name());
+  io::AtomicOutput out(c.output);
+  Chain chain = load_urdf(c.robot, c.base, c.tip);
+  if (c.tool.empty()) c.tool = "0,0,0.1";
+  chain.tool = parse_offset(c.tool);
+  if (!c.bias.empty()) c.sensor.bias = six(c.bias, "--bias");
+  const h5::File cf = h5::File::open(c.cover);
+  CoverLines lines = with_file(c.cover, [&] { return read_cover_lines(cf, c.sim.agent); });
+  Points cloud = with_file(c.cover, [&] { return io::read_cloud_h5(cf).points; });
+  const double r_a = cf.has_attr("/cover", "agent_radius") ? cf.attr("/cover", "agent_radius").get<double>() : 0.01;
+  // Place the object in front of the robot.
+  Eigen::Isometry3d P = Eigen::Isometry3d::Identity();
+  if (!c.object_pose.empty()) {
+    P = parse_offset(c.object_pose);
+  } else {
+    const Eigen::Vector3d up = lines.normal.colwise().mean().normalized().transpose();
+    P.linear() = Eigen::Quaterniond::FromTwoVectors(up, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Vector3d centre = cloud.colwise().mean().transpose();
+    P.translation() = Eigen::Vector3d(0.5, 0, 0.2) - P.linear() * centre;
+  }
+  for (Eigen::Index i = 0; i < cloud.rows(); ++i) cloud.row(i) = (P * Eigen::Vector3d(cloud.row(i).transpose())).transpose();
+  place_lines(lines, P);
+  ctx.mark("read");
+  const SimResult r = with_file(c.cover, [&] {
+    return simulate(chain, c.gains, c.torque_rate, cloud, lines, c.sponge, c.sensor, c.sim, r_a);
+  });
+  ctx.mark("simulate");
+  ctx.write_h5(out, [&](h5::File& f) {
+    write_simulation(f, r);
+    f.set_attr("/track", "robot", c.robot);
+    f.set_attr("/track", "force", c.gains.force);
+    f.set_attr("/track", "tool", c.tool);
+    // Where the object was put: replay puts the coverage run's lines there too, and it maps the
+    // true contacts back onto the run's cloud.
+    write_object_pose(f, P);
+  });
+  ctx.commit(c.output, out);
+  auto& s = ctx.summary();
+  for (const auto& [k, v] : r.summary.items()) s[k] = v;
+  s["settings"] = {{"tool", c.tool}, {"object_pose", pose_text(P)}};
+}
+
+}  // namespace tec::commands

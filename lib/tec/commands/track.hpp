@@ -1,0 +1,44 @@
+#pragma once
+// tec-track's two commands as library calls: tools/tec-track.cpp declares the options into
+// these structs and calls run_replay_command or run_simulate_command. Derived defaults (the
+// tool offset a simulated log records, the object's pose) are resolved here, next to the
+// summary that reports them.
+#include <string>
+
+#include "tec/robot/controller.hpp"
+#include "tec/robot/replay.hpp"
+#include "tec/robot/robot.hpp"
+#include "tec/robot/simulate.hpp"
+
+namespace tec::commands {
+
+class RunContext;
+
+struct ReplayCommand {
+  std::string log, cover, output, robot = robot::default_robot(), base = "panda_link0", tip = "panda_link8";
+  std::string tool;         // sensor-to-tool offset; empty: the log's /track tool attribute, else none
+  std::string object_pose;  // the cloud's pose in the base frame; empty: the log's object_pose, else identity
+  std::string line_by = "time";
+  std::string time_unit = "s";  // of the log's t column: s | ms | us | ns
+  std::string stiffness, damping;  // 6 numbers each, or empty for the gains' defaults
+  robot::Gains gains;
+  double torque_rate = 1000, contact_threshold = 0.5;
+  int agent = 0;
+};
+
+struct SimulateCommand {
+  std::string cover, output, robot = robot::default_robot(), base = "panda_link0", tip = "panda_link8";
+  std::string tool;         // flange-to-sponge offset; empty: 0,0,0.1
+  std::string object_pose;  // empty: the path's mean normal turned up, the centre at 0.5,0,0.2
+  std::string stiffness, damping, bias, line_normals = "surface";
+  robot::Gains gains;
+  double torque_rate = 1000;
+  robot::Sponge sponge;
+  robot::SensorModel sensor;
+  robot::SimOptions sim;
+};
+
+void run_replay_command(ReplayCommand& c, RunContext& ctx);
+void run_simulate_command(SimulateCommand& c, RunContext& ctx);
+
+}  // namespace tec::commands
