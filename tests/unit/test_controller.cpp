@@ -172,7 +172,7 @@ Scene cylinder_scene(int steps, const Eigen::Matrix3d& extra_turn = Eigen::Matri
 }
 
 robot::SimResult simulate(const Scene& sc, const robot::Chain& c, robot::SimOptions o = {}) {
-  return robot::simulate(c, robot::Gains{}, 1000, sc.cloud, sc.lines, robot::Sponge{}, robot::SensorModel{}, o, 0.0075);
+  return robot::simulate(robot::SimArm{c, robot::Gains{}, 1000}, robot::SimWork{&sc.cloud, &sc.lines, 0.0075, {}, {}}, o);
 }
 
 }  // namespace

@@ -137,7 +137,7 @@ void run_simulate_command(SimulateCommand& c, RunContext& ctx) {
   place_lines(lines, P);
   ctx.mark("read");
   const SimResult r = with_file(c.cover, [&] {
-    return simulate(chain, c.gains, c.torque_rate, cloud, lines, c.sponge, c.sensor, c.sim, r_a);
+    return simulate(SimArm{chain, c.gains, c.torque_rate}, SimWork{&cloud, &lines, r_a, c.sponge, c.sensor}, c.sim);
   });
   ctx.mark("simulate");
   ctx.write_h5(out, [&](h5::File& f) {

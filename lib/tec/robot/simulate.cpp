@@ -196,220 +196,320 @@ StartChoice choose_start(const Chain& chain, const CoverLines& lines, long steps
   return best;
 }
 
-}  // namespace
+// The sponge against the local surface this sample: where it touches, the force the surface
+// puts on it, and that force's derivative in the contact point's velocity (taken implicitly).
+struct Contact {
+  bool touching = false;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  // on the surface (zero when not touching)
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d damping = Eigen::Matrix3d::Zero();  // ∂F/∂v
+  Vector6 wrench = Vector6::Zero();  // on the tool, about the tool point, base axes
+};
 
-SimResult simulate(const Chain& chain, const Gains& gains, double tau_rate, const Points& cloud, const CoverLines& raw_lines,
-                   const Sponge& sponge, const SensorModel& sensor, const SimOptions& o, double agent_radius) {
-  const int N = chain.dof();
-  CoverLines lines = raw_lines;
-  const long steps = o.steps > 0 ? std::min<long>(o.steps, long(lines.point.rows())) : long(lines.point.rows());
-  if (steps < 2) fail(Exit::data, "", "the coverage run has fewer than 2 steps to follow");
-  for (const Joint& j : chain.joints)
-    if (!(j.mass > 0)) fail(Exit::data, "", "joint " + j.name + " moves no mass: the URDF needs inertial parameters");
-  KDL::Chain kc = to_kdl(chain);
-  KDL::ChainDynParam dyn(kc, KDL::Vector::Zero());  // gravity: compensated by the robot
-  const auto dof = static_cast<unsigned>(N);
-  KDL::JntArray kq(dof), kdq(dof), kcor(dof);
-  KDL::JntSpaceInertiaMatrix kM(dof);
-  Surface surface(cloud, o.surface_radius > 0 ? o.surface_radius : 2 * agent_radius);
-  if (o.refit_line_normals) {
-    for (Eigen::Index k = 0; k < steps; ++k) {  // the steps followed
-      // Seen from just above the agent, so that the fit's normal keeps the run's side.
-      const Eigen::Vector3d above = (lines.point.row(k) + surface.reach * lines.normal.row(k).normalized()).transpose();
-      Eigen::Vector3d foot, normal;
-      if (surface.locate(above, INFINITY, foot, normal)) lines.normal.row(k) = normal.transpose();
+// The acceptance figures, counted over the following phase.
+struct Acceptance {
+  long samples = 0, force_ok = 0, angle_ok = 0, near_ok = 0, lost = 0;
+  double worst_force = 0, worst_angle = 0, worst_distance = 0;
+};
+
+// What the run records per sample (the log replay reads, and the true contacts).
+struct Recording {
+  std::vector<double> t, axis_deg;
+  std::vector<Eigen::VectorXd> q, dq, tau;
+  std::vector<Vector6> wrench;
+  std::vector<Eigen::Vector3d> line_point, line_normal, contact_point, contact_force, contact_normal;
+  std::vector<std::uint8_t> in_contact;
+};
+
+// The arm pressing on the surface at 1 kHz in three phases: approach (down from above the
+// first agent position until contact), settle (pressing there for o.settle s), follow (the
+// agent in time until the path ends). Each sample: the target line of the phase, the contact,
+// the sensor, the controller, the record, the next phase and the acceptance, the dynamics.
+class Simulation {
+ public:
+  Simulation(const SimArm& arm, const SimWork& work, const SimOptions& o)
+      : arm_(arm), chain_(arm.chain), work_(work), o_(o), N_(chain_.dof()), lines_(*work.lines),
+        surface_(*work.cloud, o.surface_radius > 0 ? o.surface_radius : 2 * work.agent_radius), kc_(to_kdl(chain_)),
+        dyn_(kc_, KDL::Vector::Zero()),  // gravity: compensated by the robot
+        kq_(unsigned(N_)), kdq_(unsigned(N_)), kcor_(unsigned(N_)), kM_(unsigned(N_)),
+        controller_(chain_, arm.gains, chain_.effort_limits(), arm.torque_rate), rng_(work.sensor.seed) {
+    steps_ = o.steps > 0 ? std::min<long>(o.steps, long(lines_.point.rows())) : long(lines_.point.rows());
+    if (steps_ < 2) fail(Exit::data, "", "the coverage run has fewer than 2 steps to follow");
+    for (const Joint& j : chain_.joints)
+      if (!(j.mass > 0)) fail(Exit::data, "", "joint " + j.name + " moves no mass: the URDF needs inertial parameters");
+    if (o.refit_line_normals) refit_line_normals();
+    p0_ = lines_.point.row(0).transpose(), n0_ = lines_.normal.row(0).normalized().transpose();
+    start();
+    armature_ = o.armature;
+    if (armature_.size() != N_) {
+      armature_.resize(N_);
+      for (int i = 0; i < N_; ++i) armature_[i] = i < 4 ? 0.3 : 0.1;
     }
   }
+
+  SimResult run() {
+    for (;; t_ += o_.dt) {
+      TargetLine line{p0_, n0_};
+      Eigen::Vector3d agent = p0_;
+      if (phase_ == Phase::follow && !along_path(line, agent)) break;
+      const Kinematics kin = kinematics(chain_, q_);
+      const Contact k = touch(kin);
+      sense(kin, k);
+      const ControlOutput out = controller_.step(t_, kin, q_, dq_, held_, line);
+      record(kin, k, line, out);
+      next_phase(k.touching);
+      if (phase_ == Phase::follow) judge(kin, k, agent);
+      count_limits(out);
+      integrate(kin, k, out);
+    }
+    return finish();
+  }
+
+ private:
+  enum class Phase { approach, settle, follow };
+
+  // The line's direction from the same fit of the surface as the contact's, seen from just
+  // above the agent so that the fit's normal keeps the run's side.
+  void refit_line_normals() {
+    for (Eigen::Index k = 0; k < steps_; ++k) {  // the steps followed
+      const Eigen::Vector3d above = (lines_.point.row(k) + surface_.reach * lines_.normal.row(k).normalized()).transpose();
+      Eigen::Vector3d foot, normal;
+      if (surface_.locate(above, INFINITY, foot, normal)) lines_.normal.row(k) = normal.transpose();
+    }
+  }
+
   // Start: above the first agent position, tool axis into the surface. The line leaves the
   // tool's spin about its axis free, and a 7-joint arm has several postures for one pose: of
   // the spins every 30° from a few seeds, take the posture from which inverse kinematics can
   // follow the whole path (the tool's frame carried along the normals without spin) farthest
   // from a joint limit. A posture chosen at the start alone put the Panda's wrist where the
   // cup's path drove joint 6 past its limit.
-  const Eigen::Vector3d p0 = lines.point.row(0).transpose(), n0 = lines.normal.row(0).normalized().transpose();
-  const StartChoice start = choose_start(chain, lines, steps, sponge.radius, o.approach_height, o.home);
-  if (!start.reachable)
-    fail(Exit::data, "", "the start above the surface is out of the arm's reach (inverse kinematics residual " + std::to_string(start.residual) + ")");
-  Eigen::VectorXd q = start.q;
-  const double ik_residual = start.residual;
-  Eigen::VectorXd dq = Eigen::VectorXd::Zero(N);
-  Eigen::VectorXd armature = o.armature;
-  if (armature.size() != N) {
-    armature.resize(N);
-    for (int i = 0; i < N; ++i) armature[i] = i < 4 ? 0.3 : 0.1;
+  void start() {
+    const StartChoice s = choose_start(chain_, lines_, steps_, work_.sponge.radius, o_.approach_height, o_.home);
+    if (!s.reachable)
+      fail(Exit::data, "", "the start above the surface is out of the arm's reach (inverse kinematics residual " + std::to_string(s.residual) + ")");
+    q_ = s.q;
+    ik_residual_ = s.residual;
+    dq_ = Eigen::VectorXd::Zero(N_);
   }
-  ContactController controller(chain, gains, chain.effort_limits(), tau_rate);
-  Rng rng(sensor.seed);
-  SimResult r;
-  std::vector<double> t_log;
-  std::vector<Eigen::VectorXd> q_log, dq_log, tau_log;
-  std::vector<Vector6> w_log;
-  std::vector<Eigen::Vector3d> lp, ln, cp, cf, cn;
-  std::vector<double> axis_deg;
-  Vector6 held = Vector6::Zero();
-  double next_sample = 0;
-  enum Phase { approach, settle, follow } phase = approach;
-  double t = 0, t_contact = -1, t_follow = -1;
-  long samples_eval = 0, force_ok = 0, angle_ok = 0, near_ok = 0, lost = 0, over_limit = 0, saturated = 0;
-  double worst_force = 0, worst_angle = 0, worst_distance = 0;
-  const double fd = gains.force;
-  for (long step = 0;; ++step, t += o.dt) {
-    // The target line: the first agent position until following, then the agent in time.
-    TargetLine line{p0, n0};
-    Eigen::Vector3d agent = p0;
-    if (phase == follow) {
-      const double u = (t - t_follow) / lines.dt;
-      const auto k = long(std::floor(u));
-      if (k >= steps - 1) break;
-      const double a = u - double(k);
-      agent = (1 - a) * lines.point.row(k).transpose() + a * lines.point.row(k + 1).transpose();
-      line.point = agent;
-      line.normal = ((1 - a) * lines.normal.row(k) + a * lines.normal.row(k + 1)).normalized().transpose();
-    }
-    const Kinematics kin = kinematics(chain, q);
-    const Eigen::Isometry3d& flange = kin.flange;
-    const Eigen::Isometry3d& tool = kin.tool;
-    const Eigen::Vector3d c = tool.translation();
-    const Jacobian& J = kin.base;
-    const Vector6 twist = J * dq;
-    // Contact of the sponge sphere with the local surface.
-    Eigen::Vector3d s = c, n = Eigen::Vector3d::UnitZ(), F = Eigen::Vector3d::Zero(), contact = Eigen::Vector3d::Zero();
-    bool touching = false;
-    Eigen::Matrix3d contact_damping = Eigen::Matrix3d::Zero();  // ∂F/∂v, taken implicitly below
-    if (surface.locate(c, 2 * sponge.radius, s, n)) {
-      const double depth = sponge.radius - (c - s).dot(n);
+
+  // follow: the agent in time along the path (false past its end).
+  bool along_path(TargetLine& line, Eigen::Vector3d& agent) const {
+    const double u = (t_ - t_follow_) / lines_.dt;
+    const auto k = long(std::floor(u));
+    if (k >= steps_ - 1) return false;
+    const double a = u - double(k);
+    agent = (1 - a) * lines_.point.row(k).transpose() + a * lines_.point.row(k + 1).transpose();
+    line.point = agent;
+    line.normal = ((1 - a) * lines_.normal.row(k) + a * lines_.normal.row(k + 1)).normalized().transpose();
+    return true;
+  }
+
+  // The sponge sphere against the local surface: a spring-damper along the normal, and
+  // regularized Coulomb friction across it.
+  Contact touch(const Kinematics& kin) {
+    const Sponge& sp = work_.sponge;
+    const Eigen::Vector3d c = kin.tool.translation();
+    const Vector6 twist = kin.base * dq_;
+    Contact k;
+    Eigen::Vector3d s = c, n = Eigen::Vector3d::UnitZ();
+    if (surface_.locate(c, 2 * sp.radius, s, n)) {
+      const double depth = sp.radius - (c - s).dot(n);
       if (depth > 0) {
-        contact = s;
-        const Eigen::Vector3d v = twist.tail<3>() + twist.head<3>().cross(contact - c);
-        const double fn = std::max(0.0, sponge.stiffness * depth - sponge.damping * v.dot(n));
+        k.point = s;
+        const Eigen::Vector3d v = twist.tail<3>() + twist.head<3>().cross(k.point - c);
+        const double fn = std::max(0.0, sp.stiffness * depth - sp.damping * v.dot(n));
         const Eigen::Vector3d vt = v - v.dot(n) * n;
-        const double slip = std::sqrt(vt.squaredNorm() + sponge.slip_velocity * sponge.slip_velocity);
-        F = fn * n - sponge.friction * fn * vt / slip;
-        touching = fn > 0;
+        const double slip = std::sqrt(vt.squaredNorm() + sp.slip_velocity * sp.slip_velocity);
+        k.force = fn * n - sp.friction * fn * vt / slip;
+        k.touching = fn > 0;
         // Regularized friction acts like a stiff viscous damper at low speed (μ f_n / v_s):
         // explicit, it would chatter at 1 kHz.
-        if (touching)
-          contact_damping = sponge.damping * n * n.transpose() +
-                            sponge.friction * fn / slip * (Eigen::Matrix3d::Identity() - n * n.transpose());
+        if (k.touching)
+          k.damping = sp.damping * n * n.transpose() + sp.friction * fn / slip * (Eigen::Matrix3d::Identity() - n * n.transpose());
       }
     }
-    // The wrench the surface puts on the tool, about the tool point, base axes.
-    Vector6 w_tool;
-    w_tool << (contact - c).cross(F) * double(touching), F;
-    // The sensor: what the tool exerts (the opposite), in the flange frame, noisy, sampled.
-    if (t + 1e-12 >= next_sample) {
-      Vector6 about_origin;
-      about_origin << w_tool.head<3>() + c.cross(F), F;
-      held = -wrench_to(flange, about_origin) + sensor.bias;
-      for (int i = 0; i < 3; ++i) held[i] += sensor.torque_noise * rng.normal();
-      for (int i = 3; i < 6; ++i) held[i] += sensor.force_noise * rng.normal();
-      next_sample += 1.0 / sensor.rate;
-    }
-    const ControlOutput out = controller.step(t, kin, q, dq, held, line);
-    t_log.push_back(t);
-    q_log.push_back(q);
-    dq_log.push_back(dq);
-    w_log.push_back(held);
-    tau_log.push_back(out.tau);
-    lp.push_back(line.point);
-    ln.push_back(line.normal);
-    cp.push_back(touching ? contact : Eigen::Vector3d::Zero());
-    cf.push_back(F);
-    r.in_contact.push_back(touching);
-    const double ang = touching ? std::acos(std::clamp(tool.linear().col(2).dot(-n), -1.0, 1.0)) : M_PI;
-    cn.push_back(touching ? n : Eigen::Vector3d::Zero());
-    axis_deg.push_back(touching ? ang * 180 / M_PI : NAN);
-    // Phases and the acceptance figures.
-    if (phase == approach && touching) phase = settle, t_contact = t;
-    if (phase == approach && t > o.time_limit_approach) fail(Exit::data, "", "no contact after " + std::to_string(o.time_limit_approach) + " s of approach");
-    if (phase == settle && t - t_contact >= o.settle) phase = follow, t_follow = t;
-    if (phase == follow) {
-      ++samples_eval;
-      if (!touching) ++lost;
-      const double fnorm = touching ? F.dot(n) : 0;
-      const double ferr = std::abs(fnorm - fd) / fd;
-      worst_force = std::max(worst_force, ferr);
-      if (ferr <= 0.15) ++force_ok;
-      worst_angle = std::max(worst_angle, ang);
-      if (ang <= 3 * M_PI / 180) ++angle_ok;
-      const double dist = touching ? (contact - agent).norm() : INFINITY;
-      worst_distance = std::max(worst_distance, dist);
-      if (dist <= agent_radius) ++near_ok;
-    }
+    k.normal = n;
+    k.wrench << (k.point - c).cross(k.force) * double(k.touching), k.force;
+    return k;
+  }
+
+  // The sensor: what the tool exerts (the opposite), in the flange frame, noisy, sampled at
+  // its rate and held in between.
+  void sense(const Kinematics& kin, const Contact& k) {
+    const SensorModel& sn = work_.sensor;
+    if (t_ + 1e-12 < next_sample_) return;
+    const Eigen::Vector3d c = kin.tool.translation();
+    Vector6 about_origin;
+    about_origin << k.wrench.head<3>() + c.cross(k.force), k.force;
+    held_ = -wrench_to(kin.flange, about_origin) + sn.bias;
+    for (int i = 0; i < 3; ++i) held_[i] += sn.torque_noise * rng_.normal();
+    for (int i = 3; i < 6; ++i) held_[i] += sn.force_noise * rng_.normal();
+    next_sample_ += 1.0 / sn.rate;
+  }
+
+  void record(const Kinematics& kin, const Contact& k, const TargetLine& line, const ControlOutput& out) {
+    Recording& r = rec_;
+    r.t.push_back(t_);
+    r.q.push_back(q_);
+    r.dq.push_back(dq_);
+    r.wrench.push_back(held_);
+    r.tau.push_back(out.tau);
+    r.line_point.push_back(line.point);
+    r.line_normal.push_back(line.normal);
+    r.contact_point.push_back(k.touching ? k.point : Eigen::Vector3d::Zero());
+    r.contact_force.push_back(k.force);
+    r.in_contact.push_back(k.touching);
+    angle_ = k.touching ? std::acos(std::clamp(kin.tool.linear().col(2).dot(-k.normal), -1.0, 1.0)) : M_PI;
+    r.contact_normal.push_back(k.touching ? k.normal : Eigen::Vector3d::Zero());
+    r.axis_deg.push_back(k.touching ? angle_ * 180 / M_PI : NAN);
+  }
+
+  // approach → settle at the first contact; settle → follow after o.settle s in contact.
+  void next_phase(bool touching) {
+    if (phase_ == Phase::approach && touching) phase_ = Phase::settle, t_contact_ = t_;
+    if (phase_ == Phase::approach && t_ > o_.time_limit_approach)
+      fail(Exit::data, "", "no contact after " + std::to_string(o_.time_limit_approach) + " s of approach");
+    if (phase_ == Phase::settle && t_ - t_contact_ >= o_.settle) phase_ = Phase::follow, t_follow_ = t_;
+  }
+
+  // The acceptance figures of a following sample: the force within 15 %, the axis within 3°,
+  // the contact within the agent's radius of the agent.
+  void judge(const Kinematics&, const Contact& k, const Eigen::Vector3d& agent) {
+    Acceptance& a = acc_;
+    const double fd = arm_.gains.force;
+    ++a.samples;
+    if (!k.touching) ++a.lost;
+    const double fnorm = k.touching ? k.force.dot(k.normal) : 0;
+    const double ferr = std::abs(fnorm - fd) / fd;
+    a.worst_force = std::max(a.worst_force, ferr);
+    if (ferr <= 0.15) ++a.force_ok;
+    a.worst_angle = std::max(a.worst_angle, angle_);
+    if (angle_ <= 3 * M_PI / 180) ++a.angle_ok;
+    const double dist = k.touching ? (k.point - agent).norm() : INFINITY;
+    a.worst_distance = std::max(a.worst_distance, dist);
+    if (dist <= work_.agent_radius) ++a.near_ok;
+  }
+
+  void count_limits(const ControlOutput& out) {
     bool beyond = false, clipped = false;
-    for (int i = 0; i < N; ++i) {
-      const Joint& j = chain.joints[std::size_t(i)];
-      beyond = beyond || q[i] < j.lower || q[i] > j.upper || (j.velocity > 0 && std::abs(dq[i]) > j.velocity);
+    for (int i = 0; i < N_; ++i) {
+      const Joint& j = chain_.joints[std::size_t(i)];
+      beyond = beyond || q_[i] < j.lower || q_[i] > j.upper || (j.velocity > 0 && std::abs(dq_[i]) > j.velocity);
       clipped = clipped || out.saturated[std::size_t(i)];
     }
-    over_limit += beyond;
-    saturated += clipped;
-    // Dynamics: M q̈ = τ + Jᵀ W_contact − C q̇ (gravity compensated), the controller's damping
-    // taken implicitly so that the stiff wrist joints stay stable at 1 kHz.
-    for (int i = 0; i < N; ++i) kq(unsigned(i)) = q[i], kdq(unsigned(i)) = dq[i];
-    dyn.JntToMass(kq, kM);
-    dyn.JntToCoriolis(kq, kdq, kcor);
+    over_limit_ += beyond;
+    saturated_ += clipped;
+  }
+
+  // Dynamics: M q̈ = τ + Jᵀ W_contact − C q̇ (gravity compensated), the controller's damping
+  // and the contact's taken implicitly so that the stiff wrist joints stay stable at 1 kHz.
+  void integrate(const Kinematics& kin, const Contact& k, const ControlOutput& out) {
+    for (int i = 0; i < N_; ++i) kq_(unsigned(i)) = q_[i], kdq_(unsigned(i)) = dq_[i];
+    dyn_.JntToMass(kq_, kM_);
+    dyn_.JntToCoriolis(kq_, kdq_, kcor_);
+    const Jacobian& J = kin.base;
     const Jacobian& Jt = kin.tool_frame;
-    Eigen::MatrixXd A = kM.data + o.dt * Jt.transpose() * gains.D.asDiagonal() * Jt;
-    A.diagonal().array() += o.dt * o.joint_friction;
-    A.diagonal() += armature;
-    if (touching) {
+    Eigen::MatrixXd A = kM_.data + o_.dt * Jt.transpose() * arm_.gains.D.asDiagonal() * Jt;
+    A.diagonal().array() += o_.dt * o_.joint_friction;
+    A.diagonal() += armature_;
+    if (k.touching) {
       // The contact point's velocity Jacobian: v_p = v + ω × (p − c).
-      const Eigen::Vector3d arm = contact - c;
+      const Eigen::Vector3d arm = k.point - kin.tool.translation();
       Eigen::Matrix3d rx;
       rx << 0, -arm.z(), arm.y(), arm.z(), 0, -arm.x(), -arm.y(), arm.x(), 0;
       const Eigen::MatrixXd Jp = J.bottomRows<3>() - rx * J.topRows<3>();
-      A += o.dt * Jp.transpose() * contact_damping * Jp;
+      A += o_.dt * Jp.transpose() * k.damping * Jp;
     }
-    const Eigen::VectorXd rhs = out.tau + J.transpose() * w_tool - kcor.data - o.joint_friction * dq;
+    const Eigen::VectorXd rhs = out.tau + J.transpose() * k.wrench - kcor_.data - o_.joint_friction * dq_;
     const Eigen::VectorXd ddq = A.ldlt().solve(rhs);
-    dq += o.dt * ddq;
-    q += o.dt * dq;
+    dq_ += o_.dt * ddq;
+    q_ += o_.dt * dq_;
   }
-  const auto T = Eigen::Index(t_log.size());
-  Log& L = r.log;
-  L.name = "simulation";
-  L.t = Eigen::Map<const Eigen::VectorXd>(t_log.data(), T);
-  L.q.resize(T, N);
-  L.dq.resize(T, N);
-  L.tau_applied.resize(T, N);
-  L.wrench.resize(T, 6);
-  L.line_point.resize(T, 3);
-  L.line_normal.resize(T, 3);
-  r.contact_point.resize(T, 3);
-  r.contact_force.resize(T, 3);
-  r.contact_normal.resize(T, 3);
-  r.axis_angle_deg = Eigen::Map<const Eigen::VectorXd>(axis_deg.data(), T);
-  for (Eigen::Index s = 0; s < T; ++s) {
-    L.q.row(s) = q_log[std::size_t(s)].transpose();
-    L.dq.row(s) = dq_log[std::size_t(s)].transpose();
-    L.tau_applied.row(s) = tau_log[std::size_t(s)].transpose();
-    L.wrench.row(s) = w_log[std::size_t(s)].transpose();
-    L.line_point.row(s) = lp[std::size_t(s)].transpose();
-    L.line_normal.row(s) = ln[std::size_t(s)].transpose();
-    r.contact_point.row(s) = cp[std::size_t(s)].transpose();
-    r.contact_force.row(s) = cf[std::size_t(s)].transpose();
-    r.contact_normal.row(s) = cn[std::size_t(s)].transpose();
+
+  SimResult finish() {
+    SimResult r;
+    const Recording& x = rec_;
+    const auto T = Eigen::Index(x.t.size());
+    Log& L = r.log;
+    L.name = "simulation";
+    L.t = Eigen::Map<const Eigen::VectorXd>(x.t.data(), T);
+    L.q.resize(T, N_);
+    L.dq.resize(T, N_);
+    L.tau_applied.resize(T, N_);
+    L.wrench.resize(T, 6);
+    L.line_point.resize(T, 3);
+    L.line_normal.resize(T, 3);
+    r.contact_point.resize(T, 3);
+    r.contact_force.resize(T, 3);
+    r.contact_normal.resize(T, 3);
+    r.axis_angle_deg = Eigen::Map<const Eigen::VectorXd>(x.axis_deg.data(), T);
+    r.in_contact = x.in_contact;
+    for (Eigen::Index s = 0; s < T; ++s) {
+      const auto i = std::size_t(s);
+      L.q.row(s) = x.q[i].transpose();
+      L.dq.row(s) = x.dq[i].transpose();
+      L.tau_applied.row(s) = x.tau[i].transpose();
+      L.wrench.row(s) = x.wrench[i].transpose();
+      L.line_point.row(s) = x.line_point[i].transpose();
+      L.line_normal.row(s) = x.line_normal[i].transpose();
+      r.contact_point.row(s) = x.contact_point[i].transpose();
+      r.contact_force.row(s) = x.contact_force[i].transpose();
+      r.contact_normal.row(s) = x.contact_normal[i].transpose();
+    }
+    const Acceptance& a = acc_;
+    const auto share = [&](long k) { return a.samples > 0 ? double(k) / double(a.samples) : 0.0; };
+    r.summary = {{"samples", T},
+                 {"duration_s", t_},
+                 {"contact_at_s", t_contact_},
+                 {"following_from_s", t_follow_},
+                 {"evaluated_samples", a.samples},
+                 {"force_within_15_percent", share(a.force_ok)},
+                 {"axis_within_3_degrees", share(a.angle_ok)},
+                 {"contact_within_agent_radius", share(a.near_ok)},
+                 {"loss_of_contact_samples", a.lost},
+                 {"samples_beyond_joint_limits", over_limit_},
+                 {"samples_torque_clipped", saturated_},
+                 {"worst_force_error_relative", a.worst_force},
+                 {"worst_axis_angle_deg", a.worst_angle * 180 / M_PI},
+                 {"worst_contact_distance_m", a.worst_distance},
+                 {"ik_residual", ik_residual_}};
+    r.summary["accepted"] = share(a.force_ok) >= 0.95 && share(a.angle_ok) >= 0.95 && share(a.near_ok) >= 0.95 && a.lost == 0 &&
+                            over_limit_ == 0 && saturated_ == 0;
+    return r;
   }
-  const auto share = [&](long k) { return samples_eval > 0 ? double(k) / double(samples_eval) : 0.0; };
-  r.summary = {{"samples", T},
-               {"duration_s", t},
-               {"contact_at_s", t_contact},
-               {"following_from_s", t_follow},
-               {"evaluated_samples", samples_eval},
-               {"force_within_15_percent", share(force_ok)},
-               {"axis_within_3_degrees", share(angle_ok)},
-               {"contact_within_agent_radius", share(near_ok)},
-               {"loss_of_contact_samples", lost},
-               {"samples_beyond_joint_limits", over_limit},
-               {"samples_torque_clipped", saturated},
-               {"worst_force_error_relative", worst_force},
-               {"worst_axis_angle_deg", worst_angle * 180 / M_PI},
-               {"worst_contact_distance_m", worst_distance},
-               {"ik_residual", ik_residual}};
-  r.summary["accepted"] = share(force_ok) >= 0.95 && share(angle_ok) >= 0.95 && share(near_ok) >= 0.95 && lost == 0 && over_limit == 0 && saturated == 0;
-  return r;
-}
+
+  const SimArm& arm_;
+  const Chain& chain_;
+  const SimWork& work_;
+  const SimOptions& o_;
+  const int N_;
+  CoverLines lines_;  // the run's, their normals refitted
+  Surface surface_;
+  KDL::Chain kc_;
+  KDL::ChainDynParam dyn_;
+  KDL::JntArray kq_, kdq_, kcor_;
+  KDL::JntSpaceInertiaMatrix kM_;
+  ContactController controller_;
+  Rng rng_;
+  long steps_ = 0;
+  Eigen::Vector3d p0_, n0_;  // the first agent position and its normal
+  Eigen::VectorXd q_, dq_, armature_;
+  double ik_residual_ = 0;
+  Phase phase_ = Phase::approach;
+  double t_ = 0, t_contact_ = -1, t_follow_ = -1;
+  Vector6 held_ = Vector6::Zero();  // the sensor's last reading
+  double next_sample_ = 0;
+  double angle_ = M_PI;  // this sample's tool axis against the contact normal (π out of contact)
+  Recording rec_;
+  Acceptance acc_;
+  long over_limit_ = 0, saturated_ = 0;
+};
+
+}  // namespace
+
+SimResult simulate(const SimArm& arm, const SimWork& work, const SimOptions& o) { return Simulation(arm, work, o).run(); }
 
 void write_simulation(h5::File& f, const SimResult& r) {
   const Log& L = r.log;

@@ -60,8 +60,25 @@ struct SimResult {
   nlohmann::json summary;   // acceptance figures
 };
 
-SimResult simulate(const Chain& chain, const Gains& gains, double tau_rate, const Points& cloud, const CoverLines& lines,
-                   const Sponge& sponge, const SensorModel& sensor, const SimOptions& o, double agent_radius);
+// The arm that presses: its chain (with inertial parameters), the controller's gains and
+// torque rate limit.
+struct SimArm {
+  const Chain& chain;
+  Gains gains;
+  double torque_rate = 1000;  // N·m/s
+};
+
+// What it presses on: the object's cloud and the coverage run's lines (both in the arm's base
+// frame), the run's agent radius, the sponge and the wrist sensor.
+struct SimWork {
+  const Points* cloud = nullptr;
+  const CoverLines* lines = nullptr;
+  double agent_radius = 0.01;
+  Sponge sponge;
+  SensorModel sensor;
+};
+
+SimResult simulate(const SimArm& arm, const SimWork& work, const SimOptions& o);
 
 void write_simulation(h5::File& f, const SimResult& r);
 
