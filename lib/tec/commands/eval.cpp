@@ -45,15 +45,8 @@ std::string csv_table(const std::vector<Group>& groups, const std::vector<Stats>
   return o.str();
 }
 
-}  // namespace
-
-void run_eval_command(EvalCommand& cmd, RunContext& ctx) {
-  const FigureStyle fig = FigureStyle::parse(cmd.fig_size, cmd.font_pt, cmd.dpi);
-  FigureStyle render_fig = fig;
-  if (cmd.fig_size.empty()) render_fig.height_pt = 216;  // a render wants a squarer page
-  nlohmann::json figures = {{"style", fig.to_json()}};
-  // Every output goes to its temporary; all are renamed at the end, once nothing can fail.
-  io::OutputSet outputs;
+// The options that must hold before any run is read.
+void check(EvalCommand& cmd) {
   const std::vector<std::string>& names = series_names();
   if (std::find(names.begin(), names.end(), cmd.metric) == names.end())
     fail(Exit::usage, "", "unknown --metric '" + cmd.metric + "'");
@@ -67,154 +60,201 @@ void run_eval_command(EvalCommand& cmd, RunContext& ctx) {
     fail(Exit::usage, "", "--track-plot, --track-axis-plot and --track-distance-plot need --track LOG.h5");
   if (!cmd.render.empty() && std::size_t(cmd.run_index) >= cmd.inputs.size())
     fail(Exit::usage, "", "--run " + std::to_string(cmd.run_index) + ": there are " + std::to_string(cmd.inputs.size()) + " runs");
-  std::string table_format = "md";
-  if (!cmd.table.empty() && cmd.table != "-") {
-    const std::string ext = std::filesystem::path(cmd.table).extension().string();
-    if (ext != ".md" && ext != ".csv" && ext != ".tsv") fail(Exit::usage, "", "--table " + cmd.table + ": want a .md, .csv or .tsv file");
-    table_format = ext.substr(1);
-  }
+}
+
+// "md", "csv" or "tsv" by --table's extension (md for stdout).
+std::string table_format_of(const std::string& table) {
+  if (table.empty() || table == "-") return "md";
+  const std::string ext = std::filesystem::path(table).extension().string();
+  if (ext != ".md" && ext != ".csv" && ext != ".tsv") fail(Exit::usage, "", "--table " + table + ": want a .md, .csv or .tsv file");
+  return ext.substr(1);
+}
+
+// The runs read, their metrics recomputed, grouped by the --group-by parameters.
+struct Evaluation {
   std::vector<Run> runs;
   std::vector<Metrics> metrics;
+  std::vector<std::string> keys;
+  std::vector<Group> groups;
+  std::vector<Stats> stats;
+  std::vector<GroupRow> rows;
+  std::vector<long> at_steps;
+
+  const Eigen::VectorXd& series(std::size_t run, const std::string& metric) const { return metrics[run].series.values.at(metric); }
+};
+
+Evaluation evaluate_runs(const EvalCommand& cmd, RunContext& ctx) {
+  Evaluation e;
   for (const std::string& in : cmd.inputs) {
-    runs.push_back(load_run(in, cmd.mo.spectral));
-    metrics.push_back(with_file(in, [&] { return evaluate(runs.back(), cmd.mo); }));
-    if (!metrics.back().series.values.count(cmd.metric))
+    e.runs.push_back(load_run(in, cmd.mo.spectral));
+    e.metrics.push_back(with_file(in, [&] { return evaluate(e.runs.back(), cmd.mo); }));
+    if (!e.metrics.back().series.values.count(cmd.metric))
       fail(Exit::data, in, cmd.metric == "dirt" ? "has no dirt series (run tec-cover with --dirt-removal)"
-                                                     : "has no '" + cmd.metric + "' series");
+                                                : "has no '" + cmd.metric + "' series");
   }
   ctx.mark("metrics");
-  std::vector<std::string> keys = split_list(cmd.group_by);
-  const std::vector<Group> groups = group_runs(runs, keys);
-  std::vector<Stats> stats;
-  for (const Group& g : groups) {
+  e.keys = split_list(cmd.group_by);
+  e.groups = group_runs(e.runs, e.keys);
+  for (const Group& g : e.groups) {
     std::vector<const Eigen::VectorXd*> series;
-    for (std::size_t i : g.runs) series.push_back(&metrics[i].series.values.at(cmd.metric));
-    stats.push_back(statistics(series));
+    for (std::size_t i : g.runs) series.push_back(&e.series(i, cmd.metric));
+    e.stats.push_back(statistics(series));
   }
-  std::vector<long> at_steps;
   for (const std::string& s : split_list(cmd.at)) {
     char* end = nullptr;
     const long t = std::strtol(s.c_str(), &end, 10);
     if (*end || t < 0) fail(Exit::usage, "", "--at '" + cmd.at + "': want STEP,STEP,...");
-    at_steps.push_back(t);
+    e.at_steps.push_back(t);
   }
-  if (!cmd.csv.empty()) outputs.write(cmd.csv, csv_table(groups, stats, keys));
-  const std::vector<GroupRow> rows = group_rows(groups, metrics, cmd.metric);
-  if (!cmd.table.empty()) outputs.write(cmd.table, format_table(rows, keys, cmd.metric, cmd.mo, table_format));
-  const double dt = runs.front().dt();
-  if (!cmd.plot.empty()) {
-    std::vector<LineSet> sets;
-    for (std::size_t g = 0; g < groups.size(); ++g) {
-      LineSet s{groups[g].label(), {}, stats[g].mean, stats[g].std};
-      for (std::size_t i : groups[g].runs) s.runs.push_back(metrics[i].series.values.at(cmd.metric));
-      sets.push_back(std::move(s));
+  e.rows = group_rows(e.groups, e.metrics, cmd.metric);
+  return e;
+}
+
+// --plot: the metric over time per group, each run thin, the mean thick with its band.
+nlohmann::json metric_figure(const EvalCommand& cmd, const Evaluation& e, const FigureStyle& fig, io::OutputSet& outputs) {
+  std::vector<LineSet> sets;
+  for (std::size_t g = 0; g < e.groups.size(); ++g) {
+    LineSet s{e.groups[g].label(), {}, e.stats[g].mean, e.stats[g].std};
+    for (std::size_t i : e.groups[g].runs) s.runs.push_back(e.series(i, cmd.metric));
+    sets.push_back(std::move(s));
+  }
+  const std::string title = cmd.title.empty() ? cmd.metric + " over time" : cmd.title;
+  return plot_metric(outputs.open(cmd.plot), sets, e.runs.front().dt(), cmd.metric, title, fig).to_json();
+}
+
+// --box: the final metric per value of --box-by (within the --group-by groups).
+nlohmann::json box_figure(const EvalCommand& cmd, const Evaluation& e, const FigureStyle& fig, io::OutputSet& outputs) {
+  std::vector<std::string> bkeys = e.keys;
+  if (std::find(bkeys.begin(), bkeys.end(), cmd.box_by) == bkeys.end()) bkeys.push_back(cmd.box_by);
+  std::vector<Box> boxes;
+  for (const Group& g : group_runs(e.runs, bkeys)) {
+    // Labelled by the x parameter alone when it is the only key.
+    Box b{bkeys.size() == 1 ? g.key.at(cmd.box_by) : g.label(), {}};
+    for (std::size_t i : g.runs) {
+      const Eigen::VectorXd& v = e.series(i, cmd.metric);
+      b.values.push_back(v[v.size() - 1]);
     }
-    figures["plot"] =
-        plot_metric(outputs.open(cmd.plot), sets, dt, cmd.metric, cmd.title.empty() ? cmd.metric + " over time" : cmd.title, fig).to_json();
+    boxes.push_back(std::move(b));
   }
-  if (!cmd.box.empty()) {
-    std::vector<std::string> bkeys = keys;
-    if (std::find(bkeys.begin(), bkeys.end(), cmd.box_by) == bkeys.end()) bkeys.push_back(cmd.box_by);
-    std::vector<Box> boxes;
-    for (const Group& g : group_runs(runs, bkeys)) {
-      // Labelled by the x parameter alone when it is the only key.
-      Box b{bkeys.size() == 1 ? g.key.at(cmd.box_by) : g.label(), {}};
-      for (std::size_t i : g.runs) {
-        const Eigen::VectorXd& v = metrics[i].series.values.at(cmd.metric);
-        b.values.push_back(v[v.size() - 1]);
-      }
-      boxes.push_back(std::move(b));
-    }
-    // Numeric parameters in numeric order.
-    std::stable_sort(boxes.begin(), boxes.end(), [](const Box& a, const Box& b) {
-      char* ea = nullptr;
-      char* eb = nullptr;
-      const double x = std::strtod(a.label.c_str(), &ea), y = std::strtod(b.label.c_str(), &eb);
-      return (*ea == 0 && *eb == 0) ? x < y : a.label < b.label;
-    });
-    figures["box"] = plot_boxes(outputs.open(cmd.box), boxes, cmd.box_by, cmd.metric + " (final)",
-                                           cmd.title.empty() ? cmd.metric + " against " + cmd.box_by : cmd.title, fig)
-                         .to_json();
+  // Numeric parameters in numeric order.
+  std::stable_sort(boxes.begin(), boxes.end(), [](const Box& a, const Box& b) {
+    char* ea = nullptr;
+    char* eb = nullptr;
+    const double x = std::strtod(a.label.c_str(), &ea), y = std::strtod(b.label.c_str(), &eb);
+    return (*ea == 0 && *eb == 0) ? x < y : a.label < b.label;
+  });
+  const std::string title = cmd.title.empty() ? cmd.metric + " against " + cmd.box_by : cmd.title;
+  return plot_boxes(outputs.open(cmd.box), boxes, cmd.box_by, cmd.metric + " (final)", title, fig).to_json();
+}
+
+// --render: the surface of run --run coloured by --color-by, its path over it.
+nlohmann::json render_figure(const EvalCommand& cmd, const Evaluation& e, const FigureStyle& fig, io::OutputSet& outputs) {
+  if (std::size_t(cmd.run_index) >= e.runs.size())
+    fail(Exit::usage, "", "--run " + std::to_string(cmd.run_index) + ": there are " + std::to_string(e.runs.size()) + " runs");
+  const Run& r = e.runs[std::size_t(cmd.run_index)];
+  Render opt;
+  opt.splat = cmd.splat;
+  if (!cmd.view.empty()) set_view(opt, cmd.view);
+  if (!cmd.up.empty()) {
+    const auto v = target::parse_numbers(cmd.up, 3, "--up");
+    opt.up = {v[0], v[1], v[2]};
   }
-  nlohmann::json render_info;
-  if (!cmd.render.empty()) {
-    if (std::size_t(cmd.run_index) >= runs.size()) fail(Exit::usage, "", "--run " + std::to_string(cmd.run_index) + ": there are " + std::to_string(runs.size()) + " runs");
-    const Run& r = runs[std::size_t(cmd.run_index)];
-    Render opt;
-    opt.splat = cmd.splat;
-    if (!cmd.view.empty()) set_view(opt, cmd.view);
-    if (!cmd.up.empty()) {
-      const auto v = target::parse_numbers(cmd.up, 3, "--up");
-      opt.up = {v[0], v[1], v[2]};
-    }
-    opt.colormap = !cmd.cmap.empty() ? cmd.cmap : (cmd.color_by == "p" || cmd.color_by == "dirt") ? "grey-red" : "viridis";
-    const Eigen::VectorXd& value = cmd.color_by == "p" ? r.p : cmd.color_by == "c" ? r.c : cmd.color_by == "u" ? r.u : r.remaining;
-    opt.label = cmd.color_by == "p" ? "target p" : cmd.color_by == "c" ? "coverage c" : cmd.color_by == "u" ? "potential u" : "dirt left";
-    opt.style = render_fig;
-    opt.title = cmd.title.empty() ? r.path.substr(r.path.find_last_of('/') + 1) : cmd.title;
-    std::vector<Eigen::Vector3d> path;
-    for (long t = 0; t < r.steps; ++t) path.push_back(r.projected[std::size_t(t) * r.agents]);
-    const Render used = render_cloud(outputs.open(cmd.render), r.points, value, path, opt);
-    render_info = {{"file", cmd.render}, {"view", {used.view[0], used.view[1], used.view[2]}},
-                   {"up", {used.up[0], used.up[1], used.up[2]}}, {"colormap", used.colormap}, {"splat", used.splat}};
-  }
-  nlohmann::json track_info;
-  if (!cmd.track.empty()) {
-    const TrackSeries ts = evaluate_track(cmd.track, runs.front().radius());
-    const ActualCoverage ac = actual_coverage(ts, runs.front(), runs.front().radius());
-    track_info = ts.summary;
-    track_info["file"] = cmd.track;
-    track_info["actual_coverage"] = {{"epsilon_p", ac.epsilon_p}, {"virtual_epsilon_p", ac.virtual_epsilon_p},
-                                     {"total_variation_to_virtual", ac.difference}};
-    // One quantity over the log's time against its bound (a flat line; none when NaN).
-    const double sample_dt = ts.t.size() > 1 ? ts.t[1] - ts.t[0] : 1.0;
-    const Eigen::VectorXd none = Eigen::VectorXd::Zero(ts.t.size());
-    const auto against = [&](const std::string& file, const char* key, const std::string& label, const Eigen::VectorXd& v,
-                             const std::string& bound_label, double bound, const std::string& ylabel, const std::string& heading) {
-      if (file.empty()) return;
-      std::vector<LineSet> sets{{label, {}, v, none}};
-      if (std::isfinite(bound)) sets.push_back({bound_label, {}, Eigen::VectorXd::Constant(ts.t.size(), bound), none});
-      plot_metric(outputs.open(file), sets, sample_dt, ylabel, heading, fig);
-      track_info[key] = file;
-    };
-    against(cmd.track_plot, "plot", "contact force", ts.force, "f_d", ts.desired_force, "normal force (N)", "the sponge's contact force");
-    against(cmd.track_axis_plot, "axis_plot", "tool axis", ts.axis_angle_deg, "3 degrees", 3.0, "angle to the surface normal (deg)",
-            "the tool axis against the normal at the contact");
-    const double r_a = runs.front().radius();
-    against(cmd.track_distance_plot, "distance_plot", "contact to agent", ts.distance * 1000, "r_a", r_a * 1000, "distance (mm)",
-            "the sponge's contact against the agent");
-  } else if (!cmd.track_plot.empty() || !cmd.track_axis_plot.empty() || !cmd.track_distance_plot.empty()) {
-    fail(Exit::usage, "", "--track-plot, --track-axis-plot and --track-distance-plot need --track LOG.h5");
-  }
-  ctx.mark("output");
-  auto& s = ctx.summary();
-  if (!track_info.is_null()) s["track"] = track_info;
+  opt.colormap = !cmd.cmap.empty() ? cmd.cmap : (cmd.color_by == "p" || cmd.color_by == "dirt") ? "grey-red" : "viridis";
+  const Eigen::VectorXd& value = cmd.color_by == "p" ? r.p : cmd.color_by == "c" ? r.c : cmd.color_by == "u" ? r.u : r.remaining;
+  opt.label = cmd.color_by == "p" ? "target p" : cmd.color_by == "c" ? "coverage c" : cmd.color_by == "u" ? "potential u" : "dirt left";
+  opt.style = fig;
+  opt.title = cmd.title.empty() ? r.path.substr(r.path.find_last_of('/') + 1) : cmd.title;
+  std::vector<Eigen::Vector3d> path;
+  for (long t = 0; t < r.steps; ++t) path.push_back(r.projected[std::size_t(t) * r.agents]);
+  const Render used = render_cloud(outputs.open(cmd.render), r.points, value, path, opt);
+  return {{"file", cmd.render}, {"view", {used.view[0], used.view[1], used.view[2]}},
+          {"up", {used.up[0], used.up[1], used.up[2]}}, {"colormap", used.colormap}, {"splat", used.splat}};
+}
+
+// --track: the arm's log against the first run (force, axis, contact distance, the coverage
+// the sponge achieved), and its plots.
+nlohmann::json track_report(const EvalCommand& cmd, const Evaluation& e, const FigureStyle& fig, io::OutputSet& outputs) {
+  const Run& run = e.runs.front();
+  const TrackSeries ts = evaluate_track(cmd.track, run.radius());
+  const ActualCoverage ac = actual_coverage(ts, run, run.radius());
+  nlohmann::json info = ts.summary;
+  info["file"] = cmd.track;
+  info["actual_coverage"] = {{"epsilon_p", ac.epsilon_p}, {"virtual_epsilon_p", ac.virtual_epsilon_p},
+                             {"total_variation_to_virtual", ac.difference}};
+  // One quantity over the log's time against its bound (a flat line; none when NaN).
+  const double sample_dt = ts.t.size() > 1 ? ts.t[1] - ts.t[0] : 1.0;
+  const Eigen::VectorXd none = Eigen::VectorXd::Zero(ts.t.size());
+  const auto against = [&](const std::string& file, const char* key, const std::string& label, const Eigen::VectorXd& v,
+                           const std::string& bound_label, double bound, const std::string& ylabel, const std::string& heading) {
+    if (file.empty()) return;
+    std::vector<LineSet> sets{{label, {}, v, none}};
+    if (std::isfinite(bound)) sets.push_back({bound_label, {}, Eigen::VectorXd::Constant(ts.t.size(), bound), none});
+    plot_metric(outputs.open(file), sets, sample_dt, ylabel, heading, fig);
+    info[key] = file;
+  };
+  against(cmd.track_plot, "plot", "contact force", ts.force, "f_d", ts.desired_force, "normal force (N)", "the sponge's contact force");
+  against(cmd.track_axis_plot, "axis_plot", "tool axis", ts.axis_angle_deg, "3 degrees", 3.0, "angle to the surface normal (deg)",
+          "the tool axis against the normal at the contact");
+  const double r_a = run.radius();
+  against(cmd.track_distance_plot, "distance_plot", "contact to agent", ts.distance * 1000, "r_a", r_a * 1000, "distance (mm)",
+          "the sponge's contact against the agent");
+  return info;
+}
+
+// The summary's runs and groups (final and --at statistics, the run scalars over each group).
+void summarize(const EvalCommand& cmd, const Evaluation& e, nlohmann::json& s) {
   s["metric"] = cmd.metric;
   s["runs"] = nlohmann::json::array();
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    nlohmann::json j = {{"file", runs[i].path}, {"steps", runs[i].steps}, {"agents", runs[i].agents},
-                        {"max_stored_difference", metrics[i].max_stored_difference}};
-    for (const auto& [k, v] : metrics[i].scalars) j[k] = v;
+  for (std::size_t i = 0; i < e.runs.size(); ++i) {
+    nlohmann::json j = {{"file", e.runs[i].path}, {"steps", e.runs[i].steps}, {"agents", e.runs[i].agents},
+                        {"max_stored_difference", e.metrics[i].max_stored_difference}};
+    for (const auto& [k, v] : e.metrics[i].scalars) j[k] = v;
     s["runs"].push_back(j);
   }
   s["groups"] = nlohmann::json::array();
-  for (std::size_t g = 0; g < groups.size(); ++g) {
-    const Stats& st = stats[g];
+  for (std::size_t g = 0; g < e.groups.size(); ++g) {
+    const Stats& st = e.stats[g];
     const Eigen::Index last = st.mean.size() - 1;
-    nlohmann::json j = {{"key", groups[g].key}, {"label", groups[g].label()}, {"n", st.n}, {"steps", st.mean.size()},
+    nlohmann::json j = {{"key", e.groups[g].key}, {"label", e.groups[g].label()}, {"n", st.n}, {"steps", st.mean.size()},
                         {"final", {{"mean", st.mean[last]}, {"std", st.std[last]}, {"median", st.median[last]},
                                    {"q1", st.q1[last]}, {"q3", st.q3[last]}}}};
-    for (long t : at_steps) {
-      if (t > last) fail(Exit::usage, "", "--at " + std::to_string(t) + ": group " + groups[g].label() + " has " + std::to_string(last + 1) + " steps");
+    for (long t : e.at_steps) {
+      if (t > last)
+        fail(Exit::usage, "", "--at " + std::to_string(t) + ": group " + e.groups[g].label() + " has " + std::to_string(last + 1) + " steps");
       j["at"][std::to_string(t)] = {{"mean", st.mean[t]}, {"std", st.std[t]}, {"median", st.median[t]}, {"q1", st.q1[t]}, {"q3", st.q3[t]}};
     }
     // The run scalars over the group; an unreached goal's +inf is null in JSON.
     const auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
-    for (const auto& [name, q] : rows[g].scalars)
+    for (const auto& [name, q] : e.rows[g].scalars)
       j["scalars"][name] = {{"median", number(q.median)}, {"q1", number(q.q1)}, {"q3", number(q.q3)}, {"mean", number(q.mean)}};
-    if (cmd.mo.goal > 0) j["goal_reached"] = rows[g].goal_reached;
+    if (cmd.mo.goal > 0) j["goal_reached"] = e.rows[g].goal_reached;
     s["groups"].push_back(j);
   }
+}
+
+}  // namespace
+
+void run_eval_command(EvalCommand& cmd, RunContext& ctx) {
+  const FigureStyle fig = FigureStyle::parse(cmd.fig_size, cmd.font_pt, cmd.dpi);
+  FigureStyle render_fig = fig;
+  if (cmd.fig_size.empty()) render_fig.height_pt = 216;  // a render wants a squarer page
+  nlohmann::json figures = {{"style", fig.to_json()}};
+  // Every output goes to its temporary; all are renamed at the end, once nothing can fail.
+  io::OutputSet outputs;
+  check(cmd);
+  const std::string table_format = table_format_of(cmd.table);
+  const Evaluation e = evaluate_runs(cmd, ctx);
+  if (!cmd.csv.empty()) outputs.write(cmd.csv, csv_table(e.groups, e.stats, e.keys));
+  if (!cmd.table.empty()) outputs.write(cmd.table, format_table(e.rows, e.keys, cmd.metric, cmd.mo, table_format));
+  if (!cmd.plot.empty()) figures["plot"] = metric_figure(cmd, e, fig, outputs);
+  if (!cmd.box.empty()) figures["box"] = box_figure(cmd, e, fig, outputs);
+  nlohmann::json render_info, track_info;
+  if (!cmd.render.empty()) render_info = render_figure(cmd, e, render_fig, outputs);
+  if (!cmd.track.empty()) track_info = track_report(cmd, e, fig, outputs);
+  ctx.mark("output");
+  auto& s = ctx.summary();
+  if (!track_info.is_null()) s["track"] = track_info;
+  summarize(cmd, e, s);
   if (!render_info.is_null()) s["render"] = render_info;
   if (!cmd.plot.empty()) s["plot"] = cmd.plot;
   if (!cmd.plot.empty() || !cmd.box.empty()) s["figures"] = figures;

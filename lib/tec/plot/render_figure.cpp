@@ -51,146 +51,193 @@ void set_view(Render& r, const std::string& spec) {
   r.up = std::abs(v[1]) > 89.9 ? Eigen::Vector3d(std::cos(az), std::sin(az), 0) : Eigen::Vector3d(0, 0, 1);
 }
 
-Render render_cloud(io::AtomicOutput& out, const Points& points, const Eigen::VectorXd& value,
-                    const std::vector<Eigen::Vector3d>& trajectory, Render r) {
-  const std::string& path = out.path();
+namespace {
+
+// The orthographic view: page coordinates of the points (u right, v up, depth along the view)
+// and the page layout around them (the colour bar's room on the right, the title's on top).
+struct Projection {
+  Eigen::RowVector3d mean;
+  Eigen::Vector3d d, up, right;  // the view direction and the page's axes in space
+  Eigen::VectorXd u, v, depth;
+  double font = 8, W = 0, H = 0, bar = 0, margin = 0, top = 0;
+  double s = 1, cu = 0, cv = 0;  // points per metre, the centre
+  double X(double a) const { return (W - bar) / 2 + (a - cu) * s; }
+  double Y(double b) const { return top + (H - top - margin) / 2 - (b - cv) * s; }
+  // A point in space (relative to the mean) on the page.
+  double x_of(const Eigen::Vector3d& q) const { return X(q.dot(right)); }
+  double y_of(const Eigen::Vector3d& q) const { return Y(q.dot(up)); }
+};
+
+Projection project(const Points& points, Render& r) {
+  Projection p;
   const Eigen::Index n = points.rows();
-  if (n == 0) fail(Exit::data, path, "nothing to render: no points");
-  const Eigen::RowVector3d mean = points.colwise().mean();
+  p.mean = points.colwise().mean();
   if (r.view.norm() == 0 || r.up.norm() == 0) {
     // Automatic: look along the direction of least spread, up along the most.
     const Eigen::Matrix3d axes = principal_axes(points);
     if (r.view.norm() == 0) r.view = axes.col(0);
     if (r.up.norm() == 0) r.up = axes.col(2);
   }
-  const Eigen::Vector3d d = r.view.normalized();
-  Eigen::Vector3d up = r.up - r.up.dot(d) * d;
-  if (up.norm() < 1e-9) up = d.unitOrthogonal();
-  up.normalize();
-  const Eigen::Vector3d right = d.cross(up);
-  Eigen::VectorXd u(n), v(n), depth(n);
+  p.d = r.view.normalized();
+  p.up = r.up - r.up.dot(p.d) * p.d;
+  if (p.up.norm() < 1e-9) p.up = p.d.unitOrthogonal();
+  p.up.normalize();
+  p.right = p.d.cross(p.up);
+  p.u.resize(n), p.v.resize(n), p.depth.resize(n);
   for (Eigen::Index i = 0; i < n; ++i) {
-    const Eigen::Vector3d q = (points.row(i) - mean).transpose();
-    u[i] = q.dot(right), v[i] = q.dot(up), depth[i] = q.dot(d);
+    const Eigen::Vector3d q = (points.row(i) - p.mean).transpose();
+    p.u[i] = q.dot(p.right), p.v[i] = q.dot(p.up), p.depth[i] = q.dot(p.d);
   }
   const FigureStyle& st = r.style;
-  const double font = st.font_pt, W = st.width_pt, H = st.height_pt;
-  const double bar = 6.5 * font;  // room for the colour bar, its ticks and label
-  const double margin = 1.2 * font, top = r.title.empty() ? margin : 2.2 * font;
-  const double su = (W - bar - 2 * margin) / std::max(u.maxCoeff() - u.minCoeff(), 1e-12);
-  const double sv = (H - top - margin) / std::max(v.maxCoeff() - v.minCoeff(), 1e-12);
-  const double s = std::min(su, sv);
-  const double cu = (u.maxCoeff() + u.minCoeff()) / 2, cv = (v.maxCoeff() + v.minCoeff()) / 2;
-  const auto X = [&](double a) { return (W - bar) / 2 + (a - cu) * s; };
-  const auto Y = [&](double b) { return top + (H - top - margin) / 2 - (b - cv) * s; };
-  // Per point: a normal (the plane of its 8 nearest neighbours) for Lambert shading, and a splat
-  // radius from its own spacing (the 3rd neighbour), so sparse parts are closed, not speckled.
+  p.font = st.font_pt, p.W = st.width_pt, p.H = st.height_pt;
+  p.bar = 6.5 * p.font;  // room for the colour bar, its ticks and label
+  p.margin = 1.2 * p.font, p.top = r.title.empty() ? p.margin : 2.2 * p.font;
+  const double su = (p.W - p.bar - 2 * p.margin) / std::max(p.u.maxCoeff() - p.u.minCoeff(), 1e-12);
+  const double sv = (p.H - p.top - p.margin) / std::max(p.v.maxCoeff() - p.v.minCoeff(), 1e-12);
+  p.s = std::min(su, sv);
+  p.cu = (p.u.maxCoeff() + p.u.minCoeff()) / 2, p.cv = (p.v.maxCoeff() + p.v.minCoeff()) / 2;
+  return p;
+}
+
+// Per point: a normal (the plane of its 8 nearest neighbours) for Lambert shading, and a splat
+// radius from its own spacing (the 3rd neighbour), so sparse parts are closed, not speckled.
+struct Splats {
+  Eigen::VectorXd radius_pt, shade;
+  Eigen::MatrixXd slope;  // d(depth)/d(page x, page y) of each point's tangent plane
+  double mean_gap = 0;
+};
+
+Splats splats(const Points& points, const Projection& p, double splat) {
+  const Eigen::Index n = points.rows();
   const KdTree tree(points);
-  const double mean_gap = mean_spacing(points);
-  Eigen::VectorXd radius_pt(n), shade(n);
-  Eigen::MatrixXd slope(n, 2);  // d(depth)/d(page x, page y) of each point's tangent plane
-  {
-    std::vector<std::uint32_t> idx;
-    std::vector<double> d2;
-    const std::size_t k = std::size_t(std::min<Eigen::Index>(n, 9));
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const Eigen::Vector3d q = points.row(i).transpose();
-      tree.knn(q, k, idx, d2);
-      Eigen::Vector3d c = Eigen::Vector3d::Zero();
-      for (std::uint32_t j : idx) c += points.row(j).transpose();
-      c /= double(idx.size());
-      Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-      for (std::uint32_t j : idx) {
-        const Eigen::Vector3d e = points.row(j).transpose() - c;
-        C += e * e.transpose();
-      }
-      const Eigen::Vector3d normal = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvectors().col(0);
-      // Two-sided: a capture's normals need not be oriented; a light from over the viewer's
-      // left shoulder gives the surface its shape.
-      const Eigen::Vector3d light = (-d + 0.45 * up - 0.35 * right).normalized();
-      shade[i] = 0.62 + 0.38 * std::abs(normal.dot(light));
-      const double spacing = std::sqrt(d2[std::min<std::size_t>(3, d2.size() - 1)]);
-      radius_pt[i] = std::max(0.25, std::min(r.splat * spacing, 3 * mean_gap) * s);
-      // Page y grows downwards; edge-on planes (|n·d| small) are capped at 1:1.
-      const double nd = std::max(0.3, std::abs(normal.dot(d))) * (normal.dot(d) < 0 ? -1 : 1);
-      slope(i, 0) = -normal.dot(right) / nd / s;
-      slope(i, 1) = normal.dot(up) / nd / s;
+  Splats out;
+  out.mean_gap = mean_spacing(points);
+  out.radius_pt.resize(n), out.shade.resize(n), out.slope.resize(n, 2);
+  std::vector<std::uint32_t> idx;
+  std::vector<double> d2;
+  const std::size_t k = std::size_t(std::min<Eigen::Index>(n, 9));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Vector3d q = points.row(i).transpose();
+    tree.knn(q, k, idx, d2);
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (std::uint32_t j : idx) c += points.row(j).transpose();
+    c /= double(idx.size());
+    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+    for (std::uint32_t j : idx) {
+      const Eigen::Vector3d e = points.row(j).transpose() - c;
+      C += e * e.transpose();
     }
+    const Eigen::Vector3d normal = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvectors().col(0);
+    // Two-sided: a capture's normals need not be oriented; a light from over the viewer's
+    // left shoulder gives the surface its shape.
+    const Eigen::Vector3d light = (-p.d + 0.45 * p.up - 0.35 * p.right).normalized();
+    out.shade[i] = 0.62 + 0.38 * std::abs(normal.dot(light));
+    const double spacing = std::sqrt(d2[std::min<std::size_t>(3, d2.size() - 1)]);
+    out.radius_pt[i] = std::max(0.25, std::min(splat * spacing, 3 * out.mean_gap) * p.s);
+    // Page y grows downwards; edge-on planes (|n·d| small) are capped at 1:1.
+    const double nd = std::max(0.3, std::abs(normal.dot(p.d))) * (normal.dot(p.d) < 0 ? -1 : 1);
+    out.slope(i, 0) = -normal.dot(p.right) / nd / p.s;
+    out.slope(i, 1) = normal.dot(p.up) / nd / p.s;
   }
-  double lo = value.minCoeff(), hi = value.maxCoeff();
-  if (!(hi > lo)) hi = lo + 1;
-  // A diverging map is centred at 0 when the values straddle it.
-  if (r.colormap == "coolwarm" && lo < 0 && hi > 0) lo = -std::max(-lo, hi), hi = -lo;
-  Canvas c(out, st);
-  cairo_t* cr = c.cr();
-  std::vector<Eigen::Index> order(static_cast<std::size_t>(n));
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return depth[a] > depth[b]; });
-  // A depth buffer at quarter-point cells: what the path is hidden behind.
-  const double cell = 0.25;
-  const int gw = int(std::ceil(W / cell)) + 1, gh = int(std::ceil(H / cell)) + 1;
-  std::vector<float> zbuf(std::size_t(gw) * std::size_t(gh), std::numeric_limits<float>::infinity());
-  for (Eigen::Index i : order) {  // far first: nearer points paint over
-    const Eigen::Vector3d col = shade[i] * colormap(r.colormap, (value[i] - lo) / (hi - lo));
-    cairo_set_source_rgb(cr, col[0], col[1], col[2]);
-    cairo_new_sub_path(cr);
-    const double x = X(u[i]), y = Y(v[i]), rad = radius_pt[i];
-    cairo_arc(cr, x, y, rad, 0, 2 * M_PI);
-    cairo_fill(cr);
-    for (int gy = std::max(0, int((y - rad) / cell)); gy <= std::min(gh - 1, int((y + rad) / cell)); ++gy)
-      for (int gx = std::max(0, int((x - rad) / cell)); gx <= std::min(gw - 1, int((x + rad) / cell)); ++gx) {
-        const double ex = gx * cell - x, ey = gy * cell - y;
+  return out;
+}
+
+// A depth buffer at quarter-point cells: what the path is hidden behind.
+class DepthBuffer {
+ public:
+  DepthBuffer(double W, double H)
+      : gw_(int(std::ceil(W / kCell)) + 1), gh_(int(std::ceil(H / kCell)) + 1),
+        z_(std::size_t(gw_) * std::size_t(gh_), std::numeric_limits<float>::infinity()) {}
+  static constexpr double kCell = 0.25;
+  // A splat of radius `rad` at (x, y), its plane through `depth` with slope (sx, sy).
+  void add(double x, double y, double rad, double depth, double sx, double sy) {
+    for (int gy = std::max(0, int((y - rad) / kCell)); gy <= std::min(gh_ - 1, int((y + rad) / kCell)); ++gy)
+      for (int gx = std::max(0, int((x - rad) / kCell)); gx <= std::min(gw_ - 1, int((x + rad) / kCell)); ++gx) {
+        const double ex = gx * kCell - x, ey = gy * kCell - y;
         if (ex * ex + ey * ey <= rad * rad) {
-          float& z = zbuf[std::size_t(gy) * std::size_t(gw) + std::size_t(gx)];
-          z = std::min(z, float(depth[i] + slope(i, 0) * ex + slope(i, 1) * ey));
+          float& z = z_[std::size_t(gy) * std::size_t(gw_) + std::size_t(gx)];
+          z = std::min(z, float(depth + sx * ex + sy * ey));
         }
       }
   }
-  // The path where it is in front of the surface (within a spacing); behind it, thin and faint.
-  const double tolerance = 1.5 * mean_gap;
-  const auto visible = [&](double x, double y, double z) {
-    const int gx = int(std::lround(x / cell)), gy = int(std::lround(y / cell));
-    if (gx < 0 || gy < 0 || gx >= gw || gy >= gh) return true;
-    return z <= double(zbuf[std::size_t(gy) * std::size_t(gw) + std::size_t(gx)]) + tolerance;
-  };
-  if (trajectory.size() > 1) {
-    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-    for (std::size_t t = 0; t + 1 < trajectory.size(); ++t) {
-      const Eigen::Vector3d qa = trajectory[t] - mean.transpose(), qb = trajectory[t + 1] - mean.transpose();
-      const double xa = X(qa.dot(right)), ya = Y(qa.dot(up)), xb = X(qb.dot(right)), yb = Y(qb.dot(up));
-      const int pieces = std::max(1, int(std::ceil(std::hypot(xb - xa, yb - ya) / cell)));
-      for (int k = 0; k < pieces; ++k) {
-        const double u0 = double(k) / pieces, u1 = double(k + 1) / pieces, um = (u0 + u1) / 2;
-        const double z = (1 - um) * qa.dot(d) + um * qb.dot(d);
-        const bool front = visible(xa + um * (xb - xa), ya + um * (yb - ya), z);
-        if (front) cairo_set_source_rgb(cr, 0.05, 0.05, 0.05), cairo_set_line_width(cr, font / 7);
-        else cairo_set_source_rgba(cr, 0.05, 0.05, 0.05, 0.18), cairo_set_line_width(cr, font / 14);
-        cairo_move_to(cr, xa + u0 * (xb - xa), ya + u0 * (yb - ya));
-        cairo_line_to(cr, xa + u1 * (xb - xa), ya + u1 * (yb - ya));
-        cairo_stroke(cr);
-      }
+  // In front of what was painted at (x, y), within `tolerance`.
+  bool visible(double x, double y, double z, double tolerance) const {
+    const int gx = int(std::lround(x / kCell)), gy = int(std::lround(y / kCell));
+    if (gx < 0 || gy < 0 || gx >= gw_ || gy >= gh_) return true;
+    return z <= double(z_[std::size_t(gy) * std::size_t(gw_) + std::size_t(gx)]) + tolerance;
+  }
+
+ private:
+  int gw_, gh_;
+  std::vector<float> z_;
+};
+
+// The points far first, so that nearer ones paint over, each a disk in its colour and shade.
+void paint(cairo_t* cr, const Projection& p, const Splats& sp, const Eigen::VectorXd& value, const std::string& map, double lo,
+           double hi, DepthBuffer& zbuf) {
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(p.u.size()));
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return p.depth[a] > p.depth[b]; });
+  for (Eigen::Index i : order) {
+    const Eigen::Vector3d col = sp.shade[i] * colormap(map, (value[i] - lo) / (hi - lo));
+    cairo_set_source_rgb(cr, col[0], col[1], col[2]);
+    cairo_new_sub_path(cr);
+    const double x = p.X(p.u[i]), y = p.Y(p.v[i]), rad = sp.radius_pt[i];
+    cairo_arc(cr, x, y, rad, 0, 2 * M_PI);
+    cairo_fill(cr);
+    zbuf.add(x, y, rad, p.depth[i], sp.slope(i, 0), sp.slope(i, 1));
+  }
+}
+
+// The path where it is in front of the surface (within `tolerance`); behind it, thin and faint.
+void draw_path(cairo_t* cr, const Projection& p, const std::vector<Eigen::Vector3d>& trajectory, const DepthBuffer& zbuf,
+               double tolerance) {
+  if (trajectory.size() < 2) return;
+  const double cell = DepthBuffer::kCell;
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  for (std::size_t t = 0; t + 1 < trajectory.size(); ++t) {
+    const Eigen::Vector3d qa = trajectory[t] - p.mean.transpose(), qb = trajectory[t + 1] - p.mean.transpose();
+    const double xa = p.x_of(qa), ya = p.y_of(qa), xb = p.x_of(qb), yb = p.y_of(qb);
+    const int pieces = std::max(1, int(std::ceil(std::hypot(xb - xa, yb - ya) / cell)));
+    for (int k = 0; k < pieces; ++k) {
+      const double u0 = double(k) / pieces, u1 = double(k + 1) / pieces, um = (u0 + u1) / 2;
+      const double z = (1 - um) * qa.dot(p.d) + um * qb.dot(p.d);
+      const bool front = zbuf.visible(xa + um * (xb - xa), ya + um * (yb - ya), z, tolerance);
+      if (front) cairo_set_source_rgb(cr, 0.05, 0.05, 0.05), cairo_set_line_width(cr, p.font / 7);
+      else cairo_set_source_rgba(cr, 0.05, 0.05, 0.05, 0.18), cairo_set_line_width(cr, p.font / 14);
+      cairo_move_to(cr, xa + u0 * (xb - xa), ya + u0 * (yb - ya));
+      cairo_line_to(cr, xa + u1 * (xb - xa), ya + u1 * (yb - ya));
+      cairo_stroke(cr);
     }
   }
-  if (!trajectory.empty()) {
-    const Eigen::Vector3d a = trajectory.front() - mean.transpose(), b = trajectory.back() - mean.transpose();
-    // Behind the surface, the markers are as faint as the path there.
-    const double alpha_a = visible(X(a.dot(right)), Y(a.dot(up)), a.dot(d)) ? 1 : 0.25;
-    const double alpha_b = visible(X(b.dot(right)), Y(b.dot(up)), b.dot(d)) ? 1 : 0.25;
-    cairo_set_source_rgba(cr, 0.0, 0.62, 0.45, alpha_a);
-    marker(cr, Marker::circle, X(a.dot(right)), Y(a.dot(up)), 0.45 * font);
-    cairo_set_source_rgba(cr, 0, 0, 0, alpha_b);
-    marker(cr, Marker::square, X(b.dot(right)), Y(b.dot(up)), 0.45 * font);
-    // Which marker is which, bottom left.
-    cairo_set_source_rgb(cr, 0.0, 0.62, 0.45);
-    marker(cr, Marker::circle, margin, H - 0.8 * font, 0.35 * font);
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    text(cr, margin + 0.7 * font, H - 0.8 * font, "start", font, 0, 0.5);
-    const double x2 = margin + 0.7 * font + measure(cr, "start", font).width + 1.2 * font;
-    marker(cr, Marker::square, x2, H - 0.8 * font, 0.35 * font);
-    text(cr, x2 + 0.7 * font, H - 0.8 * font, "end", font, 0, 0.5);
-  }
-  // Colour bar with ticks and its label.
-  const double bw = 0.9 * font, bx = W - bar + 0.8 * font, by0 = top + 0.6 * font, by1 = H - margin - 0.6 * font;
+}
+
+// The start (green circle) and end (black square), and which is which at the bottom left.
+void draw_ends(cairo_t* cr, const Projection& p, const std::vector<Eigen::Vector3d>& trajectory, const DepthBuffer& zbuf,
+               double tolerance) {
+  if (trajectory.empty()) return;
+  const double font = p.font;
+  const Eigen::Vector3d a = trajectory.front() - p.mean.transpose(), b = trajectory.back() - p.mean.transpose();
+  // Behind the surface, the markers are as faint as the path there.
+  const double alpha_a = zbuf.visible(p.x_of(a), p.y_of(a), a.dot(p.d), tolerance) ? 1 : 0.25;
+  const double alpha_b = zbuf.visible(p.x_of(b), p.y_of(b), b.dot(p.d), tolerance) ? 1 : 0.25;
+  cairo_set_source_rgba(cr, 0.0, 0.62, 0.45, alpha_a);
+  marker(cr, Marker::circle, p.x_of(a), p.y_of(a), 0.45 * font);
+  cairo_set_source_rgba(cr, 0, 0, 0, alpha_b);
+  marker(cr, Marker::square, p.x_of(b), p.y_of(b), 0.45 * font);
+  cairo_set_source_rgb(cr, 0.0, 0.62, 0.45);
+  marker(cr, Marker::circle, p.margin, p.H - 0.8 * font, 0.35 * font);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  text(cr, p.margin + 0.7 * font, p.H - 0.8 * font, "start", font, 0, 0.5);
+  const double x2 = p.margin + 0.7 * font + measure(cr, "start", font).width + 1.2 * font;
+  marker(cr, Marker::square, x2, p.H - 0.8 * font, 0.35 * font);
+  text(cr, x2 + 0.7 * font, p.H - 0.8 * font, "end", font, 0, 0.5);
+}
+
+// The colour bar on the right with its ticks and label.
+void draw_colour_bar(cairo_t* cr, const Projection& p, const Render& r, double lo, double hi) {
+  const double font = p.font, W = p.W;
+  const double bw = 0.9 * font, bx = W - p.bar + 0.8 * font, by0 = p.top + 0.6 * font, by1 = p.H - p.margin - 0.6 * font;
   for (int k = 0; k < 200; ++k) {
     const Eigen::Vector3d col = colormap(r.colormap, double(k) / 199);
     cairo_set_source_rgb(cr, col[0], col[1], col[2]);
@@ -210,9 +257,31 @@ Render render_cloud(io::AtomicOutput& out, const Points& points, const Eigen::Ve
     text(cr, bx + bw + 0.45 * font, y, tick_label(t, step), 0.9 * font, 0, 0.5);
   }
   if (!r.label.empty()) text(cr, W - 0.3 * font, (by0 + by1) / 2, display_label(r.label), font, 0.5, 1, -M_PI / 2);
+}
+
+}  // namespace
+
+Render render_cloud(io::AtomicOutput& out, const Points& points, const Eigen::VectorXd& value,
+                    const std::vector<Eigen::Vector3d>& trajectory, Render r) {
+  if (points.rows() == 0) fail(Exit::data, out.path(), "nothing to render: no points");
+  const Projection p = project(points, r);
+  const Splats sp = splats(points, p, r.splat);
+  double lo = value.minCoeff(), hi = value.maxCoeff();
+  if (!(hi > lo)) hi = lo + 1;
+  // A diverging map is centred at 0 when the values straddle it.
+  if (r.colormap == "coolwarm" && lo < 0 && hi > 0) lo = -std::max(-lo, hi), hi = -lo;
+  Canvas c(out, r.style);
+  cairo_t* cr = c.cr();
+  DepthBuffer zbuf(p.W, p.H);
+  paint(cr, p, sp, value, r.colormap, lo, hi, zbuf);
+  const double tolerance = 1.5 * sp.mean_gap;  // in front of the surface within a spacing
+  draw_path(cr, p, trajectory, zbuf, tolerance);
+  draw_ends(cr, p, trajectory, zbuf, tolerance);
+  draw_colour_bar(cr, p, r, lo, hi);
   // Centred on the page and shrunk to it (a long title centred over the cloud alone would start
   // off the page).
-  if (!r.title.empty()) text(cr, W / 2, 0.35 * font, display_label(r.title), fit(cr, display_label(r.title), 1.1 * font, W - font), 0.5, 0);
+  if (!r.title.empty())
+    text(cr, p.W / 2, 0.35 * p.font, display_label(r.title), fit(cr, display_label(r.title), 1.1 * p.font, p.W - p.font), 0.5, 0);
   c.finish();
   return r;
 }
