@@ -232,12 +232,8 @@ void check_output_room(const std::string& output, double bytes) {
                                         gigabytes(free_bytes) + " free (fewer --steps, or a larger --snapshot-every)");
 }
 
-}  // namespace
-
-void run_cover_command(CoverCommand& c, RunContext& ctx, const std::function<bool(const std::string&)>& given) {
-  std::vector<std::string> notes = apply_preset(c, given);  // (once: the tool may have resolved them for --print-config)
-  Options& o = c.o;
-  o.seed = ctx.seed();
+// The starts given (--start, or rows of --starts); the step count checked.
+std::vector<Eigen::Vector3d> starts_of(const CoverCommand& c) {
   if (c.start.empty() == c.starts_file.empty()) fail(Exit::usage, "", "give the start(s): --start X,Y,Z (repeatable) or --starts FILE");
   std::vector<Eigen::Vector3d> starts;
   for (const std::string& s : c.start) {
@@ -247,6 +243,78 @@ void run_cover_command(CoverCommand& c, RunContext& ctx, const std::function<boo
   if (!c.starts_file.empty()) starts = read_starts(c.starts_file, c.start_index);
   // 10⁹ steps are days of running at a microsecond each: beyond it is a typo.
   if (c.o.steps > 1000000000L) fail(Exit::usage, "", "--steps " + std::to_string(c.o.steps) + " is more than 10⁹");
+  return starts;
+}
+
+// The run's attributes on /cover: what a reader needs to interpret it, and the settings in effect.
+nlohmann::json cover_attributes(const CoverCommand& c, const Problem& pr, const Result& r, const nlohmann::json& settings,
+                                Eigen::Index modes_in_file, std::size_t agents) {
+  const Options& o = c.o;
+  nlohmann::json attrs = {{"dt", o.dt}, {"agent_radius", radius_of(o, pr)}, {"alpha", c.alpha}, {"alpha_at_start", settings["alpha_at_start"]},
+                          {"h", pr.h}, {"heat", c.heat}, {"footprint", c.footprint}, {"agents", std::int64_t(agents)},
+                          {"steps", std::int64_t(r.steps)}, {"falloff", o.falloff}, {"min_neighbors", std::int64_t(o.min_neighbors)},
+                          {"modes", std::int64_t(o.modes > 0 ? o.modes : modes_in_file)}, {"dirt_removal", o.dirt_removal},
+                          {"pause", std::int64_t(o.pause)}, {"preset", c.preset}, {"controller", settings["controller"]},
+                          {"edge", settings["edge"]}, {"edge_stops", std::int64_t(r.edge_stops)},
+                          {"edge_contacts", std::int64_t(r.edge_contacts)}, {"stalls", std::int64_t(r.stalls)},
+                          {"epsilon", "||max(p - c_t, 0)||_2 / sum(p)"}};
+  if (o.controller == Controller::multiscale) attrs["scale_taus"] = nlohmann::json(r.scale_taus).dump();
+  if (!c.tag.empty()) attrs["tag"] = c.tag;  // only when given: untagged runs keep their bytes
+  return attrs;
+}
+
+// The summary's figures of the run: ε, edges, stalls, the multiscale shares, the cost per step.
+void summarize(const CoverCommand& c, const Problem& pr, const Result& r, Eigen::Index modes_in_file, std::size_t agents,
+               nlohmann::json& s) {
+  const Options& o = c.o;
+  s["points"] = pr.p.size();
+  if (!c.tag.empty()) s["tag"] = c.tag;
+  if (r.smc_metric >= 0) s["smc_metric"] = r.smc_metric;
+  if (o.heat != Heat::implicit) s["modes"] = o.modes > 0 ? o.modes : modes_in_file;  // eigenpairs used
+  s["agents"] = agents;
+  s["steps"] = r.steps;
+  s["h"] = pr.h;
+  s["agent_radius"] = radius_of(o, pr);
+  s["epsilon0"] = r.epsilon0;
+  s["epsilon"] = r.epsilon;
+  s["epsilon_normalized"] = r.epsilon0 > 0 ? r.epsilon / r.epsilon0 : 0.0;
+  s["incremental"] = o.incremental && o.heat != Heat::implicit;
+  s["max_incremental_drift"] = r.max_incremental_drift;
+  s["remeasures"] = r.remeasures;
+  const double agent_steps = double(r.steps) * double(agents);
+  s["edge_stops"] = r.edge_stops;
+  s["edge_contacts"] = r.edge_contacts;
+  s["edge_stop_share"] = agent_steps > 0 ? double(r.edge_stops) / agent_steps : 0.0;
+  s["stalls"] = r.stalls;
+  s["stall_steps"] = r.stall_steps;
+  if (o.controller == Controller::multiscale) {
+    nlohmann::json share = nlohmann::json::array();
+    for (long k : r.scale_steps) share.push_back(agent_steps > 0 ? double(k) / agent_steps : 0.0);
+    s["scale_share"] = share;  // of agent-steps steered by each level, finest first
+    s["goal_share"] = agent_steps > 0 ? double(r.goal_steps) / agent_steps : 0.0;
+    s["exact_share"] = agent_steps > 0 ? double(r.exact_steps) / agent_steps : 0.0;
+  }
+  const double cover_s = s["timings"].value("cover_s", 0.0);
+  s["us_per_step"] = r.steps > 0 ? 1e6 * cover_s / double(r.steps) : 0.0;
+  // The loop alone, without the setup and the implicit step's factorization: what one more
+  // step costs (the paper's Fig. 5).
+  s["timings"]["setup_s"] = r.setup_s;
+  s["us_per_step_loop"] = r.steps > 0 ? 1e6 * (cover_s - r.setup_s - r.factorize_s) / double(r.steps) : 0.0;
+  if (o.heat == Heat::implicit) {
+    // The implicit step's preprocessing (the paper's Fig. 4) apart from its per-step cost (Fig. 5).
+    s["timings"]["factorize_s"] = r.factorize_s;
+    s["factorizations"] = r.factorizations;
+    s["us_per_step_after_factorization"] = r.steps > 0 ? 1e6 * (cover_s - r.factorize_s) / double(r.steps) : 0.0;
+  }
+}
+
+}  // namespace
+
+void run_cover_command(CoverCommand& c, RunContext& ctx, const std::function<bool(const std::string&)>& given) {
+  std::vector<std::string> notes = apply_preset(c, given);  // (once: the tool may have resolved them for --print-config)
+  Options& o = c.o;
+  o.seed = ctx.seed();
+  const std::vector<Eigen::Vector3d> starts = starts_of(c);
   io::require_h5_name(c.output, ctx.name());
   io::AtomicOutput out(c.output);
   io::PlySideOutput ply_out(c.ply);
@@ -286,19 +354,8 @@ void run_cover_command(CoverCommand& c, RunContext& ctx, const std::function<boo
   progress.stage("write");
   ctx.warn(name, r.warnings);
   notes.insert(notes.end(), r.warnings.begin(), r.warnings.end());
-  const double radius = radius_of(o, pr);
   const nlohmann::json settings = settings_json(c, pr, r);
-  nlohmann::json attrs = {{"dt", o.dt}, {"agent_radius", radius}, {"alpha", c.alpha}, {"alpha_at_start", settings["alpha_at_start"]},
-                          {"h", pr.h}, {"heat", c.heat}, {"footprint", c.footprint}, {"agents", std::int64_t(starts.size())},
-                          {"steps", std::int64_t(r.steps)}, {"falloff", o.falloff}, {"min_neighbors", std::int64_t(o.min_neighbors)},
-                          {"modes", std::int64_t(o.modes > 0 ? o.modes : L->phi.cols())}, {"dirt_removal", o.dirt_removal},
-                          {"pause", std::int64_t(o.pause)}, {"preset", c.preset}, {"controller", settings["controller"]},
-                          {"edge", settings["edge"]}, {"edge_stops", std::int64_t(r.edge_stops)},
-                          {"edge_contacts", std::int64_t(r.edge_contacts)}, {"stalls", std::int64_t(r.stalls)},
-                          {"epsilon", "||max(p - c_t, 0)||_2 / sum(p)"}};
-  if (o.controller == Controller::multiscale) attrs["scale_taus"] = nlohmann::json(r.scale_taus).dump();
-  if (!c.tag.empty()) attrs["tag"] = c.tag;  // only when given: untagged runs keep their bytes
-  writer.finish(r, attrs);
+  writer.finish(r, cover_attributes(c, pr, r, settings, L->phi.cols(), starts.size()));
   if (ply_out) {
     Cloud v = derived.cloud();
     v.set_field("coverage", r.c);
@@ -310,48 +367,10 @@ void run_cover_command(CoverCommand& c, RunContext& ctx, const std::function<boo
   }
   ctx.commit(c.output, derived, &ply_out);
   auto& s = ctx.summary();
-  s["points"] = pr.p.size();
   s["controller"] = settings["controller"];
   s["settings"] = settings;
-  if (!c.tag.empty()) s["tag"] = c.tag;
-  if (r.smc_metric >= 0) s["smc_metric"] = r.smc_metric;
-  if (o.heat != Heat::implicit) s["modes"] = o.modes > 0 ? o.modes : L->phi.cols();  // eigenpairs used
-  s["agents"] = starts.size();
-  s["steps"] = r.steps;
-  s["h"] = pr.h;
-  s["agent_radius"] = radius;
-  s["epsilon0"] = r.epsilon0;
-  s["epsilon"] = r.epsilon;
-  s["epsilon_normalized"] = r.epsilon0 > 0 ? r.epsilon / r.epsilon0 : 0.0;
-  s["incremental"] = o.incremental && o.heat != Heat::implicit;
-  s["max_incremental_drift"] = r.max_incremental_drift;
-  s["remeasures"] = r.remeasures;
-  const double agent_steps = double(r.steps) * double(starts.size());
-  s["edge_stops"] = r.edge_stops;
-  s["edge_contacts"] = r.edge_contacts;
-  s["edge_stop_share"] = agent_steps > 0 ? double(r.edge_stops) / agent_steps : 0.0;
-  s["stalls"] = r.stalls;
-  s["stall_steps"] = r.stall_steps;
-  if (o.controller == Controller::multiscale) {
-    nlohmann::json share = nlohmann::json::array();
-    for (long k : r.scale_steps) share.push_back(agent_steps > 0 ? double(k) / agent_steps : 0.0);
-    s["scale_share"] = share;  // of agent-steps steered by each level, finest first
-    s["goal_share"] = agent_steps > 0 ? double(r.goal_steps) / agent_steps : 0.0;
-    s["exact_share"] = agent_steps > 0 ? double(r.exact_steps) / agent_steps : 0.0;
-  }
   s["warnings"] = notes;
-  const double cover_s = ctx.summary()["timings"].value("cover_s", 0.0);
-  s["us_per_step"] = r.steps > 0 ? 1e6 * cover_s / double(r.steps) : 0.0;
-  // The loop alone, without the setup and the implicit step's factorization: what one more
-  // step costs (the paper's Fig. 5).
-  s["timings"]["setup_s"] = r.setup_s;
-  s["us_per_step_loop"] = r.steps > 0 ? 1e6 * (cover_s - r.setup_s - r.factorize_s) / double(r.steps) : 0.0;
-  if (o.heat == Heat::implicit) {
-    // The implicit step's preprocessing (the paper's Fig. 4) apart from its per-step cost (Fig. 5).
-    s["timings"]["factorize_s"] = r.factorize_s;
-    s["factorizations"] = r.factorizations;
-    s["us_per_step_after_factorization"] = r.steps > 0 ? 1e6 * (cover_s - r.factorize_s) / double(r.steps) : 0.0;
-  }
+  summarize(c, pr, r, L->phi.cols(), starts.size(), s);
 }
 
 }  // namespace tec::commands

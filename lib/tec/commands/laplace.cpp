@@ -47,14 +47,52 @@ Cloud preprocess(Cloud c, const LaplaceCommand& o, nlohmann::json& s) {
   return c;
 }
 
-}  // namespace
-
-void run_laplace_command(const LaplaceCommand& c, RunContext& ctx) {
-  Options o = c.o;
+void check(const LaplaceCommand& c, Options& o) {
   if (c.compat == "robust_laplacian") o.compat = Compat::robust_laplacian;
   else if (c.compat != "none") fail(Exit::usage, "", "--compat must be none or robust_laplacian, not '" + c.compat + "'");
   if (c.mesh != "tufted" && c.mesh != "cotan") fail(Exit::usage, "", "--mesh must be tufted or cotan, not '" + c.mesh + "'");
   if (!c.sor.empty() && !(c.sor[0] >= 1 && c.sor[1] > 0)) fail(Exit::usage, "", "--sor needs K >= 1 and STD > 0");
+}
+
+// The optional --ply view: the cloud with where the boundary and the unreferenced points are.
+Cloud boundary_view(const Cloud& cloud, const Result& r) {
+  Cloud v = cloud;
+  Eigen::VectorXd b(cloud.size()), u(cloud.size());
+  for (Eigen::Index i = 0; i < cloud.size(); ++i) {
+    b[i] = r.boundary.empty() ? 0.0 : r.boundary[std::size_t(i)];
+    u[i] = r.op.unreferenced[std::size_t(i)];
+  }
+  v.set_field("boundary", b);
+  v.set_field("unreferenced", u);
+  return v;
+}
+
+void summarize(const Cloud& cloud, const Result& r, const Description& d, double span, nlohmann::json& s) {
+  s["points"] = cloud.size();
+  s["extent"] = span;
+  s["method"] = d.method;
+  s["h"] = d.h;
+  s["nnz_C"] = r.op.C.nonZeros();
+  s["trace_C"] = r.op.C.diagonal().sum();
+  s["sum_M"] = r.op.M.sum();
+  s["triangles"] = r.soup.size();
+  s["flips"] = r.op.stats.flips;
+  s["mollify_epsilon"] = r.op.stats.mollify_epsilon;
+  s["boundary_points"] = r.boundary_count;
+  s["unreferenced_points"] = r.op.unreferenced_count;
+  s["duplicates_decoupled"] = r.duplicates;
+  s["components"] = r.op.components;
+  if (d.method != "cotan_mesh") s["laplacian_threads"] = laplace::construction_threads(Eigen::Index(cloud.size()));
+  s["stages_s"] = {{"reorder", r.seconds.reorder}, {"knn", r.seconds.knn},     {"normals", r.seconds.normals},
+                   {"fans", r.seconds.fans},       {"cover", r.seconds.cover}, {"flips", r.seconds.flips},
+                   {"assembly", r.seconds.assembly}};
+}
+
+}  // namespace
+
+void run_laplace_command(const LaplaceCommand& c, RunContext& ctx) {
+  Options o = c.o;
+  check(c, o);
   // HDF5 out, PLY out: a name that says otherwise is a mistake worth stopping for.
   io::require_h5_name(c.output, ctx.name());
   Progress progress = ctx.progress();
@@ -119,37 +157,10 @@ void run_laplace_command(const LaplaceCommand& c, RunContext& ctx) {
     write_laplacian(f, r, d);
     if (c.eigs > 0) spectral::write_eigs(f, e);
   });
-  if (ply_out) {
-    Cloud v = cloud;
-    Eigen::VectorXd b(cloud.size()), u(cloud.size());
-    for (Eigen::Index i = 0; i < cloud.size(); ++i) {
-      b[i] = r.boundary.empty() ? 0.0 : r.boundary[std::size_t(i)];
-      u[i] = r.op.unreferenced[std::size_t(i)];
-    }
-    v.set_field("boundary", b);
-    v.set_field("unreferenced", u);
-    ply_out.write(v, c.ascii);
-  }
+  if (ply_out) ply_out.write(boundary_view(cloud, r), c.ascii);
   ctx.commit(c.output, out, &ply_out);
-  s["points"] = cloud.size();
-  s["extent"] = span;
-  s["method"] = d.method;
-  s["h"] = d.h;
-  s["nnz_C"] = r.op.C.nonZeros();
-  s["trace_C"] = r.op.C.diagonal().sum();
-  s["sum_M"] = r.op.M.sum();
-  s["triangles"] = r.soup.size();
-  s["flips"] = r.op.stats.flips;
-  s["mollify_epsilon"] = r.op.stats.mollify_epsilon;
-  s["boundary_points"] = r.boundary_count;
-  s["unreferenced_points"] = r.op.unreferenced_count;
-  s["duplicates_decoupled"] = r.duplicates;
-  s["components"] = r.op.components;
-  if (d.method != "cotan_mesh") s["laplacian_threads"] = laplace::construction_threads(Eigen::Index(cloud.size()));
   s["warnings"] = warnings;
-  s["stages_s"] = {{"reorder", r.seconds.reorder}, {"knn", r.seconds.knn},     {"normals", r.seconds.normals},
-                   {"fans", r.seconds.fans},       {"cover", r.seconds.cover}, {"flips", r.seconds.flips},
-                   {"assembly", r.seconds.assembly}};
+  summarize(cloud, r, d, span, s);
 }
 
 }  // namespace tec::commands

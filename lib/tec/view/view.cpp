@@ -64,6 +64,110 @@ void add_field(json& fields, json& buffers, const std::string& name, const std::
   buffers["field:" + name] = buffer(vals, "f32");
 }
 
+// Every field the file has for the points shown: the target, a run's final c, u, s and dirt,
+// the cloud's fields, the boundary, the camera colour; a bare cloud's height.
+void add_fields(const h5::File& f, const Cloud& cloud, const Shown& shown, const Eigen::Vector3d& up, json& fields, json& buffers) {
+  const Eigen::Index N = cloud.points.rows();
+  if (f.has("/target/p")) add_field(fields, buffers, "target", "target p", f.read_vector("/target/p"), shown, "grey-red");
+  if (f.has("/cover/projected")) {
+    if (f.has("/cover/c")) add_field(fields, buffers, "coverage", "coverage c (final)", f.read_vector("/cover/c"), shown, "viridis");
+    if (f.has("/cover/u")) add_field(fields, buffers, "potential", "potential u (final)", f.read_vector("/cover/u"), shown, "coolwarm");
+    if (f.has("/cover/s")) add_field(fields, buffers, "source", "source s (final)", f.read_vector("/cover/s"), shown, "viridis");
+    if (f.has("/cover/remaining")) add_field(fields, buffers, "remaining", "remaining (dirt)", f.read_vector("/cover/remaining"), shown, "grey-red");
+  }
+  for (const Field& fl : cloud.fields) add_field(fields, buffers, "fields/" + fl.name, fl.name, fl.values, shown, "viridis");
+  if (f.has("/laplacian/boundary")) {
+    const std::vector<std::uint8_t> b = f.read_u8("/laplacian/boundary");
+    Eigen::VectorXd v = Eigen::VectorXd::Zero(N);  // a shorter dataset leaves the rest unflagged
+    for (Eigen::Index i = 0; i < N && std::size_t(i) < b.size(); ++i) v[i] = b[std::size_t(i)];
+    add_field(fields, buffers, "boundary", "boundary (fan not closed)", v, shown, "grey-red");
+  }
+  if (cloud.has_colors()) {
+    std::vector<std::uint8_t> rgb;
+    rgb.reserve(3 * shown.rows.size());
+    for (Eigen::Index i : shown.rows)
+      for (int c = 0; c < 3; ++c) rgb.push_back(cloud.colors(i, c));
+    fields.push_back({{"name", "rgb"}, {"label", "camera colour"}, {"min", 0}, {"max", 255}, {"colormap", "rgb"}});
+    buffers["field:rgb"] = buffer(rgb, "u8");
+  }
+  if (fields.empty()) {  // a bare cloud: height along the view's up
+    Eigen::VectorXd height(N);
+    for (Eigen::Index i = 0; i < N; ++i) height[i] = cloud.points.row(i).dot(up);
+    add_field(fields, buffers, "height", "height", height, shown, "viridis");
+  }
+}
+
+// A run's path (agent o.agent), the surface normals along it, the points each step touched
+// (within r_a), and the metric; the run's attributes go to `params`.
+void add_trajectory(const h5::File& f, const std::string& name, const Options& o, const KdTree& tree, double spacing, json& d,
+                    json& buffers, json& params) {
+  json attrs = json::object();
+  for (const std::string& a : f.attr_names("/cover")) attrs[a] = f.attr("/cover", a);
+  params["cover"] = attrs;
+  std::vector<std::uint64_t> shape;
+  const std::vector<double> proj = f.read_flat("/cover/projected", shape);
+  if (shape.size() != 3 || shape[2] != 3) fail(Exit::data, name, "/cover/projected is not (steps, agents, 3)");
+  const std::uint64_t T = shape[0], agents = shape[1];
+  if (o.agent < 0 || std::uint64_t(o.agent) >= agents)
+    fail(Exit::usage, name, "--agent " + std::to_string(o.agent) + ": the run has " + std::to_string(agents) + " agent(s)");
+  std::vector<std::uint64_t> nshape;
+  const std::vector<double> nor = f.has("/cover/normal") ? f.read_flat("/cover/normal", nshape) : std::vector<double>(proj.size(), 0.0);
+  if (nor.size() != proj.size()) fail(Exit::data, name, "/cover/normal and /cover/projected differ in shape");
+  const double radius = attrs.value("agent_radius", 5 * spacing);
+  std::vector<float> path, normal;
+  std::vector<std::uint32_t> ptr{0}, touched;
+  std::vector<std::pair<std::uint32_t, double>> near;
+  for (std::uint64_t t = 0; t < T; ++t) {
+    const std::size_t at = std::size_t((t * agents + std::uint64_t(o.agent)) * 3);
+    const Eigen::Vector3d x(proj[at], proj[at + 1], proj[at + 2]);
+    for (int c = 0; c < 3; ++c) path.push_back(float(x[c])), normal.push_back(float(nor[at + std::size_t(c)]));
+    tree.radius(x, radius, near);
+    for (const auto& e : near) touched.push_back(e.first);
+    ptr.push_back(std::uint32_t(touched.size()));
+  }
+  buffers["path"] = buffer(path, "f32");
+  buffers["normal"] = buffer(normal, "f32");
+  buffers["touch_ptr"] = buffer(ptr, "u32");
+  buffers["touch_idx"] = buffer(touched, "u32");
+  d["trajectory"] = {{"steps", T}, {"dt", attrs.value("dt", 1.0)}, {"radius", radius}, {"agents", agents}, {"agent", o.agent}};
+  if (f.has("/cover/epsilon_normalized")) {
+    const Eigen::VectorXd e = f.read_vector("/cover/epsilon_normalized");
+    buffers["metric"] = buffer(std::vector<float>(e.data(), e.data() + e.size()), "f32");
+    d["metric_name"] = "epsilon_t / epsilon_0";
+  }
+}
+
+// The sponge's contact in the log's base frame, back onto the run's cloud; at most 20,000
+// samples of those in contact.
+void add_contacts(const h5::File& track, json& d, json& buffers) {
+  if (!track.has("/track/contact_point") || !track.has_attr("/track", "object_pose"))
+    fail(Exit::data, track.name(), "not a tec-track simulate log (no /track/contact_point or object_pose)");
+  const Eigen::Isometry3d back = eval::log_to_cloud(track);
+  const h5::RowMatrixXd C = track.read_matrix("/track/contact_point");
+  const std::vector<std::uint8_t> in = track.read_u8("/track/in_contact");
+  const Eigen::Index every = std::max<Eigen::Index>(1, (C.rows() + 19999) / 20000);
+  std::vector<float> contact;
+  for (Eigen::Index t = 0; t < C.rows(); t += every) {
+    if (std::size_t(t) >= in.size() || !in[std::size_t(t)]) continue;
+    const Eigen::Vector3d x = back * Eigen::Vector3d(C.row(t).transpose());
+    for (int c = 0; c < 3; ++c) contact.push_back(float(x[c]));
+  }
+  buffers["contact"] = buffer(contact, "f32");
+  d["contact"] = {{"samples", contact.size() / 3}, {"every", every}, {"log", track.name()}};
+}
+
+// --field, or the target, the camera colour or the first field; Exit::usage for one the file lacks.
+std::string default_field(const Options& o, const h5::File& f, const Cloud& cloud, const json& fields, const std::string& name) {
+  std::string def = o.field;
+  if (def.empty()) def = f.has("/target/p") ? "target" : cloud.has_colors() ? "rgb" : fields[0]["name"].get<std::string>();
+  if (std::none_of(fields.begin(), fields.end(), [&](const json& x) { return x["name"] == def; })) {
+    std::string names;
+    for (const json& x : fields) names += (names.empty() ? "" : ", ") + x["name"].get<std::string>();
+    fail(Exit::usage, name, "--field '" + def + "': the file has " + names);
+  }
+  return def;
+}
+
 }  // namespace
 
 json page_data(const h5::File& f, const std::string& name, const Options& o, const h5::File* track) {
@@ -92,36 +196,7 @@ json page_data(const h5::File& f, const std::string& name, const Options& o, con
   double spacing = mean_spacing(P);
   if (!(spacing > 0)) spacing = size / std::sqrt(double(n));  // one point, or all coincident
   const KdTree tree(P);
-
-  if (f.has("/target/p")) add_field(fields, buffers, "target", "target p", f.read_vector("/target/p"), shown, "grey-red");
-  const bool run = f.has("/cover/projected");
-  if (run) {
-    if (f.has("/cover/c")) add_field(fields, buffers, "coverage", "coverage c (final)", f.read_vector("/cover/c"), shown, "viridis");
-    if (f.has("/cover/u")) add_field(fields, buffers, "potential", "potential u (final)", f.read_vector("/cover/u"), shown, "coolwarm");
-    if (f.has("/cover/s")) add_field(fields, buffers, "source", "source s (final)", f.read_vector("/cover/s"), shown, "viridis");
-    if (f.has("/cover/remaining")) add_field(fields, buffers, "remaining", "remaining (dirt)", f.read_vector("/cover/remaining"), shown, "grey-red");
-  }
-  for (const Field& fl : cloud.fields) add_field(fields, buffers, "fields/" + fl.name, fl.name, fl.values, shown, "viridis");
-  if (f.has("/laplacian/boundary")) {
-    const std::vector<std::uint8_t> b = f.read_u8("/laplacian/boundary");
-    Eigen::VectorXd v = Eigen::VectorXd::Zero(N);  // a shorter dataset leaves the rest unflagged
-    for (Eigen::Index i = 0; i < N && std::size_t(i) < b.size(); ++i) v[i] = b[std::size_t(i)];
-    add_field(fields, buffers, "boundary", "boundary (fan not closed)", v, shown, "grey-red");
-  }
-  if (cloud.has_colors()) {
-    std::vector<std::uint8_t> rgb;
-    rgb.reserve(std::size_t(3 * n));
-    for (Eigen::Index i : shown.rows)
-      for (int c = 0; c < 3; ++c) rgb.push_back(cloud.colors(i, c));
-    fields.push_back({{"name", "rgb"}, {"label", "camera colour"}, {"min", 0}, {"max", 255}, {"colormap", "rgb"}});
-    buffers["field:rgb"] = buffer(rgb, "u8");
-  }
-  if (fields.empty()) {  // a bare cloud: height along the view's up
-    Eigen::VectorXd height(N);
-    for (Eigen::Index i = 0; i < N; ++i) height[i] = cloud.points.row(i).dot(up);
-    add_field(fields, buffers, "height", "height", height, shown, "viridis");
-  }
-
+  add_fields(f, cloud, shown, up, fields, buffers);
   json params = json::object();
   if (const auto p = f.attr_string("/", "parameters")) {
     // Too deep or not JSON: kept as the text it is (limits::parse_json refuses both).
@@ -131,69 +206,10 @@ json page_data(const h5::File& f, const std::string& name, const Options& o, con
       params["file"] = *p;
     }
   }
-  if (run) {
-    json attrs = json::object();
-    for (const std::string& a : f.attr_names("/cover")) attrs[a] = f.attr("/cover", a);
-    params["cover"] = attrs;
-    std::vector<std::uint64_t> shape;
-    const std::vector<double> proj = f.read_flat("/cover/projected", shape);
-    if (shape.size() != 3 || shape[2] != 3) fail(Exit::data, name, "/cover/projected is not (steps, agents, 3)");
-    const std::uint64_t T = shape[0], agents = shape[1];
-    if (o.agent < 0 || std::uint64_t(o.agent) >= agents)
-      fail(Exit::usage, name, "--agent " + std::to_string(o.agent) + ": the run has " + std::to_string(agents) + " agent(s)");
-    std::vector<std::uint64_t> nshape;
-    const std::vector<double> nor = f.has("/cover/normal") ? f.read_flat("/cover/normal", nshape) : std::vector<double>(proj.size(), 0.0);
-    if (nor.size() != proj.size()) fail(Exit::data, name, "/cover/normal and /cover/projected differ in shape");
-    const double radius = attrs.value("agent_radius", 5 * spacing);
-    std::vector<float> path, normal;
-    std::vector<std::uint32_t> ptr{0}, touched;
-    std::vector<std::pair<std::uint32_t, double>> near;
-    for (std::uint64_t t = 0; t < T; ++t) {
-      const std::size_t at = std::size_t((t * agents + std::uint64_t(o.agent)) * 3);
-      const Eigen::Vector3d x(proj[at], proj[at + 1], proj[at + 2]);
-      for (int c = 0; c < 3; ++c) path.push_back(float(x[c])), normal.push_back(float(nor[at + std::size_t(c)]));
-      tree.radius(x, radius, near);
-      for (const auto& e : near) touched.push_back(e.first);
-      ptr.push_back(std::uint32_t(touched.size()));
-    }
-    buffers["path"] = buffer(path, "f32");
-    buffers["normal"] = buffer(normal, "f32");
-    buffers["touch_ptr"] = buffer(ptr, "u32");
-    buffers["touch_idx"] = buffer(touched, "u32");
-    d["trajectory"] = {{"steps", T}, {"dt", attrs.value("dt", 1.0)}, {"radius", radius}, {"agents", agents}, {"agent", o.agent}};
-    if (f.has("/cover/epsilon_normalized")) {
-      const Eigen::VectorXd e = f.read_vector("/cover/epsilon_normalized");
-      buffers["metric"] = buffer(std::vector<float>(e.data(), e.data() + e.size()), "f32");
-      d["metric_name"] = "epsilon_t / epsilon_0";
-    }
-  }
-  if (track) {
-    // The sponge's contact in the log's base frame, back onto the run's cloud; at most 20,000
-    // samples of those in contact.
-    if (!track->has("/track/contact_point") || !track->has_attr("/track", "object_pose"))
-      fail(Exit::data, track->name(), "not a tec-track simulate log (no /track/contact_point or object_pose)");
-    const Eigen::Isometry3d back = eval::log_to_cloud(*track);
-    const h5::RowMatrixXd C = track->read_matrix("/track/contact_point");
-    const std::vector<std::uint8_t> in = track->read_u8("/track/in_contact");
-    const Eigen::Index every = std::max<Eigen::Index>(1, (C.rows() + 19999) / 20000);
-    std::vector<float> contact;
-    for (Eigen::Index t = 0; t < C.rows(); t += every) {
-      if (std::size_t(t) >= in.size() || !in[std::size_t(t)]) continue;
-      const Eigen::Vector3d x = back * Eigen::Vector3d(C.row(t).transpose());
-      for (int c = 0; c < 3; ++c) contact.push_back(float(x[c]));
-    }
-    buffers["contact"] = buffer(contact, "f32");
-    d["contact"] = {{"samples", contact.size() / 3}, {"every", every}, {"log", track->name()}};
-  }
-  std::string def = o.field;
-  if (def.empty()) def = f.has("/target/p") ? "target" : cloud.has_colors() ? "rgb" : fields[0]["name"].get<std::string>();
-  if (std::none_of(fields.begin(), fields.end(), [&](const json& x) { return x["name"] == def; })) {
-    std::string names;
-    for (const json& x : fields) names += (names.empty() ? "" : ", ") + x["name"].get<std::string>();
-    fail(Exit::usage, name, "--field '" + def + "': the file has " + names);
-  }
+  if (f.has("/cover/projected")) add_trajectory(f, name, o, tree, spacing, d, buffers, params);
+  if (track) add_contacts(*track, d, buffers);
   d["fields"] = fields;
-  d["default_field"] = def;
+  d["default_field"] = default_field(o, f, cloud, fields, name);
   d["buffers"] = buffers;
   d["center"] = {centre[0], centre[1], centre[2]};
   d["size"] = size;
