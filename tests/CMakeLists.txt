@@ -108,3 +108,11 @@ add_test(NAME lint.floors COMMAND ${CMAKE_COMMAND} -DTEC_FLOOR_MANIFEST=${TEC_FL
 add_test(NAME lint.floors_selftest COMMAND ${CMAKE_COMMAND} -DCHECK=${PROJECT_SOURCE_DIR}/cmake/check_floors.cmake
                                            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/floors-selftest -P ${CMAKE_CURRENT_SOURCE_DIR}/lint/floors_selftest.cmake)
 set_tests_properties(lint.floors lint.floors_selftest PROPERTIES LABELS lint)
+
+# No function in lib/ over 80 lines without a comment saying why (tests/lint/function_length.py).
+if(TEC_SYSTEM_PYTHON)
+  add_test(NAME lint.function_length COMMAND ${TEC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lint/function_length.py ${PROJECT_SOURCE_DIR}/lib)
+  add_test(NAME lint.function_length_selftest COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/lint/function_length_selftest.sh
+                                                      ${CMAKE_CURRENT_SOURCE_DIR}/lint/function_length.py ${CMAKE_CURRENT_BINARY_DIR}/function-length-selftest)
+  set_tests_properties(lint.function_length lint.function_length_selftest PROPERTIES LABELS lint)
+endif()

@@ -320,54 +320,41 @@ JointSample joint_sample(const JointState& msg, const robot::Chain& chain, const
 }  // namespace
 
 namespace {
-robot::Log import_log_here(const std::string& path, const robot::Chain& chain, const LogImport& o, LogImportReport& rep) {
-  const std::unique_ptr<Source> bag = open_source(path);
-  const int N = chain.dof();
-  const std::string jt = pick_topic(*bag, path, o.joints_topic, "sensor_msgs/JointState");
-  const std::string wt = pick_topic(*bag, path, o.wrench_topic, "geometry_msgs/WrenchStamped");
-  rep.joints_topic = jt;
-  rep.wrench_topic = wt;
-  for (const robot::Joint& j : chain.joints) rep.joints.push_back(j.name);
-  std::vector<JointSample> js;
-  std::vector<WrenchSample> ws;
-  bag->each({jt, wt}, [&](const Message& m) {
-      if (m.topic() == jt) {
-        const auto msg = m.joint_state();
-        if (!msg) fail(Exit::data, path, "a message on " + jt + " is not a sensor_msgs/JointState");
-        js.push_back(joint_sample(*msg, chain, jt + " message " + std::to_string(js.size()), path));
-        if (js.size() == 1)
-          for (const auto& name : msg->name) {
-            const std::string n = text(name);
-            if (std::none_of(chain.joints.begin(), chain.joints.end(), [&](const robot::Joint& j) { return j.name == n; }))
-              rep.ignored_joints.push_back(n);
-          }
-      } else {
-        const auto msg = m.wrench();
-        if (!msg) fail(Exit::data, path, "a message on " + wt + " is not a geometry_msgs/WrenchStamped");
-        robot::Vector6 w;  // ROS orders force first; tec torque first
-        w << msg->wrench.torque.x, msg->wrench.torque.y, msg->wrench.torque.z, msg->wrench.force.x, msg->wrench.force.y,
-            msg->wrench.force.z;
-        if (!w.allFinite()) fail(Exit::data, path, wt + " message " + std::to_string(ws.size()) + ": the wrench is not finite");
-        if (ws.empty()) rep.wrench_frame_id = text(msg->header.frame_id);
-        ws.push_back({std::int64_t(msg->header.stamp.toNSec()), w});
-      }
+
+// The joint states and wrenches of the two topics, in the order the bag holds them.
+void read_samples(Source& bag, const std::string& path, const robot::Chain& chain, const std::string& jt,
+                  const std::string& wt, std::vector<JointSample>& js, std::vector<WrenchSample>& ws, LogImportReport& rep) {
+  bag.each({jt, wt}, [&](const Message& m) {
+    if (m.topic() == jt) {
+      const auto msg = m.joint_state();
+      if (!msg) fail(Exit::data, path, "a message on " + jt + " is not a sensor_msgs/JointState");
+      js.push_back(joint_sample(*msg, chain, jt + " message " + std::to_string(js.size()), path));
+      if (js.size() == 1)
+        for (const auto& name : msg->name) {
+          const std::string n = text(name);
+          if (std::none_of(chain.joints.begin(), chain.joints.end(), [&](const robot::Joint& j) { return j.name == n; }))
+            rep.ignored_joints.push_back(n);
+        }
+    } else {
+      const auto msg = m.wrench();
+      if (!msg) fail(Exit::data, path, "a message on " + wt + " is not a geometry_msgs/WrenchStamped");
+      robot::Vector6 w;  // ROS orders force first; tec torque first
+      w << msg->wrench.torque.x, msg->wrench.torque.y, msg->wrench.torque.z, msg->wrench.force.x, msg->wrench.force.y,
+          msg->wrench.force.z;
+      if (!w.allFinite()) fail(Exit::data, path, wt + " message " + std::to_string(ws.size()) + ": the wrench is not finite");
+      if (ws.empty()) rep.wrench_frame_id = text(msg->header.frame_id);
+      ws.push_back({std::int64_t(msg->header.stamp.toNSec()), w});
+    }
   });
-  rep.joint_messages = js.size();
-  rep.wrench_messages = ws.size();
-  if (js.empty()) fail(Exit::data, path, "no messages on " + jt);
-  if (ws.empty()) fail(Exit::data, path, "no messages on " + wt);
-  if (js.front().ns == 0 && js.back().ns == 0)
-    fail(Exit::data, path, jt + ": every header stamp is 0 (the publisher left them unset); tec needs the stamps");
-  const bool in_base = o.frame == WrenchFrame::base || (o.frame == WrenchFrame::automatic && rep.wrench_frame_id == chain.base);
-  rep.wrench_frame = in_base ? "base" : "sensor";
-  if (o.frame == WrenchFrame::automatic && !in_base && !rep.wrench_frame_id.empty() && rep.wrench_frame_id != chain.tip)
-    rep.frame_note = wt + ": frame_id '" + rep.wrench_frame_id + "' is neither the base (" + chain.base + ") nor the tip (" +
-                     chain.tip + "): taken in the tip's axes (--tip names the sensor's link; --wrench-frame sensor silences this)";
-  // Stamps, not receive order, are the clock; a message that arrived late is counted.
+}
+
+// In stamp order (not receive order: a message that arrived late is counted), one sample per
+// stamp; joint velocities given, or central differences of q.
+void order_samples(std::vector<JointSample>& js, std::vector<WrenchSample>& ws, std::vector<JointSample>& joints,
+                   std::vector<WrenchSample>& wrenches, int N, LogImportReport& rep) {
   for (std::size_t k = 1; k < js.size(); ++k) rep.out_of_order += js[k].ns < js[k - 1].ns;
   std::stable_sort(js.begin(), js.end(), [](const JointSample& a, const JointSample& b) { return a.ns < b.ns; });
   std::stable_sort(ws.begin(), ws.end(), [](const WrenchSample& a, const WrenchSample& b) { return a.ns < b.ns; });
-  std::vector<JointSample> joints;
   for (JointSample& s : js) {
     if (!joints.empty() && joints.back().ns == s.ns) {
       ++rep.duplicates;
@@ -375,11 +362,9 @@ robot::Log import_log_here(const std::string& path, const robot::Chain& chain, c
     }
     joints.push_back(std::move(s));
   }
-  std::vector<WrenchSample> wrenches;
   for (WrenchSample& w : ws)
     if (wrenches.empty() || wrenches.back().ns != w.ns) wrenches.push_back(w);
   const auto J = Eigen::Index(joints.size());
-  // Velocities on the joint states' own clock: given, or central differences of q.
   const bool all_dq = std::all_of(joints.begin(), joints.end(), [](const JointSample& s) { return s.has_dq; });
   rep.velocities_differentiated = !all_dq;
   if (!all_dq)
@@ -390,41 +375,55 @@ robot::Log import_log_here(const std::string& path, const robot::Chain& chain, c
                                      (1e-9 * double(joints[std::size_t(b)].ns - joints[std::size_t(a)].ns)))
                    : Eigen::VectorXd::Zero(N);
     }
-  // Gaps in what the robot reported, whichever clock the log follows.
-  if (J > 1) {
-    std::vector<double> dt(std::size_t(J - 1));
-    for (Eigen::Index r = 1; r < J; ++r)
-      dt[std::size_t(r - 1)] = 1e-9 * double(joints[std::size_t(r)].ns - joints[std::size_t(r - 1)].ns);
-    std::vector<double> sorted = dt;
-    std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(sorted.size() / 2), sorted.end());
-    rep.median_period_s = sorted[sorted.size() / 2];
-    for (std::size_t k = 0; k < dt.size(); ++k)
-      if (dt[k] > o.gap_factor * rep.median_period_s) {
-        ++rep.gaps;
-        if (dt[k] > rep.longest_gap_s) rep.longest_gap_s = dt[k], rep.longest_gap_at_s = 1e-9 * double(joints[k].ns - joints[0].ns);
-      }
-  }
-  // The log's clock, inside the span both series cover: interpolation, never extrapolation.
+}
+
+// Gaps in what the robot reported (periods over gap_factor × the median), whichever clock the log follows.
+void count_gaps(const std::vector<JointSample>& joints, double gap_factor, LogImportReport& rep) {
+  const auto J = Eigen::Index(joints.size());
+  if (J < 2) return;
+  std::vector<double> dt(std::size_t(J - 1));
+  for (Eigen::Index r = 1; r < J; ++r) dt[std::size_t(r - 1)] = 1e-9 * double(joints[std::size_t(r)].ns - joints[std::size_t(r - 1)].ns);
+  std::vector<double> sorted = dt;
+  std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(sorted.size() / 2), sorted.end());
+  rep.median_period_s = sorted[sorted.size() / 2];
+  for (std::size_t k = 0; k < dt.size(); ++k)
+    if (dt[k] > gap_factor * rep.median_period_s) {
+      ++rep.gaps;
+      if (dt[k] > rep.longest_gap_s) rep.longest_gap_s = dt[k], rep.longest_gap_at_s = 1e-9 * double(joints[k].ns - joints[0].ns);
+    }
+}
+
+// The log's clock (the joint states' or the wrenches' stamps) inside the span both series
+// cover: interpolation, never extrapolation.
+std::vector<std::int64_t> log_clock(const std::vector<JointSample>& joints, const std::vector<WrenchSample>& wrenches, Clock which,
+                                    LogImportReport& rep) {
   const std::int64_t lo = std::max(joints.front().ns, wrenches.front().ns), hi = std::min(joints.back().ns, wrenches.back().ns);
   std::vector<std::int64_t> clock;
   const auto take = [&](std::int64_t ns) {
     if (ns < lo || ns > hi) ++rep.trimmed;
     else clock.push_back(ns);
   };
-  rep.clock = o.clock == Clock::joints ? "joints" : "wrench";
-  if (o.clock == Clock::joints)
+  rep.clock = which == Clock::joints ? "joints" : "wrench";
+  if (which == Clock::joints)
     for (const JointSample& s : joints) take(s.ns);
   else
     for (const WrenchSample& w : wrenches) take(w.ns);
-  if (clock.empty())
-    fail(Exit::data, path, "the joint states (" + jt + ") and the wrenches (" + wt + ") do not overlap in time");
-  // Linear in time between the two samples around `ns` (the cursor only moves forward).
+  return clock;
+}
+
+// Both series on the clock, linear in time between the two samples around each stamp; the
+// wrench negated to what the tool exerts, and out of the base frame into the tip's axes.
+robot::Log interpolate(const std::string& path, const robot::Chain& chain, const std::vector<JointSample>& joints,
+                       const std::vector<WrenchSample>& wrenches, const std::vector<std::int64_t>& clock, WrenchSign sign,
+                       bool in_base, LogImportReport& rep) {
+  // The two samples around `ns` and the fraction between them (the cursor only moves forward).
   const auto bracket = [](const auto& series, std::size_t& at, std::int64_t ns) {
     while (at + 1 < series.size() && series[at + 1].ns <= ns) ++at;
     const std::size_t next = std::min(at + 1, series.size() - 1);
     const double u = series[next].ns > series[at].ns ? double(ns - series[at].ns) / double(series[next].ns - series[at].ns) : 0.0;
     return std::make_pair(next, u);
   };
+  const int N = chain.dof();
   const auto T = Eigen::Index(clock.size());
   robot::Log L;
   L.name = path;
@@ -444,7 +443,7 @@ robot::Log import_log_here(const std::string& path, const robot::Chain& chain, c
     L.dq.row(r) = (ju == 0 ? joints[ja].dq : Eigen::VectorXd((1 - ju) * joints[ja].dq + ju * joints[jb].dq)).transpose();
     const auto [wb, wu] = bracket(wrenches, wa, ns);
     robot::Vector6 x = wu == 0 ? wrenches[wa].w : robot::Vector6((1 - wu) * wrenches[wa].w + wu * wrenches[wb].w);
-    if (o.sign == WrenchSign::reaction) x = -x;
+    if (sign == WrenchSign::reaction) x = -x;
     if (in_base) {
       // Same reference point (the tip link's origin), the tip's axes instead of the base's.
       Eigen::Isometry3d R = Eigen::Isometry3d::Identity();
@@ -455,6 +454,38 @@ robot::Log import_log_here(const std::string& path, const robot::Chain& chain, c
   }
   return L;
 }
+
+robot::Log import_log_here(const std::string& path, const robot::Chain& chain, const LogImport& o, LogImportReport& rep) {
+  const std::unique_ptr<Source> bag = open_source(path);
+  const std::string jt = pick_topic(*bag, path, o.joints_topic, "sensor_msgs/JointState");
+  const std::string wt = pick_topic(*bag, path, o.wrench_topic, "geometry_msgs/WrenchStamped");
+  rep.joints_topic = jt;
+  rep.wrench_topic = wt;
+  for (const robot::Joint& j : chain.joints) rep.joints.push_back(j.name);
+  std::vector<JointSample> js;
+  std::vector<WrenchSample> ws;
+  read_samples(*bag, path, chain, jt, wt, js, ws, rep);
+  rep.joint_messages = js.size();
+  rep.wrench_messages = ws.size();
+  if (js.empty()) fail(Exit::data, path, "no messages on " + jt);
+  if (ws.empty()) fail(Exit::data, path, "no messages on " + wt);
+  if (js.front().ns == 0 && js.back().ns == 0)
+    fail(Exit::data, path, jt + ": every header stamp is 0 (the publisher left them unset); tec needs the stamps");
+  const bool in_base = o.frame == WrenchFrame::base || (o.frame == WrenchFrame::automatic && rep.wrench_frame_id == chain.base);
+  rep.wrench_frame = in_base ? "base" : "sensor";
+  if (o.frame == WrenchFrame::automatic && !in_base && !rep.wrench_frame_id.empty() && rep.wrench_frame_id != chain.tip)
+    rep.frame_note = wt + ": frame_id '" + rep.wrench_frame_id + "' is neither the base (" + chain.base + ") nor the tip (" +
+                     chain.tip + "): taken in the tip's axes (--tip names the sensor's link; --wrench-frame sensor silences this)";
+  std::vector<JointSample> joints;
+  std::vector<WrenchSample> wrenches;
+  order_samples(js, ws, joints, wrenches, chain.dof(), rep);
+  count_gaps(joints, o.gap_factor, rep);
+  const std::vector<std::int64_t> clock = log_clock(joints, wrenches, o.clock, rep);
+  if (clock.empty())
+    fail(Exit::data, path, "the joint states (" + jt + ") and the wrenches (" + wt + ") do not overlap in time");
+  return interpolate(path, chain, joints, wrenches, clock, o.sign, in_base, rep);
+}
+
 }  // namespace
 
 nlohmann::json CloudImportReport::to_json() const {

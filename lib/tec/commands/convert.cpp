@@ -14,20 +14,62 @@
 namespace tec::commands {
 using namespace io;
 
+namespace {
+
+Format format_named(const std::string& name, const char* option) {
+  const Format f = format_from_name(name);
+  if (f == Format::unknown) fail(Exit::usage, "", std::string("unknown ") + option + " '" + name + "'");
+  return f;
+}
+
+// HDF5 to HDF5: every group as it was, the drops left out.
+void copy_h5(const ConvertCommand& c, const h5::File& f, Cloud& cloud, RunContext& ctx) {
+  ctx.mark("read");
+  ctx.stamp(cloud, true);
+  AtomicOutput out(c.output);
+  write_h5(out, [&](h5::File& h) {
+    write_cloud_h5(h, cloud);
+    for (const std::string& child : f.children("/"))
+      if (!is_cloud_dataset("/" + child)) h.copy_from(f, "/" + child);
+    for (const std::string& d : c.drop)
+      if (h.has(d) && !is_cloud_dataset(d)) h.remove(d);
+  });
+  ctx.commit(c.output, out);
+  auto& s = ctx.summary();
+  s["input"] = c.input;
+  s["points"] = cloud.size();
+  s["faces"] = cloud.faces.rows();
+}
+
+// What the output format cannot hold, named: faces in a points-only format, datasets that are
+// not per point. "FILE: what", the file being the one the note is about.
+std::vector<std::string> losses(const ConvertCommand& c, const Cloud& cloud, const Carried& carried, Format out_format) {
+  std::vector<std::string> notes;
+  std::string fmt = format_name(out_format);
+  for (char& ch : fmt) ch = char(std::toupper(static_cast<unsigned char>(ch)));
+  if (cloud.has_faces() && !keeps_faces(out_format))
+    notes.push_back(display_output(c.output) + ": " + std::to_string(cloud.faces.rows()) + " faces dropped: " + fmt +
+                    " holds points only");
+  if (!carried.dropped.empty()) {
+    std::string list;
+    for (const std::string& d : carried.dropped) list += (list.empty() ? "" : ", ") + d;
+    notes.push_back(display_input(c.input) + ": not per point, so not in the " + fmt + " cloud: " + list +
+                    " (--drop PATH leaves one out without this note)");
+  }
+  return notes;
+}
+
+}  // namespace
+
 void run_convert_command(const ConvertCommand& c, RunContext& ctx) {
-  auto format = [](const std::string& name, const char* opt) {
-    const Format f = format_from_name(name);
-    if (f == Format::unknown) fail(Exit::usage, "", std::string("unknown ") + opt + " '" + name + "'");
-    return f;
-  };
   for (const std::string& d : c.drop)
     if (d.empty() || d[0] != '/') fail(Exit::usage, "", "--drop takes an HDF5 path such as /eigs/vectors, not '" + d + "'");
   ReadOptions ro;
-  if (!c.in_format.empty()) ro.format = format(c.in_format, "--from");
+  if (!c.in_format.empty()) ro.format = format_named(c.in_format, "--from");
   WriteOptions wo;
   wo.ascii = c.ascii;
   wo.double_fields = c.double_fields;
-  if (!c.out_format.empty()) wo.format = format(c.out_format, "--format");
+  if (!c.out_format.empty()) wo.format = format_named(c.out_format, "--format");
   const Format out_format = output_format(c.output, wo);
   const std::string name = display_input(c.input);
   // HDF5 is opened as a file, so that its datasets beyond the cloud can be carried too.
@@ -44,24 +86,7 @@ void run_convert_command(const ConvertCommand& c, RunContext& ctx) {
     if (stream && bytes.empty()) fail(Exit::data, name, "empty file");
     const h5::File f = stream ? h5::File::from_image(bytes, name, false) : h5::File::open(c.input);
     cloud = read_cloud_h5(f);
-    if (out_format == Format::hdf5) {  // HDF5 to HDF5: every group as it was, the drops left out
-      ctx.mark("read");
-      ctx.stamp(cloud, true);
-      AtomicOutput out(c.output);
-      write_h5(out, [&](h5::File& h) {
-        write_cloud_h5(h, cloud);
-        for (const std::string& child : f.children("/"))
-          if (!is_cloud_dataset("/" + child)) h.copy_from(f, "/" + child);
-        for (const std::string& d : c.drop)
-          if (h.has(d) && !is_cloud_dataset(d)) h.remove(d);
-      });
-      ctx.commit(c.output, out);
-      auto& s = ctx.summary();
-      s["input"] = c.input;
-      s["points"] = cloud.size();
-      s["faces"] = cloud.faces.rows();
-      return;
-    }
+    if (out_format == Format::hdf5) return copy_h5(c, f, cloud, ctx);
     carried = carry_per_point(f, cloud, c.drop);
   } else {
     if (!c.drop.empty()) fail(Exit::usage, name, "--drop names HDF5 datasets; this input is " + std::string(format_name(in_format)));
@@ -69,19 +94,7 @@ void run_convert_command(const ConvertCommand& c, RunContext& ctx) {
   }
   ctx.mark("read");
   ctx.stamp(cloud, true);  // a conversion: the file's comments stay
-  std::vector<std::string> notes;  // "FILE: what", the file being the one the note is about
-  std::string fmt = format_name(out_format);
-  for (char& ch : fmt) ch = char(std::toupper(static_cast<unsigned char>(ch)));
-  const bool faces_written = keeps_faces(out_format);
-  if (cloud.has_faces() && !faces_written)
-    notes.push_back(display_output(c.output) + ": " + std::to_string(cloud.faces.rows()) + " faces dropped: " + fmt +
-                    " holds points only");
-  if (!carried.dropped.empty()) {
-    std::string list;
-    for (const std::string& d : carried.dropped) list += (list.empty() ? "" : ", ") + d;
-    notes.push_back(name + ": not per point, so not in the " + fmt + " cloud: " + list +
-                    " (--drop PATH leaves one out without this note)");
-  }
+  const std::vector<std::string> notes = losses(c, cloud, carried, out_format);
   for (const std::string& n : notes) ctx.note(n);
   write_cloud(c.output, cloud, wo);
   ctx.mark("write");
@@ -89,7 +102,7 @@ void run_convert_command(const ConvertCommand& c, RunContext& ctx) {
   s["input"] = c.input;
   s["output"] = c.output;
   s["points"] = cloud.size();
-  s["faces"] = faces_written ? cloud.faces.rows() : 0;
+  s["faces"] = keeps_faces(out_format) ? cloud.faces.rows() : 0;
   nlohmann::json fields = nlohmann::json::array();
   for (const auto& f : cloud.fields) fields.push_back(f.name);
   s["fields"] = fields;

@@ -78,6 +78,9 @@ char csv_delimiter(const std::string& bytes) {
 
 }  // namespace
 
+// Long because it is one pass over the lines: the comment lines that carry tec's history and
+// parameters, the header, the delimiter, each row's count and numbers checked as it is read,
+// with the line number every error names; split, each part would need the whole cursor.
 Cloud parse_text_cloud(const std::string& bytes, const std::string& name, Format f, bool require_finite) {
   if (bytes.empty()) fail(Exit::data, name, "empty file");
   const char csv = f == Format::csv ? csv_delimiter(bytes) : 0;

@@ -41,6 +41,8 @@ void tangent_basis(const Eigen::Vector3d& n, Eigen::Vector3d& bx, Eigen::Vector3
 
 // Triangles of the Delaunay triangulation of `pts` (the centre at the origin) that are incident
 // on the centre, found by walking the angularly sorted neighbours.
+// Long because the walk round the centre and its two compatibility branches (robust_laplacian's
+// own choices, kept bit for bit under --compat) share the sorted neighbours and the open fan.
 void fan(const std::vector<V2>& coords, std::uint32_t centre, const std::uint32_t* nbr, Compat compat,
          std::vector<Triangle>& out, std::uint8_t& boundary) {
   const std::size_t n = coords.size();

@@ -246,6 +246,9 @@ int count_components(std::size_t n, const std::vector<std::pair<std::uint32_t, s
 
 }  // namespace
 
+// Long because it is Sharp & Crane's pipeline on one set of halfedge buffers: glue the soup,
+// mollify the lengths, flip to intrinsic Delaunay, assemble C and M, each stage timed; the
+// buffers are what every stage reads and writes.
 Operator tufted_laplacian(const Points& p, const std::vector<Triangle>& soup, const TuftedOptions& opt) {
   const std::size_t n = std::size_t(p.rows());
   if (soup.size() > (std::size_t(UINT32_MAX) - 6) / 6)

@@ -24,6 +24,8 @@ std::vector<std::string> cells(const std::string& line) {
   return out;
 }
 
+// Long because each column of a log (t, q, dq, wrench, tau, lines) is checked in its place,
+// with the row and the column every error names.
 Log read_csv(const std::string& path, int dof) {
   io::ReadLimits lim;  // a long log may be large, but it has lines
   lim.max_line = limits::kMaxLine;

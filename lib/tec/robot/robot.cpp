@@ -105,6 +105,8 @@ Eigen::VectorXd Chain::effort_limits() const {
   return e;
 }
 
+// Long because every field a chain needs from the URDF (joints base to tip, their axes, limits,
+// origins and inertias, the fixed links between) is read and checked in one walk of the model.
 Chain parse_urdf(const std::string& xml, const std::string& name, const std::string& base, const std::string& tip) {
   console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);  // our errors are one line, naming the file
   // urdfdom's XML walk recurses once per nesting level: a deep document would exhaust the stack.

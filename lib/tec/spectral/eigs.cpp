@@ -86,6 +86,9 @@ void finish(const Eigen::SparseMatrix<double>& C, const Eigen::VectorXd& M, Eige
 
 }  // namespace
 
+// Long because it is the solver's driver (checks, the dense path for small problems, the shift,
+// the factorization, Lanczos, the zero modes set aside, the inertia check and its retry), which
+// issue 37's block solver replaces as a whole.
 Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen::VectorXd& M, const EigsOptions& opt) {
   const Eigen::Index n = C.rows();
   if (opt.k < 1) fail(Exit::usage, "", "the number of eigenpairs must be at least 1");

@@ -140,6 +140,9 @@ class Basis {
 
 }  // namespace
 
+// Long because the thick-restart iteration keeps its state (basis, tridiagonal, Ritz pairs,
+// the partial reorthogonalization's estimates) in one loop every phase reads; issue 37's block
+// Krylov method replaces it.
 LanczosResult thick_restart_lanczos(const Operator& op, const Eigen::VectorXd& weight, const Eigen::MatrixXd& locked,
                                     const LanczosOptions& opt) {
   // Eigen's own products single-threaded here: they run inside the helper threads, and its

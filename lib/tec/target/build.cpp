@@ -59,12 +59,102 @@ std::vector<double> parse_numbers(const std::string& spec, std::size_t n, const 
   return v;
 }
 
+namespace {
+
+// What one source option gives, before the sources are combined; what it found goes to `r`.
+struct SourceInput {
+  const Cloud& c;
+  const h5::File* file;  // the input when it is HDF5
+  const BuildOptions& o;
+  const std::string& name;
+  double h;
+};
+
+// --image: a mask seen by one camera, projected onto the points that face it.
+Eigen::VectorXd image_term(const SourceInput& in, const Source& s, nlohmann::json& r) {
+  const BuildOptions& o = in.o;
+  if (o.ortho.has_value() == o.pinhole.has_value())
+    fail(Exit::usage, "", "--image needs one camera: --ortho DX,DY,DZ (with --image-width) or --pinhole FX,FY,CX,CY");
+  const Image img = read_image(s.value);
+  const Projection pr = with_file(s.value, [&] { return o.ortho ? project(in.c, img, *o.ortho, in.h) : project(in.c, img, *o.pinhole, in.h); });
+  r["width"] = img.width;
+  r["height"] = img.height;
+  r["visible_points"] = pr.visible;
+  r["points_in_image"] = pr.in_image;
+  return pr.values;
+}
+
+// --measured: the closed loop; the marker left in a new capture (by the colour rules given,
+// else the red-full rule), moved onto the reference cloud over the previous target.
+Eigen::VectorXd measured_term(const SourceInput& in, const Source& s, std::vector<Source>& rules, nlohmann::json& r) {
+  const BuildOptions& o = in.o;
+  const Eigen::Index n = in.c.size();
+  const Cloud m = o.measured_voxel > 0 ? voxel_average(io::read_cloud(s.value), o.measured_voxel) : io::read_cloud(s.value);
+  Eigen::VectorXd marker = Eigen::VectorXd::Zero(m.size());
+  if (rules.empty()) rules.push_back(Source{"red-full", ""});
+  for (const Source& q : rules) marker = marker.cwiseMax(color_rule(m, q, o, s.value));
+  Eigen::VectorXd previous = Eigen::VectorXd::Zero(n);
+  if (in.file && in.file->has("/target/p")) previous = read_target(*in.file).raw;
+  const double radius = o.radius > 0 ? o.radius : 2 * in.h;
+  const Transfer tr = transfer(in.c.points, previous, m.points, marker, radius);
+  r["capture_points"] = m.size();
+  r["capture_marked"] = Eigen::Index((marker.array() > 0).count());
+  r["seen"] = tr.seen;
+  r["unseen_kept"] = n - tr.seen;
+  r["radius"] = radius;
+  r["previous_mass"] = previous.sum();
+  return tr.values;
+}
+
+Eigen::VectorXd source_term(const SourceInput& in, const Source& s, std::vector<Source>& rules, nlohmann::json& r) {
+  const Eigen::Index n = in.c.size();
+  if (is_color_rule(s.kind)) return color_rule(in.c, s, in.o, in.name);
+  if (s.kind == "field") {
+    const Field* f = in.c.field(s.value);
+    if (!f) fail(Exit::data, in.name, "has no per-point field '" + s.value + "'");
+    return f->values;
+  }
+  if (s.kind == "dataset" || s.kind == "column") {
+    const auto [path, part] = file_and_part(s.value, "--" + s.kind);
+    const Eigen::VectorXd t = s.kind == "dataset" ? h5::File::open(path).read_vector(part) : read_text_column(path, part);
+    check_length(t, n, path, s.kind == "dataset" ? part : "column " + part);
+    return t;
+  }
+  if (s.kind == "image") return image_term(in, s, r);
+  if (s.kind == "disk" || s.kind == "gaussian") {
+    const std::vector<double> v = parse_numbers(s.value, 4, "--" + s.kind);
+    const Eigen::Vector3d at(v[0], v[1], v[2]);
+    return s.kind == "disk" ? disk(in.c.points, at, v[3]) : gaussian(in.c.points, at, v[3]);
+  }
+  if (s.kind == "remaining") {
+    Eigen::VectorXd t = h5::File::open(s.value).read_vector("/cover/remaining", "write it with tec-cover");
+    check_length(t, n, s.value, "/cover/remaining");
+    return t;
+  }
+  if (s.kind == "measured") return measured_term(in, s, rules, r);
+  fail(Exit::internal, "", "unknown target source " + s.kind);
+}
+
+// --smooth: the target diffused in the file's eigenbasis.
+Eigen::VectorXd smoothed(const Eigen::VectorXd& raw, const h5::File* file, const BuildOptions& o, const std::string& name, double h) {
+  if (!file || !file->has("/eigs/values") || !file->has("/laplacian/M"))
+    fail(Exit::data, name, "--smooth needs /laplacian and /eigs (run tec-laplace and tec-eigs first)");
+  const spectral::StoredEigs e = spectral::read_eigs(*file);
+  const Eigen::VectorXd M = file->read_vector("/laplacian/M");
+  check_length(M, raw.size(), name, "/laplacian/M");
+  if (e.vectors.rows() != raw.size()) fail(Exit::data, name, "/eigs/vectors does not have one row per point");
+  return smooth(raw, M, e.values, e.vectors, o.smooth_alpha * h * h);
+}
+
+}  // namespace
+
 Built build_target(const Cloud& c, const h5::File* file, const BuildOptions& o, const std::string& name) {
   Built b;
   const Eigen::Index n = c.size();
   if (n == 0) fail(Exit::data, name, "has no points");
   b.h = file && file->has_attr("/laplacian", "h") ? file->attr("/laplacian", "h").get<double>() : laplace::neighbor_spacing(c.points);
   const bool closed_loop = std::any_of(o.sources.begin(), o.sources.end(), [](const Source& s) { return s.kind == "measured"; });
+  const SourceInput in{c, file, o, name, b.h};
   std::vector<Eigen::VectorXd> terms;
   std::vector<Source> rules;  // colour rules applied to the capture in the closed loop
   for (const Source& s : o.sources) {
@@ -74,60 +164,7 @@ Built build_target(const Cloud& c, const h5::File* file, const BuildOptions& o, 
     }
     nlohmann::json r = {{"kind", s.kind}};
     if (!s.value.empty()) r["value"] = s.value;
-    Eigen::VectorXd t;
-    if (is_color_rule(s.kind)) {
-      t = color_rule(c, s, o, name);
-    } else if (s.kind == "field") {
-      const Field* f = c.field(s.value);
-      if (!f) fail(Exit::data, name, "has no per-point field '" + s.value + "'");
-      t = f->values;
-    } else if (s.kind == "dataset") {
-      const auto [path, dataset] = file_and_part(s.value, "--dataset");
-      t = h5::File::open(path).read_vector(dataset);
-      check_length(t, n, path, dataset);
-    } else if (s.kind == "column") {
-      const auto [path, column] = file_and_part(s.value, "--column");
-      t = read_text_column(path, column);
-      check_length(t, n, path, "column " + column);
-    } else if (s.kind == "image") {
-      if (o.ortho.has_value() == o.pinhole.has_value())
-        fail(Exit::usage, "", "--image needs one camera: --ortho DX,DY,DZ (with --image-width) or --pinhole FX,FY,CX,CY");
-      const Image img = read_image(s.value);
-      const Projection pr = with_file(s.value, [&] {
-        return o.ortho ? project(c, img, *o.ortho, b.h) : project(c, img, *o.pinhole, b.h);
-      });
-      r["width"] = img.width;
-      r["height"] = img.height;
-      r["visible_points"] = pr.visible;
-      r["points_in_image"] = pr.in_image;
-      t = pr.values;
-    } else if (s.kind == "disk" || s.kind == "gaussian") {
-      const std::vector<double> v = parse_numbers(s.value, 4, "--" + s.kind);
-      const Eigen::Vector3d at(v[0], v[1], v[2]);
-      t = s.kind == "disk" ? disk(c.points, at, v[3]) : gaussian(c.points, at, v[3]);
-    } else if (s.kind == "remaining") {
-      t = h5::File::open(s.value).read_vector("/cover/remaining", "write it with tec-cover");
-      check_length(t, n, s.value, "/cover/remaining");
-    } else if (s.kind == "measured") {
-      const Cloud m = o.measured_voxel > 0 ? voxel_average(io::read_cloud(s.value), o.measured_voxel) : io::read_cloud(s.value);
-      Source rule{"red-full", ""};
-      Eigen::VectorXd marker = Eigen::VectorXd::Zero(m.size());
-      if (rules.empty()) rules.push_back(rule);
-      for (const Source& q : rules) marker = marker.cwiseMax(color_rule(m, q, o, s.value));
-      Eigen::VectorXd previous = Eigen::VectorXd::Zero(n);
-      if (file && file->has("/target/p")) previous = read_target(*file).raw;
-      const double radius = o.radius > 0 ? o.radius : 2 * b.h;
-      const Transfer tr = transfer(c.points, previous, m.points, marker, radius);
-      r["capture_points"] = m.size();
-      r["capture_marked"] = Eigen::Index((marker.array() > 0).count());
-      r["seen"] = tr.seen;
-      r["unseen_kept"] = n - tr.seen;
-      r["radius"] = radius;
-      r["previous_mass"] = previous.sum();
-      t = tr.values;
-    } else {
-      fail(Exit::internal, "", "unknown target source " + s.kind);
-    }
+    Eigen::VectorXd t = source_term(in, s, rules, r);
     if ((t.array() < 0).any() || !t.allFinite())
       fail(Exit::data, s.kind == "field" ? name : s.value, "--" + s.kind + " gives negative or non-finite values");
     r["selected"] = Eigen::Index((t.array() > 0).count());
@@ -138,15 +175,7 @@ Built build_target(const Cloud& c, const h5::File* file, const BuildOptions& o, 
   }
   b.raw = combine(terms, o.weights, o.how);
   if (o.threshold > 0) b.raw = threshold(std::move(b.raw), o.threshold);
-  if (o.smooth_alpha > 0) {
-    if (!file || !file->has("/eigs/values") || !file->has("/laplacian/M"))
-      fail(Exit::data, name, "--smooth needs /laplacian and /eigs (run tec-laplace and tec-eigs first)");
-    const spectral::StoredEigs e = spectral::read_eigs(*file);
-    const Eigen::VectorXd M = file->read_vector("/laplacian/M");
-    check_length(M, n, name, "/laplacian/M");
-    if (e.vectors.rows() != n) fail(Exit::data, name, "/eigs/vectors does not have one row per point");
-    b.raw = smooth(b.raw, M, e.values, e.vectors, o.smooth_alpha * b.h * b.h);
-  }
+  if (o.smooth_alpha > 0) b.raw = smoothed(b.raw, file, o, name, b.h);
   std::string why;
   for (const auto& r : b.report)
     why += (why.empty() ? "" : "; ") + ("--" + r["kind"].get<std::string>()) +
