@@ -136,7 +136,7 @@ if(NOT TEC_WITH_ROS STREQUAL "OFF")
     # ROS 2 bags: tec's reader of rosbag2's MCAP and sqlite3 storage (Debian has no ROS 2).
     pkg_check_modules(TEC_ROS2_STORAGE REQUIRED IMPORTED_TARGET sqlite3 libzstd liblz4)
     # bag: ROS 1 and ROS 2 bags read into logs and clouds.
-    tec_floor(bag SOURCES tec/bag/bag.cpp tec/bag/ros2.cpp FLOORS robot io
+    tec_floor(bag SOURCES tec/bag/bag.cpp tec/bag/ros2.cpp tec/bag/cdr.cpp tec/bag/mcap.cpp FLOORS robot io
               PUBLIC ${rosbag_storage_LIBRARIES} rostime cpp_common roscpp_serialization console_bridge
               PRIVATE PkgConfig::TEC_ROS2_STORAGE)
     target_include_directories(tec_bag SYSTEM PUBLIC ${rosbag_storage_INCLUDE_DIRS} ${sensor_msgs_INCLUDE_DIRS}
