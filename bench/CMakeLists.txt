@@ -27,23 +27,27 @@ add_test(NAME bench.eigs_smoke COMMAND bench_eigs --benchmark_filter=/3000/ --be
 add_executable(bench_cover bench_cover.cpp)
 target_link_libraries(bench_cover PRIVATE tec tec_warnings benchmark::benchmark)
 add_test(NAME bench.cover_smoke COMMAND bench_cover --benchmark_filter=/1500/ --benchmark_min_time=0.01)
-# The notebook preset against the authors' loop, one start of the cup for 100 steps (the full
-# figures: bench/notebook_agreement.py, docs/benchmarks.md); skips without Open3D or the peer.
+# The notebook preset against the authors' loop, two starts of the cup judged at step 500 (the full
+# figures: bench/notebook_agreement.py, docs/benchmarks.md): within ±0.02, as docs/benchmarks.md
+# claims per start; skipped (exit 77, shown as such) without Open3D, the peer or the data.
 find_program(TEC_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(TEC_SYSTEM_PYTHON)
   add_test(NAME bench.notebook_agreement_smoke
            COMMAND ${TEC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/notebook_agreement.py $<TARGET_FILE_DIR:tec-cover>
                    --data ${CMAKE_SOURCE_DIR}/../shared/data --peer ${CMAKE_SOURCE_DIR}/../shared/peer --objects cup
-                   --starts 0 --steps 100 --tolerance 0.05 --work ${CMAKE_CURRENT_BINARY_DIR}/notebook_agreement)
+                   --starts 0,3 --steps 500 --tolerance 0.02 --work ${CMAKE_CURRENT_BINARY_DIR}/notebook_agreement)
+  set_tests_properties(bench.notebook_agreement_smoke PROPERTIES SKIP_RETURN_CODE 77)
 endif()
-# tec and the peer side by side, reduced to the cup's Laplacian and 50 eigenpairs once: the
+# tec and the peer side by side, reduced to the cup's Laplacian and its 200 eigenpairs once: the
 # eigenvalues of the same operator must agree (the figures: bench/side_by_side.py, in
-# docs/benchmarks.md); skips without the peer or Open3D.
+# docs/benchmarks.md): within 1e-8 relative (5.5e-9 measured); skipped (exit 77) without the
+# peer, Open3D or the data.
 if(TEC_SYSTEM_PYTHON)
   add_test(NAME bench.side_by_side_smoke
            COMMAND ${TEC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/side_by_side.py --bin $<TARGET_FILE_DIR:tec-eigs>
                    --data ${CMAKE_SOURCE_DIR}/../shared/data --peer ${CMAKE_SOURCE_DIR}/../shared/peer --clouds cup
-                   --work laplacian,eigs --repeats 1 --eigs 50 --max-eig-diff 1e-6)
+                   --work laplacian,eigs --repeats 1 --eigs 200 --max-eig-diff 1e-8)
+  set_tests_properties(bench.side_by_side_smoke PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 # tec-bag log against the rosbag + numpy + h5py import a lab writes, 3 s of a 1 kHz run once:
 # the two logs must agree (the figures: bench/bag_import.py, docs/benchmarks.md); skips without
@@ -55,11 +59,12 @@ if(TEC_SYSTEM_PYTHON AND TARGET tec-bag)
   set_tests_properties(bench.bag_import_smoke PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 # tec-eval --render's splat size on a development and two held-out surfaces, and its time on
-# 1000 points; fails when the default leaves background showing through (the study:
-# bench/render_study.py, docs/benchmarks.md).
+# 1000 points; fails when the default leaves background showing through: over 0.1 % on the
+# development surface (the rule the default was chosen by), over 1 % on the held-out ones (the
+# disk of 8:1 density keeps 0.76 %, docs/benchmarks.md).
 if(TEC_SYSTEM_PYTHON)
   add_test(NAME bench.render_study_smoke
            COMMAND ${TEC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/render_study.py --bin $<TARGET_FILE_DIR:tec-eval>
-                   --quick --repeats 1 --timing-points 1000 --factors 0.6,1.2 --max-speckle 1.0)
+                   --quick --repeats 1 --timing-points 1000 --factors 0.6,1.2 --max-speckle-dev 0.1 --max-speckle 1.0)
   set_tests_properties(bench.render_study_smoke PROPERTIES SKIP_RETURN_CODE 77)
 endif()

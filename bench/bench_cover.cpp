@@ -61,7 +61,7 @@ const Plate& plate(std::size_t n, int k) {
 
 // Seconds per step between step `from` and the last: set-up (k-d tree, initial sums) and the
 // first steps are not counted.
-double per_step_seconds(const Plate& pl, const tec::coverage::Options& o, long from) {
+double per_step_seconds(benchmark::State& s, const Plate& pl, const tec::coverage::Options& o, long from) {
   tec::coverage::Problem pr;
   pr.points = &pl.cloud.points;
   pr.phi = &pl.phi;
@@ -76,6 +76,12 @@ double per_step_seconds(const Plate& pl, const tec::coverage::Options& o, long f
   };
   const tec::coverage::Result r = tec::coverage::run_coverage(pr, {Eigen::Vector3d(0.06, 0.06, 0)}, o, seen);
   benchmark::DoNotOptimize(r.epsilon);
+  // What the timed loop computed: its running ε (sums kept step by step) is the paper's
+  // ‖max(p − c, 0)‖₂ / Σp of the coverage it ends with, and the incremental projection stayed
+  // the full one wherever it was compared.
+  const double eps = (pr.p - r.c).cwiseMax(0.0).norm() / pr.p.sum();
+  tec::bench::expect(s, r.steps == o.steps && std::abs(r.epsilon - eps) <= 1e-9 * eps, "epsilon = ||max(p - c, 0)|| / sum p");
+  tec::bench::expect(s, r.max_incremental_drift < 1e-9, "incremental drift below 1e-9");
   return std::chrono::duration<double>(t1 - t0).count() / double(o.steps - 1 - from);
 }
 
@@ -89,7 +95,7 @@ void BM_CoverStep(benchmark::State& s) {
   o.steps = o.incremental ? 2000 : 120;
   double per_step = 0;
   for (auto _ : s) {
-    per_step = per_step_seconds(pl, o, o.incremental ? 200 : 20);
+    per_step = per_step_seconds(s, pl, o, o.incremental ? 200 : 20);
     s.SetIterationTime(per_step);
   }
   s.counters["us_per_step"] = 1e6 * per_step;
@@ -110,7 +116,7 @@ void BM_ControllerStep(benchmark::State& s) {
   o.steps = 2000;
   double per_step = 0;
   for (auto _ : s) {
-    per_step = per_step_seconds(pl, o, 200);
+    per_step = per_step_seconds(s, pl, o, 200);
     s.SetIterationTime(per_step);
   }
   s.counters["us_per_step"] = 1e6 * per_step;
@@ -132,4 +138,4 @@ BENCHMARK(BM_CoverStep)
     ->UseManualTime()
     ->Iterations(1)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_MAIN();
+TEC_BENCHMARK_MAIN()

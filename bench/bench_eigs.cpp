@@ -32,6 +32,14 @@ void BM_LaplaceAndEigs(benchmark::State& s) {
   s.counters["inertia_s"] = e.seconds_inertia;
   s.counters["lanczos_other_s"] = e.seconds_total - e.seconds_factor - e.seconds_solve - e.seconds_inertia;
   s.counters["solves"] = e.solves;
+  // The open hemisphere of radius R: one constant mode, then the pair x, y at 2/R² (Neumann at
+  // the rim; the cloud's Laplacian within 5 %), residuals at the solver's tolerance.
+  const double R = 0.05, exact = 2 / (R * R);
+  tec::bench::expect(s, e.zero_count == 1, "one zero eigenvalue");
+  tec::bench::expect(s, std::abs(e.values[1] / exact - 1) < 0.05 && std::abs(e.values[2] / exact - 1) < 0.05,
+                     "lambda_1, lambda_2 within 5 % of 2/R^2 = " + std::to_string(exact) + " (" + std::to_string(e.values[1]) +
+                         ", " + std::to_string(e.values[2]) + ")");
+  tec::bench::expect(s, e.residuals.maxCoeff() < 1e-8, "residuals below 1e-8");
 }
 
 }  // namespace
@@ -42,4 +50,4 @@ BENCHMARK(BM_LaplaceAndEigs)
     ->Args({100000, 200})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK_MAIN();
+TEC_BENCHMARK_MAIN()

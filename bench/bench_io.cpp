@@ -44,9 +44,14 @@ void write_bench(benchmark::State& s, const std::string& file) {
 
 void read_bench(benchmark::State& s, const std::string& file, const tec::io::WriteOptions& o = {}) {
   const std::string path = scratch(file);
-  tec::io::write_cloud(path, cloud(std::size_t(s.range(0))), o);
-  for (auto _ : s) benchmark::DoNotOptimize(tec::io::read_cloud(path));
+  const tec::Cloud& c = cloud(std::size_t(s.range(0)));
+  tec::io::write_cloud(path, c, o);
+  tec::Cloud back;
+  for (auto _ : s) benchmark::DoNotOptimize(back = tec::io::read_cloud(path));
   points_counter(s, std::size_t(s.range(0)));
+  // Binary formats give the points back bit for bit, text within its printed digits.
+  const double tol = o.ascii ? 1e-6 * c.points.cwiseAbs().maxCoeff() : 0.0;
+  tec::bench::expect(s, back.size() == c.size() && (back.points - c.points).cwiseAbs().maxCoeff() <= tol, "the points written");
 }
 
 void BM_PlyWriteBinary(benchmark::State& s) { write_bench(s, "w.ply"); }
@@ -109,4 +114,4 @@ void BM_H5Probe(benchmark::State& s) {
 BENCHMARK(BM_H5Probe)->Arg(6000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_H5ReadUnprobed)->Arg(6000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MeanSpacing)->Arg(6000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
-BENCHMARK_MAIN();
+TEC_BENCHMARK_MAIN()

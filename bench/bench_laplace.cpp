@@ -16,11 +16,19 @@ void run(benchmark::State& s, tec::laplace::Compat compat) {
   tec::laplace::Options o;
   o.compat = compat;
   tec::laplace::Timings t;
+  tec::laplace::Result r;
   for (auto _ : s) {
-    const tec::laplace::Result r = tec::laplace::point_cloud_laplacian(p, o);
+    r = tec::laplace::point_cloud_laplacian(p, o);
     t = r.seconds;
     benchmark::DoNotOptimize(r.op.C.nonZeros());
   }
+  // The weak Laplacian of a closed unit sphere: symmetric, constants in its kernel, and its
+  // lumped mass the sphere's area 4π (the cloud's sampling within 2 %).
+  const Eigen::SparseMatrix<double> Ct = r.op.C.transpose();
+  const double scale = r.op.C.diagonal().maxCoeff();
+  tec::bench::expect(s, (Ct - r.op.C).cwiseAbs().sum() <= 1e-12 * scale * double(r.op.C.nonZeros()), "C symmetric");
+  tec::bench::expect(s, (r.op.C * Eigen::VectorXd::Ones(p.rows())).cwiseAbs().maxCoeff() <= 1e-9 * scale, "C 1 = 0");
+  tec::bench::expect(s, std::abs(r.op.M.sum() / (4 * M_PI) - 1) < 0.02, "sum M within 2 % of 4 pi");
   s.counters["reorder_s"] = t.reorder;
   s.counters["knn_s"] = t.knn;
   s.counters["normals_s"] = t.normals;
@@ -37,4 +45,4 @@ void BM_LaplaceCompat(benchmark::State& s) { run(s, tec::laplace::Compat::robust
 
 BENCHMARK(BM_Laplace)->Arg(1500)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_LaplaceCompat)->Arg(1500)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_MAIN();
+TEC_BENCHMARK_MAIN()

@@ -2,6 +2,9 @@
 // does not. Prints λ1..λ3 of a uniform unit sphere (dense: the flaw's regime) and λ3 of a
 // cloud before and after moving it 10 m, in both modes.
 // Run: build/bench/laplace_accuracy [points]   (default 100000)
+// Exit 1 unless the corrected operator is translation invariant (|change| < 1e-9) and the
+// reference's operator shows its flaw (|change| > 1 %): the smoke test rests on both.
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -43,10 +46,20 @@ int main(int argc, char** argv) {
   const tec::Points near = tec::synth::generate(cup).points;
   const tec::Points far = near.rowwise() + Eigen::RowVector3d(10, 0, 0);
   std::printf("half cup, %zu points, at the origin and moved 10 m\n", cup.n);
+  int status = 0;
   for (auto compat : {tec::laplace::Compat::none, tec::laplace::Compat::robust_laplacian}) {
     const Eigen::VectorXd a = first(near, compat, 4), b = first(far, compat, 4);
+    const double change = (b[3] - a[3]) / a[3];
     std::printf("  %-17s lambda3 = %.2f at the origin, %.2f moved (%.2g relative change)\n",
-                compat == tec::laplace::Compat::none ? "default" : "robust_laplacian", a[3], b[3], (b[3] - a[3]) / a[3]);
+                compat == tec::laplace::Compat::none ? "default" : "robust_laplacian", a[3], b[3], change);
+    if (compat == tec::laplace::Compat::none && !(std::abs(change) < 1e-9)) {
+      std::printf("laplace_accuracy: the corrected operator changed when the cloud moved\n");
+      status = 1;
+    }
+    if (compat == tec::laplace::Compat::robust_laplacian && !(std::abs(change) > 0.01)) {
+      std::printf("laplace_accuracy: --compat robust_laplacian no longer shows the reference's flaw\n");
+      status = 1;
+    }
   }
-  return 0;
+  return status;
 }

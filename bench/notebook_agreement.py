@@ -12,8 +12,8 @@ largest difference per object; exit 1 when a difference exceeds --tolerance.
 
 Usage: notebook_agreement.py BUILD_TOOLS_DIR [--data ../shared/data] [--peer ../shared/peer]
        [--steps 500] [--tolerance 0.02] [--work DIR]
-Needs Debian's python3-open3d, python3-scipy, python3-h5py; skips (exit 0) without them or
-without the peer."""
+Needs Debian's python3-open3d, python3-scipy, python3-h5py; skips (exit 77, which ctest shows as skipped)
+without them or without the peer."""
 import argparse
 import json
 import os
@@ -63,11 +63,11 @@ def main():
         from fidelity import judge_positions
     except ImportError as e:
         print(f"skipped: {e}")
-        return 0
+        return 77  # ctest's SKIP_RETURN_CODE: shown as skipped, not passed
     script = os.path.join(a.peer, "authors_pipeline.py")
     if not os.path.exists(script) or not os.path.exists(os.path.join(a.data, "cup_X.ply")):
         print("skipped: no peer or no data")
-        return 0
+        return 77
     work = a.work or tempfile.mkdtemp(prefix="tec-notebook-")
     os.makedirs(work, exist_ok=True)
     env = dict(os.environ, PYTHONPATH=a.peer)
@@ -95,7 +95,7 @@ def main():
         radius = voxels * 0.003
         worst = 0.0
         for s in [int(v) for v in a.starts.split(",")]:
-            npz = os.path.join(work, f"{obj}-peer-{s}.npz")
+            npz = os.path.join(work, f"{obj}-peer-{s}-{a.steps}.npz")  # keyed by the steps: a shorter run is not this one
             if not os.path.exists(npz):
                 subprocess.run([sys.executable, script, ply, starts, "--steps", str(a.steps), "--start", str(s),
                                 "--radius-voxels", str(voxels), "--out", npz], check=True, env=env, stdout=subprocess.DEVNULL)

@@ -173,6 +173,8 @@ def main():
     ap.add_argument("--timing-points", default="1000,100000,1000000", help="synthetic sphere sizes timed")
     ap.add_argument("--quick", action="store_true", help="one development and two held-out surfaces, no timing beyond 10k points")
     ap.add_argument("--max-speckle", type=float, help="exit 1 when tec-eval's default leaves more than this %% on a surface")
+    ap.add_argument("--max-speckle-dev", type=float,
+                    help="exit 1 when tec-eval's default leaves more than this %% on a development surface (the rule: 0.1)")
     a = ap.parse_args()
     tools = os.path.abspath(a.bin)
     if not os.access(f"{tools}/tec-eval", os.X_OK):
@@ -209,6 +211,7 @@ def main():
         shipped = study(tools, [(n, runs[n]) for n in dev_names + held_names], [None], work, a.dpi)
         print("\ntec-eval's default (no --splat): " + ", ".join(f"{n} {100 * shipped[(n, None)]:.3f} %" for n in dev_names + held_names))
         failed = [n for n in dev_names + held_names if a.max_speckle is not None and 100 * shipped[(n, None)] > a.max_speckle]
+        failed += [n for n in dev_names if a.max_speckle_dev is not None and 100 * shipped[(n, None)] > a.max_speckle_dev]
 
         # Time: a whole tec-eval --render (read the run, normals, depth buffer, PNG at 300 dpi).
         sizes = [int(x) for x in a.timing_points.split(",")]
@@ -237,7 +240,8 @@ def main():
     cpu = subprocess.run(["sh", "-c", "lscpu | sed -n 's/^Model name: *//p'"], stdout=subprocess.PIPE, text=True).stdout.strip()
     print(f"\nCPU: {cpu}; load average at the end: {os.getloadavg()[0]:.2f}")
     if failed:
-        sys.exit(f"render_study: the default leaves more than {a.max_speckle} % speckle on {', '.join(failed)}")
+        sys.exit(f"render_study: the default leaves more speckle than allowed (--max-speckle {a.max_speckle}, "
+                 f"--max-speckle-dev {a.max_speckle_dev}) on {', '.join(failed)}")
 
 
 if __name__ == "__main__":

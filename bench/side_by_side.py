@@ -51,7 +51,7 @@ sampled cylinder with a hole, seeded), sphere10k and sphere100k (tec-synth spher
 Generated clouds are written without normals so neither side gets a head start.
 
 Needs: /usr/bin/python3 with numpy and h5py for this driver; the peer (--peer, with
-robust_laplacian, scipy, and open3d for cup/plate/whole).  Missing peer or data: message, exit 0.
+robust_laplacian, scipy, and open3d for cup/plate/whole).  Missing peer or data: message, exit 77 (ctest shows it skipped).
 
 Example: bench/side_by_side.py --clouds cup,bunny3k --repeats 5 --json /tmp/sbs.json
 """
@@ -68,12 +68,14 @@ import tempfile
 import threading
 import time
 
+SKIPPED = 77  # ctest's SKIP_RETURN_CODE: a run that cannot compare shows as skipped, not passed
+
 try:
     import h5py
     import numpy as np
 except ImportError as exc:  # the driver needs only numpy and h5py
     print(f"side_by_side: skipped: {exc} (run with /usr/bin/python3)", file=sys.stderr)
-    sys.exit(0)
+    sys.exit(SKIPPED)
 
 PEER_PYTHON = "/usr/bin/python3"
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # the checkout holding bench/
@@ -781,7 +783,7 @@ def main(argv=None):
         peer_info, why = check_peer(args, peer_env, bench.worker)
         if peer_info is None:
             print(f"side_by_side: skipped: {why}", file=sys.stderr)
-            return 0
+            return SKIPPED
         skipped = []
         clouds = []
         for name in args.clouds:
@@ -802,7 +804,7 @@ def main(argv=None):
         if not clouds:
             print("side_by_side: skipped: none of the requested clouds is available",
                   file=sys.stderr)
-            return 0
+            return SKIPPED
         if "whole" in args.work and not os.path.isfile(
                 os.path.join(args.peer, "authors_pipeline.py")):
             log("no authors_pipeline.py in the peer: 'whole' skipped")
