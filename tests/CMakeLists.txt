@@ -40,7 +40,8 @@ gtest_discover_tests(tec_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 add_executable(tec_cli_tests cli/test_cli.cpp cli/test_cli_target.cpp cli/test_cli_cover.cpp cli/test_cli_eval.cpp cli/test_cli_track.cpp cli/test_cli_collect.cpp cli/test_cli_view.cpp cli/test_cli_hostile.cpp cli/run.cpp)
 target_link_libraries(tec_cli_tests PRIVATE tec tec_warnings GTest::gtest_main util)
 add_dependencies(tec_cli_tests ${TEC_TOOLS})
-target_compile_definitions(tec_cli_tests PRIVATE
+string(REPLACE ";" "," tec_tools_built "${TEC_TOOLS}")
+target_compile_definitions(tec_cli_tests PRIVATE TEC_TOOLS_BUILT="${tec_tools_built}"
   TEC_BIN_DIR="$<TARGET_FILE_DIR:tec-info>" TEC_SHARED_DATA="${TEC_SHARED_DATA}" TEC_TESTDATA="${TEC_TESTDATA}")
 # tec-bag's tests write their bags with Debian's rosbag C++ API (built when tec-bag is).
 if(TARGET tec_bag)

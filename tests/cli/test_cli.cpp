@@ -15,6 +15,7 @@
 
 #include "../unit/test_util.hpp"
 #include "run.hpp"
+#include "tec/core/strings.hpp"
 #include "tec/io/atomic.hpp"
 #include "tec/io/bytes.hpp"
 #include "tec/io/h5.hpp"
@@ -25,7 +26,12 @@ using nlohmann::json;
 
 namespace {
 
-const std::vector<std::string> kTools = {"tec-info", "tec-synth", "tec-diff", "tec-convert", "tec-laplace", "tec-eigs", "tec-target", "tec-cover", "tec-eval", "tec-track"};
+// Every tool this build made (tools/CMakeLists.txt's list: tec-view and tec-bag when built).
+const std::vector<std::string> kTools = [] {
+  std::vector<std::string> out;
+  for (std::string_view t : tec::split_tokens(TEC_TOOLS_BUILT, ",")) out.emplace_back(t);
+  return out;
+}();
 
 std::string slurp(const std::string& p) { return tec::io::read_all(p); }
 
@@ -38,6 +44,7 @@ json info_json(const std::string& file) {
 }  // namespace
 
 TEST(Cli, HelpAndVersionOnStdoutExitZero) {
+  ASSERT_GE(kTools.size(), 12u) << TEC_TOOLS_BUILT;  // the eleven core tools and tec-view at least
   for (const auto& t : kTools) {
     const RunResult h = run_tool(t, {"--help"});
     EXPECT_EQ(h.status, 0) << t;
@@ -717,4 +724,25 @@ TEST(Cli, ProgressOnATerminalNamesEachStage) {
   for (const char* stage : {"tec-laplace: read", "tec-laplace: laplacian/knn", "tec-laplace: laplacian/fans", "tec-laplace: eigs/lanczos",
                             "tec-laplace: write"})
     EXPECT_NE(tty.err.find(stage), std::string::npos) << stage << " in " << tty.err;
+}
+
+// TEC_PLUGIN_DIR names the folder the PCD module is loaded from, before the ones beside the
+// tools; a folder without it falls through to them; a module that is not tec's is named.
+TEST(Cli, PluginDirChoosesThePcdModule) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "-n", "300"}).status, 0);
+  const std::string module = std::string(TEC_BIN_DIR) + "/../lib/tec/tec-pcd.so";
+  if (!std::filesystem::exists(module)) GTEST_SKIP() << "no PCD module in this build";
+  std::filesystem::create_directories(d / "mine");
+  std::filesystem::copy_file(module, d / "mine/tec-pcd.so");
+  const RunResult r = run_tool("tec-convert", {d / "s.ply", "-o", d / "s.pcd"}, "", "", {"TEC_PLUGIN_DIR=" + d / "mine", "LD_DEBUG=files"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("file=" + d / "mine/tec-pcd.so"), std::string::npos) << "not loaded from TEC_PLUGIN_DIR";
+  std::filesystem::create_directories(d / "empty");
+  EXPECT_EQ(run_tool("tec-convert", {d / "s.ply", "-o", d / "t.pcd"}, "", "", {"TEC_PLUGIN_DIR=" + d / "empty"}).status, 0);
+  std::filesystem::create_directories(d / "bogus");
+  std::filesystem::copy_file("/lib/x86_64-linux-gnu/libz.so.1", d / "bogus/tec-pcd.so");
+  const RunResult b = run_tool("tec-convert", {d / "s.ply", "-o", d / "u.pcd"}, "", "", {"TEC_PLUGIN_DIR=" + d / "bogus", "LD_DEBUG=files"});
+  EXPECT_EQ(b.status, 0) << b.err;  // not tec's: the next folder's module is used
+  EXPECT_NE(b.err.find("file=" + d / "bogus/tec-pcd.so"), std::string::npos) << "TEC_PLUGIN_DIR was not tried first";
 }

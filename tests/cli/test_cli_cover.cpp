@@ -94,8 +94,16 @@ TEST(CliCover, NaiveIncrementalAndImplicitAgree) {
                             b = tec::h5::File::open(d / "n.h5").read_flat("/cover/x", shape);
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t q = 0; q < a.size(); ++q) EXPECT_NEAR(a[q], b[q], 1e-9) << q;
-  const json imp = with({"--heat", "implicit"}, "m.h5");
-  EXPECT_LT(imp["epsilon"].get<double>(), imp["epsilon0"].get<double>());
+  // Backward Euler against the spectral heat of the same τ (the paper's one diffusion time): the
+  // first pull is the same gradient to first order in τ (the runs then part, as any two
+  // dynamics do), and after 200 steps the two have covered as much, within 6 % of ε₀.
+  const json imp = with({"--heat", "implicit"}, "m.h5"), spec = with({"--controller", "diffusion"}, "sp.h5");
+  EXPECT_EQ(imp["settings"]["controller"], "diffusion");
+  const std::vector<double> vi = tec::h5::File::open(d / "m.h5").read_flat("/cover/v", shape),
+                            vs = tec::h5::File::open(d / "sp.h5").read_flat("/cover/v", shape);
+  const Eigen::Vector3d first_i(vi[3], vi[4], vi[5]), first_s(vs[3], vs[4], vs[5]);  // the velocity after the first move
+  EXPECT_GT(first_i.normalized().dot(first_s.normalized()), 0.999);
+  EXPECT_NEAR(imp["epsilon_normalized"].get<double>(), spec["epsilon_normalized"].get<double>(), 0.06);
   const json until = with({"--until-epsilon", std::to_string(0.9 * inc["epsilon0"].get<double>())}, "u.h5");
   EXPECT_LT(until["steps"].get<long>(), 200);  // stopped once ε fell below the bound
   EXPECT_LE(until["epsilon"].get<double>(), 0.9 * inc["epsilon0"].get<double>());

@@ -173,3 +173,57 @@ TEST(CliTarget, ColourRulesAndADatasetGiveTheSameTargetAsThePaintedField) {
   EXPECT_NE(bad.err.find("--hsv"), std::string::npos) << bad.err;
   EXPECT_FALSE(std::filesystem::exists(d / "t.h5"));
 }
+
+// --disk, --gaussian, --combine, --weights and --threshold as a user combines them, on a flat
+// square, where distances along the surface are the plane's (up to the graph's detours).
+TEST(CliTarget, DisksAndGaussiansCombineByMaxOrWeightedSumAndThreshold) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "--shape", "square", "-n", "2500", "--sampling", "regular"}).status, 0);
+  const auto raw = [&](const std::vector<std::string>& extra) {
+    std::vector<std::string> args = {d / "s.ply", "-o", d / "t.h5", "-q"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const RunResult r = run_tool("tec-target", args);
+    EXPECT_EQ(r.status, 0) << r.err;
+    const tec::h5::File f = tec::h5::File::open(d / "t.h5");
+    return std::make_pair(f.read_vector("/target/raw"), f.read_vector("/target/p"));
+  };
+  const tec::Cloud c = tec::io::read_cloud(d / "s.ply");
+  const auto dist = [&](Eigen::Index i, double x, double y) { return std::hypot(c.points(i, 0) - x, c.points(i, 1) - y); };
+  const std::vector<std::string> two = {"--disk", "-0.01,0,0,0.02", "--disk", "0.01,0,0,0.02"};
+  std::vector<std::string> sum = two, max = two, weighted = two, cut = two;
+  max.insert(max.end(), {"--combine", "max"});
+  weighted.insert(weighted.end(), {"--weights", "1,0.5"});
+  cut.insert(cut.end(), {"--weights", "1,0.5", "--threshold", "1.2"});
+  const Eigen::VectorXd s = raw(sum).first, m = raw(max).first, w = raw(weighted).first;
+  const auto [t, tp] = raw(cut);
+  int overlap = 0;
+  for (Eigen::Index i = 0; i < c.size(); ++i) {
+    // The disks are geodesic (along the neighbour graph from the centre's nearest point, within
+    // ~15 % of the straight line here): a point is surely in within 0.85 R, surely out beyond 1.15 R.
+    const double da = dist(i, -0.01, 0), db = dist(i, 0.01, 0);
+    const auto unsure = [](double x) { return x > 0.85 * 0.02 && x < 1.15 * 0.02; };
+    if (unsure(da) || unsure(db)) continue;
+    const bool a = da <= 0.02, b = db <= 0.02;
+    overlap += a && b;
+    EXPECT_DOUBLE_EQ(s[i], double(a) + double(b)) << i;
+    EXPECT_DOUBLE_EQ(m[i], double(a || b)) << i;
+    EXPECT_DOUBLE_EQ(w[i], double(a) + 0.5 * double(b)) << i;
+    EXPECT_DOUBLE_EQ(t[i], a && b ? 1.5 : 0.0) << i;  // below 1.2: dropped
+  }
+  EXPECT_GT(overlap, 10);  // the 4 mm grid puts 16 points surely in both
+  EXPECT_NEAR(tp.sum(), 1, 1e-12);
+  // A Gaussian of graph distance: 1 at its centre's point, exp(−d²/2σ²) with d along the
+  // neighbour graph, never shorter than the straight line (and on a regular grid at most 10 %
+  // longer).
+  const auto [g, gp] = raw({"--gaussian", "0.003,-0.002,0,0.01"});
+  Eigen::Index centre = 0;
+  for (Eigen::Index i = 0; i < c.size(); ++i)
+    if (dist(i, 0.003, -0.002) < dist(centre, 0.003, -0.002)) centre = i;
+  EXPECT_DOUBLE_EQ(g[centre], 1.0);
+  for (Eigen::Index i = 0; i < c.size(); ++i) {
+    const double e = dist(i, c.points(centre, 0), c.points(centre, 1));
+    if (e > 0.02) continue;
+    EXPECT_LE(g[i], std::exp(-e * e / 2e-4) + 1e-12) << i;
+    EXPECT_GE(g[i], std::exp(-1.21 * e * e / 2e-4) - 1e-12) << i;
+  }
+}

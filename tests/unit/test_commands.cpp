@@ -2,6 +2,7 @@
 // (marks, warnings, the summary) stands in for cli::Tool, as another program's would.
 #include <nlohmann/json.hpp>
 
+#include "tec/cli/tool.hpp"
 #include "tec/commands/context.hpp"
 #include "tec/commands/cover.hpp"
 #include "tec/commands/eigs.hpp"
@@ -109,4 +110,30 @@ TEST(Commands, EigsSummaryIsTheSolversOwnReport) {
   EXPECT_EQ(ctx.summary()["zero_eigenvalues"], 1);
   EXPECT_DOUBLE_EQ(ctx.summary()["largest_eigenvalue"].get<double>(), values[11]);
   EXPECT_EQ(ctx.marks, (std::vector<std::string>{"read", "eigs", "write"}));
+}
+
+TEST(Threads, BusyCoresAreTheOtherRunningTasksAtMostTheLoad) {
+  using tec::cli::busy_from_load;
+  EXPECT_EQ(busy_from_load(3, 0.3, 2, 2), 0);  // a quiet machine: tools starting alongside do not count
+  EXPECT_EQ(busy_from_load(1, 1.8, 2, 2), 0);  // only this process runs
+  EXPECT_EQ(busy_from_load(2, 1.1, 2, 2), 1);  // one other task, a load of one
+  EXPECT_EQ(busy_from_load(5, 0.9, 2, 2), 1);  // four others seen at once, but a minute's load of 0.9
+  EXPECT_GE(busy_from_load(9, 8.0, 2, 2), 2);  // every core taken (the default then runs one thread)
+  EXPECT_EQ(busy_from_load(9, 8.0, 4, 16), 2);  // a 4-core share of a 16-core machine: its share of the load
+}
+
+TEST(Threads, TheEnvironmentWinsOverTheLoad) {
+  ::setenv("OMP_NUM_THREADS", "3", 1);
+  ::setenv("SLURM_CPUS_PER_TASK", "5", 1);
+  tec::cli::ThreadChoice c = tec::cli::default_thread_choice();
+  EXPECT_EQ(c.threads, 3);
+  EXPECT_EQ(c.source, "OMP_NUM_THREADS");
+  ::unsetenv("OMP_NUM_THREADS");
+  c = tec::cli::default_thread_choice();
+  EXPECT_EQ(c.threads, 5);
+  EXPECT_EQ(c.source, "SLURM_CPUS_PER_TASK");
+  ::unsetenv("SLURM_CPUS_PER_TASK");
+  c = tec::cli::default_thread_choice();
+  EXPECT_GE(c.threads, 1);
+  EXPECT_TRUE(c.source == "all cores" || c.source.rfind("free cores", 0) == 0) << c.source;
 }

@@ -630,3 +630,47 @@ TEST(Stall, AStalledRunIsReportedAndTheMultiscaleControllerEscapes) {
   EXPECT_LT(closest, ra) << "the multiscale controller did not reach the target";
   EXPECT_LT(m.epsilon, m.epsilon0);
 }
+
+// An α schedule switches at its step: the run equals the one of the first α until the move of
+// that step, which the second α's potential steers; the snapshot's potential there is the heat
+// at the new τ of that step's source (the paper's eq. 28 in the eigenbasis, computed here).
+TEST(Alpha, AScheduleSwitchesAtItsStep) {
+  const Surface& s = plate3000();
+  const Eigen::VectorXd target = disk_target(s.cloud.points, Eigen::Vector3d(0.05, 0.05, 0), 0.03);
+  const coverage::Problem pr = s.problem(target);
+  coverage::Options o;
+  o.controller = coverage::Controller::diffusion;
+  o.radius = 4 * pr.h;
+  o.v_max = o.a_max = 0.5 * pr.h;
+  o.steps = 80;
+  const auto path = [&](const std::vector<coverage::AlphaStep>& alpha, Eigen::VectorXd* u_at_50 = nullptr) {
+    coverage::Options oo = o;
+    oo.alpha = alpha;
+    std::vector<Eigen::Vector3d> x;
+    coverage::run_coverage(
+        pr, {Eigen::Vector3d(-0.05, -0.05, 0)}, oo, [&](const coverage::StepRecord& r) { x.push_back((*r.agents)[0].x); },
+        [&](long t, const Eigen::VectorXd&, const Eigen::VectorXd& u) {
+          if (t == 50 && u_at_50) *u_at_50 = u;
+        },
+        u_at_50 ? 10 : 0);
+    return x;
+  };
+  EXPECT_EQ(coverage::parse_alpha("0:100,50:10").size(), 2u);
+  Eigen::VectorXd u50;
+  const std::vector<Eigen::Vector3d> first = path({{0, 100}}), switched = path(coverage::parse_alpha("0:100,50:10"), &u50),
+                                     second = path({{0, 10}});
+  // x[t] is where the agent stands at step t (moved by step t − 1's potential): the same through
+  // step 50, moved differently by step 50's.
+  for (long t = 0; t <= 50; ++t) EXPECT_EQ(switched[std::size_t(t)], first[std::size_t(t)]) << t;
+  EXPECT_GT((switched[51] - first[51]).norm(), 1e-6 * pr.h);
+  EXPECT_GT((switched[1] - second[1]).norm(), 1e-6 * pr.h);  // and it was not the second α from the start
+  // The potential at step 50 is Φ e^(−λ τ) Φᵀ M s with τ = 10 h² (the source: that step's).
+  coverage::Options oo = o;
+  oo.alpha = coverage::parse_alpha("0:100,50:10");
+  oo.steps = 51;
+  const coverage::Result r = coverage::run_coverage(pr, {Eigen::Vector3d(-0.05, -0.05, 0)}, oo, {});
+  const double tau = 10 * pr.h * pr.h;
+  const Eigen::VectorXd u = s.phi * ((-tau * s.eig.values.array()).exp().matrix().cwiseProduct(s.phi.transpose() * pr.M.cwiseProduct(r.s)));
+  EXPECT_LT((u50 - u).cwiseAbs().maxCoeff(), 1e-9 * u.cwiseAbs().maxCoeff());
+  EXPECT_LT((r.u - u).cwiseAbs().maxCoeff(), 1e-9 * u.cwiseAbs().maxCoeff());
+}

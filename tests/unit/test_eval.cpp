@@ -244,3 +244,70 @@ TEST(Eval, FiguresDecodeAndARedTargetRendersRed) {
   expect_error([&] { plot::plot_metric(d / "m.jpg", {s}, 1, "", ""); }, Exit::usage, "figures are .png, .pdf or .svg");
   expect_error([] { plot::colormap("rainbow", 0.5); }, Exit::usage, "unknown colour map");
 }
+
+namespace {
+
+// The grid's coverage after each step of an agent walking along y = 0.04 (no point at the disk's
+// edge, where rounding would decide), by brute force: every
+// point within the footprint's 1.5 cm of the agent gets 1 per step, normalized by the total.
+std::vector<Eigen::VectorXd> brute_force_coverage(const eval::Run& r) {
+  std::vector<Eigen::VectorXd> out;
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(r.points.rows());
+  for (long t = 0; t < r.steps; ++t) {
+    for (Eigen::Index i = 0; i < r.points.rows(); ++i)
+      if ((r.points.row(i).transpose() - r.x[std::size_t(t)]).norm() <= 0.015) sum[i] += 1;
+    out.push_back(sum / sum.sum());
+  }
+  return out;
+}
+
+eval::Run walking_run() {
+  eval::Run r = grid_run(6);
+  for (long t = 0; t < 6; ++t) r.x[std::size_t(t)] = r.projected[std::size_t(t)] = Eigen::Vector3d(0.01 + 0.0137 * double(t), 0.04, 0);
+  return r;
+}
+
+}  // namespace
+
+TEST(Eval, EpsilonOfAMovingAgentMatchesABruteForceCount) {
+  const eval::Run r = walking_run();
+  const eval::Metrics m = eval::evaluate(r, {});
+  const std::vector<Eigen::VectorXd> c = brute_force_coverage(r);
+  for (long t = 0; t < r.steps; ++t) {
+    const double eps = (r.p - c[std::size_t(t)]).cwiseMax(0.0).norm() / r.p.sum();
+    EXPECT_NEAR(m.series.values.at("epsilon")[t], eps, 1e-14) << "step " << t;
+  }
+  // The walk passes the points of the target in turn: the metric is not constant.
+  EXPECT_GT(m.series.values.at("epsilon")[0] - m.series.values.at("epsilon")[5], 0.05);
+}
+
+TEST(Eval, SpectralMetricIsTheSobolevNormOfCoverageMinusTarget) {
+  // The grid's own cosine basis (Neumann modes of a 0.1 m square, M = the spacing's area):
+  // Σ_k (1 + λ_k)^(−s) (c_k − p_k)², c_k = Σ m_i φ_ik c_i, computed here from the brute-force c.
+  eval::Run r = walking_run();
+  const int K = 9;
+  r.M = Eigen::VectorXd::Constant(100, 1e-4);
+  r.phi.resize(100, K);
+  r.lambda.resize(K);
+  for (int k = 0; k < K; ++k) {
+    const int a = k % 3, b = k / 3;
+    r.lambda[k] = M_PI * M_PI * (a * a + b * b) / 0.01;
+    for (int i = 0; i < 100; ++i)
+      r.phi(i, k) = std::cos(a * M_PI * (0.01 * (i % 10) + 0.005) / 0.1) * std::cos(b * M_PI * (0.01 * (i / 10) + 0.005) / 0.1);
+  }
+  eval::MetricOptions o;
+  o.spectral = true;
+  const eval::Metrics m = eval::evaluate(r, o);
+  const std::vector<Eigen::VectorXd> c = brute_force_coverage(r);
+  const Eigen::VectorXd w = (1.0 + r.lambda.array()).pow(-o.sobolev_s).matrix();
+  for (long t = 0; t < r.steps; ++t) {
+    const Eigen::VectorXd d = r.phi.transpose() * r.M.cwiseProduct(c[std::size_t(t)] - r.p);
+    const double want = (w.array() * d.array().square()).sum();
+    EXPECT_NEAR(m.series.values.at("spectral")[t], want, 1e-12 * want) << "step " << t;
+  }
+  // Coverage that equals the target has none.
+  eval::Run still = grid_run(1);
+  still.p = brute_force_coverage(still)[0];
+  still.M = r.M, still.phi = r.phi, still.lambda = r.lambda;
+  EXPECT_LT(eval::evaluate(still, o).series.values.at("spectral")[0], 1e-30);
+}

@@ -237,13 +237,16 @@ int busy_cores(int usable) {
     double m = 0;
     if (read_loadavg(now, m)) running = std::max(running, now);
   }
-  if (running <= 1) return 0;
-  const double busy = std::min(double(running - 1), minute);
-  const long online = std::max(1L, sysconf(_SC_NPROCESSORS_ONLN));
-  return int(std::lround(busy * std::min<double>(usable, double(online)) / double(online)));
+  return busy_from_load(running, minute, usable, std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
 }
 
 }  // namespace
+
+int busy_from_load(long running, double minute, int usable, long online) {
+  if (minute < 0.5 || running <= 1) return 0;
+  const double busy = std::min(double(running - 1), minute);
+  return int(std::lround(busy * std::min<double>(usable, double(online)) / double(online)));
+}
 
 ThreadChoice default_thread_choice() {
   if (const int n = positive_env("OMP_NUM_THREADS")) return {std::min(n, 4096), "OMP_NUM_THREADS"};

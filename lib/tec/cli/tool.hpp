@@ -112,6 +112,11 @@ struct ThreadChoice {
   std::string source;
 };
 ThreadChoice default_thread_choice();
+// The cores other work keeps busy, in this process's share of the machine, from the most
+// tasks seen running (this process included) and the last minute's load average: none on a
+// quiet machine (a load under 0.5: the other tools of a pipeline starting alongside do not
+// count), else the other running tasks, at most the load, scaled to the usable cores.
+int busy_from_load(long running, double minute, int usable, long online);
 int default_threads();
 
 }  // namespace tec::cli
