@@ -11,7 +11,9 @@ step STEPS on that cloud and target. --own: tec's own preprocessing instead. Pri
 largest difference per object; exit 1 when a difference exceeds --tolerance.
 
 Usage: notebook_agreement.py BUILD_TOOLS_DIR [--data ../shared/data] [--peer ../shared/peer]
-       [--steps 500] [--tolerance 0.02] [--work DIR]
+       [--steps 500] [--tolerance 0.02] [--work DIR] [--own] [--moved 1e-6]
+--moved DX: the peer against itself, its start moved by DX m (the table's row "the peer
+against itself").
 Needs Debian's python3-open3d, python3-scipy, python3-h5py; skips (exit 77, which ctest shows as skipped)
 without them or without the peer."""
 import argparse
@@ -56,6 +58,8 @@ def main():
     ap.add_argument("--own", action="store_true",
                     help="tec's own preprocessing (tec-laplace --voxel 0.003 -k 40) instead of the peer's voxels and operator")
     ap.add_argument("--cover", default="", help="extra tec-cover options")
+    ap.add_argument("--moved", type=float, default=0,
+                    help="the peer against itself instead: its start moved by this many metres along x (docs: 1e-6)")
     a = ap.parse_args()
     try:
         import h5py  # noqa: F401
@@ -100,6 +104,22 @@ def main():
                 subprocess.run([sys.executable, script, ply, starts, "--steps", str(a.steps), "--start", str(s),
                                 "--radius-voxels", str(voxels), "--out", npz], check=True, env=env, stdout=subprocess.DEVNULL)
             peer = judge_positions(points, p, np.load(npz)["traj"][: a.steps], radius)
+            if a.moved:  # the same pipeline from a start moved by a.moved: how chaotic the loop is
+                rows = open(starts).read().splitlines()
+                cols = rows[s + 1].split(",")
+                cols[0] = repr(float(cols[0]) + a.moved)
+                moved_csv = os.path.join(work, f"{obj}-moved-{s}.csv")
+                with open(moved_csv, "w") as f:
+                    f.write("\n".join(rows[: s + 1] + [",".join(cols)] + rows[s + 2 :]) + "\n")
+                moved_npz = os.path.join(work, f"{obj}-peer-moved-{s}-{a.steps}-{a.moved!r}.npz")
+                if not os.path.exists(moved_npz):
+                    subprocess.run([sys.executable, script, ply, moved_csv, "--steps", str(a.steps), "--start", str(s),
+                                    "--radius-voxels", str(voxels), "--out", moved_npz], check=True, env=env, stdout=subprocess.DEVNULL)
+                ours = judge_positions(points, p, np.load(moved_npz)["traj"][: a.steps], radius)
+                worst = max(worst, abs(ours - peer))
+                print(json.dumps({"object": obj, "start": s, "peer": round(peer, 4), "peer_moved": round(ours, 4),
+                                  "difference": round(ours - peer, 4)}))
+                continue
             out = os.path.join(work, f"{obj}-tec-{s}.h5")
             subprocess.run([tool("tec-cover"), prep, "--preset", "notebook", "--voxel", "0.003", "--radius", str(radius),
                             "--starts", starts, "--start-index", str(s), "--steps", str(a.steps), "--lean", "-q", "-o", out]
