@@ -111,6 +111,9 @@ tec_floor(commands SOURCES tec/commands/context.cpp tec/commands/progress.cpp te
           tec/commands/laplace.cpp tec/commands/eigs.cpp tec/commands/target.cpp tec/commands/cover.cpp
           tec/commands/eval.cpp tec/commands/collect.cpp tec/commands/track.cpp tec/commands/view.cpp
           FLOORS plot view robot eval coverage target synth spectral laplace info diff geometry io)
+# Each command file brings its floor's names in (using namespace coverage; …): in a unity build
+# (the sanitizer build's) they would meet in one translation unit, so the commands compile file by file.
+set_target_properties(tec_commands PROPERTIES UNITY_BUILD OFF)
 # cli: the command line (CLI11): cli::Tool parses argv and runs a command with itself as the
 # context. The only floor that links CLI11.
 tec_floor(cli SOURCES tec/cli/tool.cpp FLOORS commands io PUBLIC CLI11::CLI11 OpenMP::OpenMP_CXX)
@@ -143,6 +146,7 @@ if(NOT TEC_WITH_ROS STREQUAL "OFF")
                                ${geometry_msgs_INCLUDE_DIRS})
     # tec-bag's commands: a second target of the commands floor, so that only tec-bag links ROS.
     tec_floor(commands_bag DIR commands SOURCES tec/commands/bag.cpp FLOORS commands bag robot io)
+    set_target_properties(tec_commands_bag PROPERTIES UNITY_BUILD OFF)
   elseif(TEC_WITH_ROS STREQUAL "ON")
     message(FATAL_ERROR "TEC_WITH_ROS=ON but the ROS bag libraries were not found (scripts/install-deps.sh installs them)")
   else()

@@ -1,27 +1,68 @@
 #!/bin/sh
-# The whole test suite: unit, CLI, golden-file and Python interoperability tests, the
-# experiments' `make quick` and the Slurm test on a single-node cluster of Debian's daemons
-# (ctest), then a short libFuzzer run of each reader (clang), then the unit and CLI tests
-# under AddressSanitizer and UBSan. Installs what it needs first.
+# The whole test suite, in stages, cheapest and likeliest to fail first: the release build;
+# its lint, unit and CLI tests; the rest of its tests (golden files and their anchors, Python
+# interoperability, the benchmarks' checked smokes, the experiments' `make quick`, the Slurm
+# test on a single-node cluster of Debian's daemons, tec-view in Chromium, the install); then
+# one clang build with AddressSanitizer and UBSan for a short libFuzzer run of each reader and
+# the unit and CLI tests again under the sanitizers. Installs what it needs first. Each stage's
+# time is printed at the end, also when a stage fails.
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
+jobs=$(nproc)
+stages=""
+started=$(date +%s)
+stage_start=$started
+report() {
+  status=$?
+  now=$(date +%s)
+  echo
+  echo "test.sh: stages (seconds)"
+  printf '%s' "$stages" | awk -F'|' '{ printf "  %-40s %5d\n", $1, $2 }'
+  [ -n "${current:-}" ] && [ "$status" -ne 0 ] && printf '  %-40s %5d  FAILED\n' "$current" $((now - stage_start))
+  printf '  %-40s %5d\n' "total" $((now - started))
+}
+trap report EXIT
+begin() { current=$1; stage_start=$(date +%s); echo "test.sh: $current" >&2; }
+end() { stages="$stages$current|$(($(date +%s) - stage_start))
+"; current=""; }
+
+begin "install the Debian packages"
 sh "$root/scripts/install-deps.sh"
+end
+begin "release build"
 sh "$root/scripts/build.sh"
-(cd "$root/build" && ctest --output-on-failure -j "$(nproc)")
+end
+begin "lint, unit and CLI tests"
+(cd "$root/build" && ctest --output-on-failure -j "$jobs" -L '^(lint|unit|cli)$')
+end
+begin "golden, Python, bench, experiments, Slurm"
+(cd "$root/build" && ctest --output-on-failure -j "$jobs" -LE '^(lint|unit|cli)$')
+end
 # One clang build with AddressSanitizer and UBSan serves two runs: a short libFuzzer run of
 # every reader, and the unit and CLI tests again under the sanitizers (the golden, Python,
 # experiment and Slurm tests are the release build's). TEC_SANITIZE_TESTS=0 skips the second.
+# A unity build: each floor compiles as a few translation units, which halves the time of a
+# build whose headers (Eigen, JSON, CLI11) cost more than its own code; the release build,
+# which the golden files come from, compiles file by file.
+begin "sanitizer build (clang, unity)"
 CC=clang CXX=clang++ cmake -S "$root" -B "$root/build-fuzz" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" -DTEC_SANITIZE=ON -DTEC_BUILD_TESTS=ON \
-  -DTEC_BUILD_FUZZERS=ON -DTEC_FUZZ_SECONDS="${TEC_FUZZ_SECONDS:-20}" >"$root/build-fuzz.log" 2>&1 \
+  -DTEC_BUILD_FUZZERS=ON -DTEC_FUZZ_SECONDS="${TEC_FUZZ_SECONDS:-20}" -DCMAKE_UNITY_BUILD=ON >"$root/build-fuzz.log" 2>&1 \
   || { cat "$root/build-fuzz.log" >&2; exit 1; }
-cmake --build "$root/build-fuzz" --target fuzzers -j "$(nproc)"
+targets="fuzzers"
+[ "${TEC_SANITIZE_TESTS:-1}" != 0 ] && targets="$targets tec_unit_tests tec_cli_tests"
+# shellcheck disable=SC2086  # the targets are words
+cmake --build "$root/build-fuzz" --target $targets -j "$jobs"
+end
+begin "fuzzing every reader"
 (cd "$root/build-fuzz" && ctest --output-on-failure -R '^fuzz[.]')
+end
 if [ "${TEC_SANITIZE_TESTS:-1}" != 0 ]; then
-  cmake --build "$root/build-fuzz" --target tec_unit_tests tec_cli_tests -j "$(nproc)"
+  begin "unit and CLI tests under the sanitizers"
   # Leaks are not checked: libhdf5 and the OpenMP runtime keep their globals to exit.
   (cd "$root/build-fuzz" && ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-    ctest --output-on-failure -j "$(nproc)" -L '^(unit|cli)$')
+    ctest --output-on-failure -j "$jobs" -L '^(unit|cli)$')
+  end
 fi
 # The tests write in the build trees only: a checkout stays as it was (no new corpus files,
 # no outputs left beside the sources).

@@ -35,6 +35,12 @@ target_include_directories(tec_unit_tests SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DI
 target_compile_definitions(tec_unit_tests PRIVATE
   TEC_SHARED_DATA="${TEC_SHARED_DATA}" TEC_TESTDATA="${TEC_TESTDATA}" TEC_SHARE="${PROJECT_SOURCE_DIR}/share/tec")
 gtest_discover_tests(tec_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+# Test files each keep their helpers in an anonymous namespace (sphere(), prepared(), …): they
+# compile file by file in a unity build too.
+set_target_properties(tec_unit_tests PROPERTIES UNITY_BUILD OFF)
+# The headers every test file parses, once: about half of a test file's compile time.
+target_precompile_headers(tec_unit_tests PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/SparseCore> <nlohmann/json.hpp>
+                          <string> <vector> <map> <functional> <filesystem>)
 
 # CLI behaviour: runs the installed-to-be binaries as a user would.
 add_executable(tec_cli_tests cli/test_cli.cpp cli/test_cli_target.cpp cli/test_cli_cover.cpp cli/test_cli_eval.cpp cli/test_cli_track.cpp cli/test_cli_collect.cpp cli/test_cli_view.cpp cli/test_cli_hostile.cpp cli/run.cpp)
@@ -49,6 +55,8 @@ if(TARGET tec_bag)
   target_link_libraries(tec_cli_tests PRIVATE tec_bag)
 endif()
 gtest_discover_tests(tec_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
+set_target_properties(tec_cli_tests PROPERTIES UNITY_BUILD OFF)
+target_precompile_headers(tec_cli_tests PRIVATE <gtest/gtest.h> <Eigen/Core> <nlohmann/json.hpp> <string> <vector> <filesystem>)
 if(TEC_SANITIZE)
   # The CLI tests only start tools and read their outputs: unoptimized, they compile in half
   # the time under the sanitizers and run as fast (the tools are the optimized build's).

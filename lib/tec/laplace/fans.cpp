@@ -1,4 +1,5 @@
 #include "tec/laplace/fans.hpp"
+#include "tec/laplace/detail.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
@@ -29,15 +30,6 @@ double norm2(V2 a) { return a.x * a.x + a.y * a.y; }
 double cross(V2 a, V2 b) { return a.x * b.y - a.y * b.x; }
 V2 unit(V2 a) { return (1.0 / norm(a)) * a; }
 V2 rot90(V2 a) { return {-a.y, a.x}; }
-
-// The tangent basis of the reference: X = unit(t × n), Y = unit(n × X), t = x-axis unless
-// nearly parallel to n.
-void tangent_basis(const Eigen::Vector3d& n, Eigen::Vector3d& bx, Eigen::Vector3d& by) {
-  Eigen::Vector3d t(1, 0, 0);
-  if (std::abs(t.dot(n)) > 0.9) t = Eigen::Vector3d(0, 1, 0);
-  bx = t.cross(n).normalized();
-  by = n.cross(bx).normalized();
-}
 
 // Triangles of the Delaunay triangulation of `pts` (the centre at the origin) that are incident
 // on the centre, found by walking the angularly sorted neighbours.
@@ -210,7 +202,7 @@ FanResult delaunay_fans(const Points& p, const Points& normals, const std::vecto
     for (Eigen::Index i = 0; i < n; ++i) {
       const Eigen::Vector3d c = p.row(i).transpose(), nn = normals.row(i).transpose();
       Eigen::Vector3d bx, by;
-      tangent_basis(nn, bx, by);
+      detail::tangent_basis(nn, bx, by);
       const std::uint32_t* row = nbr.data() + std::size_t(i) * std::size_t(k);
       for (int j = 0; j < k; ++j) {
         Eigen::Vector3d v = p.row(row[j]).transpose() - c;

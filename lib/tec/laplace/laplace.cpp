@@ -6,14 +6,15 @@
 #include <numeric>
 
 #include "tec/core/error.hpp"
+#include "tec/laplace/detail.hpp"
 #include "tec/geometry/kdtree.hpp"
 #include "tec/geometry/order.hpp"
 
 namespace tec::laplace {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+using detail::Clock;
+using detail::since;
 
 // omp_set_num_threads for one scope.
 struct ScopedThreads {

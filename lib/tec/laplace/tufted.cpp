@@ -8,12 +8,13 @@
 
 #include "tec/core/disjoint_sets.hpp"
 #include "tec/core/error.hpp"
+#include "tec/laplace/detail.hpp"
 
 namespace tec::laplace {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+using detail::Clock;
+using detail::since;
 
 double heron(double a, double b, double c) {
   const double s = 0.5 * (a + b + c);
@@ -86,14 +87,6 @@ SoupEdges group_edges(const std::vector<Triangle>& soup, std::size_t nverts) {
   return out;
 }
 
-void tangent_basis(const Eigen::Vector3d& dir, Eigen::Vector3d& bx, Eigen::Vector3d& by) {
-  const Eigen::Vector3d u = dir.normalized();
-  Eigen::Vector3d t(1, 0, 0);
-  if (std::abs(t.dot(u)) > 0.9) t = Eigen::Vector3d(0, 1, 0);
-  bx = t.cross(u).normalized();
-  by = u.cross(bx).normalized();
-}
-
 Cover build_cover(const Points& p, const std::vector<Triangle>& soup, const SoupEdges& se,
                   const std::vector<double>& soup_len) {
   const std::size_t nf = soup.size(), ne = se.offset.size() - 1;
@@ -126,7 +119,8 @@ Cover build_cover(const Points& p, const std::vector<Triangle>& soup, const Soup
       const std::uint32_t a = c.tail[first_front], b = c.tail[next_of(first_front)];
       const Eigen::Vector3d pa = p.row(a).transpose();
       Eigen::Vector3d bx, by;
-      tangent_basis(p.row(b).transpose() - pa, bx, by);
+      const Eigen::Vector3d dir = p.row(b).transpose() - pa;
+      detail::tangent_basis(dir.normalized(), bx, by);
       around.clear();
       // The reference visits an edge's faces first, last, last-but-one, …, second (its sibling
       // cycle); equal angles (duplicate triangles) keep that order.
