@@ -222,6 +222,106 @@ class RandomWalk final : public Steering {
   Rng rng_;
 };
 
+// The ledger of target regions the multiscale controller journeys between: cells of 2 r_a over
+// the target's points, numbered in the order of their grid keys, each with its first source
+// (Σ p²) and, read from the field (which keeps each region's Σ s incrementally), what is left.
+class RegionLedger {
+ public:
+  struct Region {
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    std::uint32_t goal = 0;  // the region's target point nearest its centroid
+    double first_source = 0;  // Σ p² over its points
+  };
+
+  RegionLedger(const SteerContext& c, CoverageField& field) : c_(c) {
+    const double cell = 2 * c_.radius;
+    std::map<std::array<long, 3>, std::vector<std::uint32_t>> cells;
+    for (Eigen::Index i = 0; i < c_.P.rows(); ++i) {
+      if (!(field.target()[i] > 0)) continue;
+      std::array<long, 3> key;
+      for (int d = 0; d < 3; ++d) key[std::size_t(d)] = long(std::floor(c_.P(i, d) / cell));
+      cells[key].push_back(std::uint32_t(i));
+    }
+    std::vector<std::int32_t> region(std::size_t(c_.P.rows()), -1);
+    for (const auto& [key, members] : cells) {
+      Region r;
+      for (std::uint32_t i : members) r.centroid += c_.P.row(i).transpose();
+      r.centroid /= double(members.size());
+      double best = std::numeric_limits<double>::infinity();
+      for (std::uint32_t i : members) {
+        region[i] = std::int32_t(regions_.size());
+        if (const double d = (c_.P.row(i).transpose() - r.centroid).squaredNorm(); d < best) best = d, r.goal = i;
+      }
+      regions_.push_back(r);
+    }
+    region_of_point_ = region;
+    field.track_regions(std::move(region), int(regions_.size()));
+  }
+
+  const Region& operator[](int r) const { return regions_[std::size_t(r)]; }
+
+  // The regions' first source is the new target's (its support lies within the first's).
+  void remeasured(const CoverageField& field) {
+    std::vector<double> first(regions_.size(), 0.0);
+    for (Eigen::Index i = 0; i < c_.P.rows(); ++i)
+      if (region_of_point_[std::size_t(i)] >= 0) first[std::size_t(region_of_point_[std::size_t(i)])] += field.target()[i] * field.target()[i];
+    mean_first_ = 0;
+    for (std::size_t r = 0; r < regions_.size(); ++r) regions_[r].first_source = first[r], mean_first_ += first[r] / double(regions_.size());
+    region_left_.clear();
+  }
+
+  // This step's share of the first source left in the freshest region (of those holding at
+  // least half the mean first source: a sliver of a cell at a patch's edge says little), at
+  // least `left`, the share left overall. The ledger is read every step, or every R/256 steps
+  // for R regions (a million-point target has thousands of cells): the cost per step stays
+  // independent of the cloud's size.
+  double freshest(long t, const CoverageField& field, double left) {
+    if (region_left_.size() != regions_.size() || t % long(std::max<std::size_t>(1, regions_.size() / 256)) == 0) {
+      region_left_ = field.region_sources();
+      freshest_ = 0;
+      for (std::size_t r = 0; r < regions_.size(); ++r)
+        if (regions_[r].first_source >= 0.5 * mean_first_) freshest_ = std::max(freshest_, region_left_[r] / regions_[r].first_source);
+    }
+    freshest_ = std::max(freshest_, left);
+    left_ = left;
+    return freshest_;
+  }
+
+  // The region the agent's nearest point lies in (−1: none within a cell).
+  int region_at(const Neighbourhood& nb) const {
+    const Eigen::Vector3d x = c_.P.row(nb.idx[0]).transpose();
+    const double cell = 2 * c_.radius;
+    int best = -1;
+    double d2 = std::numeric_limits<double>::infinity();
+    for (std::size_t r = 0; r < regions_.size(); ++r)
+      if (const double d = (regions_[r].centroid - x).squaredNorm(); d < d2 && d < cell * cell) d2 = d, best = int(r);
+    return best;
+  }
+
+  // Of the regions fresher than the surface overall (their share of the first source left at
+  // least the overall share), the one with the most source left per distance (not `skip` or
+  // `skip_too`); −1 when none has any.
+  int pick_goal(const AgentState& a, int skip, int skip_too) const {
+    int best = -1;
+    double score = 0;
+    for (std::size_t r = 0; r < regions_.size(); ++r) {
+      if (int(r) == skip || int(r) == skip_too) continue;
+      const double left = region_left_[r];
+      if (!(left > 0) || left < (1 - 1e-9) * left_ * regions_[r].first_source) continue;  // (untouched: equal, to rounding)
+      const double s = left / ((regions_[r].centroid - a.projected).norm() + 2 * c_.radius);
+      if (s > score) score = s, best = int(r);
+    }
+    return best;
+  }
+
+ private:
+  const SteerContext& c_;
+  std::vector<Region> regions_;
+  std::vector<double> region_left_;  // Σ s per region, as last read
+  std::vector<std::int32_t> region_of_point_;  // per point, −1 off the target
+  double freshest_ = 1, mean_first_ = 0, left_ = 1;
+};
+
 // Multiscale diffusion: the paper's controller where it works, and what it lacks elsewhere.
 //
 // Reach. The paper's potential at τ₀ has a reach of a few √τ₀: farther from the source it is
@@ -253,10 +353,9 @@ class RandomWalk final : public Steering {
 // than its own and than the goal it stalled on the way to.
 class Multiscale final : public Steering {
  public:
-  Multiscale(const SteerContext& c, CoverageField& field) : c_(c), coef_(c.phi.cols(), 1) {
+  Multiscale(const SteerContext& c, CoverageField& field) : c_(c), coef_(c.phi.cols(), 1), ledger_(c, field) {
     const Eigen::Index k = c.phi.cols();
     tail_ = std::max<Eigen::Index>(1, k / 4);
-    build_regions(field);
     remeasured(field);
   }
 
@@ -264,13 +363,7 @@ class Multiscale final : public Steering {
     q_hat_ = c_.phi.transpose() * c_.M.cwiseProduct(field.target().cwiseAbs2());
     p2_sum_ = field.target().squaredNorm();
     goal_.clear();
-    // The regions' first source is the new target's (its support lies within the first's).
-    std::vector<double> first(regions_.size(), 0.0);
-    for (Eigen::Index i = 0; i < c_.P.rows(); ++i)
-      if (region_of_point_[std::size_t(i)] >= 0) first[std::size_t(region_of_point_[std::size_t(i)])] += field.target()[i] * field.target()[i];
-    mean_first_ = 0;
-    for (std::size_t r = 0; r < regions_.size(); ++r) regions_[r].first_source = first[r], mean_first_ += first[r] / double(regions_.size());
-    region_left_.clear();
+    ledger_.remeasured(field);
   }
 
   void prepare(long t, const CoverageField& field, Result& res) override {
@@ -290,17 +383,7 @@ class Multiscale final : public Steering {
     }
     coef_ = decay_.array().colwise() * field.source_coefficients().array();
     left_ = p2_sum_ > 0 ? field.source_sum() / p2_sum_ : 0.0;  // the share of the first source left, overall
-    // The freshest region's share left (of the regions holding at least half the mean first
-    // source: a sliver of a cell at a patch's edge says little).
-    // The ledger read every step, or every R/256 steps for R regions (a million-point target
-    // has thousands of cells): the cost per step stays independent of the cloud's size.
-    if (region_left_.size() != regions_.size() || t % long(std::max<std::size_t>(1, regions_.size() / 256)) == 0) {
-      region_left_ = field.region_sources();
-      freshest_ = 0;
-      for (std::size_t r = 0; r < regions_.size(); ++r)
-        if (regions_[r].first_source >= 0.5 * mean_first_) freshest_ = std::max(freshest_, region_left_[r] / regions_[r].first_source);
-    }
-    freshest_ = std::max(freshest_, left_);
+    freshest_ = ledger_.freshest(t, field, left_);
     field_ = &field;
     res_ = &res;
   }
@@ -331,21 +414,21 @@ class Multiscale final : public Steering {
     // off a target that is merely uneven. Hysteresis: a journey ends on source (the finest
     // level) fresher than overall, or at the goal.
     const bool keep = here >= c_.o.depletion * std::sqrt(left_ * freshest_);
-    if (goal >= 0 && (((level == 0 || exact) && here >= left_) || (a.projected - regions_[std::size_t(goal)].centroid).norm() < c_.radius))
+    if (goal >= 0 && (((level == 0 || exact) && here >= left_) || (a.projected - ledger_[goal].centroid).norm() < c_.radius))
       goal = -1;
     if (goal >= 0 || keep) depleted_for_[agent] = 0;
     else ++depleted_for_[agent];
-    if (goal < 0 && !keep && depleted_for_[agent] > c_.window) goal = pick_goal(a, -1, -1);
+    if (goal < 0 && !keep && depleted_for_[agent] > c_.window) goal = ledger_.pick_goal(a, -1, -1);
     // A stall (the loop's watch) starts a journey elsewhere: a goal other than its own region
     // and than the goal it was stalled on the way to.
-    if (escaping && !escaping_[agent]) goal = pick_goal(a, region_at(nb), goal);
+    if (escaping && !escaping_[agent]) goal = ledger_.pick_goal(a, ledger_.region_at(nb), goal);
     escaping_[agent] = escaping;
     if (goal >= 0) {
       // Straight for the goal in the tangent plane (the open-edge rule slides it around rims
       // and holes). Not the goal's heat kernel: with a reflecting (Neumann) rim nearer the goal
       // than √(2τ) the kernel's maximum lies at the rim, and at coarse τ its gradient leads
       // there instead.
-      Eigen::Vector3d d = c_.P.row(regions_[std::size_t(goal)].goal).transpose() - a.projected;
+      Eigen::Vector3d d = c_.P.row(ledger_[goal].goal).transpose() - a.projected;
       d -= d.dot(a.normal) * a.normal;
       out.direction = d;
       out.level = int(levels) + 1;
@@ -389,64 +472,6 @@ class Multiscale final : public Steering {
       e.gradient += (w * s / (2 * tau)) * (c_.P.row(j).transpose() - a.projected);
     }
     return e;
-  }
-
-  struct Region {
-    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-    std::uint32_t goal = 0;  // the region's target point nearest its centroid
-    double first_source = 0;  // Σ p² over its points
-  };
-
-  // Cells of 2 r_a over the target's points, numbered in the order of their grid keys.
-  void build_regions(CoverageField& field) {
-    const double cell = 2 * c_.radius;
-    std::map<std::array<long, 3>, std::vector<std::uint32_t>> cells;
-    for (Eigen::Index i = 0; i < c_.P.rows(); ++i) {
-      if (!(field.target()[i] > 0)) continue;
-      std::array<long, 3> key;
-      for (int d = 0; d < 3; ++d) key[std::size_t(d)] = long(std::floor(c_.P(i, d) / cell));
-      cells[key].push_back(std::uint32_t(i));
-    }
-    std::vector<std::int32_t> region(std::size_t(c_.P.rows()), -1);
-    for (const auto& [key, members] : cells) {
-      Region r;
-      for (std::uint32_t i : members) r.centroid += c_.P.row(i).transpose();
-      r.centroid /= double(members.size());
-      double best = std::numeric_limits<double>::infinity();
-      for (std::uint32_t i : members) {
-        region[i] = std::int32_t(regions_.size());
-        if (const double d = (c_.P.row(i).transpose() - r.centroid).squaredNorm(); d < best) best = d, r.goal = i;
-      }
-      regions_.push_back(r);
-    }
-    region_of_point_ = region;
-    field.track_regions(std::move(region), int(regions_.size()));
-  }
-
-  int region_at(const Neighbourhood& nb) const {
-    const Eigen::Vector3d x = c_.P.row(nb.idx[0]).transpose();
-    const double cell = 2 * c_.radius;
-    int best = -1;
-    double d2 = std::numeric_limits<double>::infinity();
-    for (std::size_t r = 0; r < regions_.size(); ++r)
-      if (const double d = (regions_[r].centroid - x).squaredNorm(); d < d2 && d < cell * cell) d2 = d, best = int(r);
-    return best;
-  }
-
-  // Of the regions fresher than the surface overall (their share of the first source left at
-  // least the overall share), the one with the most source left per distance (not `skip` or
-  // `skip_too`); −1 when none has any.
-  int pick_goal(const AgentState& a, int skip, int skip_too) const {
-    int best = -1;
-    double score = 0;
-    for (std::size_t r = 0; r < regions_.size(); ++r) {
-      if (int(r) == skip || int(r) == skip_too) continue;
-      const double left = region_left_[r];
-      if (!(left > 0) || left < (1 - 1e-9) * left_ * regions_[r].first_source) continue;  // (untouched: equal, to rounding)
-      const double s = left / ((regions_[r].centroid - a.projected).norm() + 2 * c_.radius);
-      if (s > score) score = s, best = int(r);
-    }
-    return best;
   }
 
   // G, the fit's values-to-gradient map for this agent's neighbourhood; the levels' fields
@@ -520,18 +545,16 @@ class Multiscale final : public Steering {
   std::vector<bool> resolved_;    // per level: the basis resolves it
   Eigen::MatrixXd decay_, coef_;  // n_M × levels
   Eigen::VectorXd q_hat_;          // Φᵀ M p²
-  double p2_sum_ = 0, left_ = 1, freshest_ = 1, mean_first_ = 0;
+  double p2_sum_ = 0, left_ = 1, freshest_ = 1;
   Eigen::Index tail_ = 1;
   TangentFrame frame_;
   Eigen::Matrix<double, 2, Eigen::Dynamic> G_;
   std::vector<LevelField> fields_;  // this agent's, this step
-  std::vector<Region> regions_;
-  std::vector<double> region_left_;  // this step's Σ s per region
+  RegionLedger ledger_;
   std::vector<int> goal_;        // per agent
   std::vector<bool> escaping_;   // per agent: escaping at its last step
   std::vector<long> depleted_for_;  // per agent: steps in a row it has been where the source is used up
   const CoverageField* field_ = nullptr;
-  std::vector<std::int32_t> region_of_point_;  // per point, −1 off the target
   Result* res_ = nullptr;
   std::vector<std::pair<std::uint32_t, double>> near_;
 };
