@@ -17,6 +17,13 @@ would not. Each golden file is held to something independent where one exists:
   cover_bowl.h5          the final epsilon is ||max(p - c, 0)||_2 / sum p of the stored p and c,
                          c a distribution, epsilon_normalized = epsilon / epsilon_0, t = step x dt
   info_pyramid.json      the pyramid's 5 vertices, 4 triangles and bounding box
+  synth_torus.csv        the points on the torus of radii 0.05 and 0.02, the normals off its tube
+  synth_cup.ply          the side of the cylinder of radius 0.05 and height 0.1 that a camera
+                         looking along -x sees (noise 0.5 mm, 1 % outliers)
+  synth_plate.ply        the square of side 0.2 in the plane z = 0
+  synth_bowl_summary     the analytic spectrum listed: l(l+1)/R^2 with l+1 modes each, area 2 pi R^2
+  pyramid_mesh.h5        the OBJ's five vertices and four triangles
+  laplace_pyramid.h5     symmetric, constants in its kernel, sum M = the pyramid's area (sqrt 2)
 
 Usage: anchors.py GOLDEN_DIR [--peer ../shared/peer]   exit 0 ok, 1 a check failed, 77 no numpy/
 scipy/h5py (the reference-operator check alone is skipped, and said so, without the peer).
@@ -134,13 +141,67 @@ def info(d):
           "info_pyramid: 5 vertices, 4 triangles, bounding box [0,0,0]..[1,1,0.5]")
 
 
+def read_ply(path):
+    """The vertices of a PLY file (ascii or binary little endian) as a dict of columns."""
+    raw = open(path, "rb").read()
+    end = raw.index(b"end_header\n") + len(b"end_header\n")
+    header = raw[:end].decode().splitlines()
+    fmt = header[1].split()[1]
+    n = next(int(l.split()[2]) for l in header if l.startswith("element vertex"))
+    types = {"double": "<f8", "float": "<f4", "uchar": "u1", "int": "<i4", "uint": "<u4"}
+    props = [(l.split()[2], types[l.split()[1]]) for l in header if l.startswith("property")]
+    if fmt == "ascii":
+        rows = np.array([[float(v) for v in line.split()] for line in raw[end:].decode().splitlines()[:n]])
+        return {name: rows[:, i] for i, (name, _) in enumerate(props)}
+    data = np.frombuffer(raw[end:], dtype=np.dtype(props), count=n)
+    return {name: data[name].astype(float) for name, _ in props}
+
+
+def synth(d):
+    t = np.loadtxt(os.path.join(d, "synth_torus.csv"), delimiter=",", skiprows=1)
+    x, n = t[:, :3], t[:, 3:6]
+    ring = np.hypot(x[:, 0], x[:, 1])
+    tube = np.hypot(ring - 0.05, x[:, 2])
+    check(len(t) >= 290 and np.abs(tube - 0.02).max() < 1e-12, f"synth_torus: {len(t)} points (of 300 asked, on a regular grid) on the torus of radii 0.05, 0.02")
+    centre = np.stack([x[:, 0] * 0.05 / ring, x[:, 1] * 0.05 / ring, 0 * ring], axis=1)
+    check(np.abs(np.sum(n * (x - centre), 1) / 0.02 - 1).max() < 1e-9, "synth_torus: the normals point off the tube")
+    c = read_ply(os.path.join(d, "synth_cup.ply"))
+    r = np.hypot(c["x"], c["y"])
+    on = np.abs(r - 0.05) < 0.002  # 4 noise deviations
+    check(on.mean() >= 0.98 and len(r) == 808, f"synth_cup: {on.mean():.3f} of 808 points within 2 mm of the radius-0.05 cylinder (1 % outliers)")
+    check((c["x"][on] >= -1e-3).mean() > 0.99 and np.abs(c["z"][on] - 0.05).max() <= 0.05 + 2e-3,
+          "synth_cup: the side a camera looking along -x sees (x >= 0), height 0.1")
+    q = read_ply(os.path.join(d, "synth_plate.ply"))
+    check(len(q["x"]) == 400 and np.abs(q["z"]).max() == 0 and max(np.abs(q["x"]).max(), np.abs(q["y"]).max()) <= 0.1,
+          "synth_plate: 400 points on the square of side 0.2, z = 0")
+    j = json.load(open(os.path.join(d, "synth_bowl_summary.json")))["analytic"]
+    R = 0.05
+    want = [l * (l + 1) / R**2 for l in range(0, 5) for _ in range(l + 1)][: len(j["eigenvalues"])]
+    check(np.allclose(j["eigenvalues"], want, rtol=1e-12, atol=1e-9) and abs(j["area"] - 2 * np.pi * R**2) < 1e-15,
+          "synth_bowl_summary: the hemisphere's l(l+1)/R^2 (l+1 modes each) and area 2 pi R^2")
+
+
+def meshes(d, root):
+    obj = [l.split()[1:] for l in open(os.path.join(root, "testdata/meshes/pyramid.obj")) if l.startswith("v ")]
+    want = np.array(obj, dtype=float)
+    with h5py.File(os.path.join(d, "pyramid_mesh.h5"), "r") as f:
+        P, F = f["/points"][...], f["/faces"][...]
+    check(np.array_equal(P, want) and F.shape == (4, 3), "pyramid_mesh: the OBJ's five vertices and four triangles")
+    with h5py.File(os.path.join(d, "laplace_pyramid.h5"), "r") as f:
+        C, M = csc(f["/laplacian/C"]), f["/laplacian/M"][...]
+    scale = abs(C.diagonal()).max()
+    check(abs(C - C.T).max() <= 1e-12 * scale and np.abs(C @ np.ones(5)).max() <= 1e-12 * scale, "laplace_pyramid: C symmetric, C 1 = 0")
+    check(abs(M.sum() - np.sqrt(2)) < 1e-12, f"laplace_pyramid: sum M {M.sum():.12f} = the pyramid's area sqrt 2")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("golden")
     ap.add_argument("--peer", default="")
     a = ap.parse_args()
-    for f in (sphere, laplacian, eigs, target, cover, info):
+    for f in (sphere, synth, laplacian, eigs, target, cover, info):
         f(a.golden)
+    meshes(a.golden, os.path.join(os.path.dirname(os.path.abspath(__file__)), "../.."))
     compat(a.golden, a.peer)
     if failures:
         print(f"anchors: {len(failures)} check(s) failed")
