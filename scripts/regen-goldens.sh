@@ -37,5 +37,6 @@ if grep -q '^- ' "$before/entry.md"; then
 else
   echo "No golden file changed."
 fi
-/usr/bin/python3 "$root/tests/golden/anchors.py" "$root/testdata/golden" --peer "$root/../shared/peer" || {
+{ /usr/bin/python3 "$root/tests/golden/anchors.py" "$root/testdata/golden" &&
+  { /usr/bin/python3 "$root/tests/golden/anchors.py" "$root/testdata/golden" --peer "$root/../shared/peer"; [ $? -ne 1 ]; }; } || {
   echo "regen-goldens.sh: a regenerated golden file fails its anchors (tests/golden/anchors.py): do not commit it" >&2; exit 1; }

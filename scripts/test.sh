@@ -20,9 +20,26 @@ report() {
   printf '%s' "$stages" | awk -F'|' '{ printf "  %-40s %5d\n", $1, $2 }'
   [ -n "${current:-}" ] && [ "$status" -ne 0 ] && printf '  %-40s %5d  FAILED\n' "$current" $((now - stage_start))
   printf '  %-40s %5d\n' "total" $((now - started))
+  if [ -n "$skips" ]; then echo "test.sh: skipped, and why"; printf '%s' "$skips"; fi
 }
 trap report EXIT
 begin() { current=$1; stage_start=$(date +%s); echo "test.sh: $current" >&2; }
+# The tests ctest's last run in build dir $1 skipped, each with the reason it gave: a check that
+# cannot run says so, here and at the end, rather than passing.
+skips=""
+note_skips() {
+  log=$1/Testing/Temporary/LastTest.log
+  [ -f "$log" ] || return 0
+  found=$(awk '/^[0-9]+\/[0-9]+ Testing: / { name = $3; why = ""; grab = 0; skipped = 0; next }
+    grab == 1 { why = $0; grab = 2 }
+    /: Skipped$/ { grab = 1 }
+    tolower($0) ~ /skipped:/ && why == "" { why = $0 }
+    /SKIPPED|Skipped|Skip regular expression/ { skipped = 1 }
+    /^"[^"]*" end time:/ { if (skipped) printf "  skipped %s: %s\n", name, why }' "$log")
+  [ -n "$found" ] && skips="$skips$found
+"
+  return 0
+}
 end() { stages="$stages$current|$(($(date +%s) - stage_start))
 "; current=""; }
 
@@ -34,9 +51,11 @@ sh "$root/scripts/build.sh"
 end
 begin "lint, unit and CLI tests"
 (cd "$root/build" && ctest --output-on-failure -j "$jobs" -L '^(lint|unit|cli)$')
+note_skips "$root/build"
 end
 begin "golden, Python, bench, experiments, Slurm"
 (cd "$root/build" && ctest --output-on-failure -j "$jobs" -LE '^(lint|unit|cli)$')
+note_skips "$root/build"
 end
 # One clang build with AddressSanitizer and UBSan serves two runs: a short libFuzzer run of
 # every reader, and the unit and CLI tests again under the sanitizers (the golden, Python,
@@ -56,12 +75,14 @@ cmake --build "$root/build-fuzz" --target $targets -j "$jobs"
 end
 begin "fuzzing every reader"
 (cd "$root/build-fuzz" && ctest --output-on-failure -R '^fuzz[.]')
+note_skips "$root/build-fuzz"
 end
 if [ "${TEC_SANITIZE_TESTS:-1}" != 0 ]; then
   begin "unit and CLI tests under the sanitizers"
   # Leaks are not checked: libhdf5 and the OpenMP runtime keep their globals to exit.
   (cd "$root/build-fuzz" && ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
     ctest --output-on-failure -j "$jobs" -L '^(unit|cli)$')
+  note_skips "$root/build-fuzz"
   end
 fi
 # The tests write in the build trees only: a checkout stays as it was (no new corpus files,

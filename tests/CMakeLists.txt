@@ -79,9 +79,10 @@ endforeach()
 # The golden files themselves against what they should be, computed without tec (analytic
 # geometry and spectra, scipy's eigensolver, the reference package's operator).
 if(TEC_SYSTEM_PYTHON)
-  add_test(NAME golden.anchors COMMAND ${TEC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/golden/anchors.py ${TEC_TESTDATA}/golden
-                                       --peer ${PROJECT_SOURCE_DIR}/../shared/peer)
-  set_tests_properties(golden.anchors PROPERTIES SKIP_RETURN_CODE 77)
+  add_test(NAME golden.anchors COMMAND ${TEC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/golden/anchors.py ${TEC_TESTDATA}/golden)
+  add_test(NAME golden.anchors_reference COMMAND ${TEC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/golden/anchors.py
+                                                 ${TEC_TESTDATA}/golden --peer ${PROJECT_SOURCE_DIR}/../shared/peer)
+  set_tests_properties(golden.anchors golden.anchors_reference PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
 add_test(NAME golden.harness_detects_differences

@@ -25,8 +25,9 @@ would not. Each golden file is held to something independent where one exists:
   pyramid_mesh.h5        the OBJ's five vertices and four triangles
   laplace_pyramid.h5     symmetric, constants in its kernel, sum M = the pyramid's area (sqrt 2)
 
-Usage: anchors.py GOLDEN_DIR [--peer ../shared/peer]   exit 0 ok, 1 a check failed, 77 no numpy/
-scipy/h5py (the reference-operator check alone is skipped, and said so, without the peer).
+Usage: anchors.py GOLDEN_DIR                          every anchor but the reference operator's
+       anchors.py GOLDEN_DIR --peer ../shared/peer    laplace_bowl_compat against the reference
+Exit 0 ok, 1 a check failed, 77 skipped (no numpy/scipy/h5py; with --peer, no peer).
 """
 import argparse
 import json
@@ -78,14 +79,14 @@ def laplacian(d):
 
 def compat(d, peer):
     if not peer or not os.path.exists(os.path.join(peer, "robust_laplacian")):
-        print("skipped laplace_bowl_compat: no peer (--peer) to hold it to")
-        return
+        print("skipped: laplace_bowl_compat has no peer (--peer) to be held to")
+        sys.exit(77)
     sys.path.insert(0, peer)
     try:
         import robust_laplacian
     except ImportError as e:
-        print(f"skipped laplace_bowl_compat: the peer does not import ({e})")
-        return
+        print(f"skipped: laplace_bowl_compat: the peer does not import ({e})")
+        sys.exit(77)
     with h5py.File(os.path.join(d, "laplace_bowl_compat.h5"), "r") as f:
         P, C, M = f["/points"][...], csc(f["/laplacian/C"]), f["/laplacian/M"][...]
         k = int(f["/laplacian"].attrs["n_neighbors"])
@@ -197,12 +198,14 @@ def meshes(d, root):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("golden")
-    ap.add_argument("--peer", default="")
+    ap.add_argument("--peer", default="", help="the reference package: check laplace_bowl_compat against it alone")
     a = ap.parse_args()
-    for f in (sphere, synth, laplacian, eigs, target, cover, info):
-        f(a.golden)
-    meshes(a.golden, os.path.join(os.path.dirname(os.path.abspath(__file__)), "../.."))
-    compat(a.golden, a.peer)
+    if a.peer:  # the reference operator alone: its own ctest, skipped (77) without the peer
+        compat(a.golden, a.peer)
+    else:
+        for f in (sphere, synth, laplacian, eigs, target, cover, info):
+            f(a.golden)
+        meshes(a.golden, os.path.join(os.path.dirname(os.path.abspath(__file__)), "../.."))
     if failures:
         print(f"anchors: {len(failures)} check(s) failed")
         return 1

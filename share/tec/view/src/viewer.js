@@ -6,7 +6,7 @@ import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 
 const COLORMAPS = {
-  // The same anchors as tec-eval's renderings (lib/tec/eval/plot.cpp).
+  // The same anchors as tec-eval's renderings (lib/tec/plot/render_figure.cpp, colormap).
   coolwarm: [[0.23, 0.30, 0.75], [0.87, 0.87, 0.87], [0.86, 0.0, 0.0]],
   viridis: [[0.27, 0.00, 0.33], [0.23, 0.32, 0.55], [0.13, 0.57, 0.55], [0.37, 0.79, 0.38], [0.99, 0.91, 0.14]],
   'grey-red': [[0.75, 0.75, 0.75], [1.0, 0.0, 0.0]],
