@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
       ->type_name("URDF");
   log->add_option("--base", g.base, "Base link")->capture_default_str();
   log->add_option("--tip", g.tip, "Tip link (where the sensor sits)")->capture_default_str();
-  log->add_option("--tool", g.tool, "Sensor-to-tool offset X,Y,Z[,R,P,Y] recorded for tec-track replay");
+  log->add_option("--tool", g.tool, "Sensor-to-tool offset X,Y,Z[,R,P,Y] recorded for tec-track replay (default 0,0,0.1, as simulate and replay)");
   log->add_option("--object-pose", g.object_pose, "The cloud's pose in the base frame X,Y,Z[,R,P,Y] recorded for replay");
 
   tec::commands::CloudCommand cc;

@@ -14,14 +14,23 @@ int main(int argc, char** argv) {
   rep->add_option("--cover", rc.cover, "tec-cover output: the target line per step (/cover/projected, /cover/normal)")->type_name("FILE");
   rep->add_option("-o,--output", rc.output, "HDF5 output: /track with torques, wrench terms, errors, saturation ('-' = stdout)")
       ->required()->type_name("FILE");
-  rep->add_option("--line-by", rc.line_by, "time (the cover step at the log's time) | index (sample i, step i) | log (px..nz columns)")
+  rep->add_option("--line-by", rc.line_by,
+                  "auto (the log's own lines, else follow) | follow (the run from when the arm began following it: the log's "
+                  "record, else its first contact + --settle) | time (the step at the log's time from its start) | index | log")
       ->capture_default_str();
+  rep->add_option("--settle", rc.settle, "Seconds in contact before following, for a log that does not record when it began")
+      ->check(tec::cli::non_negative())->capture_default_str();
+  rep->add_option("--line-normals", rc.line_normals, "Following a run: the line's direction from the surface fit at the agent "
+                                                     "(as simulate), or the run's recorded normals")
+      ->check(CLI::IsMember({"surface", "cover"}))->capture_default_str();
+  rep->add_option("--surface-radius", rc.surface_radius, "Radius of that surface fit (m; 0: twice the agent's)")
+      ->check(tec::cli::non_negative())->capture_default_str();
   rep->add_option("--agent", rc.agent, "Which agent of the coverage run")->check(tec::cli::non_negative())->capture_default_str();
   rep->add_option("--robot", rc.robot, "URDF of the arm")->capture_default_str()->type_name("FILE");
   rep->add_option("--base", rc.base, "Base link")->capture_default_str();
   rep->add_option("--tip", rc.tip, "Tip link: the flange, where the F/T sensor sits")->capture_default_str();
   rep->add_option("--tool", rc.tool, "Sensor-to-tool offset X,Y,Z[,R,P,Y] (m, rad) or a JSON file {translation, rpy} "
-                                     "(default: the log's /track tool attribute, else none)")
+                                     "(default: the log's /track tool attribute, else 0,0,0.1)")
       ->type_name("SPEC");
   rep->add_option("--object-pose", rc.object_pose, "The coverage run's cloud in the robot base frame X,Y,Z[,R,P,Y] or JSON "
                                                    "(default: the log's /track object_pose, as simulate records it, else identity)")

@@ -88,7 +88,8 @@ TEST(CliTrack, ClearErrorsNamingTheRowAndColumn) {
   missing.replace(missing.find(",fz"), 3, ",fw");
   EXPECT_NE(err(write("missing.csv", missing)).find("no column 'fz'"), std::string::npos);
   EXPECT_NE(err(write("six.csv", csv_log(5, 6))).find("6 joint columns (q1..q6) for a robot of 7 joints"), std::string::npos);
-  EXPECT_EQ(run_tool("tec-track", {"replay", "--log", write("ok.csv", good), "-o", d / "o.h5"}).status, 64);  // no lines
+  // The run's lines asked for, and no run given (by default the log's own lines serve).
+  EXPECT_EQ(run_tool("tec-track", {"replay", "--log", write("ok.csv", good), "--line-by", "time", "-o", d / "o.h5"}).status, 64);
   EXPECT_EQ(run_tool("tec-track", {}).status, 64);  // no subcommand
   EXPECT_FALSE(std::filesystem::exists(d / "o.h5"));
 }
@@ -334,15 +335,15 @@ TEST(CliTrack, ReplayPutsTheCoverageRunWhereTheLogSaysTheObjectWas) {
   TempDir d;
   ASSERT_EQ(cylinder_run(d.path().string(), 8), d / "c.h5");
   ASSERT_EQ(track({"simulate", "--cover", d / "c.h5", "-o", d / "log.h5"}).status, 0);
-  const RunResult own = track({"replay", "--log", d / "log.h5", "--cover", d / "c.h5", "-o", d / "r.h5", "--json"});
+  const RunResult own = track({"replay", "--log", d / "log.h5", "--cover", d / "c.h5", "--line-by", "follow", "-o", d / "r.h5", "--json"});
   ASSERT_EQ(own.status, 0) << own.err;
   const json j = json::parse(own.out);
   EXPECT_EQ(j["settings"]["object_pose_from"], "log");
   EXPECT_LT(j["distance_error_m"]["rms"].get<double>(), 0.02) << j.dump();
   EXPECT_LT(j["saturation_share"].get<double>(), 0.05) << j.dump();
   // The run's cloud at the base origin instead: lines far from the arm (the old behaviour).
-  const RunResult origin = track({"replay", "--log", d / "log.h5", "--cover", d / "c.h5", "--object-pose", "0,0,0", "-o",
-                                  d / "r0.h5", "--json"});
+  const RunResult origin = track({"replay", "--log", d / "log.h5", "--cover", d / "c.h5", "--line-by", "follow", "--object-pose",
+                                  "0,0,0", "-o", d / "r0.h5", "--json"});
   ASSERT_EQ(origin.status, 0) << origin.err;
   const json k = json::parse(origin.out);
   EXPECT_EQ(k["settings"]["object_pose_from"], "option");
@@ -350,8 +351,8 @@ TEST(CliTrack, ReplayPutsTheCoverageRunWhereTheLogSaysTheObjectWas) {
   // The pose given explicitly as the log's own gives the same torques.
   const tec::h5::File f = tec::h5::File::open(d / "r.h5");
   const std::string pose = j["settings"]["object_pose"];
-  const RunResult given = track({"replay", "--log", d / "log.h5", "--cover", d / "c.h5", "--object-pose", pose, "-o",
-                                 d / "r1.h5"});
+  const RunResult given = track({"replay", "--log", d / "log.h5", "--cover", d / "c.h5", "--line-by", "follow", "--object-pose",
+                                 pose, "-o", d / "r1.h5"});
   ASSERT_EQ(given.status, 0) << given.err;
   const tec::h5::File g = tec::h5::File::open(d / "r1.h5");
   EXPECT_LT((f.read_matrix("/track/tau") - g.read_matrix("/track/tau")).cwiseAbs().maxCoeff(), 1e-6);
@@ -361,4 +362,54 @@ TEST(CliTrack, ReplayPutsTheCoverageRunWhereTheLogSaysTheObjectWas) {
   EXPECT_EQ(bad.status, 65);
   EXPECT_EQ(bad.err, "tec-track: error: " + d / "bad.h5" +
                          ": /track attribute object_pose is not a rigid 4 × 4 matrix (16 numbers, column-major)\n");
+}
+
+// Issue 33: simulate → replay agree by default. A simulated log replays against its own lines
+// (the torques it applied, to rounding); without its lines, the coverage run followed from when
+// the log says following began, the lines' directions fitted as simulate fits them (the same
+// torques); without that record, from its first contact plus --settle (close: the sensor sees
+// the contact a few samples late). A log with no object pose, replayed against the run, warns
+// three times, on stderr and in the summary.
+TEST(CliTrack, SimulateThenReplayAgreeByDefault) {
+  TempDir d;
+  ASSERT_EQ(cylinder_run(d.path().string(), 30), d / "c.h5");
+  ASSERT_EQ(track({"simulate", "--cover", d / "c.h5", "--steps", "30", "-o", d / "sim.h5"}).status, 0);
+  const auto replay = [&](const std::string& log, std::vector<std::string> extra = {}) {
+    std::vector<std::string> args = {"replay", "--log", log, "--cover", d / "c.h5", "-o", d / "r.h5", "--json"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const RunResult r = track(args);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return std::make_pair(r.status == 0 ? json::parse(r.out) : json::object(), r.err);
+  };
+  const json own = replay(d / "sim.h5").first;
+  EXPECT_EQ(own["alignment"]["line_by"], "log");
+  EXPECT_LT(own["rms_difference_to_applied_nm"].get<double>(), 1e-9);
+  EXPECT_EQ(own["warnings"].size(), 0u) << own["warnings"].dump();
+  EXPECT_EQ(own["settings"]["tool"], "0,0,0.1");  // the offset simulate recorded, the same default as replay's
+  // The same log without its lines, then without the record of when following began.
+  const auto strip = [&](const std::string& from, const std::string& to, const std::vector<std::string>& datasets, const char* attr) {
+    std::filesystem::copy_file(from, to);
+    tec::h5::File f = tec::h5::File::open(to, true);
+    for (const std::string& ds : datasets) f.remove(ds);
+    if (attr) f.remove_attr("/track", attr);
+  };
+  strip(d / "sim.h5", d / "nolines.h5", {"/track/line_point", "/track/line_normal"}, nullptr);
+  const json follow = replay(d / "nolines.h5").first;
+  EXPECT_EQ(follow["alignment"]["line_by"], "follow");
+  EXPECT_EQ(follow["alignment"]["following_from"], "the log (/track attribute following_from_s)");
+  EXPECT_LT(follow["rms_difference_to_applied_nm"].get<double>(), 1e-9);
+  strip(d / "nolines.h5", d / "norecord.h5", {}, "following_from_s");
+  const json detected = replay(d / "norecord.h5").first;
+  EXPECT_NE(detected["alignment"]["following_from"].get<std::string>().find("the first contact"), std::string::npos);
+  EXPECT_LT(detected["rms_difference_to_applied_nm"].get<double>(), 0.05);
+  // tec 0.1's default, the run from the log's first sample, misses the approach and settling.
+  EXPECT_GT(replay(d / "norecord.h5", {"--line-by", "time"}).first["rms_difference_to_applied_nm"].get<double>(), 1.0);
+  // No object pose: the run's cloud at the base origin, far from the arm.
+  strip(d / "norecord.h5", d / "nopose.h5", {}, "object_pose");
+  const auto [lost, err] = replay(d / "nopose.h5");
+  ASSERT_EQ(lost["warnings"].size(), 3u) << lost.dump();
+  EXPECT_NE(lost["warnings"][0].get<std::string>().find("from the target lines"), std::string::npos);
+  EXPECT_NE(lost["warnings"][1].get<std::string>().find("torques are at their limits"), std::string::npos);
+  EXPECT_NE(lost["warnings"][2].get<std::string>().find("no --object-pose and none in the log"), std::string::npos);
+  EXPECT_NE(err.find("tec-track: warning: " + d / "nopose.h5" + ": no --object-pose"), std::string::npos) << err;
 }

@@ -205,7 +205,7 @@ TEST(Simulate, PressesAndFollowsOnACylinderAndReplayReproducesTheTorques) {
   }
   // Replaying what the simulated robot logged gives the torques it applied.
   robot::ContactController k(c, robot::Gains{}, c.effort_limits(), 1000);
-  const robot::ReplayResult rep = robot::replay(r.log, k, nullptr, robot::LineBy::log, 0.5);
+  const robot::ReplayResult rep = robot::replay(r.log, k, nullptr, robot::ReplayOptions{robot::LineBy::log, 0.5, 1.0});
   EXPECT_LT((rep.tau - r.log.tau_applied).cwiseAbs().maxCoeff(), 1e-9);
 }
 

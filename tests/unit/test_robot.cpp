@@ -149,7 +149,7 @@ TEST(Robot, ReplayGivesTheTorquesComputedIndependently) {
   log.line_normal = (-T.linear().col(2)).transpose().replicate(n, 1);
   robot::Gains g;
   robot::ContactController k(c, g, c.effort_limits(), 1000);
-  const robot::ReplayResult r = robot::replay(log, k, nullptr, robot::LineBy::log, 0.5);
+  const robot::ReplayResult r = robot::replay(log, k, nullptr, robot::ReplayOptions{robot::LineBy::log, 0.5, 1.0});
   // KDL's Jacobian of the same chain, in the tool frame.
   KDL::Frame F;
   const KDL::Jacobian J = kdl_jacobian(kdl_panda(c.tool), q, true, F);

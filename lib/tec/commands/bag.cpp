@@ -83,7 +83,7 @@ void run_log_command(LogCommand& c, RunContext& ctx) {
     f.set_attr("/track", "robot", c.robot);
     f.set_attr("/track", "base", c.base);
     f.set_attr("/track", "tip", c.tip);
-    if (!c.tool.empty()) f.set_attr("/track", "tool", c.tool);
+    f.set_attr("/track", "tool", c.tool.empty() ? std::string(robot::kDefaultToolOffset) : c.tool);  // what replay takes
     f.set_attr("/track", "wrench_frame",
                std::string("sensor (tip link ") + c.tip + ") for wrench_measured: (torque, force) the tool exerts");
   });
@@ -100,7 +100,8 @@ void run_log_command(LogCommand& c, RunContext& ctx) {
                    {"robot", c.robot},
                    {"base", c.base},
                    {"tip", c.tip},
-                   {"tool", c.tool.empty() ? "none" : c.tool},
+                   {"tool", c.tool.empty() ? std::string(robot::kDefaultToolOffset) : c.tool},
+                   {"tool_from", c.tool.empty() ? "default" : "option"},
                    {"object_pose", c.object_pose.empty() ? "none" : c.object_pose}};
 }
 

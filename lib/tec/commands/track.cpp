@@ -44,21 +44,47 @@ double seconds_per(const std::string& unit) {
   fail(Exit::usage, "", "--time-unit must be s, ms, us or ns, not '" + unit + "'");
 }
 
+LineBy line_by(const std::string& name) {
+  const char* const names[] = {"auto", "follow", "time", "index", "log"};
+  for (int i = 0; i < 5; ++i)
+    if (name == names[i]) return LineBy(i);
+  fail(Exit::usage, "", "--line-by must be auto, follow, time, index or log, not '" + name + "'");
+}
+
+// What a replay's figures say is wrong with its inputs: a line far from the tool (the object
+// pose), torques at their limits, the cloud taken to be in the base frame by default.
+std::vector<std::string> replay_warnings(const ReplayResult& r, const CoverLines* lines, const std::string& pose_from) {
+  const bool lines_used = lines && r.summary["alignment"]["line_by"] != "log";
+  std::vector<std::string> w;
+  const double far = std::max(0.01, lines ? 2 * lines->agent_radius : 0.0);
+  const double rms = r.summary["distance_error_m"]["rms"].get<double>();
+  if (rms > far)
+    w.push_back("the tool is " + format_significant(rms, 3) + " m (RMS) from the target lines, more than " + format_significant(far, 3) +
+                " m: the coverage run is not where the log's arm worked (--object-pose; README: where the object pose comes from)");
+  const double saturated = r.summary["saturation_share"].get<double>();
+  if (saturated > 0.05)
+    w.push_back("the torques are at their limits on " + format_significant(100 * saturated, 3) + " % of the samples (more than 5 %)");
+  if (lines_used && pose_from == "identity")
+    w.push_back("no --object-pose and none in the log: the coverage run's cloud is taken to be in the robot's base frame");
+  return w;
+}
+
 }  // namespace
 
 void run_replay_command(ReplayCommand& c, RunContext& ctx) {
   apply_gains(c.gains, c.stiffness, c.damping);
-  const LineBy by = c.line_by == "time"    ? LineBy::time
-                    : c.line_by == "index" ? LineBy::index
-                    : c.line_by == "log"   ? LineBy::log
-                                           : (fail(Exit::usage, "", "--line-by must be time, index or log"), LineBy::time);
-  if (by != LineBy::log && c.cover.empty()) fail(Exit::usage, "", "--cover FILE gives the target lines (or --line-by log)");
+  ReplayOptions ro;
+  ro.by = line_by(c.line_by);
+  ro.contact_threshold = c.contact_threshold;
+  ro.settle = c.settle;
+  if ((ro.by != LineBy::log && ro.by != LineBy::automatic) && c.cover.empty())
+    fail(Exit::usage, "", "--cover FILE gives the target lines (or --line-by log)");
   const double unit = seconds_per(c.time_unit);
   io::require_h5_name(c.output, ctx.name());
   io::AtomicOutput out(c.output);
   Chain chain = load_urdf(c.robot, c.base, c.tip);
-  // A log written by simulate records its tool offset: the default for replaying it.
-  std::string tool_from = c.tool.empty() ? "none" : "option";
+  // A log written by simulate or tec-bag records its tool offset: the default for replaying it.
+  std::string tool_from = c.tool.empty() ? "default" : "option";
   if (c.tool.empty() && io::detect_input_format(c.log, io::read_head(c.log, 512)) == io::Format::hdf5) {
     const h5::File lf = h5::File::open(c.log);
     if (lf.has("/track") && lf.has_attr("/track", "tool")) {
@@ -68,6 +94,7 @@ void run_replay_command(ReplayCommand& c, RunContext& ctx) {
       tool_from = "log";
     }
   }
+  if (c.tool.empty()) c.tool = kDefaultToolOffset;
   chain.tool = parse_offset(c.tool);
   const Log log = read_log(c.log, chain.dof(), unit);
   // The coverage run's lines are in the cloud's frame; the arm needs them in its base frame.
@@ -85,11 +112,23 @@ void run_replay_command(ReplayCommand& c, RunContext& ctx) {
     const h5::File cf = h5::File::open(c.cover);
     lines = std::make_unique<CoverLines>(with_file(c.cover, [&] { return read_cover_lines(cf, c.agent); }));
     place_lines(*lines, pose);
+    // Following the run, the arm met the surface simulate fits (a simulated log without its
+    // lines replays as it ran): the lines' directions from that fit, the cloud where the pose puts it.
+    const bool log_has_lines = log.line_point.rows() == log.t.size() && log.t.size() > 0;
+    const bool follows = ro.by == LineBy::follow || (ro.by == LineBy::automatic && !log_has_lines);
+    if (follows && c.line_normals == "surface") {
+      Points cloud = with_file(c.cover, [&] { return io::read_cloud_h5(cf).points; });
+      for (Eigen::Index i = 0; i < cloud.rows(); ++i) cloud.row(i) = (pose * Eigen::Vector3d(cloud.row(i).transpose())).transpose();
+      const double r_a = lines->agent_radius > 0 ? lines->agent_radius : 0.01;
+      fit_line_normals(*lines, cloud, c.surface_radius > 0 ? c.surface_radius : 2 * r_a);
+    }
   }
   ctx.mark("read");
   ContactController controller(chain, c.gains, chain.effort_limits(), c.torque_rate);
-  const ReplayResult r = replay(log, controller, lines.get(), by, c.contact_threshold);
+  const ReplayResult r = replay(log, controller, lines.get(), ro);
   ctx.mark("replay");
+  const std::vector<std::string> warnings = replay_warnings(r, lines.get(), pose_from);
+  ctx.warn(c.log, warnings);
   ctx.write_h5(out, [&](h5::File& f) {
     write_replay(f, log, r);
     f.set_attr("/track", "robot", c.robot);
@@ -102,12 +141,15 @@ void run_replay_command(ReplayCommand& c, RunContext& ctx) {
   auto& s = ctx.summary();
   for (const auto& [k, v] : r.summary.items()) s[k] = v;
   s["joints"] = chain.dof();
-  s["settings"] = {{"tool", c.tool.empty() ? "0,0,0" : c.tool},
+  s["warnings"] = warnings;
+  s["settings"] = {{"tool", c.tool},
                    {"tool_from", tool_from},
                    {"object_pose", pose_text(pose)},
-                   {"object_pose_from", lines ? pose_from : "unused (--line-by log)"},
+                   {"object_pose_from", lines && r.summary["alignment"]["line_by"] != "log" ? pose_from : "unused (the log's own lines)"},
                    {"time_unit", c.time_unit},
-                   {"line_by", c.line_by}};
+                   {"line_by", c.line_by},
+                   {"settle", c.settle},
+                   {"line_normals", c.line_normals}};
 }
 
 void run_simulate_command(SimulateCommand& c, RunContext& ctx) {
@@ -116,7 +158,7 @@ void run_simulate_command(SimulateCommand& c, RunContext& ctx) {
   io::require_h5_name(c.output, ctx.name());
   io::AtomicOutput out(c.output);
   Chain chain = load_urdf(c.robot, c.base, c.tip);
-  if (c.tool.empty()) c.tool = "0,0,0.1";
+  if (c.tool.empty()) c.tool = kDefaultToolOffset;
   chain.tool = parse_offset(c.tool);
   if (!c.bias.empty()) c.sensor.bias = six(c.bias, "--bias");
   const h5::File cf = h5::File::open(c.cover);

@@ -16,19 +16,24 @@ class RunContext;
 
 struct ReplayCommand {
   std::string log, cover, output, robot = robot::default_robot(), base = "panda_link0", tip = "panda_link8";
-  std::string tool;         // sensor-to-tool offset; empty: the log's /track tool attribute, else none
+  std::string tool;         // sensor-to-tool offset; empty: the log's /track tool attribute, else robot::kDefaultToolOffset
   std::string object_pose;  // the cloud's pose in the base frame; empty: the log's object_pose, else identity
-  std::string line_by = "time";
+  std::string line_by = "auto";  // auto | follow | time | index | log (robot::LineBy)
   std::string time_unit = "s";  // of the log's t column: s | ms | us | ns
   std::string stiffness, damping;  // 6 numbers each, or empty for the gains' defaults
   robot::Gains gains;
   double torque_rate = 1000, contact_threshold = 0.5;
+  double settle = 1.0;  // s in contact before following, for a log that does not record it
+  // Following a run: its lines' directions from the surface as simulate fits them (surface), or
+  // the run's recorded normals (cover); the fit's radius (0: twice the agent's).
+  std::string line_normals = "surface";
+  double surface_radius = 0;
   int agent = 0;
 };
 
 struct SimulateCommand {
   std::string cover, output, robot = robot::default_robot(), base = "panda_link0", tip = "panda_link8";
-  std::string tool;         // flange-to-sponge offset; empty: 0,0,0.1
+  std::string tool;         // flange-to-sponge offset; empty: robot::kDefaultToolOffset
   std::string object_pose;  // empty: the path's mean normal turned up, the centre at 0.5,0,0.2
   std::string stiffness, damping, bias, line_normals = "surface";
   robot::Gains gains;

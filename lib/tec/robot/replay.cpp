@@ -127,6 +127,12 @@ Log read_h5(const std::string& path, int dof) {
     L.line_point = f.read_matrix("/track/line_point", both);
     L.line_normal = f.read_matrix("/track/line_normal", both);
   }
+  if (f.has_attr("/track", "following_from_s")) {
+    const nlohmann::json v = f.attr("/track", "following_from_s");
+    if (!v.is_number() || !std::isfinite(v.get<double>()))
+      fail(Exit::data, path, "/track attribute following_from_s is not a number of seconds");
+    L.following_from_s = v.get<double>();
+  }
   if (f.has_attr("/track", "object_pose")) {
     const nlohmann::json m = f.attr("/track", "object_pose");
     bool ok = m.is_array() && m.size() == 16;
@@ -232,10 +238,91 @@ CoverLines read_cover_lines(const h5::File& f, int agent) {
       fail(Exit::data, f.name(), "/cover attribute dt is not a positive number of seconds");
     c.dt = dt.get<double>();
   }
+  if (f.has_attr("/cover", "agent_radius")) {
+    const nlohmann::json r = f.attr("/cover", "agent_radius");
+    if (r.is_number() && r.get<double>() > 0 && std::isfinite(r.get<double>())) c.agent_radius = r.get<double>();
+  }
   return c;
 }
 
-ReplayResult replay(const Log& log, ContactController& c, const CoverLines* lines, LineBy by, double contact_threshold) {
+namespace {
+
+// Where each sample's target line comes from: the mode in effect and, following, from when.
+struct Alignment {
+  LineBy by = LineBy::time;
+  double follow_from = 0;  // s on the log's clock
+  nlohmann::json report;
+};
+
+Alignment align(const Log& log, const ReplayOptions& o) {
+  const Eigen::Index T = log.t.size();
+  const bool has_lines = log.line_point.rows() == T && log.line_normal.rows() == T && log.line_point.cols() == 3;
+  Alignment a;
+  a.by = o.by == LineBy::automatic ? (has_lines ? LineBy::log : LineBy::follow) : o.by;
+  static const char* const names[] = {"automatic", "follow", "time", "index", "log"};
+  a.report = {{"line_by", names[int(a.by)]}};
+  if (o.by == LineBy::automatic)
+    a.report["line_by_from"] = has_lines ? "the log's own target lines (px..nz, or /track/line_point)" : "no lines in the log: the coverage run, following";
+  if (a.by != LineBy::follow) return a;
+  if (log.following_from_s) {
+    a.follow_from = *log.following_from_s;
+    a.report["following_from"] = "the log (/track attribute following_from_s)";
+  } else {
+    Eigen::Index first = 0;
+    while (first < T && !(log.wrench.row(first).tail<3>().norm() > o.contact_threshold)) ++first;
+    if (first == T) {
+      a.follow_from = log.t[0];
+      a.report["following_from"] = "no contact in the log (no force above --contact-threshold): its first sample";
+    } else {
+      a.follow_from = log.t[first] + o.settle;
+      a.report["following_from"] = "the first contact (" + format_double(log.t[first] - log.t[0]) + " s into the log) plus --settle " +
+                                   format_double(o.settle) + " s";
+    }
+  }
+  a.report["following_from_s"] = a.follow_from - log.t[0];
+  return a;
+}
+
+// Sample s's target line: the log's, or the coverage run's step by the alignment.
+TargetLine line_at(const Log& log, const CoverLines* lines, const Alignment& a, Eigen::Index s) {
+  TargetLine line;
+  if (a.by == LineBy::log) {
+    line.point = log.line_point.row(s).transpose();
+    line.normal = log.line_normal.row(s).transpose();
+    return line;
+  }
+  const Eigen::Index steps = lines->point.rows();
+  if (a.by == LineBy::follow) {
+    // As tec-track simulate moves its target: the first step until following, then the agent
+    // in time, interpolated between steps (the normal renormalized), the last step after.
+    if (log.t[s] < a.follow_from) {
+      line.point = lines->point.row(0).transpose();
+      line.normal = lines->normal.row(0).normalized().transpose();
+      return line;
+    }
+    const double u = (log.t[s] - a.follow_from) / lines->dt;
+    const auto k = u < double(steps - 1) ? Eigen::Index(std::floor(u)) : steps - 1;
+    if (k >= steps - 1) {
+      line.point = lines->point.row(steps - 1).transpose();
+      line.normal = lines->normal.row(steps - 1).normalized().transpose();
+      return line;
+    }
+    const double w = u - double(k);
+    line.point = (1 - w) * lines->point.row(k).transpose() + w * lines->point.row(k + 1).transpose();
+    line.normal = ((1 - w) * lines->normal.row(k) + w * lines->normal.row(k + 1)).normalized().transpose();
+    return line;
+  }
+  // Clamped as a double: a long log over a short dt must not overflow the integer.
+  const double at = a.by == LineBy::index ? double(s) : std::floor((log.t[s] - log.t[0]) / lines->dt);
+  const Eigen::Index k = at >= double(steps - 1) ? steps - 1 : at > 0 ? Eigen::Index(at) : 0;
+  line.point = lines->point.row(k).transpose();
+  line.normal = lines->normal.row(k).transpose();
+  return line;
+}
+
+}  // namespace
+
+ReplayResult replay(const Log& log, ContactController& c, const CoverLines* lines, const ReplayOptions& opt) {
   const Eigen::Index T = log.t.size();
   const int N = c.chain().dof();
   // read_log guarantees these for its logs; a Log built in memory is checked here, since the
@@ -245,10 +332,11 @@ ReplayResult replay(const Log& log, ContactController& c, const CoverLines* line
   if (!per_sample(log.q, N) || !per_sample(log.dq, N) || !per_sample(log.wrench, 6) ||
       (log.tau_applied.size() && !per_sample(log.tau_applied, N)))
     fail(Exit::data, log.name, "the log's series do not all have one row per sample");
-  if (by == LineBy::log && !(per_sample(log.line_point, 3) && per_sample(log.line_normal, 3)))
+  const Alignment a = align(log, opt);
+  if (a.by == LineBy::log && !(per_sample(log.line_point, 3) && per_sample(log.line_normal, 3)))
     fail(Exit::data, log.name, "the log has no px py pz nx ny nz columns for the target line");
-  if (by != LineBy::log && !lines) fail(Exit::usage, "", "give the target lines: --cover FILE, or --line-by log");
-  if (by != LineBy::log && (lines->point.rows() == 0 || lines->normal.rows() != lines->point.rows() || !(lines->dt > 0)))
+  if (a.by != LineBy::log && !lines) fail(Exit::usage, "", "give the target lines: --cover FILE, or --line-by log");
+  if (a.by != LineBy::log && (lines->point.rows() == 0 || lines->normal.rows() != lines->point.rows() || !(lines->dt > 0)))
     fail(Exit::data, "", "the coverage run has no target lines");
   ReplayResult r;
   for (Eigen::MatrixXd* m : {&r.w_line, &r.w_damping, &r.w_force}) m->resize(T, 6);
@@ -262,18 +350,7 @@ ReplayResult replay(const Log& log, ContactController& c, const CoverLines* line
   c.reset();
   double contact = 0, saturated_samples = 0, applied_sq = 0;
   for (Eigen::Index s = 0; s < T; ++s) {
-    TargetLine line;
-    if (by == LineBy::log) {
-      line.point = log.line_point.row(s).transpose();
-      line.normal = log.line_normal.row(s).transpose();
-    } else {
-      const Eigen::Index steps = lines->point.rows();
-      // Clamped as a double: a long log over a short dt must not overflow the integer.
-      const double at = by == LineBy::index ? double(s) : std::floor((log.t[s] - log.t[0]) / lines->dt);
-      const Eigen::Index k = at >= double(steps - 1) ? steps - 1 : at > 0 ? Eigen::Index(at) : 0;
-      line.point = lines->point.row(k).transpose();
-      line.normal = lines->normal.row(k).transpose();
-    }
+    const TargetLine line = line_at(log, lines, a, s);
     const ControlOutput o = with_file(log.name, [&] {
       return c.step(log.t[s], log.q.row(s).transpose(), log.dq.row(s).transpose(), log.wrench.row(s).transpose(), line);
     });
@@ -293,7 +370,7 @@ ReplayResult replay(const Log& log, ContactController& c, const CoverLines* line
     }
     saturated_samples += any;
     const double dt = s + 1 < T ? log.t[s + 1] - log.t[s] : 0;
-    if (log.wrench.row(s).tail<3>().norm() > contact_threshold) contact += dt;  // in contact: a measured force
+    if (log.wrench.row(s).tail<3>().norm() > opt.contact_threshold) contact += dt;  // in contact: a measured force
     if (log.tau_applied.size()) applied_sq += (o.tau - log.tau_applied.row(s).transpose()).squaredNorm();
   }
   const auto rms = [](const Eigen::VectorXd& v) { return std::sqrt(v.squaredNorm() / double(v.size())); };
@@ -304,7 +381,8 @@ ReplayResult replay(const Log& log, ContactController& c, const CoverLines* line
                {"force_error_n", {{"rms", rms(r.force_error)}, {"max", r.force_error.cwiseAbs().maxCoeff()}}},
                {"time_in_contact_s", contact},
                {"saturation_share", saturated_samples / double(T)},
-               {"max_torque_nm", r.tau.cwiseAbs().maxCoeff()}};
+               {"max_torque_nm", r.tau.cwiseAbs().maxCoeff()},
+               {"alignment", a.report}};
   if (log.tau_applied.size()) r.summary["rms_difference_to_applied_nm"] = std::sqrt(applied_sq / double(T * N));
   return r;
 }
@@ -316,6 +394,7 @@ void write_log(h5::File& f, const Log& log) {
   f.write_matrix("/track/wrench_measured", log.wrench);
   if (log.tau_applied.rows()) f.write_matrix("/track/tau_applied", log.tau_applied);
   if (log.object_pose) write_object_pose(f, *log.object_pose);
+  if (log.following_from_s) f.set_attr("/track", "following_from_s", *log.following_from_s);
 }
 
 void write_object_pose(h5::File& f, const Eigen::Isometry3d& P) {

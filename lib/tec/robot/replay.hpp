@@ -24,6 +24,9 @@ struct Log {
   // Where the coverage run's cloud sat in the base frame (tec-track simulate records it as
   // /track attribute object_pose, a column-major 4 × 4 matrix).
   std::optional<Eigen::Isometry3d> object_pose;
+  // When the arm started following the coverage run (s on the log's clock): tec-track
+  // simulate records it as /track attribute following_from_s; a recorded log has none.
+  std::optional<double> following_from_s;
   std::vector<long double> raw_t;  // the CSV's times as read, while read_log converts them
 };
 
@@ -41,12 +44,26 @@ void check_sample_period(const Log& log, double seconds_per_unit);
 struct CoverLines {
   Eigen::MatrixXd point, normal;  // T × 3
   double dt = 1;
+  double agent_radius = 0;  // r_a of the run (0: not recorded)
 };
 CoverLines read_cover_lines(const h5::File& f, int agent);
 // Lines of a coverage run (cloud frame) into the robot's base frame.
 void place_lines(CoverLines& lines, const Eigen::Isometry3d& object_pose);
 
-enum class LineBy { time, index, log };
+// Which target line each sample of a log is replayed against:
+//   automatic  the log's own lines when it has them (a simulated log), else follow;
+//   follow     the coverage run in time from when the arm began following it (the log's
+//              following_from_s, else its first contact plus `settle`), the first step's line
+//              before, the lines between steps interpolated as tec-track simulate does;
+//   time       step floor((t − t₀)/dt) from the log's first sample (tec 0.1's default);
+//   index      step i at sample i;  log  the log's px..nz columns.
+enum class LineBy { automatic, follow, time, index, log };
+
+struct ReplayOptions {
+  LineBy by = LineBy::automatic;
+  double contact_threshold = 0.5;  // N: a sample is in contact when the measured force exceeds it
+  double settle = 1.0;             // s in contact before following, when the log does not say
+};
 
 struct ReplayResult {
   Eigen::MatrixXd tau, w_line, w_damping, w_force, target_point, target_normal;
@@ -55,7 +72,8 @@ struct ReplayResult {
   nlohmann::json summary;
 };
 
-ReplayResult replay(const Log& log, ContactController& c, const CoverLines* lines, LineBy by, double contact_threshold);
+// The summary says which lines were used ("line_by") and, following, from when and why.
+ReplayResult replay(const Log& log, ContactController& c, const CoverLines* lines, const ReplayOptions& o);
 void write_replay(h5::File& f, const Log& log, const ReplayResult& r);
 // /track attribute object_pose: P as a column-major 4 × 4 matrix (read back by read_log).
 void write_object_pose(h5::File& f, const Eigen::Isometry3d& P);

@@ -39,6 +39,9 @@ struct Chain {
 // The chain from `base` to `tip` of a URDF file; errors name the file and the links.
 // The shipped Panda, found relative to the executable (tec/core/paths).
 std::string default_robot();
+// The flange-to-tool offset every command takes when none is given (simulate, replay, tec-bag
+// log): the centre of a sponge 10 cm below the flange, along its z.
+inline constexpr const char* kDefaultToolOffset = "0,0,0.1";
 
 Chain load_urdf(const std::string& path, const std::string& base, const std::string& tip);
 // The same from URDF text (name for errors).

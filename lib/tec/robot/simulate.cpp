@@ -97,7 +97,22 @@ struct Surface {
   }
 };
 
+// The line's direction from the same fit of the surface as the contact's, seen from just above
+// the agent so that the fit's normal keeps the run's side; the first `steps` lines.
+void refit(Surface& surface, CoverLines& lines, Eigen::Index steps) {
+  for (Eigen::Index k = 0; k < steps; ++k) {
+    const Eigen::Vector3d above = (lines.point.row(k) + surface.reach * lines.normal.row(k).normalized()).transpose();
+    Eigen::Vector3d foot, normal;
+    if (surface.locate(above, INFINITY, foot, normal)) lines.normal.row(k) = normal.transpose();
+  }
+}
+
 }  // namespace
+
+void fit_line_normals(CoverLines& lines, const Points& cloud, double reach) {
+  Surface surface(cloud, reach);
+  refit(surface, lines, lines.point.rows());
+}
 
 Eigen::VectorXd inverse_kinematics(const Chain& c, const Eigen::Isometry3d& goal, Eigen::VectorXd q, double* residual) {
   double err = 0;
@@ -269,15 +284,7 @@ class Simulation {
  private:
   enum class Phase { approach, settle, follow };
 
-  // The line's direction from the same fit of the surface as the contact's, seen from just
-  // above the agent so that the fit's normal keeps the run's side.
-  void refit_line_normals() {
-    for (Eigen::Index k = 0; k < steps_; ++k) {  // the steps followed
-      const Eigen::Vector3d above = (lines_.point.row(k) + surface_.reach * lines_.normal.row(k).normalized()).transpose();
-      Eigen::Vector3d foot, normal;
-      if (surface_.locate(above, INFINITY, foot, normal)) lines_.normal.row(k) = normal.transpose();
-    }
-  }
+  void refit_line_normals() { refit(surface_, lines_, steps_); }
 
   // Start: above the first agent position, tool axis into the surface. The line leaves the
   // tool's spin about its axis free, and a 7-joint arm has several postures for one pose: of
@@ -435,6 +442,7 @@ class Simulation {
     Log& L = r.log;
     L.name = "simulation";
     L.t = Eigen::Map<const Eigen::VectorXd>(x.t.data(), T);
+    if (t_follow_ >= 0) L.following_from_s = t_follow_;  // replay aligns the coverage run to it
     L.q.resize(T, N_);
     L.dq.resize(T, N_);
     L.tau_applied.resize(T, N_);

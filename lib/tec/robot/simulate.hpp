@@ -82,6 +82,11 @@ SimResult simulate(const SimArm& arm, const SimWork& work, const SimOptions& o);
 
 void write_simulation(h5::File& f, const SimResult& r);
 
+// The target lines' directions from the surface the sponge touches, as simulate follows them
+// (SimOptions::refit_line_normals): the blended local fit over `reach` at each agent position,
+// seen from just above it. Replay uses it to follow a run as simulate did.
+void fit_line_normals(CoverLines& lines, const Points& cloud, double reach);
+
 // Damped least squares on the tool Jacobian, within joint limits: q with tool pose ≈ goal.
 Eigen::VectorXd inverse_kinematics(const Chain& c, const Eigen::Isometry3d& goal, Eigen::VectorXd q, double* residual = nullptr);
 
