@@ -58,9 +58,14 @@ int main(int argc, char** argv) {
   app.add_option("--degree", o.degree, "Degree of the polynomial fit for the gradient (eq. 41: 3)")
       ->check(tec::cli::within(1, 3))->capture_default_str();
   app.add_option("--dynamics", c.dynamics, "second (acceleration) | first (velocity) order agent")->capture_default_str();
+  app.add_option("--step-rule", c.step_rule,
+                 "limited (no step longer than --v-max) | published (the authors' x + v dt + a dt^2/2: steps up to v-max + a-max/2; "
+                 "the notebook preset's)")
+      ->capture_default_str();
   app.add_option("--drive", c.drive, "unit (a_max along the gradient) | gain (gain x gradient) | heat (unit gradient x u at the nearest point); clipped to a_max")->capture_default_str();
   app.add_option("--gain", o.gain, "--drive gain: acceleration per unit gradient")->check(tec::cli::positive())->capture_default_str();
-  app.add_option("--v-max", c.v_max, "Speed limit per step: metres, spacings (1h), or agent radii (0.4r; default 1h)")->type_name("LENGTH");
+  app.add_option("--v-max", c.v_max, "Speed limit: the longest step, in metres, spacings (1h), or agent radii (0.4r; default 1h); "
+                                     "in m/s it is v-max/dt")->type_name("LENGTH");
   app.add_option("--a-max", c.a_max, "Acceleration limit per step^2: metres, spacings (1h), or agent radii (0.4r; default 1h)")
       ->type_name("LENGTH");
   app.add_option("--dt", o.dt, "Seconds per step")->check(tec::cli::positive())->capture_default_str();

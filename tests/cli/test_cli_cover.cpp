@@ -337,7 +337,7 @@ TEST(CliCover, PrintConfigAndTheSummaryGiveThePresetsValuesSoARunReplays) {
   ASSERT_EQ(cfg.status, 0) << cfg.err;
   // tec 0.1 printed the defaults here (heat spectral, footprint cga) though the preset ran others.
   for (const char* line : {"heat=\"memory\"", "footprint=\"rbf\"", "edge=\"none\"", "gradient=\"published\"", "radius=\"2.5h\"",
-                           "a-max=\"2h\"", "alpha=\"100\""})
+                           "a-max=\"2h\"", "alpha=\"100\"", "step-rule=\"published\""})
     EXPECT_NE(cfg.out.find(std::string("\n") + line + "\n"), std::string::npos) << line << " in\n" << cfg.out;
   std::ofstream(d / "run.toml") << cfg.out;
   std::vector<std::string> first = args;
@@ -353,7 +353,9 @@ TEST(CliCover, PrintConfigAndTheSummaryGiveThePresetsValuesSoARunReplays) {
   std::ofstream(d / "replay.toml") << replay;
   const RunResult rb = run_tool("tec-cover", {in, "--config", d / "replay.toml", "-o", d / "b.h5"});
   ASSERT_EQ(rb.status, 0) << rb.err;
-  EXPECT_EQ(rb.err, "");  // not a word: the recorded values are all in effect
+  // Only the published update's note: the recorded values are all in effect.
+  EXPECT_EQ(rb.err, "tec-cover: warning: " + in + ": --step-rule published (the authors' update x + v dt + a dt^2/2): a step may "
+                    "move up to --v-max + --a-max/2\n");
   std::vector<std::uint64_t> shape;
   EXPECT_EQ(tec::h5::File::open(d / "a.h5").read_flat("/cover/x", shape), tec::h5::File::open(d / "b.h5").read_flat("/cover/x", shape));
 }
@@ -370,4 +372,31 @@ TEST(CliCover, ALengthInMillimetresIsCalledOutBeforeTheRun) {
                                                 "-o", d / "b.h5"});
   ASSERT_EQ(fine.status, 0) << fine.err;
   EXPECT_EQ(fine.err, "");
+}
+
+// Issue 33: tec-eval's speeds are path over time, in m/s, whatever --dt; no step beyond --v-max.
+TEST(CliCover, SpeedsArePathOverTimeAndStepsKeepToVMax) {
+  TempDir d;
+  const std::string in = prepared(d);
+  const RunResult r = run_tool("tec-cover", {in, "--start", "0.04,0,0.05", "--steps", "200", "--v-max", "0.003", "--a-max", "0.003",
+                                             "--dt", "0.5", "-o", d / "c.h5", "-q"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::vector<std::uint64_t> shape;
+  const std::vector<double> p = tec::h5::File::open(d / "c.h5").read_flat("/cover/projected", shape);
+  const Eigen::VectorXd t = tec::h5::File::open(d / "c.h5").read_vector("/cover/t");
+  EXPECT_DOUBLE_EQ(t[199], 199 * 0.5);  // seconds
+  double path = 0, longest = 0;
+  for (std::size_t k = 1; k < 200; ++k) {
+    const double step = std::sqrt(std::pow(p[3 * k] - p[3 * k - 3], 2) + std::pow(p[3 * k + 1] - p[3 * k - 2], 2) +
+                                  std::pow(p[3 * k + 2] - p[3 * k - 1], 2));
+    path += step;
+    longest = std::max(longest, step);
+  }
+  EXPECT_LE(longest, 0.003 * (1 + 1e-9));
+  const RunResult e = run_tool("tec-eval", {d / "c.h5", "--json"});
+  ASSERT_EQ(e.status, 0) << e.err;
+  const json run = json::parse(e.out)["runs"][0];
+  EXPECT_NEAR(run["path_length_m"].get<double>(), path, 1e-12);
+  EXPECT_NEAR(run["mean_speed_m_s"].get<double>(), path / (199 * 0.5), 1e-12);
+  EXPECT_NEAR(run["peak_speed_m_s"].get<double>(), longest / 0.5, 1e-12);
 }

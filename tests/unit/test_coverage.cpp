@@ -674,3 +674,38 @@ TEST(Alpha, AScheduleSwitchesAtItsStep) {
   EXPECT_LT((u50 - u).cwiseAbs().maxCoeff(), 1e-9 * u.cwiseAbs().maxCoeff());
   EXPECT_LT((r.u - u).cwiseAbs().maxCoeff(), 1e-9 * u.cwiseAbs().maxCoeff());
 }
+
+// Issue 33: --v-max limits what a step does. On a closed surface (no edge to put an agent
+// back) every step, from where the agent stood to where it moved, is at most v_max, and it
+// reaches it; the recorded velocity is in m/s (v_max / dt at most). The authors' update moves
+// further (v + ½ a), as they wrote it.
+TEST(Cover, NoStepIsLongerThanVMax) {
+  const Surface s = surface(synth::Shape::sphere, 2000, 40);
+  coverage::Problem pr = s.problem(target::disk(s.cloud.points, Eigen::Vector3d(0, 0, 0.05), 0.02));
+  coverage::Options o;
+  o.radius = 4 * pr.h;
+  o.v_max = o.a_max = 0.5 * pr.h;
+  o.dt = 0.5;
+  o.steps = 300;
+  const auto longest = [&](coverage::StepRule rule, double* fastest) {
+    coverage::Options oo = o;
+    oo.step_rule = rule;
+    std::vector<coverage::AgentState> states;
+    coverage::run_coverage(pr, {Eigen::Vector3d(0, 0, -0.05)}, oo, [&](const coverage::StepRecord& r) { states.push_back((*r.agents)[0]); });
+    double step = 0;
+    *fastest = 0;
+    for (std::size_t t = 1; t < states.size(); ++t) {
+      step = std::max(step, (states[t].x - states[t - 1].projected).norm());
+      *fastest = std::max(*fastest, states[t].v.norm());
+    }
+    return step;
+  };
+  double fastest = 0;
+  const double limited = longest(coverage::StepRule::limited, &fastest);
+  EXPECT_LE(limited, o.v_max * (1 + 1e-12));
+  EXPECT_GT(limited, 0.95 * o.v_max);
+  EXPECT_LE(fastest, o.v_max / o.dt * (1 + 1e-12));
+  o.dt = 1;  // the published update scales its steps by dt: at 1 s they overshoot by up to a_max/2
+  double published_fastest = 0;
+  EXPECT_GT(longest(coverage::StepRule::published, &published_fastest), 1.01 * o.v_max);
+}

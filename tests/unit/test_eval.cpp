@@ -57,8 +57,8 @@ TEST(Eval, MetricsOfAHandComputedCase) {
   EXPECT_EQ(m.series.values.count("dirt"), 0u);  // no dirt model
   EXPECT_DOUBLE_EQ(m.scalars.at("path_length_m"), 0);
   EXPECT_DOUBLE_EQ(m.scalars.at("time_on_target_s"), 6);  // 3 steps × dt 2 s on a target point
-  EXPECT_DOUBLE_EQ(m.scalars.at("peak_speed_m_s"), 0.002 / 2);
-  EXPECT_DOUBLE_EQ(m.scalars.at("mean_speed_m_s"), 0.001 / 2);
+  EXPECT_DOUBLE_EQ(m.scalars.at("peak_speed_m_s"), 0);  // it never moves (whatever its stored velocity says)
+  EXPECT_DOUBLE_EQ(m.scalars.at("mean_speed_m_s"), 0);
   EXPECT_DOUBLE_EQ(m.scalars.at("time_to_goal_s"), 0);  // ε = 0.404 ≤ 0.5 from the first step
 }
 
@@ -279,6 +279,10 @@ TEST(Eval, EpsilonOfAMovingAgentMatchesABruteForceCount) {
   }
   // The walk passes the points of the target in turn: the metric is not constant.
   EXPECT_GT(m.series.values.at("epsilon")[0] - m.series.values.at("epsilon")[5], 0.05);
+  // Speeds are path over time: 5 steps of 13.7 mm, dt 2 s.
+  EXPECT_NEAR(m.scalars.at("path_length_m"), 5 * 0.0137, 1e-12);
+  EXPECT_NEAR(m.scalars.at("mean_speed_m_s"), 0.0137 / 2, 1e-12);
+  EXPECT_NEAR(m.scalars.at("peak_speed_m_s"), 0.0137 / 2, 1e-12);
 }
 
 TEST(Eval, SpectralMetricIsTheSobolevNormOfCoverageMinusTarget) {

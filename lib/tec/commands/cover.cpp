@@ -93,6 +93,7 @@ std::vector<std::string> apply_preset(CoverCommand& c, const std::function<bool(
     set("--tangent", c.tangent, "published");
     set("--footprint", c.footprint, "rbf");
     set("--drive", c.drive, "unit");
+    set("--step-rule", c.step_rule, "published");
     if (!given("--modes")) c.o.modes = 200;
     if (!given("--steps")) c.o.steps = 500;
     // Their lengths in voxels (2.5 voxels, 1 voxel/step, 2 voxels/step²); the voxel is h unless given.
@@ -114,6 +115,9 @@ std::vector<std::string> apply_preset(CoverCommand& c, const std::function<bool(
   o.gradient = Gradient(choose(c.gradient, "--gradient", {"agent", "nearest-unit", "published"}));
   o.tangent = Tangent(choose(c.tangent, "--tangent", {"cga", "published"}));
   o.second_order = choose(c.dynamics, "--dynamics", {"second", "first"}) == 0;
+  o.step_rule = StepRule(choose(c.step_rule, "--step-rule", {"limited", "published"}));
+  if (o.step_rule == StepRule::published && o.second_order)
+    warnings.push_back("--step-rule published (the authors' update x + v dt + a dt^2/2): a step may move up to --v-max + --a-max/2");
   o.drive = Drive(choose(c.drive, "--drive", {"unit", "gain", "heat"}));
   o.alpha = parse_alpha(c.alpha);
   o.incremental = !c.naive;
@@ -134,6 +138,7 @@ nlohmann::json effective_parameters(CoverCommand& c, const std::function<bool(co
   return {{"preset", c.preset}, {"controller", c.controller}, {"edge", c.edge},        {"heat", c.heat},
           {"footprint", c.footprint}, {"gradient", c.gradient}, {"tangent", c.tangent}, {"dynamics", c.dynamics},
           {"drive", c.drive},         {"alpha", c.alpha},       {"kappa", c.o.auto_kappa}, {"modes", c.o.modes},
+          {"step-rule", c.step_rule},
           {"steps", c.o.steps},       {"degree", c.o.degree},   {"radius", c.radius},    {"v-max", c.v_max},
           {"a-max", c.a_max}};
 }
@@ -177,6 +182,7 @@ nlohmann::json settings_json(const CoverCommand& c, const Problem& pr, const Res
                       {"degree", o.degree},
                       {"dynamics", c.dynamics},
                       {"drive", c.drive},
+                      {"step_rule", c.step_rule},
                       {"alpha", c.alpha},
                       {"alpha_at_start", alpha0},
                       {"tau_at_start", alpha0 * pr.h * pr.h},
@@ -337,7 +343,8 @@ void run_cover_command(CoverCommand& c, RunContext& ctx, const std::function<boo
   Progress progress = ctx.progress();
   progress.stage("steps", std::uint64_t(o.steps));
   check_output_room(c.output, expected_output_bytes(o.steps, starts.size(), std::size_t(pr.p.size()), c.snapshot_every));
-  CoverWriter writer(derived.file(), starts.size(), std::size_t(pr.p.size()), c.snapshot_every > 0, o.controller == Controller::multiscale);
+  CoverWriter writer(derived.file(), starts.size(), std::size_t(pr.p.size()), c.snapshot_every > 0, o.controller == Controller::multiscale,
+                     o.dt);
   double eps0 = -1;
   const Result r = with_file(name, [&] {
     return run_coverage(

@@ -20,7 +20,7 @@ struct CoverCommand {
   std::string input, output, target_file, starts_file, start_index = "0", ply, tag;
   std::string preset = "default", controller = "multiscale", edge = "slide";
   std::string footprint = "cga", heat = "spectral", gradient = "agent", tangent = "cga", dynamics = "second", drive = "unit",
-              alpha = "auto";
+              alpha = "auto", step_rule = "limited";
   std::vector<std::string> start;
   // Lengths as given: metres ("0.0075"), mean spacings ("4h"), agent radii ("0.4r", limits only).
   std::string radius, v_max, a_max;

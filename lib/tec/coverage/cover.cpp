@@ -265,21 +265,45 @@ Eigen::Vector3d along_edge(const Eigen::Vector3d& pull, const AgentState& a, boo
 void move(AgentState& a, const Eigen::Vector3d& grad, double u_nearest, const Options& o, double v_max, double a_max) {
   const double len = grad.norm();
   Eigen::Vector3d dir = len > 0 ? Eigen::Vector3d(grad / len) : Eigen::Vector3d::Zero();
+  const auto limit = [](Eigen::Vector3d& v, double max) {
+    if (v.norm() > max) v *= max / v.norm();
+  };
+  if (o.step_rule == StepRule::published) {  // the authors' update, as they wrote it
+    if (o.second_order) {
+      Eigen::Vector3d acc = o.drive == Drive::unit   ? Eigen::Vector3d(a_max * dir)
+                            : o.drive == Drive::heat ? Eigen::Vector3d(u_nearest * dir)
+                                                     : Eigen::Vector3d(o.gain * grad);
+      limit(acc, a_max);
+      a.x = a.projected + o.dt * a.v + 0.5 * o.dt * o.dt * acc;
+      a.v += o.dt * acc;
+    } else {
+      a.v = o.drive == Drive::unit   ? Eigen::Vector3d(v_max * dir)
+            : o.drive == Drive::heat ? Eigen::Vector3d(u_nearest * dir)
+                                     : Eigen::Vector3d(o.gain * grad);
+      limit(a.v, v_max);
+      a.x = a.projected + o.dt * a.v;
+    }
+    limit(a.v, v_max);
+    return;
+  }
+  // Per step: velocity v (m/step), acceleration (m/step²); the step itself no longer than v_max.
   if (o.second_order) {
     Eigen::Vector3d acc = o.drive == Drive::unit   ? Eigen::Vector3d(a_max * dir)
                           : o.drive == Drive::heat ? Eigen::Vector3d(u_nearest * dir)
                                                    : Eigen::Vector3d(o.gain * grad);
-    if (acc.norm() > a_max) acc *= a_max / acc.norm();
-    a.x = a.projected + o.dt * a.v + 0.5 * o.dt * o.dt * acc;
-    a.v += o.dt * acc;
+    limit(acc, a_max);
+    Eigen::Vector3d step = a.v + 0.5 * acc;
+    limit(step, v_max);
+    a.x = a.projected + step;
+    a.v += acc;
   } else {
     a.v = o.drive == Drive::unit   ? Eigen::Vector3d(v_max * dir)
           : o.drive == Drive::heat ? Eigen::Vector3d(u_nearest * dir)
                                    : Eigen::Vector3d(o.gain * grad);
-    if (a.v.norm() > v_max) a.v *= v_max / a.v.norm();
-    a.x = a.projected + o.dt * a.v;
+    limit(a.v, v_max);
+    a.x = a.projected + a.v;
   }
-  if (a.v.norm() > v_max) a.v *= v_max / a.v.norm();
+  limit(a.v, v_max);
 }
 
 // The stall watch of one agent: no progress over a window — it moved less than `distance`
@@ -356,7 +380,7 @@ class Loop {
              const std::function<void(long, const Eigen::VectorXd&, const Eigen::VectorXd&)>& on_snapshot, long snapshot_every) {
     for (long t = 0; t < o_.steps; ++t) {
       for (Agent& a : agents_) {
-        if (t > 0) locate(a, t);
+        if (t > 0) locate(a, t), keep_to_speed(a, t);
         keep_on_surface(a, t);
         cover(a);
       }
@@ -415,6 +439,19 @@ class Loop {
     neighbours(*tree_, a.state.x, radius_, o_.min_neighbors, a.local, scratch_, d2_, published_);
     if (published_) locate_published(P_, a.local, o_.min_neighbors, a.state, a.fit);
     else ::tec::coverage::locate(P_, pr_.normals, a.local, radius_, a.state, t == 0, a.fit);
+  }
+
+  // speed: onto the surface's fit a step can come out a little longer than the move (the fit
+  // turns under it): shortened and located again until no step is longer than v_max.
+  void keep_to_speed(Agent& a, long t) {
+    if (o_.step_rule == StepRule::published) return;  // the authors' loop has no such rule
+    for (int pass = 0; pass < 3; ++pass) {
+      const double len = (a.state.projected - a.from).norm();
+      if (!(len > v_max_)) return;
+      // Aimed a millionth inside the limit: the fit moves under the shortened step too.
+      a.state.x = a.from + (a.state.x - a.from) * (v_max_ * (1 - 1e-6) / len);
+      locate(a, t);
+    }
   }
 
   // edge: at an open edge the agent is put back onto the captured surface (a few passes: at a
@@ -506,7 +543,12 @@ class Loop {
   // record: the step for whoever streams it, and a snapshot of c and u every so often.
   void record(long t, double eps, const std::function<void(const StepRecord&)>& on_step,
               const std::function<void(long, const Eigen::VectorXd&, const Eigen::VectorXd&)>& on_snapshot, long every) {
-    for (std::size_t i = 0; i < agents_.size(); ++i) states_[i] = agents_[i].state;
+    // Velocities in m/s (the published update's are already).
+    const double per_second = o_.step_rule == StepRule::published ? 1.0 : 1.0 / o_.dt;
+    for (std::size_t i = 0; i < agents_.size(); ++i) {
+      states_[i] = agents_[i].state;
+      states_[i].v *= per_second;
+    }
     if (on_step) on_step(StepRecord{t, eps, &states_});
     if (on_snapshot && every > 0 && t % every == 0) on_snapshot(t, field_->coverage_vector(), potential());
     res_.steps = t + 1;

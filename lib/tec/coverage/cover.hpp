@@ -48,6 +48,11 @@ enum class Controller { diffusion, smc, greedy, random, multiscale };
 // so it moves along the edge; stop — put back without its outward velocity only (tec 0.1:
 // an agent pulled across the edge is held there); none — no rule (the published code).
 enum class Edge { slide, stop, none };
+// How an agent moves in a step: limited — by its velocity and half its acceleration, the
+// displacement then no longer than v_max (a speed limit on what it does, in m per step);
+// published — the authors' loop, x + v dt + ½ a dt² with only v limited, so a step reaches
+// v_max + ½ a_max (the notebook preset's, kept as they wrote it).
+enum class StepRule { limited, published };
 
 struct AlphaStep {
   long from_step = 0;
@@ -67,6 +72,7 @@ struct Options {
   Tangent tangent = Tangent::cga;
   int degree = 3;           // of the polynomial the gradient comes from (eq. 41: 3)
   bool second_order = true;
+  StepRule step_rule = StepRule::limited;
   Drive drive = Drive::unit;
   Controller controller = Controller::multiscale;
   Edge edge = Edge::slide;
@@ -87,7 +93,7 @@ struct Options {
   std::uint64_t seed = 1;  // random: the walk's seed
   double gain = 1;
   double v_max = 0, a_max = 0;  // m/step, m/step²; 0: h per step (per step²)
-  double dt = 1;
+  double dt = 1;                // s per step: what step counts become in time (/cover/t, speeds)
   long steps = 1000;
   double until_epsilon = 0;  // stop when ε_t ≤ this (0: never)
   bool incremental = true;
@@ -110,7 +116,9 @@ struct Problem {
 };
 
 struct AgentState {
-  Eigen::Vector3d x, v = Eigen::Vector3d::Zero();  // position (after the move), velocity
+  // Position (after the move) and velocity (m per step; StepRule::published: m/s, its update's
+  // own); a StepRecord shows the velocity in m/s.
+  Eigen::Vector3d x, v = Eigen::Vector3d::Zero();
   Eigen::Vector3d projected, normal;              // P'_a and the surface normal there
   double fit_radius = 0;                          // +inf for a plane
   int neighbors = 0;

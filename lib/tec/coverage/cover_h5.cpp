@@ -42,9 +42,10 @@ std::unique_ptr<Loaded> load_problem(const h5::File& f, const h5::File* target, 
   return L;
 }
 
-CoverWriter::CoverWriter(h5::File& f, std::size_t agents, std::size_t points, bool snapshots, bool levels)
+CoverWriter::CoverWriter(h5::File& f, std::size_t agents, std::size_t points, bool snapshots, bool levels, double dt)
     : f_(f),
       agents_(agents),
+      dt_(dt),
       t_(f, "/cover/t", {}),
       x_(f, "/cover/x", {agents, 3}),
       v_(f, "/cover/v", {agents, 3}),
@@ -67,7 +68,7 @@ CoverWriter::CoverWriter(h5::File& f, std::size_t agents, std::size_t points, bo
 }
 
 void CoverWriter::step(const StepRecord& r, double epsilon0) {
-  const double t = double(r.t);
+  const double t = double(r.t) * dt_;  // seconds
   t_.append(&t);
   const auto put = [&](h5::Series& s, auto get) {
     for (std::size_t a = 0; a < agents_; ++a) {
@@ -96,7 +97,7 @@ void CoverWriter::step(const StepRecord& r, double epsilon0) {
 }
 
 void CoverWriter::snapshot(long t, const Eigen::VectorXd& c, const Eigen::VectorXd& u) {
-  const double tt = double(t);
+  const double tt = double(t) * dt_;  // seconds
   snap_t_->append(&tt);
   snap_c_->append(c.data());
   snap_u_->append(u.data());

@@ -25,7 +25,8 @@ class CoverWriter {
  public:
   // `levels`: also /cover/scale and /cover/goal, the multiscale level that steered each agent's
   // move to its position and the region it was travelling to (−1: none).
-  CoverWriter(h5::File& f, std::size_t agents, std::size_t points, bool snapshots, bool levels = false);
+  // `dt`: seconds per step, what /cover/t and /cover/snapshots/t hold (step × dt).
+  CoverWriter(h5::File& f, std::size_t agents, std::size_t points, bool snapshots, bool levels = false, double dt = 1);
   void step(const StepRecord& r, double epsilon0);
   void snapshot(long t, const Eigen::VectorXd& c, const Eigen::VectorXd& u);
   // Final fields and attributes; flushes every series.
@@ -34,6 +35,7 @@ class CoverWriter {
  private:
   h5::File& f_;
   std::size_t agents_;
+  double dt_ = 1;
   h5::Series t_, x_, v_, projected_, normal_, radius_, edge_, eps_, eps_norm_;
   std::unique_ptr<h5::Series> snap_t_, snap_c_, snap_u_, level_, goal_;
   std::vector<double> row_;

@@ -91,14 +91,16 @@ class Replay {
     for (const auto& q : near_) judge_.add(q.first, 1.0);
   }
 
-  // Path, speed, time on target, from the projected points and velocities.
+  // Path, speed, time on target, from the projected points: a speed is a step's length over
+  // its time (the stored velocities' units have varied between versions; the path has not).
   void move(long t, std::size_t a) {
     const std::size_t A = r_.agents;
     const Eigen::Vector3d& P = r_.projected[std::size_t(t) * A + a];
-    if (t > 0) path_ += (P - r_.projected[std::size_t(t - 1) * A + a]).norm();
-    const double speed = r_.v[std::size_t(t) * A + a].norm() / r_.dt();
-    peak_ = std::max(peak_, speed);
-    speed_sum_ += speed;
+    if (t > 0) {
+      const double step = (P - r_.projected[std::size_t(t - 1) * A + a]).norm();
+      path_ += step;
+      peak_ = std::max(peak_, step / r_.dt());
+    }
     tree_.knn(P, 1, idx_, d2_);
     if (r_.p[idx_[0]] > 0) on_target_steps_ += 1;
   }
@@ -141,7 +143,8 @@ class Replay {
     m.scalars["time_on_target_s"] = on_target_steps_ * r_.dt();
     m.scalars["on_target_share"] = on_target_steps_ / agent_steps;
     m.scalars["peak_speed_m_s"] = peak_;
-    m.scalars["mean_speed_m_s"] = speed_sum_ / agent_steps;
+    // path / time: each agent's path over the run's T − 1 steps of dt, on average.
+    m.scalars["mean_speed_m_s"] = T > 1 ? path_ / (double(r_.agents) * double(T - 1) * r_.dt()) : 0.0;
     m.scalars["steps"] = double(T);
     // Held in place by an open edge (tec-cover's /cover/edge = 2), as a share of agent-steps;
     // files without the series: the count tec-cover stored, if any.
@@ -171,7 +174,7 @@ class Replay {
   Eigen::Index target_points_ = 0, covered_points_ = 0;
   bool spectral_ = false;
   Eigen::VectorXd weights_, mc_, pk_;
-  double on_target_steps_ = 0, peak_ = 0, speed_sum_ = 0, path_ = 0;
+  double on_target_steps_ = 0, peak_ = 0, path_ = 0;
   std::vector<std::pair<std::uint32_t, double>> near_;
   std::vector<std::uint32_t> idx_;
   std::vector<double> d2_;
