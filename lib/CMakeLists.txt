@@ -91,10 +91,11 @@ tec_floor(coverage SOURCES tec/coverage/tangent_sphere.cpp tec/coverage/poly.cpp
 # robot: URDF arms, the CGA contact controller, replay and simulation.
 tec_floor(robot SOURCES tec/robot/robot.cpp tec/robot/controller.cpp tec/robot/replay.cpp tec/robot/simulate.cpp
           FLOORS cga coverage target geometry io PRIVATE tec_urdfdom tec_kdl)
-# eval: metrics of runs recomputed from their trajectories, statistics, tables, summaries.
+# eval: metrics of runs recomputed from their trajectories (and of what an arm's log achieved),
+# statistics, tables, summaries.
 tec_floor(eval SOURCES tec/eval/run.cpp tec/eval/metrics.cpp tec/eval/aggregate.cpp tec/eval/track.cpp
-          tec/eval/collect.cpp tec/eval/table.cpp
-          FLOORS coverage target geometry io)
+          tec/eval/achieved.cpp tec/eval/collect.cpp tec/eval/table.cpp
+          FLOORS robot coverage target geometry io)
 # plot: figures with Cairo (the toolkit, and each figure beside it).
 tec_floor(plot SOURCES tec/plot/style.cpp tec/plot/canvas.cpp tec/plot/text.cpp tec/plot/ticks.cpp tec/plot/series.cpp
           tec/plot/frame.cpp tec/plot/legend.cpp tec/plot/metric_figure.cpp tec/plot/box_figure.cpp

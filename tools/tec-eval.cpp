@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
   app.add_option("--box", c.box, "Box plot of the final metric per value of --box-by (.png, .pdf or .svg)")->type_name("FILE");
   app.add_option("--box-by", c.box_by, "The parameter of --box's x axis (n_M, alpha, ...)")->capture_default_str();
   app.add_option("--render", c.render, "The cloud coloured by --color-by with the path of --run (.png, .pdf or .svg)")->type_name("FILE");
-  app.add_option("--color-by", c.color_by, "p (target) | c (coverage) | u (potential) | dirt (remaining)")->capture_default_str();
+  app.add_option("--color-by", c.color_by, "p (target) | c (coverage) | u (potential) | dirt (remaining) | arm (what --track's arm achieved)")->capture_default_str();
   app.add_option("--run", c.run_index, "Which run --render draws (0 = the first)")->check(tec::cli::non_negative())->capture_default_str();
   app.add_option("--view", c.view, "--render: looking along DX,DY,DZ, or from AZIMUTH,ELEVATION in degrees (+z up; default: along the least spread)")
       ->type_name("DX,DY,DZ|AZ,EL");
@@ -42,8 +42,12 @@ int main(int argc, char** argv) {
       ->type_name("W,H[UNIT]");
   app.add_option("--font-size", c.font_pt, "Text size of the figures (pt)")->capture_default_str();
   app.add_option("--dpi", c.dpi, "Pixels per inch of PNG figures")->capture_default_str();
-  app.add_option("--track", c.track, "A tec-track simulate log of the first run: force, contact, and the sponge's actual coverage")
+  app.add_option("--track", c.track, "The arm's log of the first run (tec-track simulate, or a robot's from tec-bag log): the coverage it "
+                 "achieved against the plan at the step it reached; a simulated log's force and contact too")
       ->type_name("LOG.h5");
+  app.add_option("--dose", c.dose, "--track: what a contact gives the points under it: time | force (force x time) | preston "
+                                   "(pressure x speed x time, Preston's removal)")
+      ->capture_default_str();
   app.add_option("--track-plot", c.track_plot, "--track: the normal contact force against f_d over time (.png, .pdf or .svg)")->type_name("FILE");
   app.add_option("--track-axis-plot", c.track_axis_plot, "--track: the tool axis's angle to the surface normal over time")->type_name("FILE");
   app.add_option("--track-distance-plot", c.track_distance_plot, "--track: the contact's distance to the agent over time")->type_name("FILE");

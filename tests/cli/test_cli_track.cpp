@@ -116,8 +116,8 @@ TEST(CliTrack, SimulatesAndItsLogReplaysToTheSameTorques) {
   const json e = json::parse(ev.out)["track"];
   EXPECT_EQ(e["loss_of_contact_episodes"], 0);
   EXPECT_GT(e["time_in_contact_s"].get<double>(), 8);
-  EXPECT_GT(e["actual_coverage"]["epsilon_p"].get<double>(), 0);
-  EXPECT_LT(e["actual_coverage"]["epsilon_p"].get<double>(), 1);
+  EXPECT_GT(e["achieved"]["epsilon_p"].get<double>(), 0);
+  EXPECT_LT(e["achieved"]["epsilon_p"].get<double>(), 1);
   // The shares agree with the simulator's own (same samples, same normals).
   for (const char* k : {"force_within_15_percent", "axis_within_3_degrees"})
     EXPECT_NEAR(e[k].get<double>(), j[k].get<double>(), 2e-3) << k;
@@ -412,4 +412,57 @@ TEST(CliTrack, SimulateThenReplayAgreeByDefault) {
   EXPECT_NE(lost["warnings"][1].get<std::string>().find("torques are at their limits"), std::string::npos);
   EXPECT_NE(lost["warnings"][2].get<std::string>().find("no --object-pose and none in the log"), std::string::npos);
   EXPECT_NE(err.find("tec-track: warning: " + d / "nopose.h5" + ": no --object-pose"), std::string::npos) << err;
+}
+
+// Issue 33: the coverage the arm achieved, from its log: the tool point by forward kinematics,
+// in contact while it presses. On a simulated run it is the plan's at the step the arm reached
+// (not the run's last step); where the log loses contact it falls short of the plan, there; a
+// log without the simulator's true contact (as tec-bag writes one) gives it too.
+TEST(CliTrack, TheCoverageTheArmAchievedIsThePlansAndFallsWhereContactWasLost) {
+  TempDir d;
+  ASSERT_EQ(cylinder_run(d.path().string(), 60), d / "c.h5");
+  ASSERT_EQ(track({"simulate", "--cover", d / "c.h5", "--steps", "40", "-o", d / "sim.h5"}).status, 0);
+  const auto achieved = [&](const std::string& log) {
+    const RunResult r = run_tool("tec-eval", {d / "c.h5", "--track", log, "--dose", "time", "--json"});
+    EXPECT_EQ(r.status, 0) << r.err;
+    return r.status == 0 ? json::parse(r.out)["track"]["achieved"] : json::object();
+  };
+  const json good = achieved(d / "sim.h5");
+  EXPECT_GE(good["plan_step"].get<long>(), 37);  // the 40 steps simulated, not the run's 60
+  EXPECT_LE(good["plan_step"].get<long>(), 39);
+  EXPECT_NEAR(good["epsilon_p"].get<double>(), good["plan_epsilon_p"].get<double>(), 0.02) << good.dump();
+  EXPECT_LT(good["total_variation_to_plan"].get<double>(), 0.15) << good.dump();
+  // Contact lost for steps 15 to 25 of the following (the sensor reads nothing there).
+  std::filesystem::copy_file(d / "sim.h5", d / "lost.h5");
+  double follow = 0;
+  {
+    tec::h5::File f = tec::h5::File::open(d / "lost.h5", true);
+    follow = f.attr("/track", "following_from_s").get<double>();
+    const Eigen::VectorXd t = f.read_vector("/track/t");
+    tec::h5::RowMatrixXd w = f.read_matrix("/track/wrench_measured");
+    for (Eigen::Index s = 0; s < t.size(); ++s)
+      if (t[s] >= follow + 15 && t[s] < follow + 25) w.row(s).setZero();
+    f.remove("/track/wrench_measured");
+    f.write_matrix("/track/wrench_measured", w);
+    f.remove("/track/contact_force");  // as a recorded log: no true contact, only what the sensor read
+  }
+  const json lost = achieved(d / "lost.h5");
+  EXPECT_NEAR(lost["time_in_contact_s"].get<double>(), good["time_in_contact_s"].get<double>() - 10, 0.1);
+  EXPECT_GT(lost["total_variation_to_plan"].get<double>(), good["total_variation_to_plan"].get<double>()) << lost.dump();
+  // Where the arm fell shortest of the plan lies on the stretch it missed (within r_a of the
+  // agent's positions there; the path comes back near it, so the arm has some there), and by
+  // more than the arm with contact fell short anywhere.
+  std::vector<std::uint64_t> shape;
+  const std::vector<double> x = tec::h5::File::open(d / "c.h5").read_flat("/cover/projected", shape);
+  const auto off_missed = [&](const json& at) {
+    double nearest = 1;
+    for (std::size_t k = 15; k < 25; ++k)
+      nearest = std::min(nearest, std::hypot(std::hypot(x[3 * k] - at[0].get<double>(), x[3 * k + 1] - at[1].get<double>()),
+                                             x[3 * k + 2] - at[2].get<double>()));
+    return nearest;
+  };
+  EXPECT_LT(off_missed(lost["shortest"]["at"]), 0.0075) << lost.dump();
+  EXPECT_LT(lost["shortest"]["arm"].get<double>(), 0.5 * lost["shortest"]["plan"].get<double>()) << lost.dump();
+  const auto shortfall = [](const json& a) { return a["shortest"]["plan"].get<double>() - a["shortest"]["arm"].get<double>(); };
+  EXPECT_GT(shortfall(lost), shortfall(good)) << good.dump();
 }

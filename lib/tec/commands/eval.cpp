@@ -8,7 +8,9 @@
 #include "tec/commands/context.hpp"
 #include "tec/core/error.hpp"
 #include "tec/core/strings.hpp"
+#include "tec/eval/achieved.hpp"
 #include "tec/eval/aggregate.hpp"
+#include "tec/io/h5.hpp"
 #include "tec/io/output_set.hpp"
 #include "tec/plot/figures.hpp"
 #include "tec/eval/table.hpp"
@@ -51,8 +53,10 @@ void check(EvalCommand& cmd) {
   if (std::find(names.begin(), names.end(), cmd.metric) == names.end())
     fail(Exit::usage, "", "unknown --metric '" + cmd.metric + "'");
   if (!cmd.box.empty() && cmd.box_by.empty()) fail(Exit::usage, "", "--box needs --box-by (e.g. n_M or alpha)");
-  if (cmd.color_by != "p" && cmd.color_by != "c" && cmd.color_by != "u" && cmd.color_by != "dirt")
-    fail(Exit::usage, "", "--color-by must be p, c, u or dirt");
+  if (cmd.color_by != "p" && cmd.color_by != "c" && cmd.color_by != "u" && cmd.color_by != "dirt" && cmd.color_by != "arm")
+    fail(Exit::usage, "", "--color-by must be p, c, u, dirt or arm");
+  if (cmd.color_by == "arm" && cmd.track.empty()) fail(Exit::usage, "", "--color-by arm (what the arm achieved) needs --track LOG.h5");
+  parse_dose(cmd.dose);
   cmd.mo.spectral = cmd.metric == "spectral";
   cmd.mo.goal = cmd.goal > 0 ? cmd.goal : cmd.epsilon_goal;
   cmd.mo.goal_metric = cmd.goal > 0 ? cmd.metric : "epsilon";
@@ -148,7 +152,8 @@ nlohmann::json box_figure(const EvalCommand& cmd, const Evaluation& e, const Fig
 }
 
 // --render: the surface of run --run coloured by --color-by, its path over it.
-nlohmann::json render_figure(const EvalCommand& cmd, const Evaluation& e, const FigureStyle& fig, io::OutputSet& outputs) {
+nlohmann::json render_figure(const EvalCommand& cmd, const Evaluation& e, const FigureStyle& fig, io::OutputSet& outputs,
+                             const Eigen::VectorXd* arm) {
   if (std::size_t(cmd.run_index) >= e.runs.size())
     fail(Exit::usage, "", "--run " + std::to_string(cmd.run_index) + ": there are " + std::to_string(e.runs.size()) + " runs");
   const Run& r = e.runs[std::size_t(cmd.run_index)];
@@ -160,8 +165,10 @@ nlohmann::json render_figure(const EvalCommand& cmd, const Evaluation& e, const 
     opt.up = {v[0], v[1], v[2]};
   }
   opt.colormap = !cmd.cmap.empty() ? cmd.cmap : (cmd.color_by == "p" || cmd.color_by == "dirt") ? "grey-red" : "viridis";
-  const Eigen::VectorXd& value = cmd.color_by == "p" ? r.p : cmd.color_by == "c" ? r.c : cmd.color_by == "u" ? r.u : r.remaining;
-  opt.label = cmd.color_by == "p" ? "target p" : cmd.color_by == "c" ? "coverage c" : cmd.color_by == "u" ? "potential u" : "dirt left";
+  const Eigen::VectorXd& value = cmd.color_by == "p" ? r.p : cmd.color_by == "c" ? r.c : cmd.color_by == "u" ? r.u
+                                 : cmd.color_by == "arm" ? *arm : r.remaining;
+  opt.label = cmd.color_by == "p" ? "target p" : cmd.color_by == "c" ? "coverage c" : cmd.color_by == "u" ? "potential u"
+              : cmd.color_by == "arm" ? "coverage the arm achieved" : "dirt left";
   opt.style = fig;
   opt.title = cmd.title.empty() ? r.path.substr(r.path.find_last_of('/') + 1) : cmd.title;
   std::vector<Eigen::Vector3d> path;
@@ -171,16 +178,26 @@ nlohmann::json render_figure(const EvalCommand& cmd, const Evaluation& e, const 
           {"up", {used.up[0], used.up[1], used.up[2]}}, {"colormap", used.colormap}, {"splat", used.splat}};
 }
 
-// --track: the arm's log against the first run (force, axis, contact distance, the coverage
-// the sponge achieved), and its plots.
-nlohmann::json track_report(const EvalCommand& cmd, const Evaluation& e, const FigureStyle& fig, io::OutputSet& outputs) {
+// --track: the arm's log against the first run: the coverage it achieved against the plan at
+// the step it reached (any log with an object pose); for a simulated log also the contact
+// force, tool axis and contact distance, and their plots.
+nlohmann::json track_report(const EvalCommand& cmd, const Evaluation& e, const FigureStyle& fig, io::OutputSet& outputs,
+                            Achieved& achieved) {
   const Run& run = e.runs.front();
+  AchievedOptions ao;
+  ao.dose = parse_dose(cmd.dose);
+  achieved = achieved_coverage(cmd.track, run, ao);
+  nlohmann::json info = {{"file", cmd.track}};
+  info["achieved"] = achieved.to_json(run);
+  info["achieved"]["dose"] = cmd.dose;
+  const bool simulated = h5::File::open(cmd.track).has("/track/contact_force");
+  if (!simulated) {
+    if (!cmd.track_plot.empty() || !cmd.track_axis_plot.empty() || !cmd.track_distance_plot.empty())
+      fail(Exit::usage, cmd.track, "--track-plot, --track-axis-plot and --track-distance-plot need a simulated log (its true contact)");
+    return info;
+  }
   const TrackSeries ts = evaluate_track(cmd.track, run.radius());
-  const ActualCoverage ac = actual_coverage(ts, run, run.radius());
-  nlohmann::json info = ts.summary;
-  info["file"] = cmd.track;
-  info["actual_coverage"] = {{"epsilon_p", ac.epsilon_p}, {"virtual_epsilon_p", ac.virtual_epsilon_p},
-                             {"total_variation_to_virtual", ac.difference}};
+  for (const auto& [k, v] : ts.summary.items()) info[k] = v;
   // One quantity over the log's time against its bound (a flat line; none when NaN).
   const double sample_dt = ts.t.size() > 1 ? ts.t[1] - ts.t[0] : 1.0;
   const Eigen::VectorXd none = Eigen::VectorXd::Zero(ts.t.size());
@@ -249,8 +266,9 @@ void run_eval_command(EvalCommand& cmd, RunContext& ctx) {
   if (!cmd.plot.empty()) figures["plot"] = metric_figure(cmd, e, fig, outputs);
   if (!cmd.box.empty()) figures["box"] = box_figure(cmd, e, fig, outputs);
   nlohmann::json render_info, track_info;
-  if (!cmd.render.empty()) render_info = render_figure(cmd, e, render_fig, outputs);
-  if (!cmd.track.empty()) track_info = track_report(cmd, e, fig, outputs);
+  Achieved achieved;
+  if (!cmd.track.empty()) track_info = track_report(cmd, e, fig, outputs, achieved);
+  if (!cmd.render.empty()) render_info = render_figure(cmd, e, render_fig, outputs, &achieved.arm);
   ctx.mark("output");
   auto& s = ctx.summary();
   if (!track_info.is_null()) s["track"] = track_info;

@@ -24,8 +24,8 @@ struct EvalCommand {
   // Figures: --size, --font-size, --dpi
   std::string fig_size;
   double font_pt = 8, dpi = 300;
-  // --track LOG.h5 and its plots
-  std::string track, track_plot, track_axis_plot, track_distance_plot;
+  // --track LOG.h5 and its plots; what the arm achieved (--dose)
+  std::string track, track_plot, track_axis_plot, track_distance_plot, dose = "force";
 };
 
 void run_eval_command(EvalCommand& cmd, RunContext& ctx);

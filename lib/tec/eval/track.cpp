@@ -97,28 +97,4 @@ Eigen::Isometry3d log_to_cloud(const h5::File& f) {
   return P.inverse();
 }
 
-ActualCoverage actual_coverage(const TrackSeries& s, const Run& run, double radius) {
-  if (!s.to_cloud) fail(Exit::data, s.path, "no object_pose: not a tec-track simulate log");
-  const Eigen::Isometry3d& back = *s.to_cloud;
-  const Eigen::VectorXd& t = s.t;
-  const h5::RowMatrixXd &F = s.contact_force, &C = s.contact_point;
-  const KdTree tree(run.points);
-  std::vector<std::pair<std::uint32_t, double>> near;
-  ActualCoverage a;
-  a.c = Eigen::VectorXd::Zero(run.points.rows());
-  for (Eigen::Index i = 1; i < t.size(); ++i) {
-    if (!s.contact[std::size_t(i)]) continue;
-    tree.radius(back * Eigen::Vector3d(C.row(i).transpose()), radius, near);
-    const double w = F.row(i).norm() * (t[i] - t[i - 1]);
-    for (const auto& q : near) a.c[q.first] += w;
-  }
-  if (!(a.c.sum() > 0)) fail(Exit::data, s.path, "the sponge never touched the run's surface");
-  a.c /= a.c.sum();
-  const Eigen::VectorXd& p = run.p;
-  a.epsilon_p = (p - a.c).cwiseMax(0.0).norm() / p.norm();
-  a.virtual_epsilon_p = (p - run.c).cwiseMax(0.0).norm() / p.norm();
-  a.difference = 0.5 * (a.c - run.c).cwiseAbs().sum();
-  return a;
-}
-
 }  // namespace tec::eval

@@ -1,7 +1,6 @@
 #pragma once
 // Evaluation of a simulated robot log (tec-track simulate): contact force, tool axis, contact
-// distance to the agent, loss-of-contact episodes, and the coverage the sponge really
-// achieved next to the virtual agent's.
+// distance to the agent, loss-of-contact episodes (what the arm achieved: eval/achieved).
 #include <optional>
 #include <string>
 
@@ -30,17 +29,6 @@ struct TrackSeries {
 // of the agent) count the samples from 1 s after the first contact on, as tec-track simulate
 // judges (its settling); a sample out of contact fails all three.
 TrackSeries evaluate_track(const std::string& log_path, double radius);
-
-// The sponge's coverage on the run's cloud: each sample in contact adds its normal force × dt
-// to the points within `radius` of the true contact point (mapped back by the log's
-// object_pose), normalized to sum 1; compared with the run's virtual coverage c.
-struct ActualCoverage {
-  Eigen::VectorXd c;
-  double epsilon_p = 0;            // ‖max(p − c, 0)‖₂/‖p‖₂ of the actual coverage
-  double virtual_epsilon_p = 0;    // the same of the virtual agent's coverage
-  double difference = 0;           // ‖c_actual − c_virtual‖₁ / 2 (total variation)
-};
-ActualCoverage actual_coverage(const TrackSeries& log, const Run& run, double radius);
 
 // Where a simulated log put the run's cloud, inverted: from the log's base frame back onto the
 // cloud (Exit::data, naming the log, when it has no object_pose).

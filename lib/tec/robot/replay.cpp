@@ -251,8 +251,23 @@ namespace {
 struct Alignment {
   LineBy by = LineBy::time;
   double follow_from = 0;  // s on the log's clock
+  std::string why;
   nlohmann::json report;
 };
+
+}  // namespace
+
+std::pair<double, std::string> following_from(const Log& log, double contact_threshold, double settle) {
+  const Eigen::Index T = log.t.size();
+  if (log.following_from_s) return {*log.following_from_s, "the log (/track attribute following_from_s)"};
+  Eigen::Index first = 0;
+  while (first < T && !(log.wrench.row(first).tail<3>().norm() > contact_threshold)) ++first;
+  if (first == T) return {T ? log.t[0] : 0.0, "no contact in the log (no force above --contact-threshold): its first sample"};
+  return {log.t[first] + settle, "the first contact (" + format_double(log.t[first] - log.t[0]) + " s into the log) plus --settle " +
+                                     format_double(settle) + " s"};
+}
+
+namespace {
 
 Alignment align(const Log& log, const ReplayOptions& o) {
   const Eigen::Index T = log.t.size();
@@ -264,21 +279,8 @@ Alignment align(const Log& log, const ReplayOptions& o) {
   if (o.by == LineBy::automatic)
     a.report["line_by_from"] = has_lines ? "the log's own target lines (px..nz, or /track/line_point)" : "no lines in the log: the coverage run, following";
   if (a.by != LineBy::follow) return a;
-  if (log.following_from_s) {
-    a.follow_from = *log.following_from_s;
-    a.report["following_from"] = "the log (/track attribute following_from_s)";
-  } else {
-    Eigen::Index first = 0;
-    while (first < T && !(log.wrench.row(first).tail<3>().norm() > o.contact_threshold)) ++first;
-    if (first == T) {
-      a.follow_from = log.t[0];
-      a.report["following_from"] = "no contact in the log (no force above --contact-threshold): its first sample";
-    } else {
-      a.follow_from = log.t[first] + o.settle;
-      a.report["following_from"] = "the first contact (" + format_double(log.t[first] - log.t[0]) + " s into the log) plus --settle " +
-                                   format_double(o.settle) + " s";
-    }
-  }
+  std::tie(a.follow_from, a.why) = following_from(log, o.contact_threshold, o.settle);
+  a.report["following_from"] = a.why;
   a.report["following_from_s"] = a.follow_from - log.t[0];
   return a;
 }

@@ -72,6 +72,11 @@ struct ReplayResult {
   nlohmann::json summary;
 };
 
+// When the arm began following the run, on the log's clock: the log's record, else its first
+// contact (a measured force above contact_threshold) plus `settle`, else its first sample;
+// and why, in words.
+std::pair<double, std::string> following_from(const Log& log, double contact_threshold, double settle);
+
 // The summary says which lines were used ("line_by") and, following, from when and why.
 ReplayResult replay(const Log& log, ContactController& c, const CoverLines* lines, const ReplayOptions& o);
 void write_replay(h5::File& f, const Log& log, const ReplayResult& r);
