@@ -67,4 +67,10 @@ if(TEC_SYSTEM_PYTHON)
            COMMAND ${TEC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/render_study.py --bin $<TARGET_FILE_DIR:tec-eval>
                    --quick --repeats 1 --timing-points 1000 --factors 0.6,1.2 --max-speckle-dev 0.1 --max-speckle 1.0)
   set_tests_properties(bench.render_study_smoke PROPERTIES SKIP_RETURN_CODE 77)
+  # The automatic view on a development and a held-out shape: it must show 90 % of the target
+  # and of the path on the band (the old rule showed a third; bench/render_view_study.py).
+  add_test(NAME bench.render_view_study_smoke
+           COMMAND ${TEC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/render_view_study.py --bin $<TARGET_FILE_DIR:tec-eval> --quick
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/render_view_study)
+  set_tests_properties(bench.render_view_study_smoke PROPERTIES SKIP_RETURN_CODE 77)
 endif()

@@ -30,8 +30,16 @@ int main(int argc, char** argv) {
   app.add_option("--box-by", c.box_by, "The parameter of --box's x axis (n_M, alpha, ...)")->capture_default_str();
   app.add_option("--render", c.render, "The cloud coloured by --color-by with the path of --run (.png, .pdf or .svg)")->type_name("FILE");
   app.add_option("--color-by", c.color_by, "p (target) | c (coverage) | u (potential) | dirt (remaining) | arm (what --track's arm achieved)")->capture_default_str();
-  app.add_option("--run", c.run_index, "Which run --render draws (0 = the first)")->check(tec::cli::non_negative())->capture_default_str();
-  app.add_option("--view", c.view, "--render: looking along DX,DY,DZ, or from AZIMUTH,ELEVATION in degrees (+z up; default: along the least spread)")
+  app.add_option("--run", c.run_index, "Which run (input file) --render draws (0 = the first); all its agents are drawn")
+      ->check(tec::cli::non_negative())->capture_default_str();
+  app.add_option("--render-steps", c.render_steps, "--render: draw the path of steps FROM:TO only")->type_name("FROM:TO");
+  app.add_option("--path-width", c.path_width, "--render: the path's width, times the default")->check(tec::cli::positive())
+      ->capture_default_str();
+  app.add_option("--path-alpha", c.path_alpha, "--render: the path's opacity (0..1)")->check(tec::cli::within(0.05, 1))
+      ->capture_default_str();
+  app.add_flag("--no-scale-bar", c.no_scale_bar, "--render: no scale bar");
+  app.add_option("--view", c.view, "--render: looking along DX,DY,DZ, or from AZIMUTH,ELEVATION in degrees (+z up; default: the view that shows most of "
+                                  "the target and the path)")
       ->type_name("DX,DY,DZ|AZ,EL");
   app.add_option("--up", c.up, "--render: image up (default: most spread)")->type_name("X,Y,Z");
   app.add_option("--colormap", c.cmap, "--render: coolwarm | viridis | grey-red (default: grey-red for p and dirt, viridis otherwise)");

@@ -192,3 +192,30 @@ TEST(CliEval, AFailingRunLeavesEveryOutputAsItWas) {
   for (const std::string o : {"t.md", "t.csv", "p.png", "r.png", "b.svg"}) EXPECT_NE(tec::io::read_all(d / o), "previous " + o) << o;
   for (const std::string& f : d.files()) EXPECT_EQ(f.find(".tmp."), std::string::npos) << f;
 }
+
+// Issue 33: a render draws every agent of its run (a run is a file; --run picks one), over the
+// steps asked for, from a view that shows the target and the path (a band seen side-on, not
+// end-on as the least-spread rule did), with a title from the run's parameters.
+TEST(CliEval, RendersEveryAgentFromAViewThatShowsTheRun) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "b.ply", "-n", "3000", "--shape", "cylinder", "--radius", "0.03", "--height", "0.2"}).status, 0);
+  ASSERT_EQ(run_tool("tec-laplace", {d / "b.ply", "-o", d / "b_l.h5", "--eigs", "40", "-q"}).status, 0);
+  ASSERT_EQ(run_tool("tec-target", {d / "b_l.h5", "-o", d / "b.h5", "--disk", "0.03,0,0.1,0.03", "-q"}).status, 0);
+  ASSERT_EQ(run_tool("tec-cover", {d / "b.h5", "--start", "0,0.03,0.1", "--start", "0,-0.03,0.1", "--steps", "120", "-o", d / "c.h5", "-q"}).status, 0);
+  const RunResult r = run_tool("tec-eval", {d / "c.h5", "--render", d / "r.png", "--render-steps", "10:80", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json j = json::parse(r.out)["render"];
+  EXPECT_EQ(j["agents"], 2);
+  EXPECT_EQ(j["steps"], json::array({10, 80}));
+  EXPECT_GE(j["visible_target_share"].get<double>(), 0.9) << j.dump();
+  EXPECT_GE(j["visible_path_share"].get<double>(), 0.9) << j.dump();
+  EXPECT_LT(std::abs(j["view"][2].get<double>()), 0.5) << j.dump();  // side-on, not along the band's axis (z)
+  EXPECT_EQ(j["up"], json::array({0.0, 0.0, 1.0}));
+  EXPECT_EQ(j["title"].get<std::string>().rfind("multiscale, r", 0), 0u) << j["title"];
+  EXPECT_NE(j["title"].get<std::string>().find("120 steps, 2 agents"), std::string::npos) << j["title"];
+  // One file is one run; --run counts files.
+  const RunResult bad = run_tool("tec-eval", {d / "c.h5", "--render", d / "x.png", "--run", "3"});
+  EXPECT_EQ(bad.status, 64);
+  EXPECT_NE(bad.err.find("there is 1 run (one file; its agents are drawn together)"), std::string::npos) << bad.err;
+  EXPECT_EQ(run_tool("tec-eval", {d / "c.h5", "--render", d / "x.png", "--render-steps", "90:20"}).status, 64);
+}

@@ -63,7 +63,9 @@ void check(EvalCommand& cmd) {
   if (cmd.track.empty() && (!cmd.track_plot.empty() || !cmd.track_axis_plot.empty() || !cmd.track_distance_plot.empty()))
     fail(Exit::usage, "", "--track-plot, --track-axis-plot and --track-distance-plot need --track LOG.h5");
   if (!cmd.render.empty() && std::size_t(cmd.run_index) >= cmd.inputs.size())
-    fail(Exit::usage, "", "--run " + std::to_string(cmd.run_index) + ": there are " + std::to_string(cmd.inputs.size()) + " runs");
+    fail(Exit::usage, "", "--run " + std::to_string(cmd.run_index) + ": " +
+                              (cmd.inputs.size() == 1 ? std::string("there is 1 run (one file; its agents are drawn together)")
+                                                      : "there are " + std::to_string(cmd.inputs.size()) + " runs (files), from 0"));
 }
 
 // "md", "csv" or "tsv" by --table's extension (md for stdout).
@@ -151,14 +153,40 @@ nlohmann::json box_figure(const EvalCommand& cmd, const Evaluation& e, const Fig
   return plot_boxes(outputs.open(cmd.box), boxes, cmd.box_by, cmd.metric + " (final)", title, fig).to_json();
 }
 
-// --render: the surface of run --run coloured by --color-by, its path over it.
+// The title a render gets without --title: what the run was, from its parameters.
+std::string run_title(const Run& r, const Metrics& m) {
+  std::string t = r.attrs.value("controller", std::string("run"));
+  if (r.radius() > 0) t += ", r_a " + format_significant(1000 * r.radius(), 3) + " mm";
+  t += ", " + std::to_string(r.steps) + " steps";
+  if (r.agents > 1) t += ", " + std::to_string(r.agents) + " agents";
+  const auto eps = m.series.values.find("epsilon");
+  if (eps != m.series.values.end() && eps->second.size() > 0 && eps->second[0] > 0)
+    t += ", ε/ε" + std::string(1, kSub) + "0 " + format_significant(eps->second[eps->second.size() - 1] / eps->second[0], 2);
+  return t;
+}
+
+// --render-steps FROM:TO (inclusive, clamped to the run): the steps whose path is drawn.
+std::pair<long, long> step_range(const std::string& spec, long steps) {
+  if (spec.empty()) return {0, steps - 1};
+  const auto colon = spec.find(':');
+  const auto from = colon == std::string::npos ? std::nullopt : parse_int(spec.substr(0, colon));
+  const auto to = colon == std::string::npos ? std::nullopt : parse_int(spec.substr(colon + 1));
+  if (!from || !to || *from < 0 || *to < *from)
+    fail(Exit::usage, "", "--render-steps '" + spec + "': want FROM:TO, 0 <= FROM <= TO");
+  if (*from >= steps) fail(Exit::usage, "", "--render-steps '" + spec + "': the run has " + std::to_string(steps) + " steps");
+  return {long(*from), std::min<long>(long(*to), steps - 1)};
+}
+
+// --render: the surface of run --run coloured by --color-by, every agent's path over it.
 nlohmann::json render_figure(const EvalCommand& cmd, const Evaluation& e, const FigureStyle& fig, io::OutputSet& outputs,
                              const Eigen::VectorXd* arm) {
-  if (std::size_t(cmd.run_index) >= e.runs.size())
-    fail(Exit::usage, "", "--run " + std::to_string(cmd.run_index) + ": there are " + std::to_string(e.runs.size()) + " runs");
   const Run& r = e.runs[std::size_t(cmd.run_index)];
   Render opt;
   opt.splat = cmd.splat;
+  opt.path_width = cmd.path_width;
+  opt.path_alpha = cmd.path_alpha;
+  opt.scale_bar = !cmd.no_scale_bar;
+  opt.focus = r.p;  // the automatic view shows the target and the path
   if (!cmd.view.empty()) set_view(opt, cmd.view);
   if (!cmd.up.empty()) {
     const auto v = target::parse_numbers(cmd.up, 3, "--up");
@@ -170,12 +198,17 @@ nlohmann::json render_figure(const EvalCommand& cmd, const Evaluation& e, const 
   opt.label = cmd.color_by == "p" ? "target p" : cmd.color_by == "c" ? "coverage c" : cmd.color_by == "u" ? "potential u"
               : cmd.color_by == "arm" ? "coverage the arm achieved" : "dirt left";
   opt.style = fig;
-  opt.title = cmd.title.empty() ? r.path.substr(r.path.find_last_of('/') + 1) : cmd.title;
-  std::vector<Eigen::Vector3d> path;
-  for (long t = 0; t < r.steps; ++t) path.push_back(r.projected[std::size_t(t) * r.agents]);
-  const Render used = render_cloud(outputs.open(cmd.render), r.points, value, path, opt);
+  opt.title = cmd.title.empty() ? run_title(r, e.metrics[std::size_t(cmd.run_index)]) : cmd.title;
+  // Every agent's path, over the steps asked for.
+  const auto [from, to] = step_range(cmd.render_steps, r.steps);
+  std::vector<std::vector<Eigen::Vector3d>> paths(r.agents);
+  for (std::size_t a = 0; a < r.agents; ++a)
+    for (long t = from; t <= to; ++t) paths[a].push_back(r.projected[std::size_t(t) * r.agents + a]);
+  const Render used = render_cloud(outputs.open(cmd.render), r.points, value, paths, opt);
   return {{"file", cmd.render}, {"view", {used.view[0], used.view[1], used.view[2]}},
-          {"up", {used.up[0], used.up[1], used.up[2]}}, {"colormap", used.colormap}, {"splat", used.splat}};
+          {"up", {used.up[0], used.up[1], used.up[2]}}, {"colormap", used.colormap}, {"splat", used.splat},
+          {"agents", r.agents}, {"steps", {from, to}}, {"title", used.title},
+          {"visible_target_share", used.visible_focus}, {"visible_path_share", used.visible_path}};
 }
 
 // --track: the arm's log against the first run: the coverage it achieved against the plan at
@@ -184,20 +217,21 @@ nlohmann::json render_figure(const EvalCommand& cmd, const Evaluation& e, const 
 nlohmann::json track_report(const EvalCommand& cmd, const Evaluation& e, const FigureStyle& fig, io::OutputSet& outputs,
                             Achieved& achieved) {
   const Run& run = e.runs.front();
+  const bool simulated = h5::File::open(cmd.track).has("/track/contact_force");
+  if (!simulated && (!cmd.track_plot.empty() || !cmd.track_axis_plot.empty() || !cmd.track_distance_plot.empty()))
+    fail(Exit::usage, cmd.track, "--track-plot, --track-axis-plot and --track-distance-plot need a simulated log (its true contact)");
+  nlohmann::json info = {{"file", cmd.track}};
+  TrackSeries ts;
+  if (simulated) {  // its series checked first: the true contact the figures draw
+    ts = evaluate_track(cmd.track, run.radius());
+    for (const auto& [k, v] : ts.summary.items()) info[k] = v;
+  }
   AchievedOptions ao;
   ao.dose = parse_dose(cmd.dose);
   achieved = achieved_coverage(cmd.track, run, ao);
-  nlohmann::json info = {{"file", cmd.track}};
   info["achieved"] = achieved.to_json(run);
   info["achieved"]["dose"] = cmd.dose;
-  const bool simulated = h5::File::open(cmd.track).has("/track/contact_force");
-  if (!simulated) {
-    if (!cmd.track_plot.empty() || !cmd.track_axis_plot.empty() || !cmd.track_distance_plot.empty())
-      fail(Exit::usage, cmd.track, "--track-plot, --track-axis-plot and --track-distance-plot need a simulated log (its true contact)");
-    return info;
-  }
-  const TrackSeries ts = evaluate_track(cmd.track, run.radius());
-  for (const auto& [k, v] : ts.summary.items()) info[k] = v;
+  if (!simulated) return info;
   // One quantity over the log's time against its bound (a flat line; none when NaN).
   const double sample_dt = ts.t.size() > 1 ? ts.t[1] - ts.t[0] : 1.0;
   const Eigen::VectorXd none = Eigen::VectorXd::Zero(ts.t.size());

@@ -18,9 +18,10 @@ struct EvalCommand {
   eval::MetricOptions mo;
   double goal = 0, epsilon_goal = 0;
   // --render
-  std::string render, color_by = "p", view, up, cmap;
+  std::string render, color_by = "p", view, up, cmap, render_steps;  // render_steps: FROM:TO (empty: all)
   int run_index = 0;
-  double splat = 1.2;
+  double splat = 1.2, path_width = 1, path_alpha = 1;
+  bool no_scale_bar = false;
   // Figures: --size, --font-size, --dpi
   std::string fig_size;
   double font_pt = 8, dpi = 300;

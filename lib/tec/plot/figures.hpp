@@ -43,6 +43,15 @@ struct Render {
   double splat = 1.2;  // disk radius / distance to the 3rd neighbour (bench/render_study.py, docs/benchmarks.md)
   std::string colormap = "coolwarm";  // coolwarm (blue–grey–red) | viridis | grey-red
   std::string title, label;           // the colour bar's label
+  double path_width = 1;              // × the default line (font/7 points)
+  double path_alpha = 1;              // opacity of the path where it is in front
+  bool scale_bar = true;              // a bar of a round length (1, 2 or 5 × 10^k m) at the bottom right
+  // The automatic view (view zero) looks along the direction, of 42 spread over the sphere and the
+  // principal axes, from which most of `focus` (the target, say; empty: all points alike) and
+  // of the path is in front; up is +z where the view is not vertical, else the most spread axis
+  // (bench/render_view_study.py: the rule's choice on development and held-out shapes).
+  Eigen::VectorXd focus;
+  double visible_focus = 0, visible_path = 0;  // what the view used shows (returned)
 };
 // --view: "X,Y,Z" (the direction looked along) or "AZ,EL" (degrees: the viewer at azimuth AZ
 // about +z from +x and elevation EL above the xy plane, looking at the centre, +z up).
@@ -51,10 +60,11 @@ void set_view(Render& r, const std::string& spec);
 // The cloud from orthographic view, each point a disk coloured by `value` (painter's order),
 // a colour bar, the path (points in order) on top with its start (green) and end (black).
 // Returns the view used.
+// Several paths (the agents of one run): the first dark, the others in the series' colours.
 Render render_cloud(const std::string& path, const Points& points, const Eigen::VectorXd& value,
                     const std::vector<Eigen::Vector3d>& trajectory, Render r);
 Render render_cloud(io::AtomicOutput& out, const Points& points, const Eigen::VectorXd& value,
-                    const std::vector<Eigen::Vector3d>& trajectory, Render r);
+                    const std::vector<std::vector<Eigen::Vector3d>>& paths, Render r);
 
 // Lines through points (a timing against n_P), each with markers; optional log10 axes.
 struct XYLine {

@@ -5,12 +5,15 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
+#include <unordered_map>
 #include <numeric>
 
 #include "tec/geometry/axes.hpp"
 #include "tec/geometry/kdtree.hpp"
 #include "tec/target/build.hpp"
 #include "tec/core/error.hpp"
+#include "tec/core/strings.hpp"
 #include "tec/plot/canvas.hpp"
 #include "tec/plot/frame.hpp"
 #include "tec/plot/legend.hpp"
@@ -68,16 +71,67 @@ struct Projection {
   double y_of(const Eigen::Vector3d& q) const { return Y(q.dot(up)); }
 };
 
+// How much of `focus` (weights per point) and of the path a view along d shows: each point or
+// path position in front, within a spacing, of what lies in its cell of a coarse depth grid.
+std::pair<double, double> visible_along(const Points& points, const Eigen::VectorXd& focus,
+                                        const std::vector<std::vector<Eigen::Vector3d>>& paths, const Eigen::Vector3d& d,
+                                        double spacing) {
+  const Eigen::Vector3d e1 = d.unitOrthogonal(), e2 = d.cross(e1);
+  const double cell = 2 * spacing;
+  std::unordered_map<std::uint64_t, double> nearest;  // per cell, the nearest depth (only looked up: any order)
+  const auto key = [&](const Eigen::Vector3d& q) {
+    const auto i = std::int64_t(std::floor(q.dot(e1) / cell)), j = std::int64_t(std::floor(q.dot(e2) / cell));
+    return (std::uint64_t(i) << 32) ^ std::uint64_t(std::uint32_t(j));
+  };
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    const Eigen::Vector3d q = points.row(i).transpose();
+    auto [it, fresh] = nearest.emplace(key(q), q.dot(d));
+    if (!fresh) it->second = std::min(it->second, q.dot(d));
+  }
+  const auto shown = [&](const Eigen::Vector3d& q) {
+    const auto it = nearest.find(key(q));
+    return it == nearest.end() || q.dot(d) <= it->second + 1.5 * spacing;
+  };
+  double f = 0, ftotal = 0, pv = 0, ptotal = 0;
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    const double w = focus.size() == points.rows() ? focus[i] : 1.0;
+    ftotal += w;
+    if (w > 0 && shown(points.row(i).transpose())) f += w;
+  }
+  for (const auto& path : paths)
+    for (const Eigen::Vector3d& x : path) ptotal += 1, pv += shown(x);
+  return {ftotal > 0 ? f / ftotal : 1.0, ptotal > 0 ? pv / ptotal : 1.0};
+}
+
+// The automatic view: of the principal axes and 42 directions spread over the sphere (both
+// ways each), the one showing most of the focus and the path (half each), the least-spread
+// axis on a tie; up +z unless the view is within 25° of vertical, then the most spread axis.
+void choose_view(const Points& points, const std::vector<std::vector<Eigen::Vector3d>>& paths, Render& r) {
+  const Eigen::Matrix3d axes = principal_axes(points);
+  if (r.view.norm() == 0) {
+    std::vector<Eigen::Vector3d> candidates{axes.col(0), -axes.col(0)};
+    const double golden = M_PI * (3 - std::sqrt(5.0));
+    for (int k = 0; k < 42; ++k) {  // a Fibonacci sphere: even directions, the same on every machine
+      const double z = 1 - (2 * k + 1) / 42.0, rho = std::sqrt(1 - z * z);
+      candidates.emplace_back(rho * std::cos(golden * k), rho * std::sin(golden * k), z);
+    }
+    const double spacing = mean_spacing(points);
+    double best = -1;
+    for (const Eigen::Vector3d& d : candidates) {
+      const auto [f, pv] = visible_along(points, r.focus, paths, d, spacing);
+      if (0.5 * f + 0.5 * pv > best + 1e-9) best = 0.5 * f + 0.5 * pv, r.view = d;
+    }
+  }
+  if (r.up.norm() == 0) {
+    const Eigen::Vector3d d = r.view.normalized();
+    r.up = std::abs(d.z()) < std::cos(25 * M_PI / 180) ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d(axes.col(2));
+  }
+}
+
 Projection project(const Points& points, Render& r) {
   Projection p;
   const Eigen::Index n = points.rows();
   p.mean = points.colwise().mean();
-  if (r.view.norm() == 0 || r.up.norm() == 0) {
-    // Automatic: look along the direction of least spread, up along the most.
-    const Eigen::Matrix3d axes = principal_axes(points);
-    if (r.view.norm() == 0) r.view = axes.col(0);
-    if (r.up.norm() == 0) r.up = axes.col(2);
-  }
   p.d = r.view.normalized();
   p.up = r.up - r.up.dot(p.d) * p.d;
   if (p.up.norm() < 1e-9) p.up = p.d.unitOrthogonal();
@@ -191,7 +245,7 @@ void paint(cairo_t* cr, const Projection& p, const Splats& sp, const Eigen::Vect
 
 // The path where it is in front of the surface (within `tolerance`); behind it, thin and faint.
 void draw_path(cairo_t* cr, const Projection& p, const std::vector<Eigen::Vector3d>& trajectory, const DepthBuffer& zbuf,
-               double tolerance) {
+               double tolerance, const Eigen::Vector3d& colour, double width, double alpha) {
   if (trajectory.size() < 2) return;
   const double cell = DepthBuffer::kCell;
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
@@ -203,8 +257,8 @@ void draw_path(cairo_t* cr, const Projection& p, const std::vector<Eigen::Vector
       const double u0 = double(k) / pieces, u1 = double(k + 1) / pieces, um = (u0 + u1) / 2;
       const double z = (1 - um) * qa.dot(p.d) + um * qb.dot(p.d);
       const bool front = zbuf.visible(xa + um * (xb - xa), ya + um * (yb - ya), z, tolerance);
-      if (front) cairo_set_source_rgb(cr, 0.05, 0.05, 0.05), cairo_set_line_width(cr, p.font / 7);
-      else cairo_set_source_rgba(cr, 0.05, 0.05, 0.05, 0.18), cairo_set_line_width(cr, p.font / 14);
+      if (front) set_color(cr, colour, alpha), cairo_set_line_width(cr, width * p.font / 7);
+      else set_color(cr, colour, 0.18 * alpha), cairo_set_line_width(cr, width * p.font / 14);
       cairo_move_to(cr, xa + u0 * (xb - xa), ya + u0 * (yb - ya));
       cairo_line_to(cr, xa + u1 * (xb - xa), ya + u1 * (yb - ya));
       cairo_stroke(cr);
@@ -232,6 +286,24 @@ void draw_ends(cairo_t* cr, const Projection& p, const std::vector<Eigen::Vector
   const double x2 = p.margin + 0.7 * font + measure(cr, "start", font).width + 1.2 * font;
   marker(cr, Marker::square, x2, p.H - 0.8 * font, 0.35 * font);
   text(cr, x2 + 0.7 * font, p.H - 0.8 * font, "end", font, 0, 0.5);
+}
+
+// A bar of a round length (1, 2 or 5 × 10^k m, at most a fifth of the drawing) at the bottom
+// right, labelled in mm or m.
+void draw_scale_bar(cairo_t* cr, const Projection& p) {
+  const double room = 0.2 * (p.W - p.bar - 2 * p.margin) / p.s;  // metres a fifth of the drawing spans
+  if (!(room > 0)) return;
+  const double decade = std::pow(10.0, std::floor(std::log10(room)));
+  const double len = room >= 5 * decade ? 5 * decade : room >= 2 * decade ? 2 * decade : decade;
+  const double x1 = p.W - p.bar - p.margin, x0 = x1 - len * p.s, y = p.H - 0.8 * p.font;
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_line_width(cr, std::max(0.5, p.font / 10));
+  cairo_move_to(cr, x0, y);
+  cairo_line_to(cr, x1, y);
+  for (double x : {x0, x1}) cairo_move_to(cr, x, y - 0.25 * p.font), cairo_line_to(cr, x, y + 0.25 * p.font);
+  cairo_stroke(cr);
+  const std::string label = len < 1 ? format_significant(len * 1000, 3) + " mm" : format_significant(len, 3) + " m";
+  text(cr, (x0 + x1) / 2, y - 0.35 * p.font, label, 0.85 * p.font, 0.5, 1);
 }
 
 // The colour bar on the right with its ticks and label.
@@ -262,8 +334,10 @@ void draw_colour_bar(cairo_t* cr, const Projection& p, const Render& r, double l
 }  // namespace
 
 Render render_cloud(io::AtomicOutput& out, const Points& points, const Eigen::VectorXd& value,
-                    const std::vector<Eigen::Vector3d>& trajectory, Render r) {
+                    const std::vector<std::vector<Eigen::Vector3d>>& paths, Render r) {
   if (points.rows() == 0) fail(Exit::data, out.path(), "nothing to render: no points");
+  choose_view(points, paths, r);
+  std::tie(r.visible_focus, r.visible_path) = visible_along(points, r.focus, paths, r.view.normalized(), mean_spacing(points));
   const Projection p = project(points, r);
   const Splats sp = splats(points, p, r.splat);
   double lo = value.minCoeff(), hi = value.maxCoeff();
@@ -275,9 +349,13 @@ Render render_cloud(io::AtomicOutput& out, const Points& points, const Eigen::Ve
   DepthBuffer zbuf(p.W, p.H);
   paint(cr, p, sp, value, r.colormap, lo, hi, zbuf);
   const double tolerance = 1.5 * sp.mean_gap;  // in front of the surface within a spacing
-  draw_path(cr, p, trajectory, zbuf, tolerance);
-  draw_ends(cr, p, trajectory, zbuf, tolerance);
+  for (std::size_t k = 0; k < paths.size(); ++k) {
+    const Eigen::Vector3d colour = k == 0 ? Eigen::Vector3d(0.05, 0.05, 0.05) : series(k).color;
+    draw_path(cr, p, paths[k], zbuf, tolerance, colour, r.path_width, r.path_alpha);
+  }
+  if (!paths.empty()) draw_ends(cr, p, paths.front(), zbuf, tolerance);
   draw_colour_bar(cr, p, r, lo, hi);
+  if (r.scale_bar) draw_scale_bar(cr, p);
   // Centred on the page and shrunk to it (a long title centred over the cloud alone would start
   // off the page).
   if (!r.title.empty())
@@ -290,7 +368,9 @@ Render render_cloud(io::AtomicOutput& out, const Points& points, const Eigen::Ve
 Render render_cloud(const std::string& path, const Points& points, const Eigen::VectorXd& value,
                     const std::vector<Eigen::Vector3d>& trajectory, Render r) {
   io::AtomicOutput out(path);
-  const Render used = render_cloud(out, points, value, trajectory, std::move(r));
+  const std::vector<std::vector<Eigen::Vector3d>> paths = trajectory.empty() ? std::vector<std::vector<Eigen::Vector3d>>{}
+                                                                              : std::vector<std::vector<Eigen::Vector3d>>{trajectory};
+  const Render used = render_cloud(out, points, value, paths, std::move(r));
   out.commit();
   return used;
 }
