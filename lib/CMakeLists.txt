@@ -28,7 +28,7 @@ function(tec_floor name)
 endfunction()
 
 # core: errors, strings, paths, the thread pool, limits; nothing beyond Eigen and JSON.
-tec_floor(core SOURCES tec/core/error.cpp tec/core/strings.cpp tec/core/paths.cpp tec/core/pool.cpp tec/core/limits.cpp
+tec_floor(core SOURCES tec/core/error.cpp tec/core/strings.cpp tec/core/paths.cpp tec/core/pool.cpp tec/core/limits.cpp tec/core/lengths.cpp
           PUBLIC Eigen3::Eigen Threads::Threads nlohmann_json::nlohmann_json)
 target_include_directories(tec_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
                                            $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>

@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--mesh", c.mesh, "For inputs with faces: tufted (robust, default) | cotan (plain)")->capture_default_str();
   app.add_flag("--as-cloud", c.as_cloud, "Ignore an input's faces: treat its vertices as a point cloud");
+  app.add_option("--scale", c.scale, "Multiply the coordinates by this first (0.001: a capture in millimetres; tec's lengths are metres)")
+      ->check(tec::cli::positive())->capture_default_str();
   app.add_option("--voxel", c.voxel, "First average the points per voxel of this edge, in metres (the paper's 3 mm: 0.003)")
       ->check(tec::cli::non_negative());
   app.add_flag("--dedupe", c.dedupe, "Remove exact duplicate points (otherwise they stay, decoupled)");

@@ -7,8 +7,23 @@
 #include <unistd.h>
 
 #include <csignal>
+#include <regex>
 #include <cstring>
 #include <stdexcept>
+
+void split_done_line(RunResult& r) {
+  // "tec-cover: c.h5: 1000 steps, ε/ε₀ 0.42, 1 agent, 0.3 s": the tool's name, then what it
+  // did, then the seconds (the only part that varies between identical runs).
+  static const std::regex done(R"((^|\n)(tec-[a-z]+: [^\n]*, ([0-9.e+-]+ s|[0-9]+ min [0-9]+ s|[0-9]+ h [0-9]+ min))\n$)");
+  std::smatch m;
+  if (r.status != 0 || !std::regex_search(r.err, m, done)) return;
+  const std::string line = m[2].str();
+  if (line.find(": warning: ") != std::string::npos || line.find(": error: ") != std::string::npos ||
+      line.find(": note: ") != std::string::npos)
+    return;
+  r.done = line;
+  r.err.erase(std::size_t(m.position(0)) + m[1].length());
+}
 
 std::string tool_path(const std::string& tool) { return tool[0] == '/' ? tool : std::string(TEC_BIN_DIR) + "/" + tool; }
 
@@ -77,6 +92,7 @@ RunResult run_tool(const std::string& tool, const std::vector<std::string>& args
   int st = 0;
   waitpid(pid, &st, 0);
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  split_done_line(r);
   return r;
 }
 

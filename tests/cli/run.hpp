@@ -6,7 +6,14 @@
 struct RunResult {
   int status = -1;  // exit code, or 128 + signal when killed
   std::string out, err;
+  // The line a successful run ends its stderr with ("tec-cover: c.h5: 1000 steps, …, 0.3 s"),
+  // taken out of err so that a test of what else a tool says reads the rest alone; empty when
+  // there was none (a failure, -q).
+  std::string done;
 };
+
+// Moves a successful run's closing line from r.err to r.done.
+void split_done_line(RunResult& r);
 
 // `tool` is a name like "tec-info" (found in TEC_BIN_DIR) or an absolute path.
 RunResult run_tool(const std::string& tool, const std::vector<std::string>& args, const std::string& stdin_data = "",

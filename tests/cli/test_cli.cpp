@@ -437,11 +437,58 @@ TEST(Cli, ProgressOnlyOnATerminalAndNotWhenQuiet) {
   EXPECT_EQ(run_tool("tec-info", files).err, "");  // a pipe gets no progress
 }
 
-TEST(Cli, QuietOnSuccessWhenNotATerminal) {
+// Issue 33: into a pipe or a log, no progress bar, and one line saying what the run did; -q: nothing.
+TEST(Cli, OneLineOnSuccessWhenNotATerminalAndNoneWithQuiet) {
   TempDir d;
   const RunResult r = run_tool("tec-synth", {"-o", d / "q.ply", "-n", "100000"});
   EXPECT_EQ(r.status, 0);
-  EXPECT_EQ(r.err, "");  // no progress bar into a pipe or log file
+  EXPECT_EQ(r.err, "");  // no progress bar
+  EXPECT_TRUE(std::regex_match(r.done, std::regex("tec-synth: " + (d / "q.ply") + ": 100000 points on a sphere, 0 in the target, [0-9.]+ s")))
+      << r.done;
+  const RunResult q = run_tool("tec-synth", {"-o", d / "q.ply", "-n", "1000", "-q"});
+  EXPECT_EQ(q.status, 0);
+  EXPECT_EQ(q.err, "");
+  EXPECT_EQ(q.done, "");
+}
+
+// Every tool ends a successful run with that line, and it says the run's own figures.
+TEST(Cli, EveryToolSaysWhatItDid) {
+  TempDir d;
+  const std::string c = cylinder_run(d.path().string(), 60);
+  ASSERT_FALSE(c.empty());
+  const std::vector<std::pair<std::string, std::vector<std::string>>> runs = {
+      {"tec-synth", {"-o", d / "s2.ply", "-n", "500"}},
+      {"tec-laplace", {d / "s2.ply", "-o", d / "l2.h5"}},
+      {"tec-eigs", {d / "l2.h5", "-k", "10", "-o", d / "e2.h5"}},
+      {"tec-target", {d / "e2.h5", "--disk", "0,0,0.05,0.03", "-o", d / "t2.h5"}},
+      {"tec-cover", {d / "t.h5", "--start", "0.05,0,0.06", "--steps", "20", "-o", d / "c2.h5"}},
+      {"tec-eval", {c}},
+      {"tec-info", {c}},
+      {"tec-diff", {c, c}},
+      {"tec-convert", {d / "s2.ply", "-o", d / "s2.xyz"}},
+      {"tec-view", {c, "-o", d / "v.html"}},
+      {"tec-collect", {d.path().string(), "--json"}},
+      {"tec-track", {"simulate", "--cover", c, "--steps", "5", "-o", d / "sim.h5"}},
+      {"tec-track", {"replay", "--log", d / "sim.h5", "--cover", c, "-o", d / "rep.h5"}}};
+  const std::vector<std::string> says = {": 500 points on a sphere",
+                                         ": 500 points, h ",
+                                         ": 10 eigenpairs of 500 points, λ up to ",
+                                         ": a target on ",
+                                         ": 20 steps, ε/ε₀ ",
+                                         ": 1 run, epsilon_p final ",
+                                         ": 5000 points",
+                                         " matches ",
+                                         ": 500 points from ",
+                                         ": a viewer of ",
+                                         " runs",
+                                         " samples, ",
+                                         " samples replayed, lines by log, torques 0 N·m RMS from the applied"};
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const RunResult r = run_tool(runs[i].first, runs[i].second);
+    ASSERT_EQ(r.status, 0) << runs[i].first << ": " << r.err;
+    EXPECT_EQ(r.done.rfind(runs[i].first + ": ", 0), 0u) << runs[i].first << " said '" << r.done << "' after '" << r.err << "'";
+    EXPECT_NE(r.done.find(says[i]), std::string::npos) << r.done;
+  }
 }
 
 TEST(Cli, DiffExitsOneAndNamesTheDifference) {
@@ -623,18 +670,49 @@ TEST(Cli, InfoNamesItsTwoSpacingsApartAndHIsTheLaplaciansH) {
 TEST(Cli, AVoxelInMillimetresGetsAnErrorThatSaysMetres) {
   TempDir d;
   ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "-n", "1500", "--shape", "hemisphere"}).status, 0);  // 15 cm across
+  // Larger than the whole cloud: stopped before the work (exit 64).
   const RunResult mm = run_tool("tec-laplace", {d / "s.ply", "-o", d / "l.h5", "--voxel", "3"});
-  EXPECT_EQ(mm.status, 65);
+  EXPECT_EQ(mm.status, 64);
   EXPECT_EQ(mm.err, "tec-laplace: error: " + (d / "s.ply") +
-                        ": 1500 points became 1 after preprocessing, too few for -k 30 (need 31): --voxel 3 m is more than a tenth of "
-                        "the cloud (0.15 m across); lengths are in metres: 3 mm is --voxel 0.003\n");
+                        ": --voxel 3 m is more than the whole cloud (0.15 m across); lengths are in metres: 3 mm is --voxel 0.003\n");
+  // Larger than a tenth, leaving too few points: the error says why.
+  const RunResult few = run_tool("tec-laplace", {d / "s.ply", "-o", d / "l.h5", "--voxel", "0.1"});
+  EXPECT_EQ(few.status, 65);
+  EXPECT_NE(few.err.find("too few for -k 30 (need 31): --voxel 0.1 m (100 mm) is more than a tenth of the cloud"), std::string::npos)
+      << few.err;
   EXPECT_EQ(d.files(), (std::vector<std::string>{"s.ply"}));
   // Coarse but workable: it runs, and says what the voxel is next to the cloud.
   const RunResult coarse = run_tool("tec-laplace", {d / "s.ply", "-o", d / "l.h5", "--voxel", "0.03", "-k", "10", "--json"});
   ASSERT_EQ(coarse.status, 0) << coarse.err;
-  EXPECT_NE(coarse.err.find("warning: " + (d / "s.ply") + ": --voxel 0.03 m is more than a tenth of the cloud"), std::string::npos);
+  EXPECT_NE(coarse.err.find("warning: " + (d / "s.ply") + ": --voxel 0.03 m (30 mm) is more than a tenth of the cloud"), std::string::npos);
   EXPECT_EQ(json::parse(coarse.out)["warnings"].size(), 1u);
   EXPECT_EQ(run_tool("tec-laplace", {d / "s.ply", "-o", d / "m.h5", "--voxel", "0.003"}).err, "");
+  // The other way: a voxel below the spacing merges nothing, and says so.
+  const RunResult fine = run_tool("tec-laplace", {d / "s.ply", "-o", d / "n.h5", "--voxel", "0.00001"});
+  ASSERT_EQ(fine.status, 0) << fine.err;
+  EXPECT_EQ(fine.err, "tec-laplace: warning: " + (d / "s.ply") + ": --voxel 1e-05 m (0.01 mm) merged no two points: they lie farther apart than that\n");
+}
+
+// Issue 33: a cloud in millimetres is said to be one, and --scale reads it in metres; a length in
+// metres on it (a radius 1/240 of the spacing) stops with the reading in millimetres.
+TEST(Cli, ACloudInMillimetresIsCaughtBothWays) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "-n", "1500", "--shape", "hemisphere"}).status, 0);
+  const RunResult mm = run_tool("tec-laplace", {d / "s.ply", "-o", d / "mm.h5", "--scale", "1000", "--eigs", "20"});
+  ASSERT_EQ(mm.status, 0) << mm.err;
+  EXPECT_NE(mm.err.find("warning: " + (d / "s.ply") + ": the cloud is 150 m across with points 2.36 m apart: if its coordinates are "
+                        "millimetres, give --scale 0.001"), std::string::npos) << mm.err;
+  ASSERT_EQ(run_tool("tec-target", {d / "mm.h5", "--gaussian", "0,0,0,30", "-o", d / "t.h5", "-q"}).status, 0);
+  const RunResult metres = run_tool("tec-cover", {d / "t.h5", "--start", "0,0,50", "--radius", "0.01", "-o", d / "c.h5"});
+  EXPECT_EQ(metres.status, 64);
+  EXPECT_NE(metres.err.find("error: " + (d / "t.h5") + ": --radius 0.01 m (10 mm) is 1/236 of the point spacing (2.36 m): the "
+                            "footprint holds no point but the nearest; is the cloud in millimetres (150 units across)? then it is "
+                            "--radius 10"), std::string::npos) << metres.err;
+  EXPECT_EQ(d.files(), (std::vector<std::string>{"mm.h5", "s.ply", "t.h5"}));
+  // Read back in metres, the same cloud is what tec-synth made (a bowl 10 cm wide).
+  ASSERT_EQ(run_tool("tec-laplace", {d / "mm.h5", "-o", d / "m.h5", "--scale", "0.001", "-q"}).status, 0);
+  const RunResult back = run_tool("tec-info", {d / "m.h5", "--json"});
+  EXPECT_NEAR(json::parse(back.out)["bbox"]["max"][0].get<double>(), 0.05, 1e-3) << back.out;
 }
 
 namespace {

@@ -360,18 +360,34 @@ TEST(CliCover, PrintConfigAndTheSummaryGiveThePresetsValuesSoARunReplays) {
   EXPECT_EQ(tec::h5::File::open(d / "a.h5").read_flat("/cover/x", shape), tec::h5::File::open(d / "b.h5").read_flat("/cover/x", shape));
 }
 
+// Issue 33: lengths checked both ways. Larger than the cloud, or a footprint a tenth of a spacing,
+// is an error (64) with no output; over half the cloud or under a spacing, a warning.
 TEST(CliCover, ALengthInMillimetresIsCalledOutBeforeTheRun) {
   TempDir d;
   const std::string in = prepared(d);  // a cylinder 8 cm across, 10 cm tall
   const RunResult mm = run_tool("tec-cover", {in, "--start", "0.04,0,0.05", "--radius", "7.5", "--steps", "5", "-o", d / "a.h5", "--json"});
-  ASSERT_EQ(mm.status, 0) << mm.err;  // a warning, not a refusal: a huge footprint is legal
-  EXPECT_NE(mm.err.find("warning: " + in + ": --radius 7.5 m is more than half the cloud"), std::string::npos) << mm.err;
-  EXPECT_NE(mm.err.find("7.5 mm is --radius 0.0075"), std::string::npos) << mm.err;
-  EXPECT_EQ(json::parse(mm.out)["warnings"].size(), 1u);
+  EXPECT_EQ(mm.status, 64);
+  EXPECT_EQ(mm.err, "tec-cover: error: " + in + ": --radius 7.5 m is more than the whole cloud (0.151 m across); lengths are in metres: "
+                    "7.5 mm is --radius 0.0075\n");
+  EXPECT_FALSE(std::filesystem::exists(d / "a.h5"));
+  const RunResult tiny = run_tool("tec-cover", {in, "--start", "0.04,0,0.05", "--radius", "0.0001", "--steps", "5", "-o", d / "a.h5"});
+  EXPECT_EQ(tiny.status, 64);
+  EXPECT_NE(tiny.err.find("--radius 0.0001 m (0.1 mm) is 1/"), std::string::npos) << tiny.err;
+  EXPECT_FALSE(std::filesystem::exists(d / "a.h5"));
+  const RunResult large = run_tool("tec-cover", {in, "--start", "0.04,0,0.05", "--radius", "0.08", "--a-max", "0.00001", "--steps", "5",
+                                                 "-o", d / "a.h5", "--json"});
+  ASSERT_EQ(large.status, 0) << large.err;  // a warning, not a refusal: a large footprint is legal
+  EXPECT_NE(large.err.find("warning: " + in + ": --radius 0.08 m (80 mm) is more than half the cloud"), std::string::npos) << large.err;
+  EXPECT_NE(large.err.find("warning: " + in + ": --a-max 1e-05 m (0.01 mm) is 1/"), std::string::npos) << large.err;
+  EXPECT_EQ(json::parse(large.out)["warnings"].size(), 2u);
   const RunResult fine = run_tool("tec-cover", {in, "--start", "0.04,0,0.05", "--radius", "0.0075", "--v-max", "0.5r", "--steps", "5",
-                                                "-o", d / "b.h5"});
+                                                "-o", d / "b.h5", "-q"});
   ASSERT_EQ(fine.status, 0) << fine.err;
   EXPECT_EQ(fine.err, "");
+  // A start off the surface warns with its distance.
+  const RunResult off = run_tool("tec-cover", {in, "--start", "0.07,0,0.05", "--steps", "5", "-o", d / "c.h5"});
+  ASSERT_EQ(off.status, 0) << off.err;
+  EXPECT_NE(off.err.find("start 0 lies 0.03"), std::string::npos) << off.err;
 }
 
 // Issue 33: tec-eval's speeds are path over time, in m/s, whatever --dt; no step beyond --v-max.

@@ -227,3 +227,25 @@ TEST(CliTarget, DisksAndGaussiansCombineByMaxOrWeightedSumAndThreshold) {
     EXPECT_GE(g[i], std::exp(-1.21 * e * e / 2e-4) - 1e-12) << i;
   }
 }
+
+// Issue 33: a disk's radius and centre checked against the cloud both ways.
+TEST(CliTarget, ADiskInTheWrongUnitOrOffTheSurfaceIsCalledOut) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "--shape", "square", "-n", "2500", "--sampling", "regular"}).status, 0);
+  const std::string in = d / "s.ply";  // 10 cm square, points 2 mm apart, in z = 0
+  const RunResult mm = run_tool("tec-target", {in, "--disk", "0,0,0,20", "-o", d / "t.h5"});
+  EXPECT_EQ(mm.status, 64);
+  EXPECT_NE(mm.err.find("error: " + in + ": --disk radius 20 m is more than the whole cloud"), std::string::npos) << mm.err;
+  EXPECT_NE(mm.err.find("20 mm is --disk radius 0.02"), std::string::npos) << mm.err;
+  const RunResult frame = run_tool("tec-target", {in, "--disk", "0,0,40,0.02", "-o", d / "t.h5"});
+  EXPECT_EQ(frame.status, 64);
+  EXPECT_NE(frame.err.find("--disk centre lies 40 m from the nearest point of the cloud, farther than the cloud is across"),
+            std::string::npos) << frame.err;
+  EXPECT_EQ(d.files(), (std::vector<std::string>{"s.ply"}));
+  const RunResult above = run_tool("tec-target", {in, "--disk", "0,0,0.03,0.02", "-o", d / "t.h5", "--json"});
+  ASSERT_EQ(above.status, 0) << above.err;
+  EXPECT_EQ(above.err.rfind("tec-target: warning: " + in + ": --disk centre lies 0.03", 0), 0u) << above.err;
+  EXPECT_NE(above.err.find(" mm) from the nearest point of the cloud: measured from there\n"), std::string::npos) << above.err;
+  EXPECT_EQ(json::parse(above.out)["warnings"].size(), 1u);
+  EXPECT_EQ(run_tool("tec-target", {in, "--disk", "0,0,0.002,0.02", "-o", d / "u.h5"}).err, "");  // a spacing above: fine
+}

@@ -10,6 +10,7 @@
 
 #include "../unit/test_util.hpp"
 #include "run.hpp"
+#include "tec/core/strings.hpp"
 #include "tec/io/bytes.hpp"
 #include "tec/io/h5.hpp"
 
@@ -102,6 +103,21 @@ TEST(CliTrack, SimulatesAndItsLogReplaysToTheSameTorques) {
   const json j = json::parse(sim.out);
   EXPECT_GE(j["force_within_15_percent"].get<double>(), 0.95);
   EXPECT_EQ(j["loss_of_contact_samples"], 0);
+  // Issue 33: "accepted" false names each criterion that failed, with its figure and threshold;
+  // the closing line gives the first.
+  EXPECT_EQ(j["accepted"].get<bool>(), j["failed_criteria"].empty());
+  std::size_t failing = 0;
+  for (const auto& [share, says] : {std::pair<const char*, const char*>{"force_within_15_percent", "force within 15 % of the desired on "},
+                                    {"axis_within_3_degrees", "tool axis within 3 degrees of the contact normal on "},
+                                    {"contact_within_agent_radius", "contact within the agent radius of the agent on "}}) {
+    if (j[share].get<double>() >= 0.95) continue;
+    const std::string want = says + tec::format_significant(100 * j[share].get<double>(), 3) + " % of the samples following (needs 95 %)";
+    EXPECT_EQ(j["failed_criteria"][failing++], want) << j.dump(1);
+  }
+  EXPECT_EQ(j["failed_criteria"].size(), failing) << j.dump(1);  // the counts are zero here (checked above for contact)
+  EXPECT_NE(sim.done.find(j["accepted"].get<bool>() ? "samples, accepted, " : "samples, not accepted: " +
+                          (j["failed_criteria"].empty() ? std::string() : j["failed_criteria"][0].get<std::string>())),
+            std::string::npos) << sim.done;
   const tec::h5::File f = tec::h5::File::open(d / "log.h5");
   for (const char* path : {"/track/t", "/track/q", "/track/dq", "/track/wrench_measured", "/track/tau_applied",
                            "/track/contact_point", "/track/contact_force", "/track/in_contact", "/track/contact_normal", "/track/axis_angle"})

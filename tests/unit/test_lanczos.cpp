@@ -2,6 +2,7 @@
 #include <omp.h>
 
 #include <cstring>
+#include <vector>
 
 #include "tec/spectral/lanczos.hpp"
 
@@ -41,6 +42,27 @@ TEST(Lanczos, LargestOfADiagonalOperatorWithWeights) {
   const Eigen::MatrixXd gram = r.vectors.transpose() * w.asDiagonal() * r.vectors;
   EXPECT_LT((gram - Eigen::MatrixXd::Identity(40, 40)).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_GT(r.restarts, 0);  // the default basis (81) is far smaller than N: restarts were exercised
+}
+
+// Issue 33: progress moves while the first basis is built (all of it before any pair can
+// converge), one vector at a time, and only then per cycle.
+TEST(Lanczos, ReportsEachVectorOfTheFirstBasisBeforeTheFirstCycle) {
+  const Eigen::Index n = 2000;
+  Diagonal a{Eigen::VectorXd(n)};
+  for (Eigen::Index i = 0; i < n; ++i) a.d[i] = 1.0 / double(1 + (i * 7919) % n);
+  spectral::LanczosOptions o;
+  o.nev = 40;
+  std::vector<std::pair<int, int>> built;
+  int cycles = 0, built_before_first_cycle = -1;
+  o.on_first_basis = [&](int k, int m) { built.emplace_back(k, m); };
+  o.on_cycle = [&](int, int) {
+    if (cycles++ == 0) built_before_first_cycle = int(built.size());
+  };
+  const spectral::LanczosResult r = spectral::thick_restart_lanczos(a.op(), weights(n), Eigen::MatrixXd(n, 0), o);
+  ASSERT_GT(r.restarts, 0);
+  ASSERT_EQ(built.size(), 81u);  // the default basis, max(2 nev + 1, nev + 32), once
+  EXPECT_EQ(built_before_first_cycle, 81);
+  for (std::size_t i = 0; i < built.size(); ++i) EXPECT_EQ(built[i], std::make_pair(int(i) + 1, 81)) << i;
 }
 
 TEST(Lanczos, LockedDirectionsRevealTheMissingCopiesOfARepeatedValue) {

@@ -502,6 +502,8 @@ int Tool::execute(const std::function<void()>& body) {
     // A full disk or /dev/full behind stdout shows only here (buffered writes succeed).
     std::cout.flush();
     if (!std::cout || std::fflush(stdout) != 0) fail(Exit::io, "<stdout>", std::string("write error: ") + std::strerror(errno));
+    // The one line saying what the run did (a log of a pipeline reads as what happened).
+    if (!quiet_ && !outcome().empty()) std::cerr << name_ << ": " << outcome() << ", " << commands::seconds_text(elapsed()) << "\n";
   } catch (const Error& e) {
     return error(e.message(), e.code());
   } catch (const CLI::Error& e) {

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "tec/commands/context.hpp"
+#include "tec/core/strings.hpp"
 #include "tec/core/error.hpp"
 #include "tec/io/atomic.hpp"
 #include "tec/io/cloud_io.hpp"
@@ -51,6 +52,8 @@ void run_list_command(ListCommand& c, RunContext& ctx) {
   info.path = c.bag;
   if (!ctx.summary_on_stdout()) std::cout << info.to_text();
   ctx.summary()["bag"] = info.to_json();
+  const nlohmann::json& b = ctx.summary()["bag"];
+  ctx.done(c.bag + ": " + (b.contains("topics") ? std::to_string(b["topics"].size()) + " topics" : std::string("listed")));
 }
 
 void run_log_command(LogCommand& c, RunContext& ctx) {
@@ -103,6 +106,8 @@ void run_log_command(LogCommand& c, RunContext& ctx) {
                    {"tool", c.tool.empty() ? std::string(robot::kDefaultToolOffset) : c.tool},
                    {"tool_from", c.tool.empty() ? "default" : "option"},
                    {"object_pose", c.object_pose.empty() ? "none" : c.object_pose}};
+  ctx.done(display_output(c.output) + ": " + std::to_string(L.t.size()) + " samples over " + format_significant(s["duration_s"].get<double>(), 3) +
+           " s from " + c.bag + (pose ? "" : ", no object pose (give --object-pose for replay and tec-eval --track)"));
 }
 
 void run_cloud_command(CloudCommand& c, RunContext& ctx) {
@@ -124,6 +129,7 @@ void run_cloud_command(CloudCommand& c, RunContext& ctx) {
   s["points"] = cloud.size();
   s["output"] = c.output;
   s["settings"] = {{"transform", c.transform.empty() ? "none" : c.transform}};
+  ctx.done(display_output(c.output) + ": " + std::to_string(cloud.size()) + " points from " + c.bag);
 }
 
 }  // namespace tec::commands

@@ -62,6 +62,10 @@ void run_collect_command(CollectCommand& c, RunContext& ctx) {
     s["plot"] = {{"file", c.plot}, {"series", drawn}, {"figure", fig.to_json()}, {"layout", layout.to_json()}};
   }
   outputs.commit();
+  std::string wrote;
+  for (const std::string* f : {&c.index, &c.table, &c.plot})
+    if (!f->empty()) wrote += (wrote.empty() ? "" : ", ") + display_output(*f);
+  ctx.done(std::to_string(records.size()) + (records.size() == 1 ? " run" : " runs") + (wrote.empty() ? "" : " → " + wrote));
 }
 
 }  // namespace tec::commands

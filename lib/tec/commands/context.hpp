@@ -56,6 +56,10 @@ class RunContext {
 
   // A note on stderr ("<tool>: note: <text>") unless quiet.
   void note(const std::string& text) const;
+  // What the run did, in one line, for whoever runs it to say at the end ("c.h5: 1000 steps,
+  // ε/ε₀ 0.42, 1 agent": cli::Tool adds the tool's name and the seconds).
+  void done(std::string what) { outcome_ = std::move(what); }
+  const std::string& outcome() const { return outcome_; }
   // Appends history_line() and sets provenance() on a cloud about to be written, and drops the
   // comments its input file had ("Created by Open3D"): they described that file. A conversion,
   // whose output is that file in another format, keeps them.
@@ -77,6 +81,7 @@ class RunContext {
 
  private:
   std::chrono::steady_clock::time_point start_, last_mark_;
+  std::string outcome_;
 };
 
 }  // namespace tec::commands

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tec/commands/context.hpp"
+#include "tec/core/strings.hpp"
 #include "tec/core/error.hpp"
 #include "tec/io/atomic.hpp"
 #include "tec/io/bytes.hpp"
@@ -109,6 +110,7 @@ void run_convert_command(const ConvertCommand& c, RunContext& ctx) {
   s["carried_fields"] = carried.fields;
   s["not_carried"] = carried.dropped;
   s["notes"] = notes;
+  ctx.done(display_output(c.output) + ": " + std::to_string(cloud.size()) + " points from " + name);
 }
 
 }  // namespace tec::commands

@@ -10,6 +10,7 @@
 #include "tec/commands/progress.hpp"
 #include "tec/commands/context.hpp"
 #include "tec/commands/units.hpp"
+#include "tec/core/lengths.hpp"
 #include "tec/core/error.hpp"
 #include "tec/core/strings.hpp"
 #include "tec/coverage/cover_h5.hpp"
@@ -157,6 +158,19 @@ double parse_length(const std::string& spec, const std::string& option, double h
   const double v = std::strtod(number.c_str(), &end);
   if (number.empty() || *end || !(v > 0) || !std::isfinite(v)) bad();
   return v * unit;
+}
+
+// A length typed in millimetres (--radius 7.5) covers the cloud at once, one in metres on a cloud
+// in millimetres touches no point: both stop here, before the run (tec-formats(5), LENGTHS).
+void check_lengths(const CoverCommand& c, const CloudScale& scale, const std::string& name, std::vector<std::string>& notes) {
+  const Options& o = c.o;
+  with_file(name, [&] {
+    check_length("--radius", o.radius, scale, kFootprintLength, notes);
+    check_length("--v-max", o.v_max, scale, kStepLength, notes);
+    check_length("--a-max", o.a_max, scale, kStepLength, notes);
+    check_length("--voxel", c.voxel, scale, kVoxelLength, notes);
+    if (o.lookahead > 0) check_length("--lookahead", o.lookahead, {0, scale.extent}, kStepLength, notes);
+  });
 }
 
 void resolve_lengths(CoverCommand& c, double h) {
@@ -333,10 +347,7 @@ void run_cover_command(CoverCommand& c, RunContext& ctx, const std::function<boo
   const Problem& pr = L->problem;
   if (c.lean) derived.file().write_vector("/laplacian/M", pr.M);  // the metrics' mass weights
   resolve_lengths(c, pr.h);
-  // A length typed in millimetres (--radius 7.5) covers the cloud at once: worth a word.
-  const double span = extent(*pr.points);
-  for (const auto& [option, value] : {std::pair<std::string, double>{"--radius", o.radius}, {"--v-max", o.v_max}})
-    if (std::string w = scale_warning(option, value, span, 0.5); !w.empty()) notes.push_back(w);
+  check_lengths(c, {pr.h, extent(*pr.points)}, name, notes);
   // Before the run, which may be long: a mistyped option can be stopped.
   ctx.warn(name, notes);
   ctx.mark("read");
@@ -378,6 +389,9 @@ void run_cover_command(CoverCommand& c, RunContext& ctx, const std::function<boo
   s["settings"] = settings;
   s["warnings"] = notes;
   summarize(c, pr, r, L->phi.cols(), starts.size(), s);
+  ctx.done(display_output(c.output) + ": " + std::to_string(r.steps) + " steps, ε/ε₀ " +
+           format_significant(s["epsilon_normalized"].get<double>(), 2) + ", " + std::to_string(starts.size()) +
+           (starts.size() == 1 ? " agent" : " agents sharing one coverage"));
 }
 
 }  // namespace tec::commands

@@ -39,6 +39,7 @@ int run_diff_command(DiffCommand& c, RunContext& ctx) {
     std::cerr << ctx.name() << ": … and " << diffs.size() - std::size_t(c.max_lines) << " more\n";
   ctx.summary()["identical"] = diffs.empty();
   ctx.summary()["differences"] = list;
+  if (diffs.empty()) ctx.done(display_input(c.actual) + " matches " + display_input(c.expected));
   return diffs.empty() ? 0 : 1;
 }
 

@@ -5,6 +5,7 @@
 
 #include "tec/commands/progress.hpp"
 #include "tec/commands/context.hpp"
+#include "tec/core/strings.hpp"
 #include "tec/core/error.hpp"
 #include "tec/io/atomic.hpp"
 #include "tec/io/cloud_io.hpp"
@@ -46,6 +47,9 @@ void run_eigs_command(EigsCommand& c, RunContext& ctx) {
                    {"lanczos_other", e.seconds_total - e.seconds_factor - e.seconds_solve - e.seconds_inertia}};
   s["first_eigenvalues"] = std::vector<double>(e.values.data(), e.values.data() + std::min<Eigen::Index>(e.values.size(), 10));
   s["largest_eigenvalue"] = e.values[e.values.size() - 1];
+  ctx.done(display_output(c.output) + ": " + std::to_string(e.values.size()) + " eigenpairs of " + std::to_string(lap.M.size()) +
+           " points, λ up to " + format_significant(e.values[e.values.size() - 1], 3) + ", largest residual " +
+           format_significant(e.residuals.maxCoeff(), 2));
 }
 
 }  // namespace tec::commands

@@ -285,6 +285,23 @@ void summarize(const EvalCommand& cmd, const Evaluation& e, nlohmann::json& s) {
 
 }  // namespace
 
+// "3 runs, epsilon final 0.12 (median)[, the arm's ε_p 0.2 against the plan's 0.18 at step 60] → plot.pdf".
+std::string outcome_line(const EvalCommand& cmd, const Evaluation& e, const nlohmann::json& track_info) {
+  std::string line = std::to_string(e.runs.size()) + (e.runs.size() == 1 ? " run" : " runs");
+  if (e.groups.size() > 1) line += " in " + std::to_string(e.groups.size()) + " groups";
+  if (e.groups.size() == 1 && e.stats[0].median.size() > 0)
+    line += ", " + cmd.metric + " final " + format_significant(e.stats[0].median[e.stats[0].median.size() - 1], 3) +
+            (e.runs.size() > 1 ? " (median)" : "");
+  if (track_info.contains("achieved") && track_info["achieved"].contains("epsilon_p"))
+    line += ", the arm's ε_p " + format_significant(track_info["achieved"]["epsilon_p"].get<double>(), 3) + " against the plan's " +
+            format_significant(track_info["achieved"]["plan_epsilon_p"].get<double>(), 3) + " at step " +
+            track_info["achieved"]["plan_step"].dump();
+  std::string wrote;
+  for (const std::string* f : {&cmd.plot, &cmd.box, &cmd.csv, &cmd.table, &cmd.render, &cmd.track_plot})
+    if (!f->empty()) wrote += (wrote.empty() ? "" : ", ") + display_output(*f);
+  return line + (wrote.empty() ? "" : " → " + wrote);
+}
+
 void run_eval_command(EvalCommand& cmd, RunContext& ctx) {
   const FigureStyle fig = FigureStyle::parse(cmd.fig_size, cmd.font_pt, cmd.dpi);
   FigureStyle render_fig = fig;
@@ -315,6 +332,7 @@ void run_eval_command(EvalCommand& cmd, RunContext& ctx) {
   if (!cmd.table.empty()) s["table"] = cmd.table;
   if (cmd.mo.goal > 0) s["goal"] = {{"metric", cmd.mo.goal_metric}, {"value", cmd.mo.goal}};
   outputs.commit();
+  ctx.done(outcome_line(cmd, e, track_info));
 }
 
 }  // namespace tec::commands

@@ -6,6 +6,7 @@
 
 #include "tec/commands/progress.hpp"
 #include "tec/commands/context.hpp"
+#include "tec/core/strings.hpp"
 #include "tec/core/error.hpp"
 #include "tec/info/info.hpp"
 
@@ -32,6 +33,8 @@ void run_info_command(const InfoCommand& c, RunContext& ctx) {
     if (!ctx.summary_on_stdout()) std::cout << to_text(r);
   }
   if (c.files.size() > 1) ctx.summary()["files"] = reports;
+  ctx.done(c.files.size() == 1 ? display_input(c.files[0]) + ": " + (reports[0].contains("points") ? reports[0]["points"].dump() + " points" : "inspected")
+                               : std::to_string(c.files.size()) + " files inspected");
 }
 
 }  // namespace tec::commands

@@ -8,6 +8,7 @@
 #include "tec/commands/context.hpp"
 #include "tec/commands/units.hpp"
 #include "tec/core/error.hpp"
+#include "tec/core/lengths.hpp"
 #include "tec/core/strings.hpp"
 #include "tec/geometry/filters.hpp"
 #include "tec/io/atomic.hpp"
@@ -20,7 +21,7 @@ using namespace laplace;
 
 namespace {
 
-Cloud preprocess(Cloud c, const LaplaceCommand& o, nlohmann::json& s) {
+Cloud preprocess(Cloud c, const LaplaceCommand& o, nlohmann::json& s, std::vector<std::string>& warnings) {
   std::size_t removed = 0;
   s["input_points"] = c.size();
   if (o.drop_nonfinite) {
@@ -33,6 +34,9 @@ Cloud preprocess(Cloud c, const LaplaceCommand& o, nlohmann::json& s) {
     s["voxel"] = o.voxel;
     s["voxel_points"] = c.size();
     s["voxel_merged"] = before - c.size();
+    // A voxel below the spacing merges nothing: the other side of a length typed in the wrong unit.
+    if (c.size() == before && before > 1)
+      warnings.push_back("--voxel " + metres_text(o.voxel) + " merged no two points: they lie farther apart than that");
   }
   if (o.dedupe) {
     c = remove_duplicates(c, removed);
@@ -45,6 +49,17 @@ Cloud preprocess(Cloud c, const LaplaceCommand& o, nlohmann::json& s) {
     s["removed_outliers"] = removed;
   }
   return c;
+}
+
+// A voxel typed in millimetres (--voxel 3) leaves a handful of points: said in metres, and
+// before the work when it would leave one. Returns that warning, for the message of a cloud
+// preprocessed to too few points.
+std::string preprocess_checked(Cloud& cloud, const LaplaceCommand& c, const std::string& name, double span, nlohmann::json& s,
+                               std::vector<std::string>& warnings) {
+  with_file(name, [&] { check_length("--voxel", c.voxel, {0, span}, kVoxelLength, warnings); });
+  const std::string voxel_warning = warnings.empty() ? "" : warnings.back();
+  cloud = preprocess(std::move(cloud), c, s, warnings);
+  return voxel_warning;
 }
 
 void check(const LaplaceCommand& c, Options& o) {
@@ -108,15 +123,14 @@ void run_laplace_command(const LaplaceCommand& c, RunContext& ctx) {
   const bool is_mesh = cloud.has_faces() && !c.as_cloud;
   if (is_mesh && (c.voxel > 0 || c.dedupe || !c.sor.empty() || c.drop_nonfinite))
     fail(Exit::usage, name, "is a mesh: --voxel, --dedupe, --sor and --drop-nonfinite need --as-cloud");
+  if (c.scale != 1) cloud.points *= c.scale;
+  s["scale"] = c.scale;
   ctx.mark("read");
   std::vector<std::string> warnings;
-  // A voxel typed in millimetres (--voxel 3) leaves a handful of points: say so, in metres.
   const double span = extent(cloud.points);
-  const std::string voxel_warning = c.voxel > 0 ? scale_warning("--voxel", c.voxel, span, 0.1) : "";
-  if (!voxel_warning.empty()) warnings.push_back(voxel_warning);
   const auto input_points = cloud.size();
   progress.stage("preprocess");
-  cloud = preprocess(std::move(cloud), c, s);
+  const std::string voxel_warning = preprocess_checked(cloud, c, name, span, s, warnings);
   if (!is_mesh) cloud.faces.resize(0, 3);
   const Eigen::Index needed = is_mesh ? 3 : Eigen::Index(o.n_neighbors) + 1;
   if (cloud.size() < needed && cloud.size() < input_points)
@@ -140,6 +154,10 @@ void run_laplace_command(const LaplaceCommand& c, RunContext& ctx) {
   progress.stage("spacing");
   d.h = neighbor_spacing(cloud.points);
   ctx.mark("spacing");
+  if (std::string w = millimetre_cloud_warning({d.h, span}); !w.empty()) {
+    ctx.warn(name, {w});
+    warnings.push_back(w);
+  }
   spectral::Eigenpairs e;
   if (c.eigs > 0) {
     spectral::EigsOptions eo;
@@ -161,6 +179,9 @@ void run_laplace_command(const LaplaceCommand& c, RunContext& ctx) {
   ctx.commit(c.output, out, &ply_out);
   s["warnings"] = warnings;
   summarize(cloud, r, d, span, s);
+  ctx.done(display_output(c.output) + ": " + std::to_string(cloud.size()) + " points, h " + metres_text(d.h) + ", " +
+           std::to_string(r.op.components) + (r.op.components == 1 ? " component" : " components") +
+           (c.eigs > 0 ? ", " + std::to_string(e.values.size()) + " eigenpairs" : ""));
 }
 
 }  // namespace tec::commands

@@ -14,6 +14,7 @@ class RunContext;
 struct LaplaceCommand {
   std::string input, output, ply, compat = "none", mesh = "tufted";
   laplace::Options o;
+  double scale = 1;          // multiply the coordinates first (0.001: a capture in millimetres)
   double voxel = 0;          // average per voxel of this edge (m) first; 0: no
   std::vector<double> sor;   // statistical outlier removal: K, STD ratio; empty: no
   int eigs = 0;              // also the first K eigenpairs

@@ -14,6 +14,16 @@ std::string clock_text(double seconds) {
   return b;
 }
 
+std::string seconds_text(double seconds) {
+  const double t = std::max(0.0, seconds);
+  char b[48];
+  if (t < 9.95) std::snprintf(b, sizeof b, "%.2g s", t < 0.001 ? 0.001 : t);
+  else if (t < 59.5) std::snprintf(b, sizeof b, "%.0f s", t);
+  else if (t < 3600) std::snprintf(b, sizeof b, "%ld min %ld s", long(t + 0.5) / 60, long(t + 0.5) % 60);
+  else std::snprintf(b, sizeof b, "%ld h %ld min", long(t + 30) / 3600, (long(t + 30) / 60) % 60);
+  return b;
+}
+
 Progress::Progress(ProgressMode mode, std::string label, double interval_s)
     : mode_(mode), label_(std::move(label)), interval_s_(interval_s > 0 ? interval_s : 10) {
   if (mode_ == ProgressMode::off) return;

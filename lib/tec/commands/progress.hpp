@@ -58,5 +58,7 @@ class Progress {
 
 // "m:ss" (or "h:mm:ss").
 std::string clock_text(double seconds);
+// "0.31 s", "42 s", "2 min 5 s", "1 h 2 min": a run's length, read at a glance.
+std::string seconds_text(double seconds);
 
 }  // namespace tec::commands

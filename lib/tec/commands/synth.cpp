@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tec/commands/context.hpp"
+#include "tec/core/strings.hpp"
 #include "tec/core/error.hpp"
 #include "tec/io/cloud_io.hpp"
 
@@ -45,6 +46,8 @@ void run_synth_command(SynthCommand& c, RunContext& ctx) {
   s["points"] = cloud.size();
   s["target_points"] = int((cloud.field("target")->values.array() > 0).count());
   s["analytic"] = analytic(o, c.eigenvalues);
+  ctx.done(display_output(c.output) + ": " + std::to_string(cloud.size()) + " points on a " + c.shape + ", " +
+           std::to_string(s["target_points"].get<int>()) + " in the target");
 }
 
 }  // namespace tec::commands

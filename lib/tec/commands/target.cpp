@@ -5,7 +5,10 @@
 #include <nlohmann/json.hpp>
 
 #include "tec/commands/context.hpp"
+#include "tec/core/strings.hpp"
+#include "tec/commands/units.hpp"
 #include "tec/core/error.hpp"
+#include "tec/core/lengths.hpp"
 #include "tec/io/atomic.hpp"
 #include "tec/io/cloud_io.hpp"
 #include "tec/io/derive.hpp"
@@ -61,6 +64,28 @@ Pinhole pinhole(const TargetCommand& c) {
   return cam;
 }
 
+// The lengths a target takes, against the cloud (tec-formats(5), LENGTHS): a disk's radius and a
+// Gaussian's sigma as footprints, their centres on the surface, the closed loop's radius and voxel.
+std::vector<std::string> check_lengths(const TargetCommand& c, const Points& points, double h, const std::string& name) {
+  std::vector<std::string> warnings;
+  const CloudScale scale{h, extent(points)};
+  with_file(name, [&] {
+    for (const Source& src : c.o.sources) {
+      if (src.kind != "disk" && src.kind != "gaussian") continue;
+      const std::string option = "--" + src.kind;
+      const std::vector<double> v = parse_numbers(src.value, 4, option);
+      check_length(option + (src.kind == "disk" ? " radius" : " sigma"), v[3], scale, kFootprintLength, warnings);
+      const Eigen::RowVector3d at(v[0], v[1], v[2]);
+      const double off = points.rows() > 0 ? std::sqrt((points.rowwise() - at).rowwise().squaredNorm().minCoeff()) : 0.0;
+      // Off by more than a few spacings or a quarter of its own size, it is not on this surface.
+      check_position(option + " centre", off, std::max(3 * h, 0.25 * v[3]), scale, "measured from there", warnings);
+    }
+    check_length("--radius", c.o.radius, scale, kFootprintLength, warnings);
+    check_length("--voxel", c.o.measured_voxel, scale, kVoxelLength, warnings);
+  });
+  return warnings;
+}
+
 }  // namespace
 
 void run_target_command(TargetCommand& c, RunContext& ctx) {
@@ -83,6 +108,8 @@ void run_target_command(TargetCommand& c, RunContext& ctx) {
   const std::string name = display_input(c.input);
   const Built b = with_file(name, [&] { return build_target(cloud, derived.from_hdf5() ? &derived.file() : nullptr, o, name); });
   ctx.mark("target");
+  const std::vector<std::string> warnings = check_lengths(c, cloud.points, b.h, name);
+  ctx.warn(name, warnings);
   write_target(derived.file(), b.p, b.raw, b.description);
   if (ply_out) {
     Cloud v = view(cloud, b.p);
@@ -97,6 +124,9 @@ void run_target_command(TargetCommand& c, RunContext& ctx) {
   s["selected"] = Eigen::Index((b.p.array() > 0).count());
   s["mass"] = b.raw.sum();
   s["max_p"] = b.p.maxCoeff();
+  s["warnings"] = warnings;
+  ctx.done(display_output(c.output) + ": a target on " + std::to_string(s["selected"].get<Eigen::Index>()) + " of " +
+           std::to_string(cloud.size()) + " points");
 }
 
 }  // namespace tec::commands

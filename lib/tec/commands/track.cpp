@@ -71,6 +71,33 @@ std::vector<std::string> replay_warnings(const ReplayResult& r, const CoverLines
 
 }  // namespace
 
+// A log written by simulate or tec-bag records its tool offset: the default for replaying it.
+// Sets c.tool and says where it came from (option, log, default).
+std::string resolve_tool_offset(ReplayCommand& c) {
+  if (!c.tool.empty()) return "option";
+  if (io::detect_input_format(c.log, io::read_head(c.log, 512)) == io::Format::hdf5) {
+    const h5::File lf = h5::File::open(c.log);
+    if (lf.has("/track") && lf.has_attr("/track", "tool")) {
+      const std::optional<std::string> t = lf.attr_string("/track", "tool");
+      if (!t) fail(Exit::data, c.log, "/track attribute tool is not text (X,Y,Z[,R,P,Y])");
+      c.tool = *t;
+      return "log";
+    }
+  }
+  c.tool = kDefaultToolOffset;
+  return "default";
+}
+
+// "rep.h5: 33269 samples replayed, lines by log, torques 0 N·m RMS from the applied[, 2 warnings]".
+std::string replay_outcome(const ReplayCommand& c, const Log& log, const ReplayResult& r, const std::vector<std::string>& warnings) {
+  std::string what = display_output(c.output) + ": " + std::to_string(log.t.size()) + " samples replayed, lines by " +
+                     r.summary["alignment"]["line_by"].get<std::string>();
+  if (r.summary.contains("rms_difference_to_applied_nm"))
+    what += ", torques " + format_significant(r.summary["rms_difference_to_applied_nm"].get<double>(), 2) + " N·m RMS from the applied";
+  if (!warnings.empty()) what += ", " + std::to_string(warnings.size()) + (warnings.size() == 1 ? " warning" : " warnings");
+  return what;
+}
+
 void run_replay_command(ReplayCommand& c, RunContext& ctx) {
   apply_gains(c.gains, c.stiffness, c.damping);
   ReplayOptions ro;
@@ -83,18 +110,7 @@ void run_replay_command(ReplayCommand& c, RunContext& ctx) {
   io::require_h5_name(c.output, ctx.name());
   io::AtomicOutput out(c.output);
   Chain chain = load_urdf(c.robot, c.base, c.tip);
-  // A log written by simulate or tec-bag records its tool offset: the default for replaying it.
-  std::string tool_from = c.tool.empty() ? "default" : "option";
-  if (c.tool.empty() && io::detect_input_format(c.log, io::read_head(c.log, 512)) == io::Format::hdf5) {
-    const h5::File lf = h5::File::open(c.log);
-    if (lf.has("/track") && lf.has_attr("/track", "tool")) {
-      const std::optional<std::string> t = lf.attr_string("/track", "tool");
-      if (!t) fail(Exit::data, c.log, "/track attribute tool is not text (X,Y,Z[,R,P,Y])");
-      c.tool = *t;
-      tool_from = "log";
-    }
-  }
-  if (c.tool.empty()) c.tool = kDefaultToolOffset;
+  const std::string tool_from = resolve_tool_offset(c);
   chain.tool = parse_offset(c.tool);
   const Log log = read_log(c.log, chain.dof(), unit);
   // The coverage run's lines are in the cloud's frame; the arm needs them in its base frame.
@@ -150,6 +166,7 @@ void run_replay_command(ReplayCommand& c, RunContext& ctx) {
                    {"line_by", c.line_by},
                    {"settle", c.settle},
                    {"line_normals", c.line_normals}};
+  ctx.done(replay_outcome(c, log, r, warnings));
 }
 
 void run_simulate_command(SimulateCommand& c, RunContext& ctx) {
@@ -195,6 +212,11 @@ void run_simulate_command(SimulateCommand& c, RunContext& ctx) {
   auto& s = ctx.summary();
   for (const auto& [k, v] : r.summary.items()) s[k] = v;
   s["settings"] = {{"tool", c.tool}, {"object_pose", pose_text(P)}};
+  std::string what = display_output(c.output) + ": " + std::to_string(r.log.t.size()) + " samples, ";
+  if (r.summary["accepted"].get<bool>()) what += "accepted";
+  else what += "not accepted: " + r.summary["failed_criteria"][0].get<std::string>() +
+               (r.summary["failed_criteria"].size() > 1 ? " (and " + std::to_string(r.summary["failed_criteria"].size() - 1) + " more)" : "");
+  ctx.done(what);
 }
 
 }  // namespace tec::commands

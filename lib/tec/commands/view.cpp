@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tec/commands/context.hpp"
+#include "tec/core/strings.hpp"
 #include "tec/core/error.hpp"
 #include "tec/io/atomic.hpp"
 #include "tec/io/h5.hpp"
@@ -34,6 +35,8 @@ void run_view_command(ViewCommand& c, const ViewerAssets& assets, RunContext& ct
   for (const auto& x : data["fields"]) names.push_back(x["name"]);
   s["fields"] = names;
   if (data.contains("contact")) s["contact_samples"] = data["contact"]["samples"];
+  ctx.done(display_output(c.output) + ": a viewer of " + data["points_shown"].dump() + " points" +
+           (data.contains("trajectory") ? " and " + data["trajectory"]["steps"].dump() + " steps" : std::string()));
 }
 
 }  // namespace tec::commands

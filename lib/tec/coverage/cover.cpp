@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "tec/core/error.hpp"
+#include "tec/core/lengths.hpp"
 #include "tec/core/strings.hpp"
 #include "tec/coverage/tangent_sphere.hpp"
 #include "tec/coverage/poly.hpp"
@@ -426,10 +427,10 @@ class Loop {
       a.from = a.state.x;
       const double off = (starts[i] - a.state.projected).norm();
       if (off > max_start)
-        fail(Exit::data, "", "start " + std::to_string(i) + " lies " + format_double(off) + " m from the surface (more than " +
-                                 format_double(max_start) + " m)");
+        fail(Exit::data, "", "start " + std::to_string(i) + " lies " + metres_text(off) + " from the surface (more than " +
+                                 format_significant(max_start, 3) + " m): is it in the cloud's frame and in metres?");
       if (off > radius_)
-        res_.warnings.push_back("start " + std::to_string(i) + " lies " + format_double(off) + " m from the surface: projected onto it");
+        res_.warnings.push_back("start " + std::to_string(i) + " lies " + metres_text(off) + " from the surface: projected onto it");
     }
     states_.resize(agents_.size());
   }

@@ -1,5 +1,7 @@
 #include "tec/robot/simulate.hpp"
 
+#include "tec/core/strings.hpp"
+
 #include <kdl/chain.hpp>
 #include <kdl/chaindynparam.hpp>
 
@@ -483,8 +485,21 @@ class Simulation {
                  {"worst_axis_angle_deg", a.worst_angle * 180 / M_PI},
                  {"worst_contact_distance_m", a.worst_distance},
                  {"ik_residual", ik_residual_}};
-    r.summary["accepted"] = share(a.force_ok) >= 0.95 && share(a.angle_ok) >= 0.95 && share(a.near_ok) >= 0.95 && a.lost == 0 &&
-                            over_limit_ == 0 && saturated_ == 0;
+    // Each criterion that failed, with what was measured and what it needs: "accepted": false
+    // alone sends a user to read every figure.
+    nlohmann::json failed = nlohmann::json::array();
+    const auto percent = [](double x) { return format_significant(100 * x, 3) + " %"; };
+    const auto need = [&](double got, const std::string& what) {
+      if (got < 0.95) failed.push_back(what + " on " + percent(got) + " of the samples following (needs 95 %)");
+    };
+    need(share(a.force_ok), "force within 15 % of the desired");
+    need(share(a.angle_ok), "tool axis within 3 degrees of the contact normal");
+    need(share(a.near_ok), "contact within the agent radius of the agent");
+    if (a.lost > 0) failed.push_back("contact lost on " + std::to_string(a.lost) + " samples (needs none)");
+    if (over_limit_ > 0) failed.push_back(std::to_string(over_limit_) + " samples beyond the joint limits (needs none)");
+    if (saturated_ > 0) failed.push_back(std::to_string(saturated_) + " samples with torques clipped at the effort limits (needs none)");
+    r.summary["accepted"] = failed.empty();
+    r.summary["failed_criteria"] = failed;
     return r;
   }
 

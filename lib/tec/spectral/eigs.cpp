@@ -141,7 +141,10 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen
   lo.tolerance = opt.tolerance;
   lo.max_restarts = opt.max_restarts;
   lo.partial = opt.partial_reorthogonalization;
-  if (opt.progress) lo.on_cycle = [&](int converged, int wanted) { opt.progress("lanczos", double(converged) / wanted); };
+  if (opt.progress) {
+    lo.on_first_basis = [&](int built, int basis) { opt.progress("lanczos/first basis", double(built) / basis); };
+    lo.on_cycle = [&](int converged, int wanted) { opt.progress("lanczos", double(converged) / wanted); };
+  }
   // At most 16 parts: each is a dense column of the locked block (a scan in a hundred pieces
   // would hold a hundred N-vectors); more are left to Lanczos, as before.
   Eigen::MatrixXd found = null_vectors(C, M, std::min<Eigen::Index>(16, want / 2));

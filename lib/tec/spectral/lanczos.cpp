@@ -256,6 +256,7 @@ LanczosResult thick_restart_lanczos(const Operator& op, const Eigen::VectorXd& w
         V.col(j + 1) = w / b;
       }
       if (j + 1 < m) T(j, j + 1) = T(j + 1, j) = beta[j];
+      if (opt.on_first_basis && r.restarts == 0) opt.on_first_basis(int(j + 1), int(m));
     }
     Eigen::VectorXd theta(m);  // ascending
     Eigen::MatrixXd Y;

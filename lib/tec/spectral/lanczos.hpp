@@ -24,6 +24,9 @@ struct LanczosOptions {
   // √ε, and at the first steps of a cycle and its last; false: every step.
   bool partial = true;
   std::function<void(int converged, int wanted)> on_cycle;  // after each restart cycle
+  // After each vector of the first cycle's basis: the first cycle builds all of it, most of
+  // the work of a solve, before any pair can converge.
+  std::function<void(int built, int basis)> on_first_basis;
 };
 
 struct LanczosResult {
