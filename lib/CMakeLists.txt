@@ -102,7 +102,7 @@ tec_floor(plot SOURCES tec/plot/style.cpp tec/plot/canvas.cpp tec/plot/text.cpp 
           tec/plot/render_figure.cpp tec/plot/xy_figure.cpp
           FLOORS eval target geometry io PRIVATE PkgConfig::CAIRO)
 # view: tec-view's self-contained HTML page.
-tec_floor(view SOURCES tec/view/view.cpp FLOORS eval geometry io)
+tec_floor(view SOURCES tec/view/view.cpp FLOORS eval laplace geometry io)
 # info and diff: what a file holds; a file against its golden one.
 tec_floor(info SOURCES tec/info/info.cpp FLOORS laplace geometry io)
 tec_floor(diff SOURCES tec/diff/diff.cpp FLOORS io)

@@ -51,3 +51,40 @@ TEST(View, PageDataDecimatesAndNamesWhatItShows) {
   EXPECT_NE(html.find("a <\\/script> b"), std::string::npos);
   EXPECT_NE(html.find("<title>t&lt;1&gt;</title>"), std::string::npos);
 }
+
+// Issue 33: the page draws the surface as triangles: a mesh's own faces, a cloud's Delaunay fans
+// (a 30 × 30 grid: its 2 × 29 × 29 cells, each split one way or the other, and nothing across
+// the open border), each triangle once.
+TEST(View, TheSurfaceIsAMeshsFacesOrACloudsFans) {
+  TempDir d;
+  Cloud c;
+  const int n = 30;
+  c.points.resize(n * n, 3);
+  for (int i = 0; i < n * n; ++i) c.points.row(i) << double(i % n) * 0.001, double(i / n) * 0.001, 0.0002 * double((i * 7) % 5);
+  {
+    h5::File f = h5::File::create(d / "cloud.h5");
+    io::write_cloud_h5(f, c);
+  }
+  const nlohmann::json cloud = view::page_data(h5::File::open(d / "cloud.h5"), "cloud.h5", {});
+  EXPECT_EQ(cloud["surface"]["from"], "fans");
+  const std::size_t fan_triangles = cloud["surface"]["triangles"].get<std::size_t>();
+  EXPECT_GE(fan_triangles, std::size_t(2 * 29 * 29));  // every cell covered (overlaps counted)
+  EXPECT_LE(fan_triangles, std::size_t(4 * 29 * 29));  // each triangle once, not once per fan
+  c.faces.resize(2 * 29 * 29, 3);
+  Eigen::Index k = 0;
+  for (int y = 0; y + 1 < n; ++y)
+    for (int x = 0; x + 1 < n; ++x) {
+      const int a = y * n + x;
+      c.faces.row(k++) << a, a + 1, a + n + 1;
+      c.faces.row(k++) << a, a + n + 1, a + n;
+    }
+  {
+    h5::File f = h5::File::create(d / "mesh.h5");
+    io::write_cloud_h5(f, c);
+  }
+  const nlohmann::json mesh = view::page_data(h5::File::open(d / "mesh.h5"), "mesh.h5", {});
+  EXPECT_EQ(mesh["surface"]["from"], "faces");
+  EXPECT_EQ(mesh["surface"]["triangles"], 2 * 29 * 29);
+  EXPECT_EQ(mesh["buffers"]["triangles"]["length"], 3 * 2 * 29 * 29);
+  EXPECT_EQ(mesh["buffers"]["normals"]["length"], 3 * n * n);
+}

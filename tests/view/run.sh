@@ -23,4 +23,15 @@ mkdir -p "$d"
 "$tools/tec-cover" "$d/t.h5" --start 0.02,0,-0.045 --radius 0.0075 --v-max 0.003 --a-max 0.003 --steps 300 --lean -o "$d/c.h5" -q
 "$tools/tec-view" "$d/c.h5" -o "$d/run.html" -q
 ! grep -q -E '(src|href)="?(https?:)?//' "$d/run.html" || fail "the page refers to an external URL"
-node "$work/test_view.mjs" "$d/run.html" "$(command -v chromium)"
+# A uniform random 10k bowl (gaps three times its mean spacing) and a mesh (a paraboloid grid
+# as OBJ): both must read as closed surfaces.
+"$tools/tec-synth" --shape hemisphere -n 10000 --seed 2 -o "$d/bowl.ply" -q
+"$tools/tec-laplace" "$d/bowl.ply" -o "$d/bowl.h5" -q
+"$tools/tec-view" "$d/bowl.h5" -o "$d/bowl.html" -q
+awk 'BEGIN { n = 40; for (i = 0; i < n; ++i) for (j = 0; j < n; ++j) { x = (i / (n - 1) - 0.5) * 0.1; y = (j / (n - 1) - 0.5) * 0.1;
+             printf "v %.6f %.6f %.6f\n", x, y, 5 * (x * x + y * y) }
+             for (i = 0; i + 1 < n; ++i) for (j = 0; j + 1 < n; ++j) { a = i * n + j + 1; b = a + n;
+             printf "f %d %d %d\nf %d %d %d\n", a, b, b + 1, a, b + 1, a + 1 } }' > "$d/grid.obj"
+"$tools/tec-laplace" "$d/grid.obj" -o "$d/grid.h5" -q
+"$tools/tec-view" "$d/grid.h5" -o "$d/grid.html" -q
+node "$work/test_view.mjs" "$d/run.html" "$(command -v chromium)" "$d/bowl.html" "$d/grid.html"

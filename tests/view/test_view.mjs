@@ -4,7 +4,7 @@
 // Usage: node test_view.mjs PAGE.html [CHROMIUM]   (beside a node_modules with playwright-core)
 import { chromium } from 'playwright-core';
 
-const [page_path, browser_path = '/usr/bin/chromium'] = process.argv.slice(2);
+const [page_path, browser_path = '/usr/bin/chromium', bowl_path = '', mesh_path = ''] = process.argv.slice(2);
 const failures = [];
 const check = (ok, what) => { if (!ok) failures.push(what); };
 
@@ -31,16 +31,17 @@ const pixels = () => page.evaluate(() => {
   const ctx = t.getContext('2d');
   ctx.drawImage(c, 0, 0);
   const d = ctx.getImageData(0, 0, t.width, t.height).data;
-  let drawn = 0, red = 0, rx = 0, ry = 0;
+  let drawn = 0, red = 0, rx = 0, ry = 0, ink = 0;
   for (let i = 0; i < d.length; i += 4) {
     if (d[i] < 245 || d[i + 1] < 245 || d[i + 2] < 245) ++drawn;
+    ink += d[i] + d[i + 1] + d[i + 2];  // the colours, not only where something is drawn
     if (d[i] > 200 && d[i + 1] < 90 && d[i + 2] < 90) {
       ++red;
       const p = i / 4;
       rx += p % t.width; ry += Math.floor(p / t.width);
     }
   }
-  return { drawn, red, rx: red ? rx / red : 0, ry: red ? ry / red : 0, w: t.width, h: t.height };
+  return { drawn, red, rx: red ? rx / red : 0, ry: red ? ry / red : 0, w: t.width, h: t.height, ink };
 });
 
 const target = await pixels();
@@ -91,7 +92,59 @@ check(await page.evaluate(() => window.tecView.state.playing), 'play did not sta
 await page.click('#play');  // pause again
 await page.selectOption('#field', 'target');
 
+// Issue 33: the path is drawn over the surface, not under it, at the default point size, whether
+// the surface is drawn as triangles or as points: where a step of the path faces the camera, the
+// pixel it projects to is the path's black (the target's colours are grey to red, never black).
+const pathShown = (mode) => page.evaluate((mode) => {
+  const v = window.tecView;
+  v.setDraw(mode);
+  v.setField('target');
+  v.setStep(v.steps - 1);
+  return new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(() => {
+    const data = JSON.parse(document.getElementById('tec-data').textContent);
+    const dec = (b) => { const s = atob(b.b64); const u = new Uint8Array(s.length); for (let i = 0; i < s.length; ++i) u[i] = s.charCodeAt(i); return new Float32Array(u.buffer); };
+    const p = dec(data.buffers.path), nor = dec(data.buffers.normal);
+    const c = document.querySelector('#view canvas');
+    const t = document.createElement('canvas');
+    t.width = c.width; t.height = c.height;
+    const ctx = t.getContext('2d');
+    ctx.drawImage(c, 0, 0);
+    const img = ctx.getImageData(0, 0, t.width, t.height).data;
+    const dark = (x, y) => {
+      for (let dy = -1; dy <= 1; ++dy) for (let dx = -1; dx <= 1; ++dx) {
+        const i = 4 * ((Math.round(y) + dy) * t.width + Math.round(x) + dx);
+        if (img[i] < 40 && img[i + 1] < 40 && img[i + 2] < 40) return true;
+      }
+      return false;
+    };
+    // The camera in file coordinates, from the projection of two points (the page's own API
+    // gives pixels; the eye is what faces need): the state's hash holds it.
+    const cam = new URLSearchParams(location.hash.slice(1)).get('cam');
+    let facing = 0, seen = 0;
+    const eye = cam ? cam.split(',').map(Number).slice(0, 3).map((x, k) => x + data.center[k]) : null;
+    for (let i = 0; i + 5 < v.steps; i += 5) {
+      const x = [p[3 * i], p[3 * i + 1], p[3 * i + 2]], nn = [nor[3 * i], nor[3 * i + 1], nor[3 * i + 2]];
+      if (!eye) break;
+      const e = [0, 1, 2].map((k) => eye[k] - x[k]), el = Math.hypot(...e);
+      if (Math.abs(e[0] * nn[0] + e[1] * nn[1] + e[2] * nn[2]) < 0.5 * el) continue;  // grazing: may hide behind a rim
+      const [px, py] = v.project(x);
+      if (px < 2 || py < 2 || px > t.width - 3 || py > t.height - 3) continue;
+      ++facing;
+      if (dark(px, py)) ++seen;
+    }
+    resolve({ facing, seen });
+  })));
+}, mode);
+await page.waitForTimeout(400);  // the hash (with the camera) is written 150 ms after a change
+for (const mode of ['surface', 'points']) {
+  const s = await pathShown(mode);
+  check(s.facing >= 10, `${mode}: only ${s.facing} path steps face the camera`);
+  check(s.seen >= 0.8 * s.facing, `${mode}: the path shows at ${s.seen} of ${s.facing} steps facing the camera`);
+}
+check(await page.evaluate(() => window.tecView.surface && window.tecView.surface.from) === 'fans', 'a cloud is not drawn as its fans');
+
 // Point size: larger splats cover more of the canvas (pixels, not the DOM).
+await page.evaluate(() => window.tecView.setDraw('points'));
 await page.locator('#point-size').fill('0.3');
 await page.waitForTimeout(300);
 const small = await pixels();
@@ -139,6 +192,40 @@ await again.goto('file://' + page_path + hash);
 await again.waitForFunction(() => window.tecView && window.tecView.ready, null, { timeout: 60000 });
 const restored = await again.evaluate(() => ({ step: window.tecView.state.step, field: window.tecView.state.field, size: window.tecView.state.pointSize }));
 check(restored.step === 7 && restored.field === 'coverage' && restored.size === 3, `a page opened with the hash shows ${JSON.stringify(restored)}`);
+
+// Issue 33: no see-through gaps. A background pixel with drawn pixels within 12 px on all four
+// sides is a hole in the surface; a uniform random 10k bowl and a mesh must have none to speak of.
+const holes = (p) => p.evaluate(() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(() => {
+  const c = document.querySelector('#view canvas');
+  const t = document.createElement('canvas');
+  t.width = c.width; t.height = c.height;
+  const ctx = t.getContext('2d');
+  ctx.drawImage(c, 0, 0);
+  const d = ctx.getImageData(0, 0, t.width, t.height).data, w = t.width, h = t.height;
+  const drawn = (x, y) => { const i = 4 * (y * w + x); return d[i] < 245 || d[i + 1] < 245 || d[i + 2] < 245; };
+  let ink = 0, enclosed = 0;
+  for (let y = 12; y < h - 12; ++y) for (let x = 12; x < w - 12; ++x) {
+    if (drawn(x, y)) { ++ink; continue; }
+    const hit = (dx, dy) => { for (let s = 1; s <= 12; ++s) if (drawn(x + s * dx, y + s * dy)) return true; return false; };
+    if (hit(1, 0) && hit(-1, 0) && hit(0, 1) && hit(0, -1)) ++enclosed;
+  }
+  resolve({ ink, enclosed });
+}))));
+for (const [what, path, from] of [['the 10k bowl', bowl_path, 'fans'], ['the mesh', mesh_path, 'faces']]) {
+  if (!path) continue;
+  const p = await context.newPage();
+  p.on('pageerror', (e) => errors.push(String(e)));
+  p.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  await p.goto('file://' + path);
+  await p.waitForFunction(() => window.tecView && window.tecView.ready, null, { timeout: 60000 });
+  check(await p.evaluate(() => window.tecView.surface && window.tecView.surface.from) === from, `${what} is not drawn from its ${from}`);
+  const s = await holes(p);
+  check(s.ink > 0.05 * 1100 * 700, `${what}: hardly drawn (${s.ink} pixels)`);
+  check(s.enclosed < 0.002 * s.ink, `${what}: ${s.enclosed} see-through pixels in ${s.ink} drawn`);
+  await p.evaluate(() => window.tecView.setDraw('points'));
+  const pts = await holes(p);
+  console.log(`test_view: ${what}: ${s.enclosed} see-through pixels of ${s.ink} as a surface, ${pts.enclosed} of ${pts.ink} as points`);
+}
 
 check(errors.length === 0, 'console errors: ' + errors.join(' | '));
 check(requests.length === 0, 'network requests: ' + requests.join(' '));

@@ -10,6 +10,7 @@
 #include "tec/geometry/axes.hpp"
 #include "tec/geometry/kdtree.hpp"
 #include "tec/io/cloud_io.hpp"
+#include "tec/laplace/fans.hpp"
 
 namespace tec::view {
 
@@ -156,6 +157,55 @@ void add_contacts(const h5::File& track, json& d, json& buffers) {
   d["contact"] = {{"samples", contact.size() / 3}, {"every", every}, {"log", track.name()}};
 }
 
+// The surface as triangles, so that it reads as a surface with no see-through gaps whatever the
+// sampling (round splats close a capture's surface only where no gap is wider than they are, and
+// a uniform random sampling has gaps three times its mean spacing): a mesh's own faces when every
+// vertex is shown, else the union of the Delaunay fans of the shown points (the fans the robust
+// Laplacian is built on, from its 30 neighbours: with 12, a uniform random 10k bowl kept holes
+// where a Delaunay neighbour lies beyond the 12th nearest), each triangle once. Normals for the shading: the
+// file's, else the mesh's area-weighted face normals or the fans' PCA normals (their sign does not
+// matter: the page shades by |n · view|).
+void add_surface(const Cloud& cloud, const Shown& shown, const Points& P, json& d, json& buffers) {
+  const auto n = Eigen::Index(P.rows());
+  std::vector<std::uint32_t> tri;
+  Points normals;
+  std::string from;
+  if (cloud.has_faces() && shown.stride == 1) {
+    from = "faces";
+    normals = Points::Zero(n, 3);
+    for (Eigen::Index f = 0; f < cloud.faces.rows(); ++f) {
+      const auto a = cloud.faces(f, 0), b = cloud.faces(f, 1), c = cloud.faces(f, 2);
+      const Eigen::RowVector3d area = (P.row(b) - P.row(a)).cross(P.row(c) - P.row(a));
+      for (auto v : {a, b, c}) {
+        tri.push_back(std::uint32_t(v));
+        normals.row(v) += area;
+      }
+    }
+  } else if (n >= 4) {
+    from = "fans";
+    const int k = int(std::min<Eigen::Index>(30, n - 1));
+    const std::vector<std::uint32_t> nbr = laplace::nearest_neighbors(P, k);
+    normals = laplace::neighbor_normals(P, nbr, k, laplace::Compat::none);
+    std::vector<laplace::Triangle> soup = laplace::delaunay_fans(P, normals, nbr, k, laplace::Compat::none).triangles;
+    for (auto& t : soup) std::sort(t.begin(), t.end());
+    std::sort(soup.begin(), soup.end());
+    soup.erase(std::unique(soup.begin(), soup.end()), soup.end());
+    for (const auto& t : soup) tri.insert(tri.end(), t.begin(), t.end());
+  } else {
+    return;
+  }
+  if (cloud.normals.rows() == cloud.points.rows() && cloud.normals.rows() > 0)
+    for (Eigen::Index k = 0; k < n; ++k) normals.row(k) = cloud.normals.row(shown.rows[std::size_t(k)]);
+  std::vector<float> nf(std::size_t(3 * n));
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const Eigen::RowVector3d v = normals.row(k).norm() > 0 ? Eigen::RowVector3d(normals.row(k).normalized()) : Eigen::RowVector3d(0, 0, 1);
+    for (int c = 0; c < 3; ++c) nf[std::size_t(3 * k + c)] = float(v[c]);
+  }
+  buffers["triangles"] = buffer(tri, "u32");
+  buffers["normals"] = buffer(nf, "f32");
+  d["surface"] = {{"triangles", tri.size() / 3}, {"from", from}};
+}
+
 // --field, or the target, the camera colour or the first field; Exit::usage for one the file lacks.
 std::string default_field(const Options& o, const h5::File& f, const Cloud& cloud, const json& fields, const std::string& name) {
   std::string def = o.field;
@@ -206,6 +256,7 @@ json page_data(const h5::File& f, const std::string& name, const Options& o, con
       params["file"] = *p;
     }
   }
+  add_surface(cloud, shown, P, d, buffers);
   if (f.has("/cover/projected")) add_trajectory(f, name, o, tree, spacing, d, buffers, params);
   if (track) add_contacts(*track, d, buffers);
   d["fields"] = fields;
@@ -262,6 +313,8 @@ std::string page(const json& data, const std::string& script, const std::string&
   h += std::string("<style>") + kStyle + "</style>\n</head>\n<body>\n<div id=\"view\"></div>\n<div id=\"side\">\n";
   h += "<h1>" + xml_escape(title) + "</h1>\n<div id=\"note\"></div>\n";
   h += "<h2>Colour</h2>\n<select id=\"field\"></select>\n<canvas id=\"colorbar\" width=\"220\" height=\"220\"></canvas>\n";
+  h += "<div id=\"draw-row\"><label for=\"draw\">draw</label> <select id=\"draw\"><option value=\"surface\">surface</option>"
+       "<option value=\"points\">points</option></select></div>\n";
   h += "<div id=\"size-row\"><label for=\"point-size\">point size</label>"
        "<input id=\"point-size\" type=\"range\" min=\"0.25\" max=\"4\" step=\"0.05\" value=\"1\">"
        "<button id=\"png\">save PNG</button></div>\n";

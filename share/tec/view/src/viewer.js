@@ -38,6 +38,48 @@ function element(tag, attrs = {}, text = '') {
   return e;
 }
 
+// Vertices drawn nearer the camera by `bias` (scene units): a path on the surface stays in front of
+// it (the surface's triangles and splats are at the points, the path at the surface the agent
+// fitted, and either may be the nearer by a fraction of a spacing), and is still hidden by the
+// object's far side, which is more than a bias away.
+function biased(color, bias) {
+  return new THREE.ShaderMaterial({
+    uniforms: { color: { value: new THREE.Color(color) }, bias: { value: bias } },
+    side: THREE.DoubleSide,
+    vertexShader: `uniform float bias;
+      void main() {
+        vec4 mv = modelViewMatrix * vec4(position, 1.0);
+        mv.xyz += normalize(-mv.xyz) * bias;
+        gl_Position = projectionMatrix * mv;
+      }`,
+    fragmentShader: `uniform vec3 color; void main() { gl_FragColor = vec4(color, 1.0); }`,
+  });
+}
+
+// The path as a ribbon `width` wide lying on the surface (across the step and the normal),
+// lifted by `lift` along the normal: a line of one pixel is lost among the points. Six vertices
+// per step, so that drawing the first t steps is a draw range.
+function ribbon(p, normals, steps, width, lift) {
+  const v = new Float32Array(Math.max(0, steps - 1) * 18);
+  let side = [0, 0, 0];
+  const at = (i, k) => p[3 * i + k] + lift * normals[3 * i + k];
+  for (let i = 0; i + 1 < steps; ++i) {
+    const d = [0, 1, 2].map((k) => p[3 * (i + 1) + k] - p[3 * i + k]);
+    const nn = [0, 1, 2].map((k) => normals[3 * i + k]);
+    const s = [d[1] * nn[2] - d[2] * nn[1], d[2] * nn[0] - d[0] * nn[2], d[0] * nn[1] - d[1] * nn[0]];
+    const len = Math.hypot(s[0], s[1], s[2]);
+    if (len > 0) side = s.map((x) => (0.5 * width * x) / len);  // a step of zero length keeps the last side
+    const a0 = [0, 1, 2].map((k) => at(i, k) - side[k]), a1 = [0, 1, 2].map((k) => at(i, k) + side[k]);
+    const b0 = [0, 1, 2].map((k) => at(i + 1, k) - side[k]), b1 = [0, 1, 2].map((k) => at(i + 1, k) + side[k]);
+    [a0, a1, b1, a0, b1, b0].forEach((q, j) => { for (let k = 0; k < 3; ++k) v[18 * i + 3 * j + k] = q[k]; });
+  }
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.BufferAttribute(v, 3));
+  const mesh = new THREE.Mesh(g, biased(0x000000, width));
+  mesh.renderOrder = 1;
+  return mesh;
+}
+
 function main() {
   const data = JSON.parse(document.getElementById('tec-data').textContent);
   const buffers = {};
@@ -81,7 +123,38 @@ function main() {
   const material = new THREE.PointsMaterial({
     size: baseSize, vertexColors: true, sizeAttenuation: true, map: spriteTexture, alphaTest: 0.5, transparent: false,
   });
-  scene.add(new THREE.Points(geometry, material));
+  const points = new THREE.Points(geometry, material);
+  scene.add(points);
+  // The surface as triangles (the file's faces, or the fans of its points: lib/tec/view), with
+  // the points' colours, shaded by a headlight: |n · view| takes no side of the normals, whose
+  // signs a point cloud does not settle.
+  let surface = null;
+  if (buffers.triangles) {
+    // Its own geometry, sharing the points' positions and colours (a recolouring shows in both).
+    const mesh = new THREE.BufferGeometry();
+    mesh.setAttribute('position', geometry.getAttribute('position'));
+    mesh.setAttribute('color', geometry.getAttribute('color'));
+    mesh.setAttribute('normal', new THREE.BufferAttribute(buffers.normals, 3));
+    mesh.setIndex(new THREE.BufferAttribute(buffers.triangles, 1));
+    const shaded = new THREE.ShaderMaterial({
+      vertexColors: true,
+      side: THREE.DoubleSide,
+      vertexShader: `varying vec3 vColor; varying vec3 vNormal; varying vec3 vView;
+        void main() {
+          vec4 mv = modelViewMatrix * vec4(position, 1.0);
+          vColor = color; vNormal = normalMatrix * normal; vView = -mv.xyz;
+          gl_Position = projectionMatrix * mv;
+        }`,
+      fragmentShader: `varying vec3 vColor; varying vec3 vNormal; varying vec3 vView;
+        void main() {
+          float l = abs(dot(normalize(vNormal), normalize(vView)));
+          gl_FragColor = vec4(vColor * (0.55 + 0.45 * l), 1.0);
+        }`,
+    });
+    surface = new THREE.Mesh(mesh, shaded);
+    scene.add(surface);
+    points.visible = false;
+  }
   const camera = new THREE.PerspectiveCamera(fov, 1, size * 1e-3, size * 100);
   const eye = data.view;
   const dist = 1.6 * size;
@@ -100,9 +173,7 @@ function main() {
   if (traj) {
     const p = new Float32Array(path.length);
     for (let i = 0; i < steps; ++i) for (let k = 0; k < 3; ++k) p[3 * i + k] = path[3 * i + k] - c[k];
-    const g = new THREE.BufferGeometry();
-    g.setAttribute('position', new THREE.BufferAttribute(p, 3));
-    pathLine = new THREE.Line(g, new THREE.LineBasicMaterial({ color: 0x000000 }));
+    pathLine = ribbon(p, normals, steps, 0.5 * data.point_size, 0.3 * data.point_size);
     scene.add(pathLine);
     agent = new THREE.Mesh(new THREE.SphereGeometry(traj.radius * 0.5, 16, 12), new THREE.MeshBasicMaterial({ color: 0x7b2cbf }));
     scene.add(agent);
@@ -271,7 +342,7 @@ function main() {
   function placeAgent() {
     if (!traj) return;
     const t = state.step;
-    pathLine.geometry.setDrawRange(0, t + 1);
+    pathLine.geometry.setDrawRange(0, 6 * t);
     const x = [0, 1, 2].map((k) => path[3 * t + k] - c[k]);
     agent.position.set(x[0], x[1], x[2]);
     const nl = [0, 1, 2].map((k) => normals[3 * t + k]);
@@ -330,6 +401,18 @@ function main() {
   for (const line of data.history) hist.appendChild(element('li', {}, line));
   document.getElementById('note').textContent = data.note + (data.contact ? `; orange: the sponge's contact (${data.contact.samples} samples of ${data.contact.log})` : '');
 
+  // Surface or points: the triangles by default, the points themselves on request.
+  const drawSelect = document.getElementById('draw');
+  if (!surface) drawSelect.parentElement.style.display = 'none';
+  function setDraw(mode) {
+    state.draw = surface && mode === 'surface' ? 'surface' : 'points';
+    drawSelect.value = state.draw;
+    if (surface) surface.visible = state.draw === 'surface';
+    points.visible = state.draw === 'points';
+    saveHash();
+  }
+  drawSelect.addEventListener('change', () => setDraw(drawSelect.value));
+  state.draw = surface ? 'surface' : 'points';
   // Point size: a factor on the spacing-derived size the page was written with.
   const sizeSlider = document.getElementById('point-size');
   function setPointSize(f) {
@@ -355,7 +438,7 @@ function main() {
     hashTimer = setTimeout(() => {
       hashTimer = null;
       const p = camera.position, q = controls.target;
-      const h = `step=${state.step}&field=${encodeURIComponent(state.field)}&size=${state.pointSize}` +
+      const h = `step=${state.step}&field=${encodeURIComponent(state.field)}&size=${state.pointSize}&draw=${state.draw}` +
         `&cam=${[p.x, p.y, p.z, q.x, q.y, q.z].map((v) => v.toPrecision(6)).join(',')}`;
       history.replaceState(null, '', '#' + h);
     }, 150);
@@ -365,6 +448,7 @@ function main() {
     if (h.has('field') && [...select.options].some((o) => o.value === h.get('field'))) state.field = h.get('field');
     if (h.has('step')) state.step = Math.max(0, Math.min(Math.max(0, steps - 1), Math.round(Number(h.get('step')) || 0)));
     if (h.has('size')) setPointSize(h.get('size'));
+    if (h.has('draw')) setDraw(h.get('draw'));
     const cam = (h.get('cam') || '').split(',').map(Number);
     if (cam.length === 6 && cam.every(Number.isFinite)) {
       camera.position.set(cam[0], cam[1], cam[2]);
@@ -412,7 +496,8 @@ function main() {
   function agentAt() {
     return [agent.position.x + c[0], agent.position.y + c[1], agent.position.z + c[2]];
   }
-  window.tecView = { state, setStep, setField, setPointSize, project, agentAt: traj ? agentAt : null, steps, points: n, ready: true };
+  window.tecView = { state, setStep, setField, setPointSize, setDraw, project, agentAt: traj ? agentAt : null, steps, points: n,
+                     surface: data.surface || null, ready: true };
 }
 
 main();
