@@ -112,6 +112,14 @@ if(TARGET tec-view)
   set_tests_properties(view.browser PROPERTIES TIMEOUT 600)
 endif()
 
+# README's worked example from a robot's ROS bags (share/tec/examples/ros-bag.sh) and its numbers;
+# skipped (77) without Debian's python3-rosbag.
+if(TARGET tec-bag)
+  add_test(NAME examples.ros_bag COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/examples/ros_bag.sh $<TARGET_FILE_DIR:tec-info>
+                                         ${CMAKE_CURRENT_BINARY_DIR}/ros-bag-example)
+  set_tests_properties(examples.ros_bag PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+endif()
+
 # cmake --install to a prefix that is then moved: the tools find their data relative to
 # themselves, and a program outside tec builds with find_package(tec) and with pkg-config.
 add_test(NAME install.relocated

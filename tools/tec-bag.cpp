@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
                   "joints: a sample per joint state, the wrench interpolated | wrench: a sample per wrench message, q and dq "
                   "interpolated")
       ->capture_default_str();
+  log->add_option("--effort", g.effort,
+                  "applied: the joint states' effort is the torque the controller applied (tau_applied, what replay compares with) | ignore")
+      ->capture_default_str();
   log->add_option("--gap-factor", g.import.gap_factor, "Report joint-state periods longer than this × the median")
       ->capture_default_str();
   log->add_option("--robot", g.robot, "URDF of the arm: its joint names pick the columns (default: the shipped Panda)")

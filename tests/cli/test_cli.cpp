@@ -768,7 +768,7 @@ TEST(Cli, ConvertCarriesEveryPerPointResultAndNamesWhatACloudCannotHold) {
 TEST(Cli, ProgressForLogsIsLabelledLinesWithTimesAndEtas) {
   TempDir d;
   ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "-n", "20000", "--shape", "hemisphere"}).status, 0);
-  const std::regex line(R"(tec-laplace: [a-z]+(/[a-z]+)?(( +[0-9]+%( \([0-9]+/[0-9]+\))?)?, [0-9]+:[0-9][0-9](, ETA [0-9]+:[0-9][0-9])?| (done|stopped) in [0-9]+:[0-9][0-9]))");
+  const std::regex line(R"(tec-laplace: [a-z]+(/[a-z]+( [a-z]+)*)*(( +[0-9]+%( \([0-9]+/[0-9]+\))?)?, [0-9]+:[0-9][0-9](, ETA [0-9]+:[0-9][0-9])?| (done|stopped) in [0-9]+:[0-9][0-9]))");
   auto check = [&](const RunResult& r, const char* how) {
     ASSERT_EQ(r.status, 0) << how << r.err;
     EXPECT_EQ(r.err.find('\r'), std::string::npos) << how;  // nothing redrawn in a log

@@ -59,7 +59,12 @@ struct BagSpec {
   std::vector<int> swap_pair;  // two joint-state messages written in the other's place
   std::int64_t gap_after = -1;  // message index after which 0.2 s is missing
   int drop_joint = -1;          // a joint the messages leave out
+  bool efforts = false;         // an effort per joint (tau_of)
+  int effortless = -1;          // a message without them
 };
+
+// The effort of joint i at time t.
+double tau_of(int i, double t) { return 2.0 * (i + 1) - 3 * t; }
 
 void write_joint_states(rosbag::Bag& bag, const BagSpec& s) {
   const int order[] = {3, 0, 6, 1, 5, 2, 4};
@@ -80,6 +85,7 @@ void write_joint_states(rosbag::Bag& bag, const BagSpec& s) {
       js.name.push_back(kJoints[i]);
       js.position.push_back(q_of(i, t));
       if (s.velocities) js.velocity.push_back(dq_of(i, t));
+      if (s.efforts && m != s.effortless) js.effort.push_back(tau_of(i, t));
     }
     if (s.shuffled_names) {
       js.position.insert(js.position.begin(), 0.04);
@@ -87,6 +93,10 @@ void write_joint_states(rosbag::Bag& bag, const BagSpec& s) {
       js.name.push_back("panda_finger_joint2");
       js.position.push_back(0.04);
       if (s.velocities) js.velocity.push_back(0.0);
+      if (s.efforts && m != s.effortless) {
+        js.effort.insert(js.effort.begin(), 0.0);
+        js.effort.push_back(0.0);
+      }
     }
     // Received in writing order (a late message's stamp is older than its neighbours').
     std::int64_t received = kT0 + m * s.joint_period_ns + 1000000;
@@ -248,6 +258,34 @@ TEST(CliBag, LogMapsJointsByNameNegatesTheReactionAndPutsTorqueFirst) {
   ASSERT_EQ(run_tool("tec-bag", {"log", d / "b.bag", "-o", d / "ex.h5", "--wrench-sign", "exerted"}).status, 0);
   const tec::h5::RowMatrixXd we = matrix(d / "ex.h5", "/track/wrench_measured");
   EXPECT_EQ(we, -w);
+}
+
+// Issue 33: --effort applied takes the joint states' effort as the torques applied (what replay
+// compares with), by name as the positions; without it there are none; one message without
+// them is refused.
+TEST(CliBag, EffortAppliedIsTheLogsAppliedTorquesByJointName) {
+  TempDir d;
+  BagSpec b;
+  b.efforts = true;
+  write_bag(d / "b.bag", b, false);
+  const RunResult r = run_tool("tec-bag", {"log", d / "b.bag", "-o", d / "log.h5", "--effort", "applied", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out)["import"]["effort"], "applied");
+  const tec::h5::File f = tec::h5::File::open(d / "log.h5");
+  const Eigen::VectorXd t = f.read_vector("/track/t");
+  const tec::h5::RowMatrixXd tau = f.read_matrix("/track/tau_applied");
+  ASSERT_EQ(tau.rows(), 50);
+  ASSERT_EQ(tau.cols(), 7);
+  for (Eigen::Index n = 0; n < 50; ++n)
+    for (int i = 0; i < 7; ++i) EXPECT_EQ(tau(n, i), tau_of(i, t[n])) << n << " " << i;
+  ASSERT_EQ(run_tool("tec-bag", {"log", d / "b.bag", "-o", d / "none.h5", "-q"}).status, 0);
+  EXPECT_FALSE(tec::h5::File::open(d / "none.h5").has("/track/tau_applied"));
+  b.effortless = 7;
+  write_bag(d / "c.bag", b, false);
+  const RunResult gap = run_tool("tec-bag", {"log", d / "c.bag", "-o", d / "gap.h5", "--effort", "applied"});
+  EXPECT_EQ(gap.status, 65);
+  EXPECT_EQ(gap.err, "tec-bag: error: " + (d / "c.bag") + ": --effort applied: not every message on /joint_states has an effort per joint\n");
+  EXPECT_FALSE(std::filesystem::exists(d / "gap.h5"));
 }
 
 TEST(CliBag, LogResamplesTheWrenchOntoTheJointStateClock) {

@@ -261,6 +261,7 @@ nlohmann::json LogImportReport::to_json() const {
           {"longest_gap_at_s", longest_gap_at_s},
           {"t0_ns", t0_ns},
           {"velocities_differentiated", velocities_differentiated},
+          {"effort", effort},
           {"joints", joints},
           {"ignored_joints", ignored_joints}};
 }
@@ -288,6 +289,7 @@ struct JointSample {
   std::int64_t ns;
   Eigen::VectorXd q, dq;
   bool has_dq;
+  Eigen::VectorXd tau;  // the effort, when the message has one per joint
 };
 struct WrenchSample {
   std::int64_t ns;
@@ -312,7 +314,12 @@ JointSample joint_sample(const JointState& msg, const robot::Chain& chain, const
     const std::size_t k = std::size_t(at - names.begin());
     s.q[i] = msg.position[k];
     if (s.has_dq) s.dq[i] = msg.velocity[k];
+    if (msg.effort.size() == msg.name.size()) {
+      if (s.tau.size() == 0) s.tau = Eigen::VectorXd::Zero(N);
+      s.tau[i] = msg.effort[k];
+    }
   }
+  if (s.tau.size() && !s.tau.allFinite()) fail(Exit::data, path, where + ": a joint effort is not finite");
   if (!s.q.allFinite() || !s.dq.allFinite()) fail(Exit::data, path, where + ": a joint position or velocity is not finite");
   return s;
 }
@@ -431,6 +438,8 @@ robot::Log interpolate(const std::string& path, const robot::Chain& chain, const
   L.q.resize(T, N);
   L.dq.resize(T, N);
   L.wrench.resize(T, 6);
+  const bool applied = rep.effort == "applied";
+  if (applied) L.tau_applied.resize(T, N);
   rep.t0_ns = clock[0];
   std::size_t ja = 0, wa = 0;
   for (Eigen::Index r = 0; r < T; ++r) {
@@ -441,6 +450,8 @@ robot::Log interpolate(const std::string& path, const robot::Chain& chain, const
     const Eigen::VectorXd q = ju == 0 ? joints[ja].q : Eigen::VectorXd((1 - ju) * joints[ja].q + ju * joints[jb].q);
     L.q.row(r) = q.transpose();
     L.dq.row(r) = (ju == 0 ? joints[ja].dq : Eigen::VectorXd((1 - ju) * joints[ja].dq + ju * joints[jb].dq)).transpose();
+    if (applied)
+      L.tau_applied.row(r) = (ju == 0 ? joints[ja].tau : Eigen::VectorXd((1 - ju) * joints[ja].tau + ju * joints[jb].tau)).transpose();
     const auto [wb, wu] = bracket(wrenches, wa, ns);
     robot::Vector6 x = wu == 0 ? wrenches[wa].w : robot::Vector6((1 - wu) * wrenches[wa].w + wu * wrenches[wb].w);
     if (sign == WrenchSign::reaction) x = -x;
@@ -480,6 +491,11 @@ robot::Log import_log_here(const std::string& path, const robot::Chain& chain, c
   std::vector<WrenchSample> wrenches;
   order_samples(js, ws, joints, wrenches, chain.dof(), rep);
   count_gaps(joints, o.gap_factor, rep);
+  if (o.effort_as_applied) {
+    const bool all = std::all_of(joints.begin(), joints.end(), [](const JointSample& s) { return s.tau.size() > 0; });
+    if (!all) fail(Exit::data, path, "--effort applied: not every message on " + jt + " has an effort per joint");
+    rep.effort = "applied";
+  }
   const std::vector<std::int64_t> clock = log_clock(joints, wrenches, o.clock, rep);
   if (clock.empty())
     fail(Exit::data, path, "the joint states (" + jt + ") and the wrenches (" + wt + ") do not overlap in time");

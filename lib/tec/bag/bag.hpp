@@ -60,6 +60,10 @@ struct LogImport {
   WrenchFrame frame = WrenchFrame::automatic;
   Clock clock = Clock::joints;
   double gap_factor = 5;  // a joint-state period longer than this × the median is a gap
+  // The joint states' effort as the torques the controller applied (what tec-track replay
+  // compares its own with). Off by default: a Franka's /joint_states effort is the measured
+  // link-side torque, not the command.
+  bool effort_as_applied = false;
 };
 
 struct LogImportReport {
@@ -72,6 +76,7 @@ struct LogImportReport {
   double median_period_s = 0, longest_gap_s = 0, longest_gap_at_s = 0;
   std::int64_t t0_ns = 0;  // stamp of the first sample: the log's t is seconds since it
   bool velocities_differentiated = false;
+  std::string effort = "ignored";  // "applied" (the log's tau_applied), "ignored", or "absent" (asked for, not in every message)
   std::vector<std::string> joints, ignored_joints;
   nlohmann::json to_json() const;
   // One line each for what a user should look at (gaps, late messages, dropped samples).

@@ -63,6 +63,8 @@ void run_log_command(LogCommand& c, RunContext& ctx) {
   if (c.clock != "joints" && c.clock != "wrench") fail(Exit::usage, "", "--clock must be joints or wrench");
   c.import.clock = c.clock == "joints" ? Clock::joints : Clock::wrench;
   if (!(c.import.gap_factor > 1)) fail(Exit::usage, "", "--gap-factor must be more than 1");
+  if (c.effort != "applied" && c.effort != "ignore") fail(Exit::usage, "", "--effort must be applied or ignore");
+  c.import.effort_as_applied = c.effort == "applied";
   if (c.robot.empty()) c.robot = robot::default_robot();
   const robot::Chain chain = robot::load_urdf(c.robot, c.base, c.tip);
   // Checked before the bag is read: a bad option fails at once.
@@ -99,6 +101,7 @@ void run_log_command(LogCommand& c, RunContext& ctx) {
                    {"wrench_frame", rep.wrench_frame},
                    {"wrench_frame_from", c.frame == "auto" ? "frame_id" : "option"},
                    {"clock", c.clock},
+                   {"effort", c.effort},
                    {"gap_factor", c.import.gap_factor},
                    {"robot", c.robot},
                    {"base", c.base},

@@ -19,7 +19,8 @@ struct LogCommand {
   std::string sign = "reaction";  // reaction | exerted
   std::string frame = "auto";     // auto | sensor | base
   std::string clock = "joints";   // joints | wrench
-  std::string tool;               // sensor-to-tool offset recorded for replay; empty: none
+  std::string effort = "ignore";  // applied | ignore
+  std::string tool;               // sensor-to-tool offset recorded for replay; empty: the default
   std::string object_pose;        // the cloud's pose in the base frame, recorded for replay; empty: none
   bag::LogImport import;
 };

@@ -179,7 +179,8 @@ std::pair<long, long> step_range(const std::string& spec, long steps) {
 
 // --render: the surface of run --run coloured by --color-by, every agent's path over it.
 nlohmann::json render_figure(const EvalCommand& cmd, const Evaluation& e, const FigureStyle& fig, io::OutputSet& outputs,
-                             const Eigen::VectorXd* arm) {
+                             const Achieved* achieved) {
+  const Eigen::VectorXd* arm = achieved ? &achieved->arm : nullptr;
   const Run& r = e.runs[std::size_t(cmd.run_index)];
   Render opt;
   opt.splat = cmd.splat;
@@ -199,8 +200,10 @@ nlohmann::json render_figure(const EvalCommand& cmd, const Evaluation& e, const 
               : cmd.color_by == "arm" ? "coverage the arm achieved" : "dirt left";
   opt.style = fig;
   opt.title = cmd.title.empty() ? run_title(r, e.metrics[std::size_t(cmd.run_index)]) : cmd.title;
-  // Every agent's path, over the steps asked for.
-  const auto [from, to] = step_range(cmd.render_steps, r.steps);
+  // Every agent's path, over the steps asked for; what the arm achieved, over the steps it reached.
+  const bool to_arm = cmd.color_by == "arm" && cmd.render_steps.empty() && achieved && achieved->plan_step >= 0;
+  const auto [from, to] = to_arm ? std::make_pair(0L, std::min<long>(long(achieved->plan_step), long(r.steps) - 1))
+                                 : step_range(cmd.render_steps, r.steps);
   std::vector<std::vector<Eigen::Vector3d>> paths(r.agents);
   for (std::size_t a = 0; a < r.agents; ++a)
     for (long t = from; t <= to; ++t) paths[a].push_back(r.projected[std::size_t(t) * r.agents + a]);
@@ -319,7 +322,7 @@ void run_eval_command(EvalCommand& cmd, RunContext& ctx) {
   nlohmann::json render_info, track_info;
   Achieved achieved;
   if (!cmd.track.empty()) track_info = track_report(cmd, e, fig, outputs, achieved);
-  if (!cmd.render.empty()) render_info = render_figure(cmd, e, render_fig, outputs, &achieved.arm);
+  if (!cmd.render.empty()) render_info = render_figure(cmd, e, render_fig, outputs, cmd.track.empty() ? nullptr : &achieved);
   ctx.mark("output");
   auto& s = ctx.summary();
   if (!track_info.is_null()) s["track"] = track_info;
