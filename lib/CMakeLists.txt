@@ -68,7 +68,7 @@ if(TEC_WITH_PCL)
 endif()
 
 # geometry: k-d trees (nanoflann), point orders, cloud filters.
-tec_floor(geometry SOURCES tec/geometry/kdtree.cpp tec/geometry/order.cpp tec/geometry/filters.cpp
+tec_floor(geometry SOURCES tec/geometry/kdtree.cpp tec/geometry/order.cpp tec/geometry/filters.cpp tec/geometry/pieces.cpp
           FLOORS io PUBLIC nanoflann::nanoflann OpenMP::OpenMP_CXX)
 # cga: conformal geometric algebra (motors, lines, spheres) for the contact controller.
 tec_floor(cga SOURCES tec/cga/cga.cpp FLOORS core)
@@ -86,7 +86,7 @@ tec_floor(target SOURCES tec/target/target.cpp tec/target/target_h5.cpp tec/targ
           FLOORS laplace spectral geometry io PRIVATE tec_stb)
 # coverage: the paper's coverage loop and its controllers.
 tec_floor(coverage SOURCES tec/coverage/tangent_sphere.cpp tec/coverage/poly.cpp tec/coverage/field.cpp
-          tec/coverage/smc.cpp tec/coverage/cover.cpp tec/coverage/cover_h5.cpp tec/coverage/steer.cpp
+          tec/coverage/smc.cpp tec/coverage/cover.cpp tec/coverage/cover_h5.cpp tec/coverage/steer.cpp tec/coverage/transit.cpp
           FLOORS target spectral laplace geometry io)
 # robot: URDF arms, the CGA contact controller, replay and simulation.
 tec_floor(robot SOURCES tec/robot/robot.cpp tec/robot/controller.cpp tec/robot/replay.cpp tec/robot/simulate.cpp

@@ -62,6 +62,17 @@ int main(int argc, char** argv) {
                  "limited (no step longer than --v-max) | published (the authors' x + v dt + a dt^2/2: steps up to v-max + a-max/2; "
                  "the notebook preset's)")
       ->capture_default_str();
+  app.add_option("--transit", c.transit,
+                 "on: lift, fly clear of the cloud and land on another part of the surface when the target left is there | "
+                 "off: slide on the surface only (tec 0.3)")
+      ->capture_default_str();
+  app.add_option("--clearance", c.clearance, "Transit: height of the lift and least distance from the cloud in flight "
+                                             "(metres, spacings 4h, or agent radii 1r; default 1r)")
+      ->type_name("LENGTH");
+  app.add_option("--transit-speed", c.transit_speed, "Transit: metres per step in the air (or 2h, 1r; default --v-max)")->type_name("LENGTH");
+  app.add_option("--transit-depletion", o.transit_depletion,
+                 "Transit: leave a part once it holds less than this share of the share of its first source another part still holds")
+      ->capture_default_str();
   app.add_option("--drive", c.drive, "unit (a_max along the gradient) | gain (gain x gradient) | heat (unit gradient x u at the nearest point); clipped to a_max")->capture_default_str();
   app.add_option("--gain", o.gain, "--drive gain: acceleration per unit gradient")->check(tec::cli::positive())->capture_default_str();
   app.add_option("--v-max", c.v_max, "Speed limit: the longest step, in metres, spacings (1h), or agent radii (0.4r; default 1h); "

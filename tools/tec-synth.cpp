@@ -26,6 +26,11 @@ int main(int argc, char** argv) {
   app.add_option("--outliers", o.outliers, "Outliers added, as a fraction of the points")->capture_default_str();
   app.add_option("--holes", o.holes, "Holes cut into the surface (balls around seeded surface points)")->capture_default_str();
   app.add_option("--hole-radius", o.hole_radius, "Radius of each hole (m)")->capture_default_str();
+  app.add_option("--cut", o.cut, "Cut the surface in two: a slab this wide (m) removed across x at the middle")->capture_default_str();
+  app.add_option("--dropouts", o.dropouts, "Depth-dropout bands removed (seeded positions and directions)")->capture_default_str();
+  app.add_option("--dropout-width", o.dropout_width, "Width of each dropout band (m)")->capture_default_str();
+  app.add_option("--occluder", c.occluder, "A ball between the camera (--view) and the surface; its shadow is removed")
+      ->expected(4)->delimiter(',')->type_name("X,Y,Z,R");
   app.add_option("--target", c.target, "Red target painted on the surface: none | x | disk | stripes")->capture_default_str();
   app.add_option("--target-at", c.target_at, "Target centre (projected onto the surface)")
       ->expected(3)->delimiter(',')->type_name("X,Y,Z");

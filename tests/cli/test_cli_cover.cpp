@@ -416,3 +416,49 @@ TEST(CliCover, SpeedsArePathOverTimeAndStepsKeepToVMax) {
   EXPECT_NEAR(run["mean_speed_m_s"].get<double>(), path / (199 * 0.5), 1e-12);
   EXPECT_NEAR(run["peak_speed_m_s"].get<double>(), longest / 0.5, 1e-12);
 }
+
+TEST(CliCover, TransitsBetweenPiecesAreFlaggedCountedAndOffKeepsToTheSurface) {
+  TempDir d;
+  // Two pieces 12 cm apart (a 10 cm tool does not span them), a disk target on each.
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "--shape", "square", "--size", "0.4", "-n", "4000", "--cut", "0.12"}).status, 0);
+  ASSERT_EQ(run_tool("tec-laplace", {d / "s.ply", "-o", d / "l.h5", "--eigs", "60", "-q"}).status, 0);
+  ASSERT_EQ(run_tool("tec-target", {d / "l.h5", "-o", d / "t.h5", "--disk=-0.13,0,0,0.04", "--disk=0.13,0,0,0.04", "-q"}).status, 0);
+  const auto cover = [&](const std::string& out, const std::string& transit) {
+    return run_tool("tec-cover", {d / "t.h5", "--start=-0.15,0.1,0", "--radius", "0.05", "--steps", "800", "--transit", transit,
+                                  "-o", d / out, "--json"});
+  };
+  const RunResult on = cover("on.h5", "on");
+  ASSERT_EQ(on.status, 0) << on.err;
+  const json s = json::parse(on.out);
+  EXPECT_EQ(s["pieces"]["count"], 2);
+  EXPECT_DOUBLE_EQ(s["pieces"]["join"].get<double>(), 0.1);
+  EXPECT_EQ(s["parts"]["count"], 2);
+  EXPECT_EQ(s["parts"]["reachable"], 2);
+  const long transits = s["transits"]["count"].get<long>();
+  EXPECT_GE(transits, 1);
+  EXPECT_NE(on.done.find(std::to_string(transits) + (transits == 1 ? " transit" : " transits")), std::string::npos) << on.done;
+  EXPECT_GE(s["transits"]["min_clearance_m"].get<double>(), 0.05 * (1 - 1e-9));
+  EXPECT_EQ(s["settings"]["clearance"], 0.05);
+  for (const auto& part : s["parts"]["list"]) EXPECT_LT(part["target_left"].get<double>(), part["target_mass"].get<double>());
+  // Every step flagged; the flagged ones are the summary's, and the time the same in seconds.
+  const tec::h5::File f = tec::h5::File::open(d / "on.h5");
+  const Eigen::VectorXd flag = f.read_vector("/cover/transit");
+  ASSERT_EQ(flag.size(), 800);
+  EXPECT_EQ(long(flag.sum()), s["transits"]["steps"].get<long>());
+  EXPECT_EQ(f.read_vector("/cover/piece").size(), f.read_vector("/cover/c").size());
+  // Deterministic, and off keeps to the surface: the far piece holds all its target still.
+  ASSERT_EQ(cover("again.h5", "on").status, 0);
+  EXPECT_EQ(run_tool("tec-diff", {d / "on.h5", d / "again.h5", "-q", "--ignore", "timings"}).status, 0);
+  const RunResult off = cover("off.h5", "off");
+  ASSERT_EQ(off.status, 0) << off.err;
+  const json so = json::parse(off.out);
+  EXPECT_EQ(so["transits"]["count"], 0);
+  int untouched = 0;
+  for (const auto& part : so["parts"]["list"])
+    untouched += part["target_left"].get<double>() == part["target_mass"].get<double>();
+  EXPECT_EQ(untouched, 1);
+  EXPECT_LT(s["epsilon"].get<double>(), so["epsilon"].get<double>());
+  const RunResult bad = cover("x.h5", "sometimes");
+  EXPECT_EQ(bad.status, 64);
+  EXPECT_NE(bad.err.find("unknown --transit 'sometimes' (want on, off)"), std::string::npos) << bad.err;
+}

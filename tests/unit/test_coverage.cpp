@@ -709,3 +709,78 @@ TEST(Cover, NoStepIsLongerThanVMax) {
   double published_fastest = 0;
   EXPECT_GT(longest(coverage::StepRule::published, &published_fastest), 1.01 * o.v_max);
 }
+
+TEST(Transit, TheAgentFliesToTheOtherPieceClearOfTheCloudAndCoversNothingInTheAir) {
+  // A 40 cm square cut in two 12 cm apart, a tool 10 cm wide: two pieces, a disk target on each.
+  synth::Options so;
+  so.shape = synth::Shape::square;
+  so.size = 0.4;
+  so.n = 4000;
+  so.cut = 0.12;
+  Surface s;
+  s.cloud = synth::generate(so);
+  s.cloud.normals.resize(0, 3);
+  s.lap = laplace::point_cloud_laplacian(s.cloud.points);
+  spectral::EigsOptions eo;
+  eo.k = 60;
+  s.eig = spectral::smallest_eigenpairs(s.lap.op.C, s.lap.op.M, eo);
+  s.phi = s.eig.vectors;
+  const Points& P = s.cloud.points;
+  const Eigen::VectorXd p = target::disk(P, Eigen::Vector3d(-0.13, 0, 0), 0.04) + target::disk(P, Eigen::Vector3d(0.13, 0, 0), 0.04);
+  const coverage::Problem pr = s.problem(p);
+  coverage::Options o;
+  o.steps = 1200;
+  o.radius = 0.05;
+  const KdTree tree(P);
+  double eps_before = -1, worst_change_in_air = 0, highest = 0;
+  long air = 0;
+  const auto seen = [&](const coverage::StepRecord& r) {
+    const coverage::AgentState& a = (*r.agents)[0];
+    if (a.transit) {
+      ++air;
+      worst_change_in_air = std::max(worst_change_in_air, std::abs(r.epsilon - eps_before));
+      std::vector<std::uint32_t> idx;
+      std::vector<double> d2;
+      tree.knn(a.x, 1, idx, d2);
+      highest = std::max(highest, std::sqrt(d2[0]));
+    }
+    eps_before = r.epsilon;
+  };
+  const coverage::Result on = coverage::run_coverage(pr, {Eigen::Vector3d(-0.15, 0.1, 0)}, o, seen);
+  ASSERT_GE(on.transits, 1);
+  EXPECT_EQ(on.glides, 0);  // the gap is wider than the tool
+  EXPECT_GT(air, 0);
+  EXPECT_EQ(on.transit_steps, air);
+  EXPECT_EQ(worst_change_in_air, 0.0);                 // nothing covered in the air
+  EXPECT_GE(on.transit_min_clearance, 0.05 * (1 - 1e-9));  // clear of the cloud by r_a
+  EXPECT_GE(highest, 0.05 * (1 - 1e-9));
+  const auto covered_right = [&](const coverage::Result& r) {
+    double c = 0;
+    for (Eigen::Index i = 0; i < P.rows(); ++i)
+      if (P(i, 0) > 0) c += r.c[i];
+    return c;
+  };
+  EXPECT_GT(covered_right(on), 0.2);
+  o.transit = coverage::Transit::off;
+  const coverage::Result off = coverage::run_coverage(pr, {Eigen::Vector3d(-0.15, 0.1, 0)}, o, {});
+  EXPECT_EQ(covered_right(off), 0.0);  // surface only: the far piece is never touched
+  EXPECT_EQ(off.transits, 0);
+  EXPECT_LT(on.epsilon, 0.8 * off.epsilon);
+  // Two parts, both reachable, one label per point.
+  ASSERT_EQ(on.part.size(), std::size_t(P.rows()));
+  EXPECT_EQ(*std::max_element(on.part.begin(), on.part.end()), 1);
+  EXPECT_EQ(on.part_reachable, (std::vector<std::uint8_t>{1, 1}));
+}
+
+TEST(Transit, OnOnePieceTransitsChangeNothing) {
+  const Surface s = surface(synth::Shape::sphere, 2000, 50);
+  const Eigen::VectorXd p = target::disk(s.cloud.points, Eigen::Vector3d(0, 0, 0.05), 0.02);
+  const coverage::Problem pr = s.problem(p);
+  coverage::Options o;
+  o.steps = 300;
+  const coverage::Result on = coverage::run_coverage(pr, {Eigen::Vector3d(0, 0, -0.05)}, o, {});
+  o.transit = coverage::Transit::off;
+  const coverage::Result off = coverage::run_coverage(pr, {Eigen::Vector3d(0, 0, -0.05)}, o, {});
+  EXPECT_EQ(on.c, off.c);
+  EXPECT_EQ(on.transit_steps, 0);
+}

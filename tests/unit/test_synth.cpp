@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "tec/geometry/pieces.hpp"
 #include "tec/io/ply.hpp"
 #include "tec/synth/synth.hpp"
 #include "test_util.hpp"
@@ -260,4 +261,43 @@ TEST(Synth, HolesRemoveEveryPointWithinTheirRadiusAndNothingElse) {
   EXPECT_TRUE(synth::analytic_eigenvalues(o, 4).empty());
   o.holes = -1;
   expect_error([&] { synth::generate(o); }, Exit::usage, "--holes");
+}
+
+TEST(Synth, CapturesInPiecesACutDropoutsAndAnOccludersShadow) {
+  synth::Options o;
+  o.shape = synth::Shape::square;
+  o.size = 0.4;
+  o.n = 3000;
+  o.cut = 0.12;
+  const Cloud cut = synth::generate(o);
+  double inner = 1;
+  for (Eigen::Index i = 0; i < cut.size(); ++i) inner = std::min(inner, std::abs(cut.points(i, 0)));
+  EXPECT_GE(inner, 0.06);   // the slab |x| < 6 cm is gone
+  EXPECT_LT(inner, 0.065);  // and no more
+  EXPECT_EQ(pieces_at(cut.points, 0.1).count(), 2);
+  EXPECT_EQ(pieces_at(cut.points, 0.13).count(), 1);
+  EXPECT_TRUE(synth::analytic_eigenvalues(o, 5).empty());  // no longer the square's spectrum
+  // Dropout bands: seeded, fewer points, the same again with the same seed.
+  o.cut = 0;
+  o.dropouts = 3;
+  o.dropout_width = 0.02;
+  const Cloud bands = synth::generate(o);
+  EXPECT_LT(bands.size(), 3000);
+  EXPECT_EQ(synth::generate(o).points, bands.points);
+  // An occluder 10 cm above the middle, the camera looking down: its shadow (a disk of about its
+  // radius below it) is empty, the rest kept.
+  o.dropouts = 0;
+  o.view = Eigen::Vector3d(0, 0, -1);
+  o.occluder = Eigen::Vector4d(0, 0, 0.1, 0.05);
+  const Cloud shadow = synth::generate(o);
+  int under = 0, outside = 0;
+  for (Eigen::Index i = 0; i < shadow.size(); ++i) {
+    const double r = shadow.points.row(i).head<2>().norm();
+    under += r < 0.05;
+    outside += r >= 0.05;
+  }
+  EXPECT_EQ(under, 0);
+  EXPECT_EQ(outside, shadow.size());
+  o.view.reset();
+  expect_error([&] { synth::generate(o); }, Exit::usage, "--occluder needs --view");
 }

@@ -2,6 +2,7 @@
 
 #include <sys/statvfs.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -84,10 +85,12 @@ std::vector<std::string> apply_preset(CoverCommand& c, const std::function<bool(
   if (c.preset == "tec-0.1") {
     set("--controller", c.controller, "diffusion");
     set("--edge", c.edge, "stop");
+    set("--transit", c.transit, "off");
     if (!given("--kappa")) c.o.auto_kappa = 0.6;
   } else if (c.preset == "notebook") {
     set("--controller", c.controller, "diffusion");
     set("--edge", c.edge, "none");  // the published loop has no edge rule
+    set("--transit", c.transit, "off");  // nor transits
     set("--alpha", c.alpha, "100");
     set("--heat", c.heat, "memory");
     set("--gradient", c.gradient, "published");
@@ -120,6 +123,8 @@ std::vector<std::string> apply_preset(CoverCommand& c, const std::function<bool(
   if (o.step_rule == StepRule::published && o.second_order)
     warnings.push_back("--step-rule published (the authors' update x + v dt + a dt^2/2): a step may move up to --v-max + --a-max/2");
   o.drive = Drive(choose(c.drive, "--drive", {"unit", "gain", "heat"}));
+  o.transit = Transit(choose(c.transit, "--transit", {"on", "off"}));
+  if (!(o.transit_depletion > 0 && o.transit_depletion <= 1)) fail(Exit::usage, "", "--transit-depletion must be in (0, 1]");
   o.alpha = parse_alpha(c.alpha);
   o.incremental = !c.naive;
   const Options defaults;
@@ -139,7 +144,7 @@ nlohmann::json effective_parameters(CoverCommand& c, const std::function<bool(co
   return {{"preset", c.preset}, {"controller", c.controller}, {"edge", c.edge},        {"heat", c.heat},
           {"footprint", c.footprint}, {"gradient", c.gradient}, {"tangent", c.tangent}, {"dynamics", c.dynamics},
           {"drive", c.drive},         {"alpha", c.alpha},       {"kappa", c.o.auto_kappa}, {"modes", c.o.modes},
-          {"step-rule", c.step_rule},
+          {"step-rule", c.step_rule}, {"transit", c.transit},
           {"steps", c.o.steps},       {"degree", c.o.degree},   {"radius", c.radius},    {"v-max", c.v_max},
           {"a-max", c.a_max}};
 }
@@ -169,6 +174,8 @@ void check_lengths(const CoverCommand& c, const CloudScale& scale, const std::st
     check_length("--v-max", o.v_max, scale, kStepLength, notes);
     check_length("--a-max", o.a_max, scale, kStepLength, notes);
     check_length("--voxel", c.voxel, scale, kVoxelLength, notes);
+    check_length("--clearance", o.clearance, scale, kFootprintLength, notes);
+    check_length("--transit-speed", o.transit_speed, scale, kStepLength, notes);
     if (o.lookahead > 0) check_length("--lookahead", o.lookahead, {0, scale.extent}, kStepLength, notes);
   });
 }
@@ -178,6 +185,8 @@ void resolve_lengths(CoverCommand& c, double h) {
   o.radius = parse_length(c.radius, "--radius", h);
   o.v_max = parse_length(c.v_max, "--v-max", h, o.radius);
   o.a_max = parse_length(c.a_max, "--a-max", h, o.radius);
+  if (!c.clearance.empty()) o.clearance = parse_length(c.clearance, "--clearance", h, o.radius);
+  if (!c.transit_speed.empty()) o.transit_speed = parse_length(c.transit_speed, "--transit-speed", h, o.radius);
 }
 
 nlohmann::json settings_json(const CoverCommand& c, const Problem& pr, const Result& r) {
@@ -206,7 +215,13 @@ nlohmann::json settings_json(const CoverCommand& c, const Problem& pr, const Res
                       {"a_max", a_max},
                       {"dt", o.dt},
                       {"steps", o.steps},
-                      {"stall_window", stall_window_of(o, radius, v_max)}};
+                      {"stall_window", stall_window_of(o, radius, v_max)},
+                      {"transit", o.transit == Transit::on ? "on" : "off"}};
+  if (o.transit == Transit::on) {
+    s["clearance"] = o.clearance > 0 ? o.clearance : radius;
+    s["transit_speed"] = o.transit_speed > 0 ? o.transit_speed : v_max;
+    s["transit_depletion"] = o.transit_depletion;
+  }
   if (o.alpha.empty()) s["kappa"] = o.auto_kappa;
   if (o.drive == Drive::gain) s["gain"] = o.gain;
   if (o.controller == Controller::smc) s["smc_s"] = o.smc_s;
@@ -277,10 +292,44 @@ nlohmann::json cover_attributes(const CoverCommand& c, const Problem& pr, const 
                           {"pause", std::int64_t(o.pause)}, {"preset", c.preset}, {"controller", settings["controller"]},
                           {"edge", settings["edge"]}, {"edge_stops", std::int64_t(r.edge_stops)},
                           {"edge_contacts", std::int64_t(r.edge_contacts)}, {"stalls", std::int64_t(r.stalls)},
+                          {"transit", o.transit == Transit::on ? "on" : "off"}, {"transits", std::int64_t(r.transits)},
+                          {"glides", std::int64_t(r.glides)},
                           {"epsilon", "||max(p - c_t, 0)||_2 / sum(p)"}};
   if (o.controller == Controller::multiscale) attrs["scale_taus"] = nlohmann::json(r.scale_taus).dump();
   if (!c.tag.empty()) attrs["tag"] = c.tag;  // only when given: untagged runs keep their bytes
   return attrs;
+}
+
+// The surface's pieces (at the tool's scale) and parts (what an agent slides within), the
+// target on each, and the transits between them.
+void summarize_parts(const Options& o, const Problem& pr, const Result& r, double agent_steps, nlohmann::json& s) {
+  const auto count = [](const std::vector<std::int32_t>& of) { return of.empty() ? 0 : *std::max_element(of.begin(), of.end()) + 1; };
+  const int parts = count(r.part);
+  std::vector<double> mass(std::size_t(parts), 0.0), left(std::size_t(parts), 0.0);
+  std::vector<std::size_t> points(std::size_t(parts), 0);
+  for (std::size_t i = 0; i < r.part.size(); ++i) {
+    const auto k = std::size_t(r.part[i]);
+    mass[k] += pr.p[Eigen::Index(i)], ++points[k];
+    left[k] += r.remaining.size() ? r.remaining[Eigen::Index(i)] : 0.0;
+  }
+  nlohmann::json list = nlohmann::json::array();
+  int reachable = 0;
+  for (int k = 0; k < parts; ++k) {
+    reachable += r.part_reachable[std::size_t(k)];
+    // The largest twenty, and any other that holds target.
+    if (k >= 20 && !(mass[std::size_t(k)] > 0)) continue;
+    list.push_back({{"points", points[std::size_t(k)]}, {"target_mass", mass[std::size_t(k)]},
+                    {"target_left", left[std::size_t(k)]}, {"reachable", bool(r.part_reachable[std::size_t(k)])}});
+  }
+  s["pieces"] = {{"count", count(r.piece)}, {"join", 2 * radius_of(o, pr)}};
+  s["parts"] = {{"count", parts}, {"reachable", reachable}, {"unreachable_target_mass", r.unreachable_mass}, {"list", list}};
+  s["transits"] = {{"count", r.transits},
+                   {"glides", r.glides},
+                   {"steps", r.transit_steps},
+                   {"share", agent_steps > 0 ? double(r.transit_steps) / agent_steps : 0.0},
+                   {"time_s", double(r.transit_steps) * o.dt},
+                   {"length_m", r.transit_length},
+                   {"min_clearance_m", std::isfinite(r.transit_min_clearance) ? nlohmann::json(r.transit_min_clearance) : nlohmann::json(nullptr)}};
 }
 
 // The summary's figures of the run: ε, edges, stalls, the multiscale shares, the cost per step.
@@ -314,6 +363,7 @@ void summarize(const CoverCommand& c, const Problem& pr, const Result& r, Eigen:
     s["goal_share"] = agent_steps > 0 ? double(r.goal_steps) / agent_steps : 0.0;
     s["exact_share"] = agent_steps > 0 ? double(r.exact_steps) / agent_steps : 0.0;
   }
+  summarize_parts(o, pr, r, agent_steps, s);
   const double cover_s = s["timings"].value("cover_s", 0.0);
   s["us_per_step"] = r.steps > 0 ? 1e6 * cover_s / double(r.steps) : 0.0;
   // The loop alone, without the setup and the implicit step's factorization: what one more
@@ -343,7 +393,7 @@ void run_cover_command(CoverCommand& c, RunContext& ctx, const std::function<boo
   if (!derived.from_hdf5()) fail(Exit::data, name, "is not HDF5: run tec-laplace, tec-eigs and tec-target first");
   std::unique_ptr<h5::File> tfile;
   if (!c.target_file.empty()) tfile = std::make_unique<h5::File>(h5::File::open(c.target_file));
-  const std::unique_ptr<Loaded> L = with_file(name, [&] { return load_problem(derived.source(), tfile.get(), o.heat == Heat::implicit); });
+  const std::unique_ptr<Loaded> L = with_file(name, [&] { return load_problem(derived.source(), tfile.get()); });
   const Problem& pr = L->problem;
   if (c.lean) derived.file().write_vector("/laplacian/M", pr.M);  // the metrics' mass weights
   resolve_lengths(c, pr.h);
@@ -389,9 +439,11 @@ void run_cover_command(CoverCommand& c, RunContext& ctx, const std::function<boo
   s["settings"] = settings;
   s["warnings"] = notes;
   summarize(c, pr, r, L->phi.cols(), starts.size(), s);
+  const long flights = r.transits + r.glides;
   ctx.done(display_output(c.output) + ": " + std::to_string(r.steps) + " steps, ε/ε₀ " +
            format_significant(s["epsilon_normalized"].get<double>(), 2) + ", " + std::to_string(starts.size()) +
-           (starts.size() == 1 ? " agent" : " agents sharing one coverage"));
+           (starts.size() == 1 ? " agent" : " agents sharing one coverage") +
+           (flights > 0 ? ", " + std::to_string(flights) + (flights == 1 ? " transit" : " transits") : std::string()));
 }
 
 }  // namespace tec::commands

@@ -20,10 +20,10 @@ struct CoverCommand {
   std::string input, output, target_file, starts_file, start_index = "0", ply, tag;
   std::string preset = "default", controller = "multiscale", edge = "slide";
   std::string footprint = "cga", heat = "spectral", gradient = "agent", tangent = "cga", dynamics = "second", drive = "unit",
-              alpha = "auto", step_rule = "limited";
+              alpha = "auto", step_rule = "limited", transit = "on";
   std::vector<std::string> start;
   // Lengths as given: metres ("0.0075"), mean spacings ("4h"), agent radii ("0.4r", limits only).
-  std::string radius, v_max, a_max;
+  std::string radius, v_max, a_max, clearance, transit_speed;  // the last two: empty = r_a, v_max
   coverage::Options o;
   double voxel = 0;  // the notebook preset's length unit (0: h)
   long snapshot_every = 0;

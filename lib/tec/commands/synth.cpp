@@ -29,6 +29,7 @@ void run_synth_command(SynthCommand& c, RunContext& ctx) {
   o.target = parsed(parse_target(c.target), "--target", c.target);
   if (!c.view.empty()) o.view = vec3(c.view);
   if (!c.target_at.empty()) o.target_at = vec3(c.target_at);
+  if (!c.occluder.empty()) o.occluder = Eigen::Vector4d(c.occluder[0], c.occluder[1], c.occluder[2], c.occluder[3]);
   o.seed = ctx.seed();
   io::WriteOptions wo;
   wo.ascii = c.ascii;

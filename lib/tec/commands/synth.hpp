@@ -15,6 +15,7 @@ struct SynthCommand {
   synth::Options o;  // the seed comes from the tool's --seed
   std::string output, shape = "sphere", sampling = "uniform", target = "none", format;
   std::vector<double> view, target_at;  // DX,DY,DZ and X,Y,Z when given
+  std::vector<double> occluder;          // X,Y,Z,R when given
   bool ascii = false;
   int eigenvalues = 20;  // analytic eigenvalues listed in the summary
 };

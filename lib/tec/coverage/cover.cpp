@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 
 #include "tec/core/error.hpp"
 #include "tec/core/lengths.hpp"
@@ -12,6 +13,7 @@
 #include "tec/coverage/tangent_sphere.hpp"
 #include "tec/coverage/poly.hpp"
 #include "tec/coverage/steer.hpp"
+#include "tec/coverage/transit.hpp"
 #include "tec/geometry/kdtree.hpp"
 
 namespace tec::coverage {
@@ -347,6 +349,7 @@ struct Agent {
   long stalls = 0, first_stall = -1;
   bool touched = false;    // this step's footprint touched source left
   EdgeMemory memory;       // the last open edge it met
+  std::optional<Flight> flight;  // in a transit
 };
 
 // The coverage loop as named steps over its agents: each step every agent is located on the
@@ -368,19 +371,26 @@ class Loop {
     field_ = std::make_unique<CoverageField>(*phi_, pr.M, pr.p, o.incremental && o.heat != Heat::implicit);
     dirt_ = pr.dirt.size() == n_ ? pr.dirt : pr.p;
     tree_ = std::make_unique<KdTree>(P_);
+    transits_ = std::make_unique<Transits>(P_, pr.normals, *tree_, pr.C, o, radius_, v_max_);
+    transits_->remeasured(*field_);
+    transit_every_ = std::max(1L, stall_window_of(o, radius_, v_max_) / 10);
     place(starts);
     res_.epsilon0 = std::sqrt(field_->source_sum()) / field_->target_sum();
     Options automatic = o;
     automatic.stall_window = -1;
     ctx_ = std::make_unique<SteerContext>(SteerContext{P_, *tree_, *phi_, lambda_, pr.M, pr.C, o, radius_, pr.h,
                                                        stall_window_ > 0 ? stall_window_ : stall_window_of(automatic, radius_, v_max_)});
+    // With transits the controller's journeys stay on the agent's part: the loop flies between parts.
+    if (transiting()) ctx_->part = &transits_->part().of;
     steering_ = make_steering(*ctx_, *field_);
   }
 
   Result run(const std::function<void(const StepRecord&)>& on_step,
              const std::function<void(long, const Eigen::VectorXd&, const Eigen::VectorXd&)>& on_snapshot, long snapshot_every) {
     for (long t = 0; t < o_.steps; ++t) {
-      for (Agent& a : agents_) {
+      for (std::size_t i = 0; i < agents_.size(); ++i) {
+        Agent& a = agents_[i];
+        if (a.flight && fly(i)) continue;
         if (t > 0) locate(a, t), keep_to_speed(a, t);
         keep_on_surface(a, t);
         cover(a);
@@ -391,7 +401,9 @@ class Loop {
       watch_stalls(t);
       record(t, eps, on_step, on_snapshot, snapshot_every);
       if (o_.until_epsilon > 0 && eps <= o_.until_epsilon) break;
-      for (std::size_t i = 0; i < agents_.size(); ++i) steer_and_move(i);
+      if (transiting() && t % transit_every_ == 0) transits_->refresh(*field_);
+      for (std::size_t i = 0; i < agents_.size(); ++i)
+        if (!agents_[i].flight && !take_off(i, t)) steer_and_move(i);
       if (!remeasure(t)) break;
     }
     return finish();
@@ -569,6 +581,42 @@ class Loop {
     move(ag, pull, st.u_nearest, o_, v_max_, a_max_);
   }
 
+  bool transiting() const { return o_.transit == Transit::on && transits_->parts() > 1; }
+
+  // transit: every few steps an agent whose part holds little of what another still holds
+  // takes off for it.
+  bool take_off(std::size_t i, long t) {
+    Agent& a = agents_[i];
+    if (!transiting() || t % transit_every_ != 0 || a.local.idx.empty()) return false;
+    a.flight = transits_->leave(a.state, a.local.idx[0], *field_);
+    if (!a.flight) return false;
+    res_.transit_min_clearance = std::min(res_.transit_min_clearance, a.flight->min_clearance);
+    a.state.v.setZero();
+    return true;
+  }
+
+  // One step of a flight: true while in the air; on landing the agent is on the surface again
+  // and the step goes on as any other (fit, edge, footprint).
+  bool fly(std::size_t i) {
+    Agent& a = agents_[i];
+    AgentState& ag = a.state;
+    const bool landed = a.flight->advance(transits_->speed(), ag.x, ag.normal);
+    if (!landed) {
+      ++res_.transit_steps;
+      ag.projected = ag.x, ag.v.setZero(), ag.edge = 0, ag.transit = true, ag.level = -1, ag.goal = -1;
+      a.touched = false;
+      return true;
+    }
+    ++(a.flight->lifted ? res_.transits : res_.glides);
+    res_.transit_length += a.flight->length;
+    a.flight.reset();
+    a.from = ag.x;
+    a.memory.valid = false;
+    ag.transit = false;
+    steering_->landed(i);
+    return false;
+  }
+
   // The closed loop's pause: what dirt is left becomes the target, coverage starts over.
   // False when no dirt is left (the run ends).
   bool remeasure(long t) {
@@ -577,6 +625,7 @@ class Loop {
     if (!(left > 0)) return false;
     field_->reset(dirt_ / left);
     steering_->remeasured(*field_);
+    transits_->remeasured(*field_);
     ++res_.remeasures;
     return true;
   }
@@ -598,6 +647,10 @@ class Loop {
                               (steering_->can_escape() ? ": escaped along the coarsest diffusion scale"
                                                        : ": this controller has no escape (--controller multiscale has)"));
     }
+    res_.part = transits_->part().of;
+    res_.piece = transits_->piece().of;
+    res_.part_reachable = transits_->reachable();
+    res_.unreachable_mass = transits_->unreachable_mass(pr_.p);
     res_.c = field_->coverage_vector();
     res_.s = field_->source_vector();
     res_.u = potential();
@@ -619,6 +672,8 @@ class Loop {
   std::unique_ptr<KdTree> tree_;
   std::unique_ptr<SteerContext> ctx_;
   std::unique_ptr<Steering> steering_;
+  std::unique_ptr<Transits> transits_;
+  long transit_every_ = 1;
   std::vector<Agent> agents_;
   std::vector<AgentState> states_;  // the agents' states as a step record shows them
   std::vector<std::pair<std::uint32_t, double>> scratch_;

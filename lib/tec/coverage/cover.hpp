@@ -4,6 +4,7 @@
 // the source, its diffusion, the gradient at the agent, and a move along it.
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,12 @@ enum class Edge { slide, stop, none };
 // v_max + ½ a_max (the notebook preset's, kept as they wrote it).
 enum class StepRule { limited, published };
 
+// Transit moves between the parts of the surface an agent cannot slide between (a capture in
+// pieces): on — when the part the agent is on holds less than `transit_depletion` of the share
+// of its first source that another part still holds, the agent lifts off along its normal,
+// flies clear of the cloud and lands on the other part; off — surface only (tec 0.3).
+enum class Transit { on, off };
+
 struct AlphaStep {
   long from_step = 0;
   double alpha = 10;
@@ -101,6 +108,16 @@ struct Options {
   double dirt_removal = 0;   // fraction of the dirt under the footprint removed per step (0: no dirt model)
   long pause = 0;            // re-measure the target as the remaining dirt every this many steps
   double max_start_distance = 0;  // a start farther from the surface fails; 0: 10 r_a
+  // Transits (Transit::on). The parts an agent slides within: the Laplacian's graph on its
+  // edges shorter than the footprint's width 2 r_a; a part of fewer than min_neighbors points
+  // or less than r_a across is unreachable (not chased). A flight: up `clearance` along the
+  // normal, across at least `clearance` from every point, down along the landing point's
+  // normal, at `transit_speed`; between parts of one piece (a gap narrower than 2 r_a: the
+  // tool spans it) without lifting.
+  Transit transit = Transit::on;
+  double clearance = 0;          // m; 0: r_a
+  double transit_speed = 0;      // m per step; 0: v_max
+  double transit_depletion = 0.3;
 };
 
 struct Problem {
@@ -109,7 +126,7 @@ struct Problem {
   const RowMatrixXd* phi = nullptr;     // N × n_M rows contiguous
   Eigen::VectorXd lambda;               // n_M
   Eigen::VectorXd M;                    // lumped mass
-  const Eigen::SparseMatrix<double>* C = nullptr;  // for Heat::implicit
+  const Eigen::SparseMatrix<double>* C = nullptr;  // for Heat::implicit, and the parts an agent slides within (null: pieces)
   Eigen::VectorXd p;                    // target, Σ = 1
   Eigen::VectorXd dirt;                 // initial dirt (dirt model), default p
   double h = 0;                         // mean point spacing
@@ -138,6 +155,7 @@ struct AgentState {
   int level = -1;         // multiscale: the scale that steered the last move
   int goal = -1;          // multiscale: the region the last move travelled to (−1: covering locally)
   bool escaping = false;  // the stall watch's escape is on
+  bool transit = false;   // in the air (or gliding across a gap) between two parts: covers nothing
 };
 
 struct StepRecord {
@@ -165,6 +183,15 @@ struct Result {
   double setup_s = 0;      // before the first step: the k-d tree, the projected source, the starts
   double factorize_s = 0;  // --heat implicit: time spent factorizing M + τC (once per α)
   long factorizations = 0;
+  // Parts and transits. part: per point, the part an agent slides within (numbered largest
+  // first); piece: per point, the piece at the tool's scale (points closer than 2 r_a joined).
+  std::vector<std::int32_t> part, piece;
+  std::vector<std::uint8_t> part_reachable;  // per part
+  long transits = 0, glides = 0;   // flights (lifted) and glides (across a gap the tool spans)
+  long transit_steps = 0;          // agent-steps in a transit
+  double transit_length = 0;       // m, all transits
+  double transit_min_clearance = std::numeric_limits<double>::infinity();  // m, of any flight's path
+  double unreachable_mass = 0;     // target mass on unreachable parts (share of Σp)
 };
 
 // Runs the loop from `starts` (one agent each). `on_step` sees every step (for streaming

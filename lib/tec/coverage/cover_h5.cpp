@@ -12,7 +12,7 @@
 
 namespace tec::coverage {
 
-std::unique_ptr<Loaded> load_problem(const h5::File& f, const h5::File* target, bool need_C) {
+std::unique_ptr<Loaded> load_problem(const h5::File& f, const h5::File* target) {
   auto L = std::make_unique<Loaded>();
   const Cloud c = io::read_cloud_h5(f);
   L->points = c.points;
@@ -23,7 +23,7 @@ std::unique_ptr<Loaded> load_problem(const h5::File& f, const h5::File* target, 
   spectral::StoredEigs e = spectral::read_eigs(f);
   if (e.vectors.rows() != n) fail(Exit::data, f.name(), "/eigs/vectors has " + std::to_string(e.vectors.rows()) + " rows for " + std::to_string(n) + " points");
   L->phi = e.vectors;
-  if (need_C) L->C = lap.C;
+  L->C = lap.C;  // also what the parts an agent slides within come from
   const h5::File& tf = target ? *target : f;
   Eigen::VectorXd p = target::read_target(tf, target ? "make it with tec-target" : "make it with tec-target, or give --target FILE").p;
   if (p.size() != n) fail(Exit::data, tf.name(), "/target/p has " + std::to_string(p.size()) + " values for " + std::to_string(n) + " points");
@@ -35,7 +35,7 @@ std::unique_ptr<Loaded> load_problem(const h5::File& f, const h5::File* target, 
   pr.phi = &L->phi;
   pr.lambda = e.values;
   pr.M = lap.M;
-  pr.C = need_C ? &L->C : nullptr;
+  pr.C = &L->C;
   pr.p = p / p.sum();
   pr.dirt = raw.size() == n && (raw.array() >= 0).all() ? raw : pr.p;
   pr.h = lap.h > 0 ? lap.h : laplace::neighbor_spacing(L->points);  // tec-laplace's h when a file lacks it
@@ -53,6 +53,7 @@ CoverWriter::CoverWriter(h5::File& f, std::size_t agents, std::size_t points, bo
       normal_(f, "/cover/normal", {agents, 3}),
       radius_(f, "/cover/fit_radius", {agents}),
       edge_(f, "/cover/edge", {agents}, h5::Store::f4),
+      transit_(f, "/cover/transit", {agents}, h5::Store::f4),
       eps_(f, "/cover/epsilon", {}),
       eps_norm_(f, "/cover/epsilon_normalized", {}) {
   if (snapshots) {
@@ -85,6 +86,8 @@ void CoverWriter::step(const StepRecord& r, double epsilon0) {
   radius_.append(row_.data());
   for (std::size_t a = 0; a < agents_; ++a) row_[a] = double((*r.agents)[a].edge);
   edge_.append(row_.data());
+  for (std::size_t a = 0; a < agents_; ++a) row_[a] = (*r.agents)[a].transit ? 1.0 : 0.0;
+  transit_.append(row_.data());
   if (level_) {
     for (std::size_t a = 0; a < agents_; ++a) row_[a] = double((*r.agents)[a].level);
     level_->append(row_.data());
@@ -104,13 +107,20 @@ void CoverWriter::snapshot(long t, const Eigen::VectorXd& c, const Eigen::Vector
 }
 
 void CoverWriter::finish(const Result& r, const nlohmann::json& attrs) {
-  for (h5::Series* s : {&t_, &x_, &v_, &projected_, &normal_, &radius_, &edge_, &eps_, &eps_norm_}) s->flush();
+  for (h5::Series* s : {&t_, &x_, &v_, &projected_, &normal_, &radius_, &edge_, &transit_, &eps_, &eps_norm_}) s->flush();
   for (auto* s : {snap_t_.get(), snap_c_.get(), snap_u_.get(), level_.get(), goal_.get()})
     if (s) s->flush();
   f_.write_vector("/cover/c", r.c);
   f_.write_vector("/cover/u", r.u);
   f_.write_vector("/cover/s", r.s);
   f_.write_vector("/cover/remaining", r.remaining);
+  const auto labels = [](const std::vector<std::int32_t>& of) {
+    Eigen::VectorXd v(Eigen::Index(of.size()));
+    for (std::size_t i = 0; i < of.size(); ++i) v[Eigen::Index(i)] = of[i];
+    return v;
+  };
+  if (!r.part.empty()) f_.write_vector("/cover/part", labels(r.part));
+  if (!r.piece.empty()) f_.write_vector("/cover/piece", labels(r.piece));
   for (const auto& [key, value] : attrs.items()) {
     if (value.is_string()) f_.set_attr("/cover", key, value.get<std::string>());
     else if (value.is_number_integer()) f_.set_attr("/cover", key, value.get<std::int64_t>());

@@ -18,7 +18,7 @@ struct Loaded {
 
 // Reads what the loop needs; `target` (may be null) supplies /target/p instead of `f`.
 // Missing groups say which tool makes them.
-std::unique_ptr<Loaded> load_problem(const h5::File& f, const h5::File* target, bool need_C);
+std::unique_ptr<Loaded> load_problem(const h5::File& f, const h5::File* target);
 
 // Streams per-step records into /cover (chunked, extended as steps come).
 class CoverWriter {
@@ -36,7 +36,7 @@ class CoverWriter {
   h5::File& f_;
   std::size_t agents_;
   double dt_ = 1;
-  h5::Series t_, x_, v_, projected_, normal_, radius_, edge_, eps_, eps_norm_;
+  h5::Series t_, x_, v_, projected_, normal_, radius_, edge_, transit_, eps_, eps_norm_;
   std::unique_ptr<h5::Series> snap_t_, snap_c_, snap_u_, level_, goal_;
   std::vector<double> row_;
 };

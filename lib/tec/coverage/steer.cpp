@@ -301,11 +301,13 @@ class RegionLedger {
   // Of the regions fresher than the surface overall (their share of the first source left at
   // least the overall share), the one with the most source left per distance (not `skip` or
   // `skip_too`); −1 when none has any.
-  int pick_goal(const AgentState& a, int skip, int skip_too) const {
+  int pick_goal(const AgentState& a, const Neighbourhood& nb, int skip, int skip_too) const {
     int best = -1;
     double score = 0;
+    const std::int32_t home = c_.part ? (*c_.part)[nb.idx[0]] : -1;
     for (std::size_t r = 0; r < regions_.size(); ++r) {
       if (int(r) == skip || int(r) == skip_too) continue;
+      if (home >= 0 && (*c_.part)[regions_[r].goal] != home) continue;  // another part: the loop's transit
       const double left = region_left_[r];
       if (!(left > 0) || left < (1 - 1e-9) * left_ * regions_[r].first_source) continue;  // (untouched: equal, to rounding)
       const double s = left / ((regions_[r].centroid - a.projected).norm() + 2 * c_.radius);
@@ -418,10 +420,10 @@ class Multiscale final : public Steering {
       goal = -1;
     if (goal >= 0 || keep) depleted_for_[agent] = 0;
     else ++depleted_for_[agent];
-    if (goal < 0 && !keep && depleted_for_[agent] > c_.window) goal = ledger_.pick_goal(a, -1, -1);
+    if (goal < 0 && !keep && depleted_for_[agent] > c_.window) goal = ledger_.pick_goal(a, nb, -1, -1);
     // A stall (the loop's watch) starts a journey elsewhere: a goal other than its own region
     // and than the goal it was stalled on the way to.
-    if (escaping && !escaping_[agent]) goal = ledger_.pick_goal(a, ledger_.region_at(nb), goal);
+    if (escaping && !escaping_[agent]) goal = ledger_.pick_goal(a, nb, ledger_.region_at(nb), goal);
     escaping_[agent] = escaping;
     if (goal >= 0) {
       // Straight for the goal in the tangent plane (the open-edge rule slides it around rims
@@ -447,6 +449,10 @@ class Multiscale final : public Steering {
     out.u_nearest = row.dot(coef_.col(level));
     out.goal = goal;
     return out;
+  }
+
+  void landed(std::size_t agent) override {
+    if (agent < goal_.size()) goal_[agent] = -1, depleted_for_[agent] = 0;
   }
 
   // The finest level: the paper's potential at τ₀.

@@ -35,6 +35,9 @@ struct SteerContext {
   const Options& o;
   double radius = 0, h = 0;
   long window = 50;  // steps that make "no progress for a while" (the stall watch's window, or its automatic one)
+  // Per point, the part of the surface an agent slides within, when the loop flies between
+  // parts (journeys then stay on the agent's part); null: journeys go anywhere.
+  const std::vector<std::int32_t>* part = nullptr;
 };
 
 struct Steer {
@@ -58,6 +61,8 @@ class Steering {
   virtual double potential(std::uint32_t i) const = 0;
   // The target was re-measured (the closed loop's pause): statistics start over.
   virtual void remeasured(const CoverageField&) {}
+  // Agent number `agent` landed from a transit on another part: what it was doing is over.
+  virtual void landed(std::size_t) {}
   virtual bool can_escape() const { return false; }
   // What the controller adds to the result at the end (SMC: its own metric).
   virtual void finish(Result&) const {}

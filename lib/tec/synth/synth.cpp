@@ -312,6 +312,38 @@ bool painted(Target t, const Eigen::Vector2d& uv, double L) {
   return false;
 }
 
+// The capture in pieces: the cut, the dropout bands and the occluder's shadow removed.
+void cut_into_pieces(const Options& o, std::vector<Sample>& surface) {
+  if (surface.empty()) return;
+  std::vector<std::pair<Eigen::Vector3d, double>> slabs;  // unit normal, offset: |n·p − d| < half width removed
+  std::vector<double> half;
+  if (o.cut > 0) {
+    double lo = surface.front().p.x(), hi = lo;
+    for (const Sample& s : surface) lo = std::min(lo, s.p.x()), hi = std::max(hi, s.p.x());
+    slabs.emplace_back(Eigen::Vector3d::UnitX(), (lo + hi) / 2), half.push_back(o.cut / 2);
+  }
+  // Each band through a surface point of its own stream, across a direction of it too.
+  Rng band_rng(o.seed ^ 0x5bd1e9955bd1e995ull);
+  for (int k = 0; k < o.dropouts; ++k) {
+    const Eigen::Vector3d through = random_sample(o, band_rng).p;
+    Eigen::Vector3d n(band_rng.normal(), band_rng.normal(), band_rng.normal());
+    n = n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::UnitX();
+    slabs.emplace_back(n, n.dot(through)), half.push_back(o.dropout_width / 2);
+  }
+  const Eigen::Vector3d to_camera = o.view ? Eigen::Vector3d(-o.view->normalized()) : Eigen::Vector3d::Zero();
+  const auto removed = [&](const Sample& s) {
+    for (std::size_t k = 0; k < slabs.size(); ++k)
+      if (std::abs(slabs[k].first.dot(s.p) - slabs[k].second) < half[k]) return true;
+    if (o.occluder) {  // the ray from the point toward the camera passes through the ball
+      const Eigen::Vector3d c = o.occluder->head<3>() - s.p;
+      const double along = c.dot(to_camera);
+      if (along > 0 && (c - along * to_camera).norm() < (*o.occluder)[3]) return true;
+    }
+    return false;
+  };
+  surface.erase(std::remove_if(surface.begin(), surface.end(), removed), surface.end());
+}
+
 void check_options(const Options& o) {
   auto bad = [](const std::string& what) { fail(Exit::usage, "", what); };
   // "inf" and "nan" parse as numbers: lengths must be finite as well as positive.
@@ -333,6 +365,11 @@ void check_options(const Options& o) {
   if (!(o.outliers >= 0 && o.outliers <= 10)) bad("--outliers must be a fraction between 0 and 10");
   if (!(o.uneven_ratio >= 1 && std::isfinite(o.uneven_ratio))) bad("--uneven-ratio must be at least 1");
   if (o.view && !positive(o.view->norm())) bad("--view must be a non-zero direction");
+  if (!(o.cut >= 0 && std::isfinite(o.cut))) bad("--cut must be non-negative and finite");
+  if (o.dropouts < 0 || o.dropouts > 1000) bad("--dropouts must be between 0 and 1000");
+  if (o.dropouts > 0 && !positive(o.dropout_width)) bad("--dropout-width must be positive and finite");
+  if (o.occluder && !o.view) bad("--occluder needs --view: its shadow is cast away from the camera");
+  if (o.occluder && (!positive((*o.occluder)[3]) || !o.occluder->allFinite())) bad("--occluder X,Y,Z,R: R must be positive and all finite");
   if (!(o.target_size >= 0 && std::isfinite(o.target_size))) bad("--target-size must be non-negative");
 }
 
@@ -416,7 +453,8 @@ Cloud generate(const Options& o) {
                                  }),
                   surface.end());
   }
-  if (surface.empty()) fail(Exit::usage, "", "no surface point is visible from --view (or the holes took them all)");
+  cut_into_pieces(o, surface);
+  if (surface.empty()) fail(Exit::usage, "", "no surface point is visible from --view (or the holes, cut, dropouts or occluder took them all)");
   const Centre centre = centre_of(o);
   const double L = o.target_size > 0 ? o.target_size : 0.5 * scale_of(o);
   const auto ns = Eigen::Index(surface.size());
@@ -500,7 +538,7 @@ std::vector<double> bessel_derivative_zeros(int m, int count) {
 }  // namespace
 
 std::vector<double> analytic_eigenvalues(const Options& o, int k) {
-  if (o.view || o.holes > 0 || o.shape == Shape::torus || o.shape == Shape::corner || o.shape == Shape::saddle || k <= 0)
+  if (o.view || o.holes > 0 || o.cut > 0 || o.dropouts > 0 || o.shape == Shape::torus || o.shape == Shape::corner || o.shape == Shape::saddle || k <= 0)
     return {};
   std::vector<double> ev;
   const double R = o.radius;
@@ -544,7 +582,7 @@ std::vector<double> analytic_eigenvalues(const Options& o, int k) {
 nlohmann::json analytic(const Options& o, int k) {
   nlohmann::json j;
   j["shape"] = shape_name(o.shape);
-  j["area"] = o.view || o.holes > 0 ? nlohmann::json(nullptr) : nlohmann::json(area(o));
+  j["area"] = o.view || o.holes > 0 || o.cut > 0 || o.dropouts > 0 ? nlohmann::json(nullptr) : nlohmann::json(area(o));
   const auto ev = analytic_eigenvalues(o, k);
   j["eigenvalues"] = ev.empty() ? nlohmann::json(nullptr) : nlohmann::json(ev);
   return j;

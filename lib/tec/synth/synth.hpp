@@ -38,6 +38,15 @@ struct Options {
   double outliers = 0.0;       // outliers added, as a fraction of n, uniform in the enlarged bounding box
   int holes = 0;               // holes cut into the surface: balls of hole_radius around seeded surface points
   double hole_radius = 0.01;
+  // Captures in pieces. cut: a slab this wide removed across x at the middle of the surface's
+  // x range (an object in two pieces `cut` apart); dropouts: bands `dropout_width` wide
+  // removed where a depth camera loses returns (slabs through seeded surface points, across
+  // seeded directions); occluder: a ball (x, y, z, radius) between the camera (--view) and the
+  // surface, whose shadow is removed.
+  double cut = 0;
+  int dropouts = 0;
+  double dropout_width = 0.01;
+  std::optional<Eigen::Vector4d> occluder;
   Target target = Target::none;
   std::optional<Eigen::Vector3d> target_at;  // centre of the target (projected onto the surface)
   double target_size = 0.0;    // half-extent of the target (m); 0: half the shape's scale
