@@ -31,6 +31,8 @@ int main(int argc, char** argv) {
   app.add_option("--ply", c.ply, "Also write the cloud used, with scalar_boundary and scalar_unreferenced, as PLY")
       ->type_name("FILE");
   app.add_flag("--ascii", c.ascii, "Text PLY for --ply");
+  app.add_option("--tool-radius", c.tool_radius, "Report the pieces a tool of this radius r_a (m) sees (default 5 h, tec-cover's r_a)")
+      ->check(tec::cli::positive());
   app.add_option("--eigs", c.eigs, "Also compute the first K eigenpairs into /eigs (as tec-eigs -k K)")
       ->check(CLI::NonNegativeNumber)->type_name("K");
   tool.watch_output(c.ply);

@@ -421,8 +421,17 @@ TEST(CliCover, TransitsBetweenPiecesAreFlaggedCountedAndOffKeepsToTheSurface) {
   TempDir d;
   // Two pieces 12 cm apart (a 10 cm tool does not span them), a disk target on each.
   ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "--shape", "square", "--size", "0.4", "-n", "4000", "--cut", "0.12"}).status, 0);
-  ASSERT_EQ(run_tool("tec-laplace", {d / "s.ply", "-o", d / "l.h5", "--eigs", "60", "-q"}).status, 0);
+  const RunResult lap = run_tool("tec-laplace", {d / "s.ply", "-o", d / "l.h5", "--eigs", "60", "--tool-radius", "0.05", "--json"});
+  ASSERT_EQ(lap.status, 0) << lap.err;
+  EXPECT_EQ(json::parse(lap.out)["pieces"]["count"], 2);
+  EXPECT_NE(lap.done.find(", 2 pieces for a tool of r_a 0.05 m (50 mm)"), std::string::npos) << lap.done;
+  // A tool 13 cm wide spans the gap: one piece.
+  EXPECT_EQ(json::parse(run_tool("tec-info", {d / "s.ply", "--tool-radius", "0.065", "--json"}).out)["pieces"]["count"], 1);
   ASSERT_EQ(run_tool("tec-target", {d / "l.h5", "-o", d / "t.h5", "--disk=-0.13,0,0,0.04", "--disk=0.13,0,0,0.04", "-q"}).status, 0);
+  // tec-info reads the target's mass per piece: half on each.
+  const RunResult info = run_tool("tec-info", {d / "t.h5", "--tool-radius", "0.05", "--json"});
+  ASSERT_EQ(info.status, 0) << info.err;
+  for (const auto& piece : json::parse(info.out)["pieces"]["list"]) EXPECT_NEAR(piece["target_mass"].get<double>(), 0.5, 0.05);
   const auto cover = [&](const std::string& out, const std::string& transit) {
     return run_tool("tec-cover", {d / "t.h5", "--start=-0.15,0.1,0", "--radius", "0.05", "--steps", "800", "--transit", transit,
                                   "-o", d / out, "--json"});

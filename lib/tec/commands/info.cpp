@@ -16,6 +16,7 @@ using namespace info;
 void run_info_command(const InfoCommand& c, RunContext& ctx) {
   Options opt;
   opt.spacing = !c.no_spacing;
+  opt.tool_radius = c.tool_radius;
   if (!c.from.empty()) {
     opt.format = io::format_from_name(c.from);
     if (opt.format == io::Format::unknown) fail(Exit::usage, "", "unknown --from '" + c.from + "'");

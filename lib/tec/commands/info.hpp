@@ -12,6 +12,7 @@ class RunContext;
 struct InfoCommand {
   std::vector<std::string> files;
   bool no_spacing = false;
+  double tool_radius = 0;  // m; 0: 5 h
   std::string from;  // input format name overriding detection; empty: detect
 };
 

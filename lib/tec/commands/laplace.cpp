@@ -10,6 +10,8 @@
 #include "tec/core/error.hpp"
 #include "tec/core/lengths.hpp"
 #include "tec/core/strings.hpp"
+#include "tec/geometry/pieces.hpp"
+#include "tec/info/info.hpp"
 #include "tec/geometry/filters.hpp"
 #include "tec/io/atomic.hpp"
 #include "tec/io/cloud_io.hpp"
@@ -103,6 +105,28 @@ void summarize(const Cloud& cloud, const Result& r, const Description& d, double
                    {"assembly", r.seconds.assembly}};
 }
 
+// --eigs K: the first K eigenpairs of the operator (none without it).
+spectral::Eigenpairs eigenpairs(const LaplaceCommand& c, const Result& r, const std::string& name, Progress& progress, RunContext& ctx) {
+  spectral::Eigenpairs e;
+  if (c.eigs <= 0) return e;
+  spectral::EigsOptions eo;
+  eo.k = c.eigs;
+  eo.progress = progress.sink("eigs");
+  e = with_file(name, [&] { return spectral::smallest_eigenpairs(r.op.C, r.op.M, eo); });
+  ctx.mark("eigs");
+  ctx.summary()["eigs"] = {{"k", e.values.size()}, {"zero_eigenvalues", e.zero_count}, {"max_residual", e.residuals.maxCoeff()},
+                           {"method", e.method}};
+  return e;
+}
+
+// The pieces a tool sees (tec-cover's default r_a unless --tool-radius), and the parts an
+// agent slides within: what tec-cover will fly between.
+void summarize_pieces(const Cloud& cloud, const Result& r, double tool, nlohmann::json& s) {
+  const Field* painted = cloud.field("target");
+  s["pieces"] = info::pieces_report(cloud.points, tool, painted ? &painted->values : nullptr);
+  s["pieces"]["parts"] = graph_components(r.op.C, cloud.points, 2 * tool).count();
+}
+
 }  // namespace
 
 void run_laplace_command(const LaplaceCommand& c, RunContext& ctx) {
@@ -158,16 +182,7 @@ void run_laplace_command(const LaplaceCommand& c, RunContext& ctx) {
     ctx.warn(name, {w});
     warnings.push_back(w);
   }
-  spectral::Eigenpairs e;
-  if (c.eigs > 0) {
-    spectral::EigsOptions eo;
-    eo.k = c.eigs;
-    eo.progress = progress.sink("eigs");
-    e = with_file(name, [&] { return spectral::smallest_eigenpairs(r.op.C, r.op.M, eo); });
-    ctx.mark("eigs");
-    s["eigs"] = {{"k", e.values.size()}, {"zero_eigenvalues", e.zero_count}, {"max_residual", e.residuals.maxCoeff()},
-                 {"method", e.method}};
-  }
+  const spectral::Eigenpairs e = eigenpairs(c, r, name, progress, ctx);
   progress.stage("write");
   ctx.stamp(cloud);
   io::write_h5(out, [&](h5::File& f) {
@@ -179,8 +194,12 @@ void run_laplace_command(const LaplaceCommand& c, RunContext& ctx) {
   ctx.commit(c.output, out, &ply_out);
   s["warnings"] = warnings;
   summarize(cloud, r, d, span, s);
+  const double tool = c.tool_radius > 0 ? c.tool_radius : 5 * d.h;
+  summarize_pieces(cloud, r, tool, s);
+  const int pieces = s["pieces"]["count"].get<int>();
   ctx.done(display_output(c.output) + ": " + std::to_string(cloud.size()) + " points, h " + metres_text(d.h) + ", " +
-           std::to_string(r.op.components) + (r.op.components == 1 ? " component" : " components") +
+           std::to_string(r.op.components) + (r.op.components == 1 ? " component" : " components") + ", " +
+           std::to_string(pieces) + (pieces == 1 ? " piece" : " pieces") + " for a tool of r_a " + metres_text(tool) +
            (c.eigs > 0 ? ", " + std::to_string(e.values.size()) + " eigenpairs" : ""));
 }
 

@@ -18,6 +18,7 @@ struct LaplaceCommand {
   double voxel = 0;          // average per voxel of this edge (m) first; 0: no
   std::vector<double> sor;   // statistical outlier removal: K, STD ratio; empty: no
   int eigs = 0;              // also the first K eigenpairs
+  double tool_radius = 0;    // the pieces reported: a tool of this r_a (m); 0: 5 h
   bool dedupe = false, drop_nonfinite = false, as_cloud = false, ascii = false;
 };
 

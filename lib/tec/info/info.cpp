@@ -8,6 +8,7 @@
 #include "tec/core/error.hpp"
 #include "tec/core/limits.hpp"
 #include "tec/core/strings.hpp"
+#include "tec/geometry/pieces.hpp"
 #include "tec/geometry/kdtree.hpp"
 #include "tec/io/bytes.hpp"
 #include "tec/io/cloud_io.hpp"
@@ -31,7 +32,7 @@ json range_of(const Eigen::Ref<const Eigen::VectorXd>& v) {
   return {{"min", v.minCoeff()}, {"max", v.maxCoeff()}, {"mean", v.mean()}};
 }
 
-json cloud_report(const Cloud& c, const Options& opt) {
+json cloud_report(const Cloud& c, const Options& opt, const Eigen::VectorXd* target) {
   json r;
   r["points"] = c.size();
   r["faces"] = c.faces.rows();
@@ -40,7 +41,13 @@ json cloud_report(const Cloud& c, const Options& opt) {
   // Two lengths, two names: the mean distance to the nearest point, and h, the mean distance to
   // the 3 nearest — what tec-laplace stores as /laplacian/h and every default scales with.
   r["mean_spacing"] = opt.spacing ? json(mean_spacing(c.points)) : json(nullptr);
-  r["h"] = opt.spacing ? json(laplace::neighbor_spacing(c.points)) : json(nullptr);
+  const double h = opt.spacing ? laplace::neighbor_spacing(c.points) : 0.0;
+  r["h"] = opt.spacing ? json(h) : json(nullptr);
+  if (opt.spacing || opt.tool_radius > 0) {
+    const Field* painted = c.field("target");
+    const Eigen::VectorXd* p = target && target->size() == c.size() ? target : painted ? &painted->values : nullptr;
+    r["pieces"] = pieces_report(c.points, opt.tool_radius > 0 ? opt.tool_radius : 5 * h, p);
+  }
   r["normals"] = c.has_normals();
   r["colors"] = c.has_colors();
   if (c.has_normals()) r["normal_length"] = range_of(c.normals.rowwise().norm());
@@ -110,7 +117,10 @@ json inspect_h5(const h5::File& f, const std::string& name, std::uintmax_t size,
   r["hdf5"]["attrs"] = root;
   r["history"] = io::read_history(f);
   r["file_parameters"] = parsed_parameters(f.attr_string("/", "parameters").value_or(""));
-  if (f.kind("/points") == h5::Kind::dataset) r.update(cloud_report(io::read_cloud_h5(f), opt));
+  if (f.kind("/points") == h5::Kind::dataset) {
+    const Eigen::VectorXd p = f.kind("/target/p") == h5::Kind::dataset ? f.read_vector("/target/p") : Eigen::VectorXd();
+    r.update(cloud_report(io::read_cloud_h5(f), opt, p.size() ? &p : nullptr));
+  }
   return r;
 }
 
@@ -155,7 +165,7 @@ json inspect(const std::string& path, const Options& opt) {
   }
   r["history"] = c.history;
   r["file_parameters"] = parsed_parameters(c.parameters);
-  r.update(cloud_report(c, opt));
+  r.update(cloud_report(c, opt, nullptr));
   return r;
 }
 
@@ -168,6 +178,22 @@ std::string num(const json& v) {
 }
 
 }  // namespace
+
+json pieces_report(const Points& points, double tool_radius, const Eigen::VectorXd* p) {
+  if (p && !(p->sum() > 0)) p = nullptr;  // a target field with nothing painted says nothing
+  const Pieces pieces = pieces_at(points, 2 * tool_radius);
+  const std::vector<double> mass = p ? mass_per_piece(pieces, *p) : std::vector<double>();
+  const double total = p ? p->sum() : 0.0;
+  json list = json::array();
+  for (int k = 0; k < pieces.count(); ++k) {
+    const bool holds = p && mass[std::size_t(k)] > 0;
+    if (k >= 20 && !holds) continue;
+    json e = {{"points", pieces.points[std::size_t(k)]}, {"extent", pieces.extent[std::size_t(k)]}};
+    if (p) e["target_mass"] = total > 0 ? mass[std::size_t(k)] / total : 0.0;
+    list.push_back(e);
+  }
+  return {{"tool_radius", tool_radius}, {"join", pieces.join}, {"count", pieces.count()}, {"list", list}};
+}
 
 std::string to_text(const json& r) {
   std::ostringstream s;
@@ -188,6 +214,20 @@ std::string to_text(const json& r) {
       << num(b["max"][0]) << ", " << num(b["max"][1]) << ", " << num(b["max"][2]) << "]\n";
     s << "  nearest      " << num(r["mean_spacing"]) << " (mean distance to the nearest point)\n";
     s << "  h            " << num(r["h"]) << " (mean distance to the 3 nearest: /laplacian/h, what the tools' defaults scale with)\n";
+    if (r.contains("pieces")) {
+      const json& pc = r["pieces"];
+      s << "  pieces       " << pc["count"].dump() << " for a tool of radius " << num(pc["tool_radius"]) << " (points closer than "
+        << num(pc["join"]) << " joined):";
+      std::size_t shown = 0;
+      for (const auto& e : pc["list"]) {
+        if (++shown > 5) {
+          s << " ...";
+          break;
+        }
+        s << " " << e["points"].dump() << (e.contains("target_mass") ? " (target " + format_significant(e["target_mass"].get<double>(), 3) + ")" : "");
+      }
+      s << "\n";
+    }
     s << "  normals      " << (r["normals"].get<bool>() ? "yes" : "no") << "\n";
     s << "  colors       " << (r["colors"].get<bool>() ? "yes" : "no");
     if (r.contains("color_channels")) s << " (" << r["color_channels"]["full_red"].dump() << " with full red)";
