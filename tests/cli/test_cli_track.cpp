@@ -193,8 +193,10 @@ void expect_only(const TempDir& d, std::vector<std::string> names) {
 }
 
 // Runs under `timeout`: a regression to an endless loop fails the test instead of hanging it.
+// Two minutes: a 40-step simulation takes 2 s in a release build and over 20 s under the
+// sanitizers (CI's sanitizer stage timed out at 20 s).
 RunResult track(const std::vector<std::string>& args) {
-  std::vector<std::string> a = {"20", tool_path("tec-track")};
+  std::vector<std::string> a = {"120", tool_path("tec-track")};
   a.insert(a.end(), args.begin(), args.end());
   return run_tool("/usr/bin/timeout", a);
 }
