@@ -79,6 +79,8 @@ tec_floor(laplace SOURCES tec/laplace/fans.cpp tec/laplace/tufted.cpp tec/laplac
 tec_floor(spectral SOURCES tec/spectral/blas.cpp tec/spectral/cholmod.cpp tec/spectral/eigs.cpp tec/spectral/lanczos.cpp
           tec/spectral/eigs_h5.cpp
           FLOORS io PUBLIC tec_cholmod OpenMP::OpenMP_CXX)
+# geodesic: distances on clouds and meshes by the heat method, on the robust Laplacian.
+tec_floor(geodesic SOURCES tec/geodesic/heat.cpp FLOORS spectral laplace geometry io)
 # synth: surfaces with known geometry, captured as a camera would.
 tec_floor(synth SOURCES tec/synth/synth.cpp FLOORS geometry io)
 # target: the coverage target p from colour, data, masks, disks; the closed loop.
@@ -108,10 +110,10 @@ tec_floor(info SOURCES tec/info/info.cpp FLOORS laplace geometry io)
 tec_floor(diff SOURCES tec/diff/diff.cpp FLOORS io)
 # commands: each tool's work as one run_*_command over a RunContext, no command line.
 tec_floor(commands SOURCES tec/commands/context.cpp tec/commands/progress.cpp tec/commands/units.cpp
-          tec/commands/synth.cpp tec/commands/info.cpp tec/commands/diff.cpp tec/commands/convert.cpp
+          tec/commands/synth.cpp tec/commands/info.cpp tec/commands/diff.cpp tec/commands/convert.cpp tec/commands/geodesic.cpp
           tec/commands/laplace.cpp tec/commands/eigs.cpp tec/commands/target.cpp tec/commands/cover.cpp
           tec/commands/eval.cpp tec/commands/collect.cpp tec/commands/track.cpp tec/commands/view.cpp
-          FLOORS plot view robot eval coverage target synth spectral laplace info diff geometry io)
+          FLOORS plot view robot eval coverage target synth geodesic spectral laplace info diff geometry io)
 # Each command file brings its floor's names in (using namespace coverage; …): in a unity build
 # (the sanitizer build's) they would meet in one translation unit, so the commands compile file by file.
 set_target_properties(tec_commands PROPERTIES UNITY_BUILD OFF)

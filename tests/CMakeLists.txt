@@ -12,6 +12,7 @@ add_executable(tec_unit_tests
   unit/test_synth.cpp
   unit/test_kdtree.cpp
   unit/test_pieces.cpp
+  unit/test_geodesic.cpp
   unit/test_diff.cpp
   unit/test_strings.cpp
   unit/test_pool.cpp

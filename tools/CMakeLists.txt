@@ -1,4 +1,4 @@
-set(TEC_TOOLS tec-info tec-synth tec-diff tec-convert tec-laplace tec-eigs tec-target tec-cover tec-eval tec-track tec-collect)
+set(TEC_TOOLS tec-info tec-synth tec-diff tec-convert tec-laplace tec-eigs tec-target tec-cover tec-eval tec-track tec-collect tec-geodesic)
 foreach(t ${TEC_TOOLS})
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE tec tec_warnings)

@@ -44,7 +44,7 @@ json info_json(const std::string& file) {
 }  // namespace
 
 TEST(Cli, HelpAndVersionOnStdoutExitZero) {
-  ASSERT_GE(kTools.size(), 12u) << TEC_TOOLS_BUILT;  // the eleven core tools and tec-view at least
+  ASSERT_GE(kTools.size(), 13u) << TEC_TOOLS_BUILT;  // the twelve core tools and tec-view at least
   for (const auto& t : kTools) {
     const RunResult h = run_tool(t, {"--help"});
     EXPECT_EQ(h.status, 0) << t;
@@ -468,6 +468,7 @@ TEST(Cli, EveryToolSaysWhatItDid) {
       {"tec-convert", {d / "s2.ply", "-o", d / "s2.xyz"}},
       {"tec-view", {c, "-o", d / "v.html"}},
       {"tec-collect", {d.path().string(), "--json"}},
+      {"tec-geodesic", {d / "s2.ply", "--from", "0,0,0.05", "-o", d / "g2.ply"}},
       {"tec-track", {"simulate", "--cover", c, "--steps", "5", "-o", d / "sim.h5"}},
       {"tec-track", {"replay", "--log", d / "sim.h5", "--cover", c, "-o", d / "rep.h5"}}};
   const std::vector<std::string> says = {": 500 points on a sphere",
@@ -481,6 +482,7 @@ TEST(Cli, EveryToolSaysWhatItDid) {
                                          ": 500 points from ",
                                          ": a viewer of ",
                                          " runs",
+                                         ": distance from 1 point to 500, farthest ",
                                          " samples, ",
                                          " samples replayed, lines by log, torques 0 N·m RMS from the applied"};
   for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -823,4 +825,39 @@ TEST(Cli, PluginDirChoosesThePcdModule) {
   const RunResult b = run_tool("tec-convert", {d / "s.ply", "-o", d / "u.pcd"}, "", "", {"TEC_PLUGIN_DIR=" + d / "bogus", "LD_DEBUG=files"});
   EXPECT_EQ(b.status, 0) << b.err;  // not tec's: the next folder's module is used
   EXPECT_NE(b.err.find("file=" + d / "bogus/tec-pcd.so"), std::string::npos) << "TEC_PLUGIN_DIR was not tried first";
+}
+
+// Issue 34: the heat method's distance, written as a field; a piece without a source is out of
+// reach; the same bytes twice; no source is a usage error naming the file.
+TEST(Cli, GeodesicDistanceFromSourcesAndOutOfReachOnAnotherPiece) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "-s", "square", "--size", "0.2", "-n", "3000", "--cut", "0.05"}).status, 0);
+  const RunResult r = run_tool("tec-geodesic", {d / "s.ply", "--from=-0.06,0,0", "-o", d / "g.ply", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json s = json::parse(r.out);
+  const tec::Cloud g = tec::io::read_cloud(d / "g.ply");
+  const tec::Field* f = g.field("geodesic_distance");
+  ASSERT_NE(f, nullptr);
+  long out = 0, near = 0;
+  double error = 0;
+  for (Eigen::Index i = 0; i < g.size(); ++i) {
+    if (g.points(i, 0) > 0) {
+      EXPECT_TRUE(std::isinf(f->values[i])) << i;
+      ++out;
+      continue;
+    }
+    // On a plane the distance is the straight line's (from the source point), to a few per cent.
+    const double e = (g.points.row(i) - Eigen::RowVector3d(-0.06, 0, 0)).norm();
+    if (e > 0.01) error += std::abs(f->values[i] - e) / e, ++near;
+  }
+  EXPECT_LT(error / double(near), 0.03);
+  EXPECT_EQ(s["out_of_reach"].get<long>(), out);
+  EXPECT_NE(r.done.find(std::to_string(out) + " out of reach (another piece)"), std::string::npos) << r.done;
+  const std::string first = slurp(d / "g.ply");
+  ASSERT_EQ(run_tool("tec-geodesic", {d / "s.ply", "--from=-0.06,0,0", "-o", d / "g.ply", "--json"}).status, 0);
+  EXPECT_TRUE(slurp(d / "g.ply") == first);  // the same bytes
+  const RunResult none = run_tool("tec-geodesic", {d / "s.ply", "-o", d / "x.ply"});
+  EXPECT_EQ(none.status, 64);
+  EXPECT_NE(none.err.find(d / "s.ply" + ": no source"), std::string::npos) << none.err;
+  EXPECT_FALSE(std::filesystem::exists(d / "x.ply"));
 }

@@ -92,6 +92,9 @@ Result to_input_order(Result r, const std::vector<std::uint32_t>& order) {
   out.soup = std::move(r.soup);
   for (Triangle& t : out.soup)
     for (auto& v : t) v = back(v);
+  out.op.faces = std::move(r.op.faces);
+  for (auto& t : out.op.faces.vertices)
+    for (auto& v : t) v = back(v);
   out.op.unreferenced_count = r.op.unreferenced_count;
   out.op.components = r.op.components;
   out.op.stats = r.op.stats;
@@ -200,6 +203,7 @@ Result from_neighbors(const Points& p, const std::vector<std::uint32_t>& nbr, co
   TuftedOptions to;
   to.mollify_factor = opt.mollify_factor;
   to.scale = 0.5 / 3.0;  // two sheets, and each triangle appears in about three fans
+  to.keep_faces = opt.keep_faces;
   report(opt.progress, "operator", -1);
   r.op = tufted_laplacian(p, r.soup, to);
   finish(r);
@@ -266,6 +270,9 @@ Result with_duplicates(const Points& p, const std::vector<std::uint32_t>& rep, c
   r.boundary_count = u.boundary_count;
   r.soup = std::move(u.soup);
   for (Triangle& tri : r.soup)
+    for (auto& v : tri) v = keep[v];
+  r.op.faces = std::move(u.op.faces);
+  for (auto& tri : r.op.faces.vertices)
     for (auto& v : tri) v = keep[v];
   r.seconds = u.seconds;
   return r;
@@ -340,6 +347,7 @@ Result mesh_laplacian(const Points& p, const Faces& f, const Options& opt) {
   TuftedOptions to;
   to.mollify_factor = opt.mollify_factor;
   to.scale = 0.5;
+  to.keep_faces = opt.keep_faces;
   r.op = tufted_laplacian(p, r.soup, to);
   finish(r);
   return r;

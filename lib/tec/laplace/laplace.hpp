@@ -19,6 +19,7 @@ struct Options {
   // reference's so that ties resolve the same way.
   bool reorder = true;
   ProgressFn progress;  // told each stage as it starts (knn, normals, fans, operator)
+  bool keep_faces = false;  // also the intrinsic triangulation (Result::op.faces), in input order
 };
 
 struct Timings {

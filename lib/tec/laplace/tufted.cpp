@@ -301,6 +301,16 @@ Operator tufted_laplacian(const Points& p, const std::vector<Triangle>& soup, co
   }
   op.M = Eigen::VectorXd::Zero(Eigen::Index(n));
   for (std::size_t h = 0; h < nh; ++h) op.M[c.tail[h]] += area[h / 3] / 3.0;
+  if (opt.keep_faces) {
+    op.faces.scale = opt.scale;
+    op.faces.vertices.resize(nh / 3);
+    op.faces.lengths.resize(nh / 3);
+    for (std::size_t f = 0; f < nh / 3; ++f)
+      for (std::size_t k = 0; k < 3; ++k) {
+        op.faces.vertices[f][k] = c.tail[3 * f + k];
+        op.faces.lengths[f][k] = c.length[c.edge[3 * f + k]];
+      }
+  }
   std::vector<double> weight(nce);
   std::vector<std::pair<std::uint32_t, std::uint32_t>> ends(nce);
 #pragma omp parallel for schedule(static)

@@ -2,6 +2,7 @@
 // The tufted Laplacian of a triangle soup (Sharp & Crane 2020): intrinsic mollification, the
 // tufted cover (every face doubled, faces around each edge glued front to back in angular
 // order), intrinsic Delaunay flips, then the cotan weak Laplacian C and lumped mass M.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -17,6 +18,16 @@ struct TuftedOptions {
   double scale = 0.5;            // ½ for the two sheets; clouds add ⅓ for the triple soup
   double delaunay_eps = 1e-6;    // flip while the cotan weight sum < −eps
   bool flip = true;              // false: the plain cotan Laplacian of the cover
+  bool keep_faces = false;       // also return the intrinsic triangulation (Operator::faces)
+};
+
+// The cover's faces after the flips: intrinsic triangles, known by their vertices and edge
+// lengths only (edge k from vertex k to vertex k+1). What gradients and divergences consistent
+// with C are taken on (the heat method's geodesics).
+struct IntrinsicFaces {
+  std::vector<std::array<std::uint32_t, 3>> vertices;
+  std::vector<std::array<double, 3>> lengths;
+  double scale = 1;  // the factor C and M carry (the sheets, and a cloud's triple soup)
 };
 
 struct TuftedStats {
@@ -32,6 +43,7 @@ struct Operator {
   std::size_t unreferenced_count = 0;
   int components = 0;             // connected components of the referenced points
   TuftedStats stats;
+  IntrinsicFaces faces;  // with TuftedOptions::keep_faces
 };
 
 Operator tufted_laplacian(const Points& positions, const std::vector<Triangle>& soup, const TuftedOptions& opt);
