@@ -74,3 +74,12 @@ if(TEC_SYSTEM_PYTHON)
                    --work ${CMAKE_CURRENT_BINARY_DIR}/render_view_study)
   set_tests_properties(bench.render_view_study_smoke PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+# tec-geodesic on the development surfaces at 10,000 points: within 1 % of the analytic
+# distance (bench/geodesic_study.py; the held-out figures and the time at 100,000 points are
+# in docs/benchmarks.md).
+if(TEC_SYSTEM_PYTHON)
+  add_test(NAME bench.geodesic_study_smoke
+           COMMAND ${TEC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/geodesic_study.py --bin $<TARGET_FILE_DIR:tec-geodesic> --quick
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/geodesic_study)
+  set_tests_properties(bench.geodesic_study_smoke PROPERTIES SKIP_RETURN_CODE 77)
+endif()

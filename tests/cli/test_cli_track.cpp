@@ -484,3 +484,42 @@ TEST(CliTrack, TheCoverageTheArmAchievedIsThePlansAndFallsWhereContactWasLost) {
   const auto shortfall = [](const json& a) { return a["shortest"]["plan"].get<double>() - a["shortest"]["arm"].get<double>(); };
   EXPECT_GT(shortfall(lost), shortfall(good)) << good.dump();
 }
+
+// Issue 34: the arm follows a transit. A run that starts on a piece without target flies to the
+// other (5 cm gap, 4 cm tool); simulated, the arm lets go (the force falls to zero, the torque
+// never changing faster than its rate limit), flies, lands and presses again without a spike
+// above twice the desired force, and the log replays to the same torques.
+TEST(CliTrack, TheArmLiftsFliesAndLandsWithoutASpike) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "p.ply", "-s", "square", "--size", "0.2", "-n", "4000", "--cut", "0.05", "-q"}).status, 0);
+  ASSERT_EQ(run_tool("tec-laplace", {d / "p.ply", "--eigs", "60", "-o", d / "l.h5", "-q"}).status, 0);
+  ASSERT_EQ(run_tool("tec-target", {d / "l.h5", "--disk=0.06,0,0,0.03", "-o", d / "t.h5", "-q"}).status, 0);
+  const RunResult cover = run_tool("tec-cover", {d / "t.h5", "--start=-0.06,0,0", "--radius", "0.02", "--v-max", "0.002", "--a-max",
+                                                 "0.002", "--dt", "0.1", "--steps", "150", "-o", d / "c.h5", "--json", "-q"});
+  ASSERT_EQ(cover.status, 0) << cover.err;
+  ASSERT_EQ(json::parse(cover.out)["transits"]["count"], 1);
+  const RunResult sim = track({"simulate", "--cover", d / "c.h5", "--steps", "120", "-o", d / "sim.h5", "--json", "-q"});
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const json s = json::parse(sim.out);
+  EXPECT_TRUE(s["accepted"].get<bool>()) << s["failed_criteria"].dump();
+  const json& tr = s["transits"];
+  EXPECT_EQ(tr["landings"], 1);
+  EXPECT_LE(tr["worst_recontact_force_ratio"].get<double>(), 2.0);
+  EXPECT_GT(tr["worst_recontact_force_ratio"].get<double>(), 0.5);  // it did press again
+  EXPECT_LE(tr["max_torque_rate"].get<double>(), tr["torque_rate_limit"].get<double>() * (1 + 1e-9));
+  EXPECT_EQ(s["samples_torque_rate_limited"], 0);
+  // Out of contact in the middle of the flight, in contact before and after it.
+  const tec::h5::File f = tec::h5::File::open(d / "sim.h5");
+  const std::vector<std::uint8_t> free = f.read_u8("/track/line_free"), contact = f.read_u8("/track/in_contact");
+  ASSERT_EQ(free.size(), contact.size());
+  std::size_t first = 0, last = 0;
+  for (std::size_t i = 0; i < free.size(); ++i)
+    if (free[i]) last = i, first = first ? first : i;
+  ASSERT_GT(last, first);
+  EXPECT_TRUE(contact[first - 1]);
+  EXPECT_FALSE(contact[(first + last) / 2]);
+  EXPECT_TRUE(contact.back());
+  const RunResult rep = track({"replay", "--log", d / "sim.h5", "--cover", d / "c.h5", "-o", d / "r.h5", "--json", "-q"});
+  ASSERT_EQ(rep.status, 0) << rep.err;
+  EXPECT_LT(json::parse(rep.out)["rms_difference_to_applied_nm"].get<double>(), 1e-9);
+}

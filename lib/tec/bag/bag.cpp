@@ -300,7 +300,7 @@ JointSample joint_sample(const JointState& msg, const robot::Chain& chain, const
                          const std::string& path) {
   const int N = chain.dof();
   JointSample s{std::int64_t(msg.header.stamp.toNSec()), Eigen::VectorXd(N), Eigen::VectorXd::Zero(N),
-                !msg.name.empty() && msg.velocity.size() == msg.name.size()};
+                !msg.name.empty() && msg.velocity.size() == msg.name.size(), Eigen::VectorXd()};
   if (msg.position.size() != msg.name.size())
     fail(Exit::data, path, where + ": " + std::to_string(msg.name.size()) + " names but " +
                                std::to_string(msg.position.size()) + " positions");

@@ -42,6 +42,7 @@ ContactController::ContactController(Chain chain, Gains gains, Eigen::VectorXd t
 void ContactController::reset() {
   first_ = true;
   touched_ = false;
+  was_free_ = false;
   pid_.reset();
   tau_prev_ = Eigen::VectorXd::Zero(chain_.dof());
 }
@@ -49,6 +50,35 @@ void ContactController::reset() {
 ControlOutput ContactController::step(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& dq,
                                       const Vector6& wrench_sensor, const TargetLine& target) {
   return step(t, kinematics(chain_, q), q, dq, wrench_sensor, target);
+}
+
+// The force term: the wrench PID once in contact; before the first contact (and after a
+// transit) the approach set-point; in a transit the hold on the line's point.
+Vector6 ContactController::force_wrench(double t, double dt, const Eigen::Isometry3d& tool, const Vector6& measured,
+                                        const Vector6& e, const TargetLine& target) {
+  Vector6 w = Vector6::Zero();
+  if (!touched_ && measured[5] > g_.contact_force) touched_ = true;
+  if (target.free) {
+    // A transit: the tool point held on the line's point by the line's own K_z, the last push
+    // fading over release_time.
+    const Eigen::Vector3d into = -target.normal.normalized();
+    if (!was_free_) free_since_ = t, release_from_ = last_push_;
+    const double fade = g_.release_time > 0 ? std::max(0.0, 1 - (t - free_since_) / g_.release_time) : 0.0;
+    w[5] = g_.K[5] * (target.point - tool.translation()).dot(into) + fade * release_from_;
+    pid_.reset();
+    touched_ = false;
+    was_free_ = true;
+  } else if (touched_ || g_.approach_speed <= 0) {
+    w = pid_.update(e, touched_ ? dt : 0.0);
+    was_free_ = false;
+  } else {
+    const Eigen::Vector3d into = -target.normal.normalized();
+    const double along = (tool.translation() - target.point).dot(into);
+    if (first_ || was_free_) approach_from_ = along, approach_t0_ = t, was_free_ = false;
+    const double lead = approach_from_ + g_.approach_speed * (t - approach_t0_) - along;
+    w[5] = g_.D[5] * g_.approach_speed + std::min(g_.K[5] * lead, g_.force);
+  }
+  return w;
 }
 
 ControlOutput ContactController::step(double t, const Kinematics& k, const Eigen::VectorXd& q, const Eigen::VectorXd& dq,
@@ -74,17 +104,8 @@ ControlOutput ContactController::step(double t, const Kinematics& k, const Eigen
   desired[5] = g_.force;
   const Vector6 e = (desired - measured).cwiseProduct(g_.pid_axes);
   if (!first_ && dt <= 0) fail(Exit::data, "", "time does not advance");
-  if (!touched_ && measured[5] > g_.contact_force) touched_ = true;
-  if (touched_ || g_.approach_speed <= 0) {
-    out.w_force = pid_.update(e, touched_ ? dt : 0.0);
-  } else {
-    const Eigen::Vector3d into = -target.normal.normalized();
-    const double along = (tool.translation() - target.point).dot(into);
-    if (first_) approach_from_ = along, approach_t0_ = t;
-    const double lead = approach_from_ + g_.approach_speed * (t - approach_t0_) - along;
-    out.w_force.setZero();
-    out.w_force[5] = g_.D[5] * g_.approach_speed + std::min(g_.K[5] * lead, g_.force);
-  }
+  out.w_force = force_wrench(t, dt, tool, measured, e, target);
+  last_push_ = out.w_force[5];
   out.force_error = desired[5] - measured[5];
   // Line error: angle between the axes, distance of the tool point from the target line.
   const Eigen::Vector3d a = tool.linear().col(2), b = -target.normal.normalized();

@@ -39,6 +39,9 @@ struct Gains {
   // τ_null = (I − J₅⁺J₅)ᵀ (k (q₀ − q) − d q̇), q₀ the first sample's posture.
   double nullspace_stiffness = 5, nullspace_damping = 1;  // N·m/rad, N·m·s/rad
   double contact_force = 0.2;    // N: below the approach push D_z × approach_speed (0.5 N by default)
+  // A transit's lift-off: the push along the axis the PID last commanded fades linearly over
+  // this time (s) instead of vanishing in one sample (a step the torque rate limit would cut).
+  double release_time = 0.5;
 };
 
 // The wrench PID (eq. 49–50) with anti-windup: the integral clamped per component.
@@ -61,6 +64,10 @@ class WrenchPid {
 struct TargetLine {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // out of the surface: the tool presses along −normal
+  // In a transit between two parts of the surface (tec-cover's /cover/transit): nothing to
+  // press on. The tool point is held at `point` along the line (K_z, D_z) instead of the force,
+  // and the next contact starts as the first did (the approach set-point, then the PID afresh).
+  bool free = false;
 };
 
 struct ControlOutput {
@@ -85,12 +92,15 @@ class ContactController {
   const Chain& chain() const { return chain_; }
 
  private:
+  Vector6 force_wrench(double t, double dt, const Eigen::Isometry3d& tool, const Vector6& measured, const Vector6& e,
+                       const TargetLine& target);
   Chain chain_;
   Gains g_;
   Eigen::VectorXd tau_max_;
   double tau_rate_;
   WrenchPid pid_;
-  bool first_ = true, touched_ = false;
+  bool first_ = true, touched_ = false, was_free_ = false;
+  double free_since_ = 0, release_from_ = 0, last_push_ = 0;  // the lift-off's fade of the last push
   double approach_from_ = 0, approach_t0_ = 0;  // the set-point's start along the line, and when
   Eigen::VectorXd posture_;
   double t_prev_ = 0;

@@ -127,6 +127,17 @@ Log read_h5(const std::string& path, int dof) {
     L.line_point = f.read_matrix("/track/line_point", both);
     L.line_normal = f.read_matrix("/track/line_normal", both);
   }
+  if (f.has("/track/line_free")) {
+    L.line_free = f.read_u8("/track/line_free");
+    if (Eigen::Index(L.line_free.size()) != T)
+      fail(Exit::data, path, "/track/line_free has " + std::to_string(L.line_free.size()) + " samples, /track/t " + std::to_string(T));
+  }
+  if (f.has_attr("/track", "free_offset_m")) {
+    const nlohmann::json v = f.attr("/track", "free_offset_m");
+    if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0)
+      fail(Exit::data, path, "/track attribute free_offset_m is not a length");
+    L.free_offset_m = v.get<double>();
+  }
   if (f.has_attr("/track", "following_from_s")) {
     const nlohmann::json v = f.attr("/track", "following_from_s");
     if (!v.is_number() || !std::isfinite(v.get<double>()))
@@ -231,6 +242,13 @@ CoverLines read_cover_lines(const h5::File& f, int agent) {
       c.point(t, k) = p[std::size_t((t * A + agent) * 3 + k)];
       c.normal(t, k) = n[std::size_t((t * A + agent) * 3 + k)];
     }
+  if (f.has("/cover/transit")) {
+    std::vector<std::uint64_t> tshape;
+    const std::vector<double> tr = f.read_flat("/cover/transit", tshape);
+    if (tshape != std::vector<std::uint64_t>{shape[0], shape[1]}) fail(Exit::data, f.name(), "/cover/transit is not (T, A)");
+    c.transit.resize(std::size_t(T));
+    for (Eigen::Index t = 0; t < T; ++t) c.transit[std::size_t(t)] = tr[std::size_t(t * A + agent)] != 0;
+  }
   if (f.has_attr("/cover", "dt")) {
     const nlohmann::json dt = f.attr("/cover", "dt");
     // --line-by time divides by it.
@@ -291,6 +309,7 @@ TargetLine line_at(const Log& log, const CoverLines* lines, const Alignment& a, 
   if (a.by == LineBy::log) {
     line.point = log.line_point.row(s).transpose();
     line.normal = log.line_normal.row(s).transpose();
+    line.free = std::size_t(s) < log.line_free.size() && log.line_free[std::size_t(s)];
     return line;
   }
   const Eigen::Index steps = lines->point.rows();
@@ -312,6 +331,8 @@ TargetLine line_at(const Log& log, const CoverLines* lines, const Alignment& a, 
     const double w = u - double(k);
     line.point = (1 - w) * lines->point.row(k).transpose() + w * lines->point.row(k + 1).transpose();
     line.normal = ((1 - w) * lines->normal.row(k) + w * lines->normal.row(k + 1)).normalized().transpose();
+    // A transit, as simulate flies it: the tool point held above the flight path.
+    if (lines->in_transit(k) || lines->in_transit(k + 1)) line.free = true, line.point += log.free_offset_m.value_or(0.0) * line.normal;
     return line;
   }
   // Clamped as a double: a long log over a short dt must not overflow the integer.
@@ -397,6 +418,8 @@ void write_log(h5::File& f, const Log& log) {
   if (log.tau_applied.rows()) f.write_matrix("/track/tau_applied", log.tau_applied);
   if (log.object_pose) write_object_pose(f, *log.object_pose);
   if (log.following_from_s) f.set_attr("/track", "following_from_s", *log.following_from_s);
+  if (log.free_offset_m) f.set_attr("/track", "free_offset_m", *log.free_offset_m);
+  if (!log.line_free.empty()) f.write_u8("/track/line_free", log.line_free.data(), std::uint64_t(log.line_free.size()), 0);
 }
 
 void write_object_pose(h5::File& f, const Eigen::Isometry3d& P) {

@@ -27,6 +27,11 @@ struct Log {
   // When the arm started following the coverage run (s on the log's clock): tec-track
   // simulate records it as /track attribute following_from_s; a recorded log has none.
   std::optional<double> following_from_s;
+  // Per sample, 1 while the target line was a transit's (TargetLine::free; /track/line_free),
+  // or empty; and how far above the flight path the tool point was held (/track attribute
+  // free_offset_m: simulate's sponge radius).
+  std::vector<std::uint8_t> line_free;
+  std::optional<double> free_offset_m;
   std::vector<long double> raw_t;  // the CSV's times as read, while read_log converts them
 };
 
@@ -43,6 +48,8 @@ void check_sample_period(const Log& log, double seconds_per_unit);
 // Target lines per coverage step: /cover/projected and /cover/normal of one agent.
 struct CoverLines {
   Eigen::MatrixXd point, normal;  // T × 3
+  std::vector<std::uint8_t> transit;  // T (/cover/transit of the agent), or empty: all in contact
+  bool in_transit(Eigen::Index k) const { return !transit.empty() && transit[std::size_t(k)]; }
   double dt = 1;
   double agent_radius = 0;  // r_a of the run (0: not recorded)
 };

@@ -103,6 +103,7 @@ struct Surface {
 // the agent so that the fit's normal keeps the run's side; the first `steps` lines.
 void refit(Surface& surface, CoverLines& lines, Eigen::Index steps) {
   for (Eigen::Index k = 0; k < steps; ++k) {
+    if (lines.in_transit(k)) continue;  // in the air: the flight's own tool axis
     const Eigen::Vector3d above = (lines.point.row(k) + surface.reach * lines.normal.row(k).normalized()).transpose();
     Eigen::Vector3d foot, normal;
     if (surface.locate(above, INFINITY, foot, normal)) lines.normal.row(k) = normal.transpose();
@@ -236,7 +237,20 @@ struct Recording {
   std::vector<Eigen::VectorXd> q, dq, tau;
   std::vector<Vector6> wrench;
   std::vector<Eigen::Vector3d> line_point, line_normal, contact_point, contact_force, contact_normal;
-  std::vector<std::uint8_t> in_contact;
+  std::vector<std::uint8_t> in_contact, line_free;
+};
+
+// Transits (the coverage run's /cover/transit): the arm lifts, flies and lands, and after a
+// landing holds the agent where it landed until it is in contact again and has settled, as at
+// the start. Counted per landing: how long until contact, the largest force along the normal
+// in the settle time after it (against twice the desired), and over the whole run the largest
+// torque change per second (against the rate limit).
+struct TransitWatch {
+  long landings = 0, free_samples = 0;
+  double worst_recontact_force = 0, worst_recontact_delay = 0, max_torque_rate = 0;
+  bool holding = false;       // landed, the agent held at the landing step
+  double hold_u = 0;          // the step it is held at
+  double landed_at = 0, contact_at = -1;
 };
 
 // The arm pressing on the surface at 1 kHz in three phases: approach (down from above the
@@ -276,7 +290,9 @@ class Simulation {
       const ControlOutput out = controller_.step(t_, kin, q_, dq_, held_, line);
       record(kin, k, line, out);
       next_phase(k.touching);
-      if (phase_ == Phase::follow) judge(kin, k, agent);
+      watch_transit(line, k, out);
+      // Judged while following in contact: not in a transit, nor while settling after a landing.
+      if (phase_ == Phase::follow && !line.free && !transit_.holding) judge(kin, k, agent);
       count_limits(out);
       integrate(kin, k, out);
     }
@@ -305,14 +321,43 @@ class Simulation {
 
   // follow: the agent in time along the path (false past its end).
   bool along_path(TargetLine& line, Eigen::Vector3d& agent) const {
-    const double u = (t_ - t_follow_) / lines_.dt;
+    const double u = transit_.holding ? transit_.hold_u : (t_ - t_follow_ - paused_) / lines_.dt;
     const auto k = long(std::floor(u));
     if (k >= steps_ - 1) return false;
     const double a = u - double(k);
     agent = (1 - a) * lines_.point.row(k).transpose() + a * lines_.point.row(k + 1).transpose();
     line.point = agent;
     line.normal = ((1 - a) * lines_.normal.row(k) + a * lines_.normal.row(k + 1)).normalized().transpose();
+    // A transit: the sponge's centre (the tool point) held a sponge radius above the flight
+    // path, which starts and ends on the surface: it lifts off and lands without pressing.
+    if (lines_.in_transit(k) || lines_.in_transit(k + 1)) line.free = true, line.point += work_.sponge.radius * line.normal;
     return true;
+  }
+
+  // A landing is the first sample after a transit: the agent is held at its step until the
+  // sponge touches and has pressed for o.settle s, then the path goes on from there.
+  void watch_transit(const TargetLine& line, const Contact& k, const ControlOutput& out) {
+    TransitWatch& w = transit_;
+    if (!first_sample_) w.max_torque_rate = std::max(w.max_torque_rate, (out.tau - tau_before_).cwiseAbs().maxCoeff() / o_.dt);
+    tau_before_ = out.tau, first_sample_ = false;
+    if (line.free) {
+      ++w.free_samples;
+      was_free_ = true;
+      return;
+    }
+    if (was_free_ && phase_ == Phase::follow) {
+      ++w.landings, was_free_ = false;
+      w.holding = true, w.hold_u = std::ceil((t_ - t_follow_ - paused_) / lines_.dt), w.landed_at = t_, w.contact_at = -1;
+    }
+    if (!w.holding) return;
+    if (k.touching && w.contact_at < 0) w.contact_at = t_, w.worst_recontact_delay = std::max(w.worst_recontact_delay, t_ - w.landed_at);
+    if (k.touching) w.worst_recontact_force = std::max(w.worst_recontact_force, k.force.dot(k.normal));
+    if (w.contact_at >= 0 && t_ - w.contact_at >= o_.settle) {
+      w.holding = false;
+      paused_ = t_ - t_follow_ - w.hold_u * lines_.dt;  // on from the landing step
+    }
+    if (t_ - w.landed_at > o_.time_limit_approach)
+      fail(Exit::data, "", "no contact " + std::to_string(o_.time_limit_approach) + " s after landing from a transit");
   }
 
   // The sponge sphere against the local surface: a spring-damper along the normal, and
@@ -370,6 +415,7 @@ class Simulation {
     r.contact_point.push_back(k.touching ? k.point : Eigen::Vector3d::Zero());
     r.contact_force.push_back(k.force);
     r.in_contact.push_back(k.touching);
+    r.line_free.push_back(line.free);
     angle_ = k.touching ? std::acos(std::clamp(kin.tool.linear().col(2).dot(-k.normal), -1.0, 1.0)) : M_PI;
     r.contact_normal.push_back(k.touching ? k.normal : Eigen::Vector3d::Zero());
     r.axis_deg.push_back(k.touching ? angle_ * 180 / M_PI : NAN);
@@ -402,14 +448,16 @@ class Simulation {
   }
 
   void count_limits(const ControlOutput& out) {
-    bool beyond = false, clipped = false;
+    bool beyond = false, clipped = false, rate = false;
     for (int i = 0; i < N_; ++i) {
       const Joint& j = chain_.joints[std::size_t(i)];
       beyond = beyond || q_[i] < j.lower || q_[i] > j.upper || (j.velocity > 0 && std::abs(dq_[i]) > j.velocity);
-      clipped = clipped || out.saturated[std::size_t(i)];
+      clipped = clipped || out.saturated[std::size_t(i)] == 1;
+      rate = rate || out.saturated[std::size_t(i)] == 2;
     }
     over_limit_ += beyond;
     saturated_ += clipped;
+    rate_limited_ += rate;
   }
 
   // Dynamics: M q̈ = τ + Jᵀ W_contact − C q̇ (gravity compensated), the controller's damping
@@ -456,6 +504,7 @@ class Simulation {
     r.contact_normal.resize(T, 3);
     r.axis_angle_deg = Eigen::Map<const Eigen::VectorXd>(x.axis_deg.data(), T);
     r.in_contact = x.in_contact;
+    if (transit_.free_samples > 0) L.line_free = x.line_free, L.free_offset_m = work_.sponge.radius;
     for (Eigen::Index s = 0; s < T; ++s) {
       const auto i = std::size_t(s);
       L.q.row(s) = x.q[i].transpose();
@@ -481,14 +530,23 @@ class Simulation {
                  {"loss_of_contact_samples", a.lost},
                  {"samples_beyond_joint_limits", over_limit_},
                  {"samples_torque_clipped", saturated_},
+                 {"samples_torque_rate_limited", rate_limited_},
                  {"worst_force_error_relative", a.worst_force},
                  {"worst_axis_angle_deg", a.worst_angle * 180 / M_PI},
                  {"worst_contact_distance_m", a.worst_distance},
                  {"ik_residual", ik_residual_}};
+    const TransitWatch& w = transit_;
+    r.summary["transits"] = {{"landings", w.landings},
+                             {"free_samples", w.free_samples},
+                             {"worst_recontact_force_n", w.worst_recontact_force},
+                             {"worst_recontact_force_ratio", w.worst_recontact_force / arm_.gains.force},
+                             {"worst_recontact_delay_s", w.worst_recontact_delay},
+                             {"max_torque_rate", w.max_torque_rate},
+                             {"torque_rate_limit", arm_.torque_rate}};
     // Each criterion that failed, with what was measured and what it needs: "accepted": false
     // alone sends a user to read every figure.
     nlohmann::json failed = nlohmann::json::array();
-    const auto percent = [](double x) { return format_significant(100 * x, 3) + " %"; };
+    const auto percent = [](double v) { return format_significant(100 * v, 3) + " %"; };
     const auto need = [&](double got, const std::string& what) {
       if (got < 0.95) failed.push_back(what + " on " + percent(got) + " of the samples following (needs 95 %)");
     };
@@ -496,6 +554,8 @@ class Simulation {
     need(share(a.angle_ok), "tool axis within 3 degrees of the contact normal");
     need(share(a.near_ok), "contact within the agent radius of the agent");
     if (a.lost > 0) failed.push_back("contact lost on " + std::to_string(a.lost) + " samples (needs none)");
+    if (w.worst_recontact_force > 2 * arm_.gains.force)
+      failed.push_back("a landing pressed with " + format_significant(w.worst_recontact_force, 3) + " N (needs at most twice the desired)");
     if (over_limit_ > 0) failed.push_back(std::to_string(over_limit_) + " samples beyond the joint limits (needs none)");
     if (saturated_ > 0) failed.push_back(std::to_string(saturated_) + " samples with torques clipped at the effort limits (needs none)");
     r.summary["accepted"] = failed.empty();
@@ -527,7 +587,11 @@ class Simulation {
   double angle_ = M_PI;  // this sample's tool axis against the contact normal (π out of contact)
   Recording rec_;
   Acceptance acc_;
-  long over_limit_ = 0, saturated_ = 0;
+  TransitWatch transit_;
+  bool was_free_ = false, first_sample_ = true;
+  double paused_ = 0;  // s the path waited at landings
+  Eigen::VectorXd tau_before_;
+  long over_limit_ = 0, saturated_ = 0, rate_limited_ = 0;
 };
 
 }  // namespace
