@@ -82,7 +82,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   each([](const tec::h5::File& f) { (void)tec::spectral::read_eigs(f); });
   each([](const tec::h5::File& f) { (void)tec::target::read_target(f); });
   each([](const tec::h5::File& f) { (void)tec::robot::read_cover_lines(f, 0); });
-  each([](const tec::h5::File& f) { (void)tec::coverage::load_problem(f, nullptr, true); });
+  each([](const tec::h5::File& f) { (void)tec::coverage::load_problem(f, nullptr); });
   // tec-info's and tec-diff's walk over everything.
   each([](const tec::h5::File& f) {
     int budget = 64;
