@@ -41,7 +41,7 @@ TEST(Synth, PointsLieOnTheirSurfaceWithUnitNormals) {
           case Shape::square: ASSERT_EQ(p.z(), 0); ASSERT_LE(p.head<2>().cwiseAbs().maxCoeff(), o.size / 2); break;
           case Shape::disk: ASSERT_EQ(p.z(), 0); ASSERT_LE(p.head<2>().norm(), o.radius + 1e-15); break;
           case Shape::torus: ASSERT_NEAR(std::hypot(std::hypot(p.x(), p.y()) - o.radius, p.z()), o.tube_radius, 1e-12); break;
-          case Shape::corner: case Shape::saddle: case Shape::strip: FAIL() << "has a test of its own below";
+          case Shape::corner: case Shape::saddle: case Shape::strip: case Shape::box: FAIL() << "has a test of its own below";
         }
       }
     }
@@ -300,4 +300,32 @@ TEST(Synth, CapturesInPiecesACutDropoutsAndAnOccludersShadow) {
   EXPECT_EQ(outside, shadow.size());
   o.view.reset();
   expect_error([&] { synth::generate(o); }, Exit::usage, "--occluder needs --view");
+}
+
+TEST(Synth, ABoxIsSixFacesWithTheirNormalsInProportionToTheirAreas) {
+  synth::Options o;
+  o.shape = synth::Shape::box;
+  o.size = 0.1;
+  o.height = 0.05;
+  o.n = 8000;
+  const Cloud c = synth::generate(o);
+  int top = 0, side = 0;
+  for (Eigen::Index i = 0; i < c.size(); ++i) {
+    const Eigen::Vector3d p = c.points.row(i).transpose(), n = c.normals.row(i).transpose();
+    // On a face, its normal the face's axis, pointing out.
+    const Eigen::Vector3d half(0.05, 0.05, 0.025), centre(0, 0, 0.025);
+    const Eigen::Vector3d q = (p - centre).cwiseQuotient(half);
+    Eigen::Index axis = 0;
+    q.cwiseAbs().maxCoeff(&axis);
+    ASSERT_NEAR(std::abs(q[axis]), 1, 1e-12) << i;
+    EXPECT_EQ(n, Eigen::Vector3d::Unit(axis) * (q[axis] > 0 ? 1.0 : -1.0)) << i;
+    top += axis == 2 && q[2] > 0;
+    side += axis == 0 && q[0] > 0;
+  }
+  // The top (0.01 m²) against one side (0.005 m²) of a total 0.04 m².
+  EXPECT_NEAR(top / 8000.0, 0.25, 0.02);
+  EXPECT_NEAR(side / 8000.0, 0.125, 0.015);
+  EXPECT_NEAR(synth::area(o), 0.04, 1e-15);
+  o.sampling = synth::Sampling::regular;
+  EXPECT_NEAR(double(synth::generate(o).size()), 8000, 800);
 }

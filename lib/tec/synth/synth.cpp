@@ -29,6 +29,7 @@ double scale_of(const Options& o) {
     case Shape::corner:
     case Shape::saddle:
     case Shape::strip: return o.size / 2;
+    case Shape::box: return std::max(o.size, o.height) / 2;
     case Shape::torus: return 2 * o.tube_radius;
     default: return o.radius;
   }
@@ -38,7 +39,8 @@ double x_extent(const Options& o) {
   switch (o.shape) {
     case Shape::square:
     case Shape::saddle:
-    case Shape::strip: return o.size / 2;
+    case Shape::strip:
+    case Shape::box: return o.size / 2;
     case Shape::corner: return o.size;  // x from 0 to size: the density ramp spans [−size, size]
     case Shape::torus: return o.radius + o.tube_radius;
     default: return o.radius;
@@ -70,6 +72,27 @@ Sample saddle_at(const Options& o, double x, double y) {
   const double R = o.radius;
   return {Eigen::Vector3d(x, y, (x * x - y * y) / (2 * R)), Eigen::Vector3d(-x / R, y / R, 1).normalized()};
 }
+// The box's faces: 0 bottom, 1 top, 2–5 the sides x = ∓s/2, y = ∓s/2; (a, b) in [0, 1]².
+Sample box_at(const Options& o, int face, double a, double b) {
+  const double s = o.size, h = o.height, u = s * (a - 0.5);
+  switch (face) {
+    case 0: return {Eigen::Vector3d(u, s * (b - 0.5), 0), -kUp};
+    case 1: return {Eigen::Vector3d(u, s * (b - 0.5), h), kUp};
+    case 2: return {Eigen::Vector3d(-s / 2, u, h * b), Eigen::Vector3d(-1, 0, 0)};
+    case 3: return {Eigen::Vector3d(s / 2, u, h * b), Eigen::Vector3d(1, 0, 0)};
+    case 4: return {Eigen::Vector3d(u, -s / 2, h * b), Eigen::Vector3d(0, -1, 0)};
+    default: return {Eigen::Vector3d(u, s / 2, h * b), Eigen::Vector3d(0, 1, 0)};
+  }
+}
+// A face drawn in proportion to its area.
+int box_face(const Options& o, double r) {
+  const double top = o.size * o.size, side = o.size * o.height, total = 2 * top + 4 * side;
+  double at = r * total;
+  if (at < top) return 0;
+  if ((at -= top) < top) return 1;
+  return std::min(5, 2 + int((at - top) / side));
+}
+
 // The saddle's area element √(1 + |∇z|²), largest at the square's corners.
 double saddle_area_element(const Options& o, double x, double y) { return std::sqrt(1 + (x * x + y * y) / (o.radius * o.radius)); }
 
@@ -105,6 +128,11 @@ Sample random_sample(const Options& o, Rng& rng) {
     }
     case Shape::strip:
       return {Eigen::Vector3d(rng.uniform(-o.size / 2, o.size / 2), rng.uniform(-o.width / 2, o.width / 2), 0), kUp};
+    case Shape::box: {
+      const int face = box_face(o, rng.uniform());
+      const double a = rng.uniform(), b = rng.uniform();
+      return box_at(o, face, a, b);
+    }
     case Shape::torus: {
       const double phi = rng.uniform(0, 2 * kPi);
       // Area element ∝ R + r cos θ: rejection keeps the density uniform.
@@ -157,6 +185,16 @@ std::vector<Sample> regular_samples(const Options& o) {
       for (std::size_t i = 0; i < m; ++i)
         for (std::size_t j = 0; j < m; ++j)
           out.push_back(saddle_at(o, o.size * ((double(j) + 0.5) / double(m) - 0.5), o.size * ((double(i) + 0.5) / double(m) - 0.5)));
+      break;
+    }
+    case Shape::box: {  // a lattice on each face at one spacing
+      const double spacing = std::sqrt(area(o) / double(n));
+      const auto ms = std::size_t(std::max(1.0, std::round(o.size / spacing))), mh = std::size_t(std::max(1.0, std::round(o.height / spacing)));
+      for (int face = 0; face < 6; ++face) {
+        const std::size_t mb = face < 2 ? ms : mh;
+        for (std::size_t i = 0; i < ms; ++i)
+          for (std::size_t j = 0; j < mb; ++j) out.push_back(box_at(o, face, (double(i) + 0.5) / double(ms), (double(j) + 0.5) / double(mb)));
+      }
       break;
     }
     case Shape::strip: {
@@ -227,10 +265,14 @@ Centre centre_of(const Options& o) {
       case Shape::cylinder: q = Eigen::Vector3d(R, 0, o.height / 2); break;
       case Shape::torus: q = Eigen::Vector3d(R + o.tube_radius, 0, 0); break;
       case Shape::corner: q = Eigen::Vector3d(o.size / 2, o.size / 2, 0); break;
+      case Shape::box: q = Eigen::Vector3d(0, 0, o.height); break;
       default: q = Eigen::Vector3d::Zero();
     }
   }
   switch (o.shape) {
+    case Shape::box:  // the point itself: the chart is the straight distance from it
+      c.dir = q;
+      break;
     case Shape::sphere:
     case Shape::hemisphere: {
       if (o.shape == Shape::hemisphere) q.z() = std::min(q.z(), 0.0);
@@ -267,6 +309,7 @@ Centre centre_of(const Options& o) {
 // equidistant) on the sphere, the unrolled plane on the cylinder, arc lengths on the torus.
 Eigen::Vector2d chart(const Options& o, const Centre& c, const Eigen::Vector3d& p) {
   switch (o.shape) {
+    case Shape::box: return {(p - c.dir).norm(), 0};  // across an edge: the chord (disks only)
     case Shape::sphere:
     case Shape::hemisphere: {
       const Eigen::Vector3d u = p.normalized();
@@ -350,10 +393,11 @@ void check_options(const Options& o) {
   const auto positive = [](double v) { return v > 0 && std::isfinite(v); };
   if (o.n < 1) bad("--points must be at least 1");
   if (o.n > 200000000) bad("--points must be at most 200,000,000 (the Laplacian of 10⁸ points needs more memory than a node has)");
-  if (o.shape != Shape::square && o.shape != Shape::corner && o.shape != Shape::strip && !positive(o.radius))
+  if (o.shape != Shape::square && o.shape != Shape::corner && o.shape != Shape::strip && o.shape != Shape::box && !positive(o.radius))
     bad("--radius must be positive and finite");
-  if (o.shape == Shape::cylinder && !positive(o.height)) bad("--height must be positive and finite");
-  if ((o.shape == Shape::square || o.shape == Shape::corner || o.shape == Shape::saddle || o.shape == Shape::strip) &&
+  if ((o.shape == Shape::cylinder || o.shape == Shape::box) && !positive(o.height)) bad("--height must be positive and finite");
+  if ((o.shape == Shape::square || o.shape == Shape::corner || o.shape == Shape::saddle || o.shape == Shape::strip ||
+       o.shape == Shape::box) &&
       !positive(o.size))
     bad("--size must be positive and finite");
   if (o.shape == Shape::strip && !positive(o.width)) bad("--width must be positive and finite");
@@ -385,6 +429,7 @@ std::optional<Shape> parse_shape(const std::string& s) {
   if (s == "corner") return Shape::corner;
   if (s == "saddle") return Shape::saddle;
   if (s == "strip") return Shape::strip;
+  if (s == "box" || s == "block") return Shape::box;
   return std::nullopt;
 }
 std::optional<Sampling> parse_sampling(const std::string& s) {
@@ -411,6 +456,7 @@ const char* shape_name(Shape s) {
     case Shape::corner: return "corner";
     case Shape::saddle: return "saddle";
     case Shape::strip: return "strip";
+    case Shape::box: return "box";
   }
   return "?";
 }
@@ -498,6 +544,7 @@ double area(const Options& o) {
     case Shape::torus: return 4 * kPi * kPi * o.radius * o.tube_radius;
     case Shape::corner: return 3 * o.size * o.size;
     case Shape::strip: return o.size * o.width;
+    case Shape::box: return 2 * o.size * o.size + 4 * o.size * o.height;
     case Shape::saddle: {  // ∫∫ √(1 + (x² + y²)/R²) over the square: midpoint rule, 400² cells
       const int m = 400;
       double sum = 0;
@@ -572,7 +619,8 @@ std::vector<double> analytic_eigenvalues(const Options& o, int k) {
       break;
     case Shape::torus:
     case Shape::corner:
-    case Shape::saddle: break;
+    case Shape::saddle:
+    case Shape::box: break;
   }
   std::sort(ev.begin(), ev.end());
   ev.resize(std::min<std::size_t>(ev.size(), std::size_t(k)));

@@ -18,8 +18,9 @@ namespace tec::synth {
 
 // corner: the inside of a box's corner (three square faces of side `size` meeting at the
 // origin); saddle: z = (x² − y²) / (2 radius) over a square of side `size`; strip: a `size` ×
-// `width` rectangle.
-enum class Shape { sphere, hemisphere, cylinder, square, disk, torus, corner, saddle, strip };
+// `width` rectangle; box: a closed block `size` × `size` × `height` (z from 0), its twelve edges
+// 90° convex creases (a machined part).
+enum class Shape { sphere, hemisphere, cylinder, square, disk, torus, corner, saddle, strip, box };
 enum class Sampling { uniform, uneven, regular };
 enum class Target { none, x, disk, stripes };
 
