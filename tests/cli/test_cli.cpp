@@ -860,4 +860,12 @@ TEST(Cli, GeodesicDistanceFromSourcesAndOutOfReachOnAnotherPiece) {
   EXPECT_EQ(none.status, 64);
   EXPECT_NE(none.err.find(d / "s.ply" + ": no source"), std::string::npos) << none.err;
   EXPECT_FALSE(std::filesystem::exists(d / "x.ply"));
+  // Points on a line span no surface: a data error naming the file, not an internal one.
+  std::string line;
+  for (int i = 0; i < 60; ++i) line += std::to_string(0.01 * i) + " 0 0\n";
+  tec::io::write_file_atomic(d / "line.xyz", line);
+  const RunResult flat = run_tool("tec-geodesic", {d / "line.xyz", "--from-index", "0", "-o", d / "x.ply"});
+  EXPECT_EQ(flat.status, 65);
+  EXPECT_NE(flat.err.find(d / "line.xyz" + ": no triangles: the points span no surface"), std::string::npos) << flat.err;
+  EXPECT_FALSE(std::filesystem::exists(d / "x.ply"));
 }

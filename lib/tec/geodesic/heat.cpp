@@ -33,7 +33,9 @@ struct Layout {
 }  // namespace
 
 HeatMethod::HeatMethod(const Points& points, const laplace::Result& lap, const Options& o) : points_(points), lap_(lap) {
-  if (lap.op.faces.vertices.empty() && lap.op.C.rows() > 0)
+  if (lap.op.faces.vertices.empty() && lap.soup.empty())
+    fail(Exit::data, "", "no triangles: the points span no surface (all on a line?), so there is no distance along one");
+  if (lap.op.faces.vertices.empty())
     fail(Exit::internal, "", "the heat method needs the Laplacian's faces (laplace::Options::keep_faces)");
   double sum = 0;
   std::size_t count = 0;
