@@ -85,7 +85,7 @@ tec_floor(geodesic SOURCES tec/geodesic/heat.cpp FLOORS spectral laplace geometr
 tec_floor(synth SOURCES tec/synth/synth.cpp FLOORS geometry io)
 # target: the coverage target p from colour, data, masks, disks; the closed loop.
 tec_floor(target SOURCES tec/target/target.cpp tec/target/target_h5.cpp tec/target/build.cpp
-          FLOORS laplace spectral geometry io PRIVATE tec_stb)
+          FLOORS geodesic laplace spectral geometry io PRIVATE tec_stb)
 # coverage: the paper's coverage loop and its controllers.
 tec_floor(coverage SOURCES tec/coverage/tangent_sphere.cpp tec/coverage/poly.cpp tec/coverage/field.cpp
           tec/coverage/smc.cpp tec/coverage/cover.cpp tec/coverage/cover_h5.cpp tec/coverage/steer.cpp tec/coverage/transit.cpp

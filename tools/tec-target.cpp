@@ -29,14 +29,18 @@ int main(int argc, char** argv) {
       "Source: an HDF5 vector, FILE:/PATH",
       "Source: a text column, FILE:COLUMN (1-based number or header name)",
       "Source: a mask image (PNG, PGM, …) projected onto the points facing the camera",
-      "Source: 1 within graph-geodesic distance R of the surface point nearest X,Y,Z: X,Y,Z,R",
-      "Source: exp(-d^2/2 sigma^2) of the graph-geodesic distance d from X,Y,Z: X,Y,Z,SIGMA",
+      "Source: 1 within surface distance R (--distance) of the surface point nearest X,Y,Z: X,Y,Z,R",
+      "Source: exp(-d^2/2 sigma^2) of the surface distance d (--distance) from X,Y,Z: X,Y,Z,SIGMA",
       "Source: the dirt that remains after a simulated run, /cover/remaining of a tec-cover file",
       // One help text over two lines (clang's -Wstring-concatenation asks for the parentheses).
       ("Closed loop: the marker left in a NEW capture (colour rule: --red-full unless --hsv/--color), "
        "moved onto the input's points; points it does not see keep the previous /target")};
   for (int i = 0; i < 10; ++i)
     sources.push_back(app.add_option(std::string("--") + kinds[i], values[i], helps[i])->type_name("SPEC"));
+  app.add_option("--distance", o.distance,
+                 "Distance along the surface for --disk and --gaussian: graph (shortest paths on the 16-NN graph) | "
+                 "heat (the heat method on the robust Laplacian, as tec-geodesic)")
+      ->capture_default_str();
   app.add_option("--combine", c.combine, "How terms combine: sum (weighted with --weights) or max")->capture_default_str();
   app.add_option("--weights", o.weights, "One weight per source term, in command-line order")->delimiter(',')->type_name("W,...");
   app.add_option("--threshold", o.threshold, "Values below this (after combining) become 0")->check(tec::cli::non_negative());

@@ -431,7 +431,9 @@ TEST(CliCover, TransitsBetweenPiecesAreFlaggedCountedAndOffKeepsToTheSurface) {
   // tec-info reads the target's mass per piece: half on each.
   const RunResult info = run_tool("tec-info", {d / "t.h5", "--tool-radius", "0.05", "--json"});
   ASSERT_EQ(info.status, 0) << info.err;
-  for (const auto& piece : json::parse(info.out)["pieces"]["list"]) EXPECT_NEAR(piece["target_mass"].get<double>(), 0.5, 0.05);
+  const json pieces = json::parse(info.out)["pieces"];  // named: a range-for over a temporary's member dangles
+  ASSERT_EQ(pieces["list"].size(), 2u);
+  for (const auto& piece : pieces["list"]) EXPECT_NEAR(piece["target_mass"].get<double>(), 0.5, 0.05);
   const auto cover = [&](const std::string& out, const std::string& transit) {
     return run_tool("tec-cover", {d / "t.h5", "--start=-0.15,0.1,0", "--radius", "0.05", "--steps", "800", "--transit", transit,
                                   "-o", d / out, "--json"});

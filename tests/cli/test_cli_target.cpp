@@ -249,3 +249,34 @@ TEST(CliTarget, ADiskInTheWrongUnitOrOffTheSurfaceIsCalledOut) {
   EXPECT_EQ(json::parse(above.out)["warnings"].size(), 1u);
   EXPECT_EQ(run_tool("tec-target", {in, "--disk", "0,0,0.002,0.02", "-o", d / "u.h5"}).err, "");  // a spacing above: fine
 }
+
+// Issue 34: disks by the heat method's distance follow the surface more closely than by the
+// neighbour graph's shortest paths (which zig-zag, so measure long): on a sphere the heat disk
+// disagrees with the analytic geodesic disk on fewer points.
+TEST(CliTarget, HeatDistanceDisksMatchTheGeodesicDiskBetterThanGraphDistance) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "-n", "10000", "-q"}).status, 0);
+  std::map<std::string, long> mismatch;
+  for (const std::string how : {"graph", "heat"}) {
+    const RunResult r = run_tool("tec-target", {d / "s.ply", "--disk", "0,0,0.05,0.03", "--distance", how, "-o", d / (how + ".h5"), "-q"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    const tec::h5::File f = tec::h5::File::open(d / (how + ".h5"));
+    const Eigen::MatrixXd P = f.read_matrix("/points");
+    const Eigen::VectorXd p = f.read_vector("/target/p");
+    Eigen::Index top = 0;
+    P.col(2).maxCoeff(&top);
+    const Eigen::Vector3d s = P.row(top).transpose();
+    long wrong = 0;
+    for (Eigen::Index i = 0; i < P.rows(); ++i) {
+      const Eigen::Vector3d q = P.row(i).transpose();
+      const double g = 0.05 * std::acos(std::clamp(q.dot(s) / (q.norm() * s.norm()), -1.0, 1.0));
+      wrong += (g <= 0.03) != (p[i] > 0);
+    }
+    mismatch[how] = wrong;
+  }
+  EXPECT_LT(mismatch["heat"], mismatch["graph"]);
+  EXPECT_LT(mismatch["heat"], 40);  // of some 800 inside
+  const RunResult bad = run_tool("tec-target", {d / "s.ply", "--disk", "0,0,0.05,0.03", "--distance", "air", "-o", d / "x.h5"});
+  EXPECT_EQ(bad.status, 64);
+  EXPECT_NE(bad.err.find("--distance must be graph or heat, not 'air'"), std::string::npos) << bad.err;
+}

@@ -270,10 +270,15 @@ TEST(Synth, CapturesInPiecesACutDropoutsAndAnOccludersShadow) {
   o.n = 3000;
   o.cut = 0.12;
   const Cloud cut = synth::generate(o);
-  double inner = 1;
-  for (Eigen::Index i = 0; i < cut.size(); ++i) inner = std::min(inner, std::abs(cut.points(i, 0)));
-  EXPECT_GE(inner, 0.06);   // the slab |x| < 6 cm is gone
-  EXPECT_LT(inner, 0.065);  // and no more
+  // A gap of 12 cm across x (the slab at the middle of the sampled range), and no more.
+  double left = -1, right = 1;
+  for (Eigen::Index i = 0; i < cut.size(); ++i) {
+    const double x = cut.points(i, 0);
+    if (x < 0) left = std::max(left, x);
+    else right = std::min(right, x);
+  }
+  EXPECT_GE(right - left, 0.12);
+  EXPECT_LT(right - left, 0.125);
   EXPECT_EQ(pieces_at(cut.points, 0.1).count(), 2);
   EXPECT_EQ(pieces_at(cut.points, 0.13).count(), 1);
   EXPECT_TRUE(synth::analytic_eigenvalues(o, 5).empty());  // no longer the square's spectrum

@@ -1,9 +1,12 @@
 #include "tec/target/build.hpp"
 
 #include <cmath>
+#include <functional>
+#include <memory>
 
 #include "tec/core/error.hpp"
 #include "tec/core/strings.hpp"
+#include "tec/geodesic/heat.hpp"
 #include "tec/geometry/filters.hpp"
 #include "tec/geometry/kdtree.hpp"
 #include "tec/io/cloud_io.hpp"
@@ -68,6 +71,38 @@ struct SourceInput {
   const BuildOptions& o;
   const std::string& name;
   double h;
+  std::function<Eigen::VectorXd(const Eigen::Vector3d&)> distance;  // along the surface from the point nearest
+};
+
+// Distances along the surface as BuildOptions::distance says; the heat method's Laplacian and
+// factorizations built at the first disk or Gaussian and reused for the others.
+class SurfaceDistance {
+ public:
+  SurfaceDistance(const Cloud& c, const std::string& how, const std::string& name) : c_(c), name_(name) {
+    if (how != "graph" && how != "heat") fail(Exit::usage, "", "--distance must be graph or heat, not '" + how + "'");
+    heat_ = how == "heat";
+  }
+  Eigen::VectorXd operator()(const Eigen::Vector3d& from) {
+    if (!heat_) return graph_distance(c_.points, from);
+    if (!method_) {
+      laplace::Options lo;
+      lo.keep_faces = true;
+      lap_ = with_file(name_, [&] {
+        return c_.has_faces() ? laplace::mesh_laplacian(c_.points, c_.faces, lo) : laplace::point_cloud_laplacian(c_.points, lo);
+      });
+      method_ = with_file(name_, [&] { return std::make_unique<geodesic::HeatMethod>(c_.points, lap_, geodesic::Options{}); });
+    }
+    Eigen::Index nearest = 0;
+    (c_.points.rowwise() - from.transpose()).rowwise().squaredNorm().minCoeff(&nearest);
+    return method_->distance({std::uint32_t(nearest)});
+  }
+
+ private:
+  const Cloud& c_;
+  const std::string& name_;
+  bool heat_ = false;
+  laplace::Result lap_;
+  std::unique_ptr<geodesic::HeatMethod> method_;
 };
 
 // --image: a mask seen by one camera, projected onto the points that face it.
@@ -124,7 +159,9 @@ Eigen::VectorXd source_term(const SourceInput& in, const Source& s, std::vector<
   if (s.kind == "disk" || s.kind == "gaussian") {
     const std::vector<double> v = parse_numbers(s.value, 4, "--" + s.kind);
     const Eigen::Vector3d at(v[0], v[1], v[2]);
-    return s.kind == "disk" ? disk(in.c.points, at, v[3]) : gaussian(in.c.points, at, v[3]);
+    if (!(v[3] > 0)) fail(Exit::usage, "", s.kind == "disk" ? "--disk: the radius must be positive" : "--gaussian: sigma must be positive");
+    const Eigen::VectorXd d = in.distance(at);
+    return s.kind == "disk" ? disk_of(d, v[3]) : gaussian_of(d, v[3]);
   }
   if (s.kind == "remaining") {
     Eigen::VectorXd t = h5::File::open(s.value).read_vector("/cover/remaining", "write it with tec-cover");
@@ -154,7 +191,8 @@ Built build_target(const Cloud& c, const h5::File* file, const BuildOptions& o, 
   if (n == 0) fail(Exit::data, name, "has no points");
   b.h = file && file->has_attr("/laplacian", "h") ? file->attr("/laplacian", "h").get<double>() : laplace::neighbor_spacing(c.points);
   const bool closed_loop = std::any_of(o.sources.begin(), o.sources.end(), [](const Source& s) { return s.kind == "measured"; });
-  const SourceInput in{c, file, o, name, b.h};
+  SurfaceDistance distance(c, o.distance, name);
+  const SourceInput in{c, file, o, name, b.h, std::ref(distance)};
   std::vector<Eigen::VectorXd> terms;
   std::vector<Source> rules;  // colour rules applied to the capture in the closed loop
   for (const Source& s : o.sources) {

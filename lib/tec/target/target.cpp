@@ -270,16 +270,18 @@ Eigen::VectorXd graph_distance(const Points& p, const Eigen::Vector3d& from, int
   return dist;
 }
 
+Eigen::VectorXd disk_of(const Eigen::VectorXd& d, double radius) { return (d.array() <= radius).cast<double>(); }
+
+Eigen::VectorXd gaussian_of(const Eigen::VectorXd& d, double sigma) { return (-d.array().square() / (2 * sigma * sigma)).exp(); }
+
 Eigen::VectorXd disk(const Points& p, const Eigen::Vector3d& center, double radius) {
   if (!(radius > 0)) fail(Exit::usage, "", "--disk: the radius must be positive");
-  const Eigen::VectorXd d = graph_distance(p, center);
-  return (d.array() <= radius).cast<double>();
+  return disk_of(graph_distance(p, center), radius);
 }
 
 Eigen::VectorXd gaussian(const Points& p, const Eigen::Vector3d& center, double sigma) {
   if (!(sigma > 0)) fail(Exit::usage, "", "--gaussian: sigma must be positive");
-  const Eigen::VectorXd d = graph_distance(p, center);
-  return (-d.array().square() / (2 * sigma * sigma)).exp();
+  return gaussian_of(graph_distance(p, center), sigma);
 }
 
 Eigen::VectorXd combine(const std::vector<Eigen::VectorXd>& terms, const std::vector<double>& weights, Combine how) {

@@ -63,6 +63,9 @@ Projection project(const Cloud& c, const Image& img, const Pinhole& p, double sp
 Eigen::VectorXd graph_distance(const Points& p, const Eigen::Vector3d& from, int k = 16);
 Eigen::VectorXd disk(const Points& p, const Eigen::Vector3d& center, double radius);     // 1 within radius
 Eigen::VectorXd gaussian(const Points& p, const Eigen::Vector3d& center, double sigma);  // exp(−d²/2σ²)
+// The same from distances already measured (graph_distance, or the heat method's).
+Eigen::VectorXd disk_of(const Eigen::VectorXd& distance, double radius);
+Eigen::VectorXd gaussian_of(const Eigen::VectorXd& distance, double sigma);
 
 // ---- operations ----
 enum class Combine { sum, max };
