@@ -105,3 +105,14 @@ TEST(Pieces, GraphComponentsOnTheEdgesShorterThanAMaximum) {
   EXPECT_NE(cut.of[1], cut.of[2]);
   EXPECT_EQ(cut.of[0], 0);  // ties: the piece of the lowest index first
 }
+
+TEST(Pieces, AStrayPointFarOutIsAPieceOfItsOwn) {
+  // 10²⁰ m away: its cell key is clamped, not an overflowing cast (UBSan checks this).
+  Points P = grid(5, 0.01, 0);
+  P.conservativeResize(26, 3);
+  P.row(25) << 1e20, -1e20, 3e19;
+  const Pieces p = pieces_at(P, 0.02);
+  ASSERT_EQ(p.count(), 2);
+  EXPECT_EQ(p.points, (std::vector<std::size_t>{25, 1}));
+  EXPECT_EQ(p.of[25], 1);
+}

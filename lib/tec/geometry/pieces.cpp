@@ -61,9 +61,11 @@ Pieces pieces_at(const Points& P, double join) {
   // Cells whose diagonal is just under `join`: everything in one cell is joined.
   const double side = join / std::sqrt(3.0) * (1 - 1e-12);
   using Key = std::array<std::int64_t, 3>;
+  // Cells far out (a stray point 10¹² cells away) clamp to the edge of the key range: they can
+  // only share a cell with equally far points, and the cast stays defined.
   const auto key_of = [&](Eigen::Index i) {
     Key k;
-    for (int d = 0; d < 3; ++d) k[std::size_t(d)] = std::int64_t(std::floor(P(i, d) / side));
+    for (int d = 0; d < 3; ++d) k[std::size_t(d)] = std::int64_t(std::clamp(std::floor(P(i, d) / side), -1e15, 1e15));
     return k;
   };
   std::vector<std::pair<Key, std::uint32_t>> keyed(n);
@@ -75,8 +77,8 @@ Pieces pieces_at(const Points& P, double join) {
   start.push_back(n);
   const std::size_t cells = start.size() - 1;
   struct KeyHash {
-    std::size_t operator()(const Key& k) const {
-      return std::size_t(k[0] * 73856093LL ^ k[1] * 19349663LL ^ k[2] * 83492791LL);
+    std::size_t operator()(const Key& k) const {  // unsigned: wrapping is defined
+      return std::size_t(std::uint64_t(k[0]) * 73856093u ^ std::uint64_t(k[1]) * 19349663u ^ std::uint64_t(k[2]) * 83492791u);
     }
   };
   std::unordered_map<Key, std::size_t, KeyHash> cell_of;
