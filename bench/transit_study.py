@@ -24,10 +24,8 @@ Exit 1 when, on a development surface, the default reaches ε_p ≤ 0.6 from few
 than --transit off.
 """
 import argparse
-import json
 import os
 import statistics
-import subprocess
 import sys
 import tempfile
 
@@ -37,6 +35,7 @@ try:
 except ImportError as e:
     print(f"transit_study: skipped: {e}")
     sys.exit(77)
+from coverage_study import cover, prepare, reached_summary, slug
 
 # name, set, tec-synth options, tool radius, disks (x,y,z,r), steps
 SURFACES = [
@@ -56,26 +55,8 @@ SURFACES = [
 VARIANTS = [("default", []), ("--transit off", ["--transit", "off"]), ("SMC", ["--controller", "smc"])]
 
 
-def sh(args):
-    return subprocess.run(args, check=True, stdout=subprocess.PIPE, text=True).stdout
-
-
-def prepare(tools, work, name, synth, radius, disks):
-    stem = os.path.join(work, name.split(" (")[0].replace(" ", "_").replace(",", ""))
-    sh([f"{tools}/tec-synth", "-o", stem + ".ply", "-q"] + synth)
-    sh([f"{tools}/tec-laplace", stem + ".ply", "-o", stem + ".l.h5", "--eigs", "100", "--tool-radius", str(radius), "-q"])
-    sh([f"{tools}/tec-target", stem + ".l.h5", "-o", stem + ".t.h5", "-q"] + [f"--disk={d}" for d in disks])
-    with h5py.File(stem + ".t.h5", "r") as f:
-        p = f["/points"][...]
-    starts = [p[int(k * len(p) / 5 + len(p) / 10)] for k in range(5)]
-    return stem, starts
-
-
 def run(tools, stem, start, radius, steps, extra, tag):
-    out = f"{stem}.{tag}.h5"
-    s = json.loads(sh([f"{tools}/tec-cover", stem + ".t.h5", "--start", ",".join(f"{x:.9g}" for x in start), "--radius", str(radius),
-                       "--steps", str(steps), "-o", out, "--json", "-q"] + extra))
-    e = json.loads(sh([f"{tools}/tec-eval", out, "--goal", "0.6", "--json", "-q"]))["runs"][0]
+    _, s, e = cover(tools, stem, start, radius, steps, extra, tag)
     parts = [q for q in s["parts"]["list"] if q["reachable"] and q["target_mass"] > 0]
     return {"eps": e["epsilon_p_final"], "t06": e.get("time_to_goal_s"), "transits": s["transits"]["count"] + s["transits"]["glides"],
             "transit_share": s["transits"]["share"], "edge": s["edge_stop_share"],
@@ -83,10 +64,7 @@ def run(tools, stem, start, radius, steps, extra, tag):
 
 
 def row(name, kind, variant, rs):
-    reached = [r for r in rs if r["eps"] <= 0.6]
-    t = [r["t06"] for r in reached if r["t06"] is not None and r["t06"] >= 0]
-    return (f"| {name} | {kind} | {variant} | {len(reached)}/{len(rs)} | {statistics.mean(r['eps'] for r in rs):.3f} | "
-            f"{statistics.median(t) if t else float('nan'):.0f} | {statistics.mean(r['transits'] for r in rs):.1f} | "
+    return (f"| {name} | {kind} | {variant} | {reached_summary(rs)} | {statistics.mean(r['transits'] for r in rs):.1f} | "
             f"{100 * statistics.mean(r['transit_share'] for r in rs):.1f} % | {100 * max(r['edge'] for r in rs):.1f} % | "
             f"{sum(r['every_part'] for r in rs)}/{len(rs)} |")
 
@@ -115,7 +93,7 @@ def main():
             starts = starts[:2]
         reached = {}
         for variant, extra in variants:
-            rs = [run(tools, stem, s, radius, steps, extra, f"{variant.replace(' ', '_').replace('-', '')}{k}") for k, s in enumerate(starts)]
+            rs = [run(tools, stem, s, radius, steps, extra, slug(variant, k)) for k, s in enumerate(starts)]
             reached[variant] = sum(r["eps"] <= 0.6 for r in rs)
             print(row(name, kind, variant, rs), flush=True)
         if kind == "dev" and "default" in reached and reached["default"] < reached.get("--transit off", 0):

@@ -82,7 +82,7 @@ tec_floor(spectral SOURCES tec/spectral/blas.cpp tec/spectral/cholmod.cpp tec/sp
 # geodesic: distances on clouds and meshes by the heat method, on the robust Laplacian.
 tec_floor(geodesic SOURCES tec/geodesic/heat.cpp FLOORS spectral laplace geometry io)
 # synth: surfaces with known geometry, captured as a camera would.
-tec_floor(synth SOURCES tec/synth/synth.cpp FLOORS geometry io)
+tec_floor(synth SOURCES tec/synth/synth.cpp tec/synth/solids.cpp FLOORS geometry io)
 # target: the coverage target p from colour, data, masks, disks; the closed loop.
 tec_floor(target SOURCES tec/target/target.cpp tec/target/target_h5.cpp tec/target/build.cpp
           FLOORS geodesic laplace spectral geometry io PRIVATE tec_stb)

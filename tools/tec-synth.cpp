@@ -10,12 +10,12 @@ int main(int argc, char** argv) {
   auto& app = tool.app();
   tool.add_output(c.output, "Output cloud (.ply, .h5, .pcd, .xyz, .csv; '-' = PLY on stdout)");
   tool.add_seed(1);
-  app.add_option("-s,--shape", c.shape, "sphere | hemisphere (bowl) | cylinder (cup) | square (plate) | disk | torus | corner (inside a box corner) | saddle | strip | box (a closed block)")
+  app.add_option("-s,--shape", c.shape, "sphere | hemisphere (bowl) | cylinder (cup) | square (plate) | disk | torus | corner (inside a box corner) | saddle | strip | box (a closed block) | step (a stepped block) | can (a cylinder with its caps)")
       ->capture_default_str();
   app.add_option("-n,--points", o.n, "Number of surface points (regular square: nearest square number)")->capture_default_str();
-  app.add_option("--radius", o.radius, "Radius (m): sphere, hemisphere, cylinder, disk; torus: centre circle; saddle: of curvature")->capture_default_str();
-  app.add_option("--height", o.height, "Cylinder height (m)")->capture_default_str();
-  app.add_option("--size", o.size, "Side (m): square, saddle, corner faces; strip length")->capture_default_str();
+  app.add_option("--radius", o.radius, "Radius (m): sphere, hemisphere, cylinder, can, disk; torus: centre circle; saddle: of curvature")->capture_default_str();
+  app.add_option("--height", o.height, "Height (m): cylinder, box, step, can")->capture_default_str();
+  app.add_option("--size", o.size, "Side (m): square, saddle, corner faces, box, step; strip length")->capture_default_str();
   app.add_option("--width", o.width, "Strip width (m)")->capture_default_str();
   app.add_option("--tube-radius", o.tube_radius, "Torus tube radius (m)")->capture_default_str();
   app.add_option("--sampling", c.sampling, "uniform | uneven (density gradient along x) | regular (lattice)")->capture_default_str();
@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
       ->expected(3)->delimiter(',')->type_name("X,Y,Z");
   app.add_option("--target-size", o.target_size, "Target half-extent (m); 0 = half the shape's size")->capture_default_str();
   app.add_option("--format", c.format, "Output format, overriding the extension: ply | h5 | pcd | xyz | csv");
+  app.add_flag("--mesh", o.mesh, "box, step, can: a closed triangle mesh (about -n vertices) instead of a cloud; --sampling uneven grades its triangles by --uneven-ratio (PLY and HDF5 keep the faces)");
   app.add_flag("--ascii", c.ascii, "Text PLY / PCD instead of binary");
   app.add_option("--eigenvalues", c.eigenvalues, "Analytic eigenvalues listed in the JSON summary")->capture_default_str();
   return tool.run(argc, argv, [&] { tec::commands::run_synth_command(c, tool); });

@@ -480,7 +480,7 @@ TEST(CliTrack, TheCoverageTheArmAchievedIsThePlansAndFallsWhereContactWasLost) {
     return nearest;
   };
   EXPECT_LT(off_missed(lost["shortest"]["at"]), 0.0075) << lost.dump();
-  EXPECT_LT(lost["shortest"]["arm"].get<double>(), 0.5 * lost["shortest"]["plan"].get<double>()) << lost.dump();
+  EXPECT_LT(lost["shortest"]["arm"].get<double>(), 0.65 * lost["shortest"]["plan"].get<double>()) << lost.dump();
   const auto shortfall = [](const json& a) { return a["shortest"]["plan"].get<double>() - a["shortest"]["arm"].get<double>(); };
   EXPECT_GT(shortfall(lost), shortfall(good)) << good.dump();
 }

@@ -784,3 +784,71 @@ TEST(Transit, OnOnePieceTransitsChangeNothing) {
   EXPECT_EQ(on.c, off.c);
   EXPECT_EQ(on.transit_steps, 0);
 }
+
+namespace {
+
+// A machined solid of tec-synth with its exact normals (at a crease they tell the faces apart).
+Surface solid(synth::Shape shape, double size, double height, double radius, std::size_t n, int k) {
+  synth::Options o;
+  o.shape = shape, o.size = size, o.height = height, o.radius = radius, o.n = n;
+  Surface s;
+  s.cloud = synth::generate(o);
+  s.lap = laplace::point_cloud_laplacian(s.cloud.points);
+  spectral::EigsOptions eo;
+  eo.k = k;
+  s.eig = spectral::smallest_eigenpairs(s.lap.op.C, s.lap.op.M, eo);
+  s.phi = s.eig.vectors;
+  return s;
+}
+
+}  // namespace
+
+// Issue 34: a journey to a target on the far face of a closed part goes along the surface. Under
+// a straight line in the tangent plane, an agent on a can's bottom heading for its top stopped
+// under the goal (goal mode on 96 % of 1,500 steps, never on the top).
+TEST(Multiscale, AJourneyFromACansBottomGoesOverTheRimToItsTop) {
+  const Surface s = solid(synth::Shape::can, 0, 0.1, 0.05, 6000, 100);
+  coverage::Problem pr = s.problem(disk_target(s.cloud.points, Eigen::Vector3d(0, 0, 0), 0.015) +
+                                   disk_target(s.cloud.points, Eigen::Vector3d(0.01, 0, 0.1), 0.015));
+  pr.normals = &s.cloud.normals;
+  coverage::Options o;
+  o.steps = 1500;
+  long first_on_top = -1;
+  const auto seen = [&](const coverage::StepRecord& r) {
+    if (first_on_top < 0 && (*r.agents)[0].projected.z() > 0.099) first_on_top = r.t;
+  };
+  const coverage::Result r = coverage::run_coverage(pr, {Eigen::Vector3d(0, 0, 0)}, o, seen);
+  EXPECT_GE(first_on_top, 0) << "never reached the top";
+  EXPECT_LT(first_on_top, 600);
+  EXPECT_LT(r.epsilon / r.epsilon0, 0.6);
+}
+
+// Issue 34: on a box the footprint and the fit take the agent's face alone at a crease, and the
+// agent crosses edges to targets on three faces: it stays on the surface (a sphere fitted across
+// a crease bulges past the faces, and an agent projected onto it left the box), and reaches
+// ε ≤ 0.6 as SMC on the same basis does.
+TEST(Crease, OnABoxTheAgentCrossesEdgesStaysOnTheFacesAndCoversThreeOfThem) {
+  const Surface s = solid(synth::Shape::box, 0.1, 0.06, 0, 6000, 100);
+  const Points& P = s.cloud.points;
+  coverage::Problem pr = s.problem(disk_target(P, Eigen::Vector3d(0, 0, 0.06), 0.015) + disk_target(P, Eigen::Vector3d(0.05, 0.02, 0.03), 0.015) +
+                                   disk_target(P, Eigen::Vector3d(-0.02, -0.05, 0.02), 0.015));
+  pr.normals = &s.cloud.normals;
+  coverage::Options o;
+  o.radius = 0.01;
+  o.steps = 1500;
+  double off_box = 0;
+  const auto seen = [&](const coverage::StepRecord& r) {
+    const Eigen::Vector3d x = (*r.agents)[0].projected;
+    // Distance from the box's surface: outside, to the box; inside, to the nearest face.
+    const Eigen::Vector3d q = (x - Eigen::Vector3d(0, 0, 0.03)).cwiseAbs() - Eigen::Vector3d(0.05, 0.05, 0.03);
+    off_box = std::max(off_box, q.maxCoeff() > 0 ? q.cwiseMax(0.0).norm() : -q.maxCoeff());
+  };
+  const Eigen::Vector3d start(-0.05, 0.01, 0.03);
+  const coverage::Result r = coverage::run_coverage(pr, {start}, o, seen);
+  EXPECT_GT(r.crease_steps, 0);
+  EXPECT_LT(off_box, 0.3 * o.radius);
+  EXPECT_LT(r.epsilon / r.epsilon0, 0.6);
+  o.controller = coverage::Controller::smc;
+  const coverage::Result smc = coverage::run_coverage(pr, {start}, o, nullptr);
+  EXPECT_LT(r.epsilon, smc.epsilon + 0.02 * r.epsilon0);
+}

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -41,7 +42,7 @@ TEST(Synth, PointsLieOnTheirSurfaceWithUnitNormals) {
           case Shape::square: ASSERT_EQ(p.z(), 0); ASSERT_LE(p.head<2>().cwiseAbs().maxCoeff(), o.size / 2); break;
           case Shape::disk: ASSERT_EQ(p.z(), 0); ASSERT_LE(p.head<2>().norm(), o.radius + 1e-15); break;
           case Shape::torus: ASSERT_NEAR(std::hypot(std::hypot(p.x(), p.y()) - o.radius, p.z()), o.tube_radius, 1e-12); break;
-          case Shape::corner: case Shape::saddle: case Shape::strip: case Shape::box: FAIL() << "has a test of its own below";
+          case Shape::corner: case Shape::saddle: case Shape::strip: case Shape::box: case Shape::step: case Shape::can: FAIL() << "has a test of its own below";
         }
       }
     }
@@ -333,4 +334,114 @@ TEST(Synth, ABoxIsSixFacesWithTheirNormalsInProportionToTheirAreas) {
   EXPECT_NEAR(synth::area(o), 0.04, 1e-15);
   o.sampling = synth::Sampling::regular;
   EXPECT_NEAR(double(synth::generate(o).size()), 8000, 800);
+}
+
+namespace {
+
+// Each undirected edge in exactly two triangles, each directed edge once (consistently wound),
+// and V − E + F = 2: a closed oriented surface of genus 0.
+void expect_closed_genus_zero(const Cloud& c) {
+  std::map<std::pair<int, int>, int> directed;
+  for (Eigen::Index f = 0; f < c.faces.rows(); ++f)
+    for (int k = 0; k < 3; ++k) ++directed[{c.faces(f, k), c.faces(f, (k + 1) % 3)}];
+  std::size_t undirected = 0;
+  for (const auto& [e, count] : directed) {
+    ASSERT_EQ(count, 1) << "edge " << e.first << "-" << e.second << " wound twice alike";
+    ASSERT_EQ(directed.count({e.second, e.first}), 1u) << "edge " << e.first << "-" << e.second << " on one triangle only";
+    undirected += e.first < e.second;
+  }
+  EXPECT_EQ(std::int64_t(c.size()) - std::int64_t(undirected) + std::int64_t(c.faces.rows()), 2);
+}
+
+double mesh_area(const Cloud& c) {
+  double a = 0;
+  for (Eigen::Index f = 0; f < c.faces.rows(); ++f) {
+    const Eigen::Vector3d p0 = c.points.row(c.faces(f, 0)), p1 = c.points.row(c.faces(f, 1)), p2 = c.points.row(c.faces(f, 2));
+    a += 0.5 * (p1 - p0).cross(p2 - p0).norm();
+  }
+  return a;
+}
+
+}  // namespace
+
+TEST(Synth, AStepAndACanLieOnTheirFacesInProportionToTheirAreas) {
+  synth::Options o;
+  o.shape = synth::Shape::step;
+  o.size = 0.12, o.height = 0.06, o.n = 10000;
+  // 2 s² + 3.5 s h: the block's, less the lowered quarter's side and two half-sides, plus the riser.
+  EXPECT_NEAR(synth::area(o), 2 * 0.0144 + 3.5 * 0.12 * 0.06, 1e-15);
+  Cloud c = synth::generate(o);
+  int riser = 0, lower = 0;
+  for (Eigen::Index i = 0; i < c.size(); ++i) {
+    const Eigen::Vector3d p = c.points.row(i).transpose(), n = c.normals.row(i).transpose();
+    // Inside the block's bounds, and on the lowered half no higher than its top.
+    ASSERT_LE(p.head<2>().cwiseAbs().maxCoeff(), 0.06 + 1e-15);
+    if (p.x() > 1e-12) {
+      ASSERT_LE(p.z(), 0.03 + 1e-15) << i;
+    }
+    riser += n.x() == 1 && std::abs(p.x()) < 1e-15;
+    lower += n.z() == 1 && std::abs(p.z() - 0.03) < 1e-15;
+  }
+  const double total = synth::area(o);
+  EXPECT_NEAR(riser / 10000.0, 0.12 * 0.03 / total, 0.01);
+  EXPECT_NEAR(lower / 10000.0, 0.5 * 0.0144 / total, 0.015);
+  o.shape = synth::Shape::can;
+  o.radius = 0.04, o.height = 0.08;
+  EXPECT_NEAR(synth::area(o), 2 * M_PI * 0.04 * 0.08 + 2 * M_PI * 0.0016, 1e-15);
+  c = synth::generate(o);
+  int caps = 0;
+  for (Eigen::Index i = 0; i < c.size(); ++i) {
+    const Eigen::Vector3d p = c.points.row(i).transpose(), n = c.normals.row(i).transpose();
+    const bool cap = std::abs(n.z()) == 1;
+    if (cap) {
+      ASSERT_LE(p.head<2>().norm(), 0.04 + 1e-15);
+      ASSERT_EQ(p.z(), n.z() > 0 ? 0.08 : 0.0);
+    } else {
+      ASSERT_NEAR(p.head<2>().norm(), 0.04, 1e-12);
+      ASSERT_NEAR(n.dot(Eigen::Vector3d(p.x(), p.y(), 0).normalized()), 1, 1e-12);
+    }
+    caps += cap;
+  }
+  EXPECT_NEAR(caps / 10000.0, 2 * 0.0016 / (2 * 0.04 * 0.08 + 2 * 0.0016), 0.015);
+}
+
+TEST(Synth, TheSolidsMeshedAreClosedWithTheirAreaAndUnevenWhenAsked) {
+  for (const synth::Shape s : {synth::Shape::box, synth::Shape::step, synth::Shape::can}) {
+    synth::Options o;
+    o.shape = s;
+    o.size = 0.1, o.height = 0.06, o.radius = 0.04, o.n = 3000, o.mesh = true;
+    SCOPED_TRACE(synth::shape_name(s));
+    for (const double ratio : {1.0, 6.0}) {
+      o.sampling = ratio > 1 ? synth::Sampling::uneven : synth::Sampling::uniform;
+      o.uneven_ratio = ratio;
+      const Cloud c = synth::generate(o);
+      ASSERT_GT(c.faces.rows(), 0);
+      EXPECT_NEAR(double(c.size()), 3000, 600);
+      expect_closed_genus_zero(c);
+      // Flat faces are exact; the can's round parts are chords (a few hundred segments round).
+      EXPECT_NEAR(mesh_area(c), synth::area(o), (s == synth::Shape::can ? 2e-3 : 1e-12) * synth::area(o));
+      // Triangles wound outward: each faces away from the solid's middle.
+      const Eigen::Vector3d middle(0, 0, 0.03 * (s == synth::Shape::step ? 0.5 : 1.0));
+      double smallest = 1, largest = 0;
+      for (Eigen::Index f = 0; f < c.faces.rows(); ++f) {
+        const Eigen::Vector3d p0 = c.points.row(c.faces(f, 0)), p1 = c.points.row(c.faces(f, 1)), p2 = c.points.row(c.faces(f, 2));
+        const Eigen::Vector3d cross = (p1 - p0).cross(p2 - p0);
+        if (s != synth::Shape::step) {
+          ASSERT_GT(cross.dot((p0 + p1 + p2) / 3 - middle), 0) << f;
+        }
+        smallest = std::min(smallest, cross.norm()), largest = std::max(largest, cross.norm());
+      }
+      if (ratio == 1 && s != synth::Shape::can) {
+        EXPECT_LT(largest / smallest, 1.5);
+      }
+      if (ratio > 1) {
+        EXPECT_GT(largest / smallest, 20);
+      }
+    }
+  }
+  synth::Options o;
+  o.shape = synth::Shape::sphere, o.mesh = true;
+  expect_error([&] { synth::generate(o); }, Exit::usage, "only the solids");
+  o.shape = synth::Shape::box, o.view = Eigen::Vector3d(0, 0, -1);
+  expect_error([&] { synth::generate(o); }, Exit::usage, "a mesh is the clean solid");
 }

@@ -354,6 +354,7 @@ void summarize(const CoverCommand& c, const Problem& pr, const Result& r, Eigen:
   s["edge_stops"] = r.edge_stops;
   s["edge_contacts"] = r.edge_contacts;
   s["edge_stop_share"] = agent_steps > 0 ? double(r.edge_stops) / agent_steps : 0.0;
+  s["crease_share"] = agent_steps > 0 ? double(r.crease_steps) / agent_steps : 0.0;
   s["stalls"] = r.stalls;
   s["stall_steps"] = r.stall_steps;
   if (o.controller == Controller::multiscale) {

@@ -47,7 +47,8 @@ void run_synth_command(SynthCommand& c, RunContext& ctx) {
   s["points"] = cloud.size();
   s["target_points"] = int((cloud.field("target")->values.array() > 0).count());
   s["analytic"] = analytic(o, c.eigenvalues);
-  ctx.done(display_output(c.output) + ": " + std::to_string(cloud.size()) + " points on a " + c.shape + ", " +
+  if (o.mesh) s["faces"] = cloud.faces.rows();
+  ctx.done(display_output(c.output) + ": " + std::to_string(cloud.size()) + (o.mesh ? " vertices of a mesh of " + std::to_string(cloud.faces.rows()) + " triangles" : " points") + " on a " + c.shape + ", " +
            std::to_string(s["target_points"].get<int>()) + " in the target");
 }
 

@@ -64,14 +64,115 @@ void locate_published(const Points& P, const Local& nb, int count, AgentState& a
   fit.radius = std::numeric_limits<double>::infinity();
 }
 
-void locate(const Points& P, const Points* normals, const Local& nb, double radius, AgentState& a, bool first,
+// The neighbours on the agent's face, when its neighbourhood spans a crease: marks the others
+// in nb.off_face and returns the face's (empty: one face). A face: the normals within 20° of
+// the normal of the nearest neighbour that has a fifth of the neighbourhood that close to it (a
+// mesh's crease vertices, and a cloud's normals estimated across a crease, lie between the
+// faces and have few), and those up to 50° from it (points on the crease lie on its plane).
+// A crease: a fifth of the neighbours more than 50° off, their own face as tight. A smooth
+// surface turns less across the footprint (the corpus's tightest, a torus tube of 1.3 r_a, 44°
+// from the middle); a corner of three faces has two others, of which the larger counts. Which
+// face is the agent's: the one whose plane it lies farther beyond, each plane's normal turned
+// away from the other face — near a crease the surface is where the larger of the two signed
+// distances is zero (at a convex crease with outward normals, at a concave one with inward:
+// both turn so), so an agent that stepped past a face's end into the air, or past a concave
+// edge into the other face, belongs to the other.
+std::vector<std::uint32_t> face_of(const Points& P, const Points* normals, const Eigen::Vector3d& x, Local& nb) {
+  nb.off_face.clear();
+  nb.across.setZero();
+  nb.face_normal.setZero();
+  const std::size_t m = nb.idx.size();
+  if (!normals || normals->rows() == 0 || m < 16) return {};
+  std::vector<Eigen::Vector3d> n(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    n[k] = normals->row(nb.idx[k]).transpose();
+    if (!(n[k].squaredNorm() > 0)) return {};
+    n[k].normalize();
+  }
+  const double tight = std::cos(20.0 * M_PI / 180.0);
+  const std::size_t fifth = std::max<std::size_t>(4, m / 5);
+  // The face around the first of `candidates` (nearest first) with a fifth of them within 20°.
+  const auto face_around = [&](const std::vector<std::size_t>& candidates) -> std::ptrdiff_t {
+    for (std::size_t c = 0; c < std::min<std::size_t>(candidates.size(), 8); ++c) {
+      std::size_t close = 0;
+      for (std::size_t k : candidates) close += std::abs(n[k].dot(n[candidates[c]])) >= tight;
+      if (close >= fifth) return std::ptrdiff_t(candidates[c]);
+    }
+    return -1;
+  };
+  std::vector<std::size_t> all(m);
+  for (std::size_t k = 0; k < m; ++k) all[k] = k;
+  const std::ptrdiff_t ra = face_around(all);
+  if (ra < 0) return {};
+  std::vector<std::size_t> off;
+  for (std::size_t k = 0; k < m; ++k)
+    if (!on_face(n[k], n[std::size_t(ra)])) off.push_back(k);
+  if (off.size() < fifth) return {};
+  const std::ptrdiff_t rb = face_around(off);
+  if (rb < 0) return {};
+  // Face a: within 50° of a's normal; face b: within 20° of b's (a third face of a corner is
+  // neither, and counts for neither).
+  std::vector<std::uint8_t> kind(m, 2);
+  Eigen::Vector3d ca = Eigen::Vector3d::Zero(), cb = Eigen::Vector3d::Zero(), na = n[std::size_t(ra)], nbv = n[std::size_t(rb)];
+  std::size_t count_a = 0, count_b = 0;
+  for (std::size_t k = 0; k < m; ++k) {
+    if (on_face(n[k], na)) kind[k] = 0, ca += P.row(nb.idx[k]).transpose(), ++count_a;
+    else if (std::abs(n[k].dot(nbv)) >= tight) kind[k] = 1, cb += P.row(nb.idx[k]).transpose(), ++count_b;
+  }
+  if (count_b < fifth) return {};
+  ca /= double(count_a), cb /= double(count_b);
+  const auto away = [](const Eigen::Vector3d& normal, const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
+    return (to - from).dot(normal) > 0 ? Eigen::Vector3d(-normal) : normal;
+  };
+  const bool agent_on_b = (x - cb).dot(away(nbv, cb, ca)) > (x - ca).dot(away(na, ca, cb));
+  std::vector<std::uint32_t> face;
+  nb.off_face.assign(m, 1);
+  for (std::size_t k = 0; k < m; ++k) {
+    const bool mine = agent_on_b ? (kind[k] == 1 || on_face(n[k], nbv)) : kind[k] == 0;
+    if (mine) nb.off_face[k] = 0, face.push_back(nb.idx[k]);
+  }
+  nb.face_normal = agent_on_b ? nbv : na;
+  return face;
+}
+
+// Over the crease: in the tangent plane (normal n) along the other face's normal, turned toward
+// the side its points lie on, away from the agent's own face's points.
+void find_across(const Points& P, const Points& normals, Local& nb, const Eigen::Vector3d& n) {
+  Eigen::Vector3d other_normal = Eigen::Vector3d::Zero(), other = Eigen::Vector3d::Zero(), own = Eigen::Vector3d::Zero();
+  double n_other = 0, n_own = 0;
+  Eigen::Vector3d first = Eigen::Vector3d::Zero();
+  for (std::size_t k = 0; k < nb.idx.size(); ++k) {
+    const Eigen::Vector3d p = P.row(nb.idx[k]).transpose();
+    if (!nb.off_face[k]) {
+      own += p, ++n_own;
+      continue;
+    }
+    Eigen::Vector3d m = normals.row(nb.idx[k]).transpose();
+    if (first.squaredNorm() == 0) first = m;
+    other_normal += m.dot(first) < 0 ? Eigen::Vector3d(-m) : m;  // the other face's normals, oriented alike
+    other += p, ++n_other;
+  }
+  Eigen::Vector3d c = other_normal - other_normal.dot(n) * n;
+  const Eigen::Vector3d side = other / n_other - own / n_own;
+  if (!(c.squaredNorm() > 0)) c = side - side.dot(n) * n;
+  if (!(c.squaredNorm() > 0)) return nb.off_face.clear();
+  c.normalize();
+  nb.across = c.dot(side) < 0 ? Eigen::Vector3d(-c) : c;
+  nb.across_side = (other / n_other - own / n_own).dot(n) < 0 ? -1.0 : 1.0;
+}
+
+void locate(const Points& P, const Points* normals, Local& nb, double radius, AgentState& a, bool first,
             TangentFit& fit) {
+  // At a crease the fit is the agent's face alone: a sphere through two faces rounds the edge
+  // off, bulges past the faces' ends, and an agent projected onto it leaves the surface.
+  const std::vector<std::uint32_t> face = face_of(P, normals, a.x, nb);
+  const std::vector<std::uint32_t>& fitted = face.empty() ? nb.idx : face;
   // Centred on the neighbours, not the agent: an agent far off the surface must not spoil the
   // conditioning of the fit.
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (std::uint32_t i : nb.idx) centroid += P.row(i).transpose();
-  centroid /= double(nb.idx.size());
-  fit = fit_tangent(P, nb.idx, centroid, radius);
+  for (std::uint32_t i : fitted) centroid += P.row(i).transpose();
+  centroid /= double(fitted.size());
+  fit = fit_tangent(P, fitted, centroid, radius);
   const Projected pr = project_onto(fit, a.x);
   Eigen::Vector3d n = pr.normal;
   if (normals && normals->rows() > 0) {
@@ -84,6 +185,7 @@ void locate(const Points& P, const Points* normals, const Local& nb, double radi
   a.projected = pr.point;
   a.normal = n;
   a.fit_radius = fit.radius;
+  if (nb.at_crease()) find_across(P, *normals, nb, n);
   a.neighbors = int(nb.idx.size());
   a.own_frame = false;
 }
@@ -143,22 +245,29 @@ EdgeCheck check_edge(const Points& P, const Local& nb, double radius, const Agen
   const TangentFrame f = tangent_frame(a.projected, a.normal);
   // Only neighbours within 2 r_a: the k-nearest fallback off the cloud reaches far, and stray
   // points of a capture must not make a hull that bridges to them.
+  // A neighbour on another face (across a crease) is unfolded into the tangent plane, at its
+  // distance in its direction there: the surface goes on beyond the crease, it does not end at
+  // it (projected, a face at 90° would fall onto the crease line, and the line would look like
+  // an open edge the agent cannot pass).
+  std::size_t at = 0;  // the neighbour `tangent` is asked for
   const auto tangent = [&](std::uint32_t i, Eigen::Vector2d& q) {
-    const Eigen::Vector3d d = P.row(i).transpose() - a.projected;
+    Eigen::Vector3d d = P.row(i).transpose() - a.projected;
+    const bool far = d.squaredNorm() > 4 * radius * radius;
+    if (nb.at_crease() && nb.off_face[at]) d = unfold(d, f.normal, nb.across);
     q = Eigen::Vector2d(d.dot(f.e1), d.dot(f.e2));
-    return q.squaredNorm() > 0 && d.squaredNorm() <= 4 * radius * radius;
+    return q.squaredNorm() > 0 && !far;
   };
   // The common case, inside, without angles or a sort: a neighbour in each open quadrant
   // leaves no gap of half a turn.
   unsigned quadrants = 0;
   Eigen::Vector2d q;
-  for (std::uint32_t i : nb.idx)
-    if (tangent(i, q) && q.x() != 0 && q.y() != 0) quadrants |= 1u << ((q.x() > 0 ? 0 : 1) + (q.y() > 0 ? 0 : 2));
+  for (at = 0; at < nb.idx.size(); ++at)
+    if (tangent(nb.idx[at], q) && q.x() != 0 && q.y() != 0) quadrants |= 1u << ((q.x() > 0 ? 0 : 1) + (q.y() > 0 ? 0 : 2));
   if (quadrants == 15) return e;
   std::vector<std::pair<double, Eigen::Vector2d>> around;  // angle, tangent coordinates
   around.reserve(nb.idx.size());
-  for (std::uint32_t i : nb.idx)
-    if (tangent(i, q)) around.emplace_back(std::atan2(q.y(), q.x()), q);
+  for (at = 0; at < nb.idx.size(); ++at)
+    if (tangent(nb.idx[at], q)) around.emplace_back(std::atan2(q.y(), q.x()), q);
   const auto to3 = [&](const Eigen::Vector2d& v) { return Eigen::Vector3d(v.x() * f.e1 + v.y() * f.e2); };
   if (around.size() < 3) {  // nothing near: back to the nearest point (the list is nearest first)
     const Eigen::Vector3d d = P.row(nb.idx[0]).transpose() - a.projected;
@@ -237,7 +346,12 @@ void footprint(const Points& P, const TangentFit& fit, const AgentState& a, cons
     return;
   }
   const std::vector<double> e = fit_residuals(fit, P, nb.idx);
-  const double top = *std::max_element(e.begin(), e.end());
+  // Eq. 37 scales by the largest residual; at a crease by the largest on the agent's face, so
+  // the other face weighs by how near the tool's face it comes (its points along the edge).
+  double top = 0;
+  for (std::size_t k = 0; k < e.size(); ++k)
+    if (nb.off_face.empty() || !nb.off_face[k]) top = std::max(top, e[k]);
+  if (!nb.off_face.empty()) top = std::max(top, 1e-3 * radius);  // a face fitted exactly: the other's points are not on it
   for (std::size_t k = 0; k < e.size(); ++k) {
     const double r = top > 0 ? e[k] / top : 0.0;
     nb.weight[k] = std::exp(-o.falloff * o.falloff * r * r);
@@ -349,6 +463,7 @@ struct Agent {
   long stalls = 0, first_stall = -1;
   bool touched = false;    // this step's footprint touched source left
   EdgeMemory memory;       // the last open edge it met
+  bool edge_remembered = false;  // this step's edge is the memory's, not the hull test's
   std::optional<Flight> flight;  // in a transit
 };
 
@@ -380,6 +495,7 @@ class Loop {
     automatic.stall_window = -1;
     ctx_ = std::make_unique<SteerContext>(SteerContext{P_, *tree_, *phi_, lambda_, pr.M, pr.C, o, radius_, pr.h,
                                                        stall_window_ > 0 ? stall_window_ : stall_window_of(automatic, radius_, v_max_)});
+    if (pr.normals && pr.normals->rows() == n_) ctx_->normals = pr.normals;
     // With transits the controller's journeys stay on the agent's part: the loop flies between parts.
     if (transiting()) ctx_->part = &transits_->part().of;
     steering_ = make_steering(*ctx_, *field_);
@@ -472,6 +588,7 @@ class Loop {
   // the edge remembered while it stays near, and its velocity kept tangent and off the gap.
   void keep_on_surface(Agent& a, long t) {
     AgentState& ag = a.state;
+    res_.crease_steps += a.local.at_crease();
     ag.edge = 0;
     ag.inward.setZero();
     if (o_.edge != Edge::none) {
@@ -505,10 +622,12 @@ class Loop {
   void remember_edge(Agent& a) const {
     AgentState& ag = a.state;
     EdgeMemory& m = a.memory;
+    a.edge_remembered = false;
     if (ag.edge > 0) {
       m = {true, ag.projected, ag.inward, ag.gap_ray1, ag.gap_ray2, ag.gap};
     } else if (o_.edge == Edge::slide && m.valid && (ag.projected - m.anchor).norm() < 0.25 * radius_) {
       ag.edge = 1;
+      a.edge_remembered = true;
       ag.inward = m.inward, ag.gap_ray1 = m.ray1, ag.gap_ray2 = m.ray2, ag.gap = m.gap;
     } else {
       m.valid = false;
@@ -576,7 +695,10 @@ class Loop {
     const Steer st = steering_->steer(i, ag, a.local, ag.escaping);
     ag.level = st.level;
     ag.goal = st.goal;
-    const Eigen::Vector3d pull = o_.edge == Edge::slide && ag.edge > 0 ? along_edge(st.direction, ag) : st.direction;
+    Eigen::Vector3d pull = o_.edge == Edge::slide && ag.edge > 0 ? along_edge(st.direction, ag) : st.direction;
+    // A remembered edge that leaves no pull at all held an agent that no longer moves for ever
+    // (it stays near the anchor, so the memory stays): forgotten, the hull test decides again.
+    if (a.edge_remembered && !(pull.squaredNorm() > 0) && st.direction.squaredNorm() > 0) pull = st.direction, a.memory.valid = false;
     a.from = ag.projected;
     move(ag, pull, st.u_nearest, o_, v_max_, a_max_);
   }

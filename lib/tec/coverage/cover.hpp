@@ -173,6 +173,7 @@ struct Result {
   double max_incremental_drift = 0;  // largest |incremental − full| / |full| seen at refreshes
   long edge_stops = 0;      // agent-steps held in place by an open edge (put back, and moved less than half as far as it went)
   long edge_contacts = 0;   // agent-steps put back from beyond an open edge at all (tec 0.1's "edge_stops")
+  long crease_steps = 0;    // agent-steps whose footprint spanned a crease (the fit then the agent's face alone)
   long stalls = 0;          // stalls the stall watch found (agent-windows without progress)
   std::vector<long> stall_steps;  // the step of each, in order (at most 100 kept)
   std::vector<double> scale_taus;  // multiscale: τ of each level

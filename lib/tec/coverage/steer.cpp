@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <map>
+#include <queue>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -324,6 +325,55 @@ class RegionLedger {
   double freshest_ = 1, mean_first_ = 0, left_ = 1;
 };
 
+// Distances along the surface from a goal point: shortest paths over the Laplacian's graph (its
+// nonzeros; an edge is the straight distance between its points), the few most recent goals
+// kept. A journey follows their gradient: a straight line to the goal in the tangent plane runs
+// into the solid on a closed part (from a can's bottom to its top it points at the spot under
+// the goal, and the agent stops there) and along, not over, a crease level with the goal.
+// O(E log N) per goal, a journey's once.
+class SurfaceDistance {
+ public:
+  SurfaceDistance(const Points& P, const Eigen::SparseMatrix<double>& C) : P_(P), C_(C) {}
+
+  const std::vector<float>& from(std::uint32_t source) {
+    for (auto it = cache_.begin(); it != cache_.end(); ++it)
+      if (it->first == source) {
+        if (it != cache_.begin()) std::rotate(cache_.begin(), it, it + 1);
+        return cache_.front().second;
+      }
+    if (cache_.size() == 4) cache_.pop_back();
+    cache_.emplace(cache_.begin(), source, dijkstra(source));
+    return cache_.front().second;
+  }
+
+ private:
+  std::vector<float> dijkstra(std::uint32_t source) const {
+    // In double while searching (a distance rounded to float could fall below the one queued,
+    // and the point would never be expanded), kept as float.
+    std::vector<double> d(std::size_t(P_.rows()), std::numeric_limits<double>::infinity());
+    using Item = std::pair<double, std::uint32_t>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+    d[source] = 0;
+    queue.emplace(0.0, source);
+    while (!queue.empty()) {
+      const auto [di, i] = queue.top();
+      queue.pop();
+      if (di > d[i]) continue;
+      for (Eigen::SparseMatrix<double>::InnerIterator it(C_, Eigen::Index(i)); it; ++it) {
+        const auto j = std::uint32_t(it.row());
+        if (j == i) continue;
+        const double dj = di + (P_.row(j) - P_.row(i)).norm();
+        if (dj < d[j]) d[j] = dj, queue.emplace(dj, j);
+      }
+    }
+    return std::vector<float>(d.begin(), d.end());
+  }
+
+  const Points& P_;
+  const Eigen::SparseMatrix<double>& C_;
+  std::vector<std::pair<std::uint32_t, std::vector<float>>> cache_;  // most recent first
+};
+
 // Multiscale diffusion: the paper's controller where it works, and what it lacks elsewhere.
 //
 // Reach. The paper's potential at τ₀ has a reach of a few √τ₀: farther from the source it is
@@ -339,8 +389,9 @@ class RegionLedger {
 //
 // Resolution. Where target lies within 3√τ₀ but τ₀ is below what the n_M modes resolve (a
 // small agent on a large cloud), the heat at τ₀ is summed exactly over the points near
-// instead (the flat kernel m_j e^(−d²/4τ₀)): a coarser level would blur a ring of residue
-// around a covered spot into a peak at its middle, and hold the agent there.
+// instead (the flat kernel m_j e^(−d²/4τ₀)), and the agent follows the gradient of the same
+// sum at τ₀/2: a coarser level — and τ₀ itself, for a ring up to √2 r_a wide — would blur a
+// ring of residue around a covered spot into a peak at its middle, and hold the agent there.
 //
 // Balance. A diffused potential sees a small far patch diluted below a thin residue near, so
 // once a patch is covered the agent would circle its residue while whole patches elsewhere
@@ -353,9 +404,22 @@ class RegionLedger {
 // edge rule slides it around rims and holes) until it is on source fresher than overall or at
 // the goal. A stall found by the loop's watch also starts such a journey, to another region
 // than its own and than the goal it stalled on the way to.
+// The way toward a point d away in the agent's tangent plane; at a crease, toward a point on
+// the other face (its normal off the agent's face, on the other face's side of the plane),
+// unfolded over the edge: projected, a goal level with the edge on the other face would send
+// the agent along the edge.
+Eigen::Vector3d toward(const Eigen::Vector3d& d, const AgentState& a, const Neighbourhood& nb, const Points* normals,
+                       std::uint32_t point) {
+  const double out = d.dot(a.normal);
+  if (nb.at_crease() && normals && out * nb.across_side > 0 && !on_face(normals->row(point).transpose(), nb.face_normal))
+    return unfold(d, a.normal, nb.across);
+  return d - out * a.normal;
+}
+
 class Multiscale final : public Steering {
  public:
   Multiscale(const SteerContext& c, CoverageField& field) : c_(c), coef_(c.phi.cols(), 1), ledger_(c, field) {
+    if (c.C && c.C->rows() == c.P.rows()) paths_ = std::make_unique<SurfaceDistance>(c.P, *c.C);
     const Eigen::Index k = c.phi.cols();
     tail_ = std::max<Eigen::Index>(1, k / 4);
     remeasured(field);
@@ -407,7 +471,7 @@ class Multiscale final : public Steering {
     // Where the basis does not resolve the finest level (the agent's scale below what n_M
     // modes carry) but target lies within its reach, the same heat at τ₀ summed exactly over
     // the points near: coarser levels would blur a ring of residue into a peak at its middle.
-    const Exact near = level > 0 ? exact_heat(a) : Exact{};
+    const Exact near = level > 0 ? exact_heat(a, nb) : Exact{};
     const bool exact = near.q > 0 && near.u > 0;
     const double here = exact ? near.u / near.q : share(level);
     // It leaves where less than `depletion` of a reference share is left — the geometric mean
@@ -430,9 +494,9 @@ class Multiscale final : public Steering {
       // and holes). Not the goal's heat kernel: with a reflecting (Neumann) rim nearer the goal
       // than √(2τ) the kernel's maximum lies at the rim, and at coarse τ its gradient leads
       // there instead.
-      Eigen::Vector3d d = c_.P.row(ledger_[goal].goal).transpose() - a.projected;
-      d -= d.dot(a.normal) * a.normal;
-      out.direction = d;
+      const std::uint32_t g = ledger_[goal].goal;
+      out.direction = along_surface(g, a, nb);
+      if (!(out.direction.squaredNorm() > 0)) out.direction = toward(c_.P.row(g).transpose() - a.projected, a, nb, c_.normals, g);
       out.level = int(levels) + 1;
       ++res_->goal_steps;
     } else if (exact) {
@@ -461,23 +525,51 @@ class Multiscale final : public Steering {
   std::vector<double> scale_taus() const override { return taus_; }
 
  private:
-  // The heat at τ₀ of the source (u) and of the first source p² (q) at the agent, and u's
-  // gradient, summed over the points within 3√τ₀ with the flat kernel m_j e^(−d²/4τ₀).
+  // The heat at τ₀ of the source (u) and of the first source p² (q) at the agent, summed over
+  // the points within 3√τ₀ with the flat kernel m_j e^(−d²/4τ₀), and the gradient of the heat
+  // at τ₀/2. Why not at τ₀: its kernel is r_a wide (√(2τ₀) = r_a at the default α), and it
+  // blurs a ring of residue narrower than √2 r_a into a peak at the ring's middle, where the
+  // footprint does not reach the ring: the agent circled such rings on a box's faces (ε_p
+  // 0.61–0.70 against 0.42–0.50 at τ₀/2, any ratio from 0.35 to 0.7 alike; the robustness
+  // corpus unchanged within ±0.015, docs/comparison.md). At τ₀/2 only a ring narrower than r_a
+  // peaks at its middle, and the footprint there covers it.
   struct Exact {
     double u = 0, q = 0;
     Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
   };
-  Exact exact_heat(const AgentState& a) {
+  Exact exact_heat(const AgentState& a, const Neighbourhood& nb) {
     Exact e;
     const double tau = taus_[0];
     c_.tree.radius(a.projected, 3 * std::sqrt(tau), near_);
+    const double tg = tau / 2;
     for (const auto& [j, d2] : near_) {
       const double w = c_.M[j] * std::exp(-d2 / (4 * tau)), p = field_->target()[j], s = field_->source(j);
       e.u += w * s;
       e.q += w * p * p;
-      e.gradient += (w * s / (2 * tau)) * (c_.P.row(j).transpose() - a.projected);
+      if (!(s > 0)) continue;
+      e.gradient += (c_.M[j] * std::exp(-d2 / (4 * tg)) * s / (2 * tg)) * toward(c_.P.row(j).transpose() - a.projected, a, nb, c_.normals, j);
     }
     return e;
+  }
+
+  // Down the surface distance to goal point g: toward the neighbour nearest g along the surface
+  // (not the fit's gradient of the distances: across the ridge where two ways round are equally
+  // long — under a goal on the far face of a block — that averages to nothing), of those on the
+  // surface the agent stands on: within 30° of its tangent plane, or on the other face of a
+  // crease (a stray point above the surface may sit on a short way through the air). Zero
+  // without the graph, or where no such neighbour is nearer g than the agent's nearest point.
+  Eigen::Vector3d along_surface(std::uint32_t g, const AgentState& a, const Neighbourhood& nb) {
+    if (!paths_) return Eigen::Vector3d::Zero();
+    const std::vector<float>& dist = paths_->from(g);
+    std::uint32_t best = nb.idx[0];
+    for (std::size_t k = 1; k < nb.idx.size(); ++k) {
+      const std::uint32_t j = nb.idx[k];
+      if (!(dist[j] < dist[best])) continue;
+      const Eigen::Vector3d d = c_.P.row(j).transpose() - a.projected;
+      if ((nb.at_crease() && nb.off_face[k]) || std::abs(d.dot(a.normal)) <= 0.5 * d.norm()) best = j;
+    }
+    if (best == nb.idx[0]) return Eigen::Vector3d::Zero();
+    return toward(c_.P.row(best).transpose() - a.projected, a, nb, c_.normals, best);
   }
 
   // G, the fit's values-to-gradient map for this agent's neighbourhood; the levels' fields
@@ -563,9 +655,26 @@ class Multiscale final : public Steering {
   const CoverageField* field_ = nullptr;
   Result* res_ = nullptr;
   std::vector<std::pair<std::uint32_t, double>> near_;
+  std::unique_ptr<SurfaceDistance> paths_;  // journeys' distances (null without the Laplacian's graph)
 };
 
 }  // namespace
+
+// Why 50°: a smooth surface curves by r_a / R across the footprint, and the robustness
+// corpus's tightest (a torus tube of 1.3 r_a) turns 44° there; a machined part's creases are
+// 60–90°, and a cloud's normals estimated across one, or a mesh's crease vertices, lie between
+// the faces (45° at a 90° crease), so on the crease itself both faces count: the tool tilts
+// over the edge.
+double crease_cos() { return std::cos(50.0 * M_PI / 180.0); }
+
+bool on_face(const Eigen::Vector3d& n, const Eigen::Vector3d& face_normal) {
+  const double len = n.norm() * face_normal.norm();
+  return len > 0 && std::abs(n.dot(face_normal)) >= crease_cos() * len;
+}
+
+Eigen::Vector3d unfold(const Eigen::Vector3d& d, const Eigen::Vector3d& n, const Eigen::Vector3d& across) {
+  return d - d.dot(n) * n + std::abs(d.dot(n)) * across;
+}
 
 std::vector<double> scale_ladder(double tau0, const Eigen::VectorXd& lambda, double ratio, int levels) {
   // λ₁: the first eigenvalue clearly above the constant modes' (a cloud in several pieces has

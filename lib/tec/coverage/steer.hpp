@@ -22,7 +22,27 @@ namespace tec::coverage {
 struct Neighbourhood {
   std::vector<std::uint32_t> idx;
   std::vector<double> weight;
+  // At a crease: per neighbour, 1 when it lies on another face than the agent's (its normal
+  // more than 50° from the nearest point's, `face_normal`); empty where the neighbourhood is
+  // one face. `across`: the unit tangent from the agent's face over the crease toward the other.
+  std::vector<std::uint8_t> off_face;
+  Eigen::Vector3d face_normal = Eigen::Vector3d::Zero(), across = Eigen::Vector3d::Zero();
+  // The side of the tangent plane the other face lies on: −1 behind it (a convex crease), +1
+  // in front (concave). A point off the face on the other side lies across another crease.
+  double across_side = 0;
+  bool at_crease() const { return !off_face.empty(); }
 };
+
+// The cosine of the crease angle: a point whose normal lies farther from the agent's face's
+// normal is on another face (cover.cpp says why 50°).
+double crease_cos();
+// Whether normal n lies on the face of `face_normal` (either orientation: a capture's normals
+// need not be oriented alike).
+bool on_face(const Eigen::Vector3d& n, const Eigen::Vector3d& face_normal);
+// An offset d from the agent to a point on the other face of a crease, unfolded into the agent's
+// tangent plane (normal n): its tangent part, plus its part out of the plane turned to run
+// `across` the crease — the way a tool goes over the edge, at about the distance it goes.
+Eigen::Vector3d unfold(const Eigen::Vector3d& d, const Eigen::Vector3d& n, const Eigen::Vector3d& across);
 
 // What every controller may read: the surface, the basis in use, the options in effect.
 struct SteerContext {
@@ -38,6 +58,7 @@ struct SteerContext {
   // Per point, the part of the surface an agent slides within, when the loop flies between
   // parts (journeys then stay on the agent's part); null: journeys go anywhere.
   const std::vector<std::int32_t>* part = nullptr;
+  const Points* normals = nullptr;  // the cloud's, when it has them: which face a point is on at a crease
 };
 
 struct Steer {

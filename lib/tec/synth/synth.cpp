@@ -6,6 +6,7 @@
 
 #include "tec/core/error.hpp"
 #include "tec/core/random.hpp"
+#include "tec/synth/solids.hpp"
 
 namespace tec::synth {
 namespace {
@@ -29,7 +30,9 @@ double scale_of(const Options& o) {
     case Shape::corner:
     case Shape::saddle:
     case Shape::strip: return o.size / 2;
-    case Shape::box: return std::max(o.size, o.height) / 2;
+    case Shape::box:
+    case Shape::step: return std::max(o.size, o.height) / 2;
+    case Shape::can: return std::max(o.radius, o.height / 2);
     case Shape::torus: return 2 * o.tube_radius;
     default: return o.radius;
   }
@@ -40,7 +43,8 @@ double x_extent(const Options& o) {
     case Shape::square:
     case Shape::saddle:
     case Shape::strip:
-    case Shape::box: return o.size / 2;
+    case Shape::box:
+    case Shape::step: return o.size / 2;
     case Shape::corner: return o.size;  // x from 0 to size: the density ramp spans [−size, size]
     case Shape::torus: return o.radius + o.tube_radius;
     default: return o.radius;
@@ -72,26 +76,9 @@ Sample saddle_at(const Options& o, double x, double y) {
   const double R = o.radius;
   return {Eigen::Vector3d(x, y, (x * x - y * y) / (2 * R)), Eigen::Vector3d(-x / R, y / R, 1).normalized()};
 }
-// The box's faces: 0 bottom, 1 top, 2–5 the sides x = ∓s/2, y = ∓s/2; (a, b) in [0, 1]².
-Sample box_at(const Options& o, int face, double a, double b) {
-  const double s = o.size, h = o.height, u = s * (a - 0.5);
-  switch (face) {
-    case 0: return {Eigen::Vector3d(u, s * (b - 0.5), 0), -kUp};
-    case 1: return {Eigen::Vector3d(u, s * (b - 0.5), h), kUp};
-    case 2: return {Eigen::Vector3d(-s / 2, u, h * b), Eigen::Vector3d(-1, 0, 0)};
-    case 3: return {Eigen::Vector3d(s / 2, u, h * b), Eigen::Vector3d(1, 0, 0)};
-    case 4: return {Eigen::Vector3d(u, -s / 2, h * b), Eigen::Vector3d(0, -1, 0)};
-    default: return {Eigen::Vector3d(u, s / 2, h * b), Eigen::Vector3d(0, 1, 0)};
-  }
-}
-// A face drawn in proportion to its area.
-int box_face(const Options& o, double r) {
-  const double top = o.size * o.size, side = o.size * o.height, total = 2 * top + 4 * side;
-  double at = r * total;
-  if (at < top) return 0;
-  if ((at -= top) < top) return 1;
-  return std::min(5, 2 + int((at - top) / side));
-}
+bool solid(Shape s) { return s == Shape::box || s == Shape::step || s == Shape::can; }
+SolidKind solid_kind(Shape s) { return s == Shape::box ? SolidKind::box : s == Shape::step ? SolidKind::step : SolidKind::can; }
+std::vector<Patch> patches_of(const Options& o) { return solid_patches(solid_kind(o.shape), o.size, o.height, o.radius); }
 
 // The saddle's area element √(1 + |∇z|²), largest at the square's corners.
 double saddle_area_element(const Options& o, double x, double y) { return std::sqrt(1 + (x * x + y * y) / (o.radius * o.radius)); }
@@ -128,10 +115,15 @@ Sample random_sample(const Options& o, Rng& rng) {
     }
     case Shape::strip:
       return {Eigen::Vector3d(rng.uniform(-o.size / 2, o.size / 2), rng.uniform(-o.width / 2, o.width / 2), 0), kUp};
-    case Shape::box: {
-      const int face = box_face(o, rng.uniform());
+    case Shape::box:
+    case Shape::step:
+    case Shape::can: {  // a patch in proportion to its area, then uniform on it
+      const std::vector<Patch> patches = patches_of(o);
+      const Patch& f = patches[pick_patch(patches, rng.uniform())];
       const double a = rng.uniform(), b = rng.uniform();
-      return box_at(o, face, a, b);
+      Sample s;
+      f.at(a, b, s.p, s.n);
+      return s;
     }
     case Shape::torus: {
       const double phi = rng.uniform(0, 2 * kPi);
@@ -187,14 +179,12 @@ std::vector<Sample> regular_samples(const Options& o) {
           out.push_back(saddle_at(o, o.size * ((double(j) + 0.5) / double(m) - 0.5), o.size * ((double(i) + 0.5) / double(m) - 0.5)));
       break;
     }
-    case Shape::box: {  // a lattice on each face at one spacing
-      const double spacing = std::sqrt(area(o) / double(n));
-      const auto ms = std::size_t(std::max(1.0, std::round(o.size / spacing))), mh = std::size_t(std::max(1.0, std::round(o.height / spacing)));
-      for (int face = 0; face < 6; ++face) {
-        const std::size_t mb = face < 2 ? ms : mh;
-        for (std::size_t i = 0; i < ms; ++i)
-          for (std::size_t j = 0; j < mb; ++j) out.push_back(box_at(o, face, (double(i) + 0.5) / double(ms), (double(j) + 0.5) / double(mb)));
-      }
+    case Shape::box:
+    case Shape::step:
+    case Shape::can: {  // a lattice on each face at one spacing
+      std::vector<Eigen::Vector3d> p, nn;
+      solid_lattice(patches_of(o), n, p, nn);
+      for (std::size_t i = 0; i < p.size(); ++i) out.push_back({p[i], nn[i]});
       break;
     }
     case Shape::strip: {
@@ -265,12 +255,16 @@ Centre centre_of(const Options& o) {
       case Shape::cylinder: q = Eigen::Vector3d(R, 0, o.height / 2); break;
       case Shape::torus: q = Eigen::Vector3d(R + o.tube_radius, 0, 0); break;
       case Shape::corner: q = Eigen::Vector3d(o.size / 2, o.size / 2, 0); break;
-      case Shape::box: q = Eigen::Vector3d(0, 0, o.height); break;
+      case Shape::box:
+      case Shape::can: q = Eigen::Vector3d(0, 0, o.height); break;
+      case Shape::step: q = Eigen::Vector3d(-o.size / 4, 0, o.height); break;
       default: q = Eigen::Vector3d::Zero();
     }
   }
   switch (o.shape) {
-    case Shape::box:  // the point itself: the chart is the straight distance from it
+    case Shape::box:
+    case Shape::step:
+    case Shape::can:  // the point itself: the chart is the straight distance from it
       c.dir = q;
       break;
     case Shape::sphere:
@@ -309,7 +303,9 @@ Centre centre_of(const Options& o) {
 // equidistant) on the sphere, the unrolled plane on the cylinder, arc lengths on the torus.
 Eigen::Vector2d chart(const Options& o, const Centre& c, const Eigen::Vector3d& p) {
   switch (o.shape) {
-    case Shape::box: return {(p - c.dir).norm(), 0};  // across an edge: the chord (disks only)
+    case Shape::box:
+    case Shape::step:
+    case Shape::can: return {(p - c.dir).norm(), 0};  // across an edge: the chord (disks only)
     case Shape::sphere:
     case Shape::hemisphere: {
       const Eigen::Vector3d u = p.normalized();
@@ -393,11 +389,11 @@ void check_options(const Options& o) {
   const auto positive = [](double v) { return v > 0 && std::isfinite(v); };
   if (o.n < 1) bad("--points must be at least 1");
   if (o.n > 200000000) bad("--points must be at most 200,000,000 (the Laplacian of 10⁸ points needs more memory than a node has)");
-  if (o.shape != Shape::square && o.shape != Shape::corner && o.shape != Shape::strip && o.shape != Shape::box && !positive(o.radius))
+  const bool block = o.shape == Shape::box || o.shape == Shape::step;
+  if (o.shape != Shape::square && o.shape != Shape::corner && o.shape != Shape::strip && !block && !positive(o.radius))
     bad("--radius must be positive and finite");
-  if ((o.shape == Shape::cylinder || o.shape == Shape::box) && !positive(o.height)) bad("--height must be positive and finite");
-  if ((o.shape == Shape::square || o.shape == Shape::corner || o.shape == Shape::saddle || o.shape == Shape::strip ||
-       o.shape == Shape::box) &&
+  if ((o.shape == Shape::cylinder || solid(o.shape)) && !positive(o.height)) bad("--height must be positive and finite");
+  if ((o.shape == Shape::square || o.shape == Shape::corner || o.shape == Shape::saddle || o.shape == Shape::strip || block) &&
       !positive(o.size))
     bad("--size must be positive and finite");
   if (o.shape == Shape::strip && !positive(o.width)) bad("--width must be positive and finite");
@@ -415,6 +411,17 @@ void check_options(const Options& o) {
   if (o.occluder && !o.view) bad("--occluder needs --view: its shadow is cast away from the camera");
   if (o.occluder && (!positive((*o.occluder)[3]) || !o.occluder->allFinite())) bad("--occluder X,Y,Z,R: R must be positive and all finite");
   if (!(o.target_size >= 0 && std::isfinite(o.target_size))) bad("--target-size must be non-negative");
+  if (o.mesh && !solid(o.shape)) bad("--mesh: only the solids (box, step, can) are meshed");
+  if (o.mesh && (o.view || o.holes > 0 || o.cut > 0 || o.dropouts > 0 || o.outliers > 0 || o.noise > 0))
+    bad("--mesh: a mesh is the clean solid (no --view, --holes, --cut, --dropouts, --outliers or --noise)");
+}
+
+// The solid as a closed mesh, painted as the cloud would be.
+Cloud meshed(const Options& o) {
+  Cloud c;
+  const double grading = o.sampling == Sampling::uneven ? o.uneven_ratio : 1.0;
+  solid_mesh(solid_kind(o.shape), o.size, o.height, o.radius, o.n, grading, c.points, c.normals, c.faces);
+  return c;
 }
 
 }  // namespace
@@ -430,6 +437,8 @@ std::optional<Shape> parse_shape(const std::string& s) {
   if (s == "saddle") return Shape::saddle;
   if (s == "strip") return Shape::strip;
   if (s == "box" || s == "block") return Shape::box;
+  if (s == "step" || s == "stepped-block") return Shape::step;
+  if (s == "can" || s == "capped-cylinder") return Shape::can;
   return std::nullopt;
 }
 std::optional<Sampling> parse_sampling(const std::string& s) {
@@ -457,6 +466,8 @@ const char* shape_name(Shape s) {
     case Shape::saddle: return "saddle";
     case Shape::strip: return "strip";
     case Shape::box: return "box";
+    case Shape::step: return "step";
+    case Shape::can: return "can";
   }
   return "?";
 }
@@ -467,7 +478,12 @@ Cloud generate(const Options& o) {
   const double ext = x_extent(o);
   auto visible = [&](const Sample& s) { return !o.view || s.n.dot(*o.view) < 0; };
   std::vector<Sample> surface;
-  if (o.sampling == Sampling::regular) {
+  Faces faces;
+  if (o.mesh) {
+    const Cloud m = meshed(o);
+    for (Eigen::Index i = 0; i < m.size(); ++i) surface.push_back({m.points.row(i).transpose(), m.normals.row(i).transpose()});
+    faces = m.faces;
+  } else if (o.sampling == Sampling::regular) {
     for (const Sample& s : regular_samples(o))
       if (visible(s)) surface.push_back(s);
   } else {
@@ -529,6 +545,7 @@ Cloud generate(const Options& o) {
       outlier[i] = 1;
     }
   }
+  c.faces = std::move(faces);
   c.set_field("target", std::move(target));
   if (no > 0) c.set_field("outlier", std::move(outlier));
   return c;
@@ -544,7 +561,9 @@ double area(const Options& o) {
     case Shape::torus: return 4 * kPi * kPi * o.radius * o.tube_radius;
     case Shape::corner: return 3 * o.size * o.size;
     case Shape::strip: return o.size * o.width;
-    case Shape::box: return 2 * o.size * o.size + 4 * o.size * o.height;
+    case Shape::box:
+    case Shape::step:
+    case Shape::can: return solid_area(patches_of(o));
     case Shape::saddle: {  // ∫∫ √(1 + (x² + y²)/R²) over the square: midpoint rule, 400² cells
       const int m = 400;
       double sum = 0;
@@ -620,7 +639,9 @@ std::vector<double> analytic_eigenvalues(const Options& o, int k) {
     case Shape::torus:
     case Shape::corner:
     case Shape::saddle:
-    case Shape::box: break;
+    case Shape::box:
+    case Shape::step:
+    case Shape::can: break;
   }
   std::sort(ev.begin(), ev.end());
   ev.resize(std::min<std::size_t>(ev.size(), std::size_t(k)));

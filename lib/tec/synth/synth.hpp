@@ -19,8 +19,9 @@ namespace tec::synth {
 // corner: the inside of a box's corner (three square faces of side `size` meeting at the
 // origin); saddle: z = (x² − y²) / (2 radius) over a square of side `size`; strip: a `size` ×
 // `width` rectangle; box: a closed block `size` × `size` × `height` (z from 0), its twelve edges
-// 90° convex creases (a machined part).
-enum class Shape { sphere, hemisphere, cylinder, square, disk, torus, corner, saddle, strip, box };
+// 90° convex creases (a machined part); step: the box with its half x > 0 lowered to height / 2
+// (convex creases and a concave one); can: a cylinder with its two caps (solids.hpp).
+enum class Shape { sphere, hemisphere, cylinder, square, disk, torus, corner, saddle, strip, box, step, can };
 enum class Sampling { uniform, uneven, regular };
 enum class Target { none, x, disk, stripes };
 
@@ -52,6 +53,10 @@ struct Options {
   std::optional<Eigen::Vector3d> target_at;  // centre of the target (projected onto the surface)
   double target_size = 0.0;    // half-extent of the target (m); 0: half the shape's scale
   std::uint64_t seed = 1;
+  // The solids (box, step, can) as a closed triangle mesh instead of a cloud: about n vertices,
+  // shared along the creases; --sampling uneven grades the triangles by uneven_ratio along
+  // every axis (a CAD export's uneven triangles), otherwise they are even.
+  bool mesh = false;
 };
 
 std::optional<Shape> parse_shape(const std::string& s);
