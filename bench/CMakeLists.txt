@@ -83,3 +83,15 @@ if(TEC_SYSTEM_PYTHON)
                    --work ${CMAKE_CURRENT_BINARY_DIR}/geodesic_study)
   set_tests_properties(bench.geodesic_study_smoke PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+# Coverage on captures in pieces and on parts with creases, reduced: the development surfaces,
+# two starts (bench/transit_study.py, bench/crease_study.py; the full tables are in
+# docs/comparison.md). Each fails when the default does worse there than its baseline.
+if(TEC_SYSTEM_PYTHON)
+  add_test(NAME bench.transit_study_smoke
+           COMMAND ${TEC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/transit_study.py --bin $<TARGET_FILE_DIR:tec-cover> --quick
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/transit_study)
+  add_test(NAME bench.crease_study_smoke
+           COMMAND ${TEC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/crease_study.py --bin $<TARGET_FILE_DIR:tec-cover> --quick
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/crease_study)
+  set_tests_properties(bench.transit_study_smoke bench.crease_study_smoke PROPERTIES SKIP_RETURN_CODE 77)
+endif()

@@ -10,12 +10,15 @@ def sh(args):
     return subprocess.run(args, check=True, stdout=subprocess.PIPE, text=True).stdout
 
 
-def prepare(tools, work, name, synth, radius, disks, starts=5, eigs=100):
-    """The cloud (tec-synth options), its Laplacian and eigenpairs, the disk targets, and
-    `starts` start points spread through the cloud's order. Returns (stem, starts)."""
+def prepare(tools, work, name, synth, radius, disks, starts=5, eigs=100, sample=0):
+    """The cloud (tec-synth options; `sample` > 0: a mesh's faces sampled at that spacing by
+    tec-convert), its Laplacian and eigenpairs, the disk targets, and `starts` start points
+    spread through the cloud's order. Returns (stem, starts)."""
     import h5py
     stem = os.path.join(work, name.split(" (")[0].replace(" ", "_").replace(",", ""))
     sh([f"{tools}/tec-synth", "-o", stem + ".ply", "-q"] + synth)
+    if sample > 0:
+        sh([f"{tools}/tec-convert", stem + ".ply", "-o", stem + ".ply", "--sample-faces", str(sample), "-q"])
     sh([f"{tools}/tec-laplace", stem + ".ply", "-o", stem + ".l.h5", "--eigs", str(eigs), "--tool-radius", str(radius), "-q"])
     sh([f"{tools}/tec-target", stem + ".l.h5", "-o", stem + ".t.h5", "-q"] + [f"--disk={d}" for d in disks])
     with h5py.File(stem + ".t.h5", "r") as f:

@@ -18,6 +18,9 @@ Held out (reported, not tuned on):
   box capture        the block seen from one side and above (open rims and creases), noise 0.3 mm
   large block        60 × 60 × 20 cm, 60,000 points, a 2 cm tool (some 750 footprints), four
                      10 cm disks on four faces, 5,000 steps
+Added after the first run, so not blind: the step mesh and the can mesh with their faces
+sampled every 2 mm (tec-convert --sample-faces), the remedy tec-laplace names when a mesh's
+vertex areas vary more than 100:1 (the can's caps: fans of slivers, 244:1).
 Five starts each (points spread through the cloud's order); 1,500 steps unless said. Per
 variant: the share of starts reaching ε_p ≤ 0.6, the final ε_p (mean), the time to 0.6
 (median), the share of steps at a crease (the points within r_a/2 of the agent have normals
@@ -53,7 +56,7 @@ CAN = ["--shape", "can", "--radius", "0.04", "--height", "0.08"]
 CAN_DISKS = ["0.03,0,0.08,0.015", "-0.04,0,0.03,0.015", "0,0.02,0,0.015"]
 LARGE = ["--shape", "box", "--size", "0.6", "--height", "0.2", "-n", "60000"]
 LARGE_DISKS = ["0,0,0.2,0.1", "0.3,0.1,0.1,0.1", "-0.15,-0.3,0.1,0.1", "0.1,-0.1,0,0.1"]
-# name, set, tec-synth options, tool radius, disks, steps
+# name, set, tec-synth options, tool radius, disks, steps[, faces sampled at (m)]
 SURFACES = [
     ("box cloud", "dev", BOX + ["-n", "6000"], 0.01, BOX_DISKS, 1500),
     ("box mesh", "held out", BOX + ["-n", "6000", "--mesh", "--sampling", "uneven", "--uneven-ratio", "6"], 0.01, BOX_DISKS, 1500),
@@ -64,6 +67,10 @@ SURFACES = [
     ("box capture", "held out", BOX + ["-n", "6000", "--view", "0.5,0.5,-1", "--noise", "0.0003"], 0.01,
      ["0,0,0.06,0.015", "-0.05,0,0.03,0.015", "0.02,-0.05,0.02,0.015"], 1500),
     ("large block", "held out", LARGE, 0.02, LARGE_DISKS, 5000),
+    ("step mesh, faces sampled", "after", STEP + ["-n", "6500", "--mesh", "--sampling", "uneven", "--uneven-ratio", "8"], 0.01,
+     STEP_DISKS, 1500, 0.002),
+    ("can mesh, faces sampled", "after", CAN + ["-n", "6000", "--mesh", "--sampling", "uneven", "--uneven-ratio", "6"], 0.01,
+     CAN_DISKS, 1500, 0.002),
 ]
 VARIANTS = [("default", []), ("SMC", ["--controller", "smc"])]
 WINDOW = 50
@@ -128,8 +135,8 @@ def main():
     print("| surface | set | variant | ε_p ≤ 0.6 | final ε_p | time to 0.6 (s) | at a crease | held at a crease (max) | edge held (max) |")
     print("|---|---|---|---|---|---|---|---|---|")
     failed = []
-    for name, kind, synth, radius, disks, steps in surfaces:
-        stem, starts = prepare(tools, work, name, synth, radius, disks)
+    for name, kind, synth, radius, disks, steps, *sample in surfaces:
+        stem, starts = prepare(tools, work, name, synth, radius, disks, sample=sample[0] if sample else 0)
         creases = Creases(stem, radius)
         if a.quick:
             starts, steps = starts[:2], 600
@@ -138,7 +145,7 @@ def main():
             rs = [run(tools, stem, creases, s, radius, steps, extra, slug(variant, k)) for k, s in enumerate(starts)]
             reached[variant], held[variant] = sum(r["eps"] <= 0.6 for r in rs), max(r["held"] for r in rs)
             print(row(name, kind, variant, rs), flush=True)
-        if kind == "dev" and not a.quick and (reached["default"] < reached["SMC"] or held["default"] > 0.05):
+        if kind == "dev" and (reached["default"] < reached["SMC"] or held["default"] > 0.05):
             failed.append(name)
     if failed:
         print("crease_study: on " + ", ".join(failed) + " the default reached 0.6 from fewer starts than SMC or was held at a crease",

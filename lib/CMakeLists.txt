@@ -69,6 +69,7 @@ endif()
 
 # geometry: k-d trees (nanoflann), point orders, cloud filters.
 tec_floor(geometry SOURCES tec/geometry/kdtree.cpp tec/geometry/order.cpp tec/geometry/filters.cpp tec/geometry/pieces.cpp
+          tec/geometry/sample_faces.cpp
           FLOORS io PUBLIC nanoflann::nanoflann OpenMP::OpenMP_CXX)
 # cga: conformal geometric algebra (motors, lines, spheres) for the contact controller.
 tec_floor(cga SOURCES tec/cga/cga.cpp FLOORS core)

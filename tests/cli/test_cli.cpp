@@ -282,6 +282,66 @@ TEST(Cli, ConvertSaysWhenFacesCannotBeKept) {
   EXPECT_EQ(r.err, "tec-convert: note: " + (d / "p.xyz") + ": 4 faces dropped: XYZ holds points only\n");
 }
 
+// Issue 34: a mesh's faces sampled into an even cloud: points in proportion to area on the
+// faces, their normals the faces', the same bytes for the same seed, a cloud refused.
+TEST(Cli, ConvertSamplesAMeshsFacesEvenlyAndRefusesACloud) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-s", "box", "--size", "0.1", "--height", "0.05", "-n", "2000", "--mesh", "--sampling", "uneven",
+                                   "--uneven-ratio", "8", "-o", d / "m.ply"})
+                .status,
+            0);
+  const RunResult r = run_tool("tec-convert", {d / "m.ply", "--sample-faces", "0.002", "-o", d / "s.h5", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json s = json::parse(r.out);
+  // 0.04 m² at one point per 4 mm²: 10,000 expected, the rounding's spread about √N.
+  EXPECT_NEAR(s["points"].get<double>(), 10000, 300);
+  EXPECT_EQ(s["sampled"]["faces"], 2 * s["sampled"]["vertices"].get<int>() - 4);  // a closed genus-0 mesh
+  const tec::h5::File f = tec::h5::File::open(d / "s.h5");
+  const tec::h5::RowMatrixXd P = f.read_matrix("/points"), N = f.read_matrix("/normals");
+  long top = 0;
+  for (Eigen::Index i = 0; i < P.rows(); ++i) {
+    // On a face, its normal the face's axis pointing out (the box spans z from 0 to 0.05).
+    const Eigen::Vector3d q = (P.row(i).transpose() - Eigen::Vector3d(0, 0, 0.025)).cwiseQuotient(Eigen::Vector3d(0.05, 0.05, 0.025));
+    Eigen::Index axis = 0;
+    q.cwiseAbs().maxCoeff(&axis);
+    ASSERT_NEAR(std::abs(q[axis]), 1, 1e-9) << i;
+    ASSERT_NEAR(N(i, axis), q[axis] > 0 ? 1 : -1, 1e-12) << i;
+    top += axis == 2 && q[2] > 0;
+  }
+  // The top is a quarter of the area, however unevenly its triangles are graded.
+  EXPECT_NEAR(double(top) / double(P.rows()), 0.25, 0.02);
+  // The same bytes for the same seed (the history names the output: one name, two folders).
+  std::filesystem::create_directories(d / "a"), std::filesystem::create_directories(d / "b");
+  ASSERT_EQ(run_tool("tec-convert", {d / "m.ply", "--sample-faces", "0.002", "-o", "t.ply"}, "", d / "a").status, 0);
+  ASSERT_EQ(run_tool("tec-convert", {d / "m.ply", "--sample-faces", "0.002", "-o", "t.ply"}, "", d / "b").status, 0);
+  EXPECT_TRUE(tec::io::read_all(d / "a/t.ply") == tec::io::read_all(d / "b/t.ply"));
+  ASSERT_EQ(run_tool("tec-convert", {d / "m.ply", "--sample-faces", "0.002", "--seed", "2", "-o", "t.ply"}, "", d / "b").status, 0);
+  EXPECT_FALSE(tec::io::read_all(d / "a/t.ply") == tec::io::read_all(d / "b/t.ply"));
+  const RunResult cloud = run_tool("tec-convert", {d / "a/t.ply", "--sample-faces", "0.002", "-o", d / "w.ply"});
+  EXPECT_EQ(cloud.status, 65);
+  EXPECT_EQ(cloud.err, "tec-convert: error: " + (d / "a/t.ply") + ": has no faces to sample: --sample-faces turns a mesh into a cloud\n");
+  EXPECT_FALSE(std::filesystem::exists(d / "w.ply"));
+}
+
+// Issue 34: tec-laplace names the remedy when a mesh's vertices crowd (a can's caps meshed as
+// fans: vertex areas over 200:1), and is silent on a mesh graded 6:1.
+TEST(Cli, LaplaceWarnsOfAMeshWhoseVertexAreasVaryWidely) {
+  TempDir d;
+  for (const std::string shape : {"can", "box"}) {
+    ASSERT_EQ(run_tool("tec-synth", {"-s", shape, "--radius", "0.04", "--height", "0.08", "--size", "0.1", "-n", "3000", "--mesh",
+                                     "--sampling", "uneven", "--uneven-ratio", "6", "-o", d / (shape + ".ply")})
+                  .status,
+              0);
+    const RunResult r = run_tool("tec-laplace", {d / (shape + ".ply"), "-o", d / (shape + ".h5"), "--json"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    const bool warned = r.err.find("vertex areas vary") != std::string::npos;
+    EXPECT_EQ(warned, shape == "can") << r.err;
+    if (shape == "can") {
+      EXPECT_NE(r.err.find("tec-convert --sample-faces"), std::string::npos) << r.err;
+    }
+  }
+}
+
 TEST(Cli, MeshWithExternalBufferFromAnotherFolder) {
   TempDir d;
   const RunResult r = run_tool("tec-info", {"--json", std::string(TEC_TESTDATA) + "/meshes/pyramid_external.gltf"}, "",

@@ -7,6 +7,7 @@
 #include "tec/commands/context.hpp"
 #include "tec/core/strings.hpp"
 #include "tec/core/error.hpp"
+#include "tec/geometry/sample_faces.hpp"
 #include "tec/io/atomic.hpp"
 #include "tec/io/bytes.hpp"
 #include "tec/io/carry.hpp"
@@ -87,13 +88,19 @@ void run_convert_command(const ConvertCommand& c, RunContext& ctx) {
     if (stream && bytes.empty()) fail(Exit::data, name, "empty file");
     const h5::File f = stream ? h5::File::from_image(bytes, name, false) : h5::File::open(c.input);
     cloud = read_cloud_h5(f);
-    if (out_format == Format::hdf5) return copy_h5(c, f, cloud, ctx);
+    if (out_format == Format::hdf5 && !(c.sample_faces > 0)) return copy_h5(c, f, cloud, ctx);
     carried = carry_per_point(f, cloud, c.drop);
   } else {
     if (!c.drop.empty()) fail(Exit::usage, name, "--drop names HDF5 datasets; this input is " + std::string(format_name(in_format)));
     cloud = stream ? parse_cloud(bytes, c.input, in_format, !ro.allow_nonfinite) : read_cloud(c.input, ro);
   }
   ctx.mark("read");
+  const Eigen::Index vertices = cloud.size(), faces = cloud.faces.rows();
+  if (c.sample_faces > 0) {
+    if (!cloud.has_faces()) fail(Exit::data, name, "has no faces to sample: --sample-faces turns a mesh into a cloud");
+    cloud = geometry::sample_faces(cloud, c.sample_faces, ctx.seed());
+    ctx.mark("sample");
+  }
   ctx.stamp(cloud, true);  // a conversion: the file's comments stay
   const std::vector<std::string> notes = losses(c, cloud, carried, out_format);
   for (const std::string& n : notes) ctx.note(n);
@@ -110,7 +117,9 @@ void run_convert_command(const ConvertCommand& c, RunContext& ctx) {
   s["carried_fields"] = carried.fields;
   s["not_carried"] = carried.dropped;
   s["notes"] = notes;
-  ctx.done(display_output(c.output) + ": " + std::to_string(cloud.size()) + " points from " + name);
+  if (c.sample_faces > 0) s["sampled"] = {{"spacing", c.sample_faces}, {"vertices", vertices}, {"faces", faces}};
+  ctx.done(display_output(c.output) + ": " + std::to_string(cloud.size()) + " points from " + name +
+           (c.sample_faces > 0 ? " (" + std::to_string(faces) + " faces sampled every " + format_significant(c.sample_faces, 3) + " m)" : ""));
 }
 
 }  // namespace tec::commands

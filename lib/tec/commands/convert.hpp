@@ -15,6 +15,7 @@ struct ConvertCommand {
   std::string input, output, in_format, out_format;
   std::vector<std::string> drop;  // dataset paths left out on purpose (no note)
   bool ascii = false, double_fields = false;
+  double sample_faces = 0;  // > 0: the mesh's faces sampled at this spacing (m) into a cloud
 };
 
 void run_convert_command(const ConvertCommand& c, RunContext& ctx);

@@ -8,6 +8,7 @@
 #include "tec/commands/context.hpp"
 #include "tec/commands/units.hpp"
 #include "tec/core/error.hpp"
+#include "tec/geometry/sample_faces.hpp"
 #include "tec/core/lengths.hpp"
 #include "tec/core/strings.hpp"
 #include "tec/geometry/pieces.hpp"
@@ -22,6 +23,16 @@ namespace tec::commands {
 using namespace laplace;
 
 namespace {
+
+// Coverage counts points: vertices crowded in places (fans of slivers) make a footprint there
+// count for many times its area. Why 100: the box and stepped block graded 6:1 and 8:1 (22 and
+// 38) cover as clouds do (bench/crease_study.py); the can's caps of fans (244) did not.
+std::string crowded_mesh_warning(const Cloud& mesh) {
+  const double spread = geometry::vertex_area_spread(mesh);
+  if (!(spread > 100)) return "";
+  return "vertex areas vary " + format_significant(spread, 3) +
+         ":1 (99th to 1st percentile): coverage counts points, so give tec-cover an even cloud (tec-convert --sample-faces SPACING)";
+}
 
 Cloud preprocess(Cloud c, const LaplaceCommand& o, nlohmann::json& s, std::vector<std::string>& warnings) {
   std::size_t removed = 0;
@@ -179,6 +190,10 @@ void run_laplace_command(const LaplaceCommand& c, RunContext& ctx) {
   d.h = neighbor_spacing(cloud.points);
   ctx.mark("spacing");
   if (std::string w = millimetre_cloud_warning({d.h, span}); !w.empty()) {
+    ctx.warn(name, {w});
+    warnings.push_back(w);
+  }
+  if (std::string w = is_mesh ? crowded_mesh_warning(cloud) : ""; !w.empty()) {
     ctx.warn(name, {w});
     warnings.push_back(w);
   }
