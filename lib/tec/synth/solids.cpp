@@ -8,7 +8,6 @@
 namespace tec::synth {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 Patch rect(const Eigen::Vector3d& o, const Eigen::Vector3d& U, const Eigen::Vector3d& V, const Eigen::Vector3d& n) {
   Patch p;
@@ -123,8 +122,8 @@ std::vector<AxisRect> axis_rects(SolidKind kind, double s, double h) {
 double Patch::area() const {
   switch (kind) {
     case rect: return U.cross(V).norm();
-    case cap: return kPi * radius * radius;
-    case side: return 2 * kPi * radius * height;
+    case cap: return M_PI * radius * radius;
+    case side: return 2 * M_PI * radius * height;
   }
   return 0;
 }
@@ -133,12 +132,12 @@ void Patch::at(double a, double b, Eigen::Vector3d& p, Eigen::Vector3d& normal) 
   switch (kind) {
     case rect: p = o + a * U + b * V, normal = n; return;
     case cap: {  // √a: uniform in area
-      const double r = radius * std::sqrt(a), phi = 2 * kPi * b;
+      const double r = radius * std::sqrt(a), phi = 2 * M_PI * b;
       p = o + Eigen::Vector3d(r * std::cos(phi), r * std::sin(phi), 0), normal = n;
       return;
     }
     case side: {
-      const double phi = 2 * kPi * a;
+      const double phi = 2 * M_PI * a;
       normal = Eigen::Vector3d(std::cos(phi), std::sin(phi), 0);
       p = Eigen::Vector3d(radius * normal.x(), radius * normal.y(), o.z() + b * height);
       return;
@@ -189,12 +188,12 @@ void solid_lattice(const std::vector<Patch>& patches, std::size_t n, std::vector
     if (f.kind == Patch::cap) {  // rings at one spacing, each with as many points as its length holds
       const std::size_t rings = count(f.radius);
       for (std::size_t k = 0; k < rings; ++k) {
-        const double r = (double(k) + 0.5) / double(rings), m = double(count(2 * kPi * r * f.radius));
+        const double r = (double(k) + 0.5) / double(rings), m = double(count(2 * M_PI * r * f.radius));
         for (double q = 0; q < m; ++q) f.at(r * r, (q + 0.5 * double(k % 2)) / m, p, nn), points.push_back(p), normals.push_back(nn);
       }
       continue;
     }
-    const double lu = f.kind == Patch::side ? 2 * kPi * f.radius : f.U.norm(), lv = f.kind == Patch::side ? f.height : f.V.norm();
+    const double lu = f.kind == Patch::side ? 2 * M_PI * f.radius : f.U.norm(), lv = f.kind == Patch::side ? f.height : f.V.norm();
     const std::size_t mu = count(lu), mv = count(lv);
     for (std::size_t a = 0; a < mu; ++a)
       for (std::size_t b = 0; b < mv; ++b)
@@ -219,8 +218,8 @@ void solid_mesh(SolidKind kind, double size, double height, double radius, std::
   } else {
     // The angle graded once round (its largest step next to its smallest), the height and the
     // caps' radius graded as the block's axes; the caps' rings share the side's rim vertices.
-    const auto m_theta = std::size_t(std::max(8.0, std::round(2 * kPi * radius / spacing)));
-    std::vector<double> theta = graded(0, 2 * kPi, m_theta, grading);
+    const auto m_theta = std::size_t(std::max(8.0, std::round(2 * M_PI * radius / spacing)));
+    std::vector<double> theta = graded(0, 2 * M_PI, m_theta, grading);
     theta.pop_back();  // 2π is 0
     // The caps' rings twice the spacing apart: each ring has the rim's count of vertices, so a
     // cap of rings at the spacing would hold twice its area's share.
