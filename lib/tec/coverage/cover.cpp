@@ -346,12 +346,16 @@ void footprint(const Points& P, const TangentFit& fit, const AgentState& a, cons
     return;
   }
   const std::vector<double> e = fit_residuals(fit, P, nb.idx);
-  // Eq. 37 scales by the largest residual; at a crease by the largest on the agent's face, so
-  // the other face weighs by how near the tool's face it comes (its points along the edge).
+  // Eq. 37 scales by the largest residual; at a crease by the largest on the agent's face, at
+  // least r_a/4, so the other face weighs by how near the tool's face it comes: a compliant
+  // tool over an edge touches the other face along it (at a 90° crease its points within r_a/4
+  // of the edge weigh e^(−1) or more). r_a/4 was the one value tried (bench/crease_study.py:
+  // on a can's rim the agent no longer lingers to finish a disk's residue just below the edge,
+  // 14 % of steps held there before; the other solids within ±0.01 of ε_p).
   double top = 0;
   for (std::size_t k = 0; k < e.size(); ++k)
     if (nb.off_face.empty() || !nb.off_face[k]) top = std::max(top, e[k]);
-  if (!nb.off_face.empty()) top = std::max(top, 1e-3 * radius);  // a face fitted exactly: the other's points are not on it
+  if (!nb.off_face.empty()) top = std::max(top, 0.25 * radius);
   for (std::size_t k = 0; k < e.size(); ++k) {
     const double r = top > 0 ? e[k] / top : 0.0;
     nb.weight[k] = std::exp(-o.falloff * o.falloff * r * r);
