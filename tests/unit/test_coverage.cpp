@@ -47,19 +47,24 @@ struct Surface {
   }
 };
 
-Surface surface(synth::Shape shape, std::size_t n, int k) {
-  synth::Options o;
-  o.shape = shape;
-  o.n = n;
+// The surface of `o`, its Laplacian and k eigenpairs; the cloud's exact normals kept or dropped.
+Surface synthetic(const synth::Options& o, int k, bool keep_normals) {
   Surface s;
   s.cloud = synth::generate(o);
-  s.cloud.normals.resize(0, 3);
+  if (!keep_normals) s.cloud.normals.resize(0, 3);
   s.lap = laplace::point_cloud_laplacian(s.cloud.points);
   spectral::EigsOptions eo;
   eo.k = k;
   s.eig = spectral::smallest_eigenpairs(s.lap.op.C, s.lap.op.M, eo);
   s.phi = s.eig.vectors;
   return s;
+}
+
+Surface surface(synth::Shape shape, std::size_t n, int k) {
+  synth::Options o;
+  o.shape = shape;
+  o.n = n;
+  return synthetic(o, k, false);
 }
 
 // How far a projected agent lies from a fresh local fit at it (0 when it is on the surface the
@@ -791,14 +796,7 @@ namespace {
 Surface solid(synth::Shape shape, double size, double height, double radius, std::size_t n, int k) {
   synth::Options o;
   o.shape = shape, o.size = size, o.height = height, o.radius = radius, o.n = n;
-  Surface s;
-  s.cloud = synth::generate(o);
-  s.lap = laplace::point_cloud_laplacian(s.cloud.points);
-  spectral::EigsOptions eo;
-  eo.k = k;
-  s.eig = spectral::smallest_eigenpairs(s.lap.op.C, s.lap.op.M, eo);
-  s.phi = s.eig.vectors;
-  return s;
+  return synthetic(o, k, true);
 }
 
 }  // namespace
