@@ -20,7 +20,8 @@ def prepare(tools, work, name, synth, radius, disks, starts=5, eigs=100, sample=
     if sample > 0:
         sh([f"{tools}/tec-convert", stem + ".ply", "-o", stem + ".ply", "--sample-faces", str(sample), "-q"])
     sh([f"{tools}/tec-laplace", stem + ".ply", "-o", stem + ".l.h5", "--eigs", str(eigs), "--tool-radius", str(radius), "-q"])
-    sh([f"{tools}/tec-target", stem + ".l.h5", "-o", stem + ".t.h5", "-q"] + [f"--disk={d}" for d in disks])
+    # Graph distances, as the studies' targets were fixed (before the heat method was the default).
+    sh([f"{tools}/tec-target", stem + ".l.h5", "-o", stem + ".t.h5", "-q", "--distance", "graph"] + [f"--disk={d}" for d in disks])
     with h5py.File(stem + ".t.h5", "r") as f:
         p = f["/points"][...]
     return stem, [p[int(k * len(p) / starts + len(p) / (2 * starts))] for k in range(starts)]

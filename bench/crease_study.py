@@ -21,6 +21,17 @@ Held out (reported, not tuned on):
 Added after the first run, so not blind: the step mesh and the can mesh with their faces
 sampled every 2 mm (tec-convert --sample-faces), the remedy tec-laplace names when a mesh's
 vertex areas vary more than 100:1 (the can's caps: fans of slivers, 244:1).
+A second held-out set, fixed on 2026-12-24 before any run and after the crease rule and its
+constants were frozen (blind: nothing was changed after its first run):
+  rounded, fillet 4 mm   the box with every edge a 4 mm fillet (smaller than the 1 cm tool: a
+                         crease at the tool's scale, though smooth), 6,000 points, the box's disks
+  rounded, fillet 2 cm   the same with 2 cm fillets (wider than the tool), 8,000 points
+  step capture           the stepped block seen from one side and above (-0.4,0.3,-1), noise
+                         0.5 mm, disks on the upper top, the lower top, the riser and a side
+  channel                an open U profile 20 cm long, floor 6 cm, walls 5 cm (two concave
+                         creases, open rims), 8,000 points, disks on the floor and both walls
+  plate, 10,000 footprints  a 1 m square, 250,000 points, a 5.6 mm tool, six 8 cm disks (three
+                         overlapping in one corner, three far apart), 30,000 steps (--large only)
 Five starts each (points spread through the cloud's order); 1,500 steps unless said. Per
 variant: the share of starts reaching ε_p ≤ 0.6, the final ε_p (mean), the time to 0.6
 (median), the share of steps at a crease (the points within r_a/2 of the agent have normals
@@ -28,7 +39,7 @@ more than 30° apart: the issue's measure), the largest share of steps *held* at
 one, moved less than r_a in the stall window's 50 steps around, and ε no lower at the window's
 end), and the largest share of steps an open edge held the agent.
 
-  bench/crease_study.py --bin build/tools [--quick] [--work DIR]
+  bench/crease_study.py --bin build/tools [--quick] [--large] [--only NAME] [--work DIR]
 Exit 1 when, on the development surface, the default reaches ε_p ≤ 0.6 from fewer starts
 than SMC, or an agent is held at a crease on more than 5 % of its steps.
 """
@@ -54,6 +65,7 @@ STEP = ["--shape", "step", "--size", "0.12", "--height", "0.06"]
 STEP_DISKS = ["-0.015,0,0.06,0.015", "0.035,0.025,0.03,0.015", "0,-0.03,0.045,0.012"]
 CAN = ["--shape", "can", "--radius", "0.04", "--height", "0.08"]
 CAN_DISKS = ["0.03,0,0.08,0.015", "-0.04,0,0.03,0.015", "0,0.02,0,0.015"]
+ROUNDED = ["--shape", "rounded", "--size", "0.1", "--height", "0.06"]
 LARGE = ["--shape", "box", "--size", "0.6", "--height", "0.2", "-n", "60000"]
 LARGE_DISKS = ["0,0,0.2,0.1", "0.3,0.1,0.1,0.1", "-0.15,-0.3,0.1,0.1", "0.1,-0.1,0,0.1"]
 # name, set, tec-synth options, tool radius, disks, steps[, faces sampled at (m)]
@@ -71,6 +83,14 @@ SURFACES = [
      STEP_DISKS, 1500, 0.002),
     ("can mesh, faces sampled", "after", CAN + ["-n", "6000", "--mesh", "--sampling", "uneven", "--uneven-ratio", "6"], 0.01,
      CAN_DISKS, 1500, 0.002),
+    ("rounded, fillet 4 mm", "held out 2", ROUNDED + ["--radius", "0.004", "-n", "6000"], 0.01, BOX_DISKS, 1500),
+    ("rounded, fillet 2 cm", "held out 2", ROUNDED + ["--radius", "0.02", "-n", "8000"], 0.01, BOX_DISKS, 1500),
+    ("step capture", "held out 2", STEP + ["-n", "8000", "--view", "-0.4,0.3,-1", "--noise", "0.0005"], 0.01,
+     ["-0.03,0,0.06,0.015", "0.035,0.025,0.03,0.015", "0,-0.02,0.045,0.012", "-0.03,-0.06,0.03,0.015"], 1500),
+    ("channel", "held out 2", ["--shape", "channel", "--size", "0.2", "--width", "0.06", "--height", "0.05", "-n", "8000"], 0.01,
+     ["0,0.05,0,0.015", "-0.03,-0.05,0.03,0.015", "0.03,0,0.04,0.015"], 1500),
+    ("plate, 10,000 footprints", "large", ["--shape", "square", "--size", "1", "-n", "250000"], 0.0056,
+     ["-0.3,-0.3,0,0.08", "-0.22,-0.3,0,0.08", "-0.26,-0.22,0,0.08", "0.3,0.3,0,0.08", "0.35,-0.3,0,0.08", "-0.3,0.35,0,0.08"], 30000),
 ]
 VARIANTS = [("default", []), ("SMC", ["--controller", "smc"])]
 WINDOW = 50
@@ -125,11 +145,12 @@ def main():
     ap.add_argument("--work")
     ap.add_argument("--quick", action="store_true", help="the development surface and the step mesh, two starts, 600 steps")
     ap.add_argument("--only", help="surfaces whose name contains this")
+    ap.add_argument("--large", action="store_true", help="also the 10,000-footprint plate (some 10 minutes)")
     a = ap.parse_args()
     tools = os.path.abspath(a.bin)
     work = a.work or tempfile.mkdtemp(prefix="tec-crease-study-")
     os.makedirs(work, exist_ok=True)
-    surfaces = [s for s in SURFACES if s[0] in ("box cloud", "step mesh")] if a.quick else SURFACES
+    surfaces = [s for s in SURFACES if s[0] in ("box cloud", "step mesh")] if a.quick else [s for s in SURFACES if a.large or s[1] != "large"]
     if a.only:
         surfaces = [s for s in surfaces if a.only in s[0]]
     print("| surface | set | variant | ε_p ≤ 0.6 | final ε_p | time to 0.6 (s) | at a crease | held at a crease (max) | edge held (max) |")

@@ -73,6 +73,10 @@ int main(int argc, char** argv) {
   app.add_option("--transit-depletion", o.transit_depletion,
                  "Transit: leave a part once it holds less than this share of the share of its first source another part still holds")
       ->capture_default_str();
+  app.add_option("--transit-shortcut", o.transit_shortcut,
+                 "Transit: fly to a journey's goal on the same part when the way through the air is clear and takes at most this "
+                 "share of the time along the surface (0: never)")
+      ->capture_default_str();
   app.add_option("--drive", c.drive, "unit (a_max along the gradient) | gain (gain x gradient) | heat (unit gradient x u at the nearest point); clipped to a_max")->capture_default_str();
   app.add_option("--gain", o.gain, "--drive gain: acceleration per unit gradient")->check(tec::cli::positive())->capture_default_str();
   app.add_option("--v-max", c.v_max, "Speed limit: the longest step, in metres, spacings (1h), or agent radii (0.4r; default 1h); "

@@ -10,7 +10,7 @@ int main(int argc, char** argv) {
   auto& app = tool.app();
   tool.add_output(c.output, "Output cloud (.ply, .h5, .pcd, .xyz, .csv; '-' = PLY on stdout)");
   tool.add_seed(1);
-  app.add_option("-s,--shape", c.shape, "sphere | hemisphere (bowl) | cylinder (cup) | square (plate) | disk | torus | corner (inside a box corner) | saddle | strip | box (a closed block) | step (a stepped block) | can (a cylinder with its caps)")
+  app.add_option("-s,--shape", c.shape, "sphere | hemisphere (bowl) | cylinder (cup) | square (plate) | disk | torus | corner (inside a box corner) | saddle | strip | box (a closed block) | step (a stepped block) | can (a cylinder with its caps) | rounded (a box with filleted edges, --radius) | channel (an open U profile, --width wide)")
       ->capture_default_str();
   app.add_option("-n,--points", o.n, "Number of surface points (regular square: nearest square number)")->capture_default_str();
   app.add_option("--radius", o.radius, "Radius (m): sphere, hemisphere, cylinder, can, disk; torus: centre circle; saddle: of curvature")->capture_default_str();

@@ -38,8 +38,8 @@ int main(int argc, char** argv) {
   for (int i = 0; i < 10; ++i)
     sources.push_back(app.add_option(std::string("--") + kinds[i], values[i], helps[i])->type_name("SPEC"));
   app.add_option("--distance", o.distance,
-                 "Distance along the surface for --disk and --gaussian: graph (shortest paths on the 16-NN graph) | "
-                 "heat (the heat method on the robust Laplacian, as tec-geodesic)")
+                 "Distance along the surface for --disk and --gaussian: heat (the heat method on the robust Laplacian, as "
+                 "tec-geodesic) | graph (shortest paths on the 16-NN graph: quicker, measures long)")
       ->capture_default_str();
   app.add_option("--combine", c.combine, "How terms combine: sum (weighted with --weights) or max")->capture_default_str();
   app.add_option("--weights", o.weights, "One weight per source term, in command-line order")->delimiter(',')->type_name("W,...");

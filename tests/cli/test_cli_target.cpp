@@ -175,12 +175,13 @@ TEST(CliTarget, ColourRulesAndADatasetGiveTheSameTargetAsThePaintedField) {
 }
 
 // --disk, --gaussian, --combine, --weights and --threshold as a user combines them, on a flat
-// square, where distances along the surface are the plane's (up to the graph's detours).
+// square, where distances along the surface are the plane's (up to the graph's detours: the
+// graph distance, whose bounds are known, is asked for).
 TEST(CliTarget, DisksAndGaussiansCombineByMaxOrWeightedSumAndThreshold) {
   TempDir d;
   ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "--shape", "square", "-n", "2500", "--sampling", "regular"}).status, 0);
   const auto raw = [&](const std::vector<std::string>& extra) {
-    std::vector<std::string> args = {d / "s.ply", "-o", d / "t.h5", "-q"};
+    std::vector<std::string> args = {d / "s.ply", "-o", d / "t.h5", "-q", "--distance", "graph"};
     args.insert(args.end(), extra.begin(), extra.end());
     const RunResult r = run_tool("tec-target", args);
     EXPECT_EQ(r.status, 0) << r.err;

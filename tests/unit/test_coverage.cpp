@@ -790,6 +790,58 @@ TEST(Transit, OnOnePieceTransitsChangeNothing) {
   EXPECT_EQ(on.transit_steps, 0);
 }
 
+// Issue 34: a far part of the same piece reached through the air. In a deep channel an agent
+// on one wall's top journeys for the other wall's (down, across the floor and up: four times
+// the way across); a shortcut flies there clear of the cloud. In an open tube the straight way
+// to the opposite side runs through the wall: no flight takes it.
+TEST(Transit, AShortcutFliesAcrossAChannelAndNeverThroughAWall) {
+  synth::Options so;
+  so.shape = synth::Shape::channel, so.size = 0.2, so.width = 0.06, so.height = 0.12, so.n = 5000;
+  const Surface ch = synthetic(so, 60, true);
+  coverage::Problem pr = ch.problem(target::disk(ch.cloud.points, Eigen::Vector3d(-0.03, -0.05, 0.1), 0.02) +
+                                    target::disk(ch.cloud.points, Eigen::Vector3d(0.03, 0.05, 0.1), 0.02));
+  pr.normals = &ch.cloud.normals;
+  coverage::Options o;
+  o.steps = 1500;
+  o.radius = 0.012;
+  const KdTree tree(ch.cloud.points);
+  double lowest = std::numeric_limits<double>::infinity();
+  const auto seen = [&](const coverage::StepRecord& r) {
+    const coverage::AgentState& a = (*r.agents)[0];
+    if (!a.transit) return;
+    std::vector<std::uint32_t> idx;
+    std::vector<double> d2;
+    tree.knn(a.x, 1, idx, d2);
+    // Between the lift and the descent (farther than the clearance from both ends' points).
+    if (std::abs(a.x.x()) < 0.03 - 0.012) lowest = std::min(lowest, std::sqrt(d2[0]));
+  };
+  const coverage::Result on = coverage::run_coverage(pr, {Eigen::Vector3d(-0.03, -0.05, 0.1)}, o, seen);
+  EXPECT_GE(on.shortcuts, 1);
+  EXPECT_EQ(on.transits, on.shortcuts);  // one part: every flight is a shortcut
+  EXPECT_GE(on.transit_min_clearance, 0.012 * (1 - 1e-9));
+  EXPECT_GE(lowest, 0.5 * 0.012);
+  o.transit_shortcut = 0;
+  const coverage::Result along = coverage::run_coverage(pr, {Eigen::Vector3d(-0.03, -0.05, 0.1)}, o, {});
+  EXPECT_EQ(along.transits, 0);
+  EXPECT_GT(along.goal_steps, 0);
+  EXPECT_LT(on.epsilon, 0.8 * along.epsilon);
+
+  synth::Options to;
+  to.shape = synth::Shape::cylinder, to.radius = 0.04, to.height = 0.1, to.n = 4000;
+  const Surface tube = synthetic(to, 60, true);
+  coverage::Problem tp = tube.problem(target::disk(tube.cloud.points, Eigen::Vector3d(0.04, 0, 0.05), 0.015) +
+                                      target::disk(tube.cloud.points, Eigen::Vector3d(-0.04, 0, 0.05), 0.015));
+  tp.normals = &tube.cloud.normals;
+  coverage::Options t;
+  t.steps = 1500;
+  t.radius = 0.01;
+  t.transit_shortcut = 1;  // any flight shorter than the way round would do: only the wall stops it
+  const coverage::Result r = coverage::run_coverage(tp, {Eigen::Vector3d(0.04, 0, 0.05)}, t, {});
+  EXPECT_GT(r.goal_steps, 0);  // it journeyed to the far side
+  EXPECT_EQ(r.shortcuts, 0);
+  EXPECT_EQ(r.transit_steps, 0);
+}
+
 namespace {
 
 // A machined solid of tec-synth with its exact normals (at a crease they tell the faces apart).

@@ -42,7 +42,7 @@ TEST(Synth, PointsLieOnTheirSurfaceWithUnitNormals) {
           case Shape::square: ASSERT_EQ(p.z(), 0); ASSERT_LE(p.head<2>().cwiseAbs().maxCoeff(), o.size / 2); break;
           case Shape::disk: ASSERT_EQ(p.z(), 0); ASSERT_LE(p.head<2>().norm(), o.radius + 1e-15); break;
           case Shape::torus: ASSERT_NEAR(std::hypot(std::hypot(p.x(), p.y()) - o.radius, p.z()), o.tube_radius, 1e-12); break;
-          case Shape::corner: case Shape::saddle: case Shape::strip: case Shape::box: case Shape::step: case Shape::can: FAIL() << "has a test of its own below";
+          case Shape::corner: case Shape::saddle: case Shape::strip: case Shape::box: case Shape::step: case Shape::can: case Shape::rounded: case Shape::channel: FAIL() << "has a test of its own below";
         }
       }
     }
@@ -441,7 +441,57 @@ TEST(Synth, TheSolidsMeshedAreClosedWithTheirAreaAndUnevenWhenAsked) {
   }
   synth::Options o;
   o.shape = synth::Shape::sphere, o.mesh = true;
-  expect_error([&] { synth::generate(o); }, Exit::usage, "only the solids");
+  expect_error([&] { synth::generate(o); }, Exit::usage, "only the solids box, step and can");
   o.shape = synth::Shape::box, o.view = Eigen::Vector3d(0, 0, -1);
   expect_error([&] { synth::generate(o); }, Exit::usage, "a mesh is the clean solid");
+}
+
+TEST(Synth, ARoundedBoxIsAtItsFilletRadiusFromItsInnerBoxAndAChannelHasAFloorAndTwoWalls) {
+  synth::Options o;
+  o.shape = synth::Shape::rounded;
+  o.size = 0.12, o.height = 0.08, o.radius = 0.015, o.n = 20000;
+  const double a = 0.12 - 0.03, c = 0.08 - 0.03, r = 0.015;
+  // Faces, twelve quarter tubes (2πr(a+b+c) in all) and eight ball octants (4πr²).
+  const double total = 2 * (a * a + 2 * a * c) + 2 * M_PI * r * (2 * a + c) + 4 * M_PI * r * r;
+  EXPECT_NEAR(synth::area(o), total, 1e-14);
+  for (auto sampling : {synth::Sampling::uniform, synth::Sampling::regular}) {
+    o.sampling = sampling;
+    const Cloud cl = synth::generate(o);
+    int curved = 0;
+    for (Eigen::Index i = 0; i < cl.size(); ++i) {
+      const Eigen::Vector3d p = cl.points.row(i).transpose(), n = cl.normals.row(i).transpose();
+      const Eigen::Vector3d lo(-a / 2, -a / 2, r), hi(a / 2, a / 2, r + c);
+      const Eigen::Vector3d q = p.cwiseMax(lo).cwiseMin(hi), d = p - q;  // the inner box's nearest point
+      ASSERT_NEAR(d.norm(), r, 1e-12) << i;
+      ASSERT_NEAR(n.dot(d / r), 1, 1e-12) << i;  // the normal points out of the inner box
+      curved += (d.array().abs() > 1e-12).count() >= 2;
+    }
+    const double share = (2 * M_PI * r * (2 * a + c) + 4 * M_PI * r * r) / total;
+    EXPECT_NEAR(curved / double(cl.size()), share, sampling == synth::Sampling::regular ? 0.03 : 0.015);
+  }
+  o.radius = 0.05;  // larger than half the height
+  expect_error([&] { synth::generate(o); }, Exit::usage, "--radius (the fillet's)");
+  o = synth::Options{};
+  o.shape = synth::Shape::channel;
+  o.size = 0.3, o.width = 0.05, o.height = 0.1, o.n = 10000;
+  EXPECT_NEAR(synth::area(o), 0.3 * (0.05 + 0.2), 1e-15);
+  const Cloud ch = synth::generate(o);
+  int floor = 0;
+  for (Eigen::Index i = 0; i < ch.size(); ++i) {
+    const Eigen::Vector3d p = ch.points.row(i).transpose(), n = ch.normals.row(i).transpose();
+    ASSERT_LE(std::abs(p.y()), 0.15 + 1e-15);
+    if (n.z() == 1) {
+      ASSERT_EQ(p.z(), 0);
+      ASSERT_LE(std::abs(p.x()), 0.025 + 1e-15);
+      ++floor;
+    } else {
+      ASSERT_NEAR(std::abs(p.x()), 0.025, 1e-15) << i;
+      ASSERT_EQ(n.x(), p.x() < 0 ? 1 : -1) << i;  // into the channel
+      ASSERT_GE(p.z(), 0);
+      ASSERT_LE(p.z(), 0.1 + 1e-15);
+    }
+  }
+  EXPECT_NEAR(floor / 10000.0, 0.05 / 0.25, 0.015);
+  o.mesh = true;
+  expect_error([&] { synth::generate(o); }, Exit::usage, "only the solids box, step and can");
 }

@@ -125,6 +125,7 @@ std::vector<std::string> apply_preset(CoverCommand& c, const std::function<bool(
   o.drive = Drive(choose(c.drive, "--drive", {"unit", "gain", "heat"}));
   o.transit = Transit(choose(c.transit, "--transit", {"on", "off"}));
   if (!(o.transit_depletion > 0 && o.transit_depletion <= 1)) fail(Exit::usage, "", "--transit-depletion must be in (0, 1]");
+  if (!(o.transit_shortcut >= 0 && o.transit_shortcut <= 1)) fail(Exit::usage, "", "--transit-shortcut must be in [0, 1]");
   o.alpha = parse_alpha(c.alpha);
   o.incremental = !c.naive;
   const Options defaults;
@@ -221,6 +222,7 @@ nlohmann::json settings_json(const CoverCommand& c, const Problem& pr, const Res
     s["clearance"] = o.clearance > 0 ? o.clearance : radius;
     s["transit_speed"] = o.transit_speed > 0 ? o.transit_speed : v_max;
     s["transit_depletion"] = o.transit_depletion;
+    s["transit_shortcut"] = o.transit_shortcut;
   }
   if (o.alpha.empty()) s["kappa"] = o.auto_kappa;
   if (o.drive == Drive::gain) s["gain"] = o.gain;
@@ -325,6 +327,7 @@ void summarize_parts(const Options& o, const Problem& pr, const Result& r, doubl
   s["parts"] = {{"count", parts}, {"reachable", reachable}, {"unreachable_target_mass", r.unreachable_mass}, {"list", list}};
   s["transits"] = {{"count", r.transits},
                    {"glides", r.glides},
+                   {"shortcuts", r.shortcuts},
                    {"steps", r.transit_steps},
                    {"share", agent_steps > 0 ? double(r.transit_steps) / agent_steps : 0.0},
                    {"time_s", double(r.transit_steps) * o.dt},
@@ -444,7 +447,8 @@ void run_cover_command(CoverCommand& c, RunContext& ctx, const std::function<boo
   ctx.done(display_output(c.output) + ": " + std::to_string(r.steps) + " steps, ε/ε₀ " +
            format_significant(s["epsilon_normalized"].get<double>(), 2) + ", " + std::to_string(starts.size()) +
            (starts.size() == 1 ? " agent" : " agents sharing one coverage") +
-           (flights > 0 ? ", " + std::to_string(flights) + (flights == 1 ? " transit" : " transits") : std::string()));
+           (flights > 0 ? ", " + std::to_string(flights) + (flights == 1 ? " transit" : " transits") : std::string()) +
+           (r.shortcuts > 0 ? " (" + std::to_string(r.shortcuts) + (r.shortcuts == 1 ? " a shortcut)" : " shortcuts)") : std::string()));
 }
 
 }  // namespace tec::commands

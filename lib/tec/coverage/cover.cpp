@@ -469,6 +469,10 @@ struct Agent {
   EdgeMemory memory;       // the last open edge it met
   bool edge_remembered = false;  // this step's edge is the memory's, not the hull test's
   std::optional<Flight> flight;  // in a transit
+  // The journey it is on (the controller's last steer): its goal point and the distance there
+  // along the surface; −1 when not on one.
+  std::int64_t goal_point = -1;
+  double goal_distance = std::numeric_limits<double>::infinity();
 };
 
 // The coverage loop as named steps over its agents: each step every agent is located on the
@@ -699,6 +703,7 @@ class Loop {
     const Steer st = steering_->steer(i, ag, a.local, ag.escaping);
     ag.level = st.level;
     ag.goal = st.goal;
+    a.goal_point = st.goal_point, a.goal_distance = st.goal_distance;
     Eigen::Vector3d pull = o_.edge == Edge::slide && ag.edge > 0 ? along_edge(st.direction, ag) : st.direction;
     // A remembered edge that leaves no pull at all held an agent that no longer moves for ever
     // (it stays near the anchor, so the memory stays): forgotten, the hull test decides again.
@@ -710,12 +715,18 @@ class Loop {
   bool transiting() const { return o_.transit == Transit::on && transits_->parts() > 1; }
 
   // transit: every few steps an agent whose part holds little of what another still holds
-  // takes off for it.
+  // takes off for it; one on a journey whose goal is much quicker to reach through the air
+  // takes a shortcut.
   bool take_off(std::size_t i, long t) {
     Agent& a = agents_[i];
-    if (!transiting() || t % transit_every_ != 0 || a.local.idx.empty()) return false;
-    a.flight = transits_->leave(a.state, a.local.idx[0], *field_);
+    if (o_.transit != Transit::on || t % transit_every_ != 0 || a.local.idx.empty()) return false;
+    if (transiting()) a.flight = transits_->leave(a.state, a.local.idx[0], *field_);
+    if (!a.flight && a.goal_point >= 0) {
+      a.flight = transits_->shortcut(a.state, std::uint32_t(a.goal_point), a.goal_distance);
+      if (a.flight) ++res_.shortcuts;
+    }
     if (!a.flight) return false;
+    a.goal_point = -1;
     res_.transit_min_clearance = std::min(res_.transit_min_clearance, a.flight->min_clearance);
     a.state.v.setZero();
     return true;

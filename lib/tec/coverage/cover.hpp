@@ -113,11 +113,14 @@ struct Options {
   // or less than r_a across is unreachable (not chased). A flight: up `clearance` along the
   // normal, across at least `clearance` from every point, down along the landing point's
   // normal, at `transit_speed`; between parts of one piece (a gap narrower than 2 r_a: the
-  // tool spans it) without lifting.
+  // tool spans it) without lifting. A shortcut: a flight within a part, toward the goal of a
+  // journey, when the straight way there is clear of the cloud and the flight takes at most
+  // `transit_shortcut` of the time the journey would take on the surface (0: never).
   Transit transit = Transit::on;
   double clearance = 0;          // m; 0: r_a
   double transit_speed = 0;      // m per step; 0: v_max
   double transit_depletion = 0.3;
+  double transit_shortcut = 0.5;
 };
 
 struct Problem {
@@ -189,6 +192,7 @@ struct Result {
   std::vector<std::int32_t> part, piece;
   std::vector<std::uint8_t> part_reachable;  // per part
   long transits = 0, glides = 0;   // flights (lifted) and glides (across a gap the tool spans)
+  long shortcuts = 0;              // of the flights, those within a part (toward a journey's goal)
   long transit_steps = 0;          // agent-steps in a transit
   double transit_length = 0;       // m, all transits
   double transit_min_clearance = std::numeric_limits<double>::infinity();  // m, of any flight's path

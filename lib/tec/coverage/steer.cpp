@@ -496,6 +496,8 @@ class Multiscale final : public Steering {
       // there instead.
       const std::uint32_t g = ledger_[goal].goal;
       out.direction = along_surface(g, a, nb);
+      out.goal_point = g;
+      if (paths_) out.goal_distance = double(paths_->from(g)[nb.idx[0]]);
       if (!(out.direction.squaredNorm() > 0)) out.direction = toward(c_.P.row(g).transpose() - a.projected, a, nb, c_.normals, g);
       out.level = int(levels) + 1;
       ++res_->goal_steps;

@@ -3,6 +3,7 @@
 // loop (cover.cpp) is the same for all of them — the footprint, the coverage, the dynamics,
 // the open-edge rule and the stall watch are the loop's; the direction is the controller's.
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -66,6 +67,10 @@ struct Steer {
   double u_nearest = 0;  // the followed potential at the nearest neighbour (--drive heat)
   int level = -1;        // multiscale: the diffusion scale that steered (0 the finest); −1 otherwise
   int goal = -1;         // multiscale: the region it travels to, −1 when covering where it is
+  // On a journey: the point it travels to and its distance along the surface from the agent's
+  // nearest point (the loop's shortcut rule weighs a flight against it); −1 and +inf otherwise.
+  std::int64_t goal_point = -1;
+  double goal_distance = std::numeric_limits<double>::infinity();
 };
 
 class Steering {

@@ -29,7 +29,7 @@ bool Flight::advance(double step, Eigen::Vector3d& x, Eigen::Vector3d& normal) {
 
 Transits::Transits(const Points& P, const Points* normals, const KdTree& tree, const Eigen::SparseMatrix<double>* C,
                    const Options& o, double radius, double v_max)
-    : P_(P), normals_(normals && normals->rows() == P.rows() ? normals : nullptr), tree_(tree), o_(o), radius_(radius) {
+    : P_(P), normals_(normals && normals->rows() == P.rows() ? normals : nullptr), tree_(tree), o_(o), radius_(radius), v_max_(v_max) {
   clearance_ = o.clearance > 0 ? o.clearance : radius;
   speed_ = o.transit_speed > 0 ? o.transit_speed : v_max;
   piece_ = pieces_at(P, 2 * radius);
@@ -89,7 +89,17 @@ std::optional<Flight> Transits::leave(const AgentState& a, std::uint32_t nearest
   for (std::uint32_t i : pts)
     if (field.source(i) >= 0.25 * top)
       if (const double d = (P_.row(i).transpose() - a.projected).squaredNorm(); d < d2) d2 = d, q = i;
-  return fly(a, nearest, q);
+  return fly(a, q, piece_.of[nearest] != piece_.of[q]);
+}
+
+std::optional<Flight> Transits::shortcut(const AgentState& a, std::uint32_t goal, double along_surface) const {
+  if (!(o_.transit_shortcut > 0) || !std::isfinite(along_surface)) return std::nullopt;
+  const double budget = o_.transit_shortcut * along_surface / v_max_ * speed_;  // the longest flight that pays, in m
+  // No flight is shorter than the chord and the lift and descent.
+  if ((P_.row(goal).transpose() - a.projected).norm() + 2 * clearance_ > budget) return std::nullopt;
+  Flight f = fly(a, goal, true);
+  if (!f.clear || f.length > budget) return std::nullopt;
+  return f;
 }
 
 // The landing point's normal: the cloud's where it has them, else the principal axis of its
@@ -118,10 +128,10 @@ Eigen::Vector3d Transits::landing_normal(std::uint32_t q, const Eigen::Vector3d&
 // Up `clearance` along the agent's normal, across, down along the landing normal; the crossing
 // sampled every half clearance and each sample pushed out to `clearance` from its nearest
 // point (three passes); a glide is the straight segment.
-Flight Transits::fly(const AgentState& a, std::uint32_t nearest, std::uint32_t q) const {
+Flight Transits::fly(const AgentState& a, std::uint32_t q, bool lifted) const {
   Flight f;
   f.landing = q;
-  f.lifted = piece_.of[nearest] != piece_.of[q];
+  f.lifted = lifted;
   const Eigen::Vector3d A0 = a.projected, B0 = P_.row(q).transpose();
   Eigen::Vector3d lift = a.normal.normalized();
   if (!normals_) {  // the agent's normal sign follows its start: lift toward the other part when that is clear
@@ -145,6 +155,7 @@ Flight Transits::fly(const AgentState& a, std::uint32_t nearest, std::uint32_t q
         tree_.knn(s, 1, idx, d2);
         const Eigen::Vector3d y = P_.row(idx[0]).transpose(), away = s - y;
         if (away.norm() >= clearance_) continue;
+        if (pass == 0) f.clear = false;
         s = y + clearance_ * (away.norm() > 1e-12 * clearance_ ? Eigen::Vector3d(away.normalized()) : lift);
       }
     f.path.push_back(A0);

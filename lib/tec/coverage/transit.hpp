@@ -29,6 +29,7 @@ struct Flight {
   double min_clearance = std::numeric_limits<double>::infinity();  // of the path between lift and descent
   std::uint32_t landing = 0;
   bool lifted = true;  // false: a glide across a gap the tool spans
+  bool clear = true;   // the straight crossing kept the clearance everywhere (no sample pushed out)
   // Moves `step` further; the position and the tool axis there. True once at the landing point.
   bool advance(double step, Eigen::Vector3d& x, Eigen::Vector3d& normal);
 };
@@ -57,16 +58,21 @@ class Transits {
   // next, or none while its own part holds at least transit_depletion of the freshest
   // reachable part's share (shares of the first source left).
   std::optional<Flight> leave(const AgentState& a, std::uint32_t nearest, const CoverageField& field) const;
+  // For an agent journeying to `goal`, `along_surface` away on the surface: a flight there
+  // when the straight crossing is clear and the flight takes at most transit_shortcut of the
+  // journey's time (the rest of what a flight costs — breaking and making contact — is what
+  // that margin pays for); none otherwise.
+  std::optional<Flight> shortcut(const AgentState& a, std::uint32_t goal, double along_surface) const;
 
  private:
   Eigen::Vector3d landing_normal(std::uint32_t q, const Eigen::Vector3d& from, const Eigen::Vector3d& lift) const;
-  Flight fly(const AgentState& a, std::uint32_t nearest, std::uint32_t q) const;
+  Flight fly(const AgentState& a, std::uint32_t q, bool lifted) const;
 
   const Points& P_;
   const Points* normals_;
   const KdTree& tree_;
   const Options& o_;
-  double radius_, clearance_, speed_;
+  double radius_, v_max_, clearance_, speed_;
   Pieces part_, piece_;
   std::vector<std::uint8_t> reachable_;
   std::vector<std::vector<std::uint32_t>> members_;  // per part, its points

@@ -124,6 +124,8 @@ double Patch::area() const {
     case rect: return U.cross(V).norm();
     case cap: return M_PI * radius * radius;
     case side: return 2 * M_PI * radius * height;
+    case tube: return 0.5 * M_PI * radius * V.norm();
+    case ball: return 0.5 * M_PI * radius * radius;
   }
   return 0;
 }
@@ -142,10 +144,70 @@ void Patch::at(double a, double b, Eigen::Vector3d& p, Eigen::Vector3d& normal) 
       p = Eigen::Vector3d(radius * normal.x(), radius * normal.y(), o.z() + b * height);
       return;
     }
+    case tube: {
+      const double phi = 0.5 * M_PI * a;
+      normal = std::cos(phi) * U + std::sin(phi) * n;
+      p = o + b * V + radius * normal;
+      return;
+    }
+    case ball: {  // the height along the third axis uniform: uniform in area (Archimedes)
+      const double w = a, r = std::sqrt(std::max(0.0, 1 - w * w)), phi = 0.5 * M_PI * b;
+      normal = Eigen::Vector3d(r * std::cos(phi), r * std::sin(phi), w).cwiseProduct(U);
+      p = o + radius * normal;
+      return;
+    }
   }
 }
 
-std::vector<Patch> solid_patches(SolidKind kind, double size, double height, double radius) {
+namespace {
+
+// The rounded box: six faces shrunk by the fillet radius r, twelve quarter tubes along the
+// edges, eight ball octants at the corners; z from 0 to h.
+std::vector<Patch> rounded_patches(double s, double h, double r) {
+  std::vector<Patch> out;
+  const Eigen::Vector3d half(s / 2, s / 2, h / 2), mid(0, 0, h / 2), inner = half - Eigen::Vector3d::Constant(r);
+  for (int k = 0; k < 3; ++k)
+    for (int sign : {-1, 1}) {
+      const int i = (k + 1) % 3, j = (k + 2) % 3;
+      Eigen::Vector3d o = mid, U = Eigen::Vector3d::Zero(), V = Eigen::Vector3d::Zero(), n = Eigen::Vector3d::Zero();
+      o[k] += sign * half[k], o[i] -= inner[i], o[j] -= inner[j];
+      U[i] = 2 * inner[i], V[j] = 2 * inner[j], n[k] = sign;
+      out.push_back(rect(o, U, V, n));
+    }
+  for (int k = 0; k < 3; ++k)  // the edges along axis k
+    for (int si : {-1, 1})
+      for (int sj : {-1, 1}) {
+        const int i = (k + 1) % 3, j = (k + 2) % 3;
+        Patch t;
+        t.kind = Patch::tube, t.radius = r;
+        t.o = mid, t.o[i] += si * inner[i], t.o[j] += sj * inner[j], t.o[k] -= inner[k];
+        t.V[k] = 2 * inner[k], t.U[i] = si, t.n = Eigen::Vector3d::Zero(), t.n[j] = sj;
+        out.push_back(t);
+      }
+  for (int c = 0; c < 8; ++c) {
+    Patch b;
+    b.kind = Patch::ball, b.radius = r;
+    b.U = Eigen::Vector3d(c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1);
+    b.o = mid + inner.cwiseProduct(b.U);
+    out.push_back(b);
+  }
+  return out;
+}
+
+// The channel: floor z = 0 across x ∈ [−w/2, w/2], walls x = ±w/2 up to h, y ∈ [−s/2, s/2];
+// normals into the channel.
+std::vector<Patch> channel_patches(double s, double h, double w) {
+  const Eigen::Vector3d Y(0, s, 0);
+  return {rect(Eigen::Vector3d(-w / 2, -s / 2, 0), Eigen::Vector3d(w, 0, 0), Y, Eigen::Vector3d::UnitZ()),
+          rect(Eigen::Vector3d(-w / 2, -s / 2, 0), Eigen::Vector3d(0, 0, h), Y, Eigen::Vector3d::UnitX()),
+          rect(Eigen::Vector3d(w / 2, -s / 2, 0), Eigen::Vector3d(0, 0, h), Y, -Eigen::Vector3d::UnitX())};
+}
+
+}  // namespace
+
+std::vector<Patch> solid_patches(SolidKind kind, double size, double height, double radius, double width) {
+  if (kind == SolidKind::rounded) return rounded_patches(size, height, radius);
+  if (kind == SolidKind::channel) return channel_patches(size, height, width);
   std::vector<Patch> out;
   if (kind == SolidKind::can) {
     Patch side;
@@ -193,7 +255,10 @@ void solid_lattice(const std::vector<Patch>& patches, std::size_t n, std::vector
       }
       continue;
     }
-    const double lu = f.kind == Patch::side ? 2 * M_PI * f.radius : f.U.norm(), lv = f.kind == Patch::side ? f.height : f.V.norm();
+    double lu = f.U.norm(), lv = f.V.norm();
+    if (f.kind == Patch::side) lu = 2 * M_PI * f.radius, lv = f.height;
+    if (f.kind == Patch::tube) lu = 0.5 * M_PI * f.radius;
+    if (f.kind == Patch::ball) lu = lv = std::sqrt(f.area());  // (a, b) cells are equal in area
     const std::size_t mu = count(lu), mv = count(lv);
     for (std::size_t a = 0; a < mu; ++a)
       for (std::size_t b = 0; b < mv; ++b)

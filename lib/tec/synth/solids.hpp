@@ -14,9 +14,12 @@
 namespace tec::synth {
 
 // One patch of a solid's surface: a rectangle o + a·U + b·V, a disk of `radius` about o (a cap),
-// or a cylinder's side of `radius` about the z axis from z = o.z() to o.z() + height; (a, b) ∈ [0, 1]².
+// a cylinder's side of `radius` about the z axis from z = o.z() to o.z() + height, a quarter
+// tube (a fillet along an edge: axis o + b·V, radius `radius`, from direction U to direction
+// n), or an eighth of a ball (a rounded corner: centre o, the octant of the signs in U);
+// (a, b) ∈ [0, 1]².
 struct Patch {
-  enum Kind { rect, cap, side } kind = rect;
+  enum Kind { rect, cap, side, tube, ball } kind = rect;
   Eigen::Vector3d o = Eigen::Vector3d::Zero(), U = Eigen::Vector3d::Zero(), V = Eigen::Vector3d::Zero();
   Eigen::Vector3d n = Eigen::Vector3d::UnitZ();  // outward (rect, cap)
   double radius = 0, height = 0;
@@ -25,11 +28,14 @@ struct Patch {
   void at(double a, double b, Eigen::Vector3d& p, Eigen::Vector3d& normal) const;
 };
 
-enum class SolidKind { box, step, can };
+// rounded: the box with every edge a fillet of `radius` (and every corner a ball's eighth);
+// channel: an open U profile of sheet metal — a floor `width` wide and two walls `height` high,
+// `size` long along y, normals into the channel (the side a tool works on).
+enum class SolidKind { box, step, can, rounded, channel };
 
-// The patches of a solid of side `size` (box, step; the can's diameter is 2 radius) and
-// `height`, z from 0. The stepped block's half x > 0 is lowered to height / 2.
-std::vector<Patch> solid_patches(SolidKind kind, double size, double height, double radius);
+// The patches of a solid of side `size` (box, step, rounded; the can's diameter is 2 radius)
+// and `height`, z from 0. The stepped block's half x > 0 is lowered to height / 2.
+std::vector<Patch> solid_patches(SolidKind kind, double size, double height, double radius, double width = 0);
 double solid_area(const std::vector<Patch>& patches);
 
 // A patch drawn in proportion to its area, from a uniform r ∈ [0, 1).

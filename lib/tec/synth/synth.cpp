@@ -33,6 +33,8 @@ double scale_of(const Options& o) {
     case Shape::box:
     case Shape::step: return std::max(o.size, o.height) / 2;
     case Shape::can: return std::max(o.radius, o.height / 2);
+    case Shape::rounded: return std::max(o.size, o.height) / 2;
+    case Shape::channel: return std::max(o.size, o.height + o.width) / 2;
     case Shape::torus: return 2 * o.tube_radius;
     default: return o.radius;
   }
@@ -44,7 +46,9 @@ double x_extent(const Options& o) {
     case Shape::saddle:
     case Shape::strip:
     case Shape::box:
-    case Shape::step: return o.size / 2;
+    case Shape::step:
+    case Shape::rounded: return o.size / 2;
+    case Shape::channel: return o.width / 2;
     case Shape::corner: return o.size;  // x from 0 to size: the density ramp spans [−size, size]
     case Shape::torus: return o.radius + o.tube_radius;
     default: return o.radius;
@@ -76,9 +80,19 @@ Sample saddle_at(const Options& o, double x, double y) {
   const double R = o.radius;
   return {Eigen::Vector3d(x, y, (x * x - y * y) / (2 * R)), Eigen::Vector3d(-x / R, y / R, 1).normalized()};
 }
-bool solid(Shape s) { return s == Shape::box || s == Shape::step || s == Shape::can; }
-SolidKind solid_kind(Shape s) { return s == Shape::box ? SolidKind::box : s == Shape::step ? SolidKind::step : SolidKind::can; }
-std::vector<Patch> patches_of(const Options& o) { return solid_patches(solid_kind(o.shape), o.size, o.height, o.radius); }
+// The shapes made of patches (solids.hpp); the first three are also meshed.
+bool solid(Shape s) { return s == Shape::box || s == Shape::step || s == Shape::can || s == Shape::rounded || s == Shape::channel; }
+bool meshable(Shape s) { return s == Shape::box || s == Shape::step || s == Shape::can; }
+SolidKind solid_kind(Shape s) {
+  switch (s) {
+    case Shape::box: return SolidKind::box;
+    case Shape::step: return SolidKind::step;
+    case Shape::rounded: return SolidKind::rounded;
+    case Shape::channel: return SolidKind::channel;
+    default: return SolidKind::can;
+  }
+}
+std::vector<Patch> patches_of(const Options& o) { return solid_patches(solid_kind(o.shape), o.size, o.height, o.radius, o.width); }
 
 // The saddle's area element √(1 + |∇z|²), largest at the square's corners.
 double saddle_area_element(const Options& o, double x, double y) { return std::sqrt(1 + (x * x + y * y) / (o.radius * o.radius)); }
@@ -117,7 +131,9 @@ Sample random_sample(const Options& o, Rng& rng) {
       return {Eigen::Vector3d(rng.uniform(-o.size / 2, o.size / 2), rng.uniform(-o.width / 2, o.width / 2), 0), kUp};
     case Shape::box:
     case Shape::step:
-    case Shape::can: {  // a patch in proportion to its area, then uniform on it
+    case Shape::can:
+    case Shape::rounded:
+    case Shape::channel: {  // a patch in proportion to its area, then uniform on it
       const std::vector<Patch> patches = patches_of(o);
       const Patch& f = patches[pick_patch(patches, rng.uniform())];
       const double a = rng.uniform(), b = rng.uniform();
@@ -181,7 +197,9 @@ std::vector<Sample> regular_samples(const Options& o) {
     }
     case Shape::box:
     case Shape::step:
-    case Shape::can: {  // a lattice on each face at one spacing
+    case Shape::can:
+    case Shape::rounded:
+    case Shape::channel: {  // a lattice on each face at one spacing
       std::vector<Eigen::Vector3d> p, nn;
       solid_lattice(patches_of(o), n, p, nn);
       for (std::size_t i = 0; i < p.size(); ++i) out.push_back({p[i], nn[i]});
@@ -256,7 +274,9 @@ Centre centre_of(const Options& o) {
       case Shape::torus: q = Eigen::Vector3d(R + o.tube_radius, 0, 0); break;
       case Shape::corner: q = Eigen::Vector3d(o.size / 2, o.size / 2, 0); break;
       case Shape::box:
+      case Shape::rounded:
       case Shape::can: q = Eigen::Vector3d(0, 0, o.height); break;
+      case Shape::channel: q = Eigen::Vector3d(0, 0, 0); break;
       case Shape::step: q = Eigen::Vector3d(-o.size / 4, 0, o.height); break;
       default: q = Eigen::Vector3d::Zero();
     }
@@ -264,7 +284,9 @@ Centre centre_of(const Options& o) {
   switch (o.shape) {
     case Shape::box:
     case Shape::step:
-    case Shape::can:  // the point itself: the chart is the straight distance from it
+    case Shape::can:
+    case Shape::rounded:
+    case Shape::channel:  // the point itself: the chart is the straight distance from it
       c.dir = q;
       break;
     case Shape::sphere:
@@ -305,7 +327,9 @@ Eigen::Vector2d chart(const Options& o, const Centre& c, const Eigen::Vector3d& 
   switch (o.shape) {
     case Shape::box:
     case Shape::step:
-    case Shape::can: return {(p - c.dir).norm(), 0};  // across an edge: the chord (disks only)
+    case Shape::can:
+    case Shape::rounded:
+    case Shape::channel: return {(p - c.dir).norm(), 0};  // across an edge: the chord (disks only)
     case Shape::sphere:
     case Shape::hemisphere: {
       const Eigen::Vector3d u = p.normalized();
@@ -389,14 +413,16 @@ void check_options(const Options& o) {
   const auto positive = [](double v) { return v > 0 && std::isfinite(v); };
   if (o.n < 1) bad("--points must be at least 1");
   if (o.n > 200000000) bad("--points must be at most 200,000,000 (the Laplacian of 10⁸ points needs more memory than a node has)");
-  const bool block = o.shape == Shape::box || o.shape == Shape::step;
+  const bool block = o.shape == Shape::box || o.shape == Shape::step || o.shape == Shape::rounded || o.shape == Shape::channel;
   if (o.shape != Shape::square && o.shape != Shape::corner && o.shape != Shape::strip && !block && !positive(o.radius))
     bad("--radius must be positive and finite");
   if ((o.shape == Shape::cylinder || solid(o.shape)) && !positive(o.height)) bad("--height must be positive and finite");
   if ((o.shape == Shape::square || o.shape == Shape::corner || o.shape == Shape::saddle || o.shape == Shape::strip || block) &&
       !positive(o.size))
     bad("--size must be positive and finite");
-  if (o.shape == Shape::strip && !positive(o.width)) bad("--width must be positive and finite");
+  if ((o.shape == Shape::strip || o.shape == Shape::channel) && !positive(o.width)) bad("--width must be positive and finite");
+  if (o.shape == Shape::rounded && !(positive(o.radius) && 2 * o.radius < std::min(o.size, o.height)))
+    bad("rounded: --radius (the fillet's) must be positive and less than half of --size and of --height");
   if (o.holes < 0 || o.holes > 1000) bad("--holes must be between 0 and 1000");
   if (o.holes > 0 && !positive(o.hole_radius)) bad("--hole-radius must be positive and finite");
   if (o.shape == Shape::torus && !positive(o.tube_radius)) bad("--tube-radius must be positive and finite");
@@ -411,7 +437,7 @@ void check_options(const Options& o) {
   if (o.occluder && !o.view) bad("--occluder needs --view: its shadow is cast away from the camera");
   if (o.occluder && (!positive((*o.occluder)[3]) || !o.occluder->allFinite())) bad("--occluder X,Y,Z,R: R must be positive and all finite");
   if (!(o.target_size >= 0 && std::isfinite(o.target_size))) bad("--target-size must be non-negative");
-  if (o.mesh && !solid(o.shape)) bad("--mesh: only the solids (box, step, can) are meshed");
+  if (o.mesh && !meshable(o.shape)) bad("--mesh: only the solids box, step and can are meshed");
   if (o.mesh && (o.view || o.holes > 0 || o.cut > 0 || o.dropouts > 0 || o.outliers > 0 || o.noise > 0))
     bad("--mesh: a mesh is the clean solid (no --view, --holes, --cut, --dropouts, --outliers or --noise)");
 }
@@ -439,6 +465,8 @@ std::optional<Shape> parse_shape(const std::string& s) {
   if (s == "box" || s == "block") return Shape::box;
   if (s == "step" || s == "stepped-block") return Shape::step;
   if (s == "can" || s == "capped-cylinder") return Shape::can;
+  if (s == "rounded" || s == "rounded-box") return Shape::rounded;
+  if (s == "channel" || s == "u-channel") return Shape::channel;
   return std::nullopt;
 }
 std::optional<Sampling> parse_sampling(const std::string& s) {
@@ -468,6 +496,8 @@ const char* shape_name(Shape s) {
     case Shape::box: return "box";
     case Shape::step: return "step";
     case Shape::can: return "can";
+    case Shape::rounded: return "rounded";
+    case Shape::channel: return "channel";
   }
   return "?";
 }
@@ -563,7 +593,9 @@ double area(const Options& o) {
     case Shape::strip: return o.size * o.width;
     case Shape::box:
     case Shape::step:
-    case Shape::can: return solid_area(patches_of(o));
+    case Shape::can:
+    case Shape::rounded:
+    case Shape::channel: return solid_area(patches_of(o));
     case Shape::saddle: {  // ∫∫ √(1 + (x² + y²)/R²) over the square: midpoint rule, 400² cells
       const int m = 400;
       double sum = 0;
@@ -641,7 +673,9 @@ std::vector<double> analytic_eigenvalues(const Options& o, int k) {
     case Shape::saddle:
     case Shape::box:
     case Shape::step:
-    case Shape::can: break;
+    case Shape::can:
+    case Shape::rounded:
+    case Shape::channel: break;
   }
   std::sort(ev.begin(), ev.end());
   ev.resize(std::min<std::size_t>(ev.size(), std::size_t(k)));

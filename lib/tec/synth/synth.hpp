@@ -20,8 +20,10 @@ namespace tec::synth {
 // origin); saddle: z = (x² − y²) / (2 radius) over a square of side `size`; strip: a `size` ×
 // `width` rectangle; box: a closed block `size` × `size` × `height` (z from 0), its twelve edges
 // 90° convex creases (a machined part); step: the box with its half x > 0 lowered to height / 2
-// (convex creases and a concave one); can: a cylinder with its two caps (solids.hpp).
-enum class Shape { sphere, hemisphere, cylinder, square, disk, torus, corner, saddle, strip, box, step, can };
+// (convex creases and a concave one); can: a cylinder with its two caps; rounded: the box with
+// every edge a fillet of `radius`; channel: an open U profile, a floor `width` wide between two
+// walls `height` high, `size` long (solids.hpp).
+enum class Shape { sphere, hemisphere, cylinder, square, disk, torus, corner, saddle, strip, box, step, can, rounded, channel };
 enum class Sampling { uniform, uneven, regular };
 enum class Target { none, x, disk, stripes };
 

@@ -29,11 +29,11 @@ struct BuildOptions {
   std::optional<Pinhole> pinhole;
   double radius = 0;  // closed loop: 0 means 2h
   double measured_voxel = 0;  // closed loop: voxel-average the capture first (as the reference was), 0: no
-  // --disk and --gaussian measure distance along the surface by: graph — shortest paths on the
-  // 16-nearest-neighbour graph (a distance from above: paths zig-zag); heat — the heat method
-  // on the robust Laplacian's intrinsic triangulation (tec-geodesic's; the Laplacian is built
-  // again, with its faces).
-  std::string distance = "graph";
+  // --disk and --gaussian measure distance along the surface by: heat — the heat method on the
+  // robust Laplacian's intrinsic triangulation (tec-geodesic's; the Laplacian is built again,
+  // with its faces: ≤ 1 % mean error at 10k points); graph — shortest paths on the
+  // 16-nearest-neighbour graph (quicker, but from above: paths zig-zag, a disk 5–15 % small).
+  std::string distance = "heat";
 };
 
 struct Built {

@@ -97,7 +97,7 @@ if [ -n "$COMPARE_STARTS" ]; then
   for o in caps stripes; do
     emit prep 1 "$P/$o.h5" "$P/$o.ply" "${BIN}tec-laplace $P/$o.ply --eigs 200 $T -o $P/$o.h5 --summary $P/$o.json -q"
   done
-  emit prep 2 "$P/caps.target.h5" "$P/caps.h5" "${BIN}tec-target $P/caps.h5 --disk 0.05,0,0,0.02 --disk -0.05,0,0,0.02 -o $P/caps.target.h5 --summary $P/caps.target.json -q"
+  emit prep 2 "$P/caps.target.h5" "$P/caps.h5" "${BIN}tec-target $P/caps.h5 --disk 0.05,0,0,0.02 --disk -0.05,0,0,0.02 --distance graph -o $P/caps.target.h5 --summary $P/caps.target.json -q"
   emit prep 2 "$P/stripes.target.h5" "$P/stripes.h5" "${BIN}tec-target $P/stripes.h5 --red-full -o $P/stripes.target.h5 --summary $P/stripes.target.json -q"
 fi
 
@@ -236,7 +236,9 @@ if [ -n "$ROBUST_STARTS" ]; then
     starts_shape=$(echo "$shape" | sed -e 's/--noise [^ ]*//' -e 's/--outliers [^ ]*//' -e 's/--holes [^ ]*//' -e 's/--hole-radius [^ ]*//' -e 's/--sampling [^ ]*//' -e 's/--uneven-ratio [^ ]*//' -e 's/--target [^ ]*//' -e 's/--target-size [^ ]*//' -e 's/-n [0-9]*//')
     emit prep 0 "$q.starts.csv" "" "${BIN}tec-synth $starts_shape -n 10 --seed $((140 + k)) -o $q.starts.csv --summary $q.starts.json -q"
     emit prep 1 "$q.h5" "$q.ply" "${BIN}tec-laplace $q.ply --eigs 200 $T -o $q.h5 --summary $q.json -q"
-    emit prep 2 "$q.target.h5" "$q.h5" "${BIN}tec-target $q.h5 $tgt -o $q.target.h5 --summary $q.target.json -q"
+    # The corpus's targets as they were fixed: disks by graph distance (tec-target's default until
+    # the heat method became it), so its results stay comparable run to run.
+    emit prep 2 "$q.target.h5" "$q.h5" "${BIN}tec-target $q.h5 $tgt --distance graph -o $q.target.h5 --summary $q.target.json -q"
     for v in $ROBUST_VARIANTS; do for s in $ROBUST_STARTS; do
       r="$OUT/robust/$half/$o/$v-s$s"
       emit robust 3 "$r.h5" "$q.target.h5 $q.starts.csv" "${BIN}tec-cover $q.target.h5 $(robust_options $v) --tag $v --modes 200 --starts $q.starts.csv --start-index $s --radius $rad --v-max 0.4r --a-max 0.4r --steps 1000 --seed $((s + 1)) --lean $T -o $r.h5 --summary $r.json -q"
