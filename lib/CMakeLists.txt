@@ -92,7 +92,7 @@ tec_floor(coverage SOURCES tec/coverage/tangent_sphere.cpp tec/coverage/poly.cpp
           tec/coverage/smc.cpp tec/coverage/cover.cpp tec/coverage/cover_h5.cpp tec/coverage/steer.cpp tec/coverage/transit.cpp
           FLOORS target spectral laplace geometry io)
 # robot: URDF arms, the CGA contact controller, replay and simulation.
-tec_floor(robot SOURCES tec/robot/robot.cpp tec/robot/controller.cpp tec/robot/replay.cpp tec/robot/simulate.cpp
+tec_floor(robot SOURCES tec/robot/robot.cpp tec/robot/controller.cpp tec/robot/replay.cpp tec/robot/simulate.cpp tec/robot/reach.cpp
           FLOORS cga coverage target geometry io PRIVATE tec_urdfdom tec_kdl)
 # eval: metrics of runs recomputed from their trajectories (and of what an arm's log achieved),
 # statistics, tables, summaries.

@@ -28,6 +28,7 @@ add_executable(tec_unit_tests
   unit/test_view.cpp
   unit/test_cga.cpp
   unit/test_robot.cpp
+  unit/test_reach.cpp
   unit/test_controller.cpp
   unit/test_commands.cpp
 )

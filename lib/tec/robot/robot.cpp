@@ -35,6 +35,38 @@ Eigen::Isometry3d pose_of(const urdf::Pose& p) {
   return rpy_pose(p.position.x, p.position.y, p.position.z, r, pi, y);
 }
 
+// Link l's collision geometry placed at `at` in the body's frame; a mesh is skipped with a note
+// (its file is not read: a box, cylinder or sphere says what a check needs).
+void add_collision(const urdf::LinkConstSharedPtr& l, const Eigen::Isometry3d& at, std::vector<CollisionShape>& out,
+                   std::vector<std::string>& notes, const std::string& name) {
+  for (const urdf::CollisionSharedPtr& c : l->collision_array) {
+    if (!c || !c->geometry) continue;
+    CollisionShape s;
+    s.link = l->name;
+    s.pose = at * pose_of(c->origin);
+    switch (c->geometry->type) {
+      case urdf::Geometry::SPHERE: s.kind = CollisionShape::sphere, s.half.x() = static_cast<const urdf::Sphere&>(*c->geometry).radius; break;
+      case urdf::Geometry::BOX: {
+        const urdf::Vector3& d = static_cast<const urdf::Box&>(*c->geometry).dim;
+        s.kind = CollisionShape::box, s.half = Eigen::Vector3d(d.x, d.y, d.z) / 2;
+        break;
+      }
+      case urdf::Geometry::CYLINDER: {
+        const auto& y = static_cast<const urdf::Cylinder&>(*c->geometry);
+        s.kind = CollisionShape::cylinder, s.half = Eigen::Vector3d(y.radius, y.radius, y.length / 2);
+        break;
+      }
+      default:
+        notes.push_back(name + ": link '" + l->name + "': a mesh's collision geometry is not read (give boxes, cylinders or spheres): "
+                        "that part of the link is not checked");
+        continue;
+    }
+    if (!(s.half.array() >= 0).all() || !s.half.allFinite() || !s.pose.matrix().allFinite())
+      fail(Exit::data, name, "link '" + l->name + "': collision geometry with a negative or non-finite size");
+    out.push_back(s);
+  }
+}
+
 // The motor of joint j at q: a rotor about (or translator along) its axis.
 Eigen::Isometry3d joint_motion(const Joint& j, double q) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
@@ -99,6 +131,28 @@ void check_tree(const urdf::ModelInterface& model, const std::string& name) {
 
 }  // namespace
 
+double CollisionShape::bound() const {
+  switch (kind) {
+    case sphere: return half.x();
+    case box: return half.norm();
+    case cylinder: return std::hypot(half.x(), half.z());
+  }
+  return 0;
+}
+
+bool CollisionShape::contains(const Eigen::Vector3d& x, double inflate) const {
+  const Eigen::Vector3d y = pose.inverse() * x;
+  switch (kind) {
+    case sphere: return y.norm() <= half.x() + inflate;
+    case box: return (y.cwiseAbs() - half).cwiseMax(0.0).norm() <= inflate;
+    case cylinder: {
+      const double radial = std::max(0.0, y.head<2>().norm() - half.x()), along = std::max(0.0, std::abs(y.z()) - half.z());
+      return std::hypot(radial, along) <= inflate;
+    }
+  }
+  return false;
+}
+
 Eigen::VectorXd Chain::effort_limits() const {
   Eigen::VectorXd e(dof());
   for (int i = 0; i < dof(); ++i) e[i] = joints[std::size_t(i)].effort;
@@ -141,6 +195,7 @@ Chain parse_urdf(const std::string& xml, const std::string& name, const std::str
   Chain c;
   c.base = base;
   c.tip = tip;
+  add_collision(model->getLink(base), Eigen::Isometry3d::Identity(), c.base_collision, c.notes, name);
   Eigen::Isometry3d pending = Eigen::Isometry3d::Identity();
   // Adds link l's inertial, placed at `at` in the current joint's frame, to that joint's body.
   const auto add_body = [&](const urdf::LinkConstSharedPtr& l, const Eigen::Isometry3d& at) {
@@ -167,6 +222,7 @@ Chain parse_urdf(const std::string& xml, const std::string& name, const std::str
     pending = pending * pose_of(j.parent_to_joint_origin_transform);
     if (j.type == urdf::Joint::FIXED) {
       add_body(model->getLink(j.child_link_name), pending);  // rigidly on the last movable joint's body
+      add_collision(model->getLink(j.child_link_name), pending, c.joints.empty() ? c.base_collision : c.joints.back().collision, c.notes, name);
       continue;
     }
     if (j.type != urdf::Joint::REVOLUTE && j.type != urdf::Joint::CONTINUOUS && j.type != urdf::Joint::PRISMATIC)
@@ -188,9 +244,16 @@ Chain parse_urdf(const std::string& xml, const std::string& name, const std::str
     }
     c.joints.push_back(out);
     add_body(model->getLink(j.child_link_name), Eigen::Isometry3d::Identity());
+    add_collision(model->getLink(j.child_link_name), Eigen::Isometry3d::Identity(), c.joints.back().collision, c.notes, name);
+    if (!j.limits || j.type == urdf::Joint::CONTINUOUS || !(out.velocity > 0))
+      c.notes.push_back(name + ": joint '" + j.name + "' has " +
+                        (j.limits && j.type != urdf::Joint::CONTINUOUS ? "no velocity limit" : "no position limits"));
   }
   c.tip_offset = pending;
   if (c.joints.empty()) fail(Exit::data, name, "no movable joint between '" + base + "' and '" + tip + "'");
+  bool any = !c.base_collision.empty();
+  for (const Joint& jt : c.joints) any = any || !jt.collision.empty();
+  if (!any) c.notes.push_back(name + ": no collision geometry: the arm's links are not checked against the cloud or the table");
   return c;
 }
 

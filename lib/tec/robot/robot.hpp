@@ -13,6 +13,20 @@ namespace tec::robot {
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 using Jacobian = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 
+// One piece of a link's collision geometry, in the frame of the body it moves with (the joint's
+// frame; the base's for the base link): a sphere, a box, or a cylinder along the z of `pose`
+// (URDF has no capsule: a capsule is a cylinder and two spheres).
+struct CollisionShape {
+  enum Kind { sphere, box, cylinder } kind = sphere;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d half = Eigen::Vector3d::Zero();  // box: half sizes; cylinder: (radius, radius, half length); sphere: radius in x
+  std::string link;
+  // The radius of a sphere about the pose's origin that holds the shape.
+  double bound() const;
+  // Whether point x (in the body's frame) lies within `inflate` of the shape.
+  bool contains(const Eigen::Vector3d& x, double inflate) const;
+};
+
 struct Joint {
   std::string name;
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // from the previous joint's frame (fixed joints folded in)
@@ -24,6 +38,7 @@ struct Joint {
   double mass = 0;
   Eigen::Vector3d com = Eigen::Vector3d::Zero();
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+  std::vector<CollisionShape> collision;  // of that body, in the joint's frame
 };
 
 struct Chain {
@@ -32,6 +47,10 @@ struct Chain {
   Eigen::Isometry3d tip_offset = Eigen::Isometry3d::Identity();  // last joint to the tip link (fixed joints)
   Eigen::Isometry3d tool = Eigen::Isometry3d::Identity();       // tip link to the tool point (sensor + tool)
   double torque_rate_limit = 0;                            // N·m/s (0: none)
+  std::vector<CollisionShape> base_collision;              // the base link's (and fixed links before the first joint)
+  // What the description lacks that a command falls back on (limits, collision geometry, a
+  // mesh that was skipped): one line each, for the commands to warn.
+  std::vector<std::string> notes;
   int dof() const { return int(joints.size()); }
   Eigen::VectorXd effort_limits() const;
 };

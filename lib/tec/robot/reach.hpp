@@ -1,0 +1,110 @@
+#pragma once
+// What an arm can reach on a surface: for each point, a joint configuration that puts the tool
+// point on it with the tool axis along the inward normal (tilted by at most a tolerance,
+// rotation about the axis free), inside the joint limits with a margin, away from
+// singularities, and with no link in the cloud or below the table. IK by damped least squares
+// on the five constrained directions, the redundancy spent on joint margin; seeded from a
+// neighbouring point's solution, so a cloud is swept as a path is.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "tec/io/cloud.hpp"
+#include "tec/robot/robot.hpp"
+
+namespace tec {
+class KdTree;
+}
+
+namespace tec::robot {
+
+struct ReachOptions {
+  double tilt = 0.5235987755982988;  // rad: the tool axis may lean this far from the normal (30°)
+  double margin = 0.05;              // rad (m for a prismatic joint) kept from every joint limit
+  // Least manipulability sqrt(det(J Jᵀ)) (Yoshikawa's; J the 6 × n Jacobian), as a share of the
+  // best the arm reaches (`best_manipulability`: its units mix metres and radians, so an
+  // absolute threshold would mean something else on every arm).
+  double manipulability = 0.02;
+  double best = 0;  // the arm's best manipulability; 0: reach_cloud measures it
+  double clearance = 0.005;          // m: a link nearer a cloud point than this collides
+  double contact_zone = 0.02;        // m: points this close to the tool point are the contact, not a collision
+  double table_z = 0;                // the table's height in the base frame; links below it collide
+  bool table = true;
+  bool cloud = true;                 // links are checked against the cloud's points
+  int restarts = 8;                  // seeds tried where a neighbour's solution does not carry over
+  std::uint64_t seed = 1;
+  int threads = 1;
+};
+
+// One pose of the tool: its point on the surface and its axis pointing into it.
+struct ToolTarget {
+  Eigen::Vector3d point, axis;
+};
+
+// The kinematic pieces the sweep needs, from one pass along the chain: every body's frame (the
+// joint frames after their motion), the tool pose and the base-frame Jacobian (ω; v).
+struct Frames {
+  std::vector<Eigen::Isometry3d> body;  // body[i]: joint i's frame after its motion
+  Eigen::Isometry3d tool;
+  Jacobian J;
+};
+void forward(const Chain& c, const Eigen::VectorXd& q, Frames& f);
+
+// Damped least squares to the target from q (updated); true when the tool point is within
+// 0.1 mm and the axis within 0.2° of it. Joints stay within their limits less `margin`.
+bool solve_ik(const Chain& c, const ToolTarget& t, Eigen::VectorXd& q, Frames& f, double margin = 0);
+
+// The world the arm moves in: the cloud (in the base frame) and the table.
+class Obstacles {
+ public:
+  Obstacles(const Points& base_frame_points, const ReachOptions& o);
+  ~Obstacles();
+  // Whether any link's collision shape (at the frames of f) holds a cloud point farther than
+  // contact_zone from `contact`, or reaches below the table (the base and the first body,
+  // which stand on it, excepted).
+  bool hit(const Chain& c, const Frames& f, const Eigen::Vector3d& contact) const;
+
+ private:
+  const Points& P_;
+  const ReachOptions& o_;
+  std::unique_ptr<KdTree> tree_;
+};
+
+struct PointReach {
+  bool reachable = false;
+  double tilt = 0, manipulability = 0, margin = 0;  // of the configuration found (NaN when none)
+  Eigen::VectorXd q;
+  int failed_on = 0;  // when unreachable, what the best attempt failed on (Reason)
+  int seed = -1;      // which seed the configuration came from
+};
+enum Reason : int { none = 0, no_ik = 1, limits = 2, singular = 3, collision = 4 };
+const char* reason_name(int r);
+
+// Tries the normal, then tilts up to o.tilt (three rings of eight azimuths), from each seed.
+PointReach reach_point(const Chain& c, const Obstacles& obs, const ToolTarget& t, const std::vector<Eigen::VectorXd>& seeds,
+                       const ReachOptions& o);
+
+struct ReachResult {
+  std::vector<PointReach> points;
+  long from_neighbour = 0;  // reachable points solved from a neighbour's configuration
+};
+// Every point of the cloud (in the base frame; normals pointing out of the surface, toward
+// the tool), in a breadth-first order over the 8-nearest-neighbour graph from the point
+// nearest the arm's base, each seeded from the solution of the point it was reached from.
+ReachResult reach_cloud(const Chain& c, const Points& P, const Points& N, const ReachOptions& o,
+                        const std::function<void(double)>& progress = {});
+
+// Yoshikawa's manipulability sqrt(det(J Jᵀ)), and the least distance of q to a limit.
+double manipulability(const Jacobian& J);
+// The largest manipulability of 4,096 seeded random configurations within the limits.
+double best_manipulability(const Chain& c, std::uint64_t seed = 1);
+double limit_margin(const Chain& c, const Eigen::VectorXd& q);
+// Joint limits as the sweep uses them: the URDF's, or ±π where it gives none.
+double lower_limit(const Joint& j);
+double upper_limit(const Joint& j);
+
+}  // namespace tec::robot
