@@ -69,7 +69,7 @@ endif()
 
 # geometry: k-d trees (nanoflann), point orders, cloud filters.
 tec_floor(geometry SOURCES tec/geometry/kdtree.cpp tec/geometry/order.cpp tec/geometry/filters.cpp tec/geometry/pieces.cpp
-          tec/geometry/sample_faces.cpp
+          tec/geometry/sample_faces.cpp tec/geometry/normals.cpp
           FLOORS io PUBLIC nanoflann::nanoflann OpenMP::OpenMP_CXX)
 # cga: conformal geometric algebra (motors, lines, spheres) for the contact controller.
 tec_floor(cga SOURCES tec/cga/cga.cpp FLOORS core)
@@ -113,7 +113,7 @@ tec_floor(diff SOURCES tec/diff/diff.cpp FLOORS io)
 tec_floor(commands SOURCES tec/commands/context.cpp tec/commands/progress.cpp tec/commands/units.cpp
           tec/commands/synth.cpp tec/commands/info.cpp tec/commands/diff.cpp tec/commands/convert.cpp tec/commands/geodesic.cpp
           tec/commands/laplace.cpp tec/commands/eigs.cpp tec/commands/target.cpp tec/commands/cover.cpp
-          tec/commands/eval.cpp tec/commands/collect.cpp tec/commands/track.cpp tec/commands/view.cpp
+          tec/commands/eval.cpp tec/commands/collect.cpp tec/commands/track.cpp tec/commands/reach.cpp tec/commands/view.cpp
           FLOORS plot view robot eval coverage target synth geodesic spectral laplace info diff geometry io)
 # Each command file brings its floor's names in (using namespace coverage; …): in a unity build
 # (the sanitizer build's) they would meet in one translation unit, so the commands compile file by file.

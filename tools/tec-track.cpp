@@ -94,8 +94,37 @@ int main(int argc, char** argv) {
   sim->add_option("--line-normals", sc.line_normals, "Target line direction: the surface fit at the agent, or the run's recorded normals")
       ->check(CLI::IsMember({"surface", "cover"}))->capture_default_str();
   tool.watch_output(sc.output);
+  // reach: which points the arm can put its tool on.
+  tec::commands::ReachCommand ac;
+  CLI::App* rch = app.add_subcommand("reach", "Which points of a cloud the arm can reach with its tool along the inward normal");
+  rch->add_option("input", ac.input, "Cloud with normals (PLY, HDF5 — a tec-target file's /target/p gives the mass in reach —, PCD, "
+                                     "XYZ, CSV; '-' = stdin)")->required()->type_name("FILE");
+  rch->add_option("-o,--output", ac.output, "The cloud with fields reachable, reach_tilt, reach_manipulability, reach_margin, "
+                                            "reach_reason ('-' = PLY on stdout)")->required()->type_name("FILE");
+  rch->add_option("--arm", ac.arm, "A shipped arm: panda | ur5e (sets --robot, --base and --tip)");
+  rch->add_option("--robot", ac.robot, "URDF of the arm (limits and collision geometry are used)")->capture_default_str()->type_name("FILE");
+  rch->add_option("--base", ac.base, "Base link")->capture_default_str();
+  rch->add_option("--tip", ac.tip, "Tip link (the flange)")->capture_default_str();
+  rch->add_option("--tool", ac.tool, "Flange-to-tool-point offset X,Y,Z[,R,P,Y] or JSON (default 0,0,0.1)")->type_name("SPEC");
+  rch->add_option("--object-pose", ac.object_pose, "The cloud's pose in the robot base frame X,Y,Z[,R,P,Y] (default: its mean "
+                                                   "normal turned up, its centre at 0.5,0,0.2, as simulate)")->type_name("SPEC");
+  rch->add_option("--tilt", ac.tilt_deg, "How far the tool axis may lean from the normal (degrees)")->capture_default_str();
+  rch->add_option("--margin", ac.o.margin, "Kept from every joint limit (rad)")->capture_default_str();
+  rch->add_option("--manipulability", ac.o.manipulability, "Least manipulability, as a share of the arm's best")->capture_default_str();
+  rch->add_option("--clearance", ac.o.clearance, "A link nearer a cloud point than this collides (m)")->capture_default_str();
+  rch->add_option("--contact-zone", ac.o.contact_zone, "Points this near the tool point are the contact, not an obstacle (m)")
+      ->capture_default_str();
+  rch->add_option("--table-height", ac.o.table_z, "The table's height in the base frame (m); links below it collide")->capture_default_str();
+  rch->add_flag("--no-table", ac.no_table, "No table");
+  rch->add_flag("--no-cloud-collision", ac.no_cloud, "Do not check the links against the cloud");
+  rch->add_option("--restarts", ac.o.restarts, "IK seeds tried where a neighbour's solution does not carry over")->capture_default_str();
+  rch->add_option("--brute-force", ac.o.brute_force, "An independent check: every point from N other random seeds, no neighbour's "
+                                                       "solution (slow)")->capture_default_str();
+  rch->add_flag("--ascii", ac.ascii, "Text PLY output");
+  tool.watch_output(ac.output);
   return tool.run(argc, argv, [&] {
     if (sim->parsed()) tec::commands::run_simulate_command(sc, tool);
+    else if (rch->parsed()) tec::commands::run_reach_command(ac, tool);
     else tec::commands::run_replay_command(rc, tool);
   });
 }

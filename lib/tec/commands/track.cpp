@@ -15,6 +15,14 @@
 namespace tec::commands {
 using namespace robot;
 
+std::string pose_text(const Eigen::Isometry3d& P) {
+  const Eigen::Vector3d t = P.translation();
+  const Eigen::Vector3d rpy = P.linear().eulerAngles(2, 1, 0).reverse();
+  std::string s;
+  for (double v : {t.x(), t.y(), t.z(), rpy.x(), rpy.y(), rpy.z()}) s += (s.empty() ? "" : ",") + format_double(v);
+  return s;
+}
+
 namespace {
 
 Vector6 six(const std::string& spec, const char* option) {
@@ -25,14 +33,6 @@ Vector6 six(const std::string& spec, const char* option) {
 void apply_gains(Gains& g, const std::string& K, const std::string& D) {
   if (!K.empty()) g.K = six(K, "--stiffness");
   if (!D.empty()) g.D = six(D, "--damping");
-}
-
-std::string pose_text(const Eigen::Isometry3d& P) {
-  const Eigen::Vector3d t = P.translation();
-  const Eigen::Vector3d rpy = P.linear().eulerAngles(2, 1, 0).reverse();
-  std::string s;
-  for (double v : {t.x(), t.y(), t.z(), rpy.x(), rpy.y(), rpy.z()}) s += (s.empty() ? "" : ",") + format_double(v);
-  return s;
 }
 
 // Seconds per unit of a log's time column ("s", "ms", "us", "ns"); fails with usage otherwise.
@@ -187,10 +187,7 @@ void run_simulate_command(SimulateCommand& c, RunContext& ctx) {
   if (!c.object_pose.empty()) {
     P = parse_offset(c.object_pose);
   } else {
-    const Eigen::Vector3d up = lines.normal.colwise().mean().normalized().transpose();
-    P.linear() = Eigen::Quaterniond::FromTwoVectors(up, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    const Eigen::Vector3d centre = cloud.colwise().mean().transpose();
-    P.translation() = Eigen::Vector3d(0.5, 0, 0.2) - P.linear() * centre;
+    P = object_in_front(cloud, lines.normal.colwise().mean().transpose());
   }
   for (Eigen::Index i = 0; i < cloud.rows(); ++i) cloud.row(i) = (P * Eigen::Vector3d(cloud.row(i).transpose())).transpose();
   place_lines(lines, P);

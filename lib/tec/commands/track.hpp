@@ -6,6 +6,7 @@
 #include <string>
 
 #include "tec/robot/controller.hpp"
+#include "tec/robot/reach.hpp"
 #include "tec/robot/replay.hpp"
 #include "tec/robot/robot.hpp"
 #include "tec/robot/simulate.hpp"
@@ -43,7 +44,23 @@ struct SimulateCommand {
   robot::SimOptions sim;
 };
 
+// reach: which points of a cloud the arm can put its tool on (robot/reach.hpp).
+struct ReachCommand {
+  std::string input, output;
+  std::string arm;  // panda | ur5e: the shipped model, its base and tip (over robot, base, tip)
+  std::string robot = robot::default_robot(), base = "panda_link0", tip = "panda_link8";
+  std::string tool;         // flange-to-tool offset; empty: robot::kDefaultToolOffset
+  std::string object_pose;  // the cloud's pose in the base frame; empty: robot::object_in_front
+  double tilt_deg = 30;
+  bool no_table = false, no_cloud = false, ascii = false;
+  robot::ReachOptions o;
+};
+
+// "X,Y,Z,ROLL,PITCH,YAW" of a pose, as --object-pose and --tool read it.
+std::string pose_text(const Eigen::Isometry3d& P);
+
 void run_replay_command(ReplayCommand& c, RunContext& ctx);
+void run_reach_command(ReachCommand& c, RunContext& ctx);
 void run_simulate_command(SimulateCommand& c, RunContext& ctx);
 
 }  // namespace tec::commands

@@ -7,6 +7,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "tec/core/paths.hpp"
 #include "tec/core/random.hpp"
 #include "tec/geometry/kdtree.hpp"
 
@@ -19,6 +20,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kLever = 0.1;
 constexpr double kPositionTolerance = 1e-4;            // m
 const double kAxisTolerance = std::cos(0.2 * M_PI / 180);  // 0.2°
+constexpr double kAxisSlack = 0.2 * M_PI / 180;
 constexpr int kIterations = 80;
 
 Eigen::Isometry3d motion(const Joint& j, double q) {
@@ -91,6 +93,21 @@ double manipulability(const Jacobian& J) {
   return std::sqrt(std::max(0.0, JJ.determinant()));
 }
 
+Eigen::Isometry3d object_in_front(const Points& cloud, const Eigen::Vector3d& up) {
+  Eigen::Isometry3d P = Eigen::Isometry3d::Identity();
+  if (up.norm() > 0) P.linear() = Eigen::Quaterniond::FromTwoVectors(up.normalized(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d centre = cloud.rows() ? Eigen::Vector3d(cloud.colwise().mean().transpose()) : Eigen::Vector3d::Zero();
+  P.translation() = Eigen::Vector3d(0.5, 0, 0.2) - P.linear() * centre;
+  return P;
+}
+
+bool shipped_arm(const std::string& name, std::string& urdf, std::string& base, std::string& tip) {
+  if (name == "panda") urdf = data_file("robots/panda.urdf"), base = "panda_link0", tip = "panda_link8";
+  else if (name == "ur5e") urdf = data_file("robots/ur5e.urdf"), base = "base_link", tip = "tool0";
+  else return false;
+  return true;
+}
+
 double best_manipulability(const Chain& c, std::uint64_t seed) {
   Rng rng(seed);
   Frames f;
@@ -118,7 +135,7 @@ double limit_margin(const Chain& c, const Eigen::VectorXd& q) {
 // directions across the axis); the damping shrinks with the error, so the last steps are
 // Gauss–Newton's. The redundancy pulls toward the middle of each joint's range, projected
 // into the null space of the five rows. Each step is clamped into the limits less `margin`.
-bool solve_ik(const Chain& c, const ToolTarget& t, Eigen::VectorXd& q, Frames& f, double margin) {
+bool solve_ik(const Chain& c, const ToolTarget& t, Eigen::VectorXd& q, Frames& f, double margin, double* miss, double cone) {
   const int n = c.dof();
   Eigen::VectorXd lo(n), hi(n), mid(n), span(n);
   for (int i = 0; i < n; ++i) {
@@ -131,17 +148,26 @@ bool solve_ik(const Chain& c, const ToolTarget& t, Eigen::VectorXd& q, Frames& f
   const Eigen::Vector3d u = perpendicular(t.axis), v = t.axis.cross(u);
   Eigen::Matrix<double, 5, Eigen::Dynamic> A(5, n);
   Eigen::Matrix<double, 5, 1> e;
+  double best = std::numeric_limits<double>::infinity();
+  int best_at = 0;
   for (int it = 0; it < kIterations; ++it) {
     forward(c, q, f);
     const Eigen::Vector3d ep = t.point - f.tool.translation(), z = f.tool.linear().col(2);
     const double cosine = z.dot(t.axis);
-    if (ep.norm() < kPositionTolerance && cosine > kAxisTolerance) return true;
-    // The rotation taking z onto the axis, as an angle times its unit axis (antiparallel: any
-    // perpendicular).
     Eigen::Vector3d w = z.cross(t.axis);
-    const double s = w.norm();
-    if (s > 1e-12) w *= std::atan2(s, cosine) / s;
-    else if (cosine < 0) w = M_PI * u;
+    const double s = w.norm(), angle = std::atan2(s, cosine);
+    // Within a cone: only the part of the angle beyond it is an error.
+    const double off = cone > 0 ? std::max(0.0, angle - cone) : angle;
+    if (miss) *miss = ep.norm();
+    if (ep.norm() < kPositionTolerance && (cone > 0 ? angle <= cone + kAxisSlack : cosine > kAxisTolerance)) return true;
+    // Stuck (a joint limit, a target out of reach): no tenth better in 15 steps.
+    const double err = ep.norm() + kLever * (cone > 0 ? std::max(0.0, angle - cone) : angle);
+    if (err < 0.9 * best) best = err, best_at = it;
+    else if (it - best_at > 15) return false;
+    // The rotation taking z toward the axis by `off`, as an angle times its unit axis
+    // (antiparallel: any perpendicular).
+    if (s > 1e-12) w *= off / s;
+    else w = cosine < 0 ? Eigen::Vector3d(M_PI * u) : Eigen::Vector3d::Zero();
     A.row(0) = kLever * u.transpose() * f.J.topRows<3>();
     A.row(1) = kLever * v.transpose() * f.J.topRows<3>();
     A.bottomRows<3>() = f.J.bottomRows<3>();
@@ -157,7 +183,10 @@ bool solve_ik(const Chain& c, const ToolTarget& t, Eigen::VectorXd& q, Frames& f
     q = (q + dq).cwiseMax(lo).cwiseMin(hi);
   }
   forward(c, q, f);
-  return (t.point - f.tool.translation()).norm() < kPositionTolerance && f.tool.linear().col(2).dot(t.axis) > kAxisTolerance;
+  if (miss) *miss = (t.point - f.tool.translation()).norm();
+  const double cosine = f.tool.linear().col(2).dot(t.axis);
+  return (t.point - f.tool.translation()).norm() < kPositionTolerance &&
+         (cone > 0 ? std::acos(std::clamp(cosine, -1.0, 1.0)) <= cone + kAxisSlack : cosine > kAxisTolerance);
 }
 
 Obstacles::Obstacles(const Points& P, const ReachOptions& o) : P_(P), o_(o), tree_(std::make_unique<KdTree>(P)) {}
@@ -188,50 +217,82 @@ bool Obstacles::hit(const Chain& c, const Frames& f, const Eigen::Vector3d& cont
   return false;
 }
 
+double arm_reach(const Chain& c) {
+  double r = c.tip_offset.translation().norm() + c.tool.translation().norm();
+  for (std::size_t i = 1; i < c.joints.size(); ++i) r += c.joints[i].origin.translation().norm();
+  return r;
+}
+
 PointReach reach_point(const Chain& c, const Obstacles& obs, const ToolTarget& t, const std::vector<Eigen::VectorXd>& seeds,
                        const ReachOptions& o) {
   PointReach out;
   out.tilt = out.manipulability = out.margin = kNaN;
   out.failed_on = no_ik;
+  // Farther from the first joint than the links and the tool are long: out of reach, no IK.
+  if ((t.point - c.joints.front().origin.translation()).norm() > arm_reach(c) * (1 + 1e-9)) return out;
   Frames f;
-  // The normal first, then rings of tilt up to the tolerance: the first valid is the least tilt.
-  std::vector<std::pair<double, Eigen::Vector3d>> axes{{0.0, t.axis}};
-  if (o.tilt > 0) {
-    const Eigen::Vector3d u = perpendicular(t.axis), v = t.axis.cross(u);
-    for (int ring = 1; ring <= 3; ++ring) {
-      const double th = o.tilt * ring / 3;
-      for (int k = 0; k < 8; ++k) {
-        const double phi = 2 * M_PI * k / 8;
-        axes.emplace_back(th, std::cos(th) * t.axis + std::sin(th) * (std::cos(phi) * u + std::sin(phi) * v));
-      }
+  // Along the normal from every seed; then, if none gave a valid configuration, within the
+  // cone of the tilt tolerance (the IK leaning no more than it must).
+  Eigen::VectorXd q;
+  double closest = std::numeric_limits<double>::infinity();
+  // A tilt moves the flange by at most the tool's length times its sine: where every attempt
+  // along the normal stopped farther than that (and a centimetre) from the point, no tilt helps.
+  const double tilt_reach = c.tool.translation().norm() * std::sin(o.tilt) + 0.01;
+  // Whether the configuration at q (its frames in f) is one the arm may take; notes why not.
+  const auto valid = [&](double& w) {
+    w = manipulability(f.J);
+    if (w < o.manipulability * o.best) {
+      out.failed_on = std::max(out.failed_on, int(singular));
+      return false;
     }
-  }
-  Eigen::VectorXd q, last;
-  for (std::size_t a = 0; a < axes.size(); ++a) {
-    const ToolTarget target{t.point, axes[a].second};
-    // The normal from every seed; a tilted axis from the first two (the neighbours') and from
-    // where the last converged attempt ended.
-    std::vector<std::pair<int, Eigen::VectorXd>> starts;
-    for (std::size_t k = 0; k < seeds.size() && (a == 0 || k < 2); ++k) starts.emplace_back(int(k), seeds[k]);
-    if (a > 0 && last.size()) starts.emplace_back(-1, last);
-    for (auto& [from, start] : starts) {
-      q = start;
-      if (!solve_ik(c, target, q, f, o.margin)) continue;
-      last = q;
-      const double w = manipulability(f.J);
-      if (w < o.manipulability * o.best) {
-        out.failed_on = std::max(out.failed_on, int(singular));
-        continue;
-      }
-      if (obs.hit(c, f, t.point)) {
-        out.failed_on = collision;
-        continue;
-      }
+    if (obs.hit(c, f, t.point)) {
+      out.failed_on = collision;
+      return false;
+    }
+    return true;
+  };
+  const auto tilt_of = [&] { return std::acos(std::clamp(f.tool.linear().col(2).dot(t.axis), -1.0, 1.0)); };
+  for (int pass = 0; pass < (o.tilt > 0 ? 2 : 1); ++pass) {
+    if (pass == 1 && closest > tilt_reach) break;
+    for (std::size_t k = 0; k < seeds.size(); ++k) {
+      q = seeds[k];
+      double miss = 0, w = 0;
+      const bool solved = solve_ik(c, t, q, f, o.margin, &miss, pass == 0 ? 0.0 : o.tilt);
+      closest = std::min(closest, miss);
+      if (!solved || !valid(w)) continue;
       out.reachable = true;
       out.failed_on = none;
-      out.tilt = axes[a].first, out.manipulability = w, out.margin = limit_margin(c, q), out.q = q, out.seed = from;
+      out.tilt = pass == 0 ? 0.0 : tilt_of(), out.manipulability = w, out.margin = limit_margin(c, q), out.q = q, out.seed = int(k);
+      // In the cone the IK stops at the first tilt that serves: halve it while a valid
+      // configuration is found from there (three times at most), so the tilt reported is near
+      // the least.
+      for (int halving = 0; halving < 3 && pass == 1 && out.tilt > kAxisSlack; ++halving) {
+        Eigen::VectorXd r = out.q;
+        if (!solve_ik(c, t, r, f, o.margin, nullptr, 0.5 * out.tilt) || !valid(w)) break;
+        out.tilt = tilt_of(), out.manipulability = w, out.margin = limit_margin(c, r), out.q = r;
+      }
+      out.failed_on = none;
       return out;
     }
+  }
+  // The cone's configurations met an obstacle or a singularity: other leanings may not. Eight
+  // azimuths at each of three tilts, from the neighbours' seeds.
+  if (o.tilt > 0 && out.failed_on != no_ik) {
+    const Eigen::Vector3d u = perpendicular(t.axis), v = t.axis.cross(u);
+    for (int ring = 1; ring <= 3; ++ring)
+      for (int a = 0; a < 8; ++a) {
+        const double th = o.tilt * ring / 3, phi = 2 * M_PI * a / 8;
+        const ToolTarget leaning{t.point, std::cos(th) * t.axis + std::sin(th) * (std::cos(phi) * u + std::sin(phi) * v)};
+        for (std::size_t k = 0; k < std::min<std::size_t>(seeds.size(), 3); ++k) {
+          q = seeds[k];
+          double w = 0;
+          if (!solve_ik(c, leaning, q, f, o.margin) || !valid(w)) continue;
+          out.reachable = true;
+          out.failed_on = none;
+          out.tilt = tilt_of(), out.manipulability = w, out.margin = limit_margin(c, q), out.q = q, out.seed = int(k);
+          return out;
+        }
+      }
   }
   return out;
 }
@@ -252,8 +313,8 @@ ReachResult reach_cloud(const Chain& c, const Points& P, const Points& N, const 
   Eigen::VectorXd mid(c.dof());
   for (int i = 0; i < c.dof(); ++i) mid[i] = 0.5 * (lower_limit(c.joints[std::size_t(i)]) + upper_limit(c.joints[std::size_t(i)]));
   restarts.push_back(mid);
-  Rng rng(o.seed);
-  for (int k = 1; k < o.restarts; ++k) {
+  Rng rng(o.brute_force > 0 ? o.seed ^ 0x9e3779b97f4a7c15ULL : o.seed);
+  for (int k = 1; k < (o.brute_force > 0 ? o.brute_force + 1 : o.restarts); ++k) {
     Eigen::VectorXd q(c.dof());
     for (int i = 0; i < c.dof(); ++i) q[i] = rng.uniform(lower_limit(c.joints[std::size_t(i)]), upper_limit(c.joints[std::size_t(i)]));
     restarts.push_back(q);
@@ -280,8 +341,8 @@ ReachResult reach_cloud(const Chain& c, const Points& P, const Points& N, const 
     queue.pop_front();
     // The point it was reached from, the last point solved, then the restarts.
     std::vector<Eigen::VectorXd> seeds;
-    if (parent[i] >= 0 && r.points[std::size_t(parent[i])].reachable) seeds.push_back(r.points[std::size_t(parent[i])].q);
-    if (last_good.size()) seeds.push_back(last_good);
+    if (o.brute_force == 0 && parent[i] >= 0 && r.points[std::size_t(parent[i])].reachable) seeds.push_back(r.points[std::size_t(parent[i])].q);
+    if (o.brute_force == 0 && last_good.size()) seeds.push_back(last_good);
     const int neighbours = int(seeds.size());
     seeds.insert(seeds.end(), restarts.begin(), restarts.end());
     Eigen::Vector3d normal = N.row(i).transpose();

@@ -36,6 +36,9 @@ struct ReachOptions {
   bool table = true;
   bool cloud = true;                 // links are checked against the cloud's points
   int restarts = 8;                  // seeds tried where a neighbour's solution does not carry over
+  // > 0: an independent check — every point from this many other seeded random
+  // configurations and the middle of the ranges, no neighbour's solution.
+  int brute_force = 0;
   std::uint64_t seed = 1;
   int threads = 1;
 };
@@ -56,7 +59,10 @@ void forward(const Chain& c, const Eigen::VectorXd& q, Frames& f);
 
 // Damped least squares to the target from q (updated); true when the tool point is within
 // 0.1 mm and the axis within 0.2° of it. Joints stay within their limits less `margin`.
-bool solve_ik(const Chain& c, const ToolTarget& t, Eigen::VectorXd& q, Frames& f, double margin = 0);
+// `miss`, when given, is the tool point's distance from the target where it stopped.
+// cone > 0: the axis may lean up to that angle (rad) from t.axis.
+bool solve_ik(const Chain& c, const ToolTarget& t, Eigen::VectorXd& q, Frames& f, double margin = 0, double* miss = nullptr,
+              double cone = 0);
 
 // The world the arm moves in: the cloud (in the base frame) and the table.
 class Obstacles {
@@ -84,7 +90,7 @@ struct PointReach {
 enum Reason : int { none = 0, no_ik = 1, limits = 2, singular = 3, collision = 4 };
 const char* reason_name(int r);
 
-// Tries the normal, then tilts up to o.tilt (three rings of eight azimuths), from each seed.
+// Tries the normal from each seed, then the cone of o.tilt about it from each seed.
 PointReach reach_point(const Chain& c, const Obstacles& obs, const ToolTarget& t, const std::vector<Eigen::VectorXd>& seeds,
                        const ReachOptions& o);
 
@@ -98,8 +104,18 @@ struct ReachResult {
 ReachResult reach_cloud(const Chain& c, const Points& P, const Points& N, const ReachOptions& o,
                         const std::function<void(double)>& progress = {});
 
+// Where a cloud goes in front of the arm when no pose is given (tec-track simulate and reach
+// alike): turned so that `up` (its mean normal) points up, its centre at (0.5, 0, 0.2) m.
+Eigen::Isometry3d object_in_front(const Points& cloud, const Eigen::Vector3d& up);
+
+// The shipped arms: name → URDF file, base link, tip link; false for another name.
+bool shipped_arm(const std::string& name, std::string& urdf, std::string& base, std::string& tip);
+
 // Yoshikawa's manipulability sqrt(det(J Jᵀ)), and the least distance of q to a limit.
 double manipulability(const Jacobian& J);
+// An upper bound of how far the tool point gets from the first joint: the links' lengths and
+// the tool's, end to end (a point farther away is out of reach without IK).
+double arm_reach(const Chain& c);
 // The largest manipulability of 4,096 seeded random configurations within the limits.
 double best_manipulability(const Chain& c, std::uint64_t seed = 1);
 double limit_margin(const Chain& c, const Eigen::VectorXd& q);
