@@ -93,5 +93,8 @@ if(TEC_SYSTEM_PYTHON)
   add_test(NAME bench.crease_study_smoke
            COMMAND ${TEC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/crease_study.py --bin $<TARGET_FILE_DIR:tec-cover> --quick
                    --work ${CMAKE_CURRENT_BINARY_DIR}/crease_study)
-  set_tests_properties(bench.transit_study_smoke bench.crease_study_smoke PROPERTIES SKIP_RETURN_CODE 77)
+  add_test(NAME bench.reach_study_smoke
+           COMMAND ${TEC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/reach_study.py --bin $<TARGET_FILE_DIR:tec-track> --quick
+                   --data ${TEC_SHARED_DATA})
+  set_tests_properties(bench.transit_study_smoke bench.crease_study_smoke bench.reach_study_smoke PROPERTIES SKIP_RETURN_CODE 77)
 endif()

@@ -46,12 +46,13 @@ target_precompile_headers(tec_unit_tests PRIVATE <gtest/gtest.h> <Eigen/Core> <E
                           <string> <vector> <map> <functional> <filesystem>)
 
 # CLI behaviour: runs the installed-to-be binaries as a user would.
-add_executable(tec_cli_tests cli/test_cli.cpp cli/test_cli_target.cpp cli/test_cli_cover.cpp cli/test_cli_eval.cpp cli/test_cli_track.cpp cli/test_cli_collect.cpp cli/test_cli_view.cpp cli/test_cli_hostile.cpp cli/run.cpp)
+add_executable(tec_cli_tests cli/test_cli.cpp cli/test_cli_target.cpp cli/test_cli_cover.cpp cli/test_cli_eval.cpp cli/test_cli_track.cpp cli/test_cli_reach.cpp cli/test_cli_collect.cpp cli/test_cli_view.cpp cli/test_cli_hostile.cpp cli/run.cpp)
 target_link_libraries(tec_cli_tests PRIVATE tec tec_warnings GTest::gtest_main util)
 add_dependencies(tec_cli_tests ${TEC_TOOLS})
 string(REPLACE ";" "," tec_tools_built "${TEC_TOOLS}")
 target_compile_definitions(tec_cli_tests PRIVATE TEC_TOOLS_BUILT="${tec_tools_built}"
-  TEC_BIN_DIR="$<TARGET_FILE_DIR:tec-info>" TEC_SHARED_DATA="${TEC_SHARED_DATA}" TEC_TESTDATA="${TEC_TESTDATA}")
+  TEC_BIN_DIR="$<TARGET_FILE_DIR:tec-info>" TEC_SHARED_DATA="${TEC_SHARED_DATA}" TEC_TESTDATA="${TEC_TESTDATA}"
+  TEC_SHARE="${PROJECT_SOURCE_DIR}/share/tec")
 # tec-bag's tests write their bags with Debian's rosbag C++ API (built when tec-bag is).
 if(TARGET tec_bag)
   target_sources(tec_cli_tests PRIVATE cli/test_cli_bag.cpp)

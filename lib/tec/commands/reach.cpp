@@ -48,90 +48,99 @@ Eigen::VectorXd target_of(const std::string& input) {
   return f.has("/target/p") ? f.read_vector("/target/p") : Eigen::VectorXd();
 }
 
+// The cloud as read (normals estimated when it has none), its target's mass, and the same
+// points and normals placed in the base frame.
+struct Placed {
+  Cloud cloud;
+  Eigen::VectorXd p;
+  Eigen::Isometry3d pose;
+  Points P, N;
+};
+
+Placed place(const ReachCommand& c, RunContext& ctx) {
+  const std::string name = display_input(c.input);
+  Placed w;
+  w.cloud = io::read_cloud(c.input);
+  if (!w.cloud.has_normals()) {
+    w.cloud.normals = estimate_normals(w.cloud.points);
+    ctx.warn(c.input, {"has no normals: estimated (the least principal axis of 16 neighbours, oriented consistently from the "
+                       "most level point turned to +z of the cloud's frame); give a cloud with normals if the sides come out wrong"});
+  }
+  w.p = with_file(c.input, [&] { return target_of(c.input); });
+  if (w.p.size() && w.p.size() != w.cloud.size())
+    fail(Exit::data, name, "/target/p has " + std::to_string(w.p.size()) + " values for " + std::to_string(w.cloud.size()) + " points");
+  w.pose = c.object_pose.empty() ? object_in_front(w.cloud.points, w.cloud.normals.colwise().mean().transpose()) : parse_offset(c.object_pose);
+  w.P.resize(w.cloud.points.rows(), 3), w.N.resize(w.cloud.points.rows(), 3);
+  for (Eigen::Index i = 0; i < w.P.rows(); ++i) {
+    w.P.row(i) = (w.pose * Eigen::Vector3d(w.cloud.points.row(i).transpose())).transpose();
+    w.N.row(i) = (w.pose.linear() * Eigen::Vector3d(w.cloud.normals.row(i).transpose())).transpose();
+  }
+  return w;
+}
+
+// The per-point fields onto the cloud; the counts into the summary; the line saying what it did.
+void report(const ReachCommand& c, const ReachOptions& o, Placed& w, const ReachResult& r, double seconds, RunContext& ctx) {
+  const Eigen::Index n = w.P.rows();
+  Eigen::VectorXd reachable(n), tilt(n), manip(n), margin(n), reason(n);
+  long count = 0, reasons[5] = {0, 0, 0, 0, 0};
+  double mass = 0, mass_in = 0;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const PointReach& q = r.points[std::size_t(k)];
+    reachable[k] = q.reachable, tilt[k] = q.tilt, manip[k] = q.manipulability, margin[k] = q.margin, reason[k] = q.failed_on;
+    count += q.reachable;
+    ++reasons[q.failed_on];
+    if (w.p.size()) mass += w.p[k], mass_in += q.reachable ? w.p[k] : 0.0;
+  }
+  w.cloud.set_field("reachable", reachable);
+  w.cloud.set_field("reach_tilt", tilt);
+  w.cloud.set_field("reach_manipulability", manip);
+  w.cloud.set_field("reach_margin", margin);
+  w.cloud.set_field("reach_reason", reason);
+  auto& s = ctx.summary();
+  s["output"] = c.output;
+  s["points"] = n;
+  s["reachable"] = count;
+  s["reachable_share"] = n ? double(count) / double(n) : 0.0;
+  s["target_mass_reachable"] = w.p.size() && mass > 0 ? nlohmann::json(mass_in / mass) : nlohmann::json(nullptr);
+  s["unreachable"] = {{"no_ik", reasons[no_ik]}, {"singular", reasons[singular]}, {"collision", reasons[collision]}};
+  s["from_neighbour"] = r.from_neighbour;
+  s["points_per_second"] = seconds > 0 ? double(n) / seconds : 0.0;
+  s["settings"] = {{"robot", c.robot}, {"base", c.base}, {"tip", c.tip}, {"tool", c.tool}, {"object_pose", pose_text(w.pose)},
+                   {"tilt_deg", c.tilt_deg}, {"margin", o.margin}, {"manipulability", o.manipulability},
+                   {"best_manipulability", o.best}, {"clearance", o.clearance}, {"contact_zone", o.contact_zone},
+                   {"table", o.table ? nlohmann::json(o.table_z) : nlohmann::json(nullptr)}, {"cloud_checked", o.cloud},
+                   {"restarts", o.restarts}, {"brute_force", o.brute_force}, {"seed", o.seed}};
+  std::string what = display_output(c.output) + ": " + std::to_string(count) + " of " + std::to_string(n) + " points in reach (" +
+                     format_significant(100.0 * double(count) / double(std::max<Eigen::Index>(n, 1)), 3) + " %)";
+  if (w.p.size() && mass > 0) what += ", " + format_significant(100 * mass_in / mass, 3) + " % of the target's mass";
+  ctx.done(what);
+}
+
 }  // namespace
 
 void run_reach_command(ReachCommand& c, RunContext& ctx) {
   check(c);
   Chain chain = arm_of(c);
   if (!chain.notes.empty()) ctx.warn("", chain.notes);
-  const std::string name = display_input(c.input);
   Progress progress = ctx.progress();
   progress.stage("read");
-  Cloud cloud = io::read_cloud(c.input);
-  if (!cloud.has_normals()) {
-    cloud.normals = estimate_normals(cloud.points);
-    ctx.warn(c.input, {"has no normals: estimated (the least principal axis of 16 neighbours, oriented consistently from the "
-                       "most level point turned to +z of the cloud's frame); give a cloud with normals if the sides come out wrong"});
-  }
-  const Eigen::VectorXd p = with_file(c.input, [&] { return target_of(c.input); });
-  if (p.size() && p.size() != cloud.size()) fail(Exit::data, name, "/target/p has " + std::to_string(p.size()) + " values for " + std::to_string(cloud.size()) + " points");
-  const Eigen::Isometry3d pose = c.object_pose.empty() ? object_in_front(cloud.points, cloud.normals.colwise().mean().transpose())
-                                                        : parse_offset(c.object_pose);
-  Points P(cloud.points.rows(), 3), N(cloud.points.rows(), 3);
-  for (Eigen::Index i = 0; i < P.rows(); ++i) {
-    P.row(i) = (pose * Eigen::Vector3d(cloud.points.row(i).transpose())).transpose();
-    N.row(i) = (pose.linear() * Eigen::Vector3d(cloud.normals.row(i).transpose())).transpose();
-  }
+  Placed w = place(c, ctx);
   ctx.mark("read");
   ReachOptions o = c.o;
   o.tilt = c.tilt_deg * M_PI / 180, o.table = !c.no_table, o.cloud = !c.no_cloud, o.seed = ctx.seed();
   o.best = best_manipulability(chain, o.seed);
-  progress.stage("reach", std::uint64_t(P.rows()));
+  const auto n = std::uint64_t(w.P.rows());
+  progress.stage("reach", n);
   const double t0 = ctx.elapsed();
-  const ReachResult r = reach_cloud(chain, P, N, o, [&](double f) { progress.update(std::uint64_t(f * double(P.rows()))); });
+  const ReachResult r = reach_cloud(chain, w.P, w.N, o, [&](double f) { progress.update(std::uint64_t(f * double(n))); });
   const double seconds = ctx.elapsed() - t0;
   ctx.mark("reach");
-  const auto n = std::size_t(P.rows());
-  Eigen::VectorXd reachable(P.rows()), tilt(P.rows()), w(P.rows()), margin(P.rows()), reason(P.rows());
-  long count = 0, reasons[5] = {0, 0, 0, 0, 0};
-  double mass = 0, mass_in = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const PointReach& q = r.points[i];
-    const auto k = Eigen::Index(i);
-    reachable[k] = q.reachable, tilt[k] = q.tilt, w[k] = q.manipulability, margin[k] = q.margin, reason[k] = q.failed_on;
-    count += q.reachable;
-    ++reasons[q.failed_on];
-    if (p.size()) mass += p[k], mass_in += q.reachable ? p[k] : 0.0;
-  }
-  cloud.set_field("reachable", reachable);
-  cloud.set_field("reach_tilt", tilt);
-  cloud.set_field("reach_manipulability", w);
-  cloud.set_field("reach_margin", margin);
-  cloud.set_field("reach_reason", reason);
-  ctx.stamp(cloud);
+  report(c, o, w, r, seconds, ctx);
+  ctx.stamp(w.cloud);
   io::WriteOptions wo;
   wo.ascii = c.ascii;
-  io::write_cloud(c.output, cloud, wo);
+  io::write_cloud(c.output, w.cloud, wo);
   ctx.mark("write");
-  auto& s = ctx.summary();
-  s["output"] = c.output;
-  s["points"] = n;
-  s["reachable"] = count;
-  s["reachable_share"] = n ? double(count) / double(n) : 0.0;
-  s["target_mass_reachable"] = p.size() && mass > 0 ? nlohmann::json(mass_in / mass) : nlohmann::json(nullptr);
-  s["unreachable"] = {{"no_ik", reasons[no_ik]}, {"singular", reasons[singular]}, {"collision", reasons[collision]}};
-  s["from_neighbour"] = r.from_neighbour;
-  s["points_per_second"] = seconds > 0 ? double(n) / seconds : 0.0;
-  s["settings"] = {{"robot", c.robot},
-                   {"base", c.base},
-                   {"tip", c.tip},
-                   {"tool", c.tool},
-                   {"object_pose", pose_text(pose)},
-                   {"tilt_deg", c.tilt_deg},
-                   {"margin", o.margin},
-                   {"manipulability", o.manipulability},
-                   {"best_manipulability", o.best},
-                   {"clearance", o.clearance},
-                   {"contact_zone", o.contact_zone},
-                   {"table", o.table ? nlohmann::json(o.table_z) : nlohmann::json(nullptr)},
-                   {"cloud_checked", o.cloud},
-                   {"restarts", o.restarts},
-                   {"brute_force", o.brute_force},
-                   {"seed", o.seed}};
-  std::string what = display_output(c.output) + ": " + std::to_string(count) + " of " + std::to_string(n) + " points in reach (" +
-                     format_significant(100.0 * double(count) / double(std::max<std::size_t>(n, 1)), 3) + " %)";
-  if (p.size() && mass > 0) what += ", " + format_significant(100 * mass_in / mass, 3) + " % of the target's mass";
-  ctx.done(what);
 }
 
 }  // namespace tec::commands

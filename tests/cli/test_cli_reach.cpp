@@ -1,0 +1,99 @@
+// tec-track reach as a user meets it: a part in front of each shipped arm, its fields and
+// summary, a pose that puts everything out of reach, a URDF with no collision geometry, errors.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "../unit/test_util.hpp"
+#include "run.hpp"
+#include "tec/io/bytes.hpp"
+#include "tec/io/cloud_io.hpp"
+
+using nlohmann::json;
+
+namespace {
+
+// A 30 cm plate of 900 points with a disk target (tec-synth, tec-target: /target/p).
+std::string plate(const TempDir& d) {
+  EXPECT_EQ(run_tool("tec-synth", {"-o", d / "p.ply", "--shape", "square", "--size", "0.3", "-n", "900", "-q"}).status, 0);
+  EXPECT_EQ(run_tool("tec-target", {d / "p.ply", "--disk", "0.1,0,0,0.04", "--distance", "graph", "-o", d / "t.h5", "-q"}).status, 0);
+  return d / "t.h5";
+}
+
+}  // namespace
+
+TEST(CliReach, APlateInFrontOfEachArmIsInReachWithItsFieldsAndSummary) {
+  TempDir d;
+  const std::string t = plate(d);
+  for (const std::string arm : {"panda", "ur5e"}) {
+    SCOPED_TRACE(arm);
+    const RunResult r = run_tool("tec-track", {"reach", t, "--arm", arm, "-o", d / (arm + ".h5"), "--json"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    const json s = json::parse(r.out);
+    EXPECT_EQ(s["points"], 900);
+    EXPECT_GT(s["reachable_share"].get<double>(), 0.99);  // in front of the arm, at 0.5 m
+    EXPECT_GT(s["target_mass_reachable"].get<double>(), 0.99);
+    const tec::Cloud c = tec::io::read_cloud(d / (arm + ".h5"));
+    ASSERT_NE(c.field("reachable"), nullptr);
+    ASSERT_NE(c.field("reach_tilt"), nullptr);
+    EXPECT_EQ(c.field("reachable")->values.sum(), s["reachable"].get<double>());
+    // Tilts within the tolerance, margins at least the margin, where reachable.
+    for (Eigen::Index i = 0; i < c.size(); ++i) {
+      if (!(c.field("reachable")->values[i] > 0)) continue;
+      ASSERT_LE(c.field("reach_tilt")->values[i], 30 * M_PI / 180 + 0.004);
+      ASSERT_GE(c.field("reach_margin")->values[i], 0.05 - 1e-12);
+    }
+    EXPECT_NE(r.done.find(arm + ".h5: 900 of 900 points in reach (100 %), 100 % of the target's mass"), std::string::npos) << r.done;
+  }
+}
+
+// Everything out of reach is a result (0 %), with the reason counted, not an error; the same
+// inputs and seed give the same bytes.
+TEST(CliReach, APoseOutOfReachIsAResultAndRunsRepeatByteForByte) {
+  TempDir d;
+  const std::string t = plate(d);
+  const RunResult far = run_tool("tec-track", {"reach", t, "--object-pose", "3,0,0", "-o", d / "far.ply", "--json", "-q"});
+  ASSERT_EQ(far.status, 0) << far.err;
+  const json s = json::parse(far.out);
+  EXPECT_EQ(s["reachable"], 0);
+  EXPECT_EQ(s["unreachable"]["no_ik"], 900);
+  EXPECT_EQ(s["target_mass_reachable"], 0.0);
+  for (const std::string dir : {"a", "b"}) {  // the same command line in two folders (a file's history names its output)
+    std::filesystem::create_directory(d / dir);
+    ASSERT_EQ(run_tool("tec-track", {"reach", t, "-o", "r.ply", "-q"}, "", d / dir).status, 0);
+  }
+  EXPECT_TRUE(tec::io::read_text(d / "a/r.ply", "") == tec::io::read_text(d / "b/r.ply", ""));
+}
+
+// A URDF without collision geometry still sweeps, with a warning that says what is not checked;
+// a cloud without normals gets them estimated, with a warning; bad options exit 64 and leave
+// nothing.
+TEST(CliReach, MissingCollisionGeometryAndNormalsAreWarnedAndBadOptionsRefused) {
+  TempDir d;
+  const std::string t = plate(d);
+  std::string urdf = tec::io::read_text(std::string(TEC_SHARE) + "/robots/panda.urdf", "");
+  for (std::size_t a; (a = urdf.find("<collision>")) != std::string::npos;) urdf.erase(a, urdf.find("</collision>", a) + 12 - a);
+  std::ofstream(d / "bare.urdf") << urdf;
+  const RunResult bare = run_tool("tec-track", {"reach", t, "--robot", d / "bare.urdf", "-o", d / "r.ply"});
+  ASSERT_EQ(bare.status, 0) << bare.err;
+  EXPECT_NE(bare.err.find("no collision geometry: the arm's links are not checked against the cloud or the table"), std::string::npos)
+      << bare.err;
+  {
+    std::ofstream xyz(d / "xyz.xyz");  // a 30 cm plate, points only
+    for (int i = 0; i < 20; ++i)
+      for (int j = 0; j < 20; ++j) xyz << 0.015 * i - 0.15 << " " << 0.015 * j - 0.15 << " 0\n";
+  }
+  const RunResult xyz = run_tool("tec-track", {"reach", d / "xyz.xyz", "-o", d / "x.ply", "--json"});
+  ASSERT_EQ(xyz.status, 0) << xyz.err;
+  EXPECT_NE(xyz.err.find("has no normals: estimated"), std::string::npos) << xyz.err;
+  EXPECT_GT(json::parse(xyz.out)["reachable_share"].get<double>(), 0.99);  // normals up: the plate faces the arm
+  const RunResult arm = run_tool("tec-track", {"reach", t, "--arm", "kuka", "-o", d / "k.ply"});
+  EXPECT_EQ(arm.status, 64);
+  EXPECT_NE(arm.err.find("--arm must be panda or ur5e, not 'kuka'"), std::string::npos) << arm.err;
+  const RunResult tilt = run_tool("tec-track", {"reach", t, "--tilt", "95", "-o", d / "k.ply"});
+  EXPECT_EQ(tilt.status, 64);
+  EXPECT_NE(tilt.err.find("--tilt must be in [0, 90) degrees"), std::string::npos) << tilt.err;
+  EXPECT_FALSE(std::filesystem::exists(d / "k.ply"));
+}
