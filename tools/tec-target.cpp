@@ -37,6 +37,8 @@ int main(int argc, char** argv) {
        "moved onto the input's points; points it does not see keep the previous /target")};
   for (int i = 0; i < 10; ++i)
     sources.push_back(app.add_option(std::string("--") + kinds[i], values[i], helps[i])->type_name("SPEC"));
+  app.add_option("--reach", o.reach, "tec-track reach's output for this cloud: the target kept where the arm reaches (the summary says "
+                                     "what that leaves out and the epsilon that is achievable)")->type_name("FILE");
   app.add_option("--distance", o.distance,
                  "Distance along the surface for --disk and --gaussian: heat (the heat method on the robust Laplacian, as "
                  "tec-geodesic) | graph (shortest paths on the 16-NN graph: quicker, measures long)")

@@ -10,6 +10,7 @@
 #include "run.hpp"
 #include "tec/io/bytes.hpp"
 #include "tec/io/cloud_io.hpp"
+#include "tec/io/h5.hpp"
 
 using nlohmann::json;
 
@@ -96,4 +97,46 @@ TEST(CliReach, MissingCollisionGeometryAndNormalsAreWarnedAndBadOptionsRefused) 
   EXPECT_EQ(tilt.status, 64);
   EXPECT_NE(tilt.err.find("--tilt must be in [0, 90) degrees"), std::string::npos) << tilt.err;
   EXPECT_FALSE(std::filesystem::exists(d / "k.ply"));
+}
+
+// tec-target --reach keeps the target where the arm reaches and says what that leaves out: the
+// share of the mass and the ε a run would end at if it covered all it can reach; tec-cover's
+// summary carries both. A reach map of another cloud is refused.
+TEST(CliReach, ATargetMaskedByReachSaysWhatItLeavesOutAndCoverCarriesIt) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "--shape", "square", "--size", "0.6", "-n", "1600", "-q"}).status, 0);
+  ASSERT_EQ(run_tool("tec-laplace", {d / "s.ply", "--eigs", "30", "-o", d / "l.h5", "-q"}).status, 0);
+  // 1 m away its near half is in reach, its far half not; a disk on each half.
+  ASSERT_EQ(run_tool("tec-track", {"reach", d / "l.h5", "--object-pose", "0.85,0,0.1", "-o", d / "r.h5", "-q"}).status, 0);
+  const RunResult t = run_tool("tec-target", {d / "l.h5", "--disk", "-0.2,0,0,0.08", "--disk", "0.2,0,0,0.08", "--distance", "graph",
+                                              "--reach", d / "r.h5", "-o", d / "t.h5", "--json"});
+  ASSERT_EQ(t.status, 0) << t.err;
+  const json s = json::parse(t.out);
+  const tec::Cloud r = tec::io::read_cloud(d / "r.h5");
+  const RunResult whole = run_tool("tec-target", {d / "l.h5", "--disk", "-0.2,0,0,0.08", "--disk", "0.2,0,0,0.08", "--distance", "graph",
+                                                  "-o", d / "w.h5", "-q"});
+  ASSERT_EQ(whole.status, 0);
+  const Eigen::VectorXd raw = tec::h5::File::open(d / "w.h5").read_vector("/target/raw");
+  const Eigen::VectorXd p = tec::h5::File::open(d / "t.h5").read_vector("/target/p");
+  double out = 0, out2 = 0;
+  for (Eigen::Index i = 0; i < raw.size(); ++i) {
+    if (r.field("reachable")->values[i] > 0) continue;
+    out += raw[i], out2 += raw[i] * raw[i];
+    ASSERT_EQ(p[i], 0.0) << i;  // nothing out of reach in the target
+  }
+  EXPECT_GT(out / raw.sum(), 0.3);  // one disk of two, about
+  EXPECT_LT(out / raw.sum(), 0.7);
+  EXPECT_NEAR(s["reach"]["target_mass_left_out"].get<double>(), out / raw.sum(), 1e-12);
+  EXPECT_NEAR(s["reach"]["epsilon_achievable"].get<double>(), std::sqrt(out2) / raw.sum(), 1e-12);
+  EXPECT_NE(t.done.find("% of its mass out of reach left out)"), std::string::npos) << t.done;
+  const RunResult c = run_tool("tec-cover", {d / "t.h5", "--start", "-0.2,0,0", "--steps", "50", "-o", d / "c.h5", "--json", "-q"});
+  ASSERT_EQ(c.status, 0) << c.err;
+  EXPECT_EQ(json::parse(c.out)["reach"],
+            json({{"target_mass_left_out", s["reach"]["target_mass_left_out"]}, {"epsilon_achievable", s["reach"]["epsilon_achievable"]}}));
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "o.ply", "-n", "500", "-q"}).status, 0);
+  ASSERT_EQ(run_tool("tec-track", {"reach", d / "o.ply", "-o", d / "o.h5", "-q"}).status, 0);
+  const RunResult other = run_tool("tec-target", {d / "l.h5", "--disk", "0,0,0,0.1", "--reach", d / "o.h5", "-o", d / "x.h5"});
+  EXPECT_EQ(other.status, 65);
+  EXPECT_NE(other.err.find("--reach: 500 points for the 1600 of"), std::string::npos) << other.err;
+  EXPECT_FALSE(std::filesystem::exists(d / "x.h5"));
 }

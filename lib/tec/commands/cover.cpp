@@ -443,6 +443,8 @@ void run_cover_command(CoverCommand& c, RunContext& ctx, const std::function<boo
   s["settings"] = settings;
   s["warnings"] = notes;
   summarize(c, pr, r, L->phi.cols(), starts.size(), s);
+  if (L->reach_left_out >= 0)  // the target was kept where the arm reaches (tec-target --reach)
+    s["reach"] = {{"target_mass_left_out", L->reach_left_out}, {"epsilon_achievable", L->epsilon_achievable}};
   const long flights = r.transits + r.glides;
   ctx.done(display_output(c.output) + ": " + std::to_string(r.steps) + " steps, ε/ε₀ " +
            format_significant(s["epsilon_normalized"].get<double>(), 2) + ", " + std::to_string(starts.size()) +

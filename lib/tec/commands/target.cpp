@@ -111,6 +111,10 @@ void run_target_command(TargetCommand& c, RunContext& ctx) {
   const std::vector<std::string> warnings = check_lengths(c, cloud.points, b.h, name);
   ctx.warn(name, warnings);
   write_target(derived.file(), b.p, b.raw, b.description);
+  if (b.reach.applied) {
+    derived.file().set_attr("/target", "reach_left_out", b.reach.left_out);
+    derived.file().set_attr("/target", "epsilon_achievable", b.reach.epsilon_achievable);
+  }
   if (ply_out) {
     Cloud v = view(cloud, b.p);
     ctx.stamp(v);
@@ -125,8 +129,12 @@ void run_target_command(TargetCommand& c, RunContext& ctx) {
   s["mass"] = b.raw.sum();
   s["max_p"] = b.p.maxCoeff();
   s["warnings"] = warnings;
+  if (b.reach.applied)
+    s["reach"] = {{"file", o.reach}, {"reachable", b.reach.reachable}, {"target_mass_left_out", b.reach.left_out},
+                  {"epsilon_achievable", b.reach.epsilon_achievable}};
   ctx.done(display_output(c.output) + ": a target on " + std::to_string(s["selected"].get<Eigen::Index>()) + " of " +
-           std::to_string(cloud.size()) + " points");
+           std::to_string(cloud.size()) + " points" +
+           (b.reach.applied ? " (" + format_significant(100 * b.reach.left_out, 3) + " % of its mass out of reach left out)" : ""));
 }
 
 }  // namespace tec::commands

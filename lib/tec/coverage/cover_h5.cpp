@@ -29,6 +29,10 @@ std::unique_ptr<Loaded> load_problem(const h5::File& f, const h5::File* target) 
   if (p.size() != n) fail(Exit::data, tf.name(), "/target/p has " + std::to_string(p.size()) + " values for " + std::to_string(n) + " points");
   if ((p.array() < 0).any() || !(p.sum() > 0)) fail(Exit::data, tf.name(), "/target/p must be non-negative with a positive sum");
   Eigen::VectorXd raw = target::read_target(tf).raw;
+  if (tf.has_attr("/target", "reach_left_out") && tf.has_attr("/target", "epsilon_achievable")) {
+    L->reach_left_out = tf.attr("/target", "reach_left_out").get<double>();
+    L->epsilon_achievable = tf.attr("/target", "epsilon_achievable").get<double>();
+  }
   Problem& pr = L->problem;
   pr.points = &L->points;
   pr.normals = &L->normals;

@@ -14,6 +14,9 @@ struct Loaded {
   RowMatrixXd phi;
   Eigen::SparseMatrix<double> C;
   Problem problem;  // points into this struct: do not copy or move a Loaded
+  // The target's --reach (tec-target): the share of its mass left out and the ε achievable;
+  // −1 when the target was not masked.
+  double reach_left_out = -1, epsilon_achievable = -1;
 };
 
 // Reads what the loop needs; `target` (may be null) supplies /target/p instead of `f`.

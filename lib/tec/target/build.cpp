@@ -185,6 +185,33 @@ Eigen::VectorXd smoothed(const Eigen::VectorXd& raw, const h5::File* file, const
 
 }  // namespace
 
+// --reach: the target kept where the arm reaches; what that leaves out, measured on the
+// target before.
+ReachMask mask_by_reach(Eigen::VectorXd& raw, const std::string& file, const std::string& name, std::string& description) {
+  const Cloud r = io::read_cloud(file);
+  if (r.size() != raw.size())
+    fail(Exit::data, file, "--reach: " + std::to_string(r.size()) + " points for the " + std::to_string(raw.size()) + " of " + name +
+                               " (give tec-track reach's output for this cloud)");
+  const Field* f = r.field("reachable");
+  if (!f) fail(Exit::data, file, "--reach: no field 'reachable' (give tec-track reach's output)");
+  ReachMask m;
+  m.applied = true;
+  const double total = raw.sum();
+  double out2 = 0, out = 0;
+  for (Eigen::Index i = 0; i < raw.size(); ++i) {
+    if (f->values[i] > 0) {
+      ++m.reachable;
+      continue;
+    }
+    out += raw[i], out2 += raw[i] * raw[i];
+    raw[i] = 0;
+  }
+  m.left_out = total > 0 ? out / total : 0.0;
+  m.epsilon_achievable = total > 0 ? std::sqrt(out2) / total : 0.0;
+  description += " --reach " + file;
+  return m;
+}
+
 Built build_target(const Cloud& c, const h5::File* file, const BuildOptions& o, const std::string& name) {
   Built b;
   const Eigen::Index n = c.size();
@@ -214,12 +241,14 @@ Built build_target(const Cloud& c, const h5::File* file, const BuildOptions& o, 
   b.raw = combine(terms, o.weights, o.how);
   if (o.threshold > 0) b.raw = threshold(std::move(b.raw), o.threshold);
   if (o.smooth_alpha > 0) b.raw = smoothed(b.raw, file, o, name, b.h);
+  if (!o.reach.empty()) b.reach = mask_by_reach(b.raw, o.reach, name, b.description);
   std::string why;
   for (const auto& r : b.report)
     why += (why.empty() ? "" : "; ") + ("--" + r["kind"].get<std::string>()) +
            (r.contains("value") ? " " + r["value"].get<std::string>() : "") + " selected " +
            std::to_string(r["selected"].get<Eigen::Index>()) + " of " + std::to_string(n) + " points";
   if (o.threshold > 0) why += ", threshold " + format_double(o.threshold);
+  if (b.reach.applied) why += ", " + std::to_string(b.reach.reachable) + " points in reach (--reach)";
   b.p = normalize(b.raw, why);
   return b;
 }

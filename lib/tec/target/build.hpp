@@ -34,6 +34,18 @@ struct BuildOptions {
   // with its faces: ≤ 1 % mean error at 10k points); graph — shortest paths on the
   // 16-nearest-neighbour graph (quicker, but from above: paths zig-zag, a disk 5–15 % small).
   std::string distance = "heat";
+  // A tec-track reach output for the same points: the target is kept where the arm reaches
+  // (its field `reachable`), after combining, thresholding and smoothing.
+  std::string reach;
+};
+
+// What --reach left out: the points in reach, the share of the target's mass out of reach,
+// and the ε (eq. 57) a run would end at if it covered everything in reach fully — that mass's
+// ‖·‖₂ over the whole target's Σ.
+struct ReachMask {
+  bool applied = false;
+  Eigen::Index reachable = 0;
+  double left_out = 0, epsilon_achievable = 0;
 };
 
 struct Built {
@@ -41,6 +53,7 @@ struct Built {
   nlohmann::json report = nlohmann::json::array();  // per term: kind, value, selected, mass, …
   double h = 0;
   std::string description;  // the sources, as stored in /target's attribute
+  ReachMask reach;
 };
 
 // `file` is the HDF5 the cloud came from (for /eigs, /laplacian, /target), or null; `name`
