@@ -122,9 +122,36 @@ int main(int argc, char** argv) {
                                                        "solution (slow)")->capture_default_str();
   rch->add_flag("--ascii", ac.ascii, "Text PLY output");
   tool.watch_output(ac.output);
+  // place: where on the table to put the object.
+  tec::commands::PlaceCommand pc;
+  CLI::App* plc = app.add_subcommand("place", "Where on the table to put the object so that the arm reaches most of its target");
+  plc->add_option("input", pc.reach.input, "Cloud with normals (a tec-target file: its /target/p weighs the points)")->required()->type_name("FILE");
+  plc->add_option("-o,--output", pc.reach.output, "The cloud with fields reachable_best and setup (1, 2, ...: the first setup that "
+                                                  "reaches a point; 0 none)")->required()->type_name("FILE");
+  plc->add_option("--arm", pc.reach.arm, "A shipped arm: panda | ur5e");
+  plc->add_option("--robot", pc.reach.robot, "URDF of the arm")->capture_default_str()->type_name("FILE");
+  plc->add_option("--base", pc.reach.base, "Base link")->capture_default_str();
+  plc->add_option("--tip", pc.reach.tip, "Tip link (the flange)")->capture_default_str();
+  plc->add_option("--tool", pc.reach.tool, "Flange-to-tool-point offset X,Y,Z[,R,P,Y] (default 0,0,0.1)")->type_name("SPEC");
+  plc->add_option("--object-pose", pc.reach.object_pose, "The object's orientation and height on the table, as reach takes it (the "
+                                                         "search moves its centre in x, y and turns it about the vertical)")->type_name("SPEC");
+  plc->add_option("--x", pc.x, "Range of the centre's x (m)")->capture_default_str()->type_name("MIN,MAX");
+  plc->add_option("--y", pc.y, "Range of the centre's y (m)")->capture_default_str()->type_name("MIN,MAX");
+  plc->add_option("--step", pc.po.step, "Grid step in x and y (m)")->capture_default_str();
+  plc->add_option("--yaws", pc.po.yaws, "Turns about the vertical tried, over a full turn")->capture_default_str();
+  plc->add_option("--max-points", pc.po.max_points, "Target points evaluated per pose (a stride through them)")->capture_default_str();
+  plc->add_option("--cover", pc.po.cover, "Setups stop once they reach this share of what some pose reaches")->capture_default_str();
+  plc->add_option("--tilt", pc.reach.tilt_deg, "How far the tool axis may lean from the normal (degrees)")->capture_default_str();
+  plc->add_option("--margin", pc.reach.o.margin, "Kept from every joint limit (rad)")->capture_default_str();
+  plc->add_option("--manipulability", pc.reach.o.manipulability, "Least manipulability, a share of the arm's best")->capture_default_str();
+  plc->add_option("--table-height", pc.reach.o.table_z, "The table's height in the base frame (m)")->capture_default_str();
+  plc->add_option("--restarts", pc.reach.o.restarts, "IK seeds tried where a neighbour's solution does not carry over")->capture_default_str();
+  plc->add_flag("--ascii", pc.reach.ascii, "Text PLY output");
+  tool.watch_output(pc.reach.output);
   return tool.run(argc, argv, [&] {
     if (sim->parsed()) tec::commands::run_simulate_command(sc, tool);
     else if (rch->parsed()) tec::commands::run_reach_command(ac, tool);
+    else if (plc->parsed()) tec::commands::run_place_command(pc, tool);
     else tec::commands::run_replay_command(rc, tool);
   });
 }

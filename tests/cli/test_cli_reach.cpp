@@ -140,3 +140,38 @@ TEST(CliReach, ATargetMaskedByReachSaysWhatItLeavesOutAndCoverCarriesIt) {
   EXPECT_NE(other.err.find("--reach: 500 points for the 1600 of"), std::string::npos) << other.err;
   EXPECT_FALSE(std::filesystem::exists(d / "x.h5"));
 }
+
+// tec-track place: a 1.6 m strip with a disk at each end, laid across in front of the arm: no
+// pose of the grid reaches both ends, the best reaches one (about half the target's mass), and
+// two setups reach all of it; every point's first setup is a field. Out-of-range options are
+// refused.
+TEST(CliReach, PlaceFindsTheBestPoseAndTheFewestSetupsForAStripLongerThanTheReach) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "--shape", "strip", "--size", "1.6", "--width", "0.1", "-n", "3000", "-q"}).status, 0);
+  ASSERT_EQ(run_tool("tec-target", {d / "s.ply", "--disk=-0.75,0,0,0.05", "--disk=0.75,0,0,0.05", "--distance", "graph", "-o", d / "t.h5", "-q"}).status, 0);
+  const RunResult r = run_tool("tec-track", {"place", d / "t.h5", "--object-pose", "0.5,0,0.05,0,0,1.5707963267948966", "--x", "0.5,0.5",
+                                             "--y=-0.6,0.6", "--step", "0.3", "--yaws", "2", "-o", d / "p.h5", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json s = json::parse(r.out);
+  EXPECT_EQ(s["poses_tried"], 10);
+  EXPECT_NEAR(s["best"]["share_all_points"].get<double>(), 0.5, 0.1);
+  ASSERT_EQ(s["setups"].size(), 2u);
+  EXPECT_GT(s["setups"][1]["share_all_points"].get<double>(), 0.99);
+  EXPECT_EQ(s["setups"][0]["pose"], s["best"]["pose"]);
+  const tec::Cloud c = tec::io::read_cloud(d / "p.h5");
+  const Eigen::VectorXd p = tec::h5::File::open(d / "t.h5").read_vector("/target/p");
+  double first = 0, second = 0;
+  for (Eigen::Index i = 0; i < c.size(); ++i) {
+    const double k = c.field("setup")->values[i];
+    ASSERT_EQ(c.field("reachable_best")->values[i], k == 1 ? 1.0 : 0.0) << i;
+    (k == 1 ? first : k == 2 ? second : first) += k > 0 ? p[i] : 0.0;
+  }
+  EXPECT_NEAR(first, s["best"]["share_all_points"].get<double>(), 1e-9);
+  EXPECT_NEAR(first + second, s["setups"][1]["share_all_points"].get<double>(), 1e-9);
+  EXPECT_NE(r.done.find("the best of 10 poses reaches "), std::string::npos) << r.done;
+  EXPECT_NE(r.done.find(", 2 setups 100 %"), std::string::npos) << r.done;
+  const RunResult bad = run_tool("tec-track", {"place", d / "t.h5", "--x", "0.8,0.3", "-o", d / "q.h5"});
+  EXPECT_EQ(bad.status, 64);
+  EXPECT_NE(bad.err.find("--x 0.8,0.3: want MIN,MAX with MIN <= MAX"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(d / "q.h5"));
+}

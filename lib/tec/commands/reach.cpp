@@ -11,6 +11,7 @@
 #include "tec/geometry/normals.hpp"
 #include "tec/io/cloud_io.hpp"
 #include "tec/io/h5.hpp"
+#include "tec/target/build.hpp"
 
 namespace tec::commands {
 
@@ -141,6 +142,97 @@ void run_reach_command(ReachCommand& c, RunContext& ctx) {
   wo.ascii = c.ascii;
   io::write_cloud(c.output, w.cloud, wo);
   ctx.mark("write");
+}
+
+namespace {
+
+// "A,B" with A ≤ B, finite, for --x and --y.
+std::pair<double, double> range_of(const std::string& spec, const char* option) {
+  const std::vector<double> v = target::parse_numbers(spec, 2, option);
+  if (!(v[0] <= v[1])) fail(Exit::usage, "", std::string(option) + " " + spec + ": want MIN,MAX with MIN <= MAX");
+  return {v[0], v[1]};
+}
+
+// The setups' fields on the whole cloud: reachable at the best pose, and per point the first
+// setup that reaches it (1, 2, …; 0 none); the exact shares of the target's mass they reach.
+std::vector<double> setup_fields(const Chain& chain, const ReachOptions& o, const robot::PlaceResult& pr, Placed& w) {
+  const Eigen::Index n = w.cloud.points.rows();
+  Eigen::VectorXd setup = Eigen::VectorXd::Zero(n), best = Eigen::VectorXd::Zero(n);
+  std::vector<double> shares;
+  const double total = w.p.size() ? w.p.sum() : double(n);
+  double reached = 0;
+  for (std::size_t s = 0; s < pr.setups.size(); ++s) {
+    const Eigen::Isometry3d& T = pr.tried[pr.setups[s]].pose;
+    Points P(n, 3), N(n, 3);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      P.row(i) = (T * Eigen::Vector3d(w.cloud.points.row(i).transpose())).transpose();
+      N.row(i) = (T.linear() * Eigen::Vector3d(w.cloud.normals.row(i).transpose())).transpose();
+    }
+    const ReachResult r = reach_cloud(chain, P, N, o);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (!r.points[std::size_t(i)].reachable) continue;
+      if (s == 0) best[i] = 1;
+      if (setup[i] == 0) setup[i] = double(s + 1), reached += w.p.size() ? w.p[i] : 1.0;
+    }
+    shares.push_back(total > 0 ? std::min(1.0, reached / total) : 0.0);
+  }
+  w.cloud.set_field("reachable_best", best);
+  w.cloud.set_field("setup", setup);
+  return shares;
+}
+
+}  // namespace
+
+void run_place_command(PlaceCommand& c, RunContext& ctx) {
+  ReachCommand& rc = c.reach;
+  check(rc);
+  const auto [x0, x1] = range_of(c.x, "--x");
+  const auto [y0, y1] = range_of(c.y, "--y");
+  c.po.x0 = x0, c.po.x1 = x1, c.po.y0 = y0, c.po.y1 = y1;
+  if (!(c.po.step > 0)) fail(Exit::usage, "", "--step must be positive");
+  if (c.po.yaws < 1 || c.po.yaws > 360) fail(Exit::usage, "", "--yaws must be between 1 and 360");
+  if (c.po.max_points < 1) fail(Exit::usage, "", "--max-points must be at least 1");
+  if ((x1 - x0) / c.po.step * (y1 - y0) / c.po.step * c.po.yaws > 1e6) fail(Exit::usage, "", "the grid has more than a million poses: a coarser --step");
+  Chain chain = arm_of(rc);
+  if (!chain.notes.empty()) ctx.warn("", chain.notes);
+  Progress progress = ctx.progress();
+  progress.stage("read");
+  Placed w = place(rc, ctx);
+  ctx.mark("read");
+  ReachOptions o = rc.o;
+  o.tilt = rc.tilt_deg * M_PI / 180, o.table = !rc.no_table, o.cloud = !rc.no_cloud, o.seed = ctx.seed();
+  o.best = best_manipulability(chain, o.seed);
+  progress.stage("search");
+  const robot::PlaceResult pr = place_object(chain, w.cloud.points, w.cloud.normals, w.p, w.pose, o, c.po,
+                                             [&](double f) { progress.fraction(f); });
+  ctx.mark("search");
+  progress.stage("setups");
+  const std::vector<double> shares = setup_fields(chain, o, pr, w);
+  ctx.mark("setups");
+  ctx.stamp(w.cloud);
+  io::WriteOptions wo;
+  wo.ascii = rc.ascii;
+  io::write_cloud(rc.output, w.cloud, wo);
+  ctx.mark("write");
+  auto& s = ctx.summary();
+  s["output"] = rc.output;
+  s["poses_tried"] = pr.tried.size();
+  s["points_evaluated"] = pr.evaluated.size();
+  s["best"] = {{"pose", pose_text(pr.tried[pr.best].pose)}, {"share", pr.tried[pr.best].share},
+               {"share_all_points", shares.empty() ? 0.0 : shares[0]}};
+  nlohmann::json setups = nlohmann::json::array();
+  for (std::size_t k = 0; k < pr.setups.size(); ++k)
+    setups.push_back({{"pose", pose_text(pr.tried[pr.setups[k]].pose)}, {"adds", pr.setup_adds[k]}, {"share_all_points", shares[k]}});
+  s["setups"] = setups;
+  s["reachable_by_some_pose"] = pr.any;
+  s["settings"] = {{"robot", rc.robot}, {"tool", rc.tool}, {"orientation", pose_text(w.pose)}, {"x", {x0, x1}}, {"y", {y0, y1}},
+                   {"step", c.po.step}, {"yaws", c.po.yaws}, {"max_points", c.po.max_points}, {"cover", c.po.cover},
+                   {"tilt_deg", rc.tilt_deg}, {"margin", o.margin}, {"manipulability", o.manipulability}, {"seed", o.seed}};
+  const double best_share = shares.empty() ? 0.0 : shares[0];
+  ctx.done(display_output(rc.output) + ": the best of " + std::to_string(pr.tried.size()) + " poses reaches " +
+           format_significant(100 * best_share, 3) + " % of the target" +
+           (pr.setups.size() > 1 ? ", " + std::to_string(pr.setups.size()) + " setups " + format_significant(100 * shares.back(), 3) + " %"
+                                 : std::string()));
 }
 
 }  // namespace tec::commands

@@ -17,7 +17,12 @@ using namespace robot;
 
 std::string pose_text(const Eigen::Isometry3d& P) {
   const Eigen::Vector3d t = P.translation();
-  const Eigen::Vector3d rpy = P.linear().eulerAngles(2, 1, 0).reverse();
+  // URDF's roll, pitch, yaw (R = Rz(yaw) Ry(pitch) Rx(roll)) with the pitch in [−π/2, π/2]:
+  // Eigen's eulerAngles may give (π, π, yaw + π) for a turn about z alone.
+  const Eigen::Matrix3d& R = P.linear();
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  const Eigen::Vector3d rpy = std::abs(R(2, 0)) < 1 - 1e-12 ? Eigen::Vector3d(std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0)))
+                                                            : Eigen::Vector3d(0, pitch, std::atan2(-R(0, 1), R(1, 1)));
   std::string s;
   for (double v : {t.x(), t.y(), t.z(), rpy.x(), rpy.y(), rpy.z()}) s += (s.empty() ? "" : ",") + format_double(v);
   return s;

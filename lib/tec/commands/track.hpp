@@ -59,8 +59,16 @@ struct ReachCommand {
 // "X,Y,Z,ROLL,PITCH,YAW" of a pose, as --object-pose and --tool read it.
 std::string pose_text(const Eigen::Isometry3d& P);
 
+// place: where on the table to put the object (robot/reach.hpp, place_object).
+struct PlaceCommand {
+  ReachCommand reach;  // the arm, the cloud, the checks; reach.object_pose is the grid's orientation
+  std::string x = "0.3,0.8", y = "-0.4,0.4";
+  robot::PlaceOptions po;
+};
+
 void run_replay_command(ReplayCommand& c, RunContext& ctx);
 void run_reach_command(ReachCommand& c, RunContext& ctx);
+void run_place_command(PlaceCommand& c, RunContext& ctx);
 void run_simulate_command(SimulateCommand& c, RunContext& ctx);
 
 }  // namespace tec::commands

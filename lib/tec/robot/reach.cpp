@@ -298,14 +298,14 @@ PointReach reach_point(const Chain& c, const Obstacles& obs, const ToolTarget& t
 }
 
 ReachResult reach_cloud(const Chain& c, const Points& P, const Points& N, const ReachOptions& given,
-                        const std::function<void(double)>& progress) {
+                        const std::function<void(double)>& progress, const Points* obstacles) {
   ReachOptions o = given;
   if (!(o.best > 0)) o.best = best_manipulability(c, o.seed);
   const auto n = std::size_t(P.rows());
   ReachResult r;
   r.points.resize(n);
   if (n == 0) return r;
-  const Obstacles obs(P, o);
+  const Obstacles obs(obstacles ? *obstacles : P, o);
   const KdTree tree(P);
   // Restarts: the middle of the ranges, then seeded draws within the limits (the same for
   // every point, so a point's result does not depend on what was swept before it).
@@ -362,6 +362,91 @@ ReachResult reach_cloud(const Chain& c, const Points& P, const Points& N, const 
     tree.knn(P.row(i).transpose(), 9, idx, d2);
     for (std::uint32_t j : idx)
       if (!seen[j]) seen[j] = 1, parent[j] = i, queue.push_back(j);
+  }
+  return r;
+}
+
+namespace {
+
+// The grid's poses: the cloud placed by `base`, turned by yaw about the vertical through its
+// centre, the centre moved to (x, y) at its height.
+std::vector<Eigen::Isometry3d> grid_poses(const Points& cloud, const Eigen::Isometry3d& base, const PlaceOptions& po) {
+  const Eigen::Vector3d centre = base * Eigen::Vector3d(cloud.colwise().mean().transpose());
+  std::vector<Eigen::Isometry3d> out;
+  const auto count = [&](double a, double b) { return std::max(1, int(std::floor((b - a) / po.step + 1e-9)) + 1); };
+  const int nx = count(po.x0, po.x1), ny = count(po.y0, po.y1);
+  for (int ix = 0; ix < nx; ++ix)
+    for (int iy = 0; iy < ny; ++iy)
+      for (int k = 0; k < po.yaws; ++k) {
+        Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+        T.linear() = Eigen::AngleAxisd(2 * M_PI * k / po.yaws, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        T.translation() = Eigen::Vector3d(po.x0 + ix * po.step, po.y0 + iy * po.step, centre.z()) - T.linear() * centre;
+        out.push_back(T * base);
+      }
+  return out;
+}
+
+}  // namespace
+
+PlaceResult place_object(const Chain& c, const Points& cloud, const Points& normals, const Eigen::VectorXd& p,
+                         const Eigen::Isometry3d& base, const ReachOptions& given, const PlaceOptions& po,
+                         const std::function<void(double)>& progress) {
+  PlaceResult r;
+  ReachOptions o = given;
+  if (!(o.best > 0)) o.best = best_manipulability(c, o.seed);
+  // The target's points (every point without a target), a stride through them.
+  std::vector<std::uint32_t> target;
+  for (Eigen::Index i = 0; i < cloud.rows(); ++i)
+    if (p.size() == 0 || p[i] > 0) target.push_back(std::uint32_t(i));
+  const std::size_t stride = std::max<std::size_t>(1, (target.size() + std::size_t(po.max_points) - 1) / std::size_t(std::max(1, po.max_points)));
+  for (std::size_t k = 0; k < target.size(); k += stride) r.evaluated.push_back(target[k]);
+  Eigen::VectorXd w(Eigen::Index(r.evaluated.size()));
+  for (std::size_t k = 0; k < r.evaluated.size(); ++k) w[Eigen::Index(k)] = p.size() ? p[r.evaluated[k]] : 1.0;
+  if (w.sum() > 0) w /= w.sum();
+  const std::vector<Eigen::Isometry3d> poses = grid_poses(cloud, base, po);
+  Points all(cloud.rows(), 3), P(Eigen::Index(r.evaluated.size()), 3), N(P.rows(), 3);
+  for (std::size_t t = 0; t < poses.size(); ++t) {
+    const Eigen::Isometry3d& T = poses[t];
+    for (Eigen::Index i = 0; i < cloud.rows(); ++i) all.row(i) = (T * Eigen::Vector3d(cloud.row(i).transpose())).transpose();
+    for (std::size_t k = 0; k < r.evaluated.size(); ++k) {
+      P.row(Eigen::Index(k)) = all.row(r.evaluated[k]);
+      N.row(Eigen::Index(k)) = (T.linear() * Eigen::Vector3d(normals.row(r.evaluated[k]).transpose())).transpose();
+    }
+    const ReachResult rr = reach_cloud(c, P, N, o, {}, &all);
+    std::vector<std::uint8_t> in(r.evaluated.size());
+    double share = 0, dexterity = 0;
+    for (std::size_t k = 0; k < in.size(); ++k) {
+      in[k] = rr.points[k].reachable;
+      if (in[k]) share += w[Eigen::Index(k)], dexterity += w[Eigen::Index(k)] * rr.points[k].manipulability / o.best;
+    }
+    share = std::min(1.0, share);
+    r.tried.push_back({T, share, share > 0 ? dexterity / share : 0.0});
+    r.reach.push_back(std::move(in));
+    // The most mass in reach; of poses alike in it (to rounding), the most dexterous.
+    const Placement& b = r.tried[r.best];
+    if (share > b.share + 1e-9 || (share > b.share - 1e-9 && r.tried.back().dexterity > b.dexterity)) r.best = t;
+    if (progress) progress(double(t + 1) / double(poses.size()));
+  }
+  // Setups: greedy set cover of what any pose reaches.
+  std::vector<std::uint8_t> any(r.evaluated.size(), 0), got(r.evaluated.size(), 0);
+  for (const auto& in : r.reach)
+    for (std::size_t k = 0; k < in.size(); ++k) any[k] |= in[k];
+  for (std::size_t k = 0; k < any.size(); ++k) r.any += any[k] ? w[Eigen::Index(k)] : 0.0;
+  while (r.by_setups < po.cover * r.any - 1e-12) {
+    std::size_t pick = 0;
+    double add = 0;
+    for (std::size_t t = 0; t < r.reach.size(); ++t) {
+      double a = 0;
+      for (std::size_t k = 0; k < got.size(); ++k) a += r.reach[t][k] && !got[k] ? w[Eigen::Index(k)] : 0.0;
+      if (a > add + 1e-15) add = a, pick = t;
+    }
+    if (!(add > 0)) break;
+    // The first setup is the best pose (ties broken by dexterity, as there).
+    if (r.setups.empty()) pick = r.best, add = r.tried[r.best].share;
+    for (std::size_t k = 0; k < got.size(); ++k) got[k] |= r.reach[pick][k];
+    r.setups.push_back(pick);
+    r.setup_adds.push_back(add);
+    r.by_setups += add;
   }
   return r;
 }

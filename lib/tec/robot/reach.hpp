@@ -101,8 +101,41 @@ struct ReachResult {
 // Every point of the cloud (in the base frame; normals pointing out of the surface, toward
 // the tool), in a breadth-first order over the 8-nearest-neighbour graph from the point
 // nearest the arm's base, each seeded from the solution of the point it was reached from.
+// `obstacles`, when given, is what the links are checked against instead of P (the whole
+// object while only some of its points are asked about).
 ReachResult reach_cloud(const Chain& c, const Points& P, const Points& N, const ReachOptions& o,
-                        const std::function<void(double)>& progress = {});
+                        const std::function<void(double)>& progress = {}, const Points* obstacles = nullptr);
+
+// Where to put the object: poses on the table — its centre moved to (x, y) at the height it
+// has, turned by a yaw about the vertical through it — searched on a grid for the one whose
+// reachable share of the target's mass is largest, and the fewest poses (setups) that together
+// reach all of it that any pose reaches (greedy set cover: each setup the pose that adds most).
+struct PlaceOptions {
+  double x0 = 0.3, x1 = 0.8, y0 = -0.4, y1 = 0.4, step = 0.1;  // m
+  int yaws = 8;                                               // over a full turn
+  int max_points = 400;                                       // target points evaluated (a stride through them)
+  double cover = 0.99;                                        // setups stop when they reach this share of what any pose reaches
+};
+struct Placement {
+  Eigen::Isometry3d pose;  // of the cloud in the base frame
+  double share = 0;        // of the target's mass in reach
+  double dexterity = 0;    // the mean manipulability (share of the arm's best) where in reach: breaks ties
+};
+struct PlaceResult {
+  std::vector<Placement> tried;        // every pose of the grid, in grid order
+  std::size_t best = 0;                // into tried
+  std::vector<std::size_t> setups;     // into tried, in the order chosen
+  std::vector<double> setup_adds;      // the share of the mass each setup added
+  double any = 0, by_setups = 0;       // share reached by some pose of the grid; by the setups
+  std::vector<std::uint32_t> evaluated;  // the points evaluated (indices into the cloud)
+  std::vector<std::vector<std::uint8_t>> reach;  // per pose tried, per evaluated point
+};
+// `base` places the cloud (object frame) in the base frame at the grid's origin pose (its
+// orientation kept; its centre then moved onto each grid point); p: the target's mass per point
+// (empty: every point alike).
+PlaceResult place_object(const Chain& c, const Points& cloud, const Points& normals, const Eigen::VectorXd& p,
+                         const Eigen::Isometry3d& base, const ReachOptions& ro, const PlaceOptions& po,
+                         const std::function<void(double)>& progress = {});
 
 // Where a cloud goes in front of the arm when no pose is given (tec-track simulate and reach
 // alike): turned so that `up` (its mean normal) points up, its centre at (0.5, 0, 0.2) m.
