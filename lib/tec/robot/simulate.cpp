@@ -143,7 +143,7 @@ Eigen::VectorXd inverse_kinematics(const Chain& c, const Eigen::Isometry3d& goal
 namespace {
 
 // The smallest distance of a joint from its limits, relative to its range.
-double limit_margin(const Chain& c, const Eigen::VectorXd& q) {
+double relative_limit_margin(const Chain& c, const Eigen::VectorXd& q) {
   double m = INFINITY;
   for (int i = 0; i < c.dof(); ++i) {
     const Joint& j = c.joints[std::size_t(i)];
@@ -194,7 +194,7 @@ StartChoice choose_start(const Chain& chain, const CoverLines& lines, long steps
         if (!best.reachable) best.residual = std::min(best.residual, c.residual);
         continue;
       }
-      c.margin = limit_margin(chain, c.q);
+      c.margin = relative_limit_margin(chain, c.q);
       // Along the path: the tool's frame turned by the smallest rotation onto each normal.
       Eigen::VectorXd q = c.q;
       Eigen::Matrix3d R = goal.linear();
@@ -206,7 +206,7 @@ StartChoice choose_start(const Chain& chain, const CoverLines& lines, long steps
         g.translation() = lines.point.row(t).transpose() - zt * sponge_radius;
         double residual = 0;
         q = inverse_kinematics(chain, g, q, &residual);
-        c.margin = std::min(c.margin, residual <= 1e-4 ? limit_margin(chain, q) : -1.0);
+        c.margin = std::min(c.margin, residual <= 1e-4 ? relative_limit_margin(chain, q) : -1.0);
       }
       if (c.margin > best.margin) best = c;
     }
