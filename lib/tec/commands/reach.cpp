@@ -192,6 +192,7 @@ void run_place_command(PlaceCommand& c, RunContext& ctx) {
   if (!(c.po.step > 0)) fail(Exit::usage, "", "--step must be positive");
   if (c.po.yaws < 1 || c.po.yaws > 360) fail(Exit::usage, "", "--yaws must be between 1 and 360");
   if (c.po.max_points < 1) fail(Exit::usage, "", "--max-points must be at least 1");
+  if (!(c.po.cover > 0 && c.po.cover <= 1)) fail(Exit::usage, "", "--cover must be a share in (0, 1]");
   if ((x1 - x0) / c.po.step * (y1 - y0) / c.po.step * c.po.yaws > 1e6) fail(Exit::usage, "", "the grid has more than a million poses: a coarser --step");
   Chain chain = arm_of(rc);
   if (!chain.notes.empty()) ctx.warn("", chain.notes);

@@ -40,7 +40,6 @@ struct ReachOptions {
   // configurations and the middle of the ranges, no neighbour's solution.
   int brute_force = 0;
   std::uint64_t seed = 1;
-  int threads = 1;
 };
 
 // One pose of the tool: its point on the surface and its axis pointing into it.
