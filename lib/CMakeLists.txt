@@ -92,7 +92,7 @@ tec_floor(coverage SOURCES tec/coverage/tangent_sphere.cpp tec/coverage/poly.cpp
           tec/coverage/smc.cpp tec/coverage/cover.cpp tec/coverage/cover_h5.cpp tec/coverage/steer.cpp tec/coverage/transit.cpp
           FLOORS target spectral laplace geometry io)
 # robot: URDF arms, the CGA contact controller, replay and simulation.
-tec_floor(robot SOURCES tec/robot/robot.cpp tec/robot/controller.cpp tec/robot/replay.cpp tec/robot/simulate.cpp tec/robot/reach.cpp
+tec_floor(robot SOURCES tec/robot/robot.cpp tec/robot/controller.cpp tec/robot/replay.cpp tec/robot/simulate.cpp tec/robot/reach.cpp tec/robot/plan.cpp
           FLOORS cga coverage target geometry io PRIVATE tec_urdfdom tec_kdl)
 # eval: metrics of runs recomputed from their trajectories (and of what an arm's log achieved),
 # statistics, tables, summaries.
@@ -113,7 +113,7 @@ tec_floor(diff SOURCES tec/diff/diff.cpp FLOORS io)
 tec_floor(commands SOURCES tec/commands/context.cpp tec/commands/progress.cpp tec/commands/units.cpp
           tec/commands/synth.cpp tec/commands/info.cpp tec/commands/diff.cpp tec/commands/convert.cpp tec/commands/geodesic.cpp
           tec/commands/laplace.cpp tec/commands/eigs.cpp tec/commands/target.cpp tec/commands/cover.cpp
-          tec/commands/eval.cpp tec/commands/collect.cpp tec/commands/track.cpp tec/commands/reach.cpp tec/commands/view.cpp
+          tec/commands/eval.cpp tec/commands/collect.cpp tec/commands/track.cpp tec/commands/reach.cpp tec/commands/plan.cpp tec/commands/view.cpp
           FLOORS plot view robot eval coverage target synth geodesic spectral laplace info diff geometry io)
 # Each command file brings its floor's names in (using namespace coverage; …): in a unity build
 # (the sanitizer build's) they would meet in one translation unit, so the commands compile file by file.

@@ -148,10 +148,33 @@ int main(int argc, char** argv) {
   plc->add_option("--restarts", pc.reach.o.restarts, "IK seeds tried where a neighbour's solution does not carry over")->capture_default_str();
   plc->add_flag("--ascii", pc.reach.ascii, "Text PLY output");
   tool.watch_output(pc.reach.output);
+  // plan: a joint trajectory along a coverage run.
+  tec::commands::PlanCommand nc;
+  CLI::App* pln = app.add_subcommand("plan", "A joint trajectory along a coverage run, within the arm's limits");
+  pln->add_option("--cover", nc.cover, "tec-cover output: the path (/cover/projected, /cover/normal) and its cloud")->required()->type_name("FILE");
+  pln->add_option("-o,--output", nc.output, "HDF5 /plan: t, q, dq, tool_pose, target, segment")->required()->type_name("FILE");
+  pln->add_option("--csv", nc.csv, "The plan as CSV too: t, q1.., dq1.., x, y, z, qx, qy, qz, qw, segment")->type_name("FILE");
+  pln->add_option("--arm", nc.arm, "A shipped arm: panda | ur5e");
+  pln->add_option("--robot", nc.robot, "URDF of the arm")->capture_default_str()->type_name("FILE");
+  pln->add_option("--base", nc.base, "Base link")->capture_default_str();
+  pln->add_option("--tip", nc.tip, "Tip link (the flange)")->capture_default_str();
+  pln->add_option("--tool", nc.tool, "Flange-to-tool-point offset X,Y,Z[,R,P,Y] (default 0,0,0.1)")->type_name("SPEC");
+  pln->add_option("--object-pose", nc.object_pose, "The cloud's pose in the base frame (default: as simulate places it)")->type_name("SPEC");
+  pln->add_option("--agent", nc.agent, "Which agent of the coverage run")->check(tec::cli::non_negative())->capture_default_str();
+  pln->add_option("--approach", nc.po.approach, "Approach and retreat along the normal (m)")->capture_default_str();
+  pln->add_option("--velocity-scale", nc.po.velocity_scale, "Share of the URDF's velocity limits used")->capture_default_str();
+  pln->add_option("--acceleration", nc.acceleration, "Joint acceleration limits, one or one per joint (rad/s^2; default 10)")->type_name("A[,...]");
+  pln->add_option("--margin", nc.po.margin, "Kept from every joint limit (rad)")->capture_default_str();
+  pln->add_option("--timing", nc.timing, "run (the run's dt per step, slowed uniformly where the limits need: the run's dwell kept) | "
+                                         "fastest (every sample as soon as the limits allow)")->capture_default_str();
+  pln->add_option("--max-jump", nc.po.max_jump, "A larger step of one joint between samples is a change of branch: refused (rad)")
+      ->capture_default_str();
+  tool.watch_output(nc.output);
   return tool.run(argc, argv, [&] {
     if (sim->parsed()) tec::commands::run_simulate_command(sc, tool);
     else if (rch->parsed()) tec::commands::run_reach_command(ac, tool);
     else if (plc->parsed()) tec::commands::run_place_command(pc, tool);
+    else if (pln->parsed()) tec::commands::run_plan_command(nc, tool);
     else tec::commands::run_replay_command(rc, tool);
   });
 }

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "../unit/test_util.hpp"
@@ -174,4 +175,51 @@ TEST(CliReach, PlaceFindsTheBestPoseAndTheFewestSetupsForAStripLongerThanTheReac
   EXPECT_EQ(bad.status, 64);
   EXPECT_NE(bad.err.find("--x 0.8,0.3: want MIN,MAX with MIN <= MAX"), std::string::npos) << bad.err;
   EXPECT_FALSE(std::filesystem::exists(d / "q.h5"));
+}
+
+// tec-track plan from a coverage run: /plan and the CSV hold the same samples, the run's timing
+// kept (600 steps of 1 s), the tool on the path; a pose out of reach exits 65 naming why and
+// leaves nothing; a bad --timing is a usage error.
+TEST(CliReach, APlanFollowsACoverageRunInHdf5AndCsvAndRefusesWhatItCannotReach) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "--shape", "square", "--size", "0.2", "-n", "1500", "--target", "disk", "-q"}).status, 0);
+  ASSERT_EQ(run_tool("tec-laplace", {d / "s.ply", "--eigs", "40", "-o", d / "l.h5", "-q"}).status, 0);
+  ASSERT_EQ(run_tool("tec-target", {d / "l.h5", "--red-full", "-o", d / "t.h5", "-q"}).status, 0);
+  ASSERT_EQ(run_tool("tec-cover", {d / "t.h5", "--start", "0,0,0", "--steps", "300", "-o", d / "c.h5", "-q"}).status, 0);
+  for (const std::string arm : {"panda", "ur5e"}) {
+    SCOPED_TRACE(arm);
+    const RunResult r = run_tool("tec-track", {"plan", "--cover", d / "c.h5", "--arm", arm, "-o", d / "p.h5", "--csv", d / "p.csv", "--json"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    const json s = json::parse(r.out);
+    EXPECT_EQ(s["samples"], 320);
+    EXPECT_EQ(s["segments"]["contact"], 300);
+    EXPECT_EQ(s["slowdown"], 1.0);
+    EXPECT_GT(s["duration_s"].get<double>(), 299);  // the run's 299 s between its first and last step, and the approach
+    EXPECT_LT(s["worst_position_m"].get<double>(), 1e-4);
+    const tec::h5::File f = tec::h5::File::open(d / "p.h5");
+    const Eigen::VectorXd t = f.read_vector("/plan/t");
+    const auto q = f.read_matrix("/plan/q");
+    ASSERT_EQ(t.size(), 320);
+    std::istringstream csv(tec::io::read_text(d / "p.csv", ""));
+    std::string line;
+    std::getline(csv, line);
+    EXPECT_EQ(line.substr(0, 12), "t,q1,q2,q3,q");
+    for (Eigen::Index k = 0; std::getline(csv, line); ++k) {
+      std::istringstream row(line);
+      std::string cell;
+      std::getline(row, cell, ',');
+      ASSERT_EQ(std::stod(cell), t[k]) << k;  // shortest round-trip digits: the same double
+      std::getline(row, cell, ',');
+      ASSERT_EQ(std::stod(cell), q(k, 0)) << k;
+    }
+    EXPECT_NE(r.done.find("320 samples over "), std::string::npos) << r.done;
+  }
+  const RunResult far = run_tool("tec-track", {"plan", "--cover", d / "c.h5", "--object-pose", "2,0,0", "-o", d / "far.h5"});
+  EXPECT_EQ(far.status, 65);
+  EXPECT_NE(far.err.find("no configuration within the joint limits less the margin puts the tool above the run's first point"),
+            std::string::npos) << far.err;
+  EXPECT_FALSE(std::filesystem::exists(d / "far.h5"));
+  const RunResult bad = run_tool("tec-track", {"plan", "--cover", d / "c.h5", "--timing", "soon", "-o", d / "x.h5"});
+  EXPECT_EQ(bad.status, 64);
+  EXPECT_NE(bad.err.find("--timing must be run or fastest, not 'soon'"), std::string::npos) << bad.err;
 }

@@ -4,6 +4,7 @@
 #include <kdl/chainfksolverpos_recursive.hpp>
 
 #include "tec/core/random.hpp"
+#include "tec/robot/plan.hpp"
 #include "tec/robot/reach.hpp"
 #include "tec/robot/robot.hpp"
 #include "test_util.hpp"
@@ -216,5 +217,69 @@ TEST(Reach, TheInsideOfAPotFromTheWrongSideIsBlockedByThePot) {
     int collided = 0;
     for (const auto& p : away.points) collided += p.failed_on == robot::collision;
     EXPECT_GT(collided, 0.5 * 400);
+  }
+}
+
+// A plan along a lawnmower path over a plate in front of each arm: every sample's tool within
+// 0.5 mm and 2° of the path (the IK's 0.1 mm and 0.2°), joints inside their limits less the
+// margin, on one branch, no joint faster than its URDF limit or accelerating beyond the plan's,
+// at rest at both ends; a path out of reach fails naming the sample.
+TEST(Plan, ALawnmowerPathIsFollowedWithinTheLimitsOnBothArms) {
+  robot::CoverLines lines;
+  const int T = 400;
+  lines.point.resize(T, 3), lines.normal.resize(T, 3);
+  for (int k = 0; k < T; ++k) {
+    const int row = k / 50, col = row % 2 ? 49 - k % 50 : k % 50;  // eight rows of 50 steps, 2 mm apart
+    lines.point.row(k) << 0.45 + 0.004 * col, -0.1 + 0.025 * row, 0.1;
+    lines.normal.row(k) << 0, 0, (k % 7 == 3 ? -1 : 1);  // a run's normals may flip sign
+  }
+  for (Arm& arm : arms()) {
+    SCOPED_TRACE(arm.name);
+    arm.chain.tool = robot::parse_offset("0,0,0.1");
+    robot::PlanOptions o;
+    const robot::Plan p = robot::plan_path(arm.chain, lines, o, robot::ReachOptions{});
+    ASSERT_EQ(p.q.rows(), T + 20);  // approach and retreat, ten samples each
+    EXPECT_EQ(p.segment.front(), 0);
+    EXPECT_EQ(p.segment[10], 1);
+    EXPECT_EQ(p.segment.back(), 3);
+    robot::Frames f;
+    for (Eigen::Index k = 0; k < p.q.rows(); ++k) {
+      robot::forward(arm.chain, p.q.row(k).transpose(), f);
+      ASSERT_LT((f.tool.translation() - p.target.row(k).head<3>().transpose()).norm(), 5e-4) << k;
+      ASSERT_GT(f.tool.linear().col(2).dot(p.target.row(k).tail<3>().transpose()), std::cos(2 * M_PI / 180)) << k;
+      ASSERT_LT(p.target(k, 5), 0) << k;  // the axis points down, into the plate, whatever the run's sign
+      ASSERT_GE(robot::limit_margin(arm.chain, p.q.row(k).transpose()), o.margin - 1e-9) << k;
+    }
+    EXPECT_LT(p.worst_position, 1e-4);
+    EXPECT_EQ(p.dq.row(0).norm(), 0.0);
+    EXPECT_EQ(p.dq.row(p.q.rows() - 1).norm(), 0.0);
+    for (Eigen::Index k = 1; k < p.q.rows(); ++k) {
+      const double d = p.t[k] - p.t[k - 1];
+      ASSERT_GT(d, 0);
+      for (int j = 0; j < arm.chain.dof(); ++j) {
+        ASSERT_LE(std::abs(p.q(k, j) - p.q(k - 1, j)) / d, arm.chain.joints[std::size_t(j)].velocity * (1 + 1e-9)) << k;
+        ASSERT_LE(std::abs(p.q(k, j) - p.q(k - 1, j)), o.max_jump) << k;
+      }
+      if (k + 1 < p.q.rows()) {
+        const double d2 = p.t[k + 1] - p.t[k];
+        for (int j = 0; j < arm.chain.dof(); ++j) {
+          const double a = ((p.q(k + 1, j) - p.q(k, j)) / d2 - (p.q(k, j) - p.q(k - 1, j)) / d) / (0.5 * (d + d2));
+          ASSERT_LE(std::abs(a), 10 * (1 + 1e-6)) << k << " joint " << j;
+        }
+      }
+    }
+    // The run's own timing: its dt per step, slowed by one factor where the limits need it (at
+    // 1 ms a step the joints cannot keep up): the run's steps all take s dt but next to the
+    // approach and the retreat, where the acceleration pass may lengthen them.
+    robot::CoverLines quick = lines;
+    quick.dt = 0.001;
+    const robot::Plan r = robot::plan_path(arm.chain, quick, o, robot::ReachOptions{});
+    EXPECT_GT(r.slowdown, 1);
+    int uniform = 0;
+    for (Eigen::Index k = 10; k + 11 < r.q.rows(); ++k) uniform += std::abs(r.t[k + 1] - r.t[k] - r.slowdown * quick.dt) < 1e-9 * r.slowdown * quick.dt;
+    EXPECT_GT(uniform, 0.9 * (T - 1));
+    robot::CoverLines far = lines;
+    far.point.col(0).array() += 1.5;
+    expect_error([&] { robot::plan_path(arm.chain, far, o, robot::ReachOptions{}); }, Exit::data, "puts the tool above the run's first point");
   }
 }

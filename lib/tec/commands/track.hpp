@@ -6,6 +6,7 @@
 #include <string>
 
 #include "tec/robot/controller.hpp"
+#include "tec/robot/plan.hpp"
 #include "tec/robot/reach.hpp"
 #include "tec/robot/replay.hpp"
 #include "tec/robot/robot.hpp"
@@ -66,9 +67,22 @@ struct PlaceCommand {
   robot::PlaceOptions po;
 };
 
+// plan: a joint trajectory along a coverage run (robot/plan.hpp).
+struct PlanCommand {
+  std::string cover, output, csv;
+  std::string arm, robot = robot::default_robot(), base = "panda_link0", tip = "panda_link8";
+  std::string tool, object_pose;  // as simulate takes them
+  std::string acceleration;       // A or A1,...,An (rad/s²); empty: robot::PlanOptions' default
+  std::string timing = "run";     // run | fastest (robot::PlanOptions::Timing)
+  int agent = 0;
+  robot::PlanOptions po;
+  robot::ReachOptions ro;
+};
+
 void run_replay_command(ReplayCommand& c, RunContext& ctx);
 void run_reach_command(ReachCommand& c, RunContext& ctx);
 void run_place_command(PlaceCommand& c, RunContext& ctx);
+void run_plan_command(PlanCommand& c, RunContext& ctx);
 void run_simulate_command(SimulateCommand& c, RunContext& ctx);
 
 }  // namespace tec::commands
