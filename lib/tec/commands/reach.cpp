@@ -49,6 +49,15 @@ Eigen::VectorXd target_of(const std::string& input) {
   return f.has("/target/p") ? f.read_vector("/target/p") : Eigen::VectorXd();
 }
 
+// The sweep's options as the command's flags and the run's seed set them, the arm's best
+// manipulability measured (reach and place alike).
+ReachOptions in_effect(const ReachCommand& c, const Chain& chain, const RunContext& ctx) {
+  ReachOptions o = c.o;
+  o.tilt = c.tilt_deg * M_PI / 180, o.table = !c.no_table, o.cloud = !c.no_cloud, o.seed = ctx.seed();
+  o.best = best_manipulability(chain, o.seed);
+  return o;
+}
+
 // The cloud as read (normals estimated when it has none), its target's mass, and the same
 // points and normals placed in the base frame.
 struct Placed {
@@ -127,9 +136,7 @@ void run_reach_command(ReachCommand& c, RunContext& ctx) {
   progress.stage("read");
   Placed w = place(c, ctx);
   ctx.mark("read");
-  ReachOptions o = c.o;
-  o.tilt = c.tilt_deg * M_PI / 180, o.table = !c.no_table, o.cloud = !c.no_cloud, o.seed = ctx.seed();
-  o.best = best_manipulability(chain, o.seed);
+  const ReachOptions o = in_effect(c, chain, ctx);
   const auto n = std::uint64_t(w.P.rows());
   progress.stage("reach", n);
   const double t0 = ctx.elapsed();
@@ -200,9 +207,7 @@ void run_place_command(PlaceCommand& c, RunContext& ctx) {
   progress.stage("read");
   Placed w = place(rc, ctx);
   ctx.mark("read");
-  ReachOptions o = rc.o;
-  o.tilt = rc.tilt_deg * M_PI / 180, o.table = !rc.no_table, o.cloud = !rc.no_cloud, o.seed = ctx.seed();
-  o.best = best_manipulability(chain, o.seed);
+  const ReachOptions o = in_effect(rc, chain, ctx);
   progress.stage("search");
   const robot::PlaceResult pr = place_object(chain, w.cloud.points, w.cloud.normals, w.p, w.pose, o, c.po,
                                              [&](double f) { progress.fraction(f); });
