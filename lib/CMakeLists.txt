@@ -128,7 +128,7 @@ target_link_libraries(tec INTERFACE tec_cli tec_commands)
 add_library(tec::tec ALIAS tec)
 
 # ROS 1 bags (tec-bag) through Debian's ROS libraries (librosbag-storage-dev, libsensor-msgs-dev,
-# libgeometry-msgs-dev). Their CMake configs run catkin's templates with a Python that has
+# libgeometry-msgs-dev, libtrajectory-msgs-dev, libnav-msgs-dev). Their CMake configs run catkin's templates with a Python that has
 # catkin_pkg: Debian's, not a pyenv shim.
 set(TEC_WITH_ROS AUTO CACHE STRING "Build tec-bag (ROS 1 bags): AUTO (when Debian's ROS libraries are found), ON (required), OFF")
 set_property(CACHE TEC_WITH_ROS PROPERTY STRINGS AUTO ON OFF)
@@ -139,15 +139,19 @@ if(NOT TEC_WITH_ROS STREQUAL "OFF")
   find_package(rosbag_storage QUIET)
   find_package(sensor_msgs QUIET)
   find_package(geometry_msgs QUIET)
-  if(rosbag_storage_FOUND AND sensor_msgs_FOUND AND geometry_msgs_FOUND)
+  # Header-only message packages whose CMake configs would ask for catkin: found by their headers.
+  find_path(TEC_TRAJECTORY_MSGS_INCLUDE trajectory_msgs/JointTrajectory.h)
+  find_path(TEC_NAV_MSGS_INCLUDE nav_msgs/Path.h)
+  if(rosbag_storage_FOUND AND sensor_msgs_FOUND AND geometry_msgs_FOUND AND TEC_TRAJECTORY_MSGS_INCLUDE AND TEC_NAV_MSGS_INCLUDE)
     # ROS 2 bags: tec's reader of rosbag2's MCAP and sqlite3 storage (Debian has no ROS 2).
     pkg_check_modules(TEC_ROS2_STORAGE REQUIRED IMPORTED_TARGET sqlite3 libzstd liblz4)
     # bag: ROS 1 and ROS 2 bags read into logs and clouds.
-    tec_floor(bag SOURCES tec/bag/bag.cpp tec/bag/ros2.cpp tec/bag/cdr.cpp tec/bag/mcap.cpp FLOORS robot io
+    tec_floor(bag SOURCES tec/bag/bag.cpp tec/bag/ros2.cpp tec/bag/cdr.cpp tec/bag/mcap.cpp tec/bag/mcap_writer.cpp
+                      tec/bag/trajectory.cpp FLOORS robot io
               PUBLIC ${rosbag_storage_LIBRARIES} rostime cpp_common roscpp_serialization console_bridge
               PRIVATE PkgConfig::TEC_ROS2_STORAGE)
     target_include_directories(tec_bag SYSTEM PUBLIC ${rosbag_storage_INCLUDE_DIRS} ${sensor_msgs_INCLUDE_DIRS}
-                               ${geometry_msgs_INCLUDE_DIRS})
+                               ${geometry_msgs_INCLUDE_DIRS} ${TEC_TRAJECTORY_MSGS_INCLUDE} ${TEC_NAV_MSGS_INCLUDE})
     # tec-bag's commands: a second target of the commands floor, so that only tec-bag links ROS.
     tec_floor(commands_bag DIR commands SOURCES tec/commands/bag.cpp FLOORS commands bag robot io)
     set_target_properties(tec_commands_bag PROPERTIES UNITY_BUILD OFF)

@@ -4,7 +4,7 @@ set -eu
 PACKAGES="build-essential cmake pkg-config git ca-certificates
   libeigen3-dev libsuitesparse-dev libopenblas0-serial libopenblas-serial-dev libpcl-dev libassimp-dev libcli11-dev nlohmann-json3-dev
   libhdf5-dev libnanoflann-dev libstb-dev libcairo2-dev liburdfdom-dev liborocos-kdl-dev
-  librosbag-storage-dev libsensor-msgs-dev libgeometry-msgs-dev libsqlite3-dev libzstd-dev liblz4-dev fonts-dejavu-core poppler-utils
+  librosbag-storage-dev libsensor-msgs-dev libgeometry-msgs-dev libtrajectory-msgs-dev libnav-msgs-dev libsqlite3-dev libzstd-dev liblz4-dev fonts-dejavu-core poppler-utils
   googletest libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev libomp-14-dev
   python3 python3-h5py python3-scipy python3-numpy python3-open3d python3-rosbag python3-sensor-msgs python3-geometry-msgs
   procps munge slurmctld slurmd slurm-client chromium"

@@ -122,6 +122,11 @@ if(TARGET tec-bag)
   add_test(NAME examples.ros_bag COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/examples/ros_bag.sh $<TARGET_FILE_DIR:tec-info>
                                          ${CMAKE_CURRENT_BINARY_DIR}/ros-bag-example)
   set_tests_properties(examples.ros_bag PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+  # A plan exported by tec-bag, read by ROS's Python rosbag and by @mcap/core (npm): exit 77
+  # without python3-rosbag or npm.
+  add_test(NAME bag.plan_independent_readers COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/ros2/plan_readers.sh $<TARGET_FILE_DIR:tec-info>
+                                                     ${CMAKE_CURRENT_BINARY_DIR}/plan-readers)
+  set_tests_properties(bag.plan_independent_readers PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 endif()
 
 # cmake --install to a prefix that is then moved: the tools find their data relative to

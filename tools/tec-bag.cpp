@@ -1,12 +1,13 @@
-// tec-bag: ROS 1 and ROS 2 bags into tec's files: what a bag holds, a replay log for tec-track replay,
-// a cloud for tec-laplace (lib/tec/commands/bag does the work).
+// tec-bag: ROS 1 and ROS 2 bags into tec's files and back: what a bag holds, a replay log for
+// tec-track replay, a cloud for tec-laplace, a plan out to a motion stack and back
+// (lib/tec/commands/bag does the work).
 #include "tec/commands/bag.hpp"
 #include "tec/cli/tool.hpp"
 
 const char* const kBagHelp = "The bag: a ROS 1 .bag, a ROS 2 bag directory, or one .mcap/.db3 file (- for standard input: a single file)";
 
 int main(int argc, char** argv) {
-  tec::cli::Tool tool("tec-bag", "ROS 1 and ROS 2 bags into tec's files: list, replay log, cloud");
+  tec::cli::Tool tool("tec-bag", "ROS 1 and ROS 2 bags into tec's files and back: list, replay log, cloud, plan export and import");
   auto& app = tool.app();
   app.require_subcommand(1, 1);
   app.fallthrough();
@@ -59,11 +60,41 @@ int main(int argc, char** argv) {
   cloud->add_flag("--all", cc.import.all, "Every message on the topic, fused");
   cloud->add_option("--transform", cc.transform, "Pose X,Y,Z[,R,P,Y] of the clouds' frame in the output's frame");
 
+  tec::commands::ExportCommand ec;
+  CLI::App* exp = app.add_subcommand("export", "A plan (tec-track plan's HDF5) into a ROS 1 bag or a ROS 2 MCAP file");
+  exp->add_option("plan", ec.plan, "HDF5 file with /plan (- for standard input)")->required()->type_name("PLAN");
+  exp->add_option("-o,--output", ec.output, "FILE.bag (ROS 1) or FILE.mcap (ROS 2); - for standard output with --format")
+      ->required()->type_name("FILE");
+  exp->add_option("--format", ec.format, "bag | mcap (default: by the output's extension)");
+  exp->add_option("--trajectory-topic", ec.o.trajectory_topic, "Topic of the trajectory_msgs/JointTrajectory")->capture_default_str();
+  exp->add_option("--path-topic", ec.o.path_topic, "Topic of the nav_msgs/Path of the tool's poses (for RViz)")->capture_default_str();
+  exp->add_option("--time", ec.time_s, "The messages' receive time, s since 1970 (ROS 1 bags need one after 0)")->capture_default_str();
+  exp->add_option("--stamp", ec.stamp_s, "Their header stamp, s since 1970 (0: a trajectory controller starts on receipt)")
+      ->capture_default_str();
+
+  tec::commands::ImportPlanCommand pc;
+  CLI::App* pln = app.add_subcommand("plan", "A joint trajectory from a bag (JointTrajectory, and the tool's Path) into HDF5 /plan");
+  pln->add_option("bag", pc.bag, kBagHelp)->required()->type_name("BAG");
+  pln->add_option("-o,--output", pc.output, "HDF5 plan for tec-track simulate --plan and tec-bag export")->required()->type_name("FILE");
+  pln->add_option("--trajectory-topic", pc.import.trajectory_topic, "trajectory_msgs/JointTrajectory topic (default: the bag's only one)")
+      ->type_name("TOPIC");
+  pln->add_option("--path-topic", pc.import.path_topic, "nav_msgs/Path topic (default: the bag's only one, if any)")->type_name("TOPIC");
+  pln->add_option("--index", pc.import.index, "Which trajectory message (0: first; -1: last)")->capture_default_str();
+  pln->add_option("--arm", pc.arm, "panda | ur5e: the shipped model, for the tool's poses when the bag has no Path");
+  pln->add_option("--robot", pc.robot, "URDF of the arm, for the tool's poses when the bag has no Path")->type_name("URDF");
+  pln->add_option("--base", pc.base, "Base link")->capture_default_str();
+  pln->add_option("--tip", pc.tip, "Tip link")->capture_default_str();
+  pln->add_option("--tool", pc.tool, "Flange-to-tool offset X,Y,Z[,R,P,Y] (default 0,0,0.1)");
+
   tool.watch_output(g.output);
   tool.watch_output(cc.output);
+  tool.watch_output(ec.output);
+  tool.watch_output(pc.output);
   return tool.run(argc, argv, [&] {
     if (list->parsed()) return tec::commands::run_list_command(lc, tool);
     if (log->parsed()) return tec::commands::run_log_command(g, tool);
+    if (exp->parsed()) return tec::commands::run_export_command(ec, tool);
+    if (pln->parsed()) return tec::commands::run_import_plan_command(pc, tool);
     tec::commands::run_cloud_command(cc, tool);
   });
 }

@@ -91,6 +91,10 @@ int main(int argc, char** argv) {
   sim->add_option("--surface-radius", sc.sim.surface_radius,
                   "Radius of the local surface fit the sponge touches (m; 0: twice the agent's)")
       ->check(tec::cli::non_negative())->capture_default_str();
+  sim->add_option("--plan", sc.plan, "Follow this joint trajectory (tec-track plan, or tec-bag plan from a ROS file): start in its first "
+                                     "configuration, its contact and transit samples at its times, the posture on its configurations")
+      ->type_name("FILE");
+  sim->add_option("--arm", sc.arm, "panda | ur5e: the shipped model, its base and tip (instead of --robot, --base, --tip)");
   sim->add_option("--line-normals", sc.line_normals, "Target line direction: the surface fit at the agent, or the run's recorded normals")
       ->check(CLI::IsMember({"surface", "cover"}))->capture_default_str();
   tool.watch_output(sc.output);

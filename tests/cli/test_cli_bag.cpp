@@ -6,6 +6,7 @@
 #include <rosbag/bag.h>
 #include <sensor_msgs/JointState.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <trajectory_msgs/JointTrajectory.h>
 
 #include <cmath>
 #include <cstring>
@@ -757,4 +758,121 @@ TEST(CliBag, DamagedRos2BagsFailCleanly) {
     }
   }
   EXPECT_GT(failures, 5);
+}
+
+namespace {
+
+// A plan of a 300-step run on a 20 cm plate (tec-synth → tec-cover → tec-track plan), its CSV beside it.
+std::string small_plan(const TempDir& d) {
+  EXPECT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "--shape", "square", "--size", "0.2", "-n", "1500", "--target", "disk", "-q"}).status, 0);
+  EXPECT_EQ(run_tool("tec-laplace", {d / "s.ply", "--eigs", "40", "-o", d / "l.h5", "-q"}).status, 0);
+  EXPECT_EQ(run_tool("tec-target", {d / "l.h5", "--red-full", "-o", d / "t.h5", "-q"}).status, 0);
+  EXPECT_EQ(run_tool("tec-cover", {d / "t.h5", "--start", "0,0,0", "--steps", "300", "-o", d / "c.h5", "-q"}).status, 0);
+  EXPECT_EQ(run_tool("tec-track", {"plan", "--cover", d / "c.h5", "-o", d / "p.h5", "--csv", d / "p.csv", "-q"}).status, 0);
+  return d / "p.h5";
+}
+
+}  // namespace
+
+// A plan out to a ROS 1 bag and a ROS 2 MCAP file and back: the same joints, velocities and
+// tool poses (bit for bit), the times to the nanosecond; the same bytes from the same plan;
+// the files' topics and types as tec-bag list shows them.
+TEST(CliBag, APlanGoesOutAsBagAndMcapAndComesBackTheSame) {
+  TempDir d;
+  const std::string plan = small_plan(d);
+  const tec::h5::File p = tec::h5::File::open(plan);
+  for (const std::string ext : {"bag", "mcap"}) {
+    SCOPED_TRACE(ext);
+    const RunResult e = run_tool("tec-bag", {"export", plan, "-o", d / ("p." + ext), "--json"});
+    ASSERT_EQ(e.status, 0) << e.err;
+    EXPECT_EQ(json::parse(e.out)["points"], 320);
+    EXPECT_NE(e.done.find("320 trajectory points over 300 s on /tec/plan/joint_trajectory"), std::string::npos) << e.done;
+    ASSERT_EQ(run_tool("tec-bag", {"export", plan, "-o", d / ("again." + ext), "-q"}).status, 0);
+    EXPECT_EQ(tec::io::read_all(d / ("p." + ext)), tec::io::read_all(d / ("again." + ext)));
+    const RunResult l = run_tool("tec-bag", {"list", d / ("p." + ext), "--json"});
+    ASSERT_EQ(l.status, 0) << l.err;
+    const json topics = json::parse(l.out)["bag"]["topics"];
+    ASSERT_EQ(topics.size(), 2u);
+    EXPECT_EQ(topics[0]["type"], ext == "bag" ? "trajectory_msgs/JointTrajectory" : "trajectory_msgs/msg/JointTrajectory");
+    EXPECT_EQ(topics[1]["type"], ext == "bag" ? "nav_msgs/Path" : "nav_msgs/msg/Path");
+    const RunResult b = run_tool("tec-bag", {"plan", d / ("p." + ext), "-o", d / (ext + ".h5"), "--json"});
+    ASSERT_EQ(b.status, 0) << b.err;
+    EXPECT_TRUE(json::parse(b.out)["import"]["tool_from_path"].get<bool>());
+    const tec::h5::File r = tec::h5::File::open(d / (ext + ".h5"));
+    EXPECT_EQ(r.read_matrix("/plan/q"), p.read_matrix("/plan/q"));
+    EXPECT_EQ(r.read_matrix("/plan/dq"), p.read_matrix("/plan/dq"));
+    EXPECT_EQ(r.read_matrix("/plan/tool_pose"), p.read_matrix("/plan/tool_pose"));
+    EXPECT_LE((r.read_vector("/plan/t") - p.read_vector("/plan/t")).cwiseAbs().maxCoeff(), 0.5e-9);
+    EXPECT_EQ(r.attr("/plan", "joint_names"), p.attr("/plan", "joint_names"));
+    EXPECT_EQ(r.attr("/plan", "frame").get<std::string>(), "panda_link0");
+  }
+}
+
+// Without a Path the tool's poses come from the arm's forward kinematics; without the arm that
+// is an error. A plan written to a name of no known format, or a bag with no trajectory, fails
+// with one line and no output.
+TEST(CliBag, APlanWithoutAPathTakesTheArmAndBadPlansFailCleanly) {
+  TempDir d;
+  const std::string plan = small_plan(d);
+  {
+    rosbag::Bag bag(d / "traj.bag", rosbag::bagmode::Write);
+    trajectory_msgs::JointTrajectory m;
+    m.header.frame_id = "panda_link0";
+    for (int j = 1; j <= 7; ++j) m.joint_names.push_back("panda_joint" + std::to_string(j));
+    for (int k = 0; k < 3; ++k) {
+      trajectory_msgs::JointTrajectoryPoint x;
+      x.positions = {0.1 * k, -0.5, 0, -2.2, 0, 1.8, 0.7};
+      x.time_from_start = ros::Duration(0.5 * k);
+      m.points.push_back(x);
+    }
+    bag.write("/arm/trajectory", ros::Time(1), m);
+  }
+  const RunResult none = run_tool("tec-bag", {"plan", d / "traj.bag", "-o", d / "x.h5"});
+  EXPECT_EQ(none.status, 65);
+  EXPECT_NE(none.err.find("no nav_msgs/Path with a pose per trajectory point: give the arm"), std::string::npos) << none.err;
+  EXPECT_FALSE(std::filesystem::exists(d / "x.h5"));
+  const RunResult fk = run_tool("tec-bag", {"plan", d / "traj.bag", "--arm", "panda", "-o", d / "fk.h5", "--json"});
+  ASSERT_EQ(fk.status, 0) << fk.err;
+  EXPECT_FALSE(json::parse(fk.out)["import"]["velocities"].get<bool>());
+  const tec::h5::File f = tec::h5::File::open(d / "fk.h5");
+  tec::robot::Chain c = tec::robot::load_urdf(std::string(TEC_SHARE) + "/robots/panda.urdf", "panda_link0", "panda_link8");
+  c.tool = tec::robot::parse_offset("0,0,0.1");
+  const auto tool = f.read_matrix("/plan/tool_pose");
+  const Eigen::Isometry3d T = tec::robot::tool_pose(c, f.read_matrix("/plan/q").row(2).transpose());
+  EXPECT_LT((tool.row(2).head<3>().transpose() - T.translation()).norm(), 1e-12);
+  EXPECT_EQ(f.read_vector("/plan/t"), Eigen::Vector3d(0, 0.5, 1));
+  const RunResult ext = run_tool("tec-bag", {"export", plan, "-o", d / "p.json"});
+  EXPECT_EQ(ext.status, 64);
+  EXPECT_NE(ext.err.find("p.json: a plan is written as a ROS 1 bag (.bag) or a ROS 2 MCAP file (.mcap)"), std::string::npos) << ext.err;
+  EXPECT_FALSE(std::filesystem::exists(d / "p.json"));
+  const RunResult notplan = run_tool("tec-bag", {"export", d / "c.h5", "-o", d / "c.mcap"});
+  EXPECT_EQ(notplan.status, 65);
+  EXPECT_NE(notplan.err.find("c.h5: has no /plan"), std::string::npos) << notplan.err;
+  EXPECT_FALSE(std::filesystem::exists(d / "c.mcap"));
+  const RunResult notraj = run_tool("tec-bag", {"plan", write_bag(d / "log.bag", BagSpec{}), "-o", d / "y.h5"});
+  EXPECT_EQ(notraj.status, 65);
+  EXPECT_NE(notraj.err.find("no trajectory_msgs/JointTrajectory topic in the bag"), std::string::npos) << notraj.err;
+  EXPECT_FALSE(std::filesystem::exists(d / "y.h5"));
+}
+
+// The plan read back from MCAP, followed in simulation: its segments from the surface (a ROS
+// file holds none), the same run as following the HDF5 plan itself.
+TEST(CliBag, APlanFromMcapIsFollowedInSimulationAsTheOriginal) {
+  TempDir d;
+  const std::string plan = small_plan(d);
+  ASSERT_EQ(run_tool("tec-bag", {"export", plan, "-o", d / "p.mcap", "-q"}).status, 0);
+  ASSERT_EQ(run_tool("tec-bag", {"plan", d / "p.mcap", "-o", d / "back.h5", "-q"}).status, 0);
+  const RunResult a = run_tool("tec-track", {"simulate", "--cover", d / "c.h5", "--plan", plan, "--steps", "40", "-o", d / "a.h5", "--json"});
+  const RunResult b = run_tool("tec-track", {"simulate", "--cover", d / "c.h5", "--plan", d / "back.h5", "--steps", "40", "-o", d / "b.h5", "--json"});
+  ASSERT_EQ(a.status, 0) << a.err;
+  ASSERT_EQ(b.status, 0) << b.err;
+  const json sa = json::parse(a.out), sb = json::parse(b.out);
+  EXPECT_TRUE(sa["accepted"].get<bool>()) << sa["failed_criteria"].dump();
+  EXPECT_EQ(sa["plan"]["segments_from"], "plan");
+  EXPECT_EQ(sb["plan"]["segments_from"], "surface");
+  EXPECT_EQ(sa["samples"], sb["samples"]);
+  const auto qa = matrix(d / "a.h5", "/track/q"), qb = matrix(d / "b.h5", "/track/q");
+  // The plans' times differ by < 1 ns (a ROS time's resolution): enough to move a 1 ms sample
+  // across a step's end, not the arm.
+  EXPECT_LT((qa - qb).cwiseAbs().maxCoeff(), 1e-3);
 }

@@ -283,3 +283,52 @@ TEST(Plan, ALawnmowerPathIsFollowedWithinTheLimitsOnBothArms) {
     expect_error([&] { robot::plan_path(arm.chain, far, o, robot::ReachOptions{}); }, Exit::data, "puts the tool above the run's first point");
   }
 }
+
+// /plan written and read back; a plan without segments (as from a ROS file) gets them from the
+// surface: contact where the tool is on it, transit where it is lifted, approach and retreat.
+TEST(Plan, ItsFileRoundTripsAndItsSegmentsComeBackFromTheSurface) {
+  robot::CoverLines lines;
+  const int T = 60;
+  lines.point.resize(T, 3), lines.normal.resize(T, 3);
+  lines.transit.assign(T, 0);
+  for (int k = 0; k < T; ++k) {
+    const bool air = k >= 25 && k < 35;  // a flight 2 cm up between two parts of the plate
+    lines.point.row(k) << 0.45 + 0.003 * k, 0, 0.1 + (air ? 0.02 : 0);
+    lines.normal.row(k) << 0, 0, 1;
+    lines.transit[std::size_t(k)] = air;
+  }
+  Points plate(3600, 3);
+  for (int i = 0; i < 60; ++i)
+    for (int j = 0; j < 60; ++j) plate.row(i * 60 + j) << 0.42 + 0.0042 * i, -0.12 + 0.004 * j, 0.1;
+  for (Arm& arm : arms()) {
+    SCOPED_TRACE(arm.name);
+    arm.chain.tool = robot::parse_offset("0,0,0.1");
+    const robot::Plan p = robot::plan_path(arm.chain, lines, robot::PlanOptions{}, robot::ReachOptions{});
+    ASSERT_EQ(p.segment[35], 2);
+    TempDir d;
+    {
+      h5::File f = h5::File::create(d / "p.h5");
+      robot::write_plan(f, p);
+    }
+    const robot::Plan back = robot::read_plan(h5::File::open(d / "p.h5"));
+    EXPECT_EQ(back.t, p.t);
+    EXPECT_EQ(back.q, p.q);
+    EXPECT_EQ(back.dq, p.dq);
+    EXPECT_EQ(back.tool, p.tool);
+    EXPECT_EQ(back.segment, p.segment);
+    EXPECT_EQ(back.joint_names, p.joint_names);
+    EXPECT_EQ(back.frame, arm.chain.base);
+    const std::vector<std::uint8_t> s = robot::segments_from_surface(p, plate, 0.002);
+    for (std::size_t k = 0; k < s.size(); ++k) EXPECT_EQ(int(s[k]), int(p.segment[k])) << k;
+  }
+  // What a damaged file says.
+  TempDir d;
+  {
+    h5::File f = h5::File::create(d / "bad.h5");
+    f.write_vector("/plan/t", Eigen::Vector3d(0, 2, 1));
+    f.write_matrix("/plan/q", Eigen::MatrixXd::Zero(3, 6));
+    f.write_matrix("/plan/dq", Eigen::MatrixXd::Zero(3, 6));
+    f.write_matrix("/plan/tool_pose", Eigen::MatrixXd::Zero(3, 7));
+  }
+  expect_error([&] { robot::read_plan(h5::File::open(d / "bad.h5")); }, Exit::data, "bad.h5", "/plan/t is not increasing at sample 2");
+}

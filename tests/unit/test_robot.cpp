@@ -8,6 +8,7 @@
 
 #include "tec/core/random.hpp"
 #include "tec/robot/replay.hpp"
+#include "tec/robot/reach.hpp"
 #include "tec/robot/robot.hpp"
 #include "test_util.hpp"
 
@@ -86,20 +87,26 @@ TEST(Robot, PandaMatchesKdlAtRandomConfigurations) {
 }
 
 TEST(Robot, JacobianMatchesFiniteDifferences) {
-  robot::Chain c = robot::load_urdf(kPanda, "panda_link0", "panda_link8");
-  c.tool = robot::parse_offset("0,0,0.1");
-  Eigen::VectorXd q(7);
-  q << 0.1, -0.4, 0.3, -2.0, 0.2, 1.6, 0.7;
-  const robot::Jacobian J = robot::jacobian_base(c, q);
-  const double e = 1e-6;
-  for (int i = 0; i < 7; ++i) {
-    Eigen::VectorXd a = q, b = q;
-    a[i] += e, b[i] -= e;
-    const Eigen::Isometry3d Ta = robot::tool_pose(c, a), Tb = robot::tool_pose(c, b);
-    const Eigen::Vector3d v = (Ta.translation() - Tb.translation()) / (2 * e);
-    const Eigen::AngleAxisd w(Ta.linear() * Tb.linear().transpose());
-    EXPECT_LT((v - J.col(i).tail<3>()).norm(), 1e-8) << i;
-    EXPECT_LT((w.angle() * w.axis() / (2 * e) - J.col(i).head<3>()).norm(), 1e-7) << i;
+  for (const char* arm : {"panda", "ur5e"}) {
+    SCOPED_TRACE(arm);
+    std::string urdf, base, tip;
+    robot::shipped_arm(arm, urdf, base, tip);
+    robot::Chain c = robot::load_urdf(urdf, base, tip);
+    c.tool = robot::parse_offset("0,0,0.1");
+    Eigen::VectorXd q(c.dof());
+    if (c.dof() == 7) q << 0.1, -0.4, 0.3, -2.0, 0.2, 1.6, 0.7;
+    else q << 0.1, -1.2, 1.5, -1.8, -1.4, 0.4;
+    const robot::Jacobian J = robot::jacobian_base(c, q);
+    const double e = 1e-6;
+    for (int i = 0; i < c.dof(); ++i) {
+      Eigen::VectorXd a = q, b = q;
+      a[i] += e, b[i] -= e;
+      const Eigen::Isometry3d Ta = robot::tool_pose(c, a), Tb = robot::tool_pose(c, b);
+      const Eigen::Vector3d v = (Ta.translation() - Tb.translation()) / (2 * e);
+      const Eigen::AngleAxisd w(Ta.linear() * Tb.linear().transpose());
+      EXPECT_LT((v - J.col(i).tail<3>()).norm(), 1e-8) << i;
+      EXPECT_LT((w.angle() * w.axis() / (2 * e) - J.col(i).head<3>()).norm(), 1e-7) << i;
+    }
   }
 }
 

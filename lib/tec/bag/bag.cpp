@@ -54,6 +54,8 @@ using detail::PointCloud2;
 using detail::PointField;
 using detail::Source;
 using detail::WrenchStamped;
+using detail::JointTrajectory;
+using detail::Path;
 
 template <typename M>
 boost::shared_ptr<M> read_message(const rosbag::MessageInstance& m) {
@@ -109,6 +111,8 @@ class Ros1Message : public Message {
   std::shared_ptr<JointState> joint_state() const override { return get<JointState>(); }
   std::shared_ptr<WrenchStamped> wrench() const override { return get<WrenchStamped>(); }
   std::shared_ptr<PointCloud2> cloud() const override { return get<PointCloud2>(); }
+  std::shared_ptr<JointTrajectory> trajectory() const override { return get<JointTrajectory>(); }
+  std::shared_ptr<Path> path() const override { return get<Path>(); }
 
  private:
   template <typename M>
@@ -146,6 +150,14 @@ class Ros1Source : public Source {
   rosbag::Bag bag_;
 };
 
+double seconds(const ros::Time& t) { return double(t.sec) + 1e-9 * double(t.nsec); }
+
+
+
+}  // namespace
+
+namespace detail {
+
 // A ROS 1 bag file, or a ROS 2 bag (a directory, or one .mcap / .db3 file).
 std::unique_ptr<Source> open_source(const std::string& path) {
   struct stat st {};
@@ -173,11 +185,10 @@ std::string pick_topic(Source& bag, const std::string& path, const std::string& 
   return of_type[0];
 }
 
-double seconds(const ros::Time& t) { return double(t.sec) + 1e-9 * double(t.nsec); }
+}  // namespace detail
 
-
-
-}  // namespace
+using detail::open_source;
+using detail::pick_topic;
 
 nlohmann::json BagInfo::to_json() const {
   nlohmann::json t = nlohmann::json::array();

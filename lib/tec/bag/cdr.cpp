@@ -130,4 +130,39 @@ std::shared_ptr<PointCloud2> decode_cloud(const std::string& b) {
   return m;
 }
 
+std::shared_ptr<JointTrajectory> decode_trajectory(const std::string& b) {
+  Cdr c(b);
+  auto m = std::make_shared<JointTrajectory>();
+  header(c, m->header);
+  m->joint_names.resize(c.count(4));
+  for (auto& n : m->joint_names) c.string(n);
+  m->points.resize(c.count(24));  // four empty sequences and a duration
+  for (auto& p : m->points) {
+    doubles(c, p.positions);
+    doubles(c, p.velocities);
+    doubles(c, p.accelerations);
+    doubles(c, p.effort);
+    const auto sec = c.get<std::int32_t>();
+    const auto nsec = c.get<std::uint32_t>();
+    if (nsec >= 1000000000u) throw Damaged("a time_from_start of " + std::to_string(nsec) + " ns");
+    p.time_from_start.sec = sec;
+    p.time_from_start.nsec = std::int32_t(nsec);
+  }
+  return m;
+}
+
+std::shared_ptr<Path> decode_path(const std::string& b) {
+  Cdr c(b);
+  auto m = std::make_shared<Path>();
+  header(c, m->header);
+  m->poses.resize(c.count(68));  // a header of an empty frame and seven doubles
+  for (auto& p : m->poses) {
+    header(c, p.header);
+    for (double* v : {&p.pose.position.x, &p.pose.position.y, &p.pose.position.z, &p.pose.orientation.x, &p.pose.orientation.y,
+                      &p.pose.orientation.z, &p.pose.orientation.w})
+      *v = c.get<double>();
+  }
+  return m;
+}
+
 }  // namespace tec::bag::detail

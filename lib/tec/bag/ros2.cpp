@@ -27,6 +27,8 @@ class Ros2Message : public Message {
   std::shared_ptr<JointState> joint_state() const override { return as("sensor_msgs/JointState", decode_joint_state); }
   std::shared_ptr<WrenchStamped> wrench() const override { return as("geometry_msgs/WrenchStamped", decode_wrench); }
   std::shared_ptr<PointCloud2> cloud() const override { return as("sensor_msgs/PointCloud2", decode_cloud); }
+  std::shared_ptr<JointTrajectory> trajectory() const override { return as("trajectory_msgs/JointTrajectory", decode_trajectory); }
+  std::shared_ptr<Path> path() const override { return as("nav_msgs/Path", decode_path); }
 
  private:
   template <typename F>

@@ -5,7 +5,9 @@
 // import logic (lib/tec/bag/bag.cpp) is one.
 #include <geometry_msgs/WrenchStamped.h>
 #include <sensor_msgs/JointState.h>
+#include <nav_msgs/Path.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <trajectory_msgs/JointTrajectory.h>
 
 #include <cstdint>
 #include <functional>
@@ -52,6 +54,8 @@ using JointState = sensor_msgs::JointState_<Bounded<void>>;
 using WrenchStamped = geometry_msgs::WrenchStamped_<Bounded<void>>;
 using PointCloud2 = sensor_msgs::PointCloud2_<Bounded<void>>;
 using PointField = sensor_msgs::PointField_<Bounded<void>>;
+using JointTrajectory = trajectory_msgs::JointTrajectory_<Bounded<void>>;
+using Path = nav_msgs::Path_<Bounded<void>>;
 
 struct Connection {
   std::string topic;
@@ -71,6 +75,8 @@ class Message {
   virtual std::shared_ptr<JointState> joint_state() const = 0;
   virtual std::shared_ptr<WrenchStamped> wrench() const = 0;
   virtual std::shared_ptr<PointCloud2> cloud() const = 0;
+  virtual std::shared_ptr<JointTrajectory> trajectory() const = 0;
+  virtual std::shared_ptr<Path> path() const = 0;
 };
 
 class Source {
@@ -81,6 +87,13 @@ class Source {
   virtual void each(const std::vector<std::string>& topics, const std::function<void(const Message&)>& visit) = 0;
   virtual std::string format() const = 0;  // "ROS 1 bag", "ROS 2 bag (mcap)", …
 };
+
+// A ROS 1 bag file, or a ROS 2 bag (a directory, or one .mcap / .db3 file); Exit::no_input
+// when it cannot be opened.
+std::unique_ptr<Source> open_source(const std::string& path);
+// The one topic of `type` (ROS 1 spelling: a ROS 2 bag's sensor_msgs/msg/JointState matches
+// sensor_msgs/JointState), or the named one, checked to have that type.
+std::string pick_topic(Source& bag, const std::string& path, const std::string& wanted, const std::string& type);
 
 // A ROS 2 bag: a directory holding metadata.yaml and its storage files, or one .mcap or .db3
 // file. Exit::data (naming the file) for what it cannot read.

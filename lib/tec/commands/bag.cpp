@@ -13,6 +13,9 @@
 #include "tec/io/atomic.hpp"
 #include "tec/io/cloud_io.hpp"
 #include "tec/io/temp_file.hpp"
+#include "tec/io/h5.hpp"
+#include "tec/robot/plan.hpp"
+#include "tec/robot/reach.hpp"
 #include "tec/robot/robot.hpp"
 
 namespace tec::commands {
@@ -133,6 +136,73 @@ void run_cloud_command(CloudCommand& c, RunContext& ctx) {
   s["output"] = c.output;
   s["settings"] = {{"transform", c.transform.empty() ? "none" : c.transform}};
   ctx.done(display_output(c.output) + ": " + std::to_string(cloud.size()) + " points from " + c.bag);
+}
+
+namespace {
+
+std::int64_t nanoseconds(double s, const char* option) {
+  if (!(s >= 0 && s < 2147483648.0)) fail(Exit::usage, "", std::string(option) + " must be between 0 and 2^31 s");
+  return std::int64_t(std::llround(s * 1e9));
+}
+
+}  // namespace
+
+void run_export_command(ExportCommand& c, RunContext& ctx) {
+  if (!c.format.empty() && c.format != "bag" && c.format != "mcap") fail(Exit::usage, "", "--format must be bag or mcap, not '" + c.format + "'");
+  const PlanFormat format = c.format == "bag" ? PlanFormat::ros1 : c.format == "mcap" ? PlanFormat::mcap : plan_format(c.output);
+  c.o.time_ns = nanoseconds(c.time_s, "--time");
+  c.o.stamp_ns = nanoseconds(c.stamp_s, "--stamp");
+  if (c.o.trajectory_topic.empty() || c.o.path_topic.empty() || c.o.trajectory_topic == c.o.path_topic)
+    fail(Exit::usage, "", "--trajectory-topic and --path-topic must be two different names");
+  io::AtomicOutput out(c.output);
+  const h5::File f = h5::File::open(c.plan);
+  const robot::Plan p = with_file(c.plan, [&] { return robot::read_plan(f); });
+  ctx.mark("read");
+  out.write(plan_messages(p, format, c.o));
+  ctx.mark("write");
+  ctx.commit(c.output, out);
+  auto& s = ctx.summary();
+  s["format"] = format == PlanFormat::ros1 ? "ROS 1 bag" : "ROS 2 MCAP";
+  s["points"] = p.t.size();
+  s["duration_s"] = p.t[p.t.size() - 1];
+  s["joints"] = p.joint_names;
+  s["frame_id"] = p.frame;
+  s["settings"] = {{"trajectory_topic", c.o.trajectory_topic}, {"path_topic", c.o.path_topic}, {"time_s", c.time_s}, {"stamp_s", c.stamp_s}};
+  ctx.done(display_output(c.output) + ": " + std::to_string(p.t.size()) + " trajectory points over " +
+           format_significant(p.t[p.t.size() - 1], 3) + " s on " + c.o.trajectory_topic + ", the tool's path on " + c.o.path_topic);
+}
+
+void run_import_plan_command(ImportPlanCommand& c, RunContext& ctx) {
+  std::unique_ptr<robot::Chain> chain;
+  if (!c.arm.empty() && !robot::shipped_arm(c.arm, c.robot, c.base, c.tip))
+    fail(Exit::usage, "", "--arm must be panda or ur5e, not '" + c.arm + "' (or give --robot URDF --base LINK --tip LINK)");
+  if (!c.robot.empty()) {
+    chain = std::make_unique<robot::Chain>(robot::load_urdf(c.robot, c.base, c.tip));
+    chain->tool = robot::parse_offset(c.tool.empty() ? robot::kDefaultToolOffset : c.tool);
+  }
+  io::require_h5_name(c.output, ctx.name());
+  io::AtomicOutput out(c.output);
+  const BagInput in(c.bag);
+  PlanImportReport rep;
+  const robot::Plan p = import_plan(in.path(), c.import, chain.get(), rep);
+  ctx.mark("import");
+  if (chain && chain->dof() == p.q.cols())
+    for (Eigen::Index j = 0; j < p.q.cols(); ++j)
+      if (chain->joints[std::size_t(j)].name != p.joint_names[std::size_t(j)])
+        ctx.warn(c.bag, {"the trajectory's joint " + std::to_string(j + 1) + " is " + p.joint_names[std::size_t(j)] + ", the arm's " +
+                         chain->joints[std::size_t(j)].name});
+  ctx.write_h5(out, [&](h5::File& f) {
+    robot::write_plan(f, p);
+    f.set_attr("/plan", "source", c.bag);
+  });
+  ctx.commit(c.output, out);
+  auto& s = ctx.summary();
+  s["import"] = rep.to_json();
+  s["samples"] = p.t.size();
+  s["duration_s"] = p.t[p.t.size() - 1];
+  s["settings"] = {{"robot", c.robot.empty() ? "none" : c.robot}, {"tool", c.tool.empty() ? std::string(robot::kDefaultToolOffset) : c.tool}};
+  ctx.done(display_output(c.output) + ": " + std::to_string(p.t.size()) + " samples over " + format_significant(p.t[p.t.size() - 1], 3) +
+           " s from " + rep.trajectory_topic + (rep.tool_from_path ? " and " + rep.path_topic : " (the tool's poses by forward kinematics)"));
 }
 
 }  // namespace tec::commands

@@ -78,19 +78,10 @@ void run_plan_command(PlanCommand& c, RunContext& ctx) {
   std::unique_ptr<io::AtomicOutput> csv;
   if (!c.csv.empty()) csv = std::make_unique<io::AtomicOutput>(c.csv), csv->write(plan_csv(p));
   ctx.write_h5(out, [&](h5::File& f) {
-    f.write_vector("/plan/t", p.t);
-    f.write_matrix("/plan/q", p.q);
-    f.write_matrix("/plan/dq", p.dq);
-    f.write_matrix("/plan/tool_pose", p.tool);
-    f.write_matrix("/plan/target", p.target);
-    f.write_u8("/plan/segment", p.segment.data(), p.segment.size(), 1);
-    std::string names;
-    for (const Joint& j : chain.joints) names += (names.empty() ? "" : ",") + j.name;
-    f.set_attr("/plan", "joint_names", names);
+    write_plan(f, p);
     f.set_attr("/plan", "robot", c.robot);
     f.set_attr("/plan", "tool", c.tool);
     f.set_attr("/plan", "object_pose", pose_text(pose));
-    f.set_attr("/plan", "segments", std::string("0 approach, 1 contact, 2 transit, 3 retreat"));
   });
   ctx.commit(c.output, out);
   if (csv) csv->commit();

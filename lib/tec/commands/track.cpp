@@ -174,28 +174,54 @@ void run_replay_command(ReplayCommand& c, RunContext& ctx) {
   ctx.done(replay_outcome(c, log, r, warnings));
 }
 
+namespace {
+
+// The plan simulate follows (base frame); its tool and object pose are the command's defaults.
+robot::Plan plan_to_follow(SimulateCommand& c) {
+  const h5::File pf = h5::File::open(c.plan);
+  robot::Plan p = with_file(c.plan, [&] { return read_plan(pf); });
+  if (c.tool.empty() && pf.has_attr("/plan", "tool")) c.tool = pf.attr("/plan", "tool").get<std::string>();
+  if (c.object_pose.empty() && pf.has_attr("/plan", "object_pose")) c.object_pose = pf.attr("/plan", "object_pose").get<std::string>();
+  return p;
+}
+
+}  // namespace
+
 void run_simulate_command(SimulateCommand& c, RunContext& ctx) {
+  if (!c.arm.empty() && !shipped_arm(c.arm, c.robot, c.base, c.tip))
+    fail(Exit::usage, "", "--arm must be panda or ur5e, not '" + c.arm + "' (or give --robot URDF --base LINK --tip LINK)");
   apply_gains(c.gains, c.stiffness, c.damping);
   c.sim.refit_line_normals = c.line_normals == "surface";
   io::require_h5_name(c.output, ctx.name());
   io::AtomicOutput out(c.output);
-  Chain chain = load_urdf(c.robot, c.base, c.tip);
-  if (c.tool.empty()) c.tool = kDefaultToolOffset;
-  chain.tool = parse_offset(c.tool);
-  if (!c.bias.empty()) c.sensor.bias = six(c.bias, "--bias");
   const h5::File cf = h5::File::open(c.cover);
   CoverLines lines = with_file(c.cover, [&] { return read_cover_lines(cf, c.sim.agent); });
   Points cloud = with_file(c.cover, [&] { return io::read_cloud_h5(cf).points; });
   const double r_a = cf.has_attr("/cover", "agent_radius") ? cf.attr("/cover", "agent_radius").get<double>() : 0.01;
-  // Place the object in front of the robot.
-  Eigen::Isometry3d P = Eigen::Isometry3d::Identity();
-  if (!c.object_pose.empty()) {
-    P = parse_offset(c.object_pose);
-  } else {
-    P = object_in_front(cloud, lines.normal.colwise().mean().transpose());
-  }
+  robot::Plan plan;
+  if (!c.plan.empty()) plan = plan_to_follow(c);
+  Chain chain = load_urdf(c.robot, c.base, c.tip);
+  if (c.tool.empty()) c.tool = kDefaultToolOffset;
+  chain.tool = parse_offset(c.tool);
+  if (!c.bias.empty()) c.sensor.bias = six(c.bias, "--bias");
+  // Place the object in front of the robot (where the plan put it).
+  const Eigen::Isometry3d P =
+      c.object_pose.empty() ? object_in_front(cloud, lines.normal.colwise().mean().transpose()) : parse_offset(c.object_pose);
   for (Eigen::Index i = 0; i < cloud.rows(); ++i) cloud.row(i) = (P * Eigen::Vector3d(cloud.row(i).transpose())).transpose();
   place_lines(lines, P);
+  std::string segments_from = "plan";
+  if (!c.plan.empty()) {
+    if (plan.q.cols() != chain.dof())
+      fail(Exit::data, c.plan, "the plan moves " + std::to_string(plan.q.cols()) + " joints, the arm " + std::to_string(chain.dof()));
+    if (plan.segment.empty()) {
+      // A plan from a ROS file: in contact where its tool point is within 2 mm of the surface
+      // (tec-track plan puts it within 0.5 mm; its approach starts 5 mm above).
+      plan.segment = with_file(c.plan, [&] { return segments_from_surface(plan, cloud, 0.002); });
+      segments_from = "surface";
+    }
+    lines = with_file(c.plan, [&] { return plan_lines(plan); });
+    c.sim.plan = &plan;
+  }
   ctx.mark("read");
   const SimResult r = with_file(c.cover, [&] {
     return simulate(SimArm{chain, c.gains, c.torque_rate}, SimWork{&cloud, &lines, r_a, c.sponge, c.sensor}, c.sim);
@@ -213,7 +239,8 @@ void run_simulate_command(SimulateCommand& c, RunContext& ctx) {
   ctx.commit(c.output, out);
   auto& s = ctx.summary();
   for (const auto& [k, v] : r.summary.items()) s[k] = v;
-  s["settings"] = {{"tool", c.tool}, {"object_pose", pose_text(P)}};
+  s["settings"] = {{"tool", c.tool}, {"object_pose", pose_text(P)}, {"robot", c.robot}};
+  if (!c.plan.empty()) s["plan"] = {{"file", c.plan}, {"samples", plan.t.size()}, {"followed", lines.point.rows()}, {"segments_from", segments_from}};
   std::string what = display_output(c.output) + ": " + std::to_string(r.log.t.size()) + " samples, ";
   if (r.summary["accepted"].get<bool>()) what += "accepted";
   else what += "not accepted: " + r.summary["failed_criteria"][0].get<std::string>() +

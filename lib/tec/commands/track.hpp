@@ -35,6 +35,8 @@ struct ReplayCommand {
 
 struct SimulateCommand {
   std::string cover, output, robot = robot::default_robot(), base = "panda_link0", tip = "panda_link8";
+  std::string arm;   // panda | ur5e: the shipped model (over robot, base, tip)
+  std::string plan;  // a /plan to follow (robot::SimOptions::plan); empty: the coverage run
   std::string tool;         // flange-to-sponge offset; empty: robot::kDefaultToolOffset
   std::string object_pose;  // empty: the path's mean normal turned up, the centre at 0.5,0,0.2
   std::string stiffness, damping, bias, line_normals = "surface";

@@ -112,7 +112,7 @@ ControlOutput ContactController::step(double t, const Kinematics& k, const Eigen
   out.angle_error = std::atan2(a.cross(b).norm(), a.dot(b));
   out.distance_error = (tool.translation() - target.point).cross(b).norm();
   Eigen::VectorXd tau = J.transpose() * (out.w_line - out.w_damping + out.w_force);
-  if (first_) posture_ = q;
+  if (first_ && !posture_set_) posture_ = q;
   if (chain_.dof() > 5 && (g_.nullspace_stiffness > 0 || g_.nullspace_damping > 0)) {
     // The line leaves the tool's spin about its own axis free (and a 7-joint arm its elbow):
     // the posture term acts in the null space of the five constrained directions.

@@ -89,6 +89,9 @@ class ContactController {
   ControlOutput step(double t, const Kinematics& k, const Eigen::VectorXd& q, const Eigen::VectorXd& dq,
                      const Vector6& wrench_sensor, const TargetLine& target);
   void reset();
+  // The posture the null-space term holds (a 7-joint arm's elbow): the first sample's unless
+  // set, as tec-track simulate --plan sets it to the plan's configuration at each sample.
+  void set_posture(const Eigen::VectorXd& q) { posture_ = q, posture_set_ = true; }
   const Chain& chain() const { return chain_; }
 
  private:
@@ -103,6 +106,7 @@ class ContactController {
   double free_since_ = 0, release_from_ = 0, last_push_ = 0;  // the lift-off's fade of the last push
   double approach_from_ = 0, approach_t0_ = 0;  // the set-point's start along the line, and when
   Eigen::VectorXd posture_;
+  bool posture_set_ = false;
   double t_prev_ = 0;
   Eigen::VectorXd tau_prev_;
 };

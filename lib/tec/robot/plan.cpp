@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
+
 #include "tec/core/error.hpp"
 #include "tec/core/random.hpp"
 #include "tec/core/strings.hpp"
+#include "tec/geometry/kdtree.hpp"
 
 namespace tec::robot {
 namespace {
@@ -98,6 +101,8 @@ Plan plan_path(const Chain& c, const CoverLines& lines, const PlanOptions& o, co
   const std::vector<Waypoint> w = waypoints(c, lines, o.approach);
   const auto K = Eigen::Index(w.size());
   Plan p;
+  for (const Joint& j : c.joints) p.joint_names.push_back(j.name);
+  p.frame = c.base;
   p.q.resize(K, c.dof());
   p.target.resize(K, 6);
   p.tool.resize(K, 7);
@@ -153,6 +158,118 @@ Plan plan_path(const Chain& c, const CoverLines& lines, const PlanOptions& o, co
   for (Eigen::Index k = 1; k + 1 < K; ++k)
     p.dq.row(k) = 0.5 * ((p.q.row(k + 1) - p.q.row(k)) / d[k] + (p.q.row(k) - p.q.row(k - 1)) / d[k - 1]);
   return p;
+}
+
+void write_plan(h5::File& f, const Plan& p) {
+  f.write_vector("/plan/t", p.t);
+  f.write_matrix("/plan/q", p.q);
+  f.write_matrix("/plan/dq", p.dq);
+  f.write_matrix("/plan/tool_pose", p.tool);
+  if (p.target.rows() == p.t.size()) f.write_matrix("/plan/target", p.target);
+  if (!p.segment.empty()) {
+    f.write_u8("/plan/segment", p.segment.data(), p.segment.size(), 1);
+    f.set_attr("/plan", "segments", std::string("0 approach, 1 contact, 2 transit, 3 retreat"));
+  }
+  std::string names;
+  for (const std::string& n : p.joint_names) names += (names.empty() ? "" : ",") + n;
+  f.set_attr("/plan", "joint_names", names);
+  f.set_attr("/plan", "frame", p.frame);
+}
+
+Plan read_plan(const h5::File& f) {
+  const std::string& name = f.name();
+  if (!f.has("/plan/t")) fail(Exit::data, name, "has no /plan (tec-track plan or tec-bag plan writes one)");
+  Plan p;
+  p.t = f.read_vector("/plan/t");
+  p.q = f.read_matrix("/plan/q");
+  p.dq = f.read_matrix("/plan/dq");
+  p.tool = f.read_matrix("/plan/tool_pose");
+  const Eigen::Index K = p.t.size();
+  if (K < 2) fail(Exit::data, name, "/plan has " + std::to_string(K) + " samples (needs at least 2)");
+  if (p.q.rows() != K || p.dq.rows() != K || p.dq.cols() != p.q.cols() || p.tool.rows() != K || p.tool.cols() != 7)
+    fail(Exit::data, name, "/plan's q, dq and tool_pose do not have one row per sample of t (and 7 tool_pose columns)");
+  for (Eigen::Index k = 0; k < K; ++k)
+    if (!std::isfinite(p.t[k]) || (k > 0 && !(p.t[k] > p.t[k - 1])))
+      fail(Exit::data, name, "/plan/t is not increasing at sample " + std::to_string(k));
+  if (!p.q.allFinite() || !p.dq.allFinite() || !p.tool.allFinite()) fail(Exit::data, name, "/plan holds a value that is not finite");
+  if (f.has("/plan/target")) {
+    p.target = f.read_matrix("/plan/target");
+    if (p.target.rows() != K || p.target.cols() != 6) fail(Exit::data, name, "/plan/target is not (samples, 6)");
+  } else {
+    p.target.resize(K, 6);
+    for (Eigen::Index k = 0; k < K; ++k) {
+      const Eigen::Quaterniond r(p.tool(k, 6), p.tool(k, 3), p.tool(k, 4), p.tool(k, 5));
+      p.target.row(k) << p.tool.row(k).head<3>(), (r.normalized() * Eigen::Vector3d::UnitZ()).transpose();
+    }
+  }
+  if (f.has("/plan/segment")) {
+    p.segment = f.read_u8("/plan/segment");
+    if (Eigen::Index(p.segment.size()) != K) fail(Exit::data, name, "/plan/segment does not have one value per sample");
+    for (std::uint8_t s : p.segment)
+      if (s > 3) fail(Exit::data, name, "/plan/segment holds " + std::to_string(int(s)) + " (0 approach, 1 contact, 2 transit, 3 retreat)");
+  }
+  if (f.has_attr("/plan", "joint_names")) {
+    const std::string names = f.attr("/plan", "joint_names").get<std::string>();
+    for (std::string_view n : split_tokens(names, ",")) p.joint_names.emplace_back(n);
+  }
+  if (Eigen::Index(p.joint_names.size()) != p.q.cols())
+    fail(Exit::data, name, "/plan's joint_names attribute does not name each of its " + std::to_string(p.q.cols()) + " joints");
+  if (f.has_attr("/plan", "frame")) p.frame = f.attr("/plan", "frame").get<std::string>();
+  return p;
+}
+
+std::vector<std::uint8_t> segments_from_surface(const Plan& p, const Points& cloud, double near) {
+  const KdTree tree(cloud);
+  const double far = 3 * mean_spacing(cloud);
+  const Eigen::Index K = p.t.size();
+  std::vector<std::uint8_t> s(std::size_t(K), 0);
+  std::vector<std::uint32_t> index;
+  std::vector<double> d2;
+  Eigen::Index first = -1, last = -1;
+  for (Eigen::Index k = 0; k < K; ++k) {
+    // On the surface: near the plane of the 8 nearest points (a gap in the sampling is not a
+    // lift), and not beyond the cloud's edge.
+    const Eigen::Vector3d x = p.tool.row(k).head<3>().transpose();
+    tree.knn(x, 8, index, d2);
+    bool on = !d2.empty() && d2[0] <= far * far;
+    if (on && index.size() >= 3) {
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (std::uint32_t i : index) mean += cloud.row(i).transpose();
+      mean /= double(index.size());
+      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+      for (std::uint32_t i : index) cov += (cloud.row(i).transpose() - mean) * (cloud.row(i) - mean.transpose());
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> e(cov);
+      on = std::abs((x - mean).dot(e.eigenvectors().col(0))) <= near;
+    }
+    s[std::size_t(k)] = on ? 1 : 2;
+    if (on) last = k, first = first < 0 ? k : first;
+  }
+  if (first < 0) fail(Exit::data, "", "no sample of the plan puts the tool within " + format_significant(near * 1000, 3) + " mm of the cloud's surface");
+  for (Eigen::Index k = 0; k < first; ++k) s[std::size_t(k)] = 0;
+  for (Eigen::Index k = last + 1; k < K; ++k) s[std::size_t(k)] = 3;
+  return s;
+}
+
+CoverLines plan_lines(const Plan& p) {
+  std::vector<Eigen::Index> rows;
+  for (std::size_t k = 0; k < p.segment.size(); ++k)
+    if (p.segment[k] == 1 || p.segment[k] == 2) rows.push_back(Eigen::Index(k));
+  if (rows.size() < 2) fail(Exit::data, "", "the plan has fewer than 2 samples in contact or in transit to follow");
+  CoverLines c;
+  const auto T = Eigen::Index(rows.size());
+  c.point.resize(T, 3);
+  c.normal.resize(T, 3);
+  c.transit.resize(rows.size());
+  c.time.resize(rows.size());
+  for (Eigen::Index i = 0; i < T; ++i) {
+    const Eigen::Index k = rows[std::size_t(i)];
+    c.point.row(i) = p.target.row(k).head<3>();
+    c.normal.row(i) = -p.target.row(k).tail<3>();
+    c.transit[std::size_t(i)] = p.segment[std::size_t(k)] == 2;
+    c.time[std::size_t(i)] = p.t[k] - p.t[rows[0]];
+  }
+  c.dt = c.time.back() / double(T - 1);
+  return c;
 }
 
 }  // namespace tec::robot

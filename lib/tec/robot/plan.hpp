@@ -31,11 +31,15 @@ struct PlanOptions {
 };
 
 struct Plan {
+  std::vector<std::string> joint_names;  // the columns of q and dq
+  std::string frame;        // the base link: the frame of tool and target
   Eigen::VectorXd t;        // s, from 0
   Eigen::MatrixXd q, dq;    // K × n
   Eigen::MatrixXd tool;     // K × 7: position (m) and quaternion (x, y, z, w) of the tool in the base frame
   Eigen::MatrixXd target;   // K × 6: the path's point and inward axis
-  std::vector<std::uint8_t> segment;  // K: 0 approach, 1 contact, 2 transit, 3 retreat
+  // K: 0 approach, 1 contact, 2 transit, 3 retreat; empty in a plan read from a ROS file,
+  // which holds only the trajectory and the tool's path (see segments_from_surface)
+  std::vector<std::uint8_t> segment;
   double worst_position = 0, worst_angle = 0;  // of the IK against the path (m, rad)
   double slowdown = 1;  // Timing::run: the uniform factor on the run's dt the limits needed
 };
@@ -43,5 +47,22 @@ struct Plan {
 // The plan for `lines` (in the base frame); fails (Exit::data) naming the step where no
 // configuration within the limits is found, or where the branch would change.
 Plan plan_path(const Chain& c, const CoverLines& lines, const PlanOptions& o, const ReachOptions& ro);
+
+// HDF5 /plan: t, q, dq, tool_pose, target, segment, and the joint names and frame as
+// attributes (man/tec-formats.5). read_plan checks shapes, finite values and increasing t;
+// target and segment may be absent (a plan from a ROS file): target is then the tool's
+// position and axis.
+void write_plan(h5::File& f, const Plan& p);
+Plan read_plan(const h5::File& f);
+
+// Segments for a plan that has none: contact from the first sample whose tool point lies within
+// `near` (m) of the cloud's surface (the plane of its 8 nearest points, within 3 mean spacings of
+// the nearest) to the last, approach before and retreat after, a transit between where the
+// tool point is off the surface.
+std::vector<std::uint8_t> segments_from_surface(const Plan& p, const Points& cloud, double near);
+
+// The plan's contact and transit samples as the lines tec-track simulate follows, in the base
+// frame, at the plan's own times (CoverLines::time).
+CoverLines plan_lines(const Plan& p);
 
 }  // namespace tec::robot

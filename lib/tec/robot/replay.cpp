@@ -442,6 +442,22 @@ void write_replay(h5::File& f, const Log& log, const ReplayResult& r) {
   f.set_attr("/track", "wrench_frame", std::string("sensor (flange) for wrench_measured; tool for w_*; (torque, force)"));
 }
 
+double CoverLines::step_at(double s) const {
+  if (time.empty()) return s / dt;
+  if (s <= 0) return s / dt;
+  const auto at = std::upper_bound(time.begin(), time.end(), s);
+  if (at == time.end()) return double(time.size() - 1) + (s - time.back()) / dt;
+  const auto k = std::size_t(at - time.begin()) - 1;
+  return double(k) + (s - time[k]) / (time[k + 1] - time[k]);
+}
+
+double CoverLines::time_of(double step) const {
+  if (time.empty() || step <= 0) return step * dt;
+  const auto k = std::size_t(std::floor(step));
+  if (k + 1 >= time.size()) return time.back() + (step - double(time.size() - 1)) * dt;
+  return time[k] + (step - double(k)) * (time[k + 1] - time[k]);
+}
+
 void place_lines(CoverLines& lines, const Eigen::Isometry3d& P) {
   for (Eigen::Index k = 0; k < lines.point.rows(); ++k) {
     lines.point.row(k) = (P * Eigen::Vector3d(lines.point.row(k).transpose())).transpose();

@@ -51,7 +51,12 @@ struct CoverLines {
   std::vector<std::uint8_t> transit;  // T (/cover/transit of the agent), or empty: all in contact
   bool in_transit(Eigen::Index k) const { return !transit.empty() && transit[std::size_t(k)]; }
   double dt = 1;
+  // s of each step from the first (a plan's own times, tec-track simulate --plan); empty: k·dt
+  std::vector<double> time;
   double agent_radius = 0;  // r_a of the run (0: not recorded)
+  // The step (fractional: between steps linear in time) at s seconds from the first, and back.
+  double step_at(double s) const;
+  double time_of(double step) const;
 };
 CoverLines read_cover_lines(const h5::File& f, int agent);
 // Lines of a coverage run (cloud frame) into the robot's base frame.

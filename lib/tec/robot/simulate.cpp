@@ -253,6 +253,14 @@ struct TransitWatch {
   double landed_at = 0, contact_at = -1;
 };
 
+// The chain whose tool point is the sponge's centre. A plan puts its tool point on the surface
+// (where the sponge touches): the centre is the sponge's radius behind it along the tool axis.
+Chain sponge_chain(const Chain& arm, const SimOptions& o, double radius) {
+  Chain c = arm;
+  if (o.plan) c.tool = c.tool * Eigen::Translation3d(0, 0, -radius);
+  return c;
+}
+
 // The arm pressing on the surface at 1 kHz in three phases: approach (down from above the
 // first agent position until contact), settle (pressing there for o.settle s), follow (the
 // agent in time until the path ends). Each sample: the target line of the phase, the contact,
@@ -260,7 +268,7 @@ struct TransitWatch {
 class Simulation {
  public:
   Simulation(const SimArm& arm, const SimWork& work, const SimOptions& o)
-      : arm_(arm), chain_(arm.chain), work_(work), o_(o), N_(chain_.dof()), lines_(*work.lines),
+      : arm_(arm), chain_(sponge_chain(arm.chain, o, work.sponge.radius)), work_(work), o_(o), N_(chain_.dof()), lines_(*work.lines),
         surface_(*work.cloud, o.surface_radius > 0 ? o.surface_radius : 2 * work.agent_radius), kc_(to_kdl(chain_)),
         dyn_(kc_, KDL::Vector::Zero()),  // gravity: compensated by the robot
         kq_(unsigned(N_)), kdq_(unsigned(N_)), kcor_(unsigned(N_)), kM_(unsigned(N_)),
@@ -284,6 +292,7 @@ class Simulation {
       TargetLine line{p0_, n0_};
       Eigen::Vector3d agent = p0_;
       if (phase_ == Phase::follow && !along_path(line, agent)) break;
+      if (o_.plan) hold_plan_posture();
       const Kinematics kin = kinematics(chain_, q_);
       const Contact k = touch(kin);
       sense(kin, k);
@@ -311,6 +320,14 @@ class Simulation {
   // from a joint limit. A posture chosen at the start alone put the Panda's wrist where the
   // cup's path drove joint 6 past its limit.
   void start() {
+    if (o_.plan) {
+      // The plan's own start: above its first contact, on the branch it keeps.
+      q_ = o_.plan->q.row(0).transpose();
+      if (q_.size() != N_) fail(Exit::data, "", "the plan has " + std::to_string(q_.size()) + " joints, the arm " + std::to_string(N_));
+      dq_ = Eigen::VectorXd::Zero(N_);
+      for (std::size_t k = 0; k < o_.plan->segment.size() && o_.plan->segment[k] == 0; ++k) plan_first_ = Eigen::Index(k) + 1;
+      return;
+    }
     const StartChoice s = choose_start(chain_, lines_, steps_, work_.sponge.radius, o_.approach_height, o_.home);
     if (!s.reachable)
       fail(Exit::data, "", "the start above the surface is out of the arm's reach (inverse kinematics residual " + std::to_string(s.residual) + ")");
@@ -321,7 +338,7 @@ class Simulation {
 
   // follow: the agent in time along the path (false past its end).
   bool along_path(TargetLine& line, Eigen::Vector3d& agent) const {
-    const double u = transit_.holding ? transit_.hold_u : (t_ - t_follow_ - paused_) / lines_.dt;
+    const double u = transit_.holding ? transit_.hold_u : lines_.step_at(t_ - t_follow_ - paused_);
     const auto k = long(std::floor(u));
     if (k >= steps_ - 1) return false;
     const double a = u - double(k);
@@ -330,8 +347,24 @@ class Simulation {
     line.normal = ((1 - a) * lines_.normal.row(k) + a * lines_.normal.row(k + 1)).normalized().transpose();
     // A transit: the sponge's centre (the tool point) held a sponge radius above the flight
     // path, which starts and ends on the surface: it lifts off and lands without pressing.
-    if (lines_.in_transit(k) || lines_.in_transit(k + 1)) line.free = true, line.point += work_.sponge.radius * line.normal;
+    // Held at a landing step (a = 0), the step's own: a transit right after a single contact
+    // step would otherwise make the held line free and the hold never end.
+    if (lines_.in_transit(k) || ((!transit_.holding || a > 0) && lines_.in_transit(k + 1)))
+      line.free = true, line.point += work_.sponge.radius * line.normal;
     return true;
+  }
+
+  // The plan's configuration at this moment (its first contact's until following), for the
+  // controller's posture term.
+  void hold_plan_posture() {
+    const Plan& p = *o_.plan;
+    double u = 0;
+    if (phase_ == Phase::follow) u = transit_.holding ? transit_.hold_u : lines_.step_at(t_ - t_follow_ - paused_);
+    const double row = std::clamp(double(plan_first_) + u, 0.0, double(p.q.rows() - 1));
+    const auto k = Eigen::Index(std::floor(row));
+    const double a = row - double(k);
+    const Eigen::Index k1 = std::min<Eigen::Index>(k + 1, p.q.rows() - 1);
+    controller_.set_posture(((1 - a) * p.q.row(k) + a * p.q.row(k1)).transpose());
   }
 
   // A landing is the first sample after a transit: the agent is held at its step until the
@@ -347,14 +380,14 @@ class Simulation {
     }
     if (was_free_ && phase_ == Phase::follow) {
       ++w.landings, was_free_ = false;
-      w.holding = true, w.hold_u = std::ceil((t_ - t_follow_ - paused_) / lines_.dt), w.landed_at = t_, w.contact_at = -1;
+      w.holding = true, w.hold_u = std::ceil(lines_.step_at(t_ - t_follow_ - paused_)), w.landed_at = t_, w.contact_at = -1;
     }
     if (!w.holding) return;
     if (k.touching && w.contact_at < 0) w.contact_at = t_, w.worst_recontact_delay = std::max(w.worst_recontact_delay, t_ - w.landed_at);
     if (k.touching) w.worst_recontact_force = std::max(w.worst_recontact_force, k.force.dot(k.normal));
     if (w.contact_at >= 0 && t_ - w.contact_at >= o_.settle) {
       w.holding = false;
-      paused_ = t_ - t_follow_ - w.hold_u * lines_.dt;  // on from the landing step
+      paused_ = t_ - t_follow_ - lines_.time_of(w.hold_u);  // on from the landing step
     }
     if (t_ - w.landed_at > o_.time_limit_approach)
       fail(Exit::data, "", "no contact " + std::to_string(o_.time_limit_approach) + " s after landing from a transit");
@@ -564,7 +597,7 @@ class Simulation {
   }
 
   const SimArm& arm_;
-  const Chain& chain_;
+  const Chain chain_;
   const SimWork& work_;
   const SimOptions& o_;
   const int N_;
@@ -580,6 +613,7 @@ class Simulation {
   Eigen::Vector3d p0_, n0_;  // the first agent position and its normal
   Eigen::VectorXd q_, dq_, armature_;
   double ik_residual_ = 0;
+  Eigen::Index plan_first_ = 0;  // the plan's first contact sample (o.plan)
   Phase phase_ = Phase::approach;
   double t_ = 0, t_contact_ = -1, t_follow_ = -1;
   Vector6 held_ = Vector6::Zero();  // the sensor's last reading

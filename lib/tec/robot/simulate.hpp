@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tec/io/cloud.hpp"
+#include "tec/robot/plan.hpp"
 #include "tec/robot/replay.hpp"
 
 namespace tec::robot {
@@ -49,6 +50,13 @@ struct SimOptions {
   // position (true: the controller and the contact see one surface), or the normals the
   // coverage run recorded (false: the fit over the agent's radius, as the agent moved).
   bool refit_line_normals = true;
+  // A joint trajectory to follow (tec-track plan, or one read from a ROS file by tec-bag plan):
+  // the arm starts in its first configuration, the work's lines are its contact and transit
+  // samples at its own times (plan_lines), and the controller's posture term holds the plan's
+  // configuration of each moment, so the arm keeps the plan's branch. The plan's tool point is
+  // where the sponge touches the surface: the arm's tool offset, the sponge's centre is its
+  // radius behind it along the tool axis. Null: the coverage run.
+  const Plan* plan = nullptr;
 };
 
 struct SimResult {
