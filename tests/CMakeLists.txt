@@ -122,6 +122,10 @@ if(TARGET tec-bag)
   add_test(NAME examples.ros_bag COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/examples/ros_bag.sh $<TARGET_FILE_DIR:tec-info>
                                          ${CMAKE_CURRENT_BINARY_DIR}/ros-bag-example)
   set_tests_properties(examples.ros_bag PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+  # README's worked example from a capture to a motion stack (share/tec/examples/cup-plan.sh).
+  add_test(NAME examples.cup_plan COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/examples/cup_plan.sh $<TARGET_FILE_DIR:tec-info>
+                                          ${CMAKE_CURRENT_BINARY_DIR}/cup-plan-example)
+  set_tests_properties(examples.cup_plan PROPERTIES TIMEOUT 900)
   # A plan exported by tec-bag, read by ROS's Python rosbag and by @mcap/core (npm): exit 77
   # without python3-rosbag or npm.
   add_test(NAME bag.plan_independent_readers COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/ros2/plan_readers.sh $<TARGET_FILE_DIR:tec-info>

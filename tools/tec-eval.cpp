@@ -29,7 +29,9 @@ int main(int argc, char** argv) {
   app.add_option("--box", c.box, "Box plot of the final metric per value of --box-by (.png, .pdf or .svg)")->type_name("FILE");
   app.add_option("--box-by", c.box_by, "The parameter of --box's x axis (n_M, alpha, ...)")->capture_default_str();
   app.add_option("--render", c.render, "The cloud coloured by --color-by with the path of --run (.png, .pdf or .svg)")->type_name("FILE");
-  app.add_option("--color-by", c.color_by, "p (target) | c (coverage) | u (potential) | dirt (remaining) | arm (what --track's arm achieved)")->capture_default_str();
+  app.add_option("--color-by", c.color_by, "p (target) | c (coverage) | u (potential) | dirt (remaining) | arm (what --track's arm achieved) | "
+                 "reach (--reach's map)")->capture_default_str();
+  app.add_option("--reach", c.reach, "tec-track reach's output on the run's cloud, for --color-by reach")->type_name("FILE");
   app.add_option("--run", c.run_index, "Which run (input file) --render draws (0 = the first); all its agents are drawn")
       ->check(tec::cli::non_negative())->capture_default_str();
   app.add_option("--render-steps", c.render_steps, "--render: draw the path of steps FROM:TO only")->type_name("FROM:TO");

@@ -164,6 +164,11 @@ int main(int argc, char** argv) {
   pln->add_option("--tip", nc.tip, "Tip link (the flange)")->capture_default_str();
   pln->add_option("--tool", nc.tool, "Flange-to-tool-point offset X,Y,Z[,R,P,Y] (default 0,0,0.1)")->type_name("SPEC");
   pln->add_option("--object-pose", nc.object_pose, "The cloud's pose in the base frame (default: as simulate places it)")->type_name("SPEC");
+  pln->add_option("--normals", nc.normals, "The tool's axis: surface (the surface's normal over --surface-radius at each step) | "
+                                           "cover (the run's recorded normals)")
+      ->check(CLI::IsMember({"surface", "cover"}))->capture_default_str();
+  pln->add_option("--surface-radius", nc.surface_radius, "Radius of the surface fit the axis comes from (m; 0: twice the agent's)")
+      ->check(tec::cli::non_negative())->capture_default_str();
   pln->add_option("--agent", nc.agent, "Which agent of the coverage run")->check(tec::cli::non_negative())->capture_default_str();
   pln->add_option("--approach", nc.po.approach, "Approach and retreat along the normal (m)")->capture_default_str();
   pln->add_option("--velocity-scale", nc.po.velocity_scale, "Share of the URDF's velocity limits used")->capture_default_str();

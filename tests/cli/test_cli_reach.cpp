@@ -223,3 +223,28 @@ TEST(CliReach, APlanFollowsACoverageRunInHdf5AndCsvAndRefusesWhatItCannotReach) 
   EXPECT_EQ(bad.status, 64);
   EXPECT_NE(bad.err.find("--timing must be run or fastest, not 'soon'"), std::string::npos) << bad.err;
 }
+
+// tec-eval's reach map: the run's cloud coloured by tec-track reach's field on a fixed 0–1 bar;
+// without the map, or with another cloud's, one line and no figure.
+TEST(CliReach, EvalRendersTheReachMapOfTheRunsOwnCloud) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "--shape", "square", "--size", "0.2", "-n", "1500", "--target", "disk", "-q"}).status, 0);
+  ASSERT_EQ(run_tool("tec-laplace", {d / "s.ply", "--eigs", "40", "-o", d / "l.h5", "-q"}).status, 0);
+  ASSERT_EQ(run_tool("tec-target", {d / "l.h5", "--red-full", "-o", d / "t.h5", "-q"}).status, 0);
+  ASSERT_EQ(run_tool("tec-cover", {d / "t.h5", "--start", "0,0,0", "--steps", "50", "-o", d / "c.h5", "-q"}).status, 0);
+  ASSERT_EQ(run_tool("tec-track", {"reach", d / "t.h5", "--object-pose", "0.8,0,0.05", "-o", d / "r.h5", "-q"}).status, 0);
+  const RunResult r = run_tool("tec-eval", {d / "c.h5", "--render", d / "map.png", "--color-by", "reach", "--reach", d / "r.h5", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(d / "map.png"));
+  EXPECT_EQ(json::parse(r.out)["render"]["colormap"], "viridis");
+  const RunResult none = run_tool("tec-eval", {d / "c.h5", "--render", d / "x.png", "--color-by", "reach"});
+  EXPECT_EQ(none.status, 64);
+  EXPECT_NE(none.err.find("--color-by reach needs --reach REACH.h5"), std::string::npos) << none.err;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "other.ply", "--shape", "square", "-n", "400", "-q"}).status, 0);
+  ASSERT_EQ(run_tool("tec-track", {"reach", d / "other.ply", "-o", d / "o.h5", "-q"}).status, 0);
+  const RunResult other = run_tool("tec-eval", {d / "c.h5", "--render", d / "y.png", "--color-by", "reach", "--reach", d / "o.h5"});
+  EXPECT_EQ(other.status, 65);
+  EXPECT_NE(other.err.find("o.h5: holds 400 points, the run's cloud 1500"), std::string::npos) << other.err;
+  EXPECT_FALSE(std::filesystem::exists(d / "x.png"));
+  EXPECT_FALSE(std::filesystem::exists(d / "y.png"));
+}

@@ -10,6 +10,7 @@
 #include "tec/core/strings.hpp"
 #include "tec/eval/achieved.hpp"
 #include "tec/eval/aggregate.hpp"
+#include "tec/io/cloud_io.hpp"
 #include "tec/io/h5.hpp"
 #include "tec/io/output_set.hpp"
 #include "tec/plot/figures.hpp"
@@ -53,8 +54,10 @@ void check(EvalCommand& cmd) {
   if (std::find(names.begin(), names.end(), cmd.metric) == names.end())
     fail(Exit::usage, "", "unknown --metric '" + cmd.metric + "'");
   if (!cmd.box.empty() && cmd.box_by.empty()) fail(Exit::usage, "", "--box needs --box-by (e.g. n_M or alpha)");
-  if (cmd.color_by != "p" && cmd.color_by != "c" && cmd.color_by != "u" && cmd.color_by != "dirt" && cmd.color_by != "arm")
-    fail(Exit::usage, "", "--color-by must be p, c, u, dirt or arm");
+  if (cmd.color_by != "p" && cmd.color_by != "c" && cmd.color_by != "u" && cmd.color_by != "dirt" && cmd.color_by != "arm" &&
+      cmd.color_by != "reach")
+    fail(Exit::usage, "", "--color-by must be p, c, u, dirt, arm or reach");
+  if (cmd.color_by == "reach" && cmd.reach.empty()) fail(Exit::usage, "", "--color-by reach needs --reach REACH.h5 (tec-track reach's output)");
   if (cmd.color_by == "arm" && cmd.track.empty()) fail(Exit::usage, "", "--color-by arm (what the arm achieved) needs --track LOG.h5");
   parse_dose(cmd.dose);
   cmd.mo.spectral = cmd.metric == "spectral";
@@ -177,6 +180,17 @@ std::pair<long, long> step_range(const std::string& spec, long steps) {
   return {long(*from), std::min<long>(long(*to), steps - 1)};
 }
 
+// tec-track reach's `reachable` field, one value per point of the run's cloud.
+Eigen::VectorXd reach_map(const std::string& file, Eigen::Index points) {
+  const Cloud c = io::read_cloud(file);
+  const Field* f = c.field("reachable");
+  if (!f) fail(Exit::data, file, "has no field 'reachable' (tec-track reach writes it)");
+  if (f->values.size() != points)
+    fail(Exit::data, file, "holds " + std::to_string(f->values.size()) + " points, the run's cloud " + std::to_string(points) +
+                               ": reach the run's own cloud");
+  return f->values;
+}
+
 // --render: the surface of run --run coloured by --color-by, every agent's path over it.
 nlohmann::json render_figure(const EvalCommand& cmd, const Evaluation& e, const FigureStyle& fig, io::OutputSet& outputs,
                              const Achieved* achieved) {
@@ -194,10 +208,12 @@ nlohmann::json render_figure(const EvalCommand& cmd, const Evaluation& e, const 
     opt.up = {v[0], v[1], v[2]};
   }
   opt.colormap = !cmd.cmap.empty() ? cmd.cmap : (cmd.color_by == "p" || cmd.color_by == "dirt") ? "grey-red" : "viridis";
+  const Eigen::VectorXd reach = cmd.color_by == "reach" ? reach_map(cmd.reach, r.points.rows()) : Eigen::VectorXd();
+  if (cmd.color_by == "reach") opt.value_min = 0, opt.value_max = 1;  // in reach or not, whatever the share
   const Eigen::VectorXd& value = cmd.color_by == "p" ? r.p : cmd.color_by == "c" ? r.c : cmd.color_by == "u" ? r.u
-                                 : cmd.color_by == "arm" ? *arm : r.remaining;
+                                 : cmd.color_by == "arm" ? *arm : cmd.color_by == "reach" ? reach : r.remaining;
   opt.label = cmd.color_by == "p" ? "target p" : cmd.color_by == "c" ? "coverage c" : cmd.color_by == "u" ? "potential u"
-              : cmd.color_by == "arm" ? "coverage the arm achieved" : "dirt left";
+              : cmd.color_by == "arm" ? "coverage the arm achieved" : cmd.color_by == "reach" ? "in the arm's reach (1) or not (0)" : "dirt left";
   opt.style = fig;
   opt.title = cmd.title.empty() ? run_title(r, e.metrics[std::size_t(cmd.run_index)]) : cmd.title;
   // Every agent's path, over the steps asked for; what the arm achieved, over the steps it reached.

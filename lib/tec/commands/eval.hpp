@@ -19,6 +19,7 @@ struct EvalCommand {
   double goal = 0, epsilon_goal = 0;
   // --render
   std::string render, color_by = "p", view, up, cmap, render_steps;  // render_steps: FROM:TO (empty: all)
+  std::string reach;  // tec-track reach's output on the run's cloud, for --color-by reach
   int run_index = 0;
   double splat = 1.2, path_width = 1, path_alpha = 1;
   bool no_scale_bar = false;

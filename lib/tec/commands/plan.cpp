@@ -10,6 +10,7 @@
 #include "tec/io/atomic.hpp"
 #include "tec/io/cloud_io.hpp"
 #include "tec/io/h5.hpp"
+#include "tec/robot/simulate.hpp"
 #include "tec/target/build.hpp"
 
 namespace tec::commands {
@@ -67,8 +68,14 @@ void run_plan_command(PlanCommand& c, RunContext& ctx) {
   const h5::File cf = h5::File::open(c.cover);
   CoverLines lines = with_file(c.cover, [&] { return read_cover_lines(cf, c.agent); });
   const Points cloud = with_file(c.cover, [&] { return io::read_cloud_h5(cf).points; });
+  // Placed as simulate places it: by the run's own normals.
   const Eigen::Isometry3d pose = c.object_pose.empty() ? object_in_front(cloud, lines.normal.colwise().mean().transpose())
                                                         : parse_offset(c.object_pose);
+  // The tool's axis from the surface the tool presses (simulate's own fit), not the run's
+  // per-step normals: on a capture those jitter by degrees, and so would the wrist.
+  const double r_a = cf.has_attr("/cover", "agent_radius") ? cf.attr("/cover", "agent_radius").get<double>() : 0.01;
+  const double fit_radius = c.surface_radius > 0 ? c.surface_radius : 2 * r_a;
+  if (c.normals == "surface") fit_line_normals(lines, cloud, fit_radius);
   place_lines(lines, pose);
   ctx.mark("read");
   c.ro.seed = ctx.seed();
@@ -97,7 +104,8 @@ void run_plan_command(PlanCommand& c, RunContext& ctx) {
   if (c.po.timing == PlanOptions::Timing::run) s["slowdown"] = p.slowdown;
   s["settings"] = {{"robot", c.robot}, {"tool", c.tool}, {"object_pose", pose_text(pose)}, {"approach", c.po.approach},
                    {"velocity_scale", c.po.velocity_scale}, {"acceleration", c.po.acceleration.empty() ? nlohmann::json(10.0) : nlohmann::json(c.po.acceleration)},
-                   {"margin", c.po.margin}, {"max_jump", c.po.max_jump}, {"agent", c.agent}};
+                   {"margin", c.po.margin}, {"max_jump", c.po.max_jump}, {"agent", c.agent}, {"normals", c.normals},
+                   {"surface_radius", c.normals == "surface" ? nlohmann::json(fit_radius) : nlohmann::json(nullptr)}};
   ctx.done(display_output(c.output) + ": " + std::to_string(p.t.size()) + " samples over " + format_significant(s["duration_s"].get<double>(), 3) +
            " s, the tool within " + format_significant(p.worst_position * 1000, 2) + " mm of the path");
 }

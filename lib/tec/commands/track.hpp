@@ -76,6 +76,11 @@ struct PlanCommand {
   std::string tool, object_pose;  // as simulate takes them
   std::string acceleration;       // A or A1,...,An (rad/s²); empty: robot::PlanOptions' default
   std::string timing = "run";     // run | fastest (robot::PlanOptions::Timing)
+  // The tool's axis: the surface's normal fitted over surface_radius at each step (surface, as
+  // simulate presses on it; 0: twice the run's agent radius), or the run's recorded normals
+  // (cover: a fit over the agent's radius, which on a capture turns ~10° between steps).
+  std::string normals = "surface";
+  double surface_radius = 0;
   int agent = 0;
   robot::PlanOptions po;
   robot::ReachOptions ro;

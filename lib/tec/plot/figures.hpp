@@ -3,6 +3,7 @@
 // has two forms: to a path (written and committed at once), and to an io::AtomicOutput the
 // caller commits with the run's other outputs (its path names the format). Each figure is one
 // file beside the toolkit it draws with (canvas, text, ticks, series, frame, legend).
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,8 @@ struct Render {
   double path_width = 1;              // × the default line (font/7 points)
   double path_alpha = 1;              // opacity of the path where it is in front
   bool scale_bar = true;              // a bar of a round length (1, 2 or 5 × 10^k m) at the bottom right
+  // The colour bar's range; NaN: the values' own (a constant map spans value to value + 1).
+  double value_min = NAN, value_max = NAN;
   // The automatic view (view zero) looks along the direction, of 42 spread over the sphere and the
   // principal axes, from which most of `focus` (the target, say; empty: all points alike) and
   // of the path is in front; up is +z where the view is not vertical, else the most spread axis

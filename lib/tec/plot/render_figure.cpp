@@ -340,7 +340,7 @@ Render render_cloud(io::AtomicOutput& out, const Points& points, const Eigen::Ve
   std::tie(r.visible_focus, r.visible_path) = visible_along(points, r.focus, paths, r.view.normalized(), mean_spacing(points));
   const Projection p = project(points, r);
   const Splats sp = splats(points, p, r.splat);
-  double lo = value.minCoeff(), hi = value.maxCoeff();
+  double lo = std::isnan(r.value_min) ? value.minCoeff() : r.value_min, hi = std::isnan(r.value_max) ? value.maxCoeff() : r.value_max;
   if (!(hi > lo)) hi = lo + 1;
   // A diverging map is centred at 0 when the values straddle it.
   if (r.colormap == "coolwarm" && lo < 0 && hi > 0) lo = -std::max(-lo, hi), hi = -lo;

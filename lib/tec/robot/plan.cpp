@@ -14,22 +14,22 @@ namespace tec::robot {
 namespace {
 
 constexpr int kApproachSamples = 10;
+constexpr std::size_t kBranches = 8;  // first configurations tried
 
 struct Waypoint {
   Eigen::Vector3d point, axis;
   std::uint8_t segment;
 };
 
-// The path in the base frame: approach, the run's steps, retreat; the axis into the surface,
-// its sign chosen so that the first normal faces the arm's shoulder and kept continuous.
-std::vector<Waypoint> waypoints(const Chain& c, const CoverLines& lines, double approach) {
+// The path in the base frame: approach, the run's steps, retreat; the axis into the surface
+// from the side of the run's first normal (the side simulate presses from: a capture's normals
+// face its camera, and a side chosen toward the arm's shoulder put the tool under a cup's
+// bottom), kept continuous (a run's fits may flip sign between steps).
+std::vector<Waypoint> waypoints(const CoverLines& lines, double approach) {
   std::vector<Waypoint> w;
   const Eigen::Index T = lines.point.rows();
   if (T == 0) fail(Exit::data, "", "the coverage run has no steps");
-  Eigen::Vector3d shoulder = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < std::min<std::size_t>(2, c.joints.size()); ++i) shoulder += c.joints[i].origin.translation();
   Eigen::Vector3d out = lines.normal.row(0).transpose().normalized();
-  if (out.dot(shoulder - lines.point.row(0).transpose()) < 0) out = -out;
   std::vector<Eigen::Vector3d> outs(static_cast<std::size_t>(T));
   for (Eigen::Index k = 0; k < T; ++k) {
     Eigen::Vector3d n = lines.normal.row(k).transpose();
@@ -49,20 +49,62 @@ std::vector<Waypoint> waypoints(const Chain& c, const CoverLines& lines, double 
   return w;
 }
 
-// The first configuration: from the middle of the ranges and seeded restarts, the first that
-// reaches the first waypoint within the limits less the margin.
-Eigen::VectorXd first_configuration(const Chain& c, const ToolTarget& t, const PlanOptions& o, const ReachOptions& ro, Frames& f) {
+// Configurations that reach the first waypoint within the limits less the margin, away from
+// singularities: from the middle of the ranges first, then seeded restarts; at most `count`.
+std::vector<Eigen::VectorXd> first_configurations(const Chain& c, const ToolTarget& t, const PlanOptions& o, const ReachOptions& ro,
+                                                  std::size_t count) {
   Rng rng(ro.seed);
-  for (int k = 0; k < std::max(1, ro.restarts) * 4; ++k) {
+  Frames f;
+  std::vector<Eigen::VectorXd> found;
+  for (int k = 0; k < std::max(1, ro.restarts) * 4 && found.size() < count; ++k) {
     Eigen::VectorXd q(c.dof());
     for (int i = 0; i < c.dof(); ++i) {
       const Joint& j = c.joints[std::size_t(i)];
       q[i] = k == 0 ? 0.5 * (lower_limit(j) + upper_limit(j)) : rng.uniform(lower_limit(j), upper_limit(j));
     }
-    if (solve_ik(c, t, q, f, o.margin) && manipulability(f.J) >= ro.manipulability * ro.best) return q;
+    if (!solve_ik(c, t, q, f, o.margin) || manipulability(f.J) < ro.manipulability * ro.best) continue;
+    bool known = false;  // the same configuration from another seed
+    for (const Eigen::VectorXd& g : found) known = known || (g - q).cwiseAbs().maxCoeff() < 1e-3;
+    if (!known) found.push_back(q);
   }
-  fail(Exit::data, "", "no configuration within the joint limits less the margin puts the tool above the run's first point "
-                       "(tec-track reach shows what the arm reaches; --object-pose moves the object)");
+  if (found.empty())
+    fail(Exit::data, "", "no configuration within the joint limits less the margin puts the tool above the run's first point "
+                         "(tec-track reach shows what the arm reaches; --object-pose moves the object)");
+  return found;
+}
+
+// The path from q, each sample solved from the one before (one branch): the samples reached
+// (all of them, or up to the first that fails, with why in `why`).
+Eigen::Index follow_branch(const Chain& c, const std::vector<Waypoint>& w, Eigen::VectorXd q, const PlanOptions& o, Plan& p,
+                           std::string& why) {
+  Frames f;
+  p.worst_position = p.worst_angle = 0;
+  for (std::size_t k = 0; k < w.size(); ++k) {
+    const Waypoint& x = w[k];
+    Eigen::VectorXd next = q;
+    const std::string which = "sample " + std::to_string(k) + " of the plan";
+    if (!solve_ik(c, {x.point, x.axis}, next, f, o.margin)) {
+      why = which + " (" + std::string(x.segment == 0 ? "approach" : x.segment == 3 ? "retreat" : "the run's step " + std::to_string(k - kApproachSamples)) +
+            "): no configuration within the joint limits less the margin on the branch followed (tec-track reach shows where the arm reaches)";
+      return Eigen::Index(k);
+    }
+    const double jump = (next - q).cwiseAbs().maxCoeff();
+    if (k > 0 && jump > o.max_jump) {
+      why = which + ": the arm would change branch (a joint jumps " + format_significant(jump, 3) +
+            " rad): the path passes a singularity or a joint limit there";
+      return Eigen::Index(k);
+    }
+    q = next;
+    const auto r = Eigen::Index(k);
+    p.q.row(r) = q.transpose();
+    p.target.row(r) << x.point.transpose(), x.axis.transpose();
+    const Eigen::Quaterniond rot(f.tool.linear());
+    p.tool.row(r) << f.tool.translation().transpose(), rot.x(), rot.y(), rot.z(), rot.w();
+    p.segment[k] = x.segment;
+    p.worst_position = std::max(p.worst_position, (f.tool.translation() - x.point).norm());
+    p.worst_angle = std::max(p.worst_angle, std::acos(std::clamp(f.tool.linear().col(2).dot(x.axis), -1.0, 1.0)));
+  }
+  return Eigen::Index(w.size());
 }
 
 // Segment durations within the velocity limits, then lengthened where a joint's acceleration
@@ -98,7 +140,7 @@ Eigen::VectorXd durations(const Eigen::MatrixXd& q, const Eigen::VectorXd& vmax,
 Plan plan_path(const Chain& c, const CoverLines& lines, const PlanOptions& o, const ReachOptions& given) {
   ReachOptions ro = given;
   if (!(ro.best > 0)) ro.best = best_manipulability(c, ro.seed);
-  const std::vector<Waypoint> w = waypoints(c, lines, o.approach);
+  const std::vector<Waypoint> w = waypoints(lines, o.approach);
   const auto K = Eigen::Index(w.size());
   Plan p;
   for (const Joint& j : c.joints) p.joint_names.push_back(j.name);
@@ -107,26 +149,19 @@ Plan plan_path(const Chain& c, const CoverLines& lines, const PlanOptions& o, co
   p.target.resize(K, 6);
   p.tool.resize(K, 7);
   p.segment.resize(w.size());
-  Frames f;
-  Eigen::VectorXd q = first_configuration(c, {w[0].point, w[0].axis}, o, ro, f);
-  for (Eigen::Index k = 0; k < K; ++k) {
-    const Waypoint& x = w[std::size_t(k)];
-    Eigen::VectorXd next = q;
-    if (!solve_ik(c, {x.point, x.axis}, next, f, o.margin))
-      fail(Exit::data, "", "sample " + std::to_string(k) + " of the plan (" + std::string(x.segment == 0 ? "approach" : x.segment == 3 ? "retreat" : "the run's step " + std::to_string(k - kApproachSamples)) +
-                               "): no configuration within the joint limits less the margin on the branch followed (tec-track reach shows where the arm reaches)");
-    const double jump = (next - q).cwiseAbs().maxCoeff();
-    if (k > 0 && jump > o.max_jump)
-      fail(Exit::data, "", "sample " + std::to_string(k) + " of the plan: the arm would change branch (a joint jumps " + format_significant(jump, 3) +
-                               " rad): the path passes a singularity or a joint limit there");
-    q = next;
-    p.q.row(k) = q.transpose();
-    p.target.row(k) << x.point.transpose(), x.axis.transpose();
-    const Eigen::Quaterniond r(f.tool.linear());
-    p.tool.row(k) << f.tool.translation().transpose(), r.x(), r.y(), r.z(), r.w();
-    p.segment[std::size_t(k)] = x.segment;
-    p.worst_position = std::max(p.worst_position, (f.tool.translation() - x.point).norm());
-    p.worst_angle = std::max(p.worst_angle, std::acos(std::clamp(f.tool.linear().col(2).dot(x.axis), -1.0, 1.0)));
+  // The first of up to kBranches first configurations whose branch follows the whole path: the
+  // middle of the ranges alone met a wrist limit halfway round a cup that another posture of the
+  // same first pose followed to the end.
+  const std::vector<Eigen::VectorXd> starts = first_configurations(c, {w[0].point, w[0].axis}, o, ro, kBranches);
+  Eigen::Index farthest = -1;
+  std::string why;
+  for (const Eigen::VectorXd& q0 : starts) {
+    std::string failed;
+    const Eigen::Index reached = follow_branch(c, w, q0, o, p, failed);
+    if (reached == K) break;
+    if (reached > farthest) farthest = reached, why = failed;
+    if (&q0 == &starts.back())
+      fail(Exit::data, "", why + (starts.size() > 1 ? " (the farthest of " + std::to_string(starts.size()) + " branches tried)" : ""));
   }
   Eigen::VectorXd vmax(c.dof()), amax(c.dof());
   for (int i = 0; i < c.dof(); ++i) {
