@@ -57,6 +57,10 @@ if(TEC_SYSTEM_PYTHON AND TARGET tec-bag)
            COMMAND ${TEC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bag_import.py --bin $<TARGET_FILE_DIR:tec-bag>
                    --seconds 3 --repeats 1 --work ${CMAKE_CURRENT_BINARY_DIR}/bag_import)
   set_tests_properties(bench.bag_import_smoke PROPERTIES SKIP_RETURN_CODE 77)
+  # A plan out to ROS and back against python3-rosbag's (bench/plan_export.py): 300 steps once,
+  # the two bags must hold the same plan.
+  add_test(NAME bench.plan_export_smoke COMMAND ${TEC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plan_export.py $<TARGET_FILE_DIR:tec-bag> --smoke)
+  set_tests_properties(bench.plan_export_smoke PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 # tec-eval --render's splat size on a development and two held-out surfaces, and its time on
 # 1000 points; fails when the default leaves background showing through: over 0.1 % on the

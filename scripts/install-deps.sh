@@ -6,7 +6,7 @@ PACKAGES="build-essential cmake pkg-config git ca-certificates
   libhdf5-dev libnanoflann-dev libstb-dev libcairo2-dev liburdfdom-dev liborocos-kdl-dev
   librosbag-storage-dev libsensor-msgs-dev libgeometry-msgs-dev libtrajectory-msgs-dev libnav-msgs-dev libsqlite3-dev libzstd-dev liblz4-dev fonts-dejavu-core poppler-utils
   googletest libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev libomp-14-dev
-  python3 python3-h5py python3-scipy python3-numpy python3-open3d python3-rosbag python3-sensor-msgs python3-geometry-msgs
+  python3 python3-h5py python3-scipy python3-numpy python3-open3d python3-rosbag python3-sensor-msgs python3-geometry-msgs python3-trajectory-msgs python3-nav-msgs
   procps munge slurmctld slurmd slurm-client chromium"
 # tec-view's viewer is bundled from npm packages at build time: Debian's node and npm unless the
 # machine has its own (a NodeSource node ships its npm; Debian's npm package would conflict).

@@ -167,6 +167,11 @@ int main(int argc, char** argv) {
   pln->add_option("--normals", nc.normals, "The tool's axis: surface (the surface's normal over --surface-radius at each step) | "
                                            "cover (the run's recorded normals)")
       ->check(CLI::IsMember({"surface", "cover"}))->capture_default_str();
+  pln->add_flag("--no-cloud", nc.no_cloud, "Do not check the links against the object's points");
+  pln->add_flag("--no-table", nc.no_table, "Do not check the links against the table (z = 0 in the base frame)");
+  pln->add_option("--clearance", nc.ro.clearance, "A link nearer an object point than this collides (m)")->capture_default_str();
+  pln->add_option("--manipulability", nc.ro.manipulability, "Least manipulability along the path, a share of the arm's best")
+      ->capture_default_str();
   pln->add_option("--surface-radius", nc.surface_radius, "Radius of the surface fit the axis comes from (m; 0: twice the agent's)")
       ->check(tec::cli::non_negative())->capture_default_str();
   pln->add_option("--agent", nc.agent, "Which agent of the coverage run")->check(tec::cli::non_negative())->capture_default_str();

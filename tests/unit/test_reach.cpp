@@ -332,3 +332,29 @@ TEST(Plan, ItsFileRoundTripsAndItsSegmentsComeBackFromTheSurface) {
   }
   expect_error([&] { robot::read_plan(h5::File::open(d / "bad.h5")); }, Exit::data, "bad.h5", "/plan/t is not increasing at sample 2");
 }
+
+// A plan's links are checked against the object: a path down the inside wall of the pot lying
+// with its opening away from the arm is refused, naming the sample, where the same plan without
+// the cloud goes through (its links pass through the pot); every branch tried is reported, and
+// the branch kept stays above the manipulability share.
+TEST(Plan, ItsLinksAreCheckedAgainstTheObject) {
+  Points P, N;
+  cup(Eigen::Vector3d(0.3, 0, 0.3), 0.08, 0.25, Eigen::Vector3d::UnitX(), 400, P, N);
+  robot::CoverLines lines;
+  const int T = 30;
+  lines.point.resize(T, 3), lines.normal.resize(T, 3);
+  for (int k = 0; k < T; ++k) {  // from near the rim toward the bottom, on the wall's top
+    lines.point.row(k) << 0.3 + 0.24 - 0.006 * k, 0, 0.3 + 0.08;
+    lines.normal.row(k) << 0, 0, -1;
+  }
+  for (Arm& arm : arms()) {
+    SCOPED_TRACE(arm.name);
+    arm.chain.tool = robot::parse_offset("0,0,0.1");
+    robot::ReachOptions ro;
+    const robot::Plan free = robot::plan_path(arm.chain, lines, robot::PlanOptions{}, ro);
+    EXPECT_GE(free.branches_complete, 1);
+    EXPECT_GE(free.least_manipulability, ro.manipulability);
+    expect_error([&] { robot::plan_path(arm.chain, lines, robot::PlanOptions{}, ro, &P); }, Exit::data,
+                 "a link of the arm would hit the cloud or the table on the branch followed", "branches tried");
+  }
+}

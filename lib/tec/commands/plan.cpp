@@ -80,7 +80,9 @@ void run_plan_command(PlanCommand& c, RunContext& ctx) {
   ctx.mark("read");
   c.ro.seed = ctx.seed();
   c.ro.margin = c.po.margin;
-  const Plan p = with_file(c.cover, [&] { return plan_path(chain, lines, c.po, c.ro); });
+  c.ro.cloud = !c.no_cloud, c.ro.table = !c.no_table;
+  const Points object = placed(cloud, pose);
+  const Plan p = with_file(c.cover, [&] { return plan_path(chain, lines, c.po, c.ro, &object); });
   ctx.mark("plan");
   std::unique_ptr<io::AtomicOutput> csv;
   if (!c.csv.empty()) csv = std::make_unique<io::AtomicOutput>(c.csv), csv->write(plan_csv(p));
@@ -100,11 +102,14 @@ void run_plan_command(PlanCommand& c, RunContext& ctx) {
   s["segments"] = {{"approach", counts[0]}, {"contact", counts[1]}, {"transit", counts[2]}, {"retreat", counts[3]}};
   s["worst_position_m"] = p.worst_position;
   s["worst_angle_deg"] = p.worst_angle * 180 / M_PI;
+  s["least_manipulability"] = p.least_manipulability;
+  s["branches"] = {{"tried", p.branches_tried}, {"complete", p.branches_complete}};
   s["timing"] = c.timing;
   if (c.po.timing == PlanOptions::Timing::run) s["slowdown"] = p.slowdown;
   s["settings"] = {{"robot", c.robot}, {"tool", c.tool}, {"object_pose", pose_text(pose)}, {"approach", c.po.approach},
                    {"velocity_scale", c.po.velocity_scale}, {"acceleration", c.po.acceleration.empty() ? nlohmann::json(10.0) : nlohmann::json(c.po.acceleration)},
-                   {"margin", c.po.margin}, {"max_jump", c.po.max_jump}, {"agent", c.agent}, {"normals", c.normals},
+                   {"margin", c.po.margin}, {"max_jump", c.po.max_jump}, {"agent", c.agent}, {"normals", c.normals}, {"cloud", c.ro.cloud}, {"table", c.ro.table},
+                   {"clearance", c.ro.clearance}, {"manipulability", c.ro.manipulability},
                    {"surface_radius", c.normals == "surface" ? nlohmann::json(fit_radius) : nlohmann::json(nullptr)}};
   ctx.done(display_output(c.output) + ": " + std::to_string(p.t.size()) + " samples over " + format_significant(s["duration_s"].get<double>(), 3) +
            " s, the tool within " + format_significant(p.worst_position * 1000, 2) + " mm of the path");

@@ -80,11 +80,7 @@ Placed place(const ReachCommand& c, RunContext& ctx) {
   if (w.p.size() && w.p.size() != w.cloud.size())
     fail(Exit::data, name, "/target/p has " + std::to_string(w.p.size()) + " values for " + std::to_string(w.cloud.size()) + " points");
   w.pose = c.object_pose.empty() ? object_in_front(w.cloud.points, w.cloud.normals.colwise().mean().transpose()) : parse_offset(c.object_pose);
-  w.P.resize(w.cloud.points.rows(), 3), w.N.resize(w.cloud.points.rows(), 3);
-  for (Eigen::Index i = 0; i < w.P.rows(); ++i) {
-    w.P.row(i) = (w.pose * Eigen::Vector3d(w.cloud.points.row(i).transpose())).transpose();
-    w.N.row(i) = (w.pose.linear() * Eigen::Vector3d(w.cloud.normals.row(i).transpose())).transpose();
-  }
+  w.P = placed(w.cloud.points, w.pose), w.N = turned(w.cloud.normals, w.pose);
   return w;
 }
 
@@ -170,12 +166,7 @@ std::vector<double> setup_fields(const Chain& chain, const ReachOptions& o, cons
   double reached = 0;
   for (std::size_t s = 0; s < pr.setups.size(); ++s) {
     const Eigen::Isometry3d& T = pr.tried[pr.setups[s]].pose;
-    Points P(n, 3), N(n, 3);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      P.row(i) = (T * Eigen::Vector3d(w.cloud.points.row(i).transpose())).transpose();
-      N.row(i) = (T.linear() * Eigen::Vector3d(w.cloud.normals.row(i).transpose())).transpose();
-    }
-    const ReachResult r = reach_cloud(chain, P, N, o);
+    const ReachResult r = reach_cloud(chain, placed(w.cloud.points, T), turned(w.cloud.normals, T), o);
     for (Eigen::Index i = 0; i < n; ++i) {
       if (!r.points[std::size_t(i)].reachable) continue;
       if (s == 0) best[i] = 1;

@@ -138,8 +138,7 @@ void run_replay_command(ReplayCommand& c, RunContext& ctx) {
     const bool log_has_lines = log.line_point.rows() == log.t.size() && log.t.size() > 0;
     const bool follows = ro.by == LineBy::follow || (ro.by == LineBy::automatic && !log_has_lines);
     if (follows && c.line_normals == "surface") {
-      Points cloud = with_file(c.cover, [&] { return io::read_cloud_h5(cf).points; });
-      for (Eigen::Index i = 0; i < cloud.rows(); ++i) cloud.row(i) = (pose * Eigen::Vector3d(cloud.row(i).transpose())).transpose();
+      const Points cloud = placed(with_file(c.cover, [&] { return io::read_cloud_h5(cf).points; }), pose);
       const double r_a = lines->agent_radius > 0 ? lines->agent_radius : 0.01;
       fit_line_normals(*lines, cloud, c.surface_radius > 0 ? c.surface_radius : 2 * r_a);
     }
@@ -207,7 +206,7 @@ void run_simulate_command(SimulateCommand& c, RunContext& ctx) {
   // Place the object in front of the robot (where the plan put it).
   const Eigen::Isometry3d P =
       c.object_pose.empty() ? object_in_front(cloud, lines.normal.colwise().mean().transpose()) : parse_offset(c.object_pose);
-  for (Eigen::Index i = 0; i < cloud.rows(); ++i) cloud.row(i) = (P * Eigen::Vector3d(cloud.row(i).transpose())).transpose();
+  cloud = placed(cloud, P);
   place_lines(lines, P);
   std::string segments_from = "plan";
   if (!c.plan.empty()) {

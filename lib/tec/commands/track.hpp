@@ -81,6 +81,7 @@ struct PlanCommand {
   // (cover: a fit over the agent's radius, which on a capture turns ~10° between steps).
   std::string normals = "surface";
   double surface_radius = 0;
+  bool no_cloud = false, no_table = false;  // links not checked against the object, the table
   int agent = 0;
   robot::PlanOptions po;
   robot::ReachOptions ro;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include <Eigen/Eigenvalues>
 
@@ -73,25 +74,37 @@ std::vector<Eigen::VectorXd> first_configurations(const Chain& c, const ToolTarg
   return found;
 }
 
-// The path from q, each sample solved from the one before (one branch): the samples reached
-// (all of them, or up to the first that fails, with why in `why`).
-Eigen::Index follow_branch(const Chain& c, const std::vector<Waypoint>& w, Eigen::VectorXd q, const PlanOptions& o, Plan& p,
-                           std::string& why) {
+// The path from q, each sample solved from the one before (one branch), every configuration
+// away from singularities and, with `obs`, its links clear of the cloud and the table: the
+// samples reached (all of them, or up to the first that fails, with why in `why`).
+Eigen::Index follow_branch(const Chain& c, const std::vector<Waypoint>& w, Eigen::VectorXd q, const PlanOptions& o,
+                           const ReachOptions& ro, const Obstacles* obs, Plan& p, std::string& why) {
   Frames f;
   p.worst_position = p.worst_angle = 0;
+  p.least_manipulability = INFINITY;
   for (std::size_t k = 0; k < w.size(); ++k) {
     const Waypoint& x = w[k];
     Eigen::VectorXd next = q;
     const std::string which = "sample " + std::to_string(k) + " of the plan";
+    const std::string where =
+        which + " (" + std::string(x.segment == 0 ? "approach" : x.segment == 3 ? "retreat" : "the run's step " + std::to_string(k - kApproachSamples)) + ")";
     if (!solve_ik(c, {x.point, x.axis}, next, f, o.margin)) {
-      why = which + " (" + std::string(x.segment == 0 ? "approach" : x.segment == 3 ? "retreat" : "the run's step " + std::to_string(k - kApproachSamples)) +
-            "): no configuration within the joint limits less the margin on the branch followed (tec-track reach shows where the arm reaches)";
+      why = where + ": no configuration within the joint limits less the margin on the branch followed (tec-track reach shows where the arm reaches)";
       return Eigen::Index(k);
     }
     const double jump = (next - q).cwiseAbs().maxCoeff();
     if (k > 0 && jump > o.max_jump) {
       why = which + ": the arm would change branch (a joint jumps " + format_significant(jump, 3) +
             " rad): the path passes a singularity or a joint limit there";
+      return Eigen::Index(k);
+    }
+    const double share = manipulability(f.J) / ro.best;
+    if (share < ro.manipulability) {
+      why = where + ": the branch followed passes near a singularity (manipulability " + format_significant(share, 2) + " of the arm's best)";
+      return Eigen::Index(k);
+    }
+    if (obs && obs->hit(c, f, x.point)) {
+      why = where + ": a link of the arm would hit the cloud or the table on the branch followed";
       return Eigen::Index(k);
     }
     q = next;
@@ -103,6 +116,7 @@ Eigen::Index follow_branch(const Chain& c, const std::vector<Waypoint>& w, Eigen
     p.segment[k] = x.segment;
     p.worst_position = std::max(p.worst_position, (f.tool.translation() - x.point).norm());
     p.worst_angle = std::max(p.worst_angle, std::acos(std::clamp(f.tool.linear().col(2).dot(x.axis), -1.0, 1.0)));
+    p.least_manipulability = std::min(p.least_manipulability, share);
   }
   return Eigen::Index(w.size());
 }
@@ -137,7 +151,7 @@ Eigen::VectorXd durations(const Eigen::MatrixXd& q, const Eigen::VectorXd& vmax,
 
 }  // namespace
 
-Plan plan_path(const Chain& c, const CoverLines& lines, const PlanOptions& o, const ReachOptions& given) {
+Plan plan_path(const Chain& c, const CoverLines& lines, const PlanOptions& o, const ReachOptions& given, const Points* obstacles) {
   ReachOptions ro = given;
   if (!(ro.best > 0)) ro.best = best_manipulability(c, ro.seed);
   const std::vector<Waypoint> w = waypoints(lines, o.approach);
@@ -149,20 +163,32 @@ Plan plan_path(const Chain& c, const CoverLines& lines, const PlanOptions& o, co
   p.target.resize(K, 6);
   p.tool.resize(K, 7);
   p.segment.resize(w.size());
-  // The first of up to kBranches first configurations whose branch follows the whole path: the
-  // middle of the ranges alone met a wrist limit halfway round a cup that another posture of the
-  // same first pose followed to the end.
+  // Of up to kBranches first configurations, the branch that follows the whole path farthest from
+  // singularities (the most manipulability at its least): the middle of the ranges alone met a
+  // wrist limit halfway round a cup that another posture of the same first pose followed to the end.
   const std::vector<Eigen::VectorXd> starts = first_configurations(c, {w[0].point, w[0].axis}, o, ro, kBranches);
+  std::unique_ptr<Obstacles> obs;
+  if (obstacles && (ro.cloud || ro.table)) obs = std::make_unique<Obstacles>(*obstacles, ro);
   Eigen::Index farthest = -1;
   std::string why;
+  Plan trial = p;
+  bool found = false;
   for (const Eigen::VectorXd& q0 : starts) {
     std::string failed;
-    const Eigen::Index reached = follow_branch(c, w, q0, o, p, failed);
-    if (reached == K) break;
-    if (reached > farthest) farthest = reached, why = failed;
-    if (&q0 == &starts.back())
-      fail(Exit::data, "", why + (starts.size() > 1 ? " (the farthest of " + std::to_string(starts.size()) + " branches tried)" : ""));
+    const Eigen::Index reached = follow_branch(c, w, q0, o, ro, obs.get(), trial, failed);
+    ++p.branches_tried;
+    if (reached < K) {
+      if (reached > farthest) farthest = reached, why = failed;
+      continue;
+    }
+    ++p.branches_complete;
+    if (!found || trial.least_manipulability > p.least_manipulability) {
+      const int tried = p.branches_tried, complete = p.branches_complete;
+      p = trial, p.branches_tried = tried, p.branches_complete = complete;
+    }
+    found = true;
   }
+  if (!found) fail(Exit::data, "", why + (starts.size() > 1 ? " (the farthest of " + std::to_string(starts.size()) + " branches tried)" : ""));
   Eigen::VectorXd vmax(c.dof()), amax(c.dof());
   for (int i = 0; i < c.dof(); ++i) {
     const Joint& j = c.joints[std::size_t(i)];

@@ -41,12 +41,19 @@ struct Plan {
   // which holds only the trajectory and the tool's path (see segments_from_surface)
   std::vector<std::uint8_t> segment;
   double worst_position = 0, worst_angle = 0;  // of the IK against the path (m, rad)
+  double least_manipulability = 0;  // along the path, a share of the arm's best
+  int branches_tried = 0, branches_complete = 0;  // first configurations tried, and those whose branch followed the path
   double slowdown = 1;  // Timing::run: the uniform factor on the run's dt the limits needed
 };
 
-// The plan for `lines` (in the base frame); fails (Exit::data) naming the step where no
-// configuration within the limits is found, or where the branch would change.
-Plan plan_path(const Chain& c, const CoverLines& lines, const PlanOptions& o, const ReachOptions& ro);
+// The plan for `lines` (in the base frame): of up to 8 first configurations (the middle of the
+// ranges, then seeded restarts), the branch that follows the whole path with the most
+// manipulability at its least, every sample within the limits less the margin, above ro's
+// manipulability share and, with `obstacles` (the object's points in the base frame; ro.cloud,
+// ro.table, ro.clearance, ro.contact_zone as tec-track reach takes them), its links clear of
+// the object and the table. Fails (Exit::data) naming the sample where the farthest branch
+// stopped, and why.
+Plan plan_path(const Chain& c, const CoverLines& lines, const PlanOptions& o, const ReachOptions& ro, const Points* obstacles = nullptr);
 
 // HDF5 /plan: t, q, dq, tool_pose, target, segment, and the joint names and frame as
 // attributes (man/tec-formats.5). read_plan checks shapes, finite values and increasing t;

@@ -407,7 +407,7 @@ PlaceResult place_object(const Chain& c, const Points& cloud, const Points& norm
   Points all(cloud.rows(), 3), P(Eigen::Index(r.evaluated.size()), 3), N(P.rows(), 3);
   for (std::size_t t = 0; t < poses.size(); ++t) {
     const Eigen::Isometry3d& T = poses[t];
-    for (Eigen::Index i = 0; i < cloud.rows(); ++i) all.row(i) = (T * Eigen::Vector3d(cloud.row(i).transpose())).transpose();
+    all = placed(cloud, T);
     for (std::size_t k = 0; k < r.evaluated.size(); ++k) {
       P.row(Eigen::Index(k)) = all.row(r.evaluated[k]);
       N.row(Eigen::Index(k)) = (T.linear() * Eigen::Vector3d(normals.row(r.evaluated[k]).transpose())).transpose();
@@ -449,6 +449,19 @@ PlaceResult place_object(const Chain& c, const Points& cloud, const Points& norm
     r.by_setups += add;
   }
   return r;
+}
+
+Points placed(const Points& points, const Eigen::Isometry3d& pose) {
+  Points out(points.rows(), 3);
+  for (Eigen::Index i = 0; i < points.rows(); ++i) out.row(i) = (pose * Eigen::Vector3d(points.row(i).transpose())).transpose();
+  return out;
+}
+
+Points turned(const Points& directions, const Eigen::Isometry3d& pose) {
+  Points out(directions.rows(), 3);
+  for (Eigen::Index i = 0; i < directions.rows(); ++i)
+    out.row(i) = (pose.linear() * Eigen::Vector3d(directions.row(i).transpose())).transpose();
+  return out;
 }
 
 }  // namespace tec::robot

@@ -136,6 +136,10 @@ PlaceResult place_object(const Chain& c, const Points& cloud, const Points& norm
                          const Eigen::Isometry3d& base, const ReachOptions& ro, const PlaceOptions& po,
                          const std::function<void(double)>& progress = {});
 
+// Points moved by a pose, and directions (normals) turned by it: a cloud into the base frame.
+Points placed(const Points& points, const Eigen::Isometry3d& pose);
+Points turned(const Points& directions, const Eigen::Isometry3d& pose);
+
 // Where a cloud goes in front of the arm when no pose is given (tec-track simulate and reach
 // alike): turned so that `up` (its mean normal) points up, its centre at (0.5, 0, 0.2) m.
 Eigen::Isometry3d object_in_front(const Points& cloud, const Eigen::Vector3d& up);
