@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
       ->check(tec::cli::non_negative())->capture_default_str();
   rep->add_option("--agent", rc.agent, "Which agent of the coverage run")->check(tec::cli::non_negative())->capture_default_str();
   rep->add_option("--robot", rc.robot, "URDF of the arm")->capture_default_str()->type_name("FILE");
+  rep->add_option("--arm", rc.arm, "panda | ur5e: the shipped model, its base and tip (instead of --robot, --base, --tip)");
   rep->add_option("--base", rc.base, "Base link")->capture_default_str();
   rep->add_option("--tip", rc.tip, "Tip link: the flange, where the F/T sensor sits")->capture_default_str();
   rep->add_option("--tool", rc.tool, "Sensor-to-tool offset X,Y,Z[,R,P,Y] (m, rad) or a JSON file {translation, rpy} "

@@ -523,3 +523,22 @@ TEST(CliTrack, TheArmLiftsFliesAndLandsWithoutASpike) {
   ASSERT_EQ(rep.status, 0) << rep.err;
   EXPECT_LT(json::parse(rep.out)["rms_difference_to_applied_nm"].get<double>(), 1e-9);
 }
+
+// The UR5e in the loop as the Panda is: simulated pressing on the cylinder, and its log replayed
+// to the torques it applied (--arm on both commands).
+TEST(CliTrack, TheUr5eSimulatesAndReplaysAsThePandaDoes) {
+  TempDir d;
+  ASSERT_EQ(cylinder_run(d.path().string(), 8), d / "c.h5");
+  const RunResult sim = run_tool("tec-track", {"simulate", "--cover", d / "c.h5", "--arm", "ur5e", "-o", d / "log.h5", "--json"});
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const json j = json::parse(sim.out);
+  EXPECT_TRUE(j["accepted"].get<bool>()) << j["failed_criteria"].dump();
+  EXPECT_NE(j["settings"]["robot"].get<std::string>().find("ur5e.urdf"), std::string::npos);
+  EXPECT_EQ(tec::h5::File::open(d / "log.h5").read_matrix("/track/q").cols(), 6);
+  const RunResult rep = run_tool("tec-track", {"replay", "--log", d / "log.h5", "--arm", "ur5e", "--line-by", "log", "-o", d / "r.h5", "--json"});
+  ASSERT_EQ(rep.status, 0) << rep.err;
+  EXPECT_LT(json::parse(rep.out)["rms_difference_to_applied_nm"].get<double>(), 1e-9);
+  const RunResult bad = run_tool("tec-track", {"replay", "--log", d / "log.h5", "--arm", "ur10", "-o", d / "x.h5"});
+  EXPECT_EQ(bad.status, 64);
+  EXPECT_NE(bad.err.find("--arm must be panda or ur5e, not 'ur10'"), std::string::npos) << bad.err;
+}

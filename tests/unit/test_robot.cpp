@@ -171,3 +171,46 @@ TEST(Robot, ReplayGivesTheTorquesComputedIndependently) {
   EXPECT_NEAR(r.summary["time_in_contact_s"].get<double>(), 0.003, 1e-12);
   EXPECT_EQ(r.summary["saturation_share"].get<double>(), 0);
 }
+
+// The same on both shipped arms with the tool's z velocity per joint taken by finite differences
+// of the tool's pose (no Jacobian code): τ_i = (∂p/∂q_i · z_tool) F_z.
+TEST(Robot, ReplayGivesTheTorquesOfFiniteDifferencesOnBothArms) {
+  for (const char* arm : {"panda", "ur5e"}) {
+    SCOPED_TRACE(arm);
+    std::string urdf, base, tip;
+    robot::shipped_arm(arm, urdf, base, tip);
+    robot::Chain c = robot::load_urdf(urdf, base, tip);
+    c.tool = robot::parse_offset("0,0,0.1");
+    const int N = c.dof();
+    Eigen::VectorXd q(N);
+    if (N == 7) q << 0.3, -0.5, 0.2, -2.0, 0.1, 1.7, 0.4;
+    else q << 0.3, -1.2, 1.4, -1.7, -1.5, 0.2;
+    const Eigen::Isometry3d T = robot::tool_pose(c, q);
+    robot::Log log;
+    log.name = "hand-made";
+    const int n = 4;
+    log.t = Eigen::VectorXd::LinSpaced(n, 0, 0.003);
+    log.q = q.transpose().replicate(n, 1);
+    log.dq = Eigen::MatrixXd::Zero(n, N);
+    log.wrench = Eigen::MatrixXd::Zero(n, 6);
+    log.wrench.col(5).setConstant(2);
+    log.line_point = T.translation().transpose().replicate(n, 1);
+    log.line_normal = (-T.linear().col(2)).transpose().replicate(n, 1);
+    robot::Gains g;
+    robot::ContactController k(c, g, c.effort_limits(), 1000);
+    const robot::ReplayResult r = robot::replay(log, k, nullptr, robot::ReplayOptions{robot::LineBy::log, 0.5, 1.0});
+    Eigen::VectorXd vz(N);
+    for (int i = 0; i < N; ++i) {
+      Eigen::VectorXd a = q, b = q;
+      a[i] += 1e-6, b[i] -= 1e-6;
+      vz[i] = (robot::tool_pose(c, a).translation() - robot::tool_pose(c, b).translation()).dot(T.linear().col(2)) / 2e-6;
+    }
+    const double e = 3, dt = 0.001;
+    double integral = 0;
+    for (int s = 0; s < n; ++s) {
+      if (s > 0) integral += e * dt;
+      const double Fz = g.kp * e + g.ki * integral;
+      for (int i = 0; i < N; ++i) EXPECT_NEAR(r.tau(s, i), vz[i] * Fz, 1e-6) << s << " " << i;
+    }
+  }
+}

@@ -112,6 +112,8 @@ void run_replay_command(ReplayCommand& c, RunContext& ctx) {
   if ((ro.by != LineBy::log && ro.by != LineBy::automatic) && c.cover.empty())
     fail(Exit::usage, "", "--cover FILE gives the target lines (or --line-by log)");
   const double unit = seconds_per(c.time_unit);
+  if (!c.arm.empty() && !shipped_arm(c.arm, c.robot, c.base, c.tip))
+    fail(Exit::usage, "", "--arm must be panda or ur5e, not '" + c.arm + "' (or give --robot URDF --base LINK --tip LINK)");
   io::require_h5_name(c.output, ctx.name());
   io::AtomicOutput out(c.output);
   Chain chain = load_urdf(c.robot, c.base, c.tip);

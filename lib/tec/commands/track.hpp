@@ -18,6 +18,7 @@ class RunContext;
 
 struct ReplayCommand {
   std::string log, cover, output, robot = robot::default_robot(), base = "panda_link0", tip = "panda_link8";
+  std::string arm;  // panda | ur5e: the shipped model (over robot, base, tip)
   std::string tool;         // sensor-to-tool offset; empty: the log's /track tool attribute, else robot::kDefaultToolOffset
   std::string object_pose;  // the cloud's pose in the base frame; empty: the log's object_pose, else identity
   std::string line_by = "auto";  // auto | follow | time | index | log (robot::LineBy)
