@@ -876,3 +876,43 @@ TEST(CliBag, APlanFromMcapIsFollowedInSimulationAsTheOriginal) {
   // across a step's end, not the arm.
   EXPECT_LT((qa - qb).cwiseAbs().maxCoeff(), 1e-3);
 }
+
+// An exported plan damaged anywhere (bytes flipped, the file cut short), read back by tec-bag
+// plan: the plan or one line and exit 65 with no output, never a signal or a hang.
+TEST(CliBag, DamagedPlanFilesGetAPlanOrOneLine) {
+  TempDir d;
+  const std::string plan = small_plan(d);
+  std::uint64_t state = 2027;
+  const auto next = [&] { return (state = state * 6364136223846793005ULL + 1442695040888963407ULL) >> 33; };
+  for (const std::string ext : {"mcap", "bag"}) {
+    SCOPED_TRACE(ext);
+    ASSERT_EQ(run_tool("tec-bag", {"export", plan, "-o", d / ("p." + ext), "-q"}).status, 0);
+    const std::string good = tec::io::read_all(d / ("p." + ext));
+    int refused = 0;
+    const int rounds = ext == "mcap" ? 60 : 30;
+    for (int round = 0; round < rounds; ++round) {
+      std::string bytes = good;
+      if (round % 6 == 5) bytes.resize(next() % bytes.size());
+      else
+        for (int k = 0; k < 1 + round % 4; ++k) bytes[next() % bytes.size()] = char(next() & 0xff);
+      std::ofstream(d / ("f." + ext), std::ios::binary) << bytes;
+      const RunResult r = run_tool("tec-bag", {"plan", d / ("f." + ext), "-o", d / "o.h5"});
+      ASSERT_TRUE(r.status == 0 || r.status == 65) << "round " << round << ": " << r.status << " " << r.err;
+      if (r.status == 65) {
+        ++refused;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+        EXPECT_EQ(r.err.rfind("tec-bag: error: " + d / ("f." + ext) + ": ", 0), 0u) << r.err;
+        EXPECT_FALSE(std::filesystem::exists(d / "o.h5"));
+      }
+      std::filesystem::remove(d / "o.h5");
+    }
+    EXPECT_GT(refused, rounds / 4);  // the damage is found, not read past
+  }
+  // One value changed inside the MCAP file's chunk (a joint position): its CRC says so.
+  std::string bytes = tec::io::read_all(d / "p.mcap");
+  bytes[bytes.size() / 3] = char(bytes[bytes.size() / 3] ^ 0x10);
+  std::ofstream(d / "value.mcap", std::ios::binary) << bytes;
+  const RunResult r = run_tool("tec-bag", {"plan", d / "value.mcap", "-o", d / "o.h5"});
+  EXPECT_EQ(r.status, 65);
+  EXPECT_NE(r.err.find("value.mcap: damaged ROS 2 bag: a chunk whose records do not match its CRC"), std::string::npos) << r.err;
+}

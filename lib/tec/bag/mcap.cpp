@@ -5,6 +5,7 @@
 #include <zstd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cstring>
 
@@ -128,6 +129,13 @@ void Mcap::message(const std::string& head, std::uint64_t len, std::int64_t chun
 }
 
 std::string Mcap::decompress(const Chunk& c) {
+  std::string out = expand(c);
+  // A damaged byte inside a message would otherwise be read as a value.
+  if (c.crc != 0 && crc32(out) != c.crc) throw Damaged("a chunk whose records do not match its CRC");
+  return out;
+}
+
+std::string Mcap::expand(const Chunk& c) {
   const std::string packed = read_at(c.offset, c.size);
   if (c.compression.empty()) {
     if (c.uncompressed != c.size) throw Damaged("an uncompressed chunk whose sizes differ");
@@ -161,6 +169,21 @@ std::string Mcap::decompress(const Chunk& c) {
   throw Damaged("a chunk compressed with '" + c.compression + "' (zstd, lz4 or none are read)");
 }
 
+std::uint32_t crc32(const std::string& bytes, std::uint32_t crc) {
+  static const std::array<std::uint32_t, 256> table = [] {
+    std::array<std::uint32_t, 256> t{};
+    for (std::uint32_t i = 0; i < 256; ++i) {
+      std::uint32_t c = i;
+      for (int k = 0; k < 8; ++k) c = c & 1 ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+      t[i] = c;
+    }
+    return t;
+  }();
+  crc = ~crc;
+  for (unsigned char b : bytes) crc = table[(crc ^ b) & 0xFF] ^ (crc >> 8);
+  return ~crc;
+}
+
 void Mcap::index() {
   static const char magic[] = "\x89MCAP0\r\n";
   const std::string head = read_at(0, std::min<std::uint64_t>(size_, 8));
@@ -187,7 +210,7 @@ void Mcap::index() {
         r.get<std::uint64_t>();  // message end time
         Chunk c;
         c.uncompressed = r.get<std::uint64_t>();
-        r.get<std::uint32_t>();  // crc
+        c.crc = r.get<std::uint32_t>();
         c.compression = r.str();
         const auto records_len = r.get<std::uint64_t>();
         c.offset = content + r.at;

@@ -14,6 +14,9 @@
 
 namespace tec::bag::detail {
 
+// CRC-32 (ISO-HDLC, zlib's): what MCAP's crc fields hold.
+std::uint32_t crc32(const std::string& bytes, std::uint32_t crc = 0);
+
 // A topic as a ROS 2 storage file declares it.
 struct Channel {
   std::string topic, type, encoding;
@@ -40,6 +43,7 @@ class Mcap {
  private:
   struct Chunk {
     std::uint64_t offset, size, uncompressed;  // of the compressed records
+    std::uint32_t crc = 0;                     // of the uncompressed records (0: not computed)
     std::string compression;
   };
   void remember(std::int64_t chunk, std::string bytes);
@@ -47,7 +51,8 @@ class Mcap {
   void schema_or_channel(std::uint8_t op, const std::string& content);
   void records(const std::string& bytes, std::int64_t chunk, std::uint64_t base);
   void message(const std::string& head, std::uint64_t len, std::int64_t chunk, std::uint64_t content);
-  std::string decompress(const Chunk& c);
+  std::string decompress(const Chunk& c);  // expanded, its CRC checked
+  std::string expand(const Chunk& c);
   void index();
 
   struct Close {

@@ -1,5 +1,7 @@
 #include "tec/bag/mcap_writer.hpp"
 
+#include "tec/bag/mcap.hpp"
+
 #include <algorithm>
 #include <array>
 
@@ -42,21 +44,6 @@ constexpr std::uint8_t header = 0x01, footer = 0x02, schema = 0x03, channel = 0x
 const std::string kWriterMagic("\x89MCAP0\r\n", 8);
 
 }  // namespace
-
-std::uint32_t crc32(const std::string& bytes, std::uint32_t crc) {
-  static const std::array<std::uint32_t, 256> table = [] {
-    std::array<std::uint32_t, 256> t{};
-    for (std::uint32_t i = 0; i < 256; ++i) {
-      std::uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = c & 1 ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  crc = ~crc;
-  for (unsigned char b : bytes) crc = table[(crc ^ b) & 0xFF] ^ (crc >> 8);
-  return ~crc;
-}
 
 McapWriter::McapWriter(const std::string& library) {
   out_ = kWriterMagic;

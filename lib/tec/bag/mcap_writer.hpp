@@ -41,7 +41,4 @@ class McapWriter {
   std::uint64_t messages_ = 0, first_ns_ = 0, last_ns_ = 0;
 };
 
-// CRC-32 (ISO-HDLC, zlib's): what MCAP's crc fields hold.
-std::uint32_t crc32(const std::string& bytes, std::uint32_t crc = 0);
-
 }  // namespace tec::bag::detail
