@@ -80,8 +80,17 @@ end
 if [ "${TEC_SANITIZE_TESTS:-1}" != 0 ]; then
   begin "unit and CLI tests under the sanitizers"
   # Leaks are not checked: libhdf5 and the OpenMP runtime keep their globals to exit.
+  # Four tests that repeat at scale what smaller ones run under the sanitizers too (the reach
+  # sweep with collisions, place's poses, simulate and replay): each takes 1.5-4 minutes here
+  # against seconds in the release build, which ran them above.
+  heavy='Reach.TheInsideOfAPotFromTheWrongSideIsBlockedByThePot CliReach.PlaceFindsTheBestPoseAndTheFewestSetupsForAStripLongerThanTheReach
+    CliTrack.SimulateThenReplayAgreeByDefault CliTrack.TheCoverageTheArmAchievedIsThePlansAndFallsWhereContactWasLost'
+  # shellcheck disable=SC2086  # the names are words
+  pattern=$(printf '%s\n' $heavy | sed 's/[.]/[.]/g' | paste -sd'|' -)
   (cd "$root/build-fuzz" && ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-    ctest --output-on-failure -j "$jobs" -L '^(unit|cli)$')
+    ctest --output-on-failure -j "$jobs" -L '^(unit|cli)$' -E "^($pattern)\$")
+  for t in $heavy; do skips="$skips  skipped $t under the sanitizers: the release build ran it; smaller tests run its code here
+"; done
   note_skips "$root/build-fuzz"
   end
 fi

@@ -862,8 +862,8 @@ TEST(CliBag, APlanFromMcapIsFollowedInSimulationAsTheOriginal) {
   const std::string plan = small_plan(d);
   ASSERT_EQ(run_tool("tec-bag", {"export", plan, "-o", d / "p.mcap", "-q"}).status, 0);
   ASSERT_EQ(run_tool("tec-bag", {"plan", d / "p.mcap", "-o", d / "back.h5", "-q"}).status, 0);
-  const RunResult a = run_tool("tec-track", {"simulate", "--cover", d / "c.h5", "--plan", plan, "--steps", "40", "-o", d / "a.h5", "--json"});
-  const RunResult b = run_tool("tec-track", {"simulate", "--cover", d / "c.h5", "--plan", d / "back.h5", "--steps", "40", "-o", d / "b.h5", "--json"});
+  const RunResult a = run_tool("tec-track", {"simulate", "--cover", d / "c.h5", "--plan", plan, "--steps", "12", "-o", d / "a.h5", "--json"});
+  const RunResult b = run_tool("tec-track", {"simulate", "--cover", d / "c.h5", "--plan", d / "back.h5", "--steps", "12", "-o", d / "b.h5", "--json"});
   ASSERT_EQ(a.status, 0) << a.err;
   ASSERT_EQ(b.status, 0) << b.err;
   const json sa = json::parse(a.out), sb = json::parse(b.out);

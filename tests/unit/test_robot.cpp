@@ -214,3 +214,57 @@ TEST(Robot, ReplayGivesTheTorquesOfFiniteDifferencesOnBothArms) {
     }
   }
 }
+
+// A link's collision mesh (package:// found above the URDF, scaled) becomes the box that holds it
+// along its principal axes; a mesh whose file is missing is skipped with a note naming it.
+TEST(Robot, CollisionMeshesAreCheckedAsTheBoxesThatHoldThem) {
+  TempDir d;
+  std::filesystem::create_directories(d.path() / "arm_description/urdf");
+  std::filesystem::create_directories(d.path() / "arm_description/meshes");
+  {  // a box 0.1 × 0.2 × 0.3 (before the URDF's scale of 2 on x), turned 30° about z, centred at (1, 0, 0)
+    std::ofstream stl(d / "arm_description/meshes/link.stl");
+    stl << "solid box\n";
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(M_PI / 6, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const auto corner = [&](int i) -> Eigen::Vector3d {
+      return Eigen::Vector3d(1, 0, 0) + R * Eigen::Vector3d((i & 1 ? 0.05 : -0.05), (i & 2 ? 0.1 : -0.1), (i & 4 ? 0.15 : -0.15));
+    };
+    const int faces[12][3] = {{0, 1, 3}, {0, 3, 2}, {4, 6, 7}, {4, 7, 5}, {0, 4, 5}, {0, 5, 1},
+                              {2, 3, 7}, {2, 7, 6}, {0, 2, 6}, {0, 6, 4}, {1, 5, 7}, {1, 7, 3}};
+    for (const auto& f : faces) {
+      stl << "facet normal 0 0 0\nouter loop\n";
+      for (int k : f) stl << "vertex " << corner(k).x() << " " << corner(k).y() << " " << corner(k).z() << "\n";
+      stl << "endloop\nendfacet\n";
+    }
+    stl << "endsolid box\n";
+  }
+  std::ofstream(d / "arm_description/urdf/arm.urdf") << R"(<robot name="arm">
+  <link name="base"><collision><geometry><mesh filename="package://arm_description/meshes/gone.stl"/></geometry></collision></link>
+  <link name="link1">
+    <inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
+    <collision><origin xyz="0 0 0.5"/><geometry><mesh filename="package://arm_description/meshes/link.stl" scale="2 1 1"/></geometry></collision>
+  </link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="link1"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" velocity="1" effort="10"/></joint>
+</robot>)";
+  const robot::Chain c = robot::load_urdf(d / "arm_description/urdf/arm.urdf", "base", "link1");
+  EXPECT_TRUE(c.base_collision.empty());
+  ASSERT_EQ(c.joints[0].collision.size(), 1u);
+  const robot::CollisionShape& s = c.joints[0].collision[0];
+  EXPECT_EQ(s.kind, robot::CollisionShape::box);
+  EXPECT_EQ(s.mesh, "package://arm_description/meshes/link.stl");
+  // Scaled by 2 on x after the turn: the corners are no box aligned with its axes any more, and
+  // the box that holds them holds every corner.
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(M_PI / 6, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  for (int i = 0; i < 8; ++i) {
+    Eigen::Vector3d x = Eigen::Vector3d(1, 0, 0) + R * Eigen::Vector3d((i & 1 ? 0.05 : -0.05), (i & 2 ? 0.1 : -0.1), (i & 4 ? 0.15 : -0.15));
+    x.x() *= 2;
+    x.z() += 0.5;
+    EXPECT_TRUE(s.contains(x, 1e-5)) << i;  // the STL holds 6 digits
+  }
+  EXPECT_FALSE(s.contains(Eigen::Vector3d(2, 0, 0.5 + 0.16), 0));  // above the top face
+  EXPECT_NEAR(2 * s.half.z(), 0.3, 1e-5);  // the axis the scale left alone
+  ASSERT_EQ(c.notes.size(), 2u);
+  EXPECT_NE(c.notes[0].find("link 'base': a mesh's collision geometry is skipped: its file package://arm_description/meshes/gone.stl is not found"),
+            std::string::npos) << c.notes[0];
+  EXPECT_NE(c.notes[1].find("1 collision mesh checked as the boxes that hold them"), std::string::npos) << c.notes[1];
+}

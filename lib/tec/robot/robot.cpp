@@ -5,15 +5,21 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+
+#include <Eigen/Eigenvalues>
 
 #include "tec/cga/cga.hpp"
 #include "tec/core/error.hpp"
 #include "tec/core/paths.hpp"
 #include "tec/core/limits.hpp"
+#include "tec/core/strings.hpp"
 #include "tec/io/bytes.hpp"
+#include "tec/io/cloud_io.hpp"
 #include "tec/target/build.hpp"
 
 namespace tec::robot {
@@ -35,8 +41,61 @@ Eigen::Isometry3d pose_of(const urdf::Pose& p) {
   return rpy_pose(p.position.x, p.position.y, p.position.z, r, pi, y);
 }
 
-// Link l's collision geometry placed at `at` in the body's frame; a mesh is skipped with a note
-// (its file is not read: a box, cylinder or sphere says what a check needs).
+// A URDF's mesh file name as a path: package://PKG/REST in a folder PKG on $ROS_PACKAGE_PATH or
+// above the URDF (a description checked out as PKG/urdf/arm.urdf), file://PATH, or relative to
+// the URDF's folder. Empty when not found.
+std::string mesh_path(const std::string& uri, const std::string& urdf) {
+  namespace fs = std::filesystem;
+  const fs::path here = fs::absolute(fs::path(urdf)).parent_path();
+  if (starts_with(uri, "file://")) return fs::exists(uri.substr(7)) ? uri.substr(7) : "";
+  if (!starts_with(uri, "package://")) {
+    const fs::path p = fs::path(uri).is_absolute() ? fs::path(uri) : here / uri;
+    return fs::exists(p) ? p.string() : "";
+  }
+  const std::string rest = uri.substr(10);
+  const std::string pkg = rest.substr(0, rest.find('/')), inside = rest.find('/') == std::string::npos ? "" : rest.substr(rest.find('/') + 1);
+  std::vector<fs::path> roots;
+  if (const char* env = std::getenv("ROS_PACKAGE_PATH"))
+    for (std::string_view d : split_tokens(env, ":")) roots.emplace_back(std::string(d));
+  for (fs::path up = here; !up.empty(); up = up.parent_path()) {
+    if (up.filename() == pkg && fs::exists(up / inside)) return (up / inside).string();
+    roots.push_back(up);
+    if (up == up.parent_path()) break;
+  }
+  for (const fs::path& r : roots)
+    if (fs::exists(r / pkg / inside)) return (r / pkg / inside).string();
+  return "";
+}
+
+// A mesh's collision geometry as the box that holds it along its principal axes (its vertices,
+// scaled): conservative, and what the checks' shapes can hold. False (with why) when its file
+// cannot be found or read.
+bool mesh_box(const urdf::Mesh& m, const std::string& urdf, CollisionShape& s, std::string& why) {
+  const std::string path = mesh_path(m.filename, urdf);
+  if (path.empty()) return why = "its file " + m.filename + " is not found (package:// is looked for on $ROS_PACKAGE_PATH and above the URDF)", false;
+  Points v;
+  try {
+    v = io::read_cloud(path).points;
+  } catch (const Error& e) {
+    return why = "its file cannot be read as a mesh (" + std::string(e.what()) + ")", false;
+  }
+  if (v.rows() < 4) return why = "its file " + path + " has fewer than 4 vertices", false;
+  for (Eigen::Index i = 0; i < v.rows(); ++i) v.row(i) = v.row(i).cwiseProduct(Eigen::RowVector3d(m.scale.x, m.scale.y, m.scale.z));
+  const Eigen::RowVector3d mean = v.colwise().mean();
+  const Eigen::Matrix3d cov = (v.rowwise() - mean).transpose() * (v.rowwise() - mean);
+  Eigen::Matrix3d R = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors();
+  if (R.determinant() < 0) R.col(0) = -R.col(0);
+  const Points local = (v.rowwise() - mean) * R;
+  const Eigen::RowVector3d lo = local.colwise().minCoeff(), hi = local.colwise().maxCoeff();
+  Eigen::Isometry3d box = Eigen::Isometry3d::Identity();
+  box.linear() = R;
+  box.translation() = mean.transpose() + R * (0.5 * (lo + hi)).transpose();
+  s.kind = CollisionShape::box, s.pose = s.pose * box, s.half = 0.5 * (hi - lo).transpose();
+  return true;
+}
+
+// Link l's collision geometry placed at `at` in the body's frame; a mesh as the box that holds
+// it (noted), or skipped with a note when its file cannot be had.
 void add_collision(const urdf::LinkConstSharedPtr& l, const Eigen::Isometry3d& at, std::vector<CollisionShape>& out,
                    std::vector<std::string>& notes, const std::string& name) {
   for (const urdf::CollisionSharedPtr& c : l->collision_array) {
@@ -56,10 +115,16 @@ void add_collision(const urdf::LinkConstSharedPtr& l, const Eigen::Isometry3d& a
         s.kind = CollisionShape::cylinder, s.half = Eigen::Vector3d(y.radius, y.radius, y.length / 2);
         break;
       }
-      default:
-        notes.push_back(name + ": link '" + l->name + "': a mesh's collision geometry is not read (give boxes, cylinders or spheres): "
-                        "that part of the link is not checked");
-        continue;
+      case urdf::Geometry::MESH: {
+        std::string why;
+        if (!mesh_box(static_cast<const urdf::Mesh&>(*c->geometry), name, s, why)) {
+          notes.push_back(name + ": link '" + l->name + "': a mesh's collision geometry is skipped: " + why + ": that part of the link is not checked");
+          continue;
+        }
+        s.mesh = static_cast<const urdf::Mesh&>(*c->geometry).filename;
+        break;
+      }
+      default: continue;
     }
     if (!(s.half.array() >= 0).all() || !s.half.allFinite() || !s.pose.matrix().allFinite())
       fail(Exit::data, name, "link '" + l->name + "': collision geometry with a negative or non-finite size");
@@ -254,6 +319,13 @@ Chain parse_urdf(const std::string& xml, const std::string& name, const std::str
   bool any = !c.base_collision.empty();
   for (const Joint& jt : c.joints) any = any || !jt.collision.empty();
   if (!any) c.notes.push_back(name + ": no collision geometry: the arm's links are not checked against the cloud or the table");
+  std::size_t meshes = 0;
+  for (const CollisionShape& s : c.base_collision) meshes += !s.mesh.empty();
+  for (const Joint& jt : c.joints)
+    for (const CollisionShape& s : jt.collision) meshes += !s.mesh.empty();
+  if (meshes > 0)
+    c.notes.push_back(name + ": " + std::to_string(meshes) + " collision mesh" + (meshes > 1 ? "es" : "") +
+                      " checked as the boxes that hold them along their principal axes (larger than the links: conservative)");
   return c;
 }
 

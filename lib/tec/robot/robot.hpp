@@ -21,6 +21,7 @@ struct CollisionShape {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   Eigen::Vector3d half = Eigen::Vector3d::Zero();  // box: half sizes; cylinder: (radius, radius, half length); sphere: radius in x
   std::string link;
+  std::string mesh;  // the URDF's mesh this box holds (empty: the URDF's own box, cylinder or sphere)
   // The radius of a sphere about the pose's origin that holds the shape.
   double bound() const;
   // Whether point x (in the body's frame) lies within `inflate` of the shape.
