@@ -4,11 +4,15 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 set(TEC_FUZZ_SECONDS 30 CACHE STRING "How long each fuzz smoke test runs in ctest")
 set(TEC_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined)
-# The libraries are compiled with coverage instrumentation too, so the fuzzer sees inside the
-# readers (libhdf5, assimp, PCL, urdfdom and CLI11's headers-only parts in tec are what they are).
-get_property(tec_floors GLOBAL PROPERTY TEC_FLOORS)
-foreach(f IN LISTS tec_floors)
-  target_compile_options(tec_${f} PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+# The floors the fuzzers read through are compiled with coverage instrumentation too, so the
+# fuzzer sees inside the readers (libhdf5, assimp, PCL, urdfdom and CLI11's headers-only parts in
+# tec are what they are). The others (geometry, cga, synth, plot, view, the commands…) are left
+# out: no fuzzer enters them, and the unit and CLI tests this build also runs pay for every
+# instrumented comparison.
+foreach(f core io_base io cli bag laplace spectral target coverage robot eval)
+  if(TARGET tec_${f})
+    target_compile_options(tec_${f} PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+  endif()
 endforeach()
 if(TARGET tec_pcd)
   target_compile_options(tec_pcd PRIVATE -fsanitize=fuzzer-no-link,address,undefined)

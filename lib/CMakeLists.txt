@@ -122,6 +122,13 @@ set_target_properties(tec_commands PROPERTIES UNITY_BUILD OFF)
 # context. The only floor that links CLI11.
 tec_floor(cli SOURCES tec/cli/tool.cpp FLOORS commands io PUBLIC CLI11::CLI11 OpenMP::OpenMP_CXX)
 
+# In the sanitizer build the commands are compiled unoptimized: they are glue between the
+# command line and the floors (the work is in the floors, which keep -O1), and -O0 compiles them
+# in two thirds of the time.
+if(TEC_SANITIZE)
+  target_compile_options(tec_commands PRIVATE -O0)
+endif()
+
 # The whole library in one name, for programs that use everything (tec::tec).
 add_library(tec INTERFACE)
 target_link_libraries(tec INTERFACE tec_cli tec_commands)
@@ -155,6 +162,9 @@ if(NOT TEC_WITH_ROS STREQUAL "OFF")
     # tec-bag's commands: a second target of the commands floor, so that only tec-bag links ROS.
     tec_floor(commands_bag DIR commands SOURCES tec/commands/bag.cpp FLOORS commands bag robot io)
     set_target_properties(tec_commands_bag PROPERTIES UNITY_BUILD OFF)
+    if(TEC_SANITIZE)
+      target_compile_options(tec_commands_bag PRIVATE -O0)  # glue, as tec_commands above
+    endif()
   elseif(TEC_WITH_ROS STREQUAL "ON")
     message(FATAL_ERROR "TEC_WITH_ROS=ON but the ROS bag libraries were not found (scripts/install-deps.sh installs them)")
   else()

@@ -80,10 +80,11 @@ end
 if [ "${TEC_SANITIZE_TESTS:-1}" != 0 ]; then
   begin "unit and CLI tests under the sanitizers"
   # Leaks are not checked: libhdf5 and the OpenMP runtime keep their globals to exit.
-  # Four tests that repeat at scale what smaller ones run under the sanitizers too (the reach
-  # sweep with collisions, place's poses, simulate and replay): each takes 1.5-4 minutes here
-  # against seconds in the release build, which ran them above.
-  heavy='Reach.TheInsideOfAPotFromTheWrongSideIsBlockedByThePot CliReach.PlaceFindsTheBestPoseAndTheFewestSetupsForAStripLongerThanTheReach
+  # Five tests that repeat at scale what smaller ones run under the sanitizers too (the reach
+  # sweep with collisions and against brute force, place's poses, simulate and replay): each
+  # takes 1-4 minutes here against seconds in the release build, which ran them above.
+  heavy='Reach.TheInsideOfAPotFromTheWrongSideIsBlockedByThePot Reach.TheSweepAgreesWithBruteForceAwayFromTheBorder
+    CliReach.PlaceFindsTheBestPoseAndTheFewestSetupsForAStripLongerThanTheReach
     CliTrack.SimulateThenReplayAgreeByDefault CliTrack.TheCoverageTheArmAchievedIsThePlansAndFallsWhereContactWasLost'
   # shellcheck disable=SC2086  # the names are words
   pattern=$(printf '%s\n' $heavy | sed 's/[.]/[.]/g' | paste -sd'|' -)

@@ -46,7 +46,7 @@ target_precompile_headers(tec_unit_tests PRIVATE <gtest/gtest.h> <Eigen/Core> <E
                           <string> <vector> <map> <functional> <filesystem>)
 
 # CLI behaviour: runs the installed-to-be binaries as a user would.
-add_executable(tec_cli_tests cli/test_cli.cpp cli/test_cli_target.cpp cli/test_cli_cover.cpp cli/test_cli_eval.cpp cli/test_cli_track.cpp cli/test_cli_reach.cpp cli/test_cli_collect.cpp cli/test_cli_view.cpp cli/test_cli_hostile.cpp cli/run.cpp)
+add_executable(tec_cli_tests cli/test_cli.cpp cli/test_cli_target.cpp cli/test_cli_cover.cpp cli/test_cli_eval.cpp cli/test_cli_track.cpp cli/test_cli_reach.cpp cli/test_cli_collect.cpp cli/test_cli_view.cpp cli/test_cli_hostile.cpp cli/test_cli_untrusted.cpp cli/run.cpp)
 target_link_libraries(tec_cli_tests PRIVATE tec tec_warnings GTest::gtest_main util)
 add_dependencies(tec_cli_tests ${TEC_TOOLS})
 string(REPLACE ";" "," tec_tools_built "${TEC_TOOLS}")

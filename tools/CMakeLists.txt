@@ -50,6 +50,14 @@ if(TARGET tec_bag)
   set(TEC_TOOLS ${TEC_TOOLS} PARENT_SCOPE)
 endif()
 
+# A tool's main declares options and calls one command: in the sanitizer build it compiles
+# unoptimized, in under half the time (CLI11's templates), and runs no slower.
+if(TEC_SANITIZE)
+  foreach(t ${TEC_TOOLS})
+    target_compile_options(${t} PRIVATE -O0)
+  endforeach()
+endif()
+
 # Every tool in one target: what scripts/demo.sh builds (a new tool cannot be left out of it).
 add_custom_target(tec-tools)
 add_dependencies(tec-tools ${TEC_TOOLS})

@@ -829,7 +829,12 @@ TEST(Cli, ConvertCarriesEveryPerPointResultAndNamesWhatACloudCannotHold) {
 
 TEST(Cli, ProgressForLogsIsLabelledLinesWithTimesAndEtas) {
   TempDir d;
-  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "-n", "20000", "--shape", "hemisphere"}).status, 0);
+#ifdef TEC_SANITIZED
+  const char* points = "5000";  // as many progress lines in a quarter of the work
+#else
+  const char* points = "20000";
+#endif
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "-n", points, "--shape", "hemisphere"}).status, 0);
   const std::regex line(R"(tec-laplace: [a-z]+(/[a-z]+( [a-z]+)*)*(( +[0-9]+%( \([0-9]+/[0-9]+\))?)?, [0-9]+:[0-9][0-9](, ETA [0-9]+:[0-9][0-9])?| (done|stopped) in [0-9]+:[0-9][0-9]))");
   auto check = [&](const RunResult& r, const char* how) {
     ASSERT_EQ(r.status, 0) << how << r.err;

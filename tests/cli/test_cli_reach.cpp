@@ -108,7 +108,9 @@ TEST(CliReach, ATargetMaskedByReachSaysWhatItLeavesOutAndCoverCarriesIt) {
   ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "--shape", "square", "--size", "0.6", "-n", "1600", "-q"}).status, 0);
   ASSERT_EQ(run_tool("tec-laplace", {d / "s.ply", "--eigs", "30", "-o", d / "l.h5", "-q"}).status, 0);
   // 1 m away its near half is in reach, its far half not; a disk on each half.
-  ASSERT_EQ(run_tool("tec-track", {"reach", d / "l.h5", "--object-pose", "0.85,0,0.1", "-o", d / "r.h5", "-q"}).status, 0);
+  // One restart per point: the mask is read from the map this run writes, whatever it holds,
+  // and the far half's points (each tries every restart) cost 100 times more under ASan.
+  ASSERT_EQ(run_tool("tec-track", {"reach", d / "l.h5", "--object-pose", "0.85,0,0.1", "--restarts", "1", "-o", d / "r.h5", "-q"}).status, 0);
   const RunResult t = run_tool("tec-target", {d / "l.h5", "--disk", "-0.2,0,0,0.08", "--disk", "0.2,0,0,0.08", "--distance", "graph",
                                               "--reach", d / "r.h5", "-o", d / "t.h5", "--json"});
   ASSERT_EQ(t.status, 0) << t.err;
@@ -135,7 +137,7 @@ TEST(CliReach, ATargetMaskedByReachSaysWhatItLeavesOutAndCoverCarriesIt) {
   EXPECT_EQ(json::parse(c.out)["reach"],
             json({{"target_mass_left_out", s["reach"]["target_mass_left_out"]}, {"epsilon_achievable", s["reach"]["epsilon_achievable"]}}));
   ASSERT_EQ(run_tool("tec-synth", {"-o", d / "o.ply", "-n", "500", "-q"}).status, 0);
-  ASSERT_EQ(run_tool("tec-track", {"reach", d / "o.ply", "-o", d / "o.h5", "-q"}).status, 0);
+  ASSERT_EQ(run_tool("tec-track", {"reach", d / "o.ply", "--restarts", "1", "-o", d / "o.h5", "-q"}).status, 0);
   const RunResult other = run_tool("tec-target", {d / "l.h5", "--disk", "0,0,0,0.1", "--reach", d / "o.h5", "-o", d / "x.h5"});
   EXPECT_EQ(other.status, 65);
   EXPECT_NE(other.err.find("--reach: 500 points for the 1600 of"), std::string::npos) << other.err;
@@ -232,7 +234,7 @@ TEST(CliReach, EvalRendersTheReachMapOfTheRunsOwnCloud) {
   ASSERT_EQ(run_tool("tec-laplace", {d / "s.ply", "--eigs", "40", "-o", d / "l.h5", "-q"}).status, 0);
   ASSERT_EQ(run_tool("tec-target", {d / "l.h5", "--red-full", "-o", d / "t.h5", "-q"}).status, 0);
   ASSERT_EQ(run_tool("tec-cover", {d / "t.h5", "--start", "0,0,0", "--steps", "50", "-o", d / "c.h5", "-q"}).status, 0);
-  ASSERT_EQ(run_tool("tec-track", {"reach", d / "t.h5", "--object-pose", "0.8,0,0.05", "-o", d / "r.h5", "-q"}).status, 0);
+  ASSERT_EQ(run_tool("tec-track", {"reach", d / "t.h5", "--object-pose", "0.8,0,0.05", "--restarts", "1", "-o", d / "r.h5", "-q"}).status, 0);
   const RunResult r = run_tool("tec-eval", {d / "c.h5", "--render", d / "map.png", "--color-by", "reach", "--reach", d / "r.h5", "--json"});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(std::filesystem::exists(d / "map.png"));
@@ -241,7 +243,7 @@ TEST(CliReach, EvalRendersTheReachMapOfTheRunsOwnCloud) {
   EXPECT_EQ(none.status, 64);
   EXPECT_NE(none.err.find("--color-by reach needs --reach REACH.h5"), std::string::npos) << none.err;
   ASSERT_EQ(run_tool("tec-synth", {"-o", d / "other.ply", "--shape", "square", "-n", "400", "-q"}).status, 0);
-  ASSERT_EQ(run_tool("tec-track", {"reach", d / "other.ply", "-o", d / "o.h5", "-q"}).status, 0);
+  ASSERT_EQ(run_tool("tec-track", {"reach", d / "other.ply", "--restarts", "1", "-o", d / "o.h5", "-q"}).status, 0);
   const RunResult other = run_tool("tec-eval", {d / "c.h5", "--render", d / "y.png", "--color-by", "reach", "--reach", d / "o.h5"});
   EXPECT_EQ(other.status, 65);
   EXPECT_NE(other.err.find("o.h5: holds 400 points, the run's cloud 1500"), std::string::npos) << other.err;

@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "tec/core/error.hpp"
+#include "tec/core/limits.hpp"
 #include "tec/core/strings.hpp"
 #include "tec/core/version.hpp"
 #include "tec/io/atomic.hpp"
@@ -85,13 +86,15 @@ void check_config(const std::string& text, const std::string& path) {
   const auto bad = [&](int line, const std::string& what) {
     fail(Exit::data, path, "line " + std::to_string(line) + ": " + what);
   };
-  int number = 0, array_from = 0;
+  int number = 0, array_from = 0, sections = 0;
   std::size_t pos = 0;
   while (pos <= text.size()) {
     const std::size_t nl = text.find('\n', pos);
     std::string_view line = std::string_view(text).substr(pos, nl == std::string::npos ? std::string::npos : nl - pos);
     pos = nl == std::string::npos ? text.size() + 1 : nl + 1;
     ++number;
+    if (line.size() > limits::kMaxConfigLine)
+      bad(number, "a line longer than " + std::to_string(limits::kMaxConfigLine >> 10) + " KiB");
     line = trim(line);
     if (array_from) {  // inside a multi-line [array]
       if (line.find(']') != std::string_view::npos) array_from = 0;
@@ -100,12 +103,23 @@ void check_config(const std::string& text, const std::string& path) {
     if (line.empty() || line[0] == '#' || line[0] == ';') continue;
     if (line[0] == '[') {
       if (line.back() != ']' || line.size() < 3) bad(number, "a section header is [name]");
+      const std::string_view name = line.substr(1, line.size() - 2);
+      if (name.size() > limits::kMaxConfigName)
+        bad(number, "a section name longer than " + std::to_string(limits::kMaxConfigName) + " characters");
+      if (std::count(name.begin(), name.end(), '.') >= limits::kMaxConfigDepth)
+        bad(number, "a section nested deeper than " + std::to_string(limits::kMaxConfigDepth) + " levels");
+      if (++sections > limits::kMaxConfigSections)
+        bad(number, "more than " + std::to_string(limits::kMaxConfigSections) + " sections");
       continue;
     }
     const auto eq = line.find('=');
     if (eq == std::string_view::npos) bad(number, "expected key = value, not '" + std::string(line.substr(0, 60)) + "'");
     const std::string_view key = trim(line.substr(0, eq));
     std::string_view value = trim(line.substr(eq + 1));
+    if (key.size() > limits::kMaxConfigName)
+      bad(number, "a key longer than " + std::to_string(limits::kMaxConfigName) + " characters");
+    if (std::count(key.begin(), key.end(), '.') >= limits::kMaxConfigDepth)
+      bad(number, "a key nested deeper than " + std::to_string(limits::kMaxConfigDepth) + " levels");
     if (key.empty() || key.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.") != std::string_view::npos)
       bad(number, "'" + std::string(key.substr(0, 60)) + "' is not an option name");
     if (value.empty()) bad(number, std::string(key) + " has no value");
@@ -407,7 +421,11 @@ std::optional<int> Tool::parse(int argc, char** argv) {
   std::string config_arg;  // the rewritten argv element
   if (!config.path.empty()) {
     try {
-      const std::string text = io::read_text(config.path, "a config file");
+      io::ReadLimits lim;  // a config is small: /dev/zero or a huge file ends here, not in CLI11
+      lim.max_bytes = limits::kMaxConfigBytes;
+      lim.max_line = limits::kMaxConfigLine;
+      lim.what = "a config file";
+      const std::string text = io::read_all(config.path, lim);
       check_config(text, display_input(config.path));
       // CLI11 opens the file again by name: a pipe (--config <(...)) or stdin ("-") would then
       // be empty and the run would silently take the defaults. It reads what was read here.

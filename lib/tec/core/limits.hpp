@@ -22,6 +22,14 @@ constexpr std::size_t kMaxHeader = 1 << 20;
 constexpr std::uint64_t kMaxStream = std::uint64_t(64) << 30;
 // Text inputs that are small by nature (configs, URDF, JSON summaries, robot specs).
 constexpr std::uint64_t kMaxSmallText = std::uint64_t(256) << 20;
+// A --config file: CLI11's parser costs memory quadratic in a section header's depth (an
+// 8,000-deep [a.a…] took 2 GB) and grows with every section, so the text is bounded before it
+// reaches CLI11. A tool has at most one level of subcommands; a config lists a few dozen keys.
+constexpr std::uint64_t kMaxConfigBytes = std::uint64_t(1) << 20;
+constexpr std::size_t kMaxConfigLine = std::size_t(64) << 10;
+constexpr int kMaxConfigDepth = 4;         // [a.b.c.d]
+constexpr int kMaxConfigSections = 256;    // [section] headers in one file
+constexpr std::size_t kMaxConfigName = 256;  // characters of a section or key name
 
 // Deepest nesting of {}/[] outside strings; stops counting past `limit`.
 int json_depth(std::string_view text, int limit = kMaxNesting + 1);
