@@ -29,6 +29,9 @@ done
 if [ -n "$missing" ]; then
   echo "install-deps.sh: installing$missing" >&2
   $SUDO env DEBIAN_FRONTEND=noninteractive apt-get update -q
+  # dpkg's fsync after every file is most of the time of 1,400 new packages; a machine that
+  # loses power mid-install reinstalls them either way.
   # shellcheck disable=SC2086  # word splitting of the package list is intended
-  $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends $missing
+  $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends \
+    -o Dpkg::Options::=--force-unsafe-io $missing
 fi
