@@ -55,7 +55,7 @@ target_compile_definitions(tec_cli_tests PRIVATE TEC_TOOLS_BUILT="${tec_tools_bu
   TEC_SHARE="${PROJECT_SOURCE_DIR}/share/tec")
 # tec-bag's tests write their bags with Debian's rosbag C++ API (built when tec-bag is).
 if(TARGET tec_bag)
-  target_sources(tec_cli_tests PRIVATE cli/test_cli_bag.cpp)
+  target_sources(tec_cli_tests PRIVATE cli/test_cli_bag.cpp cli/test_cli_untrusted_bag.cpp)
   target_link_libraries(tec_cli_tests PRIVATE tec_bag)
 endif()
 gtest_discover_tests(tec_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)

@@ -1,5 +1,6 @@
 #include "run.hpp"
 
+#include <cstdlib>
 #include <fcntl.h>
 #include <pty.h>
 #include <poll.h>
@@ -25,7 +26,13 @@ void split_done_line(RunResult& r) {
   r.err.erase(std::size_t(m.position(0)) + m[1].length());
 }
 
-std::string tool_path(const std::string& tool) { return tool[0] == '/' ? tool : std::string(TEC_BIN_DIR) + "/" + tool; }
+// TEC_TEST_BIN_DIR runs the suite against other builds of the tools (an installed tec, or an
+// older commit's, to see a new test fail on the code it was written against).
+std::string tool_path(const std::string& tool) {
+  if (tool[0] == '/') return tool;
+  const char* other = std::getenv("TEC_TEST_BIN_DIR");
+  return std::string(other && *other ? other : TEC_BIN_DIR) + "/" + tool;
+}
 
 RunResult run_tool(const std::string& tool, const std::vector<std::string>& args, const std::string& stdin_data,
                    const std::string& cwd, const std::vector<std::string>& env) {

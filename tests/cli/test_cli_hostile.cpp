@@ -260,7 +260,7 @@ TEST(CliHostile, EndlessStreamsEndInAnError) {
   expect_one_line(r, "tec-convert", "/dev/zero", "has a line longer than 1 MiB");
   r = run_bounded("tec-cover", {"--config", "/dev/zero", t, "-o", d / "c.h5"}, 30);
   EXPECT_EQ(r.status, 65) << r.err;
-  expect_one_line(r, "tec-cover", "/dev/zero", "has a line longer than 1 MiB");
+  expect_one_line(r, "tec-cover", "/dev/zero", "has a line longer than 64 KiB");
   EXPECT_FALSE(has_temporary(d));
 }
 

@@ -11,43 +11,15 @@
 #include <nlohmann/json.hpp>
 
 #include "../unit/test_util.hpp"
+#include "limited.hpp"
 #include "run.hpp"
 #include "tec/io/atomic.hpp"
+#include "tec/io/bytes.hpp"
 
 using nlohmann::json;
+using namespace untrusted;
 
 namespace {
-
-#ifdef TEC_SANITIZED
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-
-std::string quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-// Runs `tool args` from a shell within `mib` MiB of address space and `seconds` of wall time
-// (124 when it hangs); `setup` is shell text run first (a redirection target, a FIFO).
-RunResult run_limited(const std::string& tool, const std::vector<std::string>& args, int mib = 512, int seconds = 60,
-                      const std::string& redirect = "") {
-  std::string cmd = kSanitized ? "" : "ulimit -v " + std::to_string(mib << 10) + "; ";
-  cmd += "exec timeout " + std::to_string(seconds) + " " + quoted(tool_path(tool));
-  for (const std::string& a : args) cmd += " " + quoted(a);
-  RunResult r = run_tool("/bin/sh", {"-c", cmd + " " + redirect});
-  split_done_line(r);
-  return r;
-}
-
-// One line, "<tool>: error: <file>: …", containing `what`.
-void expect_one_line(const RunResult& r, const std::string& tool, const std::string& file, const std::string& what) {
-  EXPECT_EQ(r.err.rfind(tool + ": error: " + file, 0), 0u) << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
-}
 
 std::string repeat(const std::string& s, int n) {
   std::string out;
@@ -102,4 +74,63 @@ TEST(CliUntrusted, ConfigNestingSizeAndSectionsAreBoundedBeforeTheParser) {
   r = run_limited("tec-synth", {"--config", d / "ok.toml", "-o", d / "x.ply", "--json"}, 512);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(json::parse(r.out)["points"], 300);
+}
+
+// Item 4: bytes that are not UTF-8 (a file name, an option value) reached nlohmann's writer,
+// which throws: --print-config aborted (134), --json exited 70 after the output was kept. They
+// are written as U+FFFD now, and the run succeeds.
+TEST(CliUntrusted, TextThatIsNotUtf8IsReplacedInSummariesAndConfigs) {
+  TempDir d;
+  const std::string name = d / "caf\xe9.ply";
+  RunResult r = run_tool("tec-synth", {"-n", "300", "-o", name, "--json", "--summary", d / "s.json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(name));
+  const json s = json::parse(r.out);
+  EXPECT_EQ(s["output"], d / "caf\xef\xbf\xbd.ply");
+  EXPECT_EQ(json::parse(tec::io::read_all(d / "s.json")), s);
+  r = run_tool("tec-synth", {"-n", "300", "-o", name, "--print-config"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  r = run_tool("tec-info", {name, "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out)["points"], 300);
+}
+
+// Item 5: under nohup (SIGHUP ignored) or in a background job (SIGINT ignored) the tools put
+// their own handler in place of the ignored disposition and died on the signal (129), losing
+// the run; a temporary copy of a config from a pipe stayed behind when a signal ended a run.
+TEST(CliUntrusted, AnIgnoredHangupIsKeptAndASignalRemovesTheSpools) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "-n", "30000", "-q"}).status, 0);
+  const std::string laplace = quoted(tool_path("tec-laplace"));
+  // nohup's disposition: the hangup is ignored and the run ends as if nothing happened.
+  RunResult r = run_tool("/bin/bash", {"-c", "trap '' HUP; " + laplace + " " + quoted(d / "s.ply") + " --eigs 60 -o " + quoted(d / "l.h5") +
+                                                 " -q & p=$!; sleep 0.3; kill -HUP $p; wait $p; echo rc=$?"});
+  EXPECT_NE(r.out.find("rc=0"), std::string::npos) << r.out << r.err;
+  EXPECT_TRUE(std::filesystem::exists(d / "l.h5"));
+  // Not ignored: the hangup ends the run (129) and leaves neither the output nor the copy of
+  // the config read from a pipe.
+  const std::string tmp = d / "tmp";
+  std::filesystem::create_directory(tmp);
+  r = run_tool("/bin/bash", {"-c", "TMPDIR=" + quoted(tmp) + " " + laplace + " " + quoted(d / "s.ply") +
+                                       " --config <(echo 'k = 40') --eigs 60 -o " + quoted(d / "m.h5") +
+                                       " -q & p=$!; sleep 0.3; kill -TERM $p; wait $p; echo rc=$?"});
+  EXPECT_NE(r.out.find("rc=143"), std::string::npos) << r.out << r.err;
+  EXPECT_FALSE(std::filesystem::exists(d / "m.h5"));
+  EXPECT_TRUE(std::filesystem::is_empty(tmp)) << std::filesystem::directory_iterator(tmp)->path();
+}
+
+// Item 9: `make tiny OUT="…/my results"` made stray folders and failed on quoting, and
+// `submit.sh --dry-run tiny "…/a b'c"` exited 0 with every planned task failing. Both refuse
+// such a folder up front, saying why, and create nothing.
+TEST(CliUntrusted, FoldersTheFrontEndsCannotQuoteAreRefusedUpFront) {
+  TempDir d;
+  for (const std::string name : {"my results", "it's", "a\"b"}) {
+    const RunResult m = run_tool("/usr/bin/make", {"-s", "-C", std::string(TEC_SHARE) + "/experiments", "tiny", "OUT=" + (d / name)});
+    EXPECT_EQ(m.status, 2) << name << ": " << m.err;
+    EXPECT_NE(m.err.find("a results folder whose path holds spaces, quotes or backslashes cannot be used by make"), std::string::npos) << m.err;
+    const RunResult s = run_tool("/bin/sh", {std::string(TEC_SHARE) + "/slurm/submit.sh", "--dry-run", "tiny", d / name});
+    EXPECT_EQ(s.status, 64) << name << ": " << s.err;
+    EXPECT_NE(s.err.find("an output folder whose path holds spaces, quotes or backslashes cannot be used"), std::string::npos) << s.err;
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(d.path()));
 }

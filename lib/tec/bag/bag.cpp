@@ -156,6 +156,13 @@ double seconds(const ros::Time& t) { return double(t.sec) + 1e-9 * double(t.nsec
 
 }  // namespace
 
+bool looks_like_bag(std::string_view head) {
+  for (const std::string_view magic : {std::string_view("#ROSBAG V2.0\n"), std::string_view("\x89MCAP0\r\n", 8),
+                                       std::string_view("SQLite format 3\0", 16)})
+    if (head.substr(0, magic.size()) == magic) return true;
+  return false;
+}
+
 namespace detail {
 
 // A ROS 1 bag file, or a ROS 2 bag (a directory, or one .mcap / .db3 file).
@@ -589,7 +596,12 @@ void append_cloud(const PointCloud2& msg, const std::string& where, const std::s
                                std::to_string(msg.data.size()) + " bytes");
   const PointField* rgb = r.field("rgb") ? r.field("rgb") : r.field("rgba");
   const PointField *fr = r.field("r"), *fg = r.field("g"), *fb = r.field("b");
-  if (rgb) r.check_fits(*rgb);
+  if (rgb) {
+    // Read as the four bytes PCL packs it in: a narrower declared type would be read past.
+    if (r.size_of(rgb->datatype) != 4)
+      fail(Exit::data, path, where + ": colour field " + text(rgb->name) + " is not 4 bytes (float32, uint32 or int32)");
+    r.check_fits(*rgb);
+  }
   const bool separate = !rgb && fr && fg && fb;
   if (separate)
     for (const PointField* f : {fr, fg, fb}) {

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -37,6 +38,8 @@ struct BagInfo {
 };
 
 BagInfo list_bag(const std::string& path);
+// Whether a file's first bytes are a ROS 1 bag's, an MCAP file's or a sqlite3 database's.
+bool looks_like_bag(std::string_view head);
 
 // What the wrench messages report. A force/torque sensor, and Franka's estimated external
 // wrench, measure what acts on the robot from the surface; tec's log holds what the tool

@@ -21,6 +21,18 @@ class Db3 {
     const int rc = sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
     db_.reset(db);  // closed however this ends, also when it throws
     if (rc != SQLITE_OK) throw Damaged(error());
+    // topics and messages must be tables: a VIEW there (a recursive one runs for ever, with
+    // temporary files growing) is refused, and the queries may read nothing else.
+    {
+      const Statement m = prepare("SELECT name, type FROM sqlite_master WHERE name IN ('topics', 'messages')");
+      int tables = 0;
+      while (step(m.get())) {
+        if (text(m.get(), 1) != "table") throw Damaged("'" + text(m.get(), 0) + "' is a " + text(m.get(), 1) + ", not a table");
+        ++tables;
+      }
+      if (tables != 2) throw Damaged("no topics and messages tables: not a rosbag2 sqlite3 file");
+    }
+    sqlite3_set_authorizer(db_.get(), authorize, nullptr);
     const Statement s = prepare("SELECT id, name, type, serialization_format FROM topics");
     while (step(s.get())) topics[sqlite3_column_int64(s.get(), 0)] = {text(s.get(), 1), text(s.get(), 2), text(s.get(), 3)};
   }
@@ -48,6 +60,12 @@ class Db3 {
   };
   using Statement = std::unique_ptr<sqlite3_stmt, Close>;
 
+  // Reading the two tables, and nothing else (no view, no recursive query, no other table).
+  static int authorize(void*, int action, const char* a, const char*, const char*, const char*) {
+    if (action == SQLITE_SELECT) return SQLITE_OK;
+    if (action == SQLITE_READ && a && (std::string(a) == "topics" || std::string(a) == "messages")) return SQLITE_OK;
+    return SQLITE_DENY;
+  }
   std::string error() const {
     return std::string("not a readable rosbag2 sqlite3 file: ") + (db_ ? sqlite3_errmsg(db_.get()) : "cannot open");
   }

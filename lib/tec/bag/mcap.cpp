@@ -141,10 +141,22 @@ std::string Mcap::expand(const Chunk& c) {
     if (c.uncompressed != c.size) throw Damaged("an uncompressed chunk whose sizes differ");
     return packed;
   }
-  // The stated size bounds the allocation: a chunk expands at most ~255× (lz4) to ~32000× (zstd
-  // of zeros); a lying size is refused before allocating, and checked again after.
-  if (c.uncompressed > (std::uint64_t(1) << 34) || c.uncompressed > 65536 * std::max<std::uint64_t>(c.size, 1))
-    throw Damaged("a chunk claims " + std::to_string(c.uncompressed) + " bytes from " + std::to_string(c.size));
+  // The stated size bounds the allocation, and is itself bounded (tec-formats(5), LIMITS): a
+  // chunk of at most kMaxChunkBytes expanded at most kMaxExpansion-fold (a recorder's chunks are
+  // about a megabyte, sensor data compresses a few times); zstd's own frame header must agree
+  // before anything is allocated, and the result is checked again after.
+  if (c.uncompressed > kMaxChunkBytes)
+    throw Damaged("a chunk claims " + std::to_string(c.uncompressed) + " bytes, more than the " + std::to_string(kMaxChunkBytes >> 20) +
+                  " MiB a chunk may expand to");
+  if (c.uncompressed > kMaxExpansion * c.size + 4096)
+    throw Damaged("a chunk claims " + std::to_string(c.uncompressed) + " bytes from " + std::to_string(c.size) + ", more than " +
+                  std::to_string(kMaxExpansion) + " times its size");
+  if (c.compression == "zstd") {
+    const unsigned long long framed = ZSTD_getFrameContentSize(packed.data(), packed.size());
+    if (framed != ZSTD_CONTENTSIZE_UNKNOWN && framed != c.uncompressed)
+      throw Damaged("a zstd chunk whose frame holds " + std::to_string(framed) + " bytes, not the " + std::to_string(c.uncompressed) +
+                    " it states");
+  }
   std::string out(c.uncompressed, '\0');
   if (c.compression == "zstd") {
     const std::size_t n = ZSTD_decompress(out.data(), out.size(), packed.data(), packed.size());

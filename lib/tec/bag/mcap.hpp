@@ -63,6 +63,8 @@ class Mcap {
   std::map<std::uint16_t, std::string> schemas_;
   std::vector<Chunk> chunks_;
   static constexpr std::uint64_t kChunkCacheBytes = 256ull << 20;
+  static constexpr std::uint64_t kMaxChunkBytes = 256ull << 20;  // a chunk's records, expanded
+  static constexpr std::uint64_t kMaxExpansion = 1100;           // times its compressed size, as HDF5's rule
   std::string buffer_;
   std::list<std::pair<std::int64_t, std::string>> recent_;  // decompressed chunks, most recent first
   std::uint64_t cached_bytes_ = 0;

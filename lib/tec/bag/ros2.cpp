@@ -6,18 +6,23 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "tec/bag/cdr.hpp"
 #include "tec/bag/db3.hpp"
 #include "tec/bag/mcap.hpp"
 #include "tec/bag/source.hpp"
 #include "tec/core/error.hpp"
+#include "tec/core/limits.hpp"
 #include "tec/core/strings.hpp"
+#include "tec/io/bytes.hpp"
 
 namespace tec::bag::detail {
 namespace {
 
 namespace fs = std::filesystem;
+
+constexpr std::uint64_t kMaxMetadataBytes = std::uint64_t(1) << 20;
 
 class Ros2Message : public Message {
  public:
@@ -59,11 +64,35 @@ bool is_db3(const std::string& path) { return head_of(path, 16) == std::string("
 
 // The storage files of a bag directory: metadata.yaml's relative_file_paths, or else every
 // .mcap/.db3 file in it, by name.
+// metadata.yaml is a few kilobytes: bounded (a link to /dev/zero ends here), a regular file.
+std::string metadata_text(const fs::path& meta) {
+  if (!io::is_regular_file(meta.string()))
+    fail(Exit::data, meta.string(), "not a regular file (a bag's metadata.yaml is a small text file)");
+  io::ReadLimits lim;
+  lim.max_bytes = kMaxMetadataBytes;
+  lim.max_line = limits::kMaxConfigLine;
+  lim.what = "a bag's metadata.yaml";
+  return io::read_all(meta.string(), lim);
+}
+
+// A storage file metadata.yaml names, inside the bag's folder: rosbag2 stores names relative to
+// it, so a name that leaves it (../x.db3, a link out) is refused rather than read.
+std::string inside(const std::string& dir, const std::string& name) {
+  std::error_code ec;
+  const fs::path root = fs::canonical(dir, ec);
+  const fs::path file = fs::weakly_canonical(fs::path(dir) / name, ec);
+  const auto [r, f] = std::mismatch(root.begin(), root.end(), file.begin(), file.end());
+  if (ec || r != root.end() || f == file.end())
+    fail(Exit::data, dir, "metadata.yaml names '" + name + "', which is outside the bag's folder");
+  return (fs::path(dir) / name).string();
+}
+
 std::vector<std::string> storage_files(const std::string& dir) {
   std::vector<std::string> files;
   const fs::path meta = fs::path(dir) / "metadata.yaml";
-  if (fs::exists(meta)) {
-    std::ifstream in(meta);
+  std::error_code ec;
+  if (fs::exists(fs::symlink_status(meta, ec))) {
+    std::istringstream in(metadata_text(meta));
     std::string line;
     bool in_list = false;
     while (std::getline(in, line)) {
@@ -83,7 +112,7 @@ std::vector<std::string> storage_files(const std::string& dir) {
         if (starts_with(t, "- ")) {
           std::string name(trim(t.substr(2)));
           if (name.size() >= 2 && (name.front() == '"' || name.front() == '\'')) name = name.substr(1, name.size() - 2);
-          files.push_back((fs::path(dir) / name).string());
+          files.push_back(inside(dir, name));
           continue;
         }
         in_list = false;
@@ -96,8 +125,11 @@ std::vector<std::string> storage_files(const std::string& dir) {
     std::sort(files.begin(), files.end());
   }
   if (files.empty()) fail(Exit::data, dir, "a directory without metadata.yaml or .mcap/.db3 files: not a ROS 2 bag");
-  for (const std::string& f : files)
+  for (const std::string& f : files) {
     if (!fs::exists(f)) fail(Exit::data, dir, "metadata.yaml names " + fs::path(f).filename().string() + ", which is not there");
+    if (!io::is_regular_file(f))
+      fail(Exit::data, f, "not a regular file (a pipe or a device): a bag's storage files are read by seeking");
+  }
   return files;
 }
 
@@ -108,6 +140,9 @@ class Ros2Source : public Source {
     if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) files_ = storage_files(path);
     else files_ = {path};
     for (const std::string& f : files_) {
+      // Seeking, and a FIFO would block the first read: tec-bag copies "-" and pipes to a file.
+      if (!io::is_regular_file(f))
+        fail(Exit::data, f, "not a regular file: a ROS 2 storage file is read by seeking (give it as - to copy it first)");
       if (is_mcap(f)) kinds_.push_back("mcap");
       else if (is_db3(f)) kinds_.push_back("sqlite3");
       else fail(Exit::data, f, "neither MCAP nor sqlite3: not a ROS 2 bag's storage file");
@@ -190,6 +225,7 @@ bool is_ros2(const std::string& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) return false;
   if (S_ISDIR(st.st_mode)) return true;  // storage_files() says what is missing
+  if (!S_ISREG(st.st_mode)) return false;  // reading a FIFO's head here would lose it
   return is_mcap(path) || is_db3(path);
 }
 

@@ -375,7 +375,7 @@ nlohmann::json Tool::parameters() const {
   return p;
 }
 
-std::string Tool::provenance() const { return nlohmann::json{{"tool", name_}, {"parameters", parameters()}}.dump(); }
+std::string Tool::provenance() const { return limits::json_text(nlohmann::json{{"tool", name_}, {"parameters", parameters()}}); }
 
 void Tool::emit_summary(io::AtomicOutput* file) {
   summary_["tool"] = name_;
@@ -390,7 +390,7 @@ void Tool::emit_summary(io::AtomicOutput* file) {
   ::getrusage(RUSAGE_SELF, &self);
   ::getrusage(RUSAGE_CHILDREN, &children);
   summary_["peak_memory_bytes"] = std::int64_t(std::max(self.ru_maxrss, children.ru_maxrss)) * 1024;
-  const std::string text = summary_.dump(2) + "\n";
+  const std::string text = limits::json_text(summary_, 2) + "\n";
   if (json_) std::cout << text << std::flush;
   if (file) {
     file->write(text);
@@ -489,11 +489,11 @@ std::optional<int> Tool::print_config() const {
   std::cout << "# " << history_line_ << "\n";
   const nlohmann::json params = parameters();
   for (const auto& [key, value] : params.items())
-    if (!value.is_object()) std::cout << key << "=" << value.dump() << "\n";
+    if (!value.is_object()) std::cout << key << "=" << limits::json_text(value) << "\n";
   for (const auto& [section, values] : params.items()) {
     if (!values.is_object()) continue;
     std::cout << "[" << section << "]\n";
-    for (const auto& [key, value] : values.items()) std::cout << key << "=" << value.dump() << "\n";
+    for (const auto& [key, value] : values.items()) std::cout << key << "=" << limits::json_text(value) << "\n";
   }
   return 0;
 }

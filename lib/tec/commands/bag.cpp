@@ -1,5 +1,6 @@
 #include "tec/commands/bag.hpp"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -23,14 +24,19 @@ using namespace bag;
 
 namespace {
 
-// A bag is read by seeking (its index is at the end): "-" is copied to a temporary file first,
-// removed when the command ends.
+// A bag is read by seeking (its index is at the end): "-", a pipe (<(...), a FIFO) or a device
+// is copied to a temporary file first, removed when the command ends (or by a signal), once its
+// first bytes are a bag's: /dev/zero fails at once rather than filling $TMPDIR.
 class BagInput {
  public:
   explicit BagInput(const std::string& path) : path_(path) {
-    if (path != "-") return;
-    spool_ = std::make_unique<io::TempFile>("tec-bag-stdin", "-");
-    io::spool_stdin(*spool_);
+    struct stat st {};
+    if (path != "-" && (::stat(path.c_str(), &st) != 0 || S_ISREG(st.st_mode) || S_ISDIR(st.st_mode))) return;
+    spool_ = std::make_unique<io::TempFile>("tec-bag-stdin", display_input(path));
+    io::spool(*spool_, path, [&](std::string_view head) {
+      if (!bag::looks_like_bag(head))
+        fail(Exit::data, display_input(path), "not a ROS bag (a ROS 1 bag, an MCAP or a sqlite3 storage file)");
+    });
     path_ = spool_->path();
   }
   const std::string& path() const { return path_; }

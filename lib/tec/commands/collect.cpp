@@ -8,6 +8,7 @@
 #include "tec/eval/collect.hpp"
 #include "tec/io/output_set.hpp"
 #include "tec/plot/figures.hpp"
+#include "tec/core/limits.hpp"
 
 namespace tec::commands {
 using namespace eval;
@@ -37,7 +38,7 @@ void run_collect_command(CollectCommand& c, RunContext& ctx) {
   auto& s = ctx.summary();
   s["runs"] = records.size();
   if (!c.index.empty()) {
-    outputs.write(c.index, results_index(records).dump(2) + "\n");
+    outputs.write(c.index, limits::json_text(results_index(records), 2) + "\n");
     s["index"] = c.index;
   }
   if (!c.table.empty()) {

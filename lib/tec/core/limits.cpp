@@ -82,6 +82,10 @@ nlohmann::json parse_json(std::string_view text, const std::string& file) {
   }
 }
 
+std::string json_text(const nlohmann::json& j, int indent) {
+  return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 void check_xml_depth(std::string_view text, const std::string& file) {
   if (xml_depth(text) > kMaxNesting)
     fail(Exit::data, file, "XML nested deeper than " + std::to_string(kMaxNesting) + " levels");

@@ -39,6 +39,10 @@ int xml_depth(std::string_view text, int limit = kMaxNesting + 1);
 
 // Parses JSON after the depth check; errors name `file` (Exit::data), with nlohmann's position.
 nlohmann::json parse_json(std::string_view text, const std::string& file);
+// JSON text of `j` (`indent` as nlohmann's dump) in which bytes that are not UTF-8 (a file
+// name, an option value, a bag's frame_id) become U+FFFD instead of an exception: a summary
+// is always written.
+std::string json_text(const nlohmann::json& j, int indent = -1);
 // Refuses (Exit::data, naming `file`) XML nested deeper than kMaxNesting.
 void check_xml_depth(std::string_view text, const std::string& file);
 

@@ -9,6 +9,7 @@
 #include "tec/laplace/laplace_h5.hpp"
 #include "tec/spectral/eigs_h5.hpp"
 #include "tec/target/target_h5.hpp"
+#include "tec/core/limits.hpp"
 
 namespace tec::coverage {
 
@@ -129,7 +130,7 @@ void CoverWriter::finish(const Result& r, const nlohmann::json& attrs) {
     if (value.is_string()) f_.set_attr("/cover", key, value.get<std::string>());
     else if (value.is_number_integer()) f_.set_attr("/cover", key, value.get<std::int64_t>());
     else if (value.is_number()) f_.set_attr("/cover", key, value.get<double>());
-    else f_.set_attr("/cover", key, value.dump());
+    else f_.set_attr("/cover", key, limits::json_text(value));
   }
 }
 

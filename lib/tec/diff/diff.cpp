@@ -89,7 +89,7 @@ class Comparer {
       for (const std::string& k : keys) {
         if (ignored(k)) continue;
         const std::string w = where + "/" + k;
-        if (!a.contains(k)) add(w, "missing (expected " + b[k].dump().substr(0, 80) + ")");
+        if (!a.contains(k)) add(w, "missing (expected " + limits::json_text(b[k]).substr(0, 80) + ")");
         else if (!b.contains(k)) add(w, "unexpected (not in the expected file)");
         else json_values(w, a[k], b[k]);
       }
@@ -113,7 +113,7 @@ class Comparer {
       for (std::size_t i = 0; i < a.size(); ++i) json_values(where + "/" + std::to_string(i), a[i], b[i]);
       return;
     }
-    if (a != b) add(where, a.dump().substr(0, 80) + " vs expected " + b.dump().substr(0, 80));
+    if (a != b) add(where, limits::json_text(a).substr(0, 80) + " vs expected " + limits::json_text(b).substr(0, 80));
   }
 
   void h5_attrs(const h5::File& a, const h5::File& b, const std::string& obj) {

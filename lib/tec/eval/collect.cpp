@@ -32,7 +32,7 @@ std::string scalar_text(const nlohmann::json& v) {
     for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + scalar_text(v[i]);
     return s;
   }
-  return v.dump();
+  return limits::json_text(v);
 }
 
 Record read_one(const std::string& path) {

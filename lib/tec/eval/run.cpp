@@ -10,6 +10,7 @@
 #include "tec/core/strings.hpp"
 #include "tec/io/cloud_io.hpp"
 #include "tec/io/h5.hpp"
+#include "tec/core/limits.hpp"
 
 namespace tec::eval {
 namespace {
@@ -91,7 +92,7 @@ std::string parameter(const Run& r, const std::string& key) {
       std::snprintf(buf, sizeof buf, "%.10g", v.get<double>());  // readable; distinct runs stay distinct
       return std::string(buf);
     }
-    return v.is_string() ? v.get<std::string>() : v.dump();
+    return v.is_string() ? v.get<std::string>() : limits::json_text(v);
   };
   if (key == "n_M" || key == "modes") return attr("modes");
   if (key == "alpha") return attr("alpha_at_start");

@@ -247,11 +247,11 @@ std::string to_text(const json& r) {
       s << "\n";
     }
     for (const auto& [k, v] : r["hdf5"]["attrs"].items())
-      s << "  attr         " << k << " = " << (v.is_string() ? v.get<std::string>() : v.dump()) << "\n";
+      s << "  attr         " << k << " = " << (v.is_string() ? v.get<std::string>() : limits::json_text(v)) << "\n";
   }
   for (const auto& h : r["history"]) s << "  history      " << h.get<std::string>() << "\n";
   if (r.contains("file_parameters") && !r["file_parameters"].is_null())
-    s << "  parameters   " << r["file_parameters"].dump() << "\n";
+    s << "  parameters   " << limits::json_text(r["file_parameters"]) << "\n";
   return s.str();
 }
 

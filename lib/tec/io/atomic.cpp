@@ -71,12 +71,21 @@ void install_signal_cleanup() {
   if (installed) return;
   installed = true;
   for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) {
+    struct sigaction old {};
+    if (sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
     struct sigaction sa {};
     sa.sa_handler = on_fatal_signal;
     sigemptyset(&sa.sa_mask);
     sigaction(sig, &sa, nullptr);
   }
 }
+
+int register_temporary(const std::string& path) {
+  install_signal_cleanup();
+  return claim_slot(path);
+}
+
+void release_temporary(int slot) { release_slot(slot); }
 
 AtomicOutput::AtomicOutput(std::string path) : path_(std::move(path)) {
   if (path_.empty()) fail(Exit::usage, "", "empty output file name");

@@ -41,7 +41,14 @@ class AtomicOutput {
 void write_file_atomic(const std::string& path, std::string_view bytes);
 
 // Installs the SIGINT/SIGTERM/SIGHUP/SIGPIPE handler that removes pending temporaries, then dies by
-// the same signal (so the shell sees 128+N). Idempotent; AtomicOutput calls it.
+// the same signal (so the shell sees 128+N). Idempotent; AtomicOutput and TempFile call it.
+// A signal ignored when the tool started (nohup's SIGHUP, a background job's SIGINT) stays
+// ignored: the run goes on, as the user asked.
 void install_signal_cleanup();
+
+// A temporary file the signal handler removes too (a spool, a config copy): a slot, or −1
+// when none is free (then only the destructor removes it).
+int register_temporary(const std::string& path);
+void release_temporary(int slot);
 
 }  // namespace tec::io

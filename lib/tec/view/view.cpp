@@ -322,7 +322,7 @@ std::string page(const json& data, const std::string& script, const std::string&
        "<input id=\"step\" type=\"range\" min=\"0\" max=\"0\" value=\"0\">\n"
        "<canvas id=\"metric\" width=\"320\" height=\"160\"></canvas></div>\n";
   h += "<h2>Parameters</h2>\n<table id=\"params\"></table>\n<h2>History</h2>\n<ol id=\"history\"></ol>\n</div>\n";
-  h += "<script id=\"tec-data\" type=\"application/json\">" + script_safe(data.dump()) + "</script>\n";
+  h += "<script id=\"tec-data\" type=\"application/json\">" + script_safe(limits::json_text(data)) + "</script>\n";
   h += "<script>" + script + "</script>\n</body>\n</html>\n";
   return h;
 }

@@ -23,6 +23,11 @@ HERE := $(patsubst %/,%,$(dir $(abspath $(lastword $(MAKEFILE_LIST)))))
 ROOT := $(abspath $(HERE)/../../..)
 GRID ?= quick
 OUT ?= $(HERE)/results/$(GRID)
+# make splits target names at spaces and the recipes quote with ': such a folder would make
+# stray folders and failing runs, so it is refused before anything runs.
+ifneq ($(words $(OUT))$(findstring ',$(OUT))$(findstring ",$(OUT))$(findstring \,$(OUT)),1)
+$(error OUT='$(OUT)': a results folder whose path holds spaces, quotes or backslashes cannot be used by make; choose another)
+endif
 override OUT := $(abspath $(OUT))
 BIN ?= $(if $(wildcard $(ROOT)/build/tools/tec-cover),$(ROOT)/build/tools/,)
 # The tools' folder with or without its trailing slash.

@@ -55,6 +55,11 @@ else [ $# -eq 2 ] || { echo "$usage" >&2; exit 64; }; out_arg=$2; fi
 for v in "$pack" "$max_array" "$min_time"; do
   case $v in ''|*[!0-9]*) echo "submit.sh: --pack, --max-array and --min-time take whole numbers, not '$v'" >&2; exit 64 ;; esac
 done
+# The sbatch scripts and make rules the tasks run split paths at spaces and quote with ': such a
+# folder would plan tasks that each fail, so it is refused here, before anything is submitted.
+case $(cd "$(dirname -- "$out_arg")" 2>/dev/null && pwd)/$(basename -- "$out_arg") in
+  *[[:space:]\'\"\\]*) echo "submit.sh: $out_arg: an output folder whose path holds spaces, quotes or backslashes cannot be used; choose another" >&2; exit 64 ;;
+esac
 mkdir -p "$out_arg/slurm/logs"
 out=$(cd "$out_arg" && pwd)
 s="$out/slurm"
