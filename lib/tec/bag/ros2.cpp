@@ -125,11 +125,8 @@ std::vector<std::string> storage_files(const std::string& dir) {
     std::sort(files.begin(), files.end());
   }
   if (files.empty()) fail(Exit::data, dir, "a directory without metadata.yaml or .mcap/.db3 files: not a ROS 2 bag");
-  for (const std::string& f : files) {
+  for (const std::string& f : files)
     if (!fs::exists(f)) fail(Exit::data, dir, "metadata.yaml names " + fs::path(f).filename().string() + ", which is not there");
-    if (!io::is_regular_file(f))
-      fail(Exit::data, f, "not a regular file (a pipe or a device): a bag's storage files are read by seeking");
-  }
   return files;
 }
 
@@ -142,7 +139,7 @@ class Ros2Source : public Source {
     for (const std::string& f : files_) {
       // Seeking, and a FIFO would block the first read: tec-bag copies "-" and pipes to a file.
       if (!io::is_regular_file(f))
-        fail(Exit::data, f, "not a regular file: a ROS 2 storage file is read by seeking (give it as - to copy it first)");
+        fail(Exit::data, f, "not a regular file (a pipe or a device): a ROS 2 storage file is read by seeking (give a bag as - to copy it first)");
       if (is_mcap(f)) kinds_.push_back("mcap");
       else if (is_db3(f)) kinds_.push_back("sqlite3");
       else fail(Exit::data, f, "neither MCAP nor sqlite3: not a ROS 2 bag's storage file");
