@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../ros2/mcap_records.hpp"
 #include "../unit/test_util.hpp"
 #include "limited.hpp"
 #include "run.hpp"
@@ -23,27 +24,8 @@ namespace {
 const std::string kHostile = std::string(TEC_TESTDATA) + "/hostile/ros2/";
 const std::string kRos2 = std::string(TEC_TESTDATA) + "/ros2/";
 
-// Little-endian fields of an MCAP record, for files written by hand.
-struct Bytes {
-  std::string s;
-  template <typename T>
-  Bytes& num(T v) {
-    for (std::size_t i = 0; i < sizeof(T); ++i) s += char((std::uint64_t(v) >> (8 * i)) & 0xFF);
-    return *this;
-  }
-  Bytes& str(const std::string& t) {
-    num(std::uint32_t(t.size()));
-    s += t;
-    return *this;
-  }
-};
-
-std::string record(std::uint8_t op, const std::string& content) {
-  Bytes b;
-  b.s += char(op);
-  b.num(std::uint64_t(content.size()));
-  return b.s + content;
-}
+using mcap_records::Bytes;
+using mcap_records::record;
 
 // An MCAP file with one chunk that states `uncompressed` bytes for `packed`.
 std::string mcap_with_chunk(std::uint64_t uncompressed, const std::string& packed) {

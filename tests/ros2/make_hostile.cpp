@@ -8,32 +8,12 @@
 #include <iostream>
 #include <string>
 
+#include "mcap_records.hpp"
+
 namespace {
 
-struct Bytes {
-  std::string s;
-  template <typename T>
-  Bytes& num(T v) {
-    for (std::size_t i = 0; i < sizeof(T); ++i) s += char((std::uint64_t(v) >> (8 * i)) & 0xFF);
-    return *this;
-  }
-  Bytes& str(const std::string& t) {
-    num(std::uint32_t(t.size()));
-    s += t;
-    return *this;
-  }
-  Bytes& raw(const std::string& t) {
-    s += t;
-    return *this;
-  }
-};
-
-std::string record(std::uint8_t op, const std::string& content) {
-  Bytes b;
-  b.s += char(op);
-  b.num(std::uint64_t(content.size())).raw(content);
-  return b.s;
-}
+using mcap_records::Bytes;
+using mcap_records::record;
 
 std::string zstd(const std::string& in) {
   std::string out(ZSTD_compressBound(in.size()), '\0');
