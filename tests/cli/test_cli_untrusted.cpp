@@ -6,9 +6,12 @@
 // shadow and cannot start under a limit).
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "../unit/test_util.hpp"
 #include "limited.hpp"
@@ -133,4 +136,87 @@ TEST(CliUntrusted, FoldersTheFrontEndsCannotQuoteAreRefusedUpFront) {
     EXPECT_NE(s.err.find("an output folder whose path holds spaces, quotes or backslashes cannot be used"), std::string::npos) << s.err;
   }
   EXPECT_TRUE(std::filesystem::is_empty(d.path()));
+}
+
+// Item 3: the contained check of an HDF5 file and the read that followed each opened it by
+// name, so a file renamed over the input between them was read unchecked (h5-10.h5 swapped in:
+// SIGSEGV in 14-44 % of runs), and tec-info reported one version's size with the other's
+// contents. The file is opened once; the check, libhdf5 and the size all see that inode. A
+// run that keeps losing the race says so (74) rather than read what it did not check.
+namespace {
+
+// Renames a new copy over `in`, in turn small, hostile, large, pausing `pause` between swaps.
+class Swapper {
+ public:
+  Swapper(const TempDir& d, const std::string& in, std::chrono::milliseconds pause) {
+    const std::string hostile = std::string(TEC_TESTDATA) + "/hostile/libhdf5/h5-10.h5";
+    thread_ = std::thread([this, &d, in, pause, hostile] {
+      const std::string sources[] = {d / "small.h5", hostile, d / "large.h5"};
+      for (int k = 0; !stop_; ++k) {
+        const std::string tmp = d / ("next" + std::to_string(k % 2));
+        std::filesystem::copy_file(sources[k % 3], tmp, std::filesystem::copy_options::overwrite_existing);
+        std::filesystem::rename(tmp, in);
+        std::this_thread::sleep_for(pause);
+      }
+    });
+  }
+  ~Swapper() {
+    stop_ = true;
+    thread_.join();
+  }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+struct RaceCount {
+  int read = 0, refused = 0, changed = 0;
+};
+
+RaceCount race_tec_info(const TempDir& d, std::chrono::milliseconds pause, int runs) {
+  const std::string in = d / "in.h5";
+  std::filesystem::copy_file(d / "small.h5", in, std::filesystem::copy_options::overwrite_existing);
+  const auto small = std::filesystem::file_size(d / "small.h5"), large = std::filesystem::file_size(d / "large.h5");
+  RaceCount count;
+  Swapper swapper(d, in, pause);
+  for (int run = 0; run < runs; ++run) {
+    const RunResult r = run_tool("tec-info", {in, "--json"});
+    if (r.status == 74) {
+      EXPECT_NE(r.err.find("was replaced while it was being opened"), std::string::npos) << r.err;
+      ++count.changed;
+      continue;
+    }
+    if (r.status == 65) {  // the hostile file itself was pinned: refused by the check, as it should be
+      EXPECT_NE(r.err.find("damaged HDF5 file"), std::string::npos) << r.err;
+      ++count.refused;
+      continue;
+    }
+    EXPECT_EQ(r.status, 0) << "run " << run << " (pause " << pause.count() << " ms): " << r.err;
+    if (r.status != 0) continue;
+    const json s = json::parse(r.out);
+    const auto bytes = s["bytes"].get<std::uintmax_t>();
+    EXPECT_TRUE(bytes == small || bytes == large) << bytes;
+    EXPECT_EQ(s["points"], bytes == small ? 300 : 5000) << "run " << run << ": the size of one file, the points of another";
+    ++count.read;
+  }
+  return count;
+}
+
+}  // namespace
+
+TEST(CliUntrusted, AnInputReplacedWhileItIsReadIsReadAsItWasChecked) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-n", "300", "-o", d / "small.h5", "-q"}).status, 0);
+  ASSERT_EQ(run_tool("tec-synth", {"-n", "5000", "-o", d / "large.h5", "-q"}).status, 0);
+  // As fast as the disk allows: every run races; none may crash or mix, whatever it ends with.
+  race_tec_info(d, std::chrono::milliseconds(0), 20);
+  // A swap every three runs' time (slower under the sanitizers): some runs lose a race and
+  // start again, most find one file, read it if it is sound and refuse it if it is h5-10.
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(run_tool("tec-info", {d / "large.h5", "--json"}).status, 0);
+  const auto one_run = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - t0);
+  const RaceCount slow = race_tec_info(d, 3 * one_run, 20);
+  EXPECT_GT(slow.read, 0) << slow.refused << " refused, " << slow.changed << " changed";
+  EXPECT_LT(slow.changed, 10) << slow.read << " read, " << slow.refused << " refused";
 }

@@ -131,7 +131,10 @@ json inspect(const std::string& path, const Options& opt) {
   // A named HDF5 file is opened in place: eigenvector files run to gigabytes.
   if (io::is_regular_file(path)) {
     const io::Format f = opt.format != io::Format::unknown ? opt.format : io::detect_input_format(path, io::read_head(path, 4096));
-    if (f == io::Format::hdf5) return inspect_h5(h5::File::open(path), name, std::filesystem::file_size(path), opt);
+    if (f == io::Format::hdf5) {
+      const h5::File file = h5::File::open(path);  // its size too: the file opened, not what the name holds by now
+      return inspect_h5(file, name, file.bytes_on_disk(), opt);
+    }
   }
   // A stream (stdin, a FIFO, /dev/zero) once, bounded: an unknown start fails at once.
   const std::string bytes = io::is_regular_file(path) ? io::read_all(path) : io::read_all(path, io::cloud_stream_limits(path, opt.format));

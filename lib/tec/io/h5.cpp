@@ -237,6 +237,26 @@ std::string File::object_id(const std::string& path) const {
 #endif
 }
 
+namespace {
+
+// The name through which a descriptor's file can be opened again, by libhdf5 or a child:
+// the same inode whatever the path names by then. Without /proc, the path itself.
+std::string pinned_name(int fd, const std::string& path) {
+  const std::string at = "/proc/self/fd/" + std::to_string(fd);
+  return ::access(at.c_str(), F_OK) == 0 ? at : path;
+}
+
+// True when `path` no longer names the file open as `fd` (renamed over, removed).
+bool replaced(int fd, const std::string& path) {
+  struct stat held {}, named {};
+  return ::fstat(fd, &held) != 0 || ::stat(path.c_str(), &named) != 0 || held.st_dev != named.st_dev ||
+         held.st_ino != named.st_ino;
+}
+
+constexpr int kOpenAttempts = 3;
+
+}  // namespace
+
 File File::open(const std::string& path, bool writable) {
   quiet();
   if (path == "-") return from_image(read_stream(path), "<stdin>", writable);
@@ -244,14 +264,52 @@ File File::open(const std::string& path, bool writable) {
   if (::stat(path.c_str(), &st) != 0) fail(Exit::no_input, path, std::string("cannot open: ") + std::strerror(errno));
   if (S_ISDIR(st.st_mode)) fail(Exit::no_input, path, "is a directory, not a file");
   if (!S_ISREG(st.st_mode)) return from_image(read_stream(path), path, writable);
-  if (H5Fis_hdf5(path.c_str()) <= 0) {
-    H5Eclear2(H5E_DEFAULT);
-    fail(Exit::data, path, st.st_size == 0 ? "empty file" : "not an HDF5 file");
+  // Opened once: the check below (in a child, which inherits the descriptor) and libhdf5 both
+  // read that inode through /proc/self/fd, so a file another process renames over `path`
+  // meanwhile is never read unchecked. libhdf5 1.10 cannot open a descriptor whose name was
+  // renamed over (it realpath()s the link, which then names "... (deleted)"): such a run pins
+  // the new file and starts again.
+  for (int attempt = 0; attempt < kOpenAttempts; ++attempt) {
+    const int fd = ::open(path.c_str(), (writable ? O_RDWR : O_RDONLY) | O_CLOEXEC);
+    if (fd < 0) fail(writable ? Exit::cant_create : Exit::no_input, path, std::string("cannot open: ") + std::strerror(errno));
+    struct Pin {
+      int fd;
+      ~Pin() {
+        if (fd >= 0) ::close(fd);
+      }
+    } pin{fd};
+    if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) fail(Exit::no_input, path, "cannot open: not a regular file");
+    const std::string at = pinned_name(fd, path);
+    if (H5Fis_hdf5(at.c_str()) <= 0) {
+      H5Eclear2(H5E_DEFAULT);
+      if (replaced(fd, path)) continue;
+      fail(Exit::data, path, st.st_size == 0 ? "empty file" : "not an HDF5 file");
+    }
+    const bool walked = probe_untrusted(at, nullptr, path, [&] { check_file_heaps(at, path); });
+    if (!walked && replaced(fd, path)) continue;
+    hid_t id = H5Fopen(at.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (id >= 0 && !walked) {  // opens now, could not in the child: not the file that was checked
+      H5Fclose(id);
+      continue;
+    }
+    if (id < 0) {
+      if (replaced(fd, path)) {
+        H5Eclear2(H5E_DEFAULT);
+        continue;
+      }
+      h5fail(path, writable ? "cannot open HDF5 file for writing" : "corrupt HDF5 file", writable ? Exit::cant_create : Exit::data);
+    }
+    File f(id, path, at);
+    f.pin_ = pin.fd;
+    pin.fd = -1;
+    return f;
   }
-  probe_untrusted(path, nullptr, path, [&] { check_file_heaps(path, path); });
-  hid_t id = H5Fopen(path.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (id < 0) h5fail(path, writable ? "cannot open HDF5 file for writing" : "corrupt HDF5 file", writable ? Exit::cant_create : Exit::data);
-  return File(id, path, path);
+  fail(Exit::io, path, "was replaced while it was being opened, " + std::to_string(kOpenAttempts) + " times; try again once it is written");
+}
+
+std::uint64_t File::bytes_on_disk() const {
+  struct stat st {};
+  return pin_ >= 0 && ::fstat(pin_, &st) == 0 ? std::uint64_t(st.st_size) : 0;
 }
 
 File File::create(const std::string& path) {
@@ -284,18 +342,21 @@ File File::from_image(const std::string& bytes, const std::string& name, bool wr
 }
 
 File::File(File&& o) noexcept
-    : id_(o.id_), name_(std::move(o.name_)), path_(std::move(o.path_)), heaps_checked_(o.heaps_checked_) {
+    : id_(o.id_), name_(std::move(o.name_)), path_(std::move(o.path_)), pin_(o.pin_), heaps_checked_(o.heaps_checked_) {
   o.id_ = -1;
+  o.pin_ = -1;
 }
 File& File::operator=(File&& o) noexcept {
   std::swap(id_, o.id_);
   std::swap(name_, o.name_);
   std::swap(path_, o.path_);
+  std::swap(pin_, o.pin_);
   std::swap(heaps_checked_, o.heaps_checked_);
   return *this;
 }
 File::~File() {
   if (id_ >= 0) H5Fclose(id_);
+  if (pin_ >= 0) ::close(pin_);  // after libhdf5 let go of the name it opened through it
 }
 
 void File::flush() {

@@ -39,6 +39,8 @@ class File {
   ~File();
 
   const std::string& name() const { return name_; }
+  // Bytes of the file as opened (not of whatever the name holds now); 0 for images.
+  std::uint64_t bytes_on_disk() const;
   void set_name(std::string name) { name_ = std::move(name); }  // what errors call the file
   Hid id() const { return id_; }
   void flush();
@@ -102,7 +104,11 @@ class File {
                  const std::vector<std::uint64_t>& dims);
   Hid id_ = -1;
   std::string name_;
-  std::string path_;  // the file on disk, for the heap check; empty for images (checked on load)
+  // The file on disk as this File holds it open ("/proc/self/fd/N" of pin_): the contained
+  // check, the heap check and libhdf5 all read the inode opened first, so a file replaced or
+  // renamed over meanwhile is not read unchecked. Empty for images (checked on load).
+  std::string path_;
+  int pin_ = -1;
   mutable bool heaps_checked_ = false;
 };
 

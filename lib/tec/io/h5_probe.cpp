@@ -24,6 +24,7 @@ struct Walk {
 
 constexpr int kChildOutOfMemory = 3;
 constexpr int kChildDamagedHeap = 4;
+constexpr int kChildUnopened = 5;  // libhdf5 could not open the file at all (nothing was walked)
 
 // The values of one attribute or dataset, read as libhdf5's native memory type and released
 // again (variable-length strings and sequences included: their heap reads are where damaged
@@ -156,7 +157,7 @@ herr_t note_allocation_failure(hid_t stack, void*) {
 }
 
 
-// The walk, in the child: 0, or kChildOutOfMemory / kChildDamagedHeap.
+// The walk, in the child: 0, or kChildOutOfMemory / kChildDamagedHeap / kChildUnopened.
 int walk(const std::string& path, const std::string* image, const std::function<void()>& check_heaps, const ProbeLimits& limits) {
   H5Eset_auto2(H5E_DEFAULT, note_allocation_failure, nullptr);
   hid_t file = -1;
@@ -173,6 +174,8 @@ int walk(const std::string& path, const std::string* image, const std::function<
     std::set<std::string> seen;
     visit_group(file, 0, w, seen);
     H5Fclose(file);  // damaged attribute messages also crashed libhdf5 at close (h5-6)
+  } else if (!g_out_of_memory) {
+    return kChildUnopened;
   }
   return g_out_of_memory ? kChildOutOfMemory : 0;
 }
@@ -183,9 +186,9 @@ std::atomic<bool> g_probing{true};
 
 void set_probing(bool on) { g_probing = on; }
 
-void probe_untrusted(const std::string& path, const std::string* image, const std::string& name,
+bool probe_untrusted(const std::string& path, const std::string* image, const std::string& name,
                      const std::function<void()>& check_heaps, const ProbeLimits& limits) {
-  if (!g_probing || !io::containment_enabled()) return;
+  if (!g_probing || !io::containment_enabled()) return true;
   // A file already walked in this process, unchanged since, is not walked again (tec-eval
   // and tec-collect open the same preprocessing for every run).
   struct stat st {};
@@ -197,7 +200,7 @@ void probe_untrusted(const std::string& path, const std::string* image, const st
   static std::set<std::string> walked;
   if (!key.empty()) {
     std::lock_guard<std::mutex> lock(walked_mutex);
-    if (walked.count(key)) return;
+    if (walked.count(key)) return true;
   }
   io::ContainLimits cl;
   cl.seconds = limits.seconds;
@@ -211,11 +214,13 @@ void probe_untrusted(const std::string& path, const std::string* image, const st
   if (r.end == io::ChildEnd::failed && r.code == kChildOutOfMemory)
     fail(Exit::data, name, who + " needed more than " + std::to_string(limits.memory >> 20) +
                                " MiB to read its metadata (a size in a damaged header)");
+  if (r.end == io::ChildEnd::failed && r.code == kChildUnopened) return false;
   io::refuse_unless_normal(r, name, who, "reading its metadata", cl);
   if (!key.empty()) {
     std::lock_guard<std::mutex> lock(walked_mutex);
     walked.insert(key);
   }
+  return true;
 }
 
 }  // namespace tec::h5

@@ -22,7 +22,9 @@ struct ProbeLimits {
 // `check_heaps`, if set, runs (in the child) before the first variable-length value is read and
 // throws tec::Error on heaps libhdf5 would loop on; the parent then runs it for the message.
 // TEC_CONTAIN=0 skips the walk (files from a trusted source, many small reads; see io/contain).
-void probe_untrusted(const std::string& path, const std::string* image, const std::string& name,
+// False when libhdf5 could not open the file at all, so nothing was walked: the caller must not
+// read it unless it knows why (a file renamed over is retried; otherwise its own open fails).
+bool probe_untrusted(const std::string& path, const std::string* image, const std::string& name,
                      const std::function<void()>& check_heaps, const ProbeLimits& limits = {});
 
 // For the fuzz harness only: after one probe of an image, its several opens (one per reader,
