@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "tec/cli/config_file.hpp"
 #include "tec/cli/tool.hpp"
 #include "tec/core/error.hpp"
 
@@ -61,5 +62,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   });
   ::unlink(config.c_str());  // a leak report ends the process before any destructor
   ::unlink(summary.c_str());
+  // What the reader takes from any text, the writer gives back: each value, written as
+  // --print-config writes it, reads back as the same bytes.
+  try {
+    for (const tec::cli::ConfigEntry& e : tec::cli::parse_config(std::string(reinterpret_cast<const char*>(data), size), "fuzz"))
+      for (const std::string& v : e.values)
+        if (tec::cli::parse_config("k=" + tec::cli::toml_text(v) + "\n", "again").front().values != std::vector<std::string>{v}) std::abort();
+  } catch (const tec::Error&) {
+  }
   return 0;
 }

@@ -120,7 +120,7 @@ tec_floor(commands SOURCES tec/commands/context.cpp tec/commands/progress.cpp te
 set_target_properties(tec_commands PROPERTIES UNITY_BUILD OFF)
 # cli: the command line (CLI11): cli::Tool parses argv and runs a command with itself as the
 # context. The only floor that links CLI11.
-tec_floor(cli SOURCES tec/cli/tool.cpp FLOORS commands io PUBLIC CLI11::CLI11 OpenMP::OpenMP_CXX)
+tec_floor(cli SOURCES tec/cli/tool.cpp tec/cli/config_file.cpp FLOORS commands io PUBLIC CLI11::CLI11 OpenMP::OpenMP_CXX)
 
 # In the sanitizer build the commands are compiled unoptimized: they are glue between the
 # command line and the floors (the work is in the floors, which keep -O1), and -O0 compiles them

@@ -31,6 +31,7 @@ add_executable(tec_unit_tests
   unit/test_reach.cpp
   unit/test_controller.cpp
   unit/test_commands.cpp
+  unit/test_config_file.cpp
 )
 # Orocos KDL (found with the dependencies): an independent check of the robot kinematics.
 target_link_libraries(tec_unit_tests PRIVATE tec tec_warnings GTest::gtest_main PkgConfig::CAIRO ${orocos_kdl_LIBRARIES})

@@ -337,7 +337,7 @@ TEST(CliCover, PrintConfigAndTheSummaryGiveThePresetsValuesSoARunReplays) {
   ASSERT_EQ(cfg.status, 0) << cfg.err;
   // tec 0.1 printed the defaults here (heat spectral, footprint cga) though the preset ran others.
   for (const char* line : {"heat=\"memory\"", "footprint=\"rbf\"", "edge=\"none\"", "gradient=\"published\"", "radius=\"2.5h\"",
-                           "a-max=\"2h\"", "alpha=\"100\"", "step-rule=\"published\""})
+                           "a-max=\"2h\"", "alpha=100", "step-rule=\"published\""})
     EXPECT_NE(cfg.out.find(std::string("\n") + line + "\n"), std::string::npos) << line << " in\n" << cfg.out;
   std::ofstream(d / "run.toml") << cfg.out;
   std::vector<std::string> first = args;

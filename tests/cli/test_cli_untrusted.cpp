@@ -5,12 +5,16 @@
 // regression fails instead of swapping (not under the sanitizers: ASan reserves terabytes of
 // shadow and cannot start under a limit).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
 #include <thread>
 
 #include "../unit/test_util.hpp"
@@ -219,4 +223,114 @@ TEST(CliUntrusted, AnInputReplacedWhileItIsReadIsReadAsItWasChecked) {
   const RaceCount slow = race_tec_info(d, 3 * one_run, 20);
   EXPECT_GT(slow.read, 0) << slow.refused << " refused, " << slow.changed << " changed";
   EXPECT_LT(slow.changed, 10) << slow.read << " read, " << slow.refused << " refused";
+}
+
+// Item 7: --print-config's output did not read back as the values in effect: CLI11 cut a
+// value at '#' even inside quotes and kept backslashes, so `--topic 'a # b'` came back as
+// "a and "\t" as \t. Every option of every tool and subcommand: the defaults read back byte
+// for byte, and each option that takes text or a flag, set to awkward text (or on), prints a
+// config that reads back as the same config.
+namespace {
+
+struct Command {
+  std::string tool;
+  std::vector<std::string> sub;  // empty, or the subcommand's name
+};
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// Every tec-* tool next to tec-synth, and each one's subcommands (from --help).
+std::vector<Command> every_command() {
+  std::vector<Command> all;
+  for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(tool_path("tec-synth")).parent_path())) {
+    const std::string tool = entry.path().filename().string();
+    if (tool.rfind("tec-", 0) != 0 || !entry.is_regular_file() || ::access(entry.path().c_str(), X_OK) != 0) continue;
+    const std::vector<std::string> help = lines_of(run_tool(tool, {"--help"}).out);
+    const auto subs = std::find(help.begin(), help.end(), "Subcommands:");
+    if (subs == help.end()) all.push_back({tool, {}});
+    for (auto it = subs == help.end() ? subs : subs + 1; it != help.end() && it->rfind("  ", 0) == 0; ++it)
+      all.push_back({tool, {it->substr(2, it->find(' ', 2) - 2)}});
+  }
+  std::sort(all.begin(), all.end(), [](const Command& a, const Command& b) { return a.tool + " " + (a.sub.empty() ? "" : a.sub[0]) < b.tool + " " + (b.sub.empty() ? "" : b.sub[0]); });
+  return all;
+}
+
+// A command's own long options from its --help that could hold text: name, and whether it is a flag.
+std::vector<std::pair<std::string, bool>> options_of(const Command& c) {
+  std::vector<std::string> args = c.sub;
+  args.push_back("--help");
+  std::vector<std::pair<std::string, bool>> options;
+  for (const std::string& line : lines_of(run_tool(c.tool, args).out)) {
+    if (line.rfind("  -", 0) != 0) continue;
+    const std::size_t end = line.find(' ', 2);
+    const std::string names = line.substr(2, end == std::string::npos ? std::string::npos : end - 2);
+    const std::size_t at = names.find("--");
+    if (at == std::string::npos) continue;
+    std::string name = names.substr(at + 2);
+    name = name.substr(0, name.find_first_of(",{"));
+    if (name == "help" || name == "help-all" || name == "version" || name == "config" || name == "print-config" || name == "json" ||
+        name == "summary" || name == "threads" || name == "quiet" || name == "progress" || name == "output")
+      continue;
+    const bool flag = end == std::string::npos || line.compare(end, 2, "  ") == 0;
+    const std::string type = flag ? "" : line.substr(end + 1, line.find(' ', end + 1) - end - 1);
+    if (type == "FLOAT" || type == "INT" || type == "UINT") continue;  // text is refused there by CLI11's conversion
+    options.emplace_back(name, flag);
+  }
+  return options;
+}
+
+// The config a command prints with `extra` set, and the one it prints reading that back.
+std::pair<RunResult, RunResult> print_and_read_back(const TempDir& d, const Command& c, const std::vector<std::string>& extra) {
+  std::vector<std::string> args = c.sub;
+  args.insert(args.end(), extra.begin(), extra.end());
+  args.push_back("--print-config");
+  const RunResult printed = run_tool(c.tool, args);
+  if (printed.status != 0) return {printed, printed};
+  tec::io::write_file_atomic(d / "printed.toml", printed.out);
+  std::vector<std::string> again = c.sub;
+  again.insert(again.end(), {"--config", d / "printed.toml", "--print-config"});
+  return {printed, run_tool(c.tool, again)};
+}
+
+std::string without_history(const std::string& config) { return config.substr(config.find('\n') + 1); }
+
+}  // namespace
+
+TEST(CliUntrusted, PrintConfigReadsBackAsTheValuesInEffectForEveryOption) {
+  TempDir d;
+  const std::vector<Command> commands = every_command();
+  ASSERT_GE(commands.size(), 20u);  // 12 tools and 10 subcommands of tec-bag and tec-track
+  const std::string awkward = "a # b\\c\t\"d'e \xc3\xa9 [x] ;";
+  int texts = 0, flags = 0;
+  std::set<std::string> took_text;
+  for (const Command& c : commands) {
+    const std::string what = c.tool + (c.sub.empty() ? "" : " " + c.sub[0]);
+    const auto [defaults, read_back] = print_and_read_back(d, c, {});
+    ASSERT_EQ(defaults.status, 0) << what << ": " << defaults.err;
+    ASSERT_EQ(read_back.status, 0) << what << ": " << read_back.err;
+    EXPECT_EQ(without_history(read_back.out), without_history(defaults.out)) << what;
+#ifdef TEC_SANITIZED
+    if (c.tool != "tec-bag" && c.tool != "tec-synth") continue;  // the defaults of all; the values of two, to keep the stage short
+#endif
+    for (const auto& [name, flag] : options_of(c)) {
+      // (text that looks like a number, "007", is the reader's unit test: tests/unit/test_config_file.cpp)
+      std::vector<std::string> set = {"--" + name};
+      if (!flag) set.push_back(awkward);
+      const auto [printed, again] = print_and_read_back(d, c, set);
+      if (printed.status != 0) continue;  // a value the option's check refuses, or a positional's name
+      EXPECT_NE(without_history(printed.out), without_history(defaults.out)) << what << " --" << name << " changed nothing";
+      ASSERT_EQ(again.status, 0) << what << " --" << name << ": " << again.err << "\n" << printed.out;
+      EXPECT_EQ(without_history(again.out), without_history(printed.out)) << what << " --" << name;
+      if (flag) ++flags;
+      else ++texts, took_text.insert(what + " --" + name);
+    }
+  }
+  EXPECT_TRUE(took_text.count("tec-bag cloud --topic")) << "tec-bag cloud --topic takes any text";
+  EXPECT_GE(texts, 5);
+  EXPECT_GE(flags, 5);
 }

@@ -18,6 +18,7 @@
 #include <new>
 #include <thread>
 
+#include "tec/cli/config_file.hpp"
 #include "tec/core/error.hpp"
 #include "tec/core/limits.hpp"
 #include "tec/core/strings.hpp"
@@ -76,70 +77,6 @@ ConfigArgument config_argument(int argc, char** argv) {
     else if (starts_with(a, "--config=")) c = {a.substr(9), i, true};
   }
   return c;
-}
-
-// A config file as CLI11 reads it: [section] lines, key = value lines (a number, a quoted
-// string, true/false, a bare word, or an [array], possibly over several lines), comments.
-// CLI11 itself turns a malformed line into a confusing message about an option's count
-// ("--points: At Most 1 required but received 2"); here it names the file and the line.
-void check_config(const std::string& text, const std::string& path) {
-  const auto bad = [&](int line, const std::string& what) {
-    fail(Exit::data, path, "line " + std::to_string(line) + ": " + what);
-  };
-  int number = 0, array_from = 0, sections = 0;
-  std::size_t pos = 0;
-  while (pos <= text.size()) {
-    const std::size_t nl = text.find('\n', pos);
-    std::string_view line = std::string_view(text).substr(pos, nl == std::string::npos ? std::string::npos : nl - pos);
-    pos = nl == std::string::npos ? text.size() + 1 : nl + 1;
-    ++number;
-    if (line.size() > limits::kMaxConfigLine)
-      bad(number, "a line longer than " + std::to_string(limits::kMaxConfigLine >> 10) + " KiB");
-    line = trim(line);
-    if (array_from) {  // inside a multi-line [array]
-      if (line.find(']') != std::string_view::npos) array_from = 0;
-      continue;
-    }
-    if (line.empty() || line[0] == '#' || line[0] == ';') continue;
-    if (line[0] == '[') {
-      if (line.back() != ']' || line.size() < 3) bad(number, "a section header is [name]");
-      const std::string_view name = line.substr(1, line.size() - 2);
-      if (name.size() > limits::kMaxConfigName)
-        bad(number, "a section name longer than " + std::to_string(limits::kMaxConfigName) + " characters");
-      if (std::count(name.begin(), name.end(), '.') >= limits::kMaxConfigDepth)
-        bad(number, "a section nested deeper than " + std::to_string(limits::kMaxConfigDepth) + " levels");
-      if (++sections > limits::kMaxConfigSections)
-        bad(number, "more than " + std::to_string(limits::kMaxConfigSections) + " sections");
-      continue;
-    }
-    const auto eq = line.find('=');
-    if (eq == std::string_view::npos) bad(number, "expected key = value, not '" + std::string(line.substr(0, 60)) + "'");
-    const std::string_view key = trim(line.substr(0, eq));
-    std::string_view value = trim(line.substr(eq + 1));
-    if (key.size() > limits::kMaxConfigName)
-      bad(number, "a key longer than " + std::to_string(limits::kMaxConfigName) + " characters");
-    if (std::count(key.begin(), key.end(), '.') >= limits::kMaxConfigDepth)
-      bad(number, "a key nested deeper than " + std::to_string(limits::kMaxConfigDepth) + " levels");
-    if (key.empty() || key.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.") != std::string_view::npos)
-      bad(number, "'" + std::string(key.substr(0, 60)) + "' is not an option name");
-    if (value.empty()) bad(number, std::string(key) + " has no value");
-    if (value[0] == '"' || value[0] == '\'') {
-      const auto close = value.find(value[0], 1);
-      if (close == std::string_view::npos) bad(number, std::string(key) + ": unterminated string");
-      const std::string_view rest = trim(value.substr(close + 1));
-      if (!rest.empty() && rest[0] != '#') bad(number, std::string(key) + ": text after the string");
-      continue;
-    }
-    if (value[0] == '[') {
-      if (value.find(']') == std::string_view::npos) array_from = number;
-      continue;
-    }
-    if (const auto hash = value.find(" #"); hash != std::string_view::npos) value = trim(value.substr(0, hash));
-    if (value.find_first_of(" \t") != std::string_view::npos)
-      bad(number, std::string(key) + " = " + std::string(value.substr(0, 60)) +
-                      ": one value per key (quote text with spaces; several values go in [a, b])");
-  }
-  if (array_from) bad(array_from, "an [array] that is never closed");
 }
 
 // The tool's input files, for messages that concern no particular one (out of memory).
@@ -341,7 +278,9 @@ namespace {
 
 // The options of one (sub)command as given or defaulted; a parsed subcommand's own, nested
 // under its name (tec-track simulate: {"simulate": {...}}), as a config file's section holds them.
-nlohmann::json options_of(const CLI::App& app) {
+// `typed`: numbers and true/false as JSON numbers and booleans (the summary); otherwise every
+// value as the text CLI11 holds (--print-config, which must give back "007" as "007").
+nlohmann::json options_of(const CLI::App& app, bool typed_values = true) {
   nlohmann::json p = nlohmann::json::object();
   for (const CLI::Option* o : app.get_options()) {
     if (is_plumbing(o)) continue;
@@ -356,14 +295,15 @@ nlohmann::json options_of(const CLI::App& app) {
       if (o->get_default_str().empty()) continue;
       vals = {o->get_default_str()};
     }
-    if (vals.size() == 1 && o->get_expected_max() <= 1) p[key] = typed(vals[0]);
+    const auto value = [&](const std::string& v) { return typed_values ? typed(v) : nlohmann::json(v); };
+    if (vals.size() == 1 && o->get_expected_max() <= 1) p[key] = value(vals[0]);
     else {
       nlohmann::json arr = nlohmann::json::array();
-      for (const auto& v : vals) arr.push_back(typed(v));
+      for (const auto& v : vals) arr.push_back(value(v));
       p[key] = arr;
     }
   }
-  for (const CLI::App* sub : app.get_subcommands()) p[sub->get_name()] = options_of(*sub);
+  for (const CLI::App* sub : app.get_subcommands()) p[sub->get_name()] = options_of(*sub, typed_values);
   return p;
 }
 
@@ -425,8 +365,10 @@ std::optional<int> Tool::parse(int argc, char** argv) {
       lim.max_bytes = limits::kMaxConfigBytes;
       lim.max_line = limits::kMaxConfigLine;
       lim.what = "a config file";
-      const std::string text = io::read_all(config.path, lim);
-      check_config(text, display_input(config.path));
+      std::string text = io::read_all(config.path, lim);
+      parse_config(text, display_input(config.path));  // a malformed line fails here, naming it
+      // CLI11 applies the entries read from this text, not from the file opened again.
+      app_.config_formatter(std::make_shared<ConfigReader>(text, display_input(config.path)));
       // CLI11 opens the file again by name: a pipe (--config <(...)) or stdin ("-") would then
       // be empty and the run would silently take the defaults. It reads what was read here.
       if (!io::is_regular_file(config.path)) {
@@ -485,16 +427,18 @@ std::optional<int> Tool::resolve() {
 
 std::optional<int> Tool::print_config() const {
   if (!print_config_) return std::nullopt;
-  // parameters() as TOML: JSON scalars and arrays of numbers are valid TOML values.
-  std::cout << "# " << history_line_ << "\n";
-  const nlohmann::json params = parameters();
+  // The parameters as TOML that parse_config reads back to the same texts (config_file.hpp).
+  nlohmann::json params = options_of(app_, false);
+  for (const auto& [key, value] : resolved_.items()) params[key] = value;
+  std::string out = "# " + history_line_ + "\n";
   for (const auto& [key, value] : params.items())
-    if (!value.is_object()) std::cout << key << "=" << limits::json_text(value) << "\n";
+    if (!value.is_object()) out += key + "=" + toml_value(value) + "\n";
   for (const auto& [section, values] : params.items()) {
     if (!values.is_object()) continue;
-    std::cout << "[" << section << "]\n";
-    for (const auto& [key, value] : values.items()) std::cout << key << "=" << limits::json_text(value) << "\n";
+    out += "[" + section + "]\n";
+    for (const auto& [key, value] : values.items()) out += key + "=" + toml_value(value) + "\n";
   }
+  std::cout << out;
   return 0;
 }
 
