@@ -21,8 +21,35 @@ target_link_libraries(tec_cholmod INTERFACE ${TEC_OPENBLAS_LIBRARY} ${CHOLMOD_LI
 
 add_library(tec_hdf5 INTERFACE)
 target_include_directories(tec_hdf5 SYSTEM INTERFACE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
-target_link_libraries(tec_hdf5 INTERFACE ${HDF5_C_LIBRARIES})
 target_compile_definitions(tec_hdf5 INTERFACE ${HDF5_DEFINITIONS})
+# libhdf5 linked statically (libhdf5-dev ships the archive): Debian's shared libhdf5 needs
+# libcurl for its S3 driver, and libcurl some 30 more libraries (TLS, Kerberos, LDAP) whose
+# loading and constructors cost every tool about 7 ms of CPU at start, more than the whole
+# work on a small capture. From the archive only the objects tec calls are linked (the S3
+# driver is not), so libcurl is not needed. TEC_STATIC_HDF5=OFF links the shared library.
+option(TEC_STATIC_HDF5 "Link libhdf5 statically (tools start without libcurl and its dependencies)" ON)
+set(tec_hdf5_archive "")
+if(TEC_STATIC_HDF5)
+  foreach(lib IN LISTS HDF5_C_LIBRARIES)
+    if(lib MATCHES "/libhdf5(_serial)?\\.so$")
+      get_filename_component(dir "${lib}" DIRECTORY)
+      find_file(TEC_HDF5_ARCHIVE NAMES libhdf5.a libhdf5_serial.a HINTS "${dir}" NO_DEFAULT_PATH)
+    endif()
+  endforeach()
+  if(TEC_HDF5_ARCHIVE)
+    set(tec_hdf5_archive "${TEC_HDF5_ARCHIVE}")
+  else()
+    message(STATUS "tec: no static libhdf5 next to ${HDF5_C_LIBRARIES}; linking the shared one")
+  endif()
+endif()
+if(tec_hdf5_archive)
+  # What the archive's linked objects need: szip/libaec and zlib for the filters, libdl, libm.
+  find_library(TEC_SZ_LIBRARY sz REQUIRED)
+  find_library(TEC_Z_LIBRARY z REQUIRED)
+  target_link_libraries(tec_hdf5 INTERFACE "${tec_hdf5_archive}" ${TEC_SZ_LIBRARY} ${TEC_Z_LIBRARY} ${CMAKE_DL_LIBS} m)
+else()
+  target_link_libraries(tec_hdf5 INTERFACE ${HDF5_C_LIBRARIES})
+endif()
 
 if(TEC_WITH_PCL)
   # Only io: PCL pulls in VTK and Boost, so it stays confined to one source file.

@@ -14,9 +14,11 @@ foreach(f core io_base io cli bag laplace spectral target coverage robot eval)
     target_compile_options(tec_${f} PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
   endif()
 endforeach()
-if(TARGET tec_pcd)
-  target_compile_options(tec_pcd PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
-endif()
+foreach(module tec_pcd tec_mesh)
+  if(TARGET ${module})
+    target_compile_options(${module} PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+  endif()
+endforeach()
 enable_testing()
 math(EXPR TEC_FUZZ_TIMEOUT "${TEC_FUZZ_SECONDS} * 2 + 60")
 
@@ -62,8 +64,10 @@ foreach(spec "h5;300" "pcd;1000" "text;3000" "log;3000")
   tec_fuzzer(${name} tec 512 -seed=1 -runs=${runs} -detect_leaks=0)
   set_tests_properties(fuzz.${name} PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endforeach()
-# The PCD module is found through TEC_PLUGIN_DIR, set by the harness to this build's module.
-target_compile_definitions(fuzz_pcd PRIVATE TEC_FUZZ_PLUGIN_DIR="${PROJECT_BINARY_DIR}/lib/tec")
+# The PCD and mesh modules are found through TEC_PLUGIN_DIR, set by the harness to this build's.
+foreach(name pcd text)
+  target_compile_definitions(fuzz_${name} PRIVATE TEC_FUZZ_PLUGIN_DIR="${PROJECT_BINARY_DIR}/lib/tec")
+endforeach()
 # ROS 2 bags: tec's own MCAP/CDR reader, uncontained, so it explores with leak checks, from a
 # fixed seed (the three MCAP layouts of testdata/ros2 as seeds).
 set(tec_fuzzers fuzz_ply fuzz_h5 fuzz_text fuzz_pcd fuzz_json fuzz_urdf fuzz_log fuzz_config)

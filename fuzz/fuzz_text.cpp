@@ -1,11 +1,17 @@
-// libFuzzer entry: XYZ/CSV (tec's parser) and OBJ/OFF/STL (assimp, from memory) clouds are
+// libFuzzer entry: XYZ/CSV (tec's parser) and OBJ/OFF/STL (assimp's module, from memory) clouds are
 // users' files: any bytes must parse or raise tec::Error. The first byte picks the format.
 #include <cstddef>
+#include <cstdlib>
 #include <cstdint>
 #include <string>
 
 #include "tec/core/error.hpp"
 #include "tec/io/cloud_io.hpp"
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  ::setenv("TEC_PLUGIN_DIR", TEC_FUZZ_PLUGIN_DIR, 0);  // the mesh module (assimp) of this build
+  return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using tec::io::Format;

@@ -42,19 +42,25 @@ set_source_files_properties(tec/core/paths.cpp PROPERTIES COMPILE_DEFINITIONS
 # io_base: the cloud type, bytes and PLY, without third-party libraries: what the PLY fuzzer
 # and the PCD module link.
 tec_floor(io_base DIR io SOURCES tec/io/ply.cpp tec/io/bytes.cpp tec/io/cloud.cpp FLOORS core)
-set_target_properties(tec_core tec_io_base PROPERTIES POSITION_INDEPENDENT_CODE ON)  # also in tec-pcd.so
+set_target_properties(tec_core tec_io_base PROPERTIES POSITION_INDEPENDENT_CODE ON)  # also in the modules
 
-# io: every file format (HDF5, text, meshes through assimp, PCD through its module), atomic
+# io: every file format (HDF5, text, meshes and PCD through their modules), atomic
 # outputs, the contained first read of untrusted files.
 tec_floor(io SOURCES tec/io/text.cpp tec/io/mesh.cpp tec/io/h5.cpp tec/io/h5_probe.cpp tec/io/contain.cpp
           tec/io/cloud_h5.cpp tec/io/atomic.cpp tec/io/temp_file.cpp tec/io/format.cpp tec/io/cloud_io.cpp
-          tec/io/derive.cpp tec/io/carry.cpp tec/io/pcd.cpp
-          FLOORS io_base core PUBLIC tec_hdf5 ${CMAKE_DL_LIBS} PRIVATE assimp::assimp)
-# PCD: the module that links PCL, loaded by tec/io/pcd.cpp on first use (build tree:
-# build/lib/tec/tec-pcd.so; installed: <libdir>/tec/tec-pcd.so, found relative to the tools).
+          tec/io/derive.cpp tec/io/carry.cpp tec/io/pcd.cpp tec/io/plugin.cpp
+          FLOORS io_base core PUBLIC tec_hdf5 ${CMAKE_DL_LIBS})
+# The modules the tools load on first use (tec/io/plugin.cpp; build tree: build/lib/tec/;
+# installed: <libdir>/tec/, found relative to the tools): PCL's for PCD, assimp's for meshes.
 file(RELATIVE_PATH tec_bin_to_plugins /p/${CMAKE_INSTALL_BINDIR} /p/${CMAKE_INSTALL_LIBDIR}/tec)
-set_source_files_properties(tec/io/pcd.cpp PROPERTIES COMPILE_DEFINITIONS
+set_source_files_properties(tec/io/plugin.cpp PROPERTIES COMPILE_DEFINITIONS
   "TEC_BIN_TO_PLUGINS=\"${tec_bin_to_plugins}\";TEC_BUILD_PLUGINS=\"${PROJECT_BINARY_DIR}/lib/tec\"")
+add_library(tec_mesh MODULE tec/io/mesh_module.cpp)
+set_target_properties(tec_mesh PROPERTIES PREFIX "" OUTPUT_NAME tec-mesh CXX_VISIBILITY_PRESET hidden
+                                          LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/tec)
+target_link_libraries(tec_mesh PRIVATE tec_io_base assimp::assimp tec_warnings)
+install(TARGETS tec_mesh LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/tec)
+add_dependencies(tec_io tec_mesh)  # tools that read meshes need it built beside them
 if(TEC_WITH_PCL)
   target_compile_definitions(tec_io PRIVATE TEC_WITH_PCL=1)
   add_library(tec_pcd MODULE tec/io/pcd_module.cpp)

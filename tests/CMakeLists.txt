@@ -54,6 +54,9 @@ string(REPLACE ";" "," tec_tools_built "${TEC_TOOLS}")
 target_compile_definitions(tec_cli_tests PRIVATE TEC_TOOLS_BUILT="${tec_tools_built}"
   TEC_BIN_DIR="$<TARGET_FILE_DIR:tec-info>" TEC_SHARED_DATA="${TEC_SHARED_DATA}" TEC_TESTDATA="${TEC_TESTDATA}"
   TEC_SHARE="${PROJECT_SOURCE_DIR}/share/tec")
+if(tec_hdf5_archive)
+  target_compile_definitions(tec_cli_tests PRIVATE TEC_STATIC_HDF5=1)
+endif()
 # tec-bag's tests write their bags with Debian's rosbag C++ API (built when tec-bag is).
 if(TARGET tec_bag)
   target_sources(tec_cli_tests PRIVATE cli/test_cli_bag.cpp cli/test_cli_untrusted_bag.cpp)

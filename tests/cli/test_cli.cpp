@@ -892,6 +892,36 @@ TEST(Cli, PluginDirChoosesThePcdModule) {
   EXPECT_NE(b.err.find("file=" + d / "bogus/tec-pcd.so"), std::string::npos) << "TEC_PLUGIN_DIR was not tried first";
 }
 
+// Issue 37: what a tool loads at start is what every run pays (the shared libhdf5's libcurl
+// and its 30 libraries, assimp's): a tool reading a cloud loads neither libcurl nor assimp;
+// a mesh brings in assimp through tec-mesh.so, from TEC_PLUGIN_DIR first.
+TEST(Cli, ToolsStartWithoutLibcurlAndLoadAssimpOnlyForAMesh) {
+  TempDir d;
+  ASSERT_EQ(run_tool("tec-synth", {"-o", d / "s.ply", "-n", "300", "-q"}).status, 0);
+  const RunResult cloud = run_tool("tec-info", {d / "s.ply"}, "", "", {"LD_DEBUG=files"});
+  ASSERT_EQ(cloud.status, 0) << cloud.err;
+  EXPECT_NE(cloud.err.find("file=libc.so.6"), std::string::npos) << "LD_DEBUG=files shows no loading here";
+  EXPECT_EQ(cloud.err.find("libassimp"), std::string::npos) << "assimp loaded for a PLY cloud";
+  EXPECT_EQ(cloud.err.find("tec-mesh.so"), std::string::npos);
+#ifdef TEC_STATIC_HDF5
+  EXPECT_EQ(cloud.err.find("libcurl"), std::string::npos) << "libcurl loaded (libhdf5 linked shared?)";
+#endif
+  const std::string module = std::string(TEC_BIN_DIR) + "/../lib/tec/tec-mesh.so";
+  ASSERT_TRUE(std::filesystem::exists(module)) << module;
+  std::filesystem::create_directories(d / "mine");
+  std::filesystem::copy_file(module, d / "mine/tec-mesh.so");
+  const RunResult mesh = run_tool("tec-info", {std::string(TEC_TESTDATA) + "/meshes/pyramid.obj", "--json"}, "", "",
+                                  {"TEC_PLUGIN_DIR=" + d / "mine", "LD_DEBUG=files"});
+  ASSERT_EQ(mesh.status, 0) << mesh.err;
+  EXPECT_NE(mesh.err.find("file=" + d / "mine/tec-mesh.so"), std::string::npos) << "not loaded from TEC_PLUGIN_DIR";
+  EXPECT_NE(mesh.err.find("libassimp"), std::string::npos);
+  // A folder whose tec-mesh.so is not tec's falls through to the one beside the tools.
+  std::filesystem::create_directories(d / "bogus");
+  std::filesystem::copy_file("/lib/x86_64-linux-gnu/libz.so.1", d / "bogus/tec-mesh.so");
+  const RunResult bogus = run_tool("tec-info", {std::string(TEC_TESTDATA) + "/meshes/pyramid.off"}, "", "", {"TEC_PLUGIN_DIR=" + d / "bogus"});
+  EXPECT_EQ(bogus.status, 0) << bogus.err;
+}
+
 // Issue 34: the heat method's distance, written as a field; a piece without a source is out of
 // reach; the same bytes twice; no source is a usage error naming the file.
 TEST(Cli, GeodesicDistanceFromSourcesAndOutOfReachOnAnotherPiece) {

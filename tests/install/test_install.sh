@@ -45,6 +45,10 @@ if [ -f "$p/lib/tec/tec-pcd.so" ]; then
   [ "$("$b/tec-info" --json s.pcd | grep '^  "points"')" = "$("$b/tec-info" --json s.ply | grep '^  "points"')" ] ||
     fail "the PCD round trip lost points"
 fi
+# Meshes through the mesh module installed beside the tools (lib/tec/tec-mesh.so).
+printf 'OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n' > m.off
+LD_DEBUG=files "$b/tec-info" m.off 2>ld.log >/dev/null || fail "tec-info on a mesh failed from the moved prefix"
+grep -q "file=$p/lib/tec/tec-mesh.so" ld.log || fail "the mesh module was not loaded from the moved prefix: $(grep tec-mesh ld.log | head -1)"
 # The help names the installed robot, not the build machine's paths.
 "$b/tec-track" simulate --help | grep -q "$p/share/tec/robots/panda.urdf" || fail "--help does not show the moved robot path"
 

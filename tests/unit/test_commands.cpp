@@ -122,6 +122,19 @@ TEST(Threads, BusyCoresAreTheOtherRunningTasksAtMostTheLoad) {
   EXPECT_EQ(busy_from_load(9, 8.0, 4, 16), 2);  // a 4-core share of a 16-core machine: its share of the load
 }
 
+// The samples of /proc/loadavg's running count: a busy loop shows at every one, a task passing
+// by (the tool before in a pipeline, make, a kernel worker) at one or two; the max of them
+// made a quiet machine look busy in 4 runs of 5.
+TEST(Threads, ATaskSeenInFewSamplesIsNotBusy) {
+  using tec::cli::running_in_most;
+  EXPECT_EQ(running_in_most({1, 2, 1, 1, 3}), 1);  // two passing tasks, at two samples
+  EXPECT_EQ(running_in_most({2, 2, 3, 2, 2}), 2);  // a busy loop at every sample (one more once)
+  EXPECT_EQ(running_in_most({2, 1, 2, 1, 2}), 2);  // a twin job running in three of five
+  EXPECT_EQ(running_in_most({1, 2, 2, 1, 1}), 1);  // ... in two of five
+  EXPECT_EQ(running_in_most({4}), 4);
+  EXPECT_EQ(tec::cli::busy_from_load(running_in_most({1, 3, 1, 2, 1}), 1.6, 2, 2), 0);  // right after a 2-thread tool
+}
+
 TEST(Threads, TheEnvironmentWinsOverTheLoad) {
   ::setenv("OMP_NUM_THREADS", "3", 1);
   ::setenv("SLURM_CPUS_PER_TASK", "5", 1);

@@ -17,6 +17,7 @@
 #include <memory>
 #include <new>
 #include <thread>
+#include <vector>
 
 #include "tec/cli/config_file.hpp"
 #include "tec/core/error.hpp"
@@ -173,25 +174,34 @@ bool read_loadavg(long& running, double& minute) {
   return ok;
 }
 
-// Cores other work keeps busy, in this process's share of the machine: the most other tasks
-// seen running over five samples a millisecond apart (a twin job starting at the same moment
-// is often between time slices at any one of them), but no more than the last minute's load
-// average, so that on a quiet machine the other tools of a pipeline starting alongside do not
-// count (nor is any time spent sampling).
+// Cores other work keeps busy, in this process's share of the machine: the tasks seen running
+// in most of five samples half a millisecond apart (a busy loop is running at every one; the
+// tool that ran just before in a pipeline, make, a kernel worker show in one or two, and
+// counting those, as the most seen once did, chose one thread on a quiet machine in 4 runs
+// of 5), but no more than the last minute's load average; with a load under 0.5 nothing is
+// sampled.
 int busy_cores(int usable) {
   long running = 0;
   double minute = 0;
   if (!read_loadavg(running, minute) || minute < 0.5) return 0;
+  std::vector<long> seen = {running};
   for (int sample = 1; sample < 5; ++sample) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
     long now = 0;
     double m = 0;
-    if (read_loadavg(now, m)) running = std::max(running, now);
+    if (read_loadavg(now, m)) seen.push_back(now);
   }
-  return busy_from_load(running, minute, usable, std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
+  return busy_from_load(running_in_most(seen), minute, usable, std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
 }
 
 }  // namespace
+
+long running_in_most(std::vector<long> samples) {
+  if (samples.empty()) return 1;
+  std::sort(samples.begin(), samples.end());
+  // The largest count that at least half the samples (rounded up) reached.
+  return samples[(samples.size() - 1) / 2];
+}
 
 int busy_from_load(long running, double minute, int usable, long online) {
   if (minute < 0.5 || running <= 1) return 0;

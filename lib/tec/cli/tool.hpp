@@ -112,11 +112,15 @@ struct ThreadChoice {
   std::string source;
 };
 ThreadChoice default_thread_choice();
-// The cores other work keeps busy, in this process's share of the machine, from the most
-// tasks seen running (this process included) and the last minute's load average: none on a
-// quiet machine (a load under 0.5: the other tools of a pipeline starting alongside do not
-// count), else the other running tasks, at most the load, scaled to the usable cores.
+// The cores other work keeps busy, in this process's share of the machine, from the tasks
+// running (this process included; running_in_most of the samples) and the last minute's load
+// average: none on a quiet machine (a load under 0.5: the other tools of a pipeline starting
+// alongside do not count), else the other running tasks, at most the load, scaled to the
+// usable cores.
 int busy_from_load(long running, double minute, int usable, long online);
+// The running-task count seen in at least half of the samples (the median, rounded down):
+// work that keeps a core busy is running at every sample, a passing task at one or two.
+long running_in_most(std::vector<long> samples);
 int default_threads();
 
 }  // namespace tec::cli

@@ -1,10 +1,6 @@
-// Meshes through assimp, reduced to what the mesh Laplacian needs: positions and triangles.
-#include <assimp/DefaultLogger.hpp>
-#include <assimp/Importer.hpp>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
-
+// Meshes: checked here, read through assimp in its module (mesh_module.cpp, tec-mesh.so).
 #include <cctype>
+#include <new>
 #include <string_view>
 #include <vector>
 
@@ -13,6 +9,7 @@
 #include "tec/io/bytes.hpp"
 #include "tec/io/cloud_io.hpp"
 #include "tec/io/contain.hpp"
+#include "tec/io/plugin.hpp"
 
 namespace tec::io {
 namespace {
@@ -69,49 +66,21 @@ void check_off(const std::string& bytes, const std::string& name) {
 
 namespace {
 
-Cloud import_mesh(const std::string& bytes, const std::string& path, const std::string& name, Format f) {
-  Assimp::Importer imp;
-  // Everything but positions is removed first, so that vertices split only for normals or
-  // texture seams (STL's per-face normals, OBJ's vn) join again into one connected mesh.
-  imp.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS | aiComponent_TANGENTS_AND_BITANGENTS |
-                                                     aiComponent_COLORS | aiComponent_TEXCOORDS |
-                                                     aiComponent_BONEWEIGHTS | aiComponent_ANIMATIONS |
-                                                     aiComponent_TEXTURES | aiComponent_LIGHTS |
-                                                     aiComponent_CAMERAS | aiComponent_MATERIALS);
-  const unsigned flags = aiProcess_RemoveComponent | aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                         aiProcess_PreTransformVertices;
-  // From a named file assimp resolves relative references (glTF buffers) beside it.
-  // A format forced against the file's extension must come from memory with that hint.
-  // (A stream was read once already: from memory.)
-  const bool by_name = is_regular_file(path) && format_from_extension(path) == f;
-  const aiScene* s = by_name ? imp.ReadFile(path, flags)
-                             : imp.ReadFileFromMemory(bytes.data(), bytes.size(), flags, format_name(f));
-  if (!s || !s->mRootNode) fail(Exit::data, name, std::string("cannot read ") + format_name(f) + " mesh: " + imp.GetErrorString());
-  std::size_t nv = 0, nf = 0;
-  for (unsigned m = 0; m < s->mNumMeshes; ++m) {
-    nv += s->mMeshes[m]->mNumVertices;
-    for (unsigned k = 0; k < s->mMeshes[m]->mNumFaces; ++k) nf += s->mMeshes[m]->mFaces[k].mNumIndices == 3;
+using MeshReadFn = int (*)(const std::string*, const std::string*, const std::string*, const char*, int, Cloud*, std::string*);
+
+MeshReadFn mesh_module(const std::string& file) {
+  static std::string why;
+  static const MeshReadFn loaded = [] {
+    const std::vector<void*> f = load_plugin("tec-mesh.so", {"tec_mesh_read_v1"}, why);
+    return f.empty() ? MeshReadFn{} : reinterpret_cast<MeshReadFn>(f[0]);
+  }();
+  if (!loaded) {
+    std::string dirs;
+    for (const std::string& d : plugin_dirs()) dirs += (dirs.empty() ? "" : ", ") + d;
+    fail(Exit::internal, file, "meshes need tec's assimp module tec-mesh.so, not found or not loadable in " + dirs +
+                                   (why.empty() ? "" : " (" + why + ")") + " (set TEC_PLUGIN_DIR to its folder)");
   }
-  if (nv == 0) fail(Exit::data, name, "mesh has no vertices");
-  Cloud c;
-  c.points.resize(Eigen::Index(nv), 3);
-  c.faces.resize(Eigen::Index(nf), 3);
-  Eigen::Index v0 = 0, fi = 0;
-  for (unsigned m = 0; m < s->mNumMeshes; ++m) {
-    const aiMesh* mesh = s->mMeshes[m];
-    for (unsigned i = 0; i < mesh->mNumVertices; ++i) {
-      const aiVector3D& p = mesh->mVertices[i];
-      c.points.row(v0 + i) << p.x, p.y, p.z;
-    }
-    for (unsigned k = 0; k < mesh->mNumFaces; ++k) {
-      const aiFace& face = mesh->mFaces[k];
-      if (face.mNumIndices != 3) continue;  // points and lines carry no area
-      c.faces.row(fi++) << std::int32_t(v0 + face.mIndices[0]), std::int32_t(v0 + face.mIndices[1]),
-          std::int32_t(v0 + face.mIndices[2]);
-    }
-    v0 += mesh->mNumVertices;
-  }
-  return c;
+  return loaded;
 }
 
 }  // namespace
@@ -120,12 +89,25 @@ Cloud read_mesh(const std::string& bytes, const std::string& path, Format f, boo
   const std::string name = display_input(path);
   if (bytes.empty()) fail(Exit::data, name, "empty file");
   if (f == Format::off) check_off(bytes, name);
+  const MeshReadFn import = mesh_module(name);  // loaded here, so the child below inherits it
+  // From a named file assimp resolves relative references (glTF buffers) beside it. A format
+  // forced against the file's extension must come from memory with that hint. (A stream was
+  // read once already: from memory.)
+  const bool by_name = is_regular_file(path) && format_from_extension(path) == f;
+  const char* hint = format_name(f);
   // assimp 5.2 asserts, overruns and allocates without bound on damaged files (fuzz/
   // RESULTS.md, text-1 … text-3 and the STL leaks): it imports once in a child first.
   std::string kind = format_name(f);
   for (char& ch : kind) ch = char(std::toupper(static_cast<unsigned char>(ch)));
-  contain(name, "damaged " + kind + " file: assimp", "reading it", [&] { (void)import_mesh(bytes, path, name, f); });
-  Cloud c = import_mesh(bytes, path, name, f);
+  contain(name, "damaged " + kind + " file: assimp", "reading it", [&] {
+    Cloud probe;
+    std::string why;
+    if (import(&bytes, &path, &name, hint, by_name, &probe, &why) != 0 && why.find("bad_alloc") != std::string::npos)
+      throw std::bad_alloc();
+  });
+  Cloud c;
+  std::string message;
+  if (const int code = import(&bytes, &path, &name, hint, by_name, &c, &message); code != 0) fail(Exit(code), "", message);
   validate(c, name, require_finite);
   return c;
 }

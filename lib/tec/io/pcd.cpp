@@ -1,6 +1,5 @@
 #include "tec/io/pcd.hpp"
 
-#include <dlfcn.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,6 +16,7 @@
 #include "tec/io/bytes.hpp"
 #include "tec/io/contain.hpp"
 #include "tec/io/cloud_io.hpp"
+#include "tec/io/plugin.hpp"
 #include "tec/io/temp_file.hpp"
 
 namespace tec::io {
@@ -31,25 +31,14 @@ struct Module {
 };
 
 const Module& module(const std::string& file) {
+  static std::string why;
   static const Module loaded = [] {
     Module m;
 #ifdef TEC_WITH_PCL
-    std::string why;
-    for (const std::string& dir : pcd_module_dirs()) {
-      const std::string path = (std::filesystem::path(dir) / "tec-pcd.so").string();
-      std::error_code ec;
-      if (!std::filesystem::exists(path, ec)) continue;
-      void* h = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-      if (!h) {
-        const char* e = ::dlerror();
-        why = e ? e : path;
-        continue;
-      }
-      m.read = reinterpret_cast<ReadFn>(::dlsym(h, "tec_pcd_read_v1"));
-      m.write = reinterpret_cast<WriteFn>(::dlsym(h, "tec_pcd_write_v1"));
-      if (m.read && m.write) return m;
-      why = path + " is not tec's PCD module";
-      m = Module{};
+    const std::vector<void*> f = load_plugin("tec-pcd.so", {"tec_pcd_read_v1", "tec_pcd_write_v1"}, why);
+    if (f.size() == 2) {
+      m.read = reinterpret_cast<ReadFn>(f[0]);
+      m.write = reinterpret_cast<WriteFn>(f[1]);
     }
 #endif
     return m;
@@ -57,7 +46,7 @@ const Module& module(const std::string& file) {
   if (!loaded.read) {
 #ifdef TEC_WITH_PCL
     std::string dirs;
-    for (const std::string& d : pcd_module_dirs()) dirs += (dirs.empty() ? "" : ", ") + d;
+    for (const std::string& d : plugin_dirs()) dirs += (dirs.empty() ? "" : ", ") + d;
     fail(Exit::internal, file, "PCD needs tec's PCL module tec-pcd.so, not found or not loadable in " + dirs +
                                    " (set TEC_PLUGIN_DIR to its folder)");
 #else
@@ -133,8 +122,6 @@ void check_pcd_header(const std::string& bytes, const std::string& name) {
 }
 
 }  // namespace
-
-std::vector<std::string> pcd_module_dirs() { return search_dirs("TEC_PLUGIN_DIR", TEC_BIN_TO_PLUGINS, TEC_BUILD_PLUGINS); }
 
 Cloud read_pcd(const std::string& path, const std::string& bytes, bool require_finite) {
   const std::string name = display_input(path);

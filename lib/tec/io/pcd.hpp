@@ -1,12 +1,10 @@
 #pragma once
 // PCD files, read and written through PCL in a module loaded on first use (tec-pcd.so, found
-// beside the installed tools or in the build tree; TEC_PLUGIN_DIR overrides), so that tools
-// which never meet a PCD file do not load PCL.
+// beside the installed tools or in the build tree; TEC_PLUGIN_DIR overrides: io/plugin.hpp),
+// so that tools which never meet a PCD file do not load PCL.
 #include <string>
 
 #include "tec/io/cloud.hpp"
-
-#define TEC_PCD_EXPORT __attribute__((visibility("default")))
 
 namespace tec::io {
 
@@ -14,8 +12,5 @@ namespace tec::io {
 // dropped, not yet validated), and a cloud to a named file.
 Cloud load_pcd(const std::string& file, const std::string& name);
 void save_pcd(const std::string& path, const Cloud& c, bool ascii, bool double_fields);
-
-// The folders searched for the module, in order (what the error names when it is missing).
-std::vector<std::string> pcd_module_dirs();
 
 }  // namespace tec::io

@@ -12,6 +12,7 @@
 
 #include "tec/core/error.hpp"
 #include "tec/io/pcd.hpp"
+#include "tec/io/plugin.hpp"
 
 namespace tec::io {
 namespace {
@@ -160,31 +161,12 @@ void save_pcd(const std::string& path, const Cloud& c, bool ascii, bool double_f
 
 }  // namespace tec::io
 
-namespace {
-
-// Errors cross the module boundary as data: the caller raises them again.
-template <class F>
-int guarded(const F& f, std::string* message) {
-  try {
-    f();
-    return 0;
-  } catch (const tec::Error& e) {
-    *message = e.message();
-    return int(e.code());
-  } catch (const std::exception& e) {
-    *message = e.what();
-    return int(tec::Exit::internal);
-  }
-}
-
-}  // namespace
-
-extern "C" TEC_PCD_EXPORT int tec_pcd_read_v1(const std::string* file, const std::string* name, tec::Cloud* out,
+extern "C" TEC_PLUGIN_EXPORT int tec_pcd_read_v1(const std::string* file, const std::string* name, tec::Cloud* out,
                                              std::string* message) {
-  return guarded([&] { *out = tec::io::load_pcd(*file, *name); }, message);
+  return tec::io::guarded([&] { *out = tec::io::load_pcd(*file, *name); }, message);
 }
 
-extern "C" TEC_PCD_EXPORT int tec_pcd_write_v1(const std::string* file, const tec::Cloud* c, int ascii, int double_fields,
+extern "C" TEC_PLUGIN_EXPORT int tec_pcd_write_v1(const std::string* file, const tec::Cloud* c, int ascii, int double_fields,
                                               std::string* message) {
-  return guarded([&] { tec::io::save_pcd(*file, *c, ascii != 0, double_fields != 0); }, message);
+  return tec::io::guarded([&] { tec::io::save_pcd(*file, *c, ascii != 0, double_fields != 0); }, message);
 }
