@@ -49,6 +49,12 @@ if(TEC_SYSTEM_PYTHON)
                    --work laplacian,eigs --repeats 1 --eigs 200 --max-eig-diff 1e-8)
   set_tests_properties(bench.side_by_side_smoke PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+# Start-up and the default thread count (bench/startup.py; figures in docs/benchmarks.md): one
+# repeat of this build on a small cloud.
+if(TEC_SYSTEM_PYTHON)
+  add_test(NAME bench.startup_smoke COMMAND ${TEC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/startup.py
+                                            --new $<TARGET_FILE_DIR:tec-info> --smoke)
+endif()
 # tec-bag log against the rosbag + numpy + h5py import a lab writes, 3 s of a 1 kHz run once:
 # the two logs must agree (the figures: bench/bag_import.py, docs/benchmarks.md); skips without
 # Debian's python3-rosbag.
