@@ -86,6 +86,19 @@ def laplace_100k(bin_dir, cloud, tmp, threads):
     return wall, s["threads"], s["threads_from"]
 
 
+def alternate(bin_dir, cloud, tmp, threads, repeats):
+    """The default thread count and --threads THREADS in turn (which goes first alternates):
+    their wall times and the counts the default chose."""
+    default, fixed, chosen = [], [], []
+    for k in range(repeats):
+        for variant in ((None, threads) if k % 2 == 0 else (threads, None)):
+            w, t, src = laplace_100k(bin_dir, cloud, tmp, variant)
+            (default if variant is None else fixed).append(w)
+            if variant is None:
+                chosen.append(f"{t} ({src})")
+    return default, fixed, chosen
+
+
 def hog():
     return subprocess.Popen([sys.executable, "-c", "while True: pass"])
 
@@ -148,22 +161,11 @@ def main():
             run([f"{a.new}/tec-synth", "-s", "sphere", "-n", "100000", "-o", big, "-q"])
             rows = []
             for name, d in builds:
-                quiet_default, quiet_two, hog_default, hog_one, chosen_quiet, chosen_hog = [], [], [], [], [], []
-                for k in range(repeats):
-                    for variant in (["default", "two"] if k % 2 == 0 else ["two", "default"]):
-                        w, t, src = laplace_100k(d, big, tmp, None if variant == "default" else 2)
-                        (quiet_default if variant == "default" else quiet_two).append(w)
-                        if variant == "default":
-                            chosen_quiet.append(f"{t} ({src})")
+                quiet_default, quiet_two, chosen_quiet = alternate(d, big, tmp, 2, repeats)
                 h = hog()
                 try:
                     time.sleep(1.0)
-                    for k in range(repeats):
-                        for variant in (["default", "one"] if k % 2 == 0 else ["one", "default"]):
-                            w, t, src = laplace_100k(d, big, tmp, None if variant == "default" else 1)
-                            (hog_default if variant == "default" else hog_one).append(w)
-                            if variant == "default":
-                                chosen_hog.append(f"{t} ({src})")
+                    hog_default, hog_one, chosen_hog = alternate(d, big, tmp, 1, repeats)
                 finally:
                     h.kill()
                     h.wait()
