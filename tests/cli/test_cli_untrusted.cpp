@@ -331,6 +331,11 @@ TEST(CliUntrusted, PrintConfigReadsBackAsTheValuesInEffectForEveryOption) {
     }
   }
   EXPECT_TRUE(took_text.count("tec-bag cloud --topic")) << "tec-bag cloud --topic takes any text";
-  EXPECT_GE(texts, 5);
-  EXPECT_GE(flags, 5);
+#ifdef TEC_SANITIZED
+  const int at_least = 1;  // two tools' options only
+#else
+  const int at_least = 5;
+#endif
+  EXPECT_GE(texts, at_least);
+  EXPECT_GE(flags, at_least);
 }
