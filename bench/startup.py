@@ -60,11 +60,16 @@ def overhead(bin_dir, cloud, tmp):
 
 
 def pipeline(bin_dir, cloud, tmp):
+    # A target and a start at the middle of the cloud's box (its points lie in any frame).
+    box = json.loads(run([f"{bin_dir}/tec-info", cloud, "--json", "-q"])[1])["bbox"]
+    mid = [(a + b) / 2 for a, b in zip(box["min"], box["max"])]
+    size = max(b - a for a, b in zip(box["min"], box["max"]))
+    at = ",".join(f"{v:.6g}" for v in mid)
     steps = [
         ["tec-laplace", cloud, "-o", f"{tmp}/p1.h5"],
         ["tec-eigs", f"{tmp}/p1.h5", "-k", "50", "-o", f"{tmp}/p2.h5"],
-        ["tec-target", f"{tmp}/p2.h5", "--gaussian", "0,0,0.05,0.02", "-o", f"{tmp}/p3.h5"],
-        ["tec-cover", f"{tmp}/p3.h5", "--start", "0,0,0", "--steps", "200", "-o", f"{tmp}/p4.h5"],
+        ["tec-target", f"{tmp}/p2.h5", "--gaussian", f"{at},{size / 8:.6g}", "-o", f"{tmp}/p3.h5"],
+        ["tec-cover", f"{tmp}/p3.h5", "--start", at, "--steps", "200", "-o", f"{tmp}/p4.h5"],
         ["tec-info", f"{tmp}/p4.h5"],
     ]
     wall_sum = work_sum = 0.0

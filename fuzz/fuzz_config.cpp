@@ -23,7 +23,7 @@ struct Discard : std::streambuf {
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  ::setenv("OMP_NUM_THREADS", "1", 1);  // else every Tool samples the load for 4 ms
+  ::setenv("OMP_NUM_THREADS", "1", 1);  // else every run samples the load (about a millisecond)
   static Discard discard;
   std::cout.rdbuf(&discard);  // help, --print-config, error messages
   std::cerr.rdbuf(&discard);

@@ -175,7 +175,7 @@ bool read_loadavg(long& running, double& minute) {
 }
 
 // Cores other work keeps busy, in this process's share of the machine: the tasks seen running
-// in most of five samples half a millisecond apart (a busy loop is running at every one; the
+// in two of three samples 0.3 ms apart (a busy loop is running at every one; the
 // tool that ran just before in a pipeline, make, a kernel worker show in one or two, and
 // counting those, as the most seen once did, chose one thread on a quiet machine in 4 runs
 // of 5), but no more than the last minute's load average; with a load under 0.5 nothing is
@@ -185,8 +185,8 @@ int busy_cores(int usable) {
   double minute = 0;
   if (!read_loadavg(running, minute) || minute < 0.5) return 0;
   std::vector<long> seen = {running};
-  for (int sample = 1; sample < 5; ++sample) {
-    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  for (int sample = 1; sample < 3; ++sample) {
+    std::this_thread::sleep_for(std::chrono::microseconds(300));
     long now = 0;
     double m = 0;
     if (read_loadavg(now, m)) seen.push_back(now);
@@ -228,13 +228,11 @@ Tool::Tool(std::string name, std::string description) : name_(std::move(name)), 
   app_.add_flag("--print-config", print_config_, "Print the options in effect as a config file and exit");
   app_.add_flag("--json", json_, "Print a JSON summary of the run on stdout");
   app_.add_option("--summary", summary_path_, "Write the JSON summary to FILE ('-' = stdout)")->type_name("FILE");
-  const ThreadChoice choice = default_thread_choice();
-  threads_ = choice.threads;
-  threads_source_ = choice.source;
+  // The default count is chosen when the run starts (execute), not here: sampling the load
+  // costs a few milliseconds that --version, --print-config and a failed parse need not pay.
   app_.add_option("--threads", threads_,
                   "Worker threads (default: OMP_NUM_THREADS, else SLURM_CPUS_PER_TASK, else the cores not busy at start)")
-      ->check(CLI::Range(1, 4096, "a thread count from 1 to 4096"))
-      ->capture_default_str();
+      ->check(CLI::Range(1, 4096, "a thread count from 1 to 4096"));
   app_.add_flag("-q,--quiet", quiet_, "No progress or notes on stderr");
   // A flag with an optional =SECONDS (CLI11 reads a flag's value as an integer: parsed here).
   app_.add_flag("--progress{10}", progress_arg_,
@@ -400,9 +398,11 @@ std::optional<int> Tool::parse(int argc, char** argv) {
       if (!print_config_) throw;
     }
   } catch (const CLI::CallForHelp&) {
+    show_thread_default();
     std::cout << app_.help();
     return 0;
   } catch (const CLI::CallForAllHelp&) {
+    show_thread_default();
     std::cout << app_.help("", CLI::AppFormatMode::All);
     return 0;
   } catch (const CLI::CallForVersion&) {
@@ -462,7 +462,16 @@ std::optional<int> Tool::check_outputs() const {
   return std::nullopt;
 }
 
+void Tool::show_thread_default() {
+  if (CLI::Option* o = app_.get_option_no_throw("--threads")) o->default_str(std::to_string(default_thread_choice().threads));
+}
+
 int Tool::execute(const std::function<void()>& body) {
+  if (threads_ == 0) {  // not given: the default, chosen now
+    const ThreadChoice choice = default_thread_choice();
+    threads_ = choice.threads;
+    threads_source_ = choice.source;
+  }
   omp_set_num_threads(threads_);
   Eigen::setNbThreads(threads_);
   try {

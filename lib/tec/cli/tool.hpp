@@ -79,6 +79,7 @@ class Tool : public commands::RunContext {
   std::optional<int> print_config() const;          // --print-config
   std::optional<int> check_outputs() const;         // stdout for at most one thing
   int execute(const std::function<void()>& body);  // the body, the summary, stdout flushed
+  void show_thread_default();  // --help shows the count a run would take now
   int error(const std::string& message, Exit code) const;
   void emit_summary(io::AtomicOutput* file);
 
@@ -118,7 +119,7 @@ ThreadChoice default_thread_choice();
 // alongside do not count), else the other running tasks, at most the load, scaled to the
 // usable cores.
 int busy_from_load(long running, double minute, int usable, long online);
-// The running-task count seen in at least half of the samples (the median, rounded down):
+// The running-task count seen in at least half of the samples (the median, the lower one of an even count):
 // work that keeps a core busy is running at every sample, a passing task at one or two.
 long running_in_most(std::vector<long> samples);
 int default_threads();
