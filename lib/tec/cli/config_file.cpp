@@ -1,7 +1,9 @@
 #include "tec/cli/config_file.hpp"
 
 #include <algorithm>
+#include <iterator>
 #include <map>
+#include <utility>
 
 #include "tec/core/error.hpp"
 #include "tec/core/limits.hpp"
@@ -9,6 +11,11 @@
 
 namespace tec::cli {
 namespace {
+
+// TOML's short escapes, read and written alike: the letter after the backslash, and the
+// character it stands for. (\e, TOML 1.1's, is read only: it is written as \u001B.)
+constexpr std::pair<char, char> kEscapes[] = {{'b', '\b'}, {'t', '\t'}, {'n', '\n'}, {'f', '\f'},
+                                              {'r', '\r'}, {'"', '"'},   {'\\', '\\'}};
 
 bool is_name_char(char c) {
   return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
@@ -232,19 +239,11 @@ class Reader {
       }
       if (done()) bad(key + ": unterminated string");
       const char e = text_[pos_++];
-      switch (e) {
-        case 'b': out += '\b'; break;
-        case 't': out += '\t'; break;
-        case 'n': out += '\n'; break;
-        case 'f': out += '\f'; break;
-        case 'r': out += '\r'; break;
-        case 'e': out += '\x1b'; break;
-        case '"': out += '"'; break;
-        case '\\': out += '\\'; break;
-        case 'u':
-        case 'U': out += code_point(key, e == 'u' ? 4 : 8); break;
-        default: bad(key + ": unknown escape \\" + std::string(1, e) + " in a string (write \\\\ for a backslash)");
-      }
+      const auto* escape = std::find_if(std::begin(kEscapes), std::end(kEscapes), [&](const auto& x) { return x.first == e; });
+      if (escape != std::end(kEscapes)) out += escape->second;
+      else if (e == 'e') out += '\x1b';
+      else if (e == 'u' || e == 'U') out += code_point(key, e == 'u' ? 4 : 8);
+      else bad(key + ": unknown escape \\" + std::string(1, e) + " in a string (write \\\\ for a backslash)");
     }
   }
 
@@ -279,15 +278,11 @@ std::vector<ConfigEntry> parse_config(const std::string& text, const std::string
 
 std::vector<CLI::ConfigItem> ConfigReader::from_config(std::istream&) const {
   std::vector<CLI::ConfigItem> read;
-  try {
-    for (ConfigEntry& e : parse_config(text_, path_)) {
-      read.emplace_back();
-      read.back().parents = std::move(e.parents);
-      read.back().name = std::move(e.key);
-      read.back().inputs = std::move(e.values);
-    }
-  } catch (const Error& e) {
-    throw CLI::ConfigError(e.what());
+  for (const ConfigEntry& e : entries_) {
+    read.emplace_back();
+    read.back().parents = e.parents;
+    read.back().name = e.key;
+    read.back().inputs = e.values;
   }
   return read;
 }
@@ -297,23 +292,17 @@ std::string toml_text(const std::string& value) {
   if (number || value == "true" || value == "false") return value;
   std::string out = "\"";
   for (const char c : value) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\b': out += "\\b"; break;
-      case '\t': out += "\\t"; break;
-      case '\n': out += "\\n"; break;
-      case '\f': out += "\\f"; break;
-      case '\r': out += "\\r"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
-          static const char* hex = "0123456789ABCDEF";
-          out += "\\u00";
-          out += hex[(static_cast<unsigned char>(c) >> 4) & 0xF];
-          out += hex[static_cast<unsigned char>(c) & 0xF];
-        } else {
-          out += c;  // bytes that are not UTF-8 too: read back as they are
-        }
+    const auto* escape = std::find_if(std::begin(kEscapes), std::end(kEscapes), [&](const auto& x) { return x.second == c; });
+    if (escape != std::end(kEscapes)) {
+      out += '\\';
+      out += escape->first;
+    } else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      static const char* hex = "0123456789ABCDEF";
+      out += "\\u00";
+      out += hex[(static_cast<unsigned char>(c) >> 4) & 0xF];
+      out += hex[static_cast<unsigned char>(c) & 0xF];
+    } else {
+      out += c;  // bytes that are not UTF-8 too: read back as they are
     }
   }
   return out + "\"";

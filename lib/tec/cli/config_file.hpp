@@ -26,16 +26,15 @@ struct ConfigEntry {
 // (Exit::data) naming `path` and the line. The bounds are limits::kMaxConfig*.
 std::vector<ConfigEntry> parse_config(const std::string& text, const std::string& path);
 
-// CLI11's config reader replaced by parse_config over text already read (and checked) once,
-// so what CLI11 applies is what was checked, even if the file changed since.
+// CLI11's config reader replaced by the entries parse_config read (and checked) once, so
+// what CLI11 applies is what was checked, even if the file changed since.
 class ConfigReader : public CLI::ConfigBase {
  public:
-  ConfigReader(std::string text, std::string path) : text_(std::move(text)), path_(std::move(path)) {}
+  explicit ConfigReader(std::vector<ConfigEntry> entries) : entries_(std::move(entries)) {}
   std::vector<CLI::ConfigItem> from_config(std::istream& ignored) const override;
 
  private:
-  std::string text_;
-  std::string path_;
+  std::vector<ConfigEntry> entries_;
 };
 
 // A value as parse_config reads it back: a number or true/false as it is, other text as a

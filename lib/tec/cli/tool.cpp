@@ -373,12 +373,12 @@ std::optional<int> Tool::parse(int argc, char** argv) {
       lim.max_bytes = limits::kMaxConfigBytes;
       lim.max_line = limits::kMaxConfigLine;
       lim.what = "a config file";
-      std::string text = io::read_all(config.path, lim);
-      parse_config(text, display_input(config.path));  // a malformed line fails here, naming it
-      // CLI11 applies the entries read from this text, not from the file opened again.
-      app_.config_formatter(std::make_shared<ConfigReader>(text, display_input(config.path)));
-      // CLI11 opens the file again by name: a pipe (--config <(...)) or stdin ("-") would then
-      // be empty and the run would silently take the defaults. It reads what was read here.
+      const std::string text = io::read_all(config.path, lim);
+      // Parsed once, here (a malformed line fails naming it); CLI11 applies these entries,
+      // not what the file holds when it opens it again.
+      app_.config_formatter(std::make_shared<ConfigReader>(parse_config(text, display_input(config.path))));
+      // CLI11 still opens the file by name before asking for the entries: a FIFO opened again
+      // blocks once its writer is gone, and "-" is no file, so such a config is given a copy.
       if (!io::is_regular_file(config.path)) {
         config_copy_ = std::make_unique<io::TempFile>("tec-config", display_input(config.path));
         config_copy_->write(text);
