@@ -1,6 +1,5 @@
 // Meshes: checked here, read through assimp in its module (mesh_module.cpp, tec-mesh.so).
 #include <cctype>
-#include <new>
 #include <string_view>
 #include <vector>
 
@@ -74,12 +73,7 @@ MeshReadFn mesh_module(const std::string& file) {
     const std::vector<void*> f = load_plugin("tec-mesh.so", {"tec_mesh_read_v1"}, why);
     return f.empty() ? MeshReadFn{} : reinterpret_cast<MeshReadFn>(f[0]);
   }();
-  if (!loaded) {
-    std::string dirs;
-    for (const std::string& d : plugin_dirs()) dirs += (dirs.empty() ? "" : ", ") + d;
-    fail(Exit::internal, file, "meshes need tec's assimp module tec-mesh.so, not found or not loadable in " + dirs +
-                                   (why.empty() ? "" : " (" + why + ")") + " (set TEC_PLUGIN_DIR to its folder)");
-  }
+  if (!loaded) fail_without_plugin(file, "meshes need tec's assimp module tec-mesh.so", why);
   return loaded;
 }
 
@@ -102,12 +96,11 @@ Cloud read_mesh(const std::string& bytes, const std::string& path, Format f, boo
   contain(name, "damaged " + kind + " file: assimp", "reading it", [&] {
     Cloud probe;
     std::string why;
-    if (import(&bytes, &path, &name, hint, by_name, &probe, &why) != 0 && why.find("bad_alloc") != std::string::npos)
-      throw std::bad_alloc();
+    raise_plugin_out_of_memory(import(&bytes, &path, &name, hint, by_name, &probe, &why), why);
   });
   Cloud c;
   std::string message;
-  if (const int code = import(&bytes, &path, &name, hint, by_name, &c, &message); code != 0) fail(Exit(code), "", message);
+  raise_plugin_error(import(&bytes, &path, &name, hint, by_name, &c, &message), message);
   validate(c, name, require_finite);
   return c;
 }

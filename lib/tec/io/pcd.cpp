@@ -45,19 +45,12 @@ const Module& module(const std::string& file) {
   }();
   if (!loaded.read) {
 #ifdef TEC_WITH_PCL
-    std::string dirs;
-    for (const std::string& d : plugin_dirs()) dirs += (dirs.empty() ? "" : ", ") + d;
-    fail(Exit::internal, file, "PCD needs tec's PCL module tec-pcd.so, not found or not loadable in " + dirs +
-                                   " (set TEC_PLUGIN_DIR to its folder)");
+    fail_without_plugin(file, "PCD needs tec's PCL module tec-pcd.so", "");
 #else
     fail(Exit::usage, file, "this tec was built without PCD support (TEC_WITH_PCL=OFF); use PLY or HDF5");
 #endif
   }
   return loaded;
-}
-
-void raise(int code, const std::string& message) {
-  if (code != 0) fail(Exit(code), "", message);
 }
 
 // PCL 1.13 dereferences null on a header it cannot parse ("hello" segfaults loadPCDFile) and
@@ -144,9 +137,9 @@ Cloud read_pcd(const std::string& path, const std::string& bytes, bool require_f
   contain(name, "damaged PCD file: PCL", "reading it", [&] {
     Cloud probe;
     std::string why;
-    if (m.read(&file, &name, &probe, &why) != 0 && why.find("bad_alloc") != std::string::npos) throw std::bad_alloc();
+    raise_plugin_out_of_memory(m.read(&file, &name, &probe, &why), why);
   });
-  raise(m.read(&file, &name, &c, &message), message);
+  raise_plugin_error(m.read(&file, &name, &c, &message), message);
   validate(c, name, require_finite);
   return c;
 }
@@ -154,7 +147,7 @@ Cloud read_pcd(const std::string& path, const std::string& bytes, bool require_f
 void write_pcd(const std::string& path, const Cloud& c, bool ascii, bool double_fields) {
   const Module& m = module(path);
   std::string message;
-  raise(m.write(&path, &c, ascii ? 1 : 0, double_fields ? 1 : 0, &message), message);
+  raise_plugin_error(m.write(&path, &c, ascii ? 1 : 0, double_fields ? 1 : 0, &message), message);
 }
 
 }  // namespace tec::io

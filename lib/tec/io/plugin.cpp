@@ -3,6 +3,7 @@
 #include <dlfcn.h>
 
 #include <filesystem>
+#include <new>
 
 #include "tec/core/paths.hpp"
 
@@ -28,6 +29,21 @@ std::vector<void*> load_plugin(const std::string& file, const std::vector<const 
     why = path + " is not tec's module " + file;
   }
   return {};
+}
+
+void fail_without_plugin(const std::string& file, const std::string& needs, const std::string& why) {
+  std::string dirs;
+  for (const std::string& d : plugin_dirs()) dirs += (dirs.empty() ? "" : ", ") + d;
+  fail(Exit::internal, file, needs + ", not found or not loadable in " + dirs + (why.empty() ? "" : " (" + why + ")") +
+                                 " (set TEC_PLUGIN_DIR to its folder)");
+}
+
+void raise_plugin_error(int code, const std::string& message) {
+  if (code != 0) fail(Exit(code), "", message);
+}
+
+void raise_plugin_out_of_memory(int code, const std::string& message) {
+  if (code != 0 && message.find("bad_alloc") != std::string::npos) throw std::bad_alloc();
 }
 
 }  // namespace tec::io

@@ -20,6 +20,17 @@ std::vector<std::string> plugin_dirs();
 // all; empty if none does, with `why` saying what the last candidate lacked.
 std::vector<void*> load_plugin(const std::string& file, const std::vector<const char*>& symbols, std::string& why);
 
+// A module that could not be loaded: Exit::internal naming `file`, what `needs` it, the
+// folders searched and, when given, `why` the last candidate failed.
+[[noreturn]] void fail_without_plugin(const std::string& file, const std::string& needs, const std::string& why);
+
+// A module call's result raised again on the tool's side: nothing for 0, else its code and
+// message. In a contained first read only running out of memory is raised (std::bad_alloc,
+// which the containment counts against its allowance): the parent meets any other error when
+// it reads.
+void raise_plugin_error(int code, const std::string& message);
+void raise_plugin_out_of_memory(int code, const std::string& message);
+
 // Inside a module: runs f, turning a tec::Error or another exception into its exit code and
 // message (0: none), which the tool raises again on its side.
 template <class F>
