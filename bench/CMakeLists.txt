@@ -22,7 +22,7 @@ add_test(NAME bench.laplace_accuracy_smoke COMMAND laplace_accuracy 3000)
 
 add_executable(bench_eigs bench_eigs.cpp)
 target_link_libraries(bench_eigs PRIVATE tec tec_warnings benchmark::benchmark)
-add_test(NAME bench.eigs_smoke COMMAND bench_eigs --benchmark_filter=/3000/ --benchmark_min_time=0.01)
+add_test(NAME bench.eigs_smoke COMMAND bench_eigs "--benchmark_filter=/3000/|BasisPass/6000/100/(1|8)/" --benchmark_min_time=0.01)
 
 add_executable(bench_cover bench_cover.cpp)
 target_link_libraries(bench_cover PRIVATE tec tec_warnings benchmark::benchmark)
@@ -107,4 +107,13 @@ if(TEC_SYSTEM_PYTHON)
            COMMAND ${TEC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/reach_study.py --bin $<TARGET_FILE_DIR:tec-track> --quick
                    --data ${TEC_SHARED_DATA})
   set_tests_properties(bench.transit_study_smoke bench.crease_study_smoke bench.reach_study_smoke PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+# Lanczos against the block solver, and the block solver's floor (the figures:
+# bench/eigs_block.py, in docs/benchmarks.md), reduced to a 3,000-point sphere and 30 pairs
+# once: the two solvers' eigenvalues must agree within 1e-9 relative.
+if(TEC_SYSTEM_PYTHON)
+  add_test(NAME bench.eigs_block_smoke
+           COMMAND ${TEC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/eigs_block.py --bin $<TARGET_FILE_DIR:tec-eigs>
+                   --bench-eigs $<TARGET_FILE:bench_eigs> --clouds sphere3k --k 30 --repeats 1 --quick
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/eigs_block)
 endif()

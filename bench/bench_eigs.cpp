@@ -3,9 +3,11 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <cmath>
 #include <map>
 
 #include "tec/laplace/laplace.hpp"
+#include "tec/spectral/blas.hpp"
 #include "tec/spectral/eigs.hpp"
 #include "bench_common.hpp"
 
@@ -42,8 +44,34 @@ void BM_LaplaceAndEigs(benchmark::State& s) {
   tec::bench::expect(s, e.residuals.maxCoeff() < 1e-8, "residuals below 1e-8");
 }
 
+// One Gram–Schmidt pass of a block of b vectors against a basis of j (n rows): h = Vᵀ G, then
+// G −= V h, in OpenBLAS, as the block solver runs it (b = 1: dgemv, as single-vector Lanczos).
+// The rate is what bench/eigs_block.py prices the orthogonalization floor at.
+void BM_BasisPass(benchmark::State& s) {
+  const long n = long(s.range(0)), j = long(s.range(1)), b = long(s.range(2));
+  const Eigen::MatrixXd V = Eigen::MatrixXd::Random(n, j) / std::sqrt(double(n) / 3);  // columns near unit length
+  Eigen::MatrixXd G = Eigen::MatrixXd::Random(n, b), h(j, b);
+  for (auto _ : s) {
+    if (b == 1) {
+      tec::spectral::blas::gemv(true, n, j, 1.0, V.data(), n, G.data(), 0.0, h.data());
+      tec::spectral::blas::gemv(false, n, j, -1.0, V.data(), n, h.data(), 1.0, G.data());
+    } else {
+      tec::spectral::blas::gemm_tn(j, b, n, 1.0, V.data(), n, G.data(), n, 0.0, h.data(), j);
+      tec::spectral::blas::gemm(n, b, j, -1.0, V.data(), n, h.data(), j, 1.0, G.data(), n);
+    }
+    benchmark::DoNotOptimize(G.data());
+  }
+  s.counters["GFLOPs"] = benchmark::Counter(4.0 * double(n) * double(j) * double(b) * double(s.iterations()) / 1e9,
+                                            benchmark::Counter::kIsRate);
+  tec::bench::expect(s, G.allFinite(), "the pass stays finite");
+}
+
 }  // namespace
 
+BENCHMARK(BM_BasisPass)
+    ->ArgsProduct({{6000, 30000, 100000}, {100, 300, 550}, {1, 8, 64}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_LaplaceAndEigs)
     ->Args({3000, 100})
     ->Args({6000, 200})

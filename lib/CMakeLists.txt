@@ -83,7 +83,7 @@ tec_floor(cga SOURCES tec/cga/cga.cpp FLOORS core)
 tec_floor(laplace SOURCES tec/laplace/fans.cpp tec/laplace/tufted.cpp tec/laplace/laplace.cpp tec/laplace/laplace_h5.cpp
           FLOORS geometry io)
 # spectral: the generalized eigenpairs C φ = λ M φ (shift-invert Lanczos over CHOLMOD).
-tec_floor(spectral SOURCES tec/spectral/blas.cpp tec/spectral/cholmod.cpp tec/spectral/eigs.cpp tec/spectral/lanczos.cpp
+tec_floor(spectral SOURCES tec/spectral/blas.cpp tec/spectral/cholmod.cpp tec/spectral/eigs.cpp tec/spectral/lanczos.cpp tec/spectral/block_krylov.cpp
           tec/spectral/eigs_h5.cpp
           FLOORS io PUBLIC tec_cholmod OpenMP::OpenMP_CXX)
 # geodesic: distances on clouds and meshes by the heat method, on the robust Laplacian.

@@ -20,6 +20,7 @@ add_executable(tec_unit_tests
   unit/test_filters.cpp
   unit/test_spectral.cpp
   unit/test_lanczos.cpp
+  unit/test_block_krylov.cpp
   unit/test_target.cpp
   unit/test_coverage.cpp
   unit/test_eval.cpp

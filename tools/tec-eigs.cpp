@@ -17,6 +17,11 @@ int main(int argc, char** argv) {
   app.add_option("--max-restarts", o.max_restarts, "Lanczos restarts before giving up")->check(tec::cli::positive())->capture_default_str();
   app.add_option("--dense-below", o.dense_below, "Use the dense solver at or below this many points")
       ->check(tec::cli::non_negative())->capture_default_str();
+  app.add_option("--block", o.block,
+                 "Vectors per block of the block Krylov-Schur solver (0: single-vector Lanczos; -1: 8 from 10,000 points "
+                 "and 200 pairs, else 0)")
+      ->check(CLI::Range(-1, 64))
+      ->capture_default_str();
   app.add_option("--reorthogonalize", c.reorth,
                  "Lanczos reorthogonalization: partial (against the whole basis only when the estimated loss of "
                  "orthogonality nears sqrt(eps)) or full (every step)")

@@ -37,6 +37,9 @@ void run_eigs_command(EigsCommand& c, RunContext& ctx) {
   s["points"] = lap.M.size();
   s["k"] = e.values.size();
   s["method"] = e.method;
+  s["block"] = e.block;
+  s["basis_vectors"] = e.basis;
+  s["pairs_computed"] = e.computed;
   s["sigma"] = e.sigma;
   s["zero_eigenvalues"] = e.zero_count;
   s["max_residual"] = e.residuals.maxCoeff();

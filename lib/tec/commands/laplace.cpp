@@ -126,7 +126,7 @@ spectral::Eigenpairs eigenpairs(const LaplaceCommand& c, const Result& r, const 
   e = with_file(name, [&] { return spectral::smallest_eigenpairs(r.op.C, r.op.M, eo); });
   ctx.mark("eigs");
   ctx.summary()["eigs"] = {{"k", e.values.size()}, {"zero_eigenvalues", e.zero_count}, {"max_residual", e.residuals.maxCoeff()},
-                           {"method", e.method}};
+                           {"method", e.method}, {"block", e.block}};
   return e;
 }
 

@@ -30,6 +30,12 @@ void gemm(long m, long n, long k, double alpha, const double* a, long lda, const
   dgemm_("N", "N", &mm, &nn, &kk, &alpha, a, &la, b, &lb, &beta, c, &lc);
 }
 
+void gemm_tn(long m, long n, long k, double alpha, const double* a, long lda, const double* b, long ldb, double beta,
+             double* c, long ldc) {
+  const int mm = int(m), nn = int(n), kk = int(k), la = int(lda), lb = int(ldb), lc = int(ldc);
+  dgemm_("T", "N", &mm, &nn, &kk, &alpha, a, &la, b, &lb, &beta, c, &lc);
+}
+
 void gram(long rows, long m, long n, const double* a, const double* b, double* g) {
   const int r = int(rows), mm = int(m), nn = int(n);
   const double one = 1, zero = 0;

@@ -11,6 +11,9 @@ void gemv(bool transpose, long rows, long cols, double alpha, const double* a, l
 void gemm(long m, long n, long k, double alpha, const double* a, long lda, const double* b, long ldb, double beta,
           double* c, long ldc);
 
+// C = alpha Aᵀ B + beta C, A k × m (leading dimension lda), B k × n, C m × n.
+void gemm_tn(long m, long n, long k, double alpha, const double* a, long lda, const double* b, long ldb, double beta,
+             double* c, long ldc);
 // G = Aᵀ B, A rows × m, B rows × n (column-major, leading dimension rows).
 void gram(long rows, long m, long n, const double* a, const double* b, double* g);
 // B = B L⁻ᵀ for B rows × n and L lower triangular n × n: B's columns orthonormalized when L is

@@ -37,13 +37,14 @@ struct CholmodFactor::Impl {
   mutable cholmod_dense* b = nullptr;
   mutable cholmod_dense* y = nullptr;
   mutable cholmod_dense* e = nullptr;
+  mutable cholmod_dense* bb = nullptr;  // a block of right-hand sides (solve_block)
   Impl() {
     cholmod_l_start(&c);
     c.print = 0;
     c.error_handler = nullptr;
   }
   ~Impl() {
-    for (cholmod_dense** d : {&x, &b, &y, &e})
+    for (cholmod_dense** d : {&x, &b, &y, &e, &bb})
       if (*d) cholmod_l_free_dense(d, &c);
     if (L) cholmod_l_free_factor(&L, &c);
     cholmod_l_finish(&c);
@@ -73,6 +74,20 @@ void CholmodFactor::solve(const double* b, double* x) const {
   if (!cholmod_l_solve2(CHOLMOD_A, m.L, m.b, nullptr, &m.x, nullptr, &m.y, &m.e, &m.c))
     fail(Exit::internal, "", "CHOLMOD solve failed");
   std::memcpy(x, m.x->x, sizeof(double) * std::size_t(n_));
+}
+
+void CholmodFactor::solve_block(const double* b, double* x, int cols) const {
+  Impl& m = *impl_;
+  const auto n = std::size_t(n_);
+  if (!m.bb || m.bb->ncol != std::size_t(cols)) {
+    if (m.bb) cholmod_l_free_dense(&m.bb, &m.c);
+    m.bb = cholmod_l_allocate_dense(n, std::size_t(cols), n, CHOLMOD_REAL, &m.c);
+    if (!m.bb) fail(Exit::internal, "", "CHOLMOD could not allocate a block of right-hand sides (out of memory?)");
+  }
+  std::memcpy(m.bb->x, b, sizeof(double) * n * std::size_t(cols));
+  if (!cholmod_l_solve2(CHOLMOD_A, m.L, m.bb, nullptr, &m.x, nullptr, &m.y, &m.e, &m.c))
+    fail(Exit::internal, "", "CHOLMOD solve failed");
+  std::memcpy(x, m.x->x, sizeof(double) * n * std::size_t(cols));
 }
 
 Eigen::Index count_negative_eigenvalues(const Eigen::SparseMatrix<double>& A) {

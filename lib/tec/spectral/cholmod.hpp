@@ -17,6 +17,9 @@ class CholmodFactor {
 
   Eigen::Index rows() const { return n_; }
   void solve(const double* b, double* x) const;  // x = A⁻¹ b
+  // X = A⁻¹ B for B, X n × cols (column-major): the supernodal solve then runs in BLAS-3,
+  // about half the time per column of single solves from 8 columns on.
+  void solve_block(const double* b, double* x, int cols) const;
   double factor_nonzeros() const;
 
  private:

@@ -8,6 +8,7 @@
 #include "tec/core/disjoint_sets.hpp"
 #include "tec/core/error.hpp"
 #include "tec/core/strings.hpp"
+#include "tec/spectral/block_krylov.hpp"
 #include "tec/spectral/cholmod.hpp"
 #include "tec/spectral/lanczos.hpp"
 
@@ -84,11 +85,27 @@ void finish(const Eigen::SparseMatrix<double>& C, const Eigen::VectorXd& M, Eige
   }
 }
 
+// The block solver from 10,000 points and 200 pairs on, 8 vectors per block: chosen on the
+// plate and spheres of 10k to 100k points at k = 200 against single-vector Lanczos at its
+// default threads (docs/benchmarks.md, "The block eigensolver"): 1.1–1.3× from 10k, even at
+// 6k. Below 10k, Lanczos's basis passes fit the caches and its partial reorthogonalization
+// skips half of them, where a block basis passes over everything at every block; with fewer
+// pairs its basis has few blocks (a Krylov degree of 11 for k = 30), its residual vectors are
+// rougher, and at k = 30 and 100 it was no faster and its residuals 2–30× Lanczos's.
+constexpr Eigen::Index kBlockFrom = 10000;
+constexpr int kBlockPairsFrom = 200;
+constexpr int kBlockSize = 8;
+
 }  // namespace
 
+int block_size_for(const EigsOptions& opt, Eigen::Index n) {
+  if (opt.block >= 0) return opt.block;
+  return n >= kBlockFrom && opt.k >= kBlockPairsFrom ? kBlockSize : 0;
+}
+
 // Long because it is the solver's driver (checks, the dense path for small problems, the shift,
-// the factorization, Lanczos, the zero modes set aside, the inertia check and its retry), which
-// issue 37's block solver replaces as a whole.
+// the factorization, the Krylov solver, the zero modes set aside, the inertia check and its
+// retry), every phase reading the same factorization and found pairs.
 Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen::VectorXd& M, const EigsOptions& opt) {
   const Eigen::Index n = C.rows();
   if (opt.k < 1) fail(Exit::usage, "", "the number of eigenpairs must be at least 1");
@@ -133,6 +150,14 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen
     ++e.solves;
     e.seconds_solve += since(t);
   };
+  Eigen::MatrixXd mxs;
+  const BlockOperator block_op = [&](const double* x, double* y, int cols) {
+    const auto t = Clock::now();
+    mxs = M.asDiagonal() * Eigen::Map<const Eigen::MatrixXd>(x, n, cols);
+    factor->solve_block(mxs.data(), y, cols);
+    e.solves += cols;
+    e.seconds_solve += since(t);
+  };
   // A few pairs beyond k: the (k+1)-th bounds the window the inertia check counts in, and a
   // cluster cut at k is not left incomplete.
   const int want = int(std::min<Eigen::Index>(n - 1, opt.k + std::max(5, opt.k / 10)));
@@ -156,11 +181,32 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen
   lo.nev = int(want - found.cols());
   // Without the zero modes the projected matrix is no longer graded over seven decades.
   lo.graded = found.cols() == 0;
+  e.block = block_size_for(opt, n);
   for (int attempt = 0;; ++attempt) {
     report(opt.progress, "lanczos", 0);
-    const LanczosResult lr = thick_restart_lanczos(op, M, found, lo);
+    const bool blocked = e.block > 0 && lo.nev + 3 <= n - found.cols();
+    LanczosResult lr;
+    if (blocked) {
+      BlockKrylovOptions bo;
+      bo.nev = lo.nev;
+      bo.block = e.block;
+      bo.ncv = lo.ncv;
+      bo.tolerance = lo.tolerance;
+      bo.max_restarts = lo.max_restarts;
+      bo.seed = lo.seed;
+      bo.graded = lo.graded;
+      bo.on_cycle = lo.on_cycle;
+      bo.on_first_basis = lo.on_first_basis;
+      lr = block_krylov_schur(block_op, M, found, bo);
+    } else {
+      lr = thick_restart_lanczos(op, M, found, lo);
+    }
     e.restarts += lr.restarts;
     e.full_passes += lr.full_passes;
+    if (attempt == 0) {
+      e.basis = lr.basis;
+      e.computed = lo.nev;
+    }
     if (lr.converged < lo.nev)
       fail(Exit::internal, "",
            "Lanczos converged for " + std::to_string(lr.converged) + " of " + std::to_string(lo.nev) +
@@ -207,7 +253,7 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen
   }
   e.values = Eigen::Map<const Eigen::VectorXd>(lambda.data(), Eigen::Index(lambda.size()));
   e.vectors = std::move(found);
-  e.method = "shift-invert Lanczos";
+  e.method = e.block > 0 ? "shift-invert block Krylov-Schur" : "shift-invert Lanczos";
   finish(C, M, e, scale);
   e.values.conservativeResize(opt.k);
   e.vectors.conservativeResize(Eigen::NoChange, opt.k);

@@ -21,6 +21,9 @@ struct EigsOptions {
   // (k = 50), 0.5 s against 3.2 s at 1,400 (k = 200).
   Eigen::Index dense_below = 300;
   bool partial_reorthogonalization = true;  // false: every Lanczos step against the whole basis
+  // Vectors per block of the block Krylov–Schur solver (block_krylov.hpp); 0: single-vector
+  // thick-restart Lanczos (lanczos.hpp); −1: by the number of points (block_size_for).
+  int block = -1;
   ProgressFn progress;  // stages factorize, lanczos (the share of pairs converged), inertia
 };
 
@@ -30,7 +33,9 @@ struct Eigenpairs {
   Eigen::VectorXd residuals;  // ‖Cφ − λMφ‖ / ‖Mφ‖
   int zero_count = 0;         // eigenvalues below 1e-8 × the median diagonal ratio: one per component
   double sigma = 0;
-  std::string method;         // "dense" or "shift-invert Lanczos"
+  std::string method;         // "dense", "shift-invert Lanczos" or "shift-invert block Krylov-Schur"
+  int block = 0;              // vectors per block of the block solver (0: single-vector Lanczos)
+  int basis = 0, computed = 0;  // the Krylov basis's vectors and the pairs it converged (first attempt)
   int restarts = 0, solves = 0;
   int full_passes = 0;  // Lanczos steps orthogonalized against the whole basis (the rest: locally)
   bool inertia_checked = false;  // the count of eigenvalues below the k-th was confirmed
@@ -38,6 +43,10 @@ struct Eigenpairs {
   // rest (Lanczos orthogonalization, restarts, Ritz vectors).
   double seconds_factor = 0, seconds_solve = 0, seconds_inertia = 0, seconds_total = 0;
 };
+
+// The block size smallest_eigenpairs uses for N points: opt.block, or when that is −1 the
+// default (8 from 10,000 points and 200 pairs, else 0).
+int block_size_for(const EigsOptions& opt, Eigen::Index n);
 
 // Fails with Exit::usage if k > N, Exit::internal with what converged if Lanczos does not.
 Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen::VectorXd& M, const EigsOptions& opt);

@@ -141,8 +141,8 @@ class Basis {
 }  // namespace
 
 // Long because the thick-restart iteration keeps its state (basis, tridiagonal, Ritz pairs,
-// the partial reorthogonalization's estimates) in one loop every phase reads; issue 37's block
-// Krylov method replaces it.
+// the partial reorthogonalization's estimates) in one loop every phase reads; the block
+// Krylov–Schur solver (block_krylov.cpp) takes over from 10,000 points.
 LanczosResult thick_restart_lanczos(const Operator& op, const Eigen::VectorXd& weight, const Eigen::MatrixXd& locked,
                                     const LanczosOptions& opt) {
   // Eigen's own products single-threaded here: they run inside the helper threads, and its
@@ -159,6 +159,7 @@ LanczosResult thick_restart_lanczos(const Operator& op, const Eigen::VectorXd& w
       free_dims, opt.ncv > 0 ? std::max<Eigen::Index>(opt.ncv, nev + 1) : std::max<Eigen::Index>(2 * nev + 1, nev + 32));
   LanczosResult r;
   if (nev <= 0) return r;
+  r.basis = int(m);
   Basis basis(weight, locked, m + 1);
   Eigen::MatrixXd& V = basis.V();
   Rng rng(opt.seed);

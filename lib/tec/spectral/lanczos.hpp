@@ -35,6 +35,7 @@ struct LanczosResult {
   int converged = 0;        // leading pairs that met the tolerance
   int restarts = 0, steps = 0;
   int full_passes = 0;  // steps orthogonalized against the whole basis
+  int basis = 0;        // vectors in the basis (ncv in effect)
 };
 
 using Operator = std::function<void(const double* x, double* y)>;
