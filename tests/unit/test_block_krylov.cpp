@@ -14,20 +14,20 @@ namespace {
 
 // diag(d) applied to a block: self-adjoint in any diagonal weight, its eigenvectors the unit
 // vectors.
-spectral::BlockOperator diagonal(const Eigen::VectorXd& d) {
+spectral::BlockOperator diagonal_block_operator(const Eigen::VectorXd& d) {
   return [&d](const double* x, double* y, int cols) {
     for (int c = 0; c < cols; ++c)
       for (Eigen::Index i = 0; i < d.size(); ++i) y[c * d.size() + i] = d[i] * x[c * d.size() + i];
   };
 }
 
-Eigen::VectorXd weights(Eigen::Index n) {
+Eigen::VectorXd cycled_weights(Eigen::Index n) {
   Eigen::VectorXd w(n);
   for (Eigen::Index i = 0; i < n; ++i) w[i] = 0.5 + double((i * 37) % 11) / 10;
   return w;
 }
 
-laplace::Result bowl(std::size_t n) {
+laplace::Result unit_bowl(std::size_t n) {
   synth::Options o;
   o.shape = synth::Shape::hemisphere;
   o.n = n;
@@ -46,11 +46,11 @@ TEST(BlockKrylov, LargestOfADiagonalOperatorWithWeightsAndRestarts) {
   const Eigen::Index n = 3000;
   Eigen::VectorXd d(n);
   for (Eigen::Index i = 0; i < n; ++i) d[i] = 1.0 / double(1 + (i * 7919) % n);  // 1, 1/2, … shuffled
-  const Eigen::VectorXd w = weights(n);
+  const Eigen::VectorXd w = cycled_weights(n);
   spectral::BlockKrylovOptions o;
   o.nev = 40;
   o.ncv = 64;  // small: restarts exercised
-  const spectral::LanczosResult r = spectral::block_krylov_schur(diagonal(d), w, Eigen::MatrixXd(n, 0), o);
+  const spectral::LanczosResult r = spectral::block_krylov_schur(diagonal_block_operator(d), w, Eigen::MatrixXd(n, 0), o);
   ASSERT_EQ(r.converged, 40);
   EXPECT_GT(r.restarts, 0);
   EXPECT_EQ(r.steps % 8, 0);  // whole blocks
@@ -64,10 +64,10 @@ TEST(BlockKrylov, AnEigenvalueRepeatedUpToTheBlockSizeIsFoundWhole) {
   const Eigen::Index n = 1500;
   Eigen::VectorXd d(n);
   for (Eigen::Index i = 0; i < n; ++i) d[i] = i % 100 == 0 && i < 600 ? 3.0 : 1.0 / double(2 + i);
-  const Eigen::VectorXd w = weights(n);
+  const Eigen::VectorXd w = cycled_weights(n);
   spectral::BlockKrylovOptions o;
   o.nev = 20;
-  const spectral::LanczosResult r = spectral::block_krylov_schur(diagonal(d), w, Eigen::MatrixXd(n, 0), o);
+  const spectral::LanczosResult r = spectral::block_krylov_schur(diagonal_block_operator(d), w, Eigen::MatrixXd(n, 0), o);
   ASSERT_EQ(r.converged, 20);
   for (int j = 0; j < 6; ++j) EXPECT_NEAR(r.values[j], 3.0, 1e-12) << j;
   EXPECT_NEAR(r.values[6], 1.0 / 3, 1e-12);
@@ -82,14 +82,14 @@ TEST(BlockKrylov, LockedDirectionsAreLeftOut) {
   for (int j = 0; j < 3; ++j) locked(j, j) = 1;  // the three largest
   spectral::BlockKrylovOptions o;
   o.nev = 10;
-  const spectral::LanczosResult r = spectral::block_krylov_schur(diagonal(d), w, locked, o);
+  const spectral::LanczosResult r = spectral::block_krylov_schur(diagonal_block_operator(d), w, locked, o);
   ASSERT_EQ(r.converged, 10);
   for (int j = 0; j < 10; ++j) EXPECT_NEAR(r.values[j], 1.0 / (j + 4), 1e-12) << j;
   EXPECT_LT((locked.transpose() * r.vectors).cwiseAbs().maxCoeff(), 1e-12);
 }
 
 TEST(BlockKrylov, AgreesWithLanczosOnABowlToTenDigits) {
-  const laplace::Result r = bowl(4000);
+  const laplace::Result r = unit_bowl(4000);
   spectral::EigsOptions lanczos, block;
   lanczos.k = block.k = 100;
   lanczos.block = 0;
@@ -112,7 +112,7 @@ TEST(BlockKrylov, NeumannHemisphereAndTwoSeparateBowls) {
   o.block = 8;
   o.dense_below = 0;
   o.k = 6;
-  const laplace::Result one = bowl(8000);
+  const laplace::Result one = unit_bowl(8000);
   const Eigen::VectorXd ev = spectral::smallest_eigenpairs(one.op.C, one.op.M, o).values;
   const double expect[6] = {0, 2, 2, 6, 6, 6};
   for (int j = 1; j < 6; ++j) EXPECT_NEAR(ev[j], expect[j], 0.07 * expect[j]) << j;
@@ -133,7 +133,7 @@ TEST(BlockKrylov, NeumannHemisphereAndTwoSeparateBowls) {
 }
 
 TEST(BlockKrylov, SameBitsWithOneThreadOrTwo) {
-  const laplace::Result r = bowl(3000);
+  const laplace::Result r = unit_bowl(3000);
   spectral::EigsOptions o;
   o.k = 60;
   o.block = 8;

@@ -19,7 +19,7 @@ namespace {
 // result does not depend on --threads, and the second core is idle in this solver.
 
 // h = A(:, from:from+ca)ᵀ G, G n × cb.
-Eigen::MatrixXd project(const Eigen::MatrixXd& A, Eigen::Index from, Eigen::Index ca, const Eigen::MatrixXd& G) {
+Eigen::MatrixXd project_onto(const Eigen::MatrixXd& A, Eigen::Index from, Eigen::Index ca, const Eigen::MatrixXd& G) {
   Eigen::MatrixXd h(ca, G.cols());
   if (ca == 0 || G.cols() == 0) return h;
   blas::gemm_tn(ca, G.cols(), A.rows(), 1.0, A.col(from).data(), A.rows(), G.data(), G.rows(), 0.0, h.data(), ca);
@@ -27,14 +27,14 @@ Eigen::MatrixXd project(const Eigen::MatrixXd& A, Eigen::Index from, Eigen::Inde
 }
 
 // X −= A(:, from:from+ca) h.
-void subtract(const Eigen::MatrixXd& A, Eigen::Index from, Eigen::Index ca, const Eigen::MatrixXd& h, Eigen::MatrixXd& X) {
+void subtract_along(const Eigen::MatrixXd& A, Eigen::Index from, Eigen::Index ca, const Eigen::MatrixXd& h, Eigen::MatrixXd& X) {
   if (ca == 0 || X.cols() == 0) return;
   blas::gemm(X.rows(), X.cols(), ca, -1.0, A.col(from).data(), A.rows(), h.data(), h.rows(), 1.0, X.data(), X.rows());
 }
 
 // B(:, 0:out) = B(:, 0:in) Y, in place by row chunks (a copy of the whole basis would double
 // its memory at a million points).
-void rotate(Eigen::MatrixXd& B, Eigen::Index in, const Eigen::MatrixXd& Y) {
+void rotate_basis(Eigen::MatrixXd& B, Eigen::Index in, const Eigen::MatrixXd& Y) {
   constexpr Eigen::Index kChunk = 2048;
   const Eigen::Index n = B.rows(), out = Y.cols();
   Eigen::MatrixXd rows(std::min(kChunk, n), out);
@@ -64,10 +64,10 @@ class BlockBasis {
     h = Eigen::MatrixXd::Zero(cols, b);
     const auto pass = [&](Eigen::Index from) {
       const Eigen::MatrixXd G = w_.asDiagonal() * X;
-      if (locked_.cols() > 0) subtract(locked_, 0, locked_.cols(), project(locked_, 0, locked_.cols(), G), X);
+      if (locked_.cols() > 0) subtract_along(locked_, 0, locked_.cols(), project_onto(locked_, 0, locked_.cols(), G), X);
       if (cols == from) return;
-      const Eigen::MatrixXd hp = project(V_, from, cols - from, G);
-      subtract(V_, from, cols - from, hp, X);
+      const Eigen::MatrixXd hp = project_onto(V_, from, cols - from, G);
+      subtract_along(V_, from, cols - from, hp, X);
       h.bottomRows(cols - from) += hp;
     };
     const auto norms = [&] { return (X.cwiseProduct(w_.asDiagonal() * X)).colwise().sum().cwiseSqrt().eval(); };
@@ -110,8 +110,8 @@ class BlockBasis {
     for (Eigen::Index i = 0; i < n; ++i) x(i, 0) = rng_.uniform(-1, 1);
     for (int pass = 0; pass < 2; ++pass) {
       const Eigen::MatrixXd g = w_.asDiagonal() * x;
-      if (locked_.cols() > 0) subtract(locked_, 0, locked_.cols(), project(locked_, 0, locked_.cols(), g), x);
-      subtract(V_, 0, cols, project(V_, 0, cols, g), x);
+      if (locked_.cols() > 0) subtract_along(locked_, 0, locked_.cols(), project_onto(locked_, 0, locked_.cols(), g), x);
+      subtract_along(V_, 0, cols, project_onto(V_, 0, cols, g), x);
       const Eigen::VectorXd coeff = X.leftCols(c).transpose() * g.col(0);
       x.col(0) -= X.leftCols(c) * coeff;
     }
@@ -213,7 +213,7 @@ LanczosResult block_krylov_schur(const BlockOperator& op, const Eigen::VectorXd&
     if (converged == nev || r.restarts >= opt.max_restarts) {
       const Eigen::MatrixXd top = Y.rightCols(nev).rowwise().reverse();
       r.values = theta.tail(nev).reverse();
-      rotate(V, m, top);
+      rotate_basis(V, m, top);
       r.vectors = V.leftCols(nev);
       return r;
     }
@@ -224,7 +224,7 @@ LanczosResult block_krylov_schur(const BlockOperator& op, const Eigen::VectorXd&
     const Eigen::MatrixXd top = Y.rightCols(keep).rowwise().reverse();
     const Eigen::MatrixXd coupling = E * top.bottomRows(b);  // b × keep
     const Eigen::MatrixXd next = V.middleCols(m, b);
-    rotate(V, m, top);
+    rotate_basis(V, m, top);
     V.middleCols(keep, b) = next;
     H.setZero();
     for (Eigen::Index i = 0; i < keep; ++i) H(i, i) = theta[m - 1 - i];
