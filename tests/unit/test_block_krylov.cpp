@@ -160,3 +160,16 @@ TEST(BlockKrylov, TheDefaultBlockSizeFollowsTheNumberOfPointsAndPairs) {
   o.block = 16;
   EXPECT_EQ(spectral::block_size_for(o, 100), 16);
 }
+
+TEST(BlockKrylov, ASpaceTooSmallForBlocksIsSolvedByLanczosAndSaysSo) {
+  // 400 points, 397 pairs: 399 are computed beside the zero mode's one dimension.
+  const laplace::Result r = unit_bowl(400);
+  spectral::EigsOptions o;
+  o.k = 397;
+  o.block = 8;
+  o.dense_below = 0;
+  const spectral::Eigenpairs e = spectral::smallest_eigenpairs(r.op.C, r.op.M, o);
+  EXPECT_EQ(e.block, 0);
+  EXPECT_EQ(e.method, "shift-invert Lanczos");
+  EXPECT_EQ(e.values.size(), 397);
+}

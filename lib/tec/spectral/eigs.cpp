@@ -91,7 +91,7 @@ void finish(const Eigen::SparseMatrix<double>& C, const Eigen::VectorXd& M, Eige
 // 6k. Below 10k, Lanczos's basis passes fit the caches and its partial reorthogonalization
 // skips half of them, where a block basis passes over everything at every block; with fewer
 // pairs its basis has few blocks (a Krylov degree of 11 for k = 30), its residual vectors are
-// rougher, and at k = 30 and 100 it was no faster and its residuals 2–30× Lanczos's.
+// rougher, and at k = 30 and 100 it was no faster and its residuals 2–2000× Lanczos's.
 constexpr Eigen::Index kBlockFrom = 10000;
 constexpr int kBlockPairsFrom = 200;
 constexpr int kBlockSize = 8;
@@ -184,9 +184,11 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen
   e.block = block_size_for(opt, n);
   for (int attempt = 0;; ++attempt) {
     report(opt.progress, "lanczos", 0);
-    const bool blocked = e.block > 0 && lo.nev + 3 <= n - found.cols();
+    // Too few dimensions beside the pairs even for blocks of one (the block solver halves its
+    // block until three fit): single-vector Lanczos, and the summary says so.
+    if (e.block > 0 && lo.nev + 3 > n - found.cols()) e.block = 0;
     LanczosResult lr;
-    if (blocked) {
+    if (e.block > 0) {
       BlockKrylovOptions bo;
       bo.nev = lo.nev;
       bo.block = e.block;
