@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <cmath>
 #include <cstring>
 
 #include "tec/laplace/laplace.hpp"
@@ -172,4 +173,37 @@ TEST(BlockKrylov, ASpaceTooSmallForBlocksIsSolvedByLanczosAndSaysSo) {
   EXPECT_EQ(e.block, 0);
   EXPECT_EQ(e.method, "shift-invert Lanczos");
   EXPECT_EQ(e.values.size(), 397);
+}
+
+// Shift-invert of the diagonal pencil C = diag(c), M = I: op = diag(1/c). Most of c is huge
+// (as where a point cloud's masses are tiny), which a random start block holds as much of as
+// anything else; the residual in C, ‖C x − λ x‖, amplifies what of it is left in a wanted
+// Ritz vector by up to 1e11. Starting from the block multiplied by op twice, it is not left.
+TEST(BlockKrylov, ASmoothedStartKeepsTheRoughestDirectionsOutOfTheResidualsInC) {
+  const Eigen::Index n = 3000;
+  Eigen::VectorXd c(n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    c[i] = i < 600 ? 1.0 + double(i) : std::pow(10.0, 3.0 + 8.0 * double(i - 600) / double(n - 600));  // to 1e11
+  const Eigen::VectorXd theta = c.cwiseInverse();
+  const Eigen::VectorXd unit = Eigen::VectorXd::Ones(n);
+  const auto worst_residual_in_c = [&](int smoothing) {
+    spectral::BlockKrylovOptions o;
+    o.nev = 100;
+    o.block = 8;
+    o.graded = false;
+    o.start_smoothing = smoothing;
+    const spectral::LanczosResult r =
+        spectral::block_krylov_schur(diagonal_block_operator(theta), unit, Eigen::MatrixXd(n, 0), o);
+    EXPECT_EQ(r.converged, 100);
+    double worst = 0;
+    for (Eigen::Index j = 0; j < r.vectors.cols(); ++j) {
+      const Eigen::VectorXd x = r.vectors.col(j);
+      worst = std::max(worst, (c.cwiseProduct(x) - x / r.values[j]).norm());
+    }
+    return worst;
+  };
+  const double rough = worst_residual_in_c(0), smoothed = worst_residual_in_c(2);
+  // Measured: 1.9e-4 from the random block, 3.4e-11 from the smoothed one.
+  EXPECT_LT(smoothed, 1e-8) << "random start: " << rough;
+  EXPECT_LT(smoothed * 1000, rough);
 }

@@ -164,6 +164,19 @@ LanczosResult block_krylov_schur(const BlockOperator& op, const Eigen::VectorXd&
     for (Eigen::Index j = 0; j < b; ++j)
       for (Eigen::Index i = 0; i < n; ++i) X(i, j) = start.uniform(-1, 1);
     Eigen::MatrixXd h, R;
+    // The start block in the range of the operator, twice (ARPACK's dgetv0 applies OP once):
+    // a random block is as rough as a vector can be, its components along the pencil's
+    // largest eigenvalues (up to 1e11 where the mass is small) stay in the unwanted Ritz
+    // vectors, and rounding in the projected matrix's eigenvectors mixes them into the wanted
+    // ones, where C amplifies them. 16 solves; the largest residual fell 1.5-10x on the spheres
+    // and tori and below Lanczos's (docs/benchmarks.md, "Residuals").
+    for (int smooth = 0; smooth < opt.start_smoothing; ++smooth) {
+      basis.orthonormalize(X, 0, 0, h, R);
+      Eigen::MatrixXd Y(n, b);
+      op(X.data(), Y.data(), int(b));
+      r.steps += int(b);
+      X = std::move(Y);
+    }
     basis.orthonormalize(X, 0, 0, h, R);
     V.leftCols(b) = X;
   }

@@ -24,6 +24,9 @@ struct BlockKrylovOptions {
   double tolerance = 1e-10;   // ‖op x − θ x‖ ≤ tolerance × θ for each wanted pair
   int max_restarts = 1000;
   std::uint64_t seed = 1;     // the start block
+  // The random start block multiplied by the operator this many times first (block_krylov.cpp):
+  // its roughest components otherwise stay in the basis and spoil the residuals in C.
+  int start_smoothing = 2;
   bool graded = true;         // projected matrix by QR iteration (see LanczosOptions::graded)
   std::function<void(int converged, int wanted)> on_cycle;
   std::function<void(int built, int basis)> on_first_basis;  // after each block of the first cycle
