@@ -1,7 +1,7 @@
 #!/bin/sh
 # Installs every Debian 12 package tec needs to build, test and fuzz. Uses sudo only when not root.
 set -eu
-PACKAGES="build-essential cmake pkg-config git ca-certificates
+PACKAGES="build-essential cmake ninja-build pkg-config git ca-certificates
   libeigen3-dev libsuitesparse-dev libopenblas0-serial libopenblas-serial-dev libpcl-dev libassimp-dev libcli11-dev nlohmann-json3-dev
   libhdf5-dev libnanoflann-dev libstb-dev libcairo2-dev liburdfdom-dev liborocos-kdl-dev
   librosbag-storage-dev libsensor-msgs-dev libgeometry-msgs-dev libtrajectory-msgs-dev libnav-msgs-dev libsqlite3-dev libzstd-dev liblz4-dev fonts-dejavu-core poppler-utils

@@ -54,7 +54,8 @@ begin "lint, unit and CLI tests"
 note_skips "$root/build"
 end
 begin "golden, Python, bench, experiments, Slurm"
-(cd "$root/build" && ctest --output-on-failure -j "$jobs" -LE '^(lint|unit|cli)$')
+# One more test than cores: the Slurm test mostly waits for its daemons.
+(cd "$root/build" && ctest --output-on-failure -j "$((jobs + 1))" -LE '^(lint|unit|cli)$')
 note_skips "$root/build"
 end
 # One clang build with AddressSanitizer and UBSan serves two runs: a short libFuzzer run of
@@ -64,7 +65,10 @@ end
 # build whose headers (Eigen, JSON, CLI11) cost more than its own code; the release build,
 # which the golden files come from, compiles file by file.
 begin "sanitizer build (clang, unity)"
-CC=clang CXX=clang++ cmake -S "$root" -B "$root/build-fuzz" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+generator=""
+[ ! -f "$root/build-fuzz/CMakeCache.txt" ] && command -v ninja >/dev/null 2>&1 && generator="-G Ninja"
+# shellcheck disable=SC2086  # the generator is two words or none
+CC=clang CXX=clang++ cmake -S "$root" -B "$root/build-fuzz" $generator -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" -DTEC_SANITIZE=ON -DTEC_BUILD_TESTS=ON \
   -DTEC_BUILD_FUZZERS=ON -DTEC_FUZZ_SECONDS="${TEC_FUZZ_SECONDS:-20}" -DCMAKE_UNITY_BUILD=ON >"$root/build-fuzz.log" 2>&1 \
   || { cat "$root/build-fuzz.log" >&2; exit 1; }
@@ -74,7 +78,8 @@ targets="fuzzers"
 cmake --build "$root/build-fuzz" --target $targets -j "$jobs"
 end
 begin "fuzzing every reader"
-(cd "$root/build-fuzz" && ctest --output-on-failure -R '^fuzz[.]')
+# Each fuzzer is one process on one core, its inputs fixed by seed and count: two at once.
+(cd "$root/build-fuzz" && ctest --output-on-failure -j "$jobs" -R '^fuzz[.]')
 note_skips "$root/build-fuzz"
 end
 if [ "${TEC_SANITIZE_TESTS:-1}" != 0 ]; then

@@ -160,3 +160,13 @@ if(TEC_SYSTEM_PYTHON)
                                                       ${CMAKE_CURRENT_SOURCE_DIR}/lint/function_length.py ${CMAKE_CURRENT_BINARY_DIR}/function-length-selftest)
   set_tests_properties(lint.function_length lint.function_length_selftest PROPERTIES LABELS lint)
 endif()
+
+# The longest tests start first (their seconds in the release stage here): on a fresh tree
+# ctest knows no times and would start them in the order above, last.
+foreach(spec "experiments.make_quick;130" "experiments.slurm;110" "view.browser;75" "examples.cup_plan;45" "examples.ros_bag;15")
+  list(GET spec 0 name)
+  list(GET spec 1 seconds)
+  if(TEST ${name})
+    set_tests_properties(${name} PROPERTIES COST ${seconds})
+  endif()
+endforeach()

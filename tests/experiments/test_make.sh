@@ -39,9 +39,11 @@ done
 m -q GRID=quick all || fail "a second make still had work to do"
 
 # Kill a sweep half way (after its first coverage runs), resume it, compare with the first.
+# The coverage study and what is made from it are done again; the preprocessing it reads is
+# kept (redoing it too doubled this test's time and tested nothing more).
 mkdir "$d/first"
 for r in bowl/nm200-a10-s2 bowl/nm25-a1-s0; do cp "$d/out/coverage/$r.h5" "$d/first/$(echo "$r" | tr / _).h5"; done
-rm -rf "$d/out"
+rm -rf "$d/out/coverage" "$d/out/figures" "$d/out/index.json" "$d/out/index.csv"
 (m -j2 GRID=quick all > "$d/killed.log" 2>&1) &
 pid=$!
 for _ in $(seq 1 200); do
