@@ -31,16 +31,16 @@ import statistics
 import subprocess
 import sys
 
+import clouds
+
 SYNTH = {
     "sphere3k": ["-s", "sphere", "-n", "3000", "--seed", "1"],
     "sphere10k": ["-s", "sphere", "-n", "10000", "--seed", "1"],
     "sphere20k": ["-s", "sphere", "-n", "20000", "--seed", "1"],
     "sphere30k": ["-s", "sphere", "-n", "30000", "--seed", "1"],
     "sphere100k": ["-s", "sphere", "-n", "100000", "--seed", "1"],
-    # held out (never used to choose the block threshold):
-    "saddle15k": ["-s", "saddle", "-n", "15000", "--noise", "0.0003", "--seed", "21"],
-    "torus25k": ["-s", "torus", "-n", "25000", "--sampling", "uneven", "--seed", "22"],
-    "strip40k": ["-s", "strip", "-n", "40000", "--holes", "3", "--seed", "23"],
+    # held out (never used to choose the block threshold): side_by_side.py's, and a larger torus
+    **clouds.HELD_OUT,
     "torus150k": ["-s", "torus", "-n", "150000", "--sampling", "uneven", "--seed", "24"],
 }
 

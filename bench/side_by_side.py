@@ -68,6 +68,8 @@ import tempfile
 import threading
 import time
 
+import clouds
+
 SKIPPED = 77  # ctest's SKIP_RETURN_CODE: a run that cannot compare shows as skipped, not passed
 
 try:
@@ -90,9 +92,7 @@ SYNTH = {  # tec-synth arguments of the generated clouds (seeded: the same bytes
                 "--holes", "1", "--hole-radius", "0.012", "--seed", "11"],
     "sphere10k": ["-s", "sphere", "-n", "10000", "--seed", "1"],
     "sphere100k": ["-s", "sphere", "-n", "100000", "--seed", "1"],
-    "saddle15k": ["-s", "saddle", "-n", "15000", "--noise", "0.0003", "--seed", "21"],
-    "torus25k": ["-s", "torus", "-n", "25000", "--sampling", "uneven", "--seed", "22"],
-    "strip40k": ["-s", "strip", "-n", "40000", "--holes", "3", "--seed", "23"],
+    **clouds.HELD_OUT,
 }
 VOXEL = 0.003        # the authors' voxel edge (m)
 WHOLE_NEIGHBORS = 40  # the authors' n_neighbors, hard-coded in their pipeline

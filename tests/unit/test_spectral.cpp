@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "tec/laplace/laplace.hpp"
 #include "tec/spectral/cholmod.hpp"
 #include "tec/spectral/eigs.hpp"
@@ -108,6 +110,30 @@ TEST(Spectral, InertiaCountsEigenvaluesBelowAShift) {
   a.insert(0, 1) = 0.1;
   a.insert(1, 0) = 0.1;
   EXPECT_EQ(spectral::count_negative_eigenvalues(a), 2);
+}
+
+// The inertia check reuses the ordering of the factorization before it (the same pattern): the
+// count is the one a search for an ordering gives, at each shift across the spectrum.
+TEST(Spectral, InertiaInTheOrderingOfAnEarlierFactorizationCountsTheSame) {
+  const laplace::Result r = bowl(2000);
+  const spectral::Eigenpairs e = [&] {
+    spectral::EigsOptions o;
+    o.k = 60;
+    return spectral::smallest_eigenpairs(r.op.C, r.op.M, o);
+  }();
+  const Eigen::SparseMatrix<double> shifted = r.op.C + Eigen::SparseMatrix<double>(Eigen::VectorXd(1e-3 * r.op.M).asDiagonal());
+  const spectral::CholmodFactor factor(shifted);
+  const std::vector<std::int64_t> ordering = factor.ordering();
+  ASSERT_EQ(Eigen::Index(ordering.size()), r.op.C.rows());
+  std::vector<std::int64_t> sorted = ordering;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t i = 0; i < sorted.size(); ++i) ASSERT_EQ(sorted[i], std::int64_t(i));  // a permutation
+  for (int j : {5, 20, 59}) {
+    const double mu = 0.5 * (e.values[j - 1] + e.values[j]);
+    const Eigen::SparseMatrix<double> below = r.op.C - Eigen::SparseMatrix<double>(Eigen::VectorXd(mu * r.op.M).asDiagonal());
+    EXPECT_EQ(spectral::count_negative_eigenvalues(below, ordering), j) << mu;
+    EXPECT_EQ(spectral::count_negative_eigenvalues(below), j) << mu;
+  }
 }
 
 TEST(Spectral, PartialReorthogonalizationSkipsFullPassesAndAgreesWithFull) {

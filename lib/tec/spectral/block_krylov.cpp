@@ -8,6 +8,7 @@
 #include "tec/core/error.hpp"
 #include "tec/core/random.hpp"
 #include "tec/spectral/blas.hpp"
+#include "tec/spectral/serial_eigen.hpp"
 
 namespace tec::spectral {
 namespace {
@@ -130,13 +131,7 @@ class BlockBasis {
 // the residual block) in one loop every phase reads, as thick_restart_lanczos does.
 LanczosResult block_krylov_schur(const BlockOperator& op, const Eigen::VectorXd& weight, const Eigen::MatrixXd& locked,
                                  const BlockKrylovOptions& opt) {
-  // Eigen's few products here (within a block) single-threaded: its blocking follows its
-  // thread count, which would make the sums depend on --threads.
-  struct EigenSerial {
-    int before = Eigen::nbThreads();
-    EigenSerial() { Eigen::setNbThreads(1); }
-    ~EigenSerial() { Eigen::setNbThreads(before); }
-  } eigen_serial;
+  const SerialEigen serial_eigen;
   const Eigen::Index n = weight.size();
   const Eigen::Index free_dims = n - locked.cols();
   const Eigen::Index nev = std::min<Eigen::Index>(opt.nev, free_dims);

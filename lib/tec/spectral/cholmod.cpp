@@ -3,6 +3,7 @@
 #include <cholmod.h>
 
 #include <cstring>
+#include <vector>
 
 #include "tec/core/error.hpp"
 
@@ -34,17 +35,16 @@ struct CholmodFactor::Impl {
   cholmod_factor* L = nullptr;
   // Workspace reused by every solve (cholmod_l_solve2), so solving allocates nothing.
   mutable cholmod_dense* x = nullptr;
-  mutable cholmod_dense* b = nullptr;
   mutable cholmod_dense* y = nullptr;
   mutable cholmod_dense* e = nullptr;
-  mutable cholmod_dense* bb = nullptr;  // a block of right-hand sides (solve_block)
+  mutable cholmod_dense* bb = nullptr;  // the right-hand sides, one column or a block
   Impl() {
     cholmod_l_start(&c);
     c.print = 0;
     c.error_handler = nullptr;
   }
   ~Impl() {
-    for (cholmod_dense** d : {&x, &b, &y, &e, &bb})
+    for (cholmod_dense** d : {&x, &y, &e, &bb})
       if (*d) cholmod_l_free_dense(d, &c);
     if (L) cholmod_l_free_factor(&L, &c);
     cholmod_l_finish(&c);
@@ -54,7 +54,6 @@ struct CholmodFactor::Impl {
 CholmodFactor::CholmodFactor(const Eigen::SparseMatrix<double>& A) : impl_(std::make_unique<Impl>()), n_(A.rows()) {
   if (A.rows() != A.cols()) fail(Exit::internal, "", "Cholesky of a non-square matrix");
   cholmod_common& c = impl_->c;
-  const auto n = std::size_t(A.rows());
   cholmod_sparse* s = upper_triangle(A, c);
   impl_->L = cholmod_l_analyze(s, &c);
   const bool ok = impl_->L && cholmod_l_factorize(s, impl_->L, &c);
@@ -63,18 +62,11 @@ CholmodFactor::CholmodFactor(const Eigen::SparseMatrix<double>& A) : impl_(std::
   if (!ok || status == CHOLMOD_NOT_POSDEF)
     fail(Exit::data, "", "the shifted matrix C − σM is not positive definite (is C positive semidefinite?)");
   if (status < 0) fail(Exit::internal, "", "CHOLMOD factorization failed (status " + std::to_string(status) + ")");
-  impl_->b = cholmod_l_allocate_dense(n, 1, n, CHOLMOD_REAL, &c);
 }
 
 CholmodFactor::~CholmodFactor() = default;
 
-void CholmodFactor::solve(const double* b, double* x) const {
-  Impl& m = *impl_;
-  std::memcpy(m.b->x, b, sizeof(double) * std::size_t(n_));
-  if (!cholmod_l_solve2(CHOLMOD_A, m.L, m.b, nullptr, &m.x, nullptr, &m.y, &m.e, &m.c))
-    fail(Exit::internal, "", "CHOLMOD solve failed");
-  std::memcpy(x, m.x->x, sizeof(double) * std::size_t(n_));
-}
+void CholmodFactor::solve(const double* b, double* x) const { solve_block(b, x, 1); }
 
 void CholmodFactor::solve_block(const double* b, double* x, int cols) const {
   Impl& m = *impl_;
@@ -82,7 +74,7 @@ void CholmodFactor::solve_block(const double* b, double* x, int cols) const {
   if (!m.bb || m.bb->ncol != std::size_t(cols)) {
     if (m.bb) cholmod_l_free_dense(&m.bb, &m.c);
     m.bb = cholmod_l_allocate_dense(n, std::size_t(cols), n, CHOLMOD_REAL, &m.c);
-    if (!m.bb) fail(Exit::internal, "", "CHOLMOD could not allocate a block of right-hand sides (out of memory?)");
+    if (!m.bb) fail(Exit::internal, "", "CHOLMOD could not allocate the right-hand sides (out of memory?)");
   }
   std::memcpy(m.bb->x, b, sizeof(double) * n * std::size_t(cols));
   if (!cholmod_l_solve2(CHOLMOD_A, m.L, m.bb, nullptr, &m.x, nullptr, &m.y, &m.e, &m.c))
@@ -90,7 +82,7 @@ void CholmodFactor::solve_block(const double* b, double* x, int cols) const {
   std::memcpy(x, m.x->x, sizeof(double) * n * std::size_t(cols));
 }
 
-Eigen::Index count_negative_eigenvalues(const Eigen::SparseMatrix<double>& A) {
+Eigen::Index count_negative_eigenvalues(const Eigen::SparseMatrix<double>& A, const std::vector<std::int64_t>& ordering) {
   cholmod_common c{};
   cholmod_l_start(&c);
   c.print = 0;
@@ -99,7 +91,18 @@ Eigen::Index count_negative_eigenvalues(const Eigen::SparseMatrix<double>& A) {
   c.final_ll = 0;
   const auto n = std::size_t(A.rows());
   cholmod_sparse* s = upper_triangle(A, c);
-  cholmod_factor* L = cholmod_l_analyze(s, &c);
+  cholmod_factor* L = nullptr;
+  if (ordering.size() == n) {
+    // The ordering search (AMD, then METIS where AMD fills much) is most of an analysis at a
+    // million points; C − μM has the pattern of the C − σM factorized before.
+    static_assert(sizeof(SuiteSparse_long) == sizeof(std::int64_t), "CHOLMOD's long is 64 bits");
+    c.nmethods = 1;
+    c.method[0].ordering = CHOLMOD_GIVEN;
+    std::vector<SuiteSparse_long> perm(ordering.begin(), ordering.end());
+    L = cholmod_l_analyze_p(s, perm.data(), nullptr, 0, &c);
+  } else {
+    L = cholmod_l_analyze(s, &c);
+  }
   const bool ok = L && cholmod_l_factorize(s, L, &c) && !L->is_super && !L->is_ll;
   Eigen::Index negative = -1;
   if (ok) {
@@ -114,6 +117,12 @@ Eigen::Index count_negative_eigenvalues(const Eigen::SparseMatrix<double>& A) {
   cholmod_l_finish(&c);
   if (negative < 0) fail(Exit::internal, "", "the inertia check could not factorize C − μM");
   return negative;
+}
+
+std::vector<std::int64_t> CholmodFactor::ordering() const {
+  const cholmod_factor* L = impl_->L;
+  const auto* perm = static_cast<const SuiteSparse_long*>(L->Perm);
+  return std::vector<std::int64_t>(perm, perm + L->n);
 }
 
 double CholmodFactor::factor_nonzeros() const {

@@ -1,7 +1,9 @@
 #pragma once
 // A sparse Cholesky factorization (SuiteSparse CHOLMOD, supernodal) of a symmetric positive
 // definite matrix, solved against many right-hand sides.
+#include <cstdint>
 #include <memory>
+#include <vector>
 
 #include <Eigen/SparseCore>
 
@@ -21,6 +23,9 @@ class CholmodFactor {
   // about half the time per column of single solves from 8 columns on.
   void solve_block(const double* b, double* x, int cols) const;
   double factor_nonzeros() const;
+  // The fill-reducing ordering the factorization chose (row i of the factor is row
+  // ordering[i] of A): a matrix of the same pattern can be factorized in it without a search.
+  std::vector<std::int64_t> ordering() const;
 
  private:
   struct Impl;
@@ -31,6 +36,9 @@ class CholmodFactor {
 // The number of negative eigenvalues of a symmetric matrix (its inertia, by Sylvester's law:
 // the negative pivots of an LDLᵀ factorization). Applied to C − μM it counts the generalized
 // eigenvalues below μ, which checks that no eigenpair was missed.
-Eigen::Index count_negative_eigenvalues(const Eigen::SparseMatrix<double>& A);
+// ordering: a fill-reducing ordering for A's pattern (CholmodFactor::ordering of a matrix of the
+// same pattern), or empty to search for one.
+Eigen::Index count_negative_eigenvalues(const Eigen::SparseMatrix<double>& A,
+                                        const std::vector<std::int64_t>& ordering = {});
 
 }  // namespace tec::spectral

@@ -142,22 +142,16 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen
     factor = std::make_unique<CholmodFactor>(shifted_by(C, M, e.sigma));
     e.seconds_factor = since(t);
   }
-  Eigen::VectorXd mx(n);
-  const Operator op = [&](const double* x, double* y) {
-    const auto t = Clock::now();
-    for (Eigen::Index i = 0; i < n; ++i) mx[i] = M[i] * x[i];
-    factor->solve(mx.data(), y);
-    ++e.solves;
-    e.seconds_solve += since(t);
-  };
-  Eigen::MatrixXd mxs;
+  // op = (C − σM)⁻¹ M on a block of columns (Lanczos: one), its solves counted and timed.
+  Eigen::MatrixXd mx;
   const BlockOperator block_op = [&](const double* x, double* y, int cols) {
     const auto t = Clock::now();
-    mxs = M.asDiagonal() * Eigen::Map<const Eigen::MatrixXd>(x, n, cols);
-    factor->solve_block(mxs.data(), y, cols);
+    mx = M.asDiagonal() * Eigen::Map<const Eigen::MatrixXd>(x, n, cols);
+    factor->solve_block(mx.data(), y, cols);
     e.solves += cols;
     e.seconds_solve += since(t);
   };
+  const Operator op = [&](const double* x, double* y) { block_op(x, y, 1); };
   // A few pairs beyond k: the (k+1)-th bounds the window the inertia check counts in, and a
   // cluster cut at k is not left incomplete.
   const int want = int(std::min<Eigen::Index>(n - 1, opt.k + std::max(5, opt.k / 10)));
@@ -211,7 +205,7 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen
     }
     if (lr.converged < lo.nev)
       fail(Exit::internal, "",
-           "Lanczos converged for " + std::to_string(lr.converged) + " of " + std::to_string(lo.nev) +
+           std::string(e.block > 0 ? "block Krylov-Schur" : "Lanczos") + " converged for " + std::to_string(lr.converged) + " of " + std::to_string(lo.nev) +
                " eigenpairs in " + std::to_string(lr.restarts) + " restarts (raise --ncv or --max-restarts)");
     // θ = 1 / (λ − σ), descending: λ ascending.
     const Eigen::Index old = found.cols();
@@ -239,7 +233,7 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen
     const double mu = 0.5 * (sorted[j - 1] + sorted[j]);
     const auto t_inertia = Clock::now();
     report(opt.progress, "inertia", -1);
-    const Eigen::Index below = count_negative_eigenvalues(shifted_by(C, M, mu));
+    const Eigen::Index below = count_negative_eigenvalues(shifted_by(C, M, mu), factor->ordering());
     e.seconds_inertia += since(t_inertia);
     e.inertia_checked = true;
     if (below == Eigen::Index(j)) break;

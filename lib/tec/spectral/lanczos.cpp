@@ -11,6 +11,7 @@
 #include "tec/core/pool.hpp"
 #include "tec/core/random.hpp"
 #include "tec/spectral/blas.hpp"
+#include "tec/spectral/serial_eigen.hpp"
 
 namespace tec::spectral {
 namespace {
@@ -145,13 +146,7 @@ class Basis {
 // Krylov–Schur solver (block_krylov.cpp) takes over from 10,000 points.
 LanczosResult thick_restart_lanczos(const Operator& op, const Eigen::VectorXd& weight, const Eigen::MatrixXd& locked,
                                     const LanczosOptions& opt) {
-  // Eigen's own products single-threaded here: they run inside the helper threads, and its
-  // blocking follows its thread count, which would make the sums depend on --threads.
-  struct EigenSerial {
-    int before = Eigen::nbThreads();
-    EigenSerial() { Eigen::setNbThreads(1); }
-    ~EigenSerial() { Eigen::setNbThreads(before); }
-  } eigen_serial;
+  const SerialEigen serial_eigen;
   const Eigen::Index n = weight.size();
   const Eigen::Index free_dims = n - locked.cols();
   const Eigen::Index nev = std::min<Eigen::Index>(opt.nev, free_dims);
