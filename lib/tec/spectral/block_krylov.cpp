@@ -163,8 +163,8 @@ LanczosResult block_krylov_schur(const BlockOperator& op, const Eigen::VectorXd&
     // a random block is as rough as a vector can be, its components along the pencil's
     // largest eigenvalues (up to 1e11 where the mass is small) stay in the unwanted Ritz
     // vectors, and rounding in the projected matrix's eigenvectors mixes them into the wanted
-    // ones, where C amplifies them. 16 solves; the largest residual fell 1.5-10x on the spheres
-    // and tori and below Lanczos's (docs/benchmarks.md, "Residuals").
+    // ones, where C amplifies them. 16 solves; the largest residual fell 2-8x on six clouds,
+    // below Lanczos's on four of them (docs/benchmarks.md, "Residuals").
     for (int smooth = 0; smooth < opt.start_smoothing; ++smooth) {
       basis.orthonormalize(X, 0, 0, h, R);
       Eigen::MatrixXd Y(n, b);

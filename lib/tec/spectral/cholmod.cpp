@@ -93,8 +93,9 @@ Eigen::Index count_negative_eigenvalues(const Eigen::SparseMatrix<double>& A, co
   cholmod_sparse* s = upper_triangle(A, c);
   cholmod_factor* L = nullptr;
   if (ordering.size() == n) {
-    // The ordering search (AMD, then METIS where AMD fills much) is most of an analysis at a
-    // million points; C − μM has the pattern of the C − σM factorized before.
+    // No second search for an ordering (CHOLMOD tries AMD, then METIS where AMD fills much):
+    // it was 6.4 s of this check's 22.7 s at a million points (4 % at 100k), and C − μM has the
+    // pattern of the C − σM factorized before.
     static_assert(sizeof(SuiteSparse_long) == sizeof(std::int64_t), "CHOLMOD's long is 64 bits");
     c.nmethods = 1;
     c.method[0].ordering = CHOLMOD_GIVEN;

@@ -205,8 +205,9 @@ Eigenpairs smallest_eigenpairs(const Eigen::SparseMatrix<double>& C, const Eigen
     }
     if (lr.converged < lo.nev)
       fail(Exit::internal, "",
-           std::string(e.block > 0 ? "block Krylov-Schur" : "Lanczos") + " converged for " + std::to_string(lr.converged) + " of " + std::to_string(lo.nev) +
-               " eigenpairs in " + std::to_string(lr.restarts) + " restarts (raise --ncv or --max-restarts)");
+           std::string(e.block > 0 ? "block Krylov-Schur" : "Lanczos") + " converged for " +
+               std::to_string(lr.converged) + " of " + std::to_string(lo.nev) + " eigenpairs in " +
+               std::to_string(lr.restarts) + " restarts (raise --ncv or --max-restarts)");
     // θ = 1 / (λ − σ), descending: λ ascending.
     const Eigen::Index old = found.cols();
     found.conservativeResize(Eigen::NoChange, old + lr.vectors.cols());
